@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(prism VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---- options -------------------------------------------------------------------------------
+option(PRISM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PRISM_WERROR "Treat compiler warnings as errors" OFF)
+option(PRISM_BUILD_TESTS "Build the test suite (needs GoogleTest, GLM, OSMesa, Embree)" ON)
+option(PRISM_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, OSMesa, Embree)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+set(PRISM_WARNINGS -Wall -Wextra -Wpedantic)
+if(PRISM_WERROR)
+  list(APPEND PRISM_WARNINGS -Werror)
+endif()
+if(PRISM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+
+# ---- the library: one folder per stage, every .cpp in src/<stage>/ -------------------------
+set(PRISM_STAGES util math geometry shading image scene raster raycast)
+set(PRISM_LIB_SOURCES)
+foreach(stage IN LISTS PRISM_STAGES)
+  file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
+  list(APPEND PRISM_LIB_SOURCES ${stage_sources})
+endforeach()
+
+add_library(prism_lib STATIC ${PRISM_LIB_SOURCES})
+set_target_properties(prism_lib PROPERTIES OUTPUT_NAME prism POSITION_INDEPENDENT_CODE ON)
+target_include_directories(prism_lib
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(prism_lib PRIVATE ${PRISM_WARNINGS})
+target_link_libraries(prism_lib
+  PUBLIC Threads::Threads
+  PRIVATE PkgConfig::STB tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)
+add_library(prism::prism ALIAS prism_lib)
+
+# ---- the command-line tool -----------------------------------------------------------------
+file(GLOB PRISM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(prism ${PRISM_CLI_SOURCES})
+target_include_directories(prism PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(prism PRIVATE ${PRISM_WARNINGS})
+target_link_libraries(prism PRIVATE prism_lib nlohmann_json::nlohmann_json)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(prism PRIVATE CLI11::CLI11)
+endif()
+
+# ---- tests ---------------------------------------------------------------------------------
+if(PRISM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PRISM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,77 @@
+// prism/scene/scene.h -- everything a renderer needs to draw one picture. The scene is built
+// by the scene-file reader, the mesh importers, the CLI or a library user; the renderers only
+// read it. Data flows one way: Scene -> renderer -> Framebuffer -> image file.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "prism/geometry/mesh.h"
+#include "prism/math/transform.h"
+#include "prism/shading/light.h"
+
+namespace prism {
+
+/// The viewing and projection set-up, as gluLookAt + gluPerspective (or glOrtho).
+struct Camera {
+    Vec3 eye{0, 0, 5};
+    Vec3 target{0, 0, 0};
+    Vec3 up{0, 1, 0};
+    float fovy = 45;           ///< vertical field of view, degrees (perspective)
+    float near = 0.1f, far = 100;
+    float orthoHalfHeight = 0; ///< > 0: orthographic, top = this, right = this * aspect
+
+    bool orthographic() const { return orthoHalfHeight > 0; }
+    Mat4 view() const { return lookAt(eye, target, up); }
+    Mat4 projection(float aspect) const;
+};
+
+/// A mesh placed in the world by a model matrix, with the material it is drawn with.
+struct MeshInstance {
+    std::shared_ptr<const Mesh> mesh;
+    Mat4 model;
+    /// Index into Scene::materials used for triangles whose mesh has no materials of its own.
+    int material = 0;
+};
+
+/// Analytic primitives: the ray caster intersects them exactly; the rasterizer tessellates them.
+struct Sphere {
+    Vec3 center;
+    float radius = 1;
+    int material = 0;
+};
+struct Plane {
+    Vec3 point;
+    Vec3 normal{0, 1, 0};
+    float halfSize = 0;  ///< > 0: a square of this half size centred on `point`; 0: infinite
+    int material = 0;
+};
+
+struct Scene {
+    Camera camera;
+    std::vector<Light> lights;
+    LightModel lightModel;
+    std::vector<Material> materials{Material{}};
+    std::vector<MeshInstance> meshes;
+    std::vector<Sphere> spheres;
+    std::vector<Plane> planes;
+    Vec3 background{0, 0, 0};
+};
+
+enum class ShadeMode { Flat, Gouraud, Phong };
+enum class CullMode { Back, Front, None };
+
+/// How to draw: everything that is not the scene itself.
+struct RenderSettings {
+    int width = 640, height = 480;
+    ShadeMode shade = ShadeMode::Gouraud;
+    CullMode cull = CullMode::Back;
+    bool wireframe = false;
+    int samples = 1;   ///< multisampling (raster) or stratified samples per pixel (ray caster)
+    int threads = 0;   ///< 0: all hardware threads
+    bool wantDistance = false;
+};
+
+}  // namespace prism

@@ -1,0 +1,23 @@
+// prism/util/error.h -- the two tiers of errors.
+//
+// prism::Error is for bad input (a file, a flag, a degenerate camera): it carries a message that
+// says where and what is wrong, and it is what the CLI prints. PRISM_CHECK guards invariants of
+// the code itself; a failed check is a bug in prism, never in the user's input.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace prism {
+
+/// An error in the user's input. The message names the file, the place and the problem.
+class Error : public std::runtime_error {
+public:
+    explicit Error(const std::string& message) : std::runtime_error(message) {}
+};
+
+[[noreturn]] void checkFailed(const char* expr, const char* file, int line);
+
+}  // namespace prism
+
+#define PRISM_CHECK(expr) ((expr) ? (void)0 : ::prism::checkFailed(#expr, __FILE__, __LINE__))

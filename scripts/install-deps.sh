@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs the Debian packages prism needs, only those missing. Idempotent: when everything is
+# present it changes nothing and needs no privileges.
+#   scripts/install-deps.sh          build + test dependencies
+#   scripts/install-deps.sh --bench  also what the benchmarks need
+set -euo pipefail
+
+packages=(cmake make g++ pkg-config libgtest-dev libgmock-dev
+          libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
+          libglm-dev libosmesa6-dev libembree-dev assimp-testmodels)
+if [[ "${1:-}" == "--bench" ]]; then
+  packages+=(libbenchmark-dev python3)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if ((${#missing[@]})); then
+  echo "prism: installing missing Debian packages: ${missing[*]}"
+  if [[ $(id -u) -eq 0 ]]; then
+    SUDO=()
+  elif command -v sudo >/dev/null; then
+    SUDO=(sudo)
+  else
+    echo "prism: these packages are missing and I am not root (and there is no sudo): ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${SUDO[@]}" apt-get update -qq
+  "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The Stanford bunny comes from the npm registry (package "bunny"), into build/assets.
+if [[ "${1:-}" == "--bench" || "${PRISM_WANT_BUNNY:-0}" == "1" ]]; then
+  if [[ ! -f build/assets/node_modules/bunny/index.js ]] && command -v npm >/dev/null; then
+    mkdir -p build/assets
+    npm install --silent --no-audit --no-fund --prefix build/assets bunny@1 >/dev/null || \
+      echo "prism: could not fetch the bunny from npm; benchmarks that need it are skipped" >&2
+  fi
+fi

@@ -1,0 +1,91 @@
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "cli/commands.h"
+
+namespace prism::cli {
+
+const std::vector<Command>& commands() {
+    static const std::vector<Command> list = {
+        {"explain", runExplain},
+    };
+    return list;
+}
+
+float parseFloat(const std::string& text, const std::string& what) {
+    const char* s = text.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const float v = std::strtof(s, &end);
+    if (text.empty() || end != s + text.size() || errno == ERANGE || !std::isfinite(v))
+        throw UsageError(what + ": '" + text + "' is not a finite number");
+    return v;
+}
+
+std::vector<float> parseFloats(const std::string& text, std::size_t n, const std::string& what) {
+    std::vector<float> out;
+    std::string item;
+    std::istringstream in(text);
+    while (std::getline(in, item, ',')) out.push_back(parseFloat(item, what));
+    if (!text.empty() && text.back() == ',') out.push_back(parseFloat("", what));
+    if (out.size() != n)
+        throw UsageError(what + ": expected " + std::to_string(n) + " comma-separated numbers, got '" + text + "'");
+    return out;
+}
+
+bool ArgReader::next() {
+    if (inlineValue_) throw UsageError(flag_ + " does not take a value");
+    if (pos_ >= args_.size()) return false;
+    const std::string& a = args_[pos_++];
+    isFlag_ = a.size() > 1 && a[0] == '-' && !(a.size() > 1 && (std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.'));
+    inlineValue_.reset();
+    flag_ = a;
+    if (isFlag_ && a.rfind("--", 0) == 0) {
+        const auto eq = a.find('=');
+        if (eq != std::string::npos) {
+            flag_ = a.substr(0, eq);
+            inlineValue_ = a.substr(eq + 1);
+        }
+    }
+    return true;
+}
+
+std::string ArgReader::value() {
+    if (inlineValue_) {
+        std::string v = *inlineValue_;
+        inlineValue_.reset();
+        return v;
+    }
+    if (pos_ >= args_.size()) throw UsageError(flag_ + " needs a value");
+    return args_[pos_++];
+}
+
+float ArgReader::floatValue() { return parseFloat(value(), flag_); }
+
+int ArgReader::intValue(int lo, int hi) {
+    const std::string v = value();
+    char* end = nullptr;
+    errno = 0;
+    const long n = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE)
+        throw UsageError(flag_ + ": '" + v + "' is not an integer");
+    if (n < lo || n > hi)
+        throw UsageError(flag_ + ": " + v + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return int(n);
+}
+
+Vec3 ArgReader::vec3Value() {
+    const auto f = parseFloats(value(), 3, flag_);
+    return {f[0], f[1], f[2]};
+}
+
+Vec4 ArgReader::vec4Value() {
+    const auto f = parseFloats(value(), 4, flag_);
+    return {f[0], f[1], f[2], f[3]};
+}
+
+std::vector<float> ArgReader::floatList(std::size_t n) { return parseFloats(value(), n, flag_); }
+
+}  // namespace prism::cli

@@ -1,0 +1,59 @@
+// The sub-commands of the prism tool and the small argument parser they share.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "prism/math/vec.h"
+
+namespace prism::cli {
+
+/// A bad command line: printed with the command's name, exit status 2.
+class UsageError : public std::runtime_error {
+public:
+    explicit UsageError(const std::string& m) : std::runtime_error(m) {}
+};
+
+struct Command {
+    const char* name;
+    std::function<int(const std::vector<std::string>&)> run;
+};
+const std::vector<Command>& commands();
+
+int runRender(const std::vector<std::string>& args);
+int runExplain(const std::vector<std::string>& args);
+
+/// Walks `--flag value` / `--flag=value` arguments in order (order matters: --light-color
+/// applies to the --light before it).
+class ArgReader {
+public:
+    explicit ArgReader(const std::vector<std::string>& args) : args_(args) {}
+    /// Advances to the next argument; false at the end.
+    bool next();
+    /// The current flag ("--eye") or positional argument.
+    const std::string& current() const { return flag_; }
+    bool isFlag() const { return isFlag_; }
+    /// The value of the current flag (the next argument, or what follows '=').
+    std::string value();
+    float floatValue();
+    int intValue(int lo, int hi);
+    Vec3 vec3Value();
+    Vec4 vec4Value();
+    std::vector<float> floatList(std::size_t n);
+
+private:
+    const std::vector<std::string>& args_;
+    std::size_t pos_ = 0;
+    std::string flag_;
+    std::optional<std::string> inlineValue_;
+    bool isFlag_ = false;
+};
+
+/// Parses "x,y,z" style lists of exactly n numbers; throws UsageError naming `what`.
+std::vector<float> parseFloats(const std::string& text, std::size_t n, const std::string& what);
+float parseFloat(const std::string& text, const std::string& what);
+
+}  // namespace prism::cli

@@ -1,0 +1,28 @@
+#include "prism/image/framebuffer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace prism {
+
+namespace {
+std::uint8_t quantize(float v) {
+    // NaN maps to 0; everything is clamped to [0, 1] first, as fixed-function GL clamps colours.
+    const float c = std::clamp(std::isnan(v) ? 0.0f : v, 0.0f, 1.0f);
+    return std::uint8_t(std::lround(c * 255.0f));
+}
+}  // namespace
+
+Rgba8 toRgba8(const Vec3& c, float alpha) {
+    return packRgba8(quantize(c.x), quantize(c.y), quantize(c.z), quantize(alpha));
+}
+
+Vec3 fromRgba8(Rgba8 c) {
+    return {channel(c, 0) / 255.0f, channel(c, 1) / 255.0f, channel(c, 2) / 255.0f};
+}
+
+Framebuffer::Framebuffer(int w, int h, Rgba8 clearColor)
+    : width(w), height(h), color(std::size_t(w) * std::size_t(h), clearColor),
+      depth(std::size_t(w) * std::size_t(h), 1.0f) {}
+
+}  // namespace prism

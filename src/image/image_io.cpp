@@ -1,0 +1,158 @@
+// Image writers and readers (PNG through stb, PPM and PFM by hand), all atomic.
+#include "prism/image/image_io.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "prism/util/error.h"
+
+// The implementations live in Debian's libstb (linked through pkg-config).
+#include <stb/stb_image.h>
+#include <stb/stb_image_write.h>
+
+namespace prism {
+
+namespace fs = std::filesystem;
+
+void writeFileAtomic(const std::string& path, const std::string& bytes) {
+    if (path.empty()) throw Error("output path is empty");
+    const fs::path target(path);
+    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw Error(path + ": the folder " + dir.string() + " does not exist");
+    if (fs::is_directory(target, ec)) throw Error(path + ": is a folder, not a file");
+    // A unique temporary name beside the target, so the rename stays on one file system.
+    std::string hidden = ".";  // (built step by step: GCC 12 warns falsely on "." + string)
+    hidden += target.filename().string();
+    hidden += ".tmp.XXXXXX";
+    const std::string tmpl = (dir / hidden).string();
+    std::vector<char> name(tmpl.begin(), tmpl.end());
+    name.push_back('\0');
+    const int fd = mkstemp(name.data());
+    if (fd < 0) throw Error(path + ": cannot create a temporary file: " + std::strerror(errno));
+    std::size_t written = 0;
+    while (written < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            const std::string why = std::strerror(errno);
+            ::close(fd);
+            ::unlink(name.data());
+            throw Error(path + ": write failed: " + why);
+        }
+        written += std::size_t(n);
+    }
+    // mkstemp creates the file 0600; give it the permissions a normal new file gets.
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    if (::fchmod(fd, 0666 & ~mask) != 0 || ::close(fd) != 0) {
+        ::unlink(name.data());
+        throw Error(path + ": write failed: " + std::strerror(errno));
+    }
+    if (std::rename(name.data(), path.c_str()) != 0) {
+        const std::string why = std::strerror(errno);
+        ::unlink(name.data());
+        throw Error(path + ": cannot move the finished file into place: " + why);
+    }
+}
+
+Image8 toImage(const Framebuffer& fb) {
+    Image8 img{fb.width, fb.height, std::vector<Rgba8>(fb.color.size())};
+    for (int y = 0; y < fb.height; ++y)
+        std::memcpy(&img.pixels[std::size_t(fb.height - 1 - y) * std::size_t(fb.width)],
+                    &fb.color[fb.index(0, y)], sizeof(Rgba8) * std::size_t(fb.width));
+    return img;
+}
+
+namespace {
+std::string lowerExtension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+void appendBytes(void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
+}
+}  // namespace
+
+void writeImage(const std::string& path, const Image8& image) {
+    if (image.width <= 0 || image.height <= 0) throw Error(path + ": the image is empty");
+    const std::string ext = lowerExtension(path);
+    std::string bytes;
+    if (ext == ".png") {
+        // Colour type 2 (RGB): the alpha channel is always opaque in prism's output.
+        std::vector<unsigned char> rgb(std::size_t(image.width) * std::size_t(image.height) * 3);
+        for (std::size_t i = 0; i < image.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c) rgb[i * 3 + std::size_t(c)] = channel(image.pixels[i], c);
+        if (!stbi_write_png_to_func(appendBytes, &bytes, image.width, image.height, 3, rgb.data(), image.width * 3))
+            throw Error(path + ": PNG encoding failed");
+    } else if (ext == ".ppm") {
+        bytes = "P6\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n255\n";
+        bytes.reserve(bytes.size() + image.pixels.size() * 3);
+        for (Rgba8 p : image.pixels)
+            for (int c = 0; c < 3; ++c) bytes.push_back(char(channel(p, c)));
+    } else {
+        throw Error(path + ": unknown image format '" + ext + "' (use .png or .ppm)");
+    }
+    writeFileAtomic(path, bytes);
+}
+
+void writePfm(const std::string& path, int width, int height, const std::vector<float>& values) {
+    if (lowerExtension(path) != ".pfm") throw Error(path + ": depth and distance images are written as .pfm");
+    if (values.size() != std::size_t(width) * std::size_t(height)) throw Error(path + ": PFM size mismatch");
+    // Scale -1 means little-endian; rows run bottom to top.
+    std::string bytes = "Pf\n" + std::to_string(width) + " " + std::to_string(height) + "\n-1.0\n";
+    const std::size_t header = bytes.size();
+    bytes.resize(header + values.size() * sizeof(float));
+    std::memcpy(bytes.data() + header, values.data(), values.size() * sizeof(float));
+    writeFileAtomic(path, bytes);
+}
+
+namespace {
+std::string readWholeFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open the file (" + std::strerror(errno) + ")");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+}  // namespace
+
+Image8 readImage(const std::string& path) {
+    const std::string bytes = readWholeFile(path);
+    if (bytes.empty()) throw Error(path + ": the file is empty");
+    int w = 0, h = 0, n = 0;
+    stbi_uc* data = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n, 4);
+    if (!data) throw Error(path + ": cannot decode the image: " + stbi_failure_reason());
+    Image8 img{w, h, std::vector<Rgba8>(std::size_t(w) * std::size_t(h))};
+    std::memcpy(img.pixels.data(), data, img.pixels.size() * 4);
+    stbi_image_free(data);
+    return img;
+}
+
+std::vector<float> readPfm(const std::string& path, int& width, int& height) {
+    const std::string bytes = readWholeFile(path);
+    std::istringstream in(bytes);
+    std::string magic;
+    double scaleValue = 0;
+    in >> magic >> width >> height >> scaleValue;
+    if (magic != "Pf" || !in || width <= 0 || height <= 0 || scaleValue >= 0)
+        throw Error(path + ": not a one-channel little-endian PFM file");
+    in.get();
+    const std::size_t header = std::size_t(in.tellg());
+    const std::size_t count = std::size_t(width) * std::size_t(height);
+    if (bytes.size() - header != count * sizeof(float)) throw Error(path + ": PFM data is truncated");
+    std::vector<float> values(count);
+    std::memcpy(values.data(), bytes.data() + header, count * sizeof(float));
+    return values;
+}
+
+}  // namespace prism

@@ -1,0 +1,12 @@
+#include "prism/scene/scene.h"
+
+namespace prism {
+
+Mat4 Camera::projection(float aspect) const {
+    if (orthographic())
+        return prism::orthographic(-orthoHalfHeight * aspect, orthoHalfHeight * aspect, -orthoHalfHeight,
+                                   orthoHalfHeight, near, far);
+    return perspective(fovy, aspect, near, far);
+}
+
+}  // namespace prism
