@@ -14,24 +14,39 @@ const std::vector<Command>& commands() {
     return list;
 }
 
-float parseFloat(const std::string& text, const std::string& what) {
+double parseDouble(const std::string& text, const std::string& what) {
     const char* s = text.c_str();
     char* end = nullptr;
     errno = 0;
-    const float v = std::strtof(s, &end);
+    const double v = std::strtod(s, &end);
     if (text.empty() || end != s + text.size() || errno == ERANGE || !std::isfinite(v))
         throw UsageError(what + ": '" + text + "' is not a finite number");
     return v;
 }
 
-std::vector<float> parseFloats(const std::string& text, std::size_t n, const std::string& what) {
-    std::vector<float> out;
+float parseFloat(const std::string& text, const std::string& what) {
+    const double v = parseDouble(text, what);
+    if (std::abs(v) > 3.0e38) throw UsageError(what + ": '" + text + "' is too large");
+    return float(v);
+}
+
+std::vector<double> parseDoubles(const std::string& text, std::size_t n, const std::string& what) {
+    std::vector<double> out;
     std::string item;
     std::istringstream in(text);
-    while (std::getline(in, item, ',')) out.push_back(parseFloat(item, what));
-    if (!text.empty() && text.back() == ',') out.push_back(parseFloat("", what));
+    while (std::getline(in, item, ',')) out.push_back(parseDouble(item, what));
+    if (!text.empty() && text.back() == ',') out.push_back(parseDouble("", what));
     if (out.size() != n)
         throw UsageError(what + ": expected " + std::to_string(n) + " comma-separated numbers, got '" + text + "'");
+    return out;
+}
+
+std::vector<float> parseFloats(const std::string& text, std::size_t n, const std::string& what) {
+    std::vector<float> out;
+    for (double v : parseDoubles(text, n, what)) {
+        if (std::abs(v) > 3.0e38) throw UsageError(what + ": a value is too large");
+        out.push_back(float(v));
+    }
     return out;
 }
 
@@ -63,6 +78,11 @@ std::string ArgReader::value() {
 }
 
 float ArgReader::floatValue() { return parseFloat(value(), flag_); }
+double ArgReader::doubleValue() { return parseDouble(value(), flag_); }
+TVec3<double> ArgReader::vec3dValue() {
+    const auto f = parseDoubles(value(), 3, flag_);
+    return {f[0], f[1], f[2]};
+}
 
 int ArgReader::intValue(int lo, int hi) {
     const std::string v = value();

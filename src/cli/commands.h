@@ -39,6 +39,8 @@ public:
     /// The value of the current flag (the next argument, or what follows '=').
     std::string value();
     float floatValue();
+    double doubleValue();
+    TVec3<double> vec3dValue();
     int intValue(int lo, int hi);
     Vec3 vec3Value();
     Vec4 vec4Value();
@@ -55,5 +57,7 @@ private:
 /// Parses "x,y,z" style lists of exactly n numbers; throws UsageError naming `what`.
 std::vector<float> parseFloats(const std::string& text, std::size_t n, const std::string& what);
 float parseFloat(const std::string& text, const std::string& what);
+double parseDouble(const std::string& text, const std::string& what);
+std::vector<double> parseDoubles(const std::string& text, std::size_t n, const std::string& what);
 
 }  // namespace prism::cli

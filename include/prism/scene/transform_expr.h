@@ -1,0 +1,18 @@
+// prism/scene/transform_expr.h -- modeling transforms written as text, e.g.
+//   "translate(1,0,0) rotate(30,0,1,0) scale(2)"
+// read left to right as the OpenGL calls of the same names: M = T * R * S, so the point is
+// scaled first, then rotated, then translated.
+#pragma once
+
+#include <string>
+
+#include "prism/math/mat.h"
+
+namespace prism {
+
+/// Understands translate(x,y,z), scale(s) / scale(x,y,z), rotate(deg,ax,ay,az), rotateX(deg),
+/// rotateY(deg), rotateZ(deg), shear(xy,xz,yx,yz,zx,zy) and matrix(16 numbers, column-major).
+/// Throws prism::Error naming the offending character position.
+Mat4d parseTransform(const std::string& text);
+
+}  // namespace prism
