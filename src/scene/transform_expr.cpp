@@ -67,7 +67,7 @@ Mat4d build(const std::string& fn, const std::vector<double>& a, Parser& p) {
     if (fn == "matrix") {
         need(16);
         Mat4d m;
-        for (int k = 0; k < 16; ++k) m.c[k / 4][k % 4] = a[std::size_t(k)];
+        for (int k = 0; k < 16; ++k) m(k / 4, k % 4) = a[std::size_t(k)];  // reading order, row by row
         return m;
     }
     p.fail("unknown transform '" + fn + "' (use translate, scale, rotate, rotateX, rotateY, rotateZ, shear, matrix)");

@@ -41,6 +41,7 @@ struct Sphere {
     Vec3 center;
     float radius = 1;
     int material = 0;
+    int slices = 48, stacks = 24;  ///< the rasterizer's tessellation
 };
 struct Plane {
     Vec3 point;

@@ -11,7 +11,7 @@
 namespace prism {
 
 /// Understands translate(x,y,z), scale(s) / scale(x,y,z), rotate(deg,ax,ay,az), rotateX(deg),
-/// rotateY(deg), rotateZ(deg), shear(xy,xz,yx,yz,zx,zy) and matrix(16 numbers, column-major).
+/// rotateY(deg), rotateZ(deg), shear(xy,xz,yx,yz,zx,zy) and matrix(16 numbers, row by row in reading order).
 /// Throws prism::Error naming the offending character position.
 Mat4d parseTransform(const std::string& text);
 
