@@ -40,6 +40,12 @@ foreach(stage IN LISTS PRISM_STAGES)
   list(APPEND PRISM_LIB_SOURCES ${stage_sources})
 endforeach()
 
+# The demo scene is compiled in, so `prism render` with no input needs no files.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/scenes/demo.json PRISM_DEMO_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/demo.json)
+configure_file(cmake/demo_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene.cpp @ONLY)
+list(APPEND PRISM_LIB_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene.cpp)
+
 add_library(prism_lib STATIC ${PRISM_LIB_SOURCES})
 set_target_properties(prism_lib PROPERTIES OUTPUT_NAME prism POSITION_INDEPENDENT_CODE ON)
 target_include_directories(prism_lib

@@ -9,7 +9,9 @@ namespace prism::cli {
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> list = {
+        {"render", runRender},
         {"explain", runExplain},
+        {"diff", runDiff},
     };
     return list;
 }

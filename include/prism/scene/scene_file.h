@@ -1,0 +1,35 @@
+// prism/scene/scene_file.h -- the JSON scene format (docs/SCENE-FORMAT.md).
+//
+// A scene file describes the camera, lights, materials, objects (mesh files, built-in
+// primitives, analytic spheres and planes) in a transform hierarchy, and render settings. Every
+// error names the file, the JSON path (e.g. /objects/2/material) or line and column, and what
+// was expected; unknown keys are errors with a did-you-mean. Relative asset paths resolve against
+// the scene file's folder.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "prism/scene/scene.h"
+
+namespace prism {
+
+enum class RendererKind { Raster, Raycast };
+
+/// What a scene file holds: the scene and the render settings it asks for. Settings the file
+/// leaves out keep RenderSettings' defaults; the CLI's flags override them.
+struct SceneFile {
+    Scene scene;
+    RenderSettings settings;
+    RendererKind renderer = RendererKind::Raster;
+    /// Which settings the file set explicitly (so the CLI knows what it may default).
+    bool hasCamera = false, hasLights = false, hasResolution = false;
+};
+
+/// Parses JSON text. `path` names the file in messages and is where relative asset paths
+/// resolve from. Throws prism::Error.
+SceneFile parseSceneFile(const std::string& text, const std::string& path);
+/// Reads and parses a scene file.
+SceneFile loadSceneFile(const std::string& path);
+
+}  // namespace prism

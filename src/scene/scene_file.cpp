@@ -1,0 +1,506 @@
+// The JSON scene reader: nlohmann::json for the syntax, a hand-written validator for the
+// meaning, so every message can say where (the JSON path) and what was expected.
+#include "prism/scene/scene_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "prism/geometry/normals.h"
+#include "prism/geometry/primitives.h"
+#include "prism/scene/import.h"
+#include "prism/util/error.h"
+
+namespace prism {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+/// Shared state of one load: the file stack (to refuse a scene that includes itself) and the
+/// materials by name.
+struct Loader {
+    std::vector<std::string> fileStack;
+    SceneFile out;
+    std::map<std::string, int> materialIndex;
+    std::map<std::string, std::shared_ptr<const Mesh>> meshCache;
+    int depth = 0;
+};
+
+/// A JSON value with its location, for messages.
+struct Node {
+    const json& j;
+    std::string path;  ///< JSON pointer, e.g. /objects/2/transform
+    const std::string& file;
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw Error(file + ": " + (path.empty() ? "/" : path) + ": " + what);
+    }
+    Node operator[](const std::string& key) const { return {j.at(key), path + "/" + key, file}; }
+    Node at(std::size_t i) const { return {j.at(i), path + "/" + std::to_string(i), file}; }
+    bool has(const std::string& key) const { return j.is_object() && j.contains(key); }
+
+    void requireObject(const char* what) const {
+        if (!j.is_object()) fail(std::string("expected ") + what + " (a JSON object), got " + j.type_name());
+    }
+    /// Unknown keys are errors, with the nearest known key as a suggestion.
+    void allowKeys(std::initializer_list<const char*> keys) const {
+        for (auto it = j.begin(); it != j.end(); ++it) {
+            bool ok = false;
+            std::string best;
+            std::size_t bestD = 1000;
+            for (const char* k : keys) {
+                if (it.key() == k) { ok = true; break; }
+                const std::size_t d = editDistance(it.key(), k);
+                if (d < bestD) { bestD = d; best = k; }
+            }
+            if (!ok) {
+                std::string msg = "unknown key '" + it.key() + "'";
+                if (bestD <= std::max<std::size_t>(2, it.key().size() / 3)) msg += " (did you mean '" + best + "'?)";
+                else {
+                    msg += " (known keys:";
+                    for (const char* k : keys) msg += std::string(" ") + k;
+                    msg += ")";
+                }
+                Node{it.value(), path + "/" + it.key(), file}.fail(msg);
+            }
+        }
+    }
+    double number() const {
+        if (!j.is_number()) fail(std::string("expected a number, got ") + j.type_name());
+        const double v = j.get<double>();
+        if (!std::isfinite(v)) fail("expected a finite number");
+        return v;
+    }
+    double number(double lo, double hi) const {
+        const double v = number();
+        if (v < lo || v > hi) fail("expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
+        return v;
+    }
+    int integer(int lo, int hi) const {
+        if (!j.is_number_integer()) fail(std::string("expected an integer, got ") + j.type_name());
+        const auto v = j.get<long long>();
+        if (v < lo || v > hi) fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+        return int(v);
+    }
+    bool boolean() const {
+        if (!j.is_boolean()) fail(std::string("expected true or false, got ") + j.type_name());
+        return j.get<bool>();
+    }
+    std::string string() const {
+        if (!j.is_string()) fail(std::string("expected a string, got ") + j.type_name());
+        return j.get<std::string>();
+    }
+    std::vector<double> numbers(std::size_t n) const {
+        if (!j.is_array() || j.size() != n) fail("expected an array of " + std::to_string(n) + " numbers");
+        std::vector<double> v;
+        for (std::size_t i = 0; i < n; ++i) v.push_back(at(i).number());
+        return v;
+    }
+    Vec3 vec3() const {
+        const auto v = numbers(3);
+        return {float(v[0]), float(v[1]), float(v[2])};
+    }
+    Vec3 color() const {
+        const Vec3 c = vec3();
+        if (c.x < 0 || c.y < 0 || c.z < 0) fail("colour components must be >= 0");
+        return c;
+    }
+    template <typename E>
+    E choice(std::initializer_list<std::pair<const char*, E>> options) const {
+        const std::string s = string();
+        std::string names;
+        for (const auto& [name, value] : options) {
+            if (s == name) return value;
+            names += std::string(names.empty() ? "" : ", ") + name;
+        }
+        fail("'" + s + "' is not one of " + names);
+    }
+    static std::string fmt(double v) {
+        std::ostringstream ss;
+        ss << v;
+        return ss.str();
+    }
+};
+
+std::string resolvePath(const std::string& sceneFile, const std::string& asset) {
+    const fs::path p(asset);
+    if (p.is_absolute()) return asset;
+    return (fs::path(sceneFile).parent_path() / p).lexically_normal().string();
+}
+
+// ---- transforms ------------------------------------------------------------------------------
+Mat4d transformOf(const Node& n) {
+    // Either one step object or a list of steps applied left to right like OpenGL calls.
+    if (n.j.is_array()) {
+        Mat4d m;
+        for (std::size_t i = 0; i < n.j.size(); ++i) m = m * transformOf(n.at(i));
+        return m;
+    }
+    n.requireObject("a transform step such as {\"translate\": [x, y, z]}");
+    if (n.j.size() != 1) n.fail("a transform step has exactly one key: translate, rotate, euler, scale or matrix");
+    n.allowKeys({"translate", "rotate", "euler", "scale", "matrix"});
+    try {
+        if (n.has("translate")) {
+            const auto v = n["translate"].numbers(3);
+            return translate(Vec3d(v[0], v[1], v[2]));
+        }
+        if (n.has("scale")) {
+            const Node s = n["scale"];
+            if (s.j.is_number()) return scale(Vec3d(s.number()));
+            const auto v = s.numbers(3);
+            return scale(Vec3d(v[0], v[1], v[2]));
+        }
+        if (n.has("rotate")) {
+            const Node r = n["rotate"];
+            r.requireObject("{\"angle\": degrees, \"axis\": [x, y, z]}");
+            r.allowKeys({"angle", "axis"});
+            if (!r.has("angle") || !r.has("axis")) r.fail("rotate needs \"angle\" (degrees) and \"axis\"");
+            const auto a = r["axis"].numbers(3);
+            return rotate(r["angle"].number(), Vec3d(a[0], a[1], a[2]));
+        }
+        if (n.has("euler")) {
+            // Euler angles in degrees, applied x first, then y, then z: R = Rz * Ry * Rx.
+            const auto e = n["euler"].numbers(3);
+            return rotateZ(e[2]) * rotateY(e[1]) * rotateX(e[0]);
+        }
+        const auto v = n["matrix"].numbers(16);
+        // Written in reading order, row by row, as the textbooks print matrices.
+        Mat4d m;
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) m(r, c) = v[std::size_t(r * 4 + c)];
+        if (m(3, 0) != 0 || m(3, 1) != 0 || m(3, 2) != 0 || m(3, 3) != 1)
+            n["matrix"].fail("a modeling matrix must be affine: its last row must be 0, 0, 0, 1");
+        return m;
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        if (what.rfind(n.file + ":", 0) == 0) throw;
+        n.fail(what);
+    }
+}
+
+// ---- materials and lights --------------------------------------------------------------------
+Material materialOf(const Node& n) {
+    n.requireObject("a material");
+    n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior"});
+    Material m;
+    if (n.has("ambient")) m.ambient = n["ambient"].color();
+    if (n.has("diffuse")) m.diffuse = n["diffuse"].color();
+    if (n.has("specular")) m.specular = n["specular"].color();
+    if (n.has("emission")) m.emission = n["emission"].color();
+    if (n.has("shininess")) m.shininess = float(n["shininess"].number(0, 128));
+    if (n.has("reflectivity")) m.reflectivity = float(n["reflectivity"].number(0, 1));
+    if (n.has("transparency")) m.transparency = float(n["transparency"].number(0, 1));
+    if (n.has("ior")) m.ior = float(n["ior"].number(1e-3, 10));
+    return m;
+}
+
+void readLight(const Node& n, Scene& scene) {
+    n.requireObject("a light");
+    if (!n.has("type")) n.fail("a light needs a \"type\": point, directional, spot or ambient");
+    const std::string type = n["type"].string();
+    if (type == "ambient") {
+        n.allowKeys({"type", "color"});
+        scene.lightModel.ambient = n.has("color") ? n["color"].color() : Vec3(0.2f);
+        return;
+    }
+    Light l;
+    if (type == "directional") {
+        n.allowKeys({"type", "direction", "color", "specular", "ambient"});
+        if (!n.has("direction")) n.fail("a directional light needs \"direction\" (the direction it shines in)");
+        const Vec3 d = n["direction"].vec3();
+        if (length(d) == 0) n["direction"].fail("the direction must not be zero");
+        l.position = {-d, 0};  // OpenGL stores the direction towards the light
+    } else if (type == "point" || type == "spot") {
+        if (type == "point") n.allowKeys({"type", "position", "color", "specular", "ambient", "attenuation"});
+        else n.allowKeys({"type", "position", "direction", "cutoff", "exponent", "color", "specular", "ambient", "attenuation"});
+        if (!n.has("position")) n.fail("a " + type + " light needs \"position\"");
+        l.position = {n["position"].vec3(), 1};
+        if (type == "spot") {
+            if (!n.has("direction")) n.fail("a spot light needs \"direction\"");
+            l.spotDirection = n["direction"].vec3();
+            if (length(l.spotDirection) == 0) n["direction"].fail("the direction must not be zero");
+            l.spotCutoff = n.has("cutoff") ? float(n["cutoff"].number(0, 90)) : 30.0f;
+            l.spotExponent = n.has("exponent") ? float(n["exponent"].number(0, 128)) : 0.0f;
+        }
+        if (n.has("attenuation")) {
+            const auto a = n["attenuation"].numbers(3);
+            if (a[0] < 0 || a[1] < 0 || a[2] < 0 || (a[0] == 0 && a[1] == 0 && a[2] == 0))
+                n["attenuation"].fail("[kc, kl, kq] must be >= 0 and not all 0");
+            l.constantAttenuation = float(a[0]);
+            l.linearAttenuation = float(a[1]);
+            l.quadraticAttenuation = float(a[2]);
+        }
+    } else {
+        n["type"].fail("'" + type + "' is not a light type (point, directional, spot, ambient)");
+    }
+    if (n.has("color")) l.diffuse = l.specular = n["color"].color();
+    if (n.has("specular")) l.specular = n["specular"].color();
+    if (n.has("ambient")) l.ambient = n["ambient"].color();
+    scene.lights.push_back(l);
+}
+
+void readCamera(const Node& n, Camera& c) {
+    n.requireObject("a camera");
+    n.allowKeys({"eye", "target", "up", "fovy", "near", "far", "ortho"});
+    if (n.has("eye")) c.eye = n["eye"].vec3();
+    if (n.has("target")) c.target = n["target"].vec3();
+    if (n.has("up")) c.up = n["up"].vec3();
+    if (n.has("fovy")) c.fovy = float(n["fovy"].number(1e-3, 179.999));
+    if (n.has("near")) c.near = float(n["near"].number());
+    if (n.has("far")) c.far = float(n["far"].number());
+    if (n.has("ortho")) c.orthoHalfHeight = float(n["ortho"].number(1e-9, 1e30));
+    try {
+        (void)c.view();
+        (void)c.projection(1.0f);
+    } catch (const Error& e) {
+        n.fail(e.what());
+    }
+}
+
+void readRender(const Node& n, SceneFile& f) {
+    n.requireObject("render settings");
+    n.allowKeys({"width", "height", "renderer", "shade", "cull", "samples", "background", "wireframe", "two_sided"});
+    RenderSettings& s = f.settings;
+    if (n.has("width")) { s.width = n["width"].integer(1, 16384); f.hasResolution = true; }
+    if (n.has("height")) { s.height = n["height"].integer(1, 16384); f.hasResolution = true; }
+    if (n.has("renderer"))
+        f.renderer = n["renderer"].choice<RendererKind>({{"raster", RendererKind::Raster}, {"raycast", RendererKind::Raycast}});
+    if (n.has("shade"))
+        s.shade = n["shade"].choice<ShadeMode>({{"flat", ShadeMode::Flat}, {"gouraud", ShadeMode::Gouraud}, {"phong", ShadeMode::Phong}});
+    if (n.has("cull"))
+        s.cull = n["cull"].choice<CullMode>({{"back", CullMode::Back}, {"front", CullMode::Front}, {"none", CullMode::None}});
+    if (n.has("samples")) s.samples = n["samples"].integer(1, 64);
+    if (n.has("wireframe")) s.wireframe = n["wireframe"].boolean();
+    if (n.has("background")) f.scene.background = n["background"].color();
+    if (n.has("two_sided")) f.scene.lightModel.twoSided = n["two_sided"].boolean();
+}
+
+// ---- objects ----------------------------------------------------------------------------------
+int materialRef(const Node& n, Loader& L) {
+    if (n.j.is_string()) {
+        const std::string name = n.string();
+        const auto it = L.materialIndex.find(name);
+        if (it == L.materialIndex.end()) {
+            std::string best;
+            std::size_t bestD = 1000;
+            for (const auto& [k, v] : L.materialIndex)
+                if (editDistance(k, name) < bestD) { bestD = editDistance(k, name); best = k; }
+            n.fail("no material named '" + name + "'" + (bestD <= 3 ? " (did you mean '" + best + "'?)" : ""));
+        }
+        return it->second;
+    }
+    L.out.scene.materials.push_back(materialOf(n));
+    return int(L.out.scene.materials.size()) - 1;
+}
+
+bool isTranslateUniformScale(const Mat4d& m, double& s) {
+    const Vec3d c0 = m.c[0].xyz(), c1 = m.c[1].xyz(), c2 = m.c[2].xyz();
+    s = c0.x;
+    auto near = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
+    return s > 0 && near(c1.y, s) && near(c2.z, s) && near(c0.y, 0) && near(c0.z, 0) && near(c1.x, 0) &&
+           near(c1.z, 0) && near(c2.x, 0) && near(c2.y, 0);
+}
+
+void readObjects(const Node& list, const Mat4d& parent, Loader& L, const std::string& file);
+
+void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string& file) {
+    n.requireObject("an object");
+    if (!n.has("type"))
+        n.fail("an object needs a \"type\": mesh, sphere, plane, cube, cylinder, cone, torus, group or include");
+    const std::string type = n["type"].string();
+    const Mat4d model = parent * (n.has("transform") ? transformOf(n["transform"]) : Mat4d());
+    const int material = n.has("material") ? materialRef(n["material"], L) : 0;
+    Scene& scene = L.out.scene;
+    auto place = [&](Mesh mesh) {
+        MeshInstance inst;
+        inst.mesh = std::make_shared<Mesh>(std::move(mesh));
+        inst.model = Mat4(model);
+        inst.material = material;
+        scene.meshes.push_back(inst);
+    };
+    auto intAt = [&](const char* key, int def, int lo, int hi) { return n.has(key) ? n[key].integer(lo, hi) : def; };
+    auto numAt = [&](const char* key, double def, double lo, double hi) { return n.has(key) ? n[key].number(lo, hi) : def; };
+    constexpr double kBig = 1e30;
+
+    if (type == "group") {
+        n.allowKeys({"type", "name", "transform", "children"});
+        if (n.has("children")) readObjects(n["children"], model, L, file);
+    } else if (type == "include") {
+        n.allowKeys({"type", "name", "transform", "file"});
+        if (!n.has("file")) n.fail("an include needs \"file\": another scene file whose objects are placed here");
+        const std::string path = resolvePath(file, n["file"].string());
+        std::error_code ec;
+        for (const auto& open : L.fileStack)
+            if (fs::equivalent(open, path, ec))
+                n["file"].fail("'" + path + "' includes itself (through " + std::to_string(L.fileStack.size()) + " file(s))");
+        if (L.fileStack.size() >= 16) n["file"].fail("includes nest deeper than 16 files");
+        std::ifstream in(path, std::ios::binary);
+        if (!in) n["file"].fail("cannot open '" + path + "'");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        json sub;
+        try {
+            sub = json::parse(ss.str());
+        } catch (const json::parse_error& e) {
+            throw Error(path + ": byte " + std::to_string(e.byte) + ": invalid JSON: " + e.what());
+        }
+        L.fileStack.push_back(path);
+        const Node root{sub, "", L.fileStack.back()};
+        root.requireObject("a scene");
+        if (root.has("objects")) readObjects(root["objects"], model, L, path);
+        L.fileStack.pop_back();
+    } else if (type == "mesh") {
+        n.allowKeys({"type", "name", "transform", "material", "file", "normals"});
+        if (!n.has("file")) n.fail("a mesh needs \"file\" (.obj, .ply, .stl, .gltf, .glb)");
+        const std::string path = resolvePath(file, n["file"].string());
+        ImportOptions opt;
+        if (n.has("normals"))
+            opt.weighting = n["normals"].choice<NormalWeighting>({{"area", NormalWeighting::Area}, {"angle", NormalWeighting::Angle}});
+        std::shared_ptr<const Mesh> mesh;
+        const std::string key = path + (opt.weighting == NormalWeighting::Angle ? "#angle" : "");
+        if (auto it = L.meshCache.find(key); it != L.meshCache.end()) mesh = it->second;
+        else {
+            try {
+                mesh = std::make_shared<Mesh>(loadMesh(path, opt));
+            } catch (const Error& e) {
+                n["file"].fail(e.what());
+            }
+            L.meshCache[key] = mesh;
+        }
+        MeshInstance inst;
+        inst.mesh = mesh;
+        inst.model = Mat4(model);
+        inst.material = material;
+        scene.meshes.push_back(inst);
+    } else if (type == "sphere") {
+        n.allowKeys({"type", "name", "transform", "material", "center", "radius", "slices", "stacks"});
+        const Vec3 center = n.has("center") ? n["center"].vec3() : Vec3(0, 0, 0);
+        const double radius = numAt("radius", 1, 1e-30, kBig);
+        const int slices = intAt("slices", 48, 3, 4096), stacks = intAt("stacks", 24, 2, 4096);
+        double s = 1;
+        if (isTranslateUniformScale(model, s)) {
+            // Stays analytic: the ray caster intersects it exactly, the rasterizer tessellates it.
+            Sphere sp;
+            sp.center = Vec3(transformPoint(model, Vec3d(center)));
+            sp.radius = float(radius * s);
+            sp.material = material;
+            sp.slices = slices;
+            sp.stacks = stacks;
+            scene.spheres.push_back(sp);
+        } else {
+            Mesh m = uvSphere(float(radius), slices, stacks);
+            for (Vec3& p : m.positions) p += center;
+            place(std::move(m));
+        }
+    } else if (type == "plane") {
+        n.allowKeys({"type", "name", "transform", "material", "size", "repeat", "divisions"});
+        // A square of side `size` in the xz plane, normal +y, before the transform.
+        const double size = numAt("size", 2, 1e-30, kBig);
+        place(plane(float(size / 2), float(numAt("repeat", 1, 1e-6, 1e6)), intAt("divisions", 1, 1, 4096)));
+    } else if (type == "cube") {
+        n.allowKeys({"type", "name", "transform", "material", "size"});
+        place(cube(float(numAt("size", 2, 1e-30, kBig) / 2)));
+    } else if (type == "cylinder") {
+        n.allowKeys({"type", "name", "transform", "material", "radius", "height", "slices", "caps"});
+        place(cylinder(float(numAt("radius", 1, 1e-30, kBig)), float(numAt("height", 2, 1e-30, kBig)),
+                       intAt("slices", 48, 3, 4096), n.has("caps") ? n["caps"].boolean() : true));
+    } else if (type == "cone") {
+        n.allowKeys({"type", "name", "transform", "material", "radius", "height", "slices", "cap"});
+        place(cone(float(numAt("radius", 1, 1e-30, kBig)), float(numAt("height", 2, 1e-30, kBig)),
+                   intAt("slices", 48, 3, 4096), n.has("cap") ? n["cap"].boolean() : true));
+    } else if (type == "torus") {
+        n.allowKeys({"type", "name", "transform", "material", "major_radius", "minor_radius", "slices", "rings"});
+        place(torus(float(numAt("major_radius", 1, 1e-30, kBig)), float(numAt("minor_radius", 0.25, 1e-30, kBig)),
+                    intAt("slices", 64, 3, 4096), intAt("rings", 32, 3, 4096)));
+    } else {
+        n["type"].fail("'" + type + "' is not an object type (mesh, sphere, plane, cube, cylinder, cone, torus, group, include)");
+    }
+}
+
+void readObjects(const Node& list, const Mat4d& parent, Loader& L, const std::string& file) {
+    if (!list.j.is_array()) list.fail("expected an array of objects");
+    if (++L.depth > 64) list.fail("groups nest deeper than 64 levels");
+    for (std::size_t i = 0; i < list.j.size(); ++i) readObject(list.at(i), parent, L, file);
+    --L.depth;
+}
+
+}  // namespace
+
+SceneFile parseSceneFile(const std::string& text, const std::string& path) {
+    json j;
+    try {
+        j = json::parse(text);
+    } catch (const json::parse_error& e) {
+        // Turn the byte offset into a line and column.
+        std::size_t line = 1, col = 1;
+        for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+            if (text[i] == '\n') { ++line; col = 1; }
+            else ++col;
+        }
+        std::string what = e.what();
+        const auto colon = what.find(": ", what.find("parse error"));
+        throw Error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON" +
+                    (colon != std::string::npos ? what.substr(colon) : ": " + what));
+    }
+    Loader L;
+    L.fileStack.push_back(path);
+    const Node root{j, "", path};
+    root.requireObject("a scene");
+    root.allowKeys({"camera", "lights", "materials", "objects", "render", "$schema", "description"});
+    Scene& scene = L.out.scene;
+    scene.lights.clear();
+    if (root.has("render")) readRender(root["render"], L.out);
+    if (root.has("camera")) {
+        readCamera(root["camera"], scene.camera);
+        L.out.hasCamera = true;
+    }
+    if (root.has("lights")) {
+        const Node lights = root["lights"];
+        if (!lights.j.is_array()) lights.fail("expected an array of lights");
+        for (std::size_t i = 0; i < lights.j.size(); ++i) readLight(lights.at(i), scene);
+        L.out.hasLights = true;
+    }
+    if (root.has("materials")) {
+        const Node mats = root["materials"];
+        mats.requireObject("materials by name, e.g. {\"red\": {\"diffuse\": [1, 0, 0]}}");
+        for (auto it = mats.j.begin(); it != mats.j.end(); ++it) {
+            scene.materials.push_back(materialOf(mats[it.key()]));
+            L.materialIndex[it.key()] = int(scene.materials.size()) - 1;
+        }
+    }
+    if (root.has("objects")) readObjects(root["objects"], Mat4d(), L, path);
+    return std::move(L.out);
+}
+
+SceneFile loadSceneFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open the scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parseSceneFile(ss.str(), path);
+}
+
+}  // namespace prism
