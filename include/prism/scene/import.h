@@ -1,0 +1,68 @@
+// prism/scene/import.h -- mesh files in: Wavefront OBJ (+MTL), PLY, STL, glTF 2.0.
+//
+// Every importer flattens the file into ONE Mesh: all objects/groups/primitives go into the same
+// vertex and index arrays, polygons are triangulated (fans for PLY and STL, tinyobjloader's
+// triangulation for OBJ), and a file's materials land in Mesh::materials with one id per
+// triangle in Mesh::materialIds (glTF nodes are pre-transformed into world space). One Mesh is
+// what both renderers draw; a caller that needs separate objects can split by materialId.
+//
+// Conventions: positions as in the file (no unit or axis change; glTF's +Y up matches ours);
+// texture coordinates with t = 0 at the bottom of the image (OBJ, PLY as stored; glTF flipped:
+// t = 1 - t); colours in [0, 1].
+//
+// Errors: every failure throws prism::Error whose message names the file, the place ("file:12:"
+// for a line of a text format, "file: byte 1234:" for binary data) and the problem. Counts in
+// headers are checked against the file's size before anything is allocated.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "prism/geometry/mesh.h"
+#include "prism/geometry/normals.h"
+
+namespace prism {
+
+struct ImportOptions {
+    /// Compute vertex normals (computeVertexNormals) when the file has none.
+    bool computeMissingNormals = true;
+    NormalWeighting weighting = NormalWeighting::Area;
+    /// Limits, so a hostile file gives an error instead of exhausting memory.
+    std::size_t maxFileBytes = std::size_t(4) << 30;   ///< 4 GiB
+    std::size_t maxTriangles = 100'000'000;
+    /// If set, receives one line per recoverable oddity (skipped degenerate faces, missing MTL,
+    /// unknown material, ...), each prefixed with the file name.
+    std::vector<std::string>* warnings = nullptr;
+};
+
+/// Loads a mesh file, choosing the format by extension (.obj, .ply, .stl, .gltf, .glb; case
+/// does not matter). Throws prism::Error for an unknown extension or any problem in the file.
+Mesh loadMesh(const std::string& path, const ImportOptions& options = {});
+
+/// OBJ via tinyobjloader, with its MTL: Ka, Kd, Ks, Ke, Ns and map_Kd (resolved relative to the
+/// OBJ's folder) into Mesh::materials / textureFiles; vt into uvs; "v x y z r g b" colours.
+/// Triangles whose usemtl names no known material get a default material appended at the end.
+Mesh loadObj(const std::string& path, const ImportOptions& options = {});
+
+/// PLY, ASCII or binary (little or big endian): vertex x y z, nx ny nz, u v / s t /
+/// texture_u texture_v, red green blue (integer types scaled to [0, 1], floats as they are);
+/// faces as a list "vertex_indices" or "vertex_index" of any integer types. Other elements and
+/// properties are skipped. A file without faces gives a mesh with vertices and no triangles.
+Mesh loadPly(const std::string& path, const ImportOptions& options = {});
+
+/// STL, binary (recognised by its size, 84 + 50 n bytes, whatever its first bytes say) or ASCII.
+/// STL stores every triangle on its own; the importer welds vertices at exactly the same
+/// position, so the result is an indexed mesh whose smooth normals can be computed. The facets'
+/// stored normals are ignored (the winding defines the front, as the format says).
+Mesh loadStl(const std::string& path, const ImportOptions& options = {});
+
+/// glTF 2.0 (.gltf with its buffers, or .glb) via tinygltf: the default scene's node hierarchy
+/// flattened with each node's world transform (normals with its inverse transpose, winding kept
+/// for mirrored nodes); triangle primitives (TRIANGLES, STRIP, FAN) with or without indices;
+/// NORMAL, TEXCOORD_0 (t flipped), COLOR_0; one Material per glTF material, mapped as
+/// diffuse = baseColorFactor.rgb, ambient = 0.2 * diffuse... (see docs/architecture/importers.md),
+/// textureFiles = the base colour texture's image file (external images only).
+Mesh loadGltf(const std::string& path, const ImportOptions& options = {});
+
+}  // namespace prism

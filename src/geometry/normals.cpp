@@ -1,0 +1,97 @@
+// src/geometry/normals.cpp -- vertex normals by area- or angle-weighted averaging, and --fit.
+#include "prism/geometry/normals.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/normals_weld.h"
+#include "prism/math/transform.h"
+
+namespace prism {
+
+Vec3 faceNormal(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3d n = cross(Vec3d(b) - Vec3d(a), Vec3d(c) - Vec3d(a));
+    const double len = length(n);
+    if (!(len > 0) || !std::isfinite(len)) return {0, 0, 0};
+    return Vec3(n / len);
+}
+
+namespace {
+
+/// The angle at corner p between the edges to q and r, in [0, pi]; 0 if an edge has no length.
+double cornerAngle(const Vec3d& p, const Vec3d& q, const Vec3d& r) {
+    const Vec3d e1 = q - p, e2 = r - p;
+    // atan2(|e1 x e2|, e1 . e2) is accurate for small and for nearly straight angles alike.
+    const double s = length(cross(e1, e2)), c = dot(e1, e2);
+    return s == 0 && c == 0 ? 0.0 : std::atan2(s, c);
+}
+
+}  // namespace
+
+void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosition) {
+    const std::size_t n = mesh.positions.size();
+    // Group vertices that share a position (or each on its own without welding).
+    std::vector<std::uint32_t> group(n);
+    std::size_t groups = 0;
+    if (weldByPosition) {
+        weld::PositionMap map;
+        map.reserve(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto [it, inserted] = map.try_emplace(weld::PositionKey(mesh.positions[i]), std::uint32_t(groups));
+            if (inserted) ++groups;
+            group[i] = it->second;
+        }
+    } else {
+        for (std::size_t i = 0; i < n; ++i) group[i] = std::uint32_t(i);
+        groups = n;
+    }
+
+    // Accumulate the weighted face normals of every triangle into its corners' groups (double,
+    // so the sum of many small faces keeps its precision).
+    std::vector<Vec3d> sum(groups, Vec3d{0, 0, 0});
+    std::vector<double> weights(groups, 0.0);
+    std::vector<Vec3> fallback(groups, Vec3{0, 0, 0});
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const std::uint32_t ids[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
+        if (ids[0] >= n || ids[1] >= n || ids[2] >= n) continue;  // not ours to judge: skip
+        const Vec3d p[3] = {Vec3d(mesh.positions[ids[0]]), Vec3d(mesh.positions[ids[1]]), Vec3d(mesh.positions[ids[2]])};
+        const Vec3d c = cross(p[1] - p[0], p[2] - p[0]);  // |c| = twice the area
+        const double len = length(c);
+        if (!(len > 0) || !std::isfinite(len)) continue;  // zero-area faces contribute nothing
+        const Vec3d unit = c / len;
+        for (int k = 0; k < 3; ++k) {
+            const double w = weighting == NormalWeighting::Area
+                                 ? 0.5 * len
+                                 : cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+            sum[group[ids[k]]] += unit * w;
+            weights[group[ids[k]]] += w;
+            Vec3& fb = fallback[group[ids[k]]];
+            if (fb == Vec3{0, 0, 0}) fb = Vec3(unit);
+        }
+    }
+
+    // Normalise; a (near) zero sum -- opposite faces cancel, or no faces at all -- takes the
+    // fallback. "Near" is relative to the total weight, so rounding noise never picks a direction.
+    std::vector<Vec3> result(groups);
+    for (std::size_t g = 0; g < groups; ++g) {
+        const double len = length(sum[g]);
+        if (std::isfinite(len) && len > 1e-9 * weights[g] && len > 0) {
+            result[g] = Vec3(sum[g] / len);
+        } else {
+            result[g] = fallback[g] == Vec3{0, 0, 0} ? Vec3{0, 0, 1} : fallback[g];
+        }
+    }
+    mesh.normals.resize(n);
+    for (std::size_t i = 0; i < n; ++i) mesh.normals[i] = result[group[i]];
+}
+
+Mat4 fitTransform(const Aabb& box) {
+    if (box.empty() || !isFinite(box.lo) || !isFinite(box.hi)) return Mat4{};
+    const Vec3 d = box.diagonal();
+    const float extent = maxComponent(d);
+    const Mat4 toOrigin = translate(-box.center());
+    if (!(extent > 0)) return toOrigin;
+    return scale(Vec3(2.0f / extent)) * toOrigin;
+}
+
+}  // namespace prism

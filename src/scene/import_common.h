@@ -1,0 +1,43 @@
+// src/scene/import_common.h -- what the importers share: reading a file whole, error messages
+// with a place, and the final checks every imported mesh passes. Private to src/scene/.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "prism/scene/import.h"
+#include "prism/util/error.h"
+
+namespace prism::import_detail {
+
+/// The whole file in memory. Throws (naming the file) if it is missing, unreadable, a folder,
+/// empty, or larger than options.maxFileBytes.
+std::string readWholeFile(const std::string& path, const ImportOptions& options);
+
+/// "path:line: what" -- for text formats.
+[[noreturn]] void failAtLine(const std::string& path, std::size_t line, const std::string& what);
+/// "path: byte offset: what" -- for binary formats.
+[[noreturn]] void failAtByte(const std::string& path, std::size_t offset, const std::string& what);
+/// "path: what" -- when there is no better place.
+[[noreturn]] void fail(const std::string& path, const std::string& what);
+
+void warn(const ImportOptions& options, const std::string& path, const std::string& what);
+
+/// Checks that every index is in range, the arrays have matching lengths, the positions are
+/// finite and the triangle count is within limits (a failure is a bug in an importer, or a
+/// problem the importer could not place, so the message names only the file); then computes
+/// missing normals as the options ask and normalises the stored ones (zero-length normals are
+/// replaced by computed ones).
+void finishMesh(Mesh& mesh, const std::string& path, const ImportOptions& options);
+
+/// The folder part of a path ("" for a bare file name), with a trailing '/'.
+std::string folderOf(const std::string& path);
+
+/// A short printable rendering of a token for error messages (at most 40 characters).
+std::string quote(std::string_view token);
+
+/// The lower-case extension including the dot ("" if none).
+std::string lowerExtension(const std::string& path);
+
+}  // namespace prism::import_detail

@@ -1,0 +1,30 @@
+// tests/support/geometry_files.h -- temporary folders and files for the importer tests.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace prism::test {
+
+/// A fresh folder under the system temp dir, removed with everything in it on destruction.
+class TempDir {
+public:
+    TempDir();
+    ~TempDir();
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    const std::string& path() const { return path_; }
+    /// Writes `bytes` to path()/name and returns the full path.
+    std::string write(const std::string& name, std::string_view bytes) const;
+
+private:
+    std::string path_;
+};
+
+/// The whole file, bytes as they are.
+std::string readBytes(const std::string& path);
+
+/// The path of a file in Debian's assimp-testmodels.
+std::string assimpModel(const std::string& relative);
+
+}  // namespace prism::test
