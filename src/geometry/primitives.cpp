@@ -18,6 +18,10 @@ constexpr float kTwoPi = float(2 * kPi);
 
 Vec3 around(float theta) { return {-std::sin(theta), 0.0f, -std::cos(theta)}; }
 
+/// The direction of step i of n around the axis, exactly the same for i = n as for i = 0, so
+/// duplicated seam vertices sit at bitwise the same position (and weld).
+Vec3 aroundStep(int i, int n) { return around(kTwoPi * float(i % n) / float(n)); }
+
 void addVertex(Mesh& m, const Vec3& p, const Vec3& n, const Vec2& uv) {
     m.positions.push_back(p);
     m.normals.push_back(n);
@@ -51,7 +55,7 @@ void addCap(Mesh& m, float radius, float y, int slices, bool up) {
     const auto centre = std::uint32_t(m.positions.size());
     addVertex(m, {0, y, 0}, n, {0.5f, 0.5f});
     for (int i = 0; i < slices; ++i) {
-        const Vec3 d = around(kTwoPi * float(i) / float(slices));
+        const Vec3 d = aroundStep(i, slices);
         // Top: seen from above with -z up the screen, t increases towards -z; bottom: seen from
         // below with +z up the screen, t increases towards +z. Both keep s increasing with +x.
         const float t = up ? 0.5f - 0.5f * d.z : 0.5f + 0.5f * d.z;
@@ -82,8 +86,7 @@ Mesh uvSphere(float radius, int slices, int stacks) {
         const float phi = float(kPi) * float(j) / float(stacks);
         const float sp = std::sin(phi), cp = std::cos(phi);
         for (int i = 0; i <= slices; ++i) {
-            const float theta = kTwoPi * float(i) / float(slices);
-            const Vec3 d = around(theta);
+            const Vec3 d = aroundStep(i, slices);
             const Vec3 n{sp * d.x, cp, sp * d.z};
             addVertex(m, n * radius, n, {float(i) / float(slices), 1.0f - float(j) / float(stacks)});
         }
@@ -108,7 +111,7 @@ Mesh cylinder(float radius, float height, int slices, bool caps) {
     for (int row = 0; row < 2; ++row) {  // row 0: top (y = height), row 1: bottom (y = 0)
         const float y = row == 0 ? height : 0.0f;
         for (int i = 0; i <= slices; ++i) {
-            const Vec3 d = around(kTwoPi * float(i) / float(slices));
+            const Vec3 d = aroundStep(i, slices);
             addVertex(m, {radius * d.x, y, radius * d.z}, d, {float(i) / float(slices), y / height});
         }
     }
@@ -133,20 +136,16 @@ Mesh cone(float radius, float height, int slices, bool cap) {
     // (radial, y) plane, i.e. proportional to height * radial + radius * y.
     const float len = std::sqrt(height * height + radius * radius);
     const float nr = height / len, ny = radius / len;
-    auto sideNormal = [&](float theta) {
-        const Vec3 d = around(theta);
-        return Vec3{nr * d.x, ny, nr * d.z};
-    };
+    auto sideNormal = [&](const Vec3& d) { return Vec3{nr * d.x, ny, nr * d.z}; };
     // Apex: one vertex per slice, with the normal and s of the slice's middle.
     for (int i = 0; i < slices; ++i) {
         const float mid = (float(i) + 0.5f) / float(slices);
-        addVertex(m, {0, height, 0}, sideNormal(kTwoPi * mid), {mid, 1});
+        addVertex(m, {0, height, 0}, sideNormal(around(kTwoPi * mid)), {mid, 1});
     }
     const auto base = std::uint32_t(m.positions.size());
     for (int i = 0; i <= slices; ++i) {
-        const float theta = kTwoPi * float(i) / float(slices);
-        const Vec3 d = around(theta);
-        addVertex(m, {radius * d.x, 0, radius * d.z}, sideNormal(theta), {float(i) / float(slices), 0});
+        const Vec3 d = aroundStep(i, slices);
+        addVertex(m, {radius * d.x, 0, radius * d.z}, sideNormal(d), {float(i) / float(slices), 0});
     }
     for (int i = 0; i < slices; ++i) addTriangle(m, std::uint32_t(i), base + std::uint32_t(i), base + std::uint32_t(i) + 1);
     if (cap) addCap(m, radius, 0.0f, slices, false);
@@ -204,10 +203,10 @@ Mesh torus(float majorRadius, float minorRadius, int slices, int rings) {
     requireAtLeast(rings, 3, "torus rings");
     Mesh m;
     for (int j = 0; j <= rings; ++j) {
-        const float psi = kTwoPi * float(j) / float(rings);
+        const float psi = kTwoPi * float(j % rings) / float(rings);
         const float cp = std::cos(psi), sp = std::sin(psi);
         for (int i = 0; i <= slices; ++i) {
-            const Vec3 d = around(kTwoPi * float(i) / float(slices));
+            const Vec3 d = aroundStep(i, slices);
             const Vec3 n = d * cp + Vec3{0, sp, 0};
             addVertex(m, d * majorRadius + n * minorRadius, n, {float(i) / float(slices), float(j) / float(rings)});
         }
