@@ -49,6 +49,14 @@ struct Plane {
     int material = 0;
 };
 
+/// A 3D polyline (world space) the rasterizer draws as depth-tested lines of `width` pixels:
+/// curves, axes, debug geometry. The ray caster ignores polylines.
+struct Polyline {
+    std::vector<Vec3> points;
+    Vec3 color{1, 1, 1};
+    float width = 1;
+};
+
 struct Scene {
     Camera camera;
     std::vector<Light> lights;
@@ -57,6 +65,7 @@ struct Scene {
     std::vector<MeshInstance> meshes;
     std::vector<Sphere> spheres;
     std::vector<Plane> planes;
+    std::vector<Polyline> polylines;
     Vec3 background{0, 0, 0};
 };
 

@@ -1,0 +1,329 @@
+// prism/raster/pipeline.h -- the stages of the rasterization pipeline and the data type that
+// flows between each pair of them. One source file per stage under src/raster/:
+//
+//   DrawContext + Mesh --vertex_stage.cpp--> VertexBuffer             (SoA clip coordinates,
+//                                                                      world position/normal,
+//                                                                      Gouraud colours)
+//   VertexBuffer --assembly.cpp--> ClipTriangle (culled, facing known, varyings gathered)
+//   ClipTriangle --clip.cpp--> ClipPolygon     (Sutherland-Hodgman in homogeneous clip space)
+//   ClipPolygon --viewport.cpp--> WindowVertex (perspective divide + glViewport)
+//   WindowVertex x3 --setup.cpp--> TriangleSetup (fixed-point edge functions, fill rule)
+//   TriangleSetup --binning.cpp--> TileBins     (per chunk, per 64x64 tile command lists)
+//   TileBins --rasterize.cpp--> samples          (block reject/accept, depth, fragments)
+//   Fragment --fragment.cpp--> colour           (flat / Gouraud / Phong with blinnPhong)
+//   lines.cpp: Bresenham lines; msaa.cpp: sample patterns and the resolve.
+//
+// Everything here is in namespace prism::raster and is public so tests can drive each stage on
+// its own; library users call prism::renderRaster (renderer.h).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "prism/raster/limits.h"
+#include "prism/raster/renderer.h"
+#include "prism/scene/scene.h"
+#include "prism/shading/illumination.h"
+#include "prism/util/parallel.h"
+
+namespace prism::raster {
+
+// ---- per-draw state ---------------------------------------------------------------------------
+
+/// Where each attribute lives in a vertex's varying array (-1: not carried in this draw).
+struct VaryingLayout {
+    int color = -1;     ///< 3 floats: Gouraud lit colour, or the vertex colour in Phong mode
+    int normal = -1;    ///< 3 floats: world-space normal (Phong)
+    int position = -1;  ///< 3 floats: world-space position (Phong, distance AOV)
+    int uv = -1;        ///< 2 floats: texture coordinates
+    int count = 0;
+};
+
+/// Everything the stages need to know about one mesh instance being drawn, resolved once.
+struct DrawContext {
+    const Mesh* mesh = nullptr;
+    Mat4 model;
+    Mat3 normalMatrix;
+    Mat4 modelViewProjection;
+    /// Per triangle material, resolved (mesh materials via materialIds, else the scene's).
+    std::vector<const Material*> triangleMaterial;
+    bool uniformMaterial = true;  ///< all triangles share one material
+    bool hasNormals = false, hasColors = false, hasUvs = false;
+    ShadeMode shade = ShadeMode::Gouraud;
+    CullMode cull = CullMode::Back;
+    bool wireframe = false;
+    bool twoSided = false;
+    VaryingLayout layout;
+    // Lighting environment (world space).
+    Vec3 eye;
+    bool orthographic = false;  ///< distance AOV: -z_eye (orthographic) or |p - eye|
+    Vec3 viewAxis;              ///< the camera's w axis, normalize(eye - target)
+    std::span<const Light> lights;
+    const LightModel* lightModel = nullptr;
+};
+
+/// Builds the DrawContext of one instance. Throws prism::Error on a bad material index.
+DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, const RenderSettings& settings,
+                            const Mat4& viewProjection, bool wantDistance);
+
+/// The material colours of a point whose mesh may carry a vertex colour (which replaces ambient
+/// and diffuse, as glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)).
+inline SurfaceColors surfaceColors(const Material& m, const Vec3* vertexColor) {
+    SurfaceColors s = SurfaceColors::of(m);
+    if (vertexColor) s.ambient = s.diffuse = *vertexColor;
+    return s;
+}
+
+// ---- stage 1: vertices ------------------------------------------------------------------------
+
+/// Output of the vertex stage, structure of arrays.
+struct VertexBuffer {
+    std::vector<float> cx, cy, cz, cw;     ///< clip coordinates
+    std::vector<Vec3> worldPosition;       ///< M * p
+    std::vector<Vec3> worldNormal;         ///< normalize(N * n); empty without mesh normals
+    /// Gouraud: lit colours clamped to [0, 1], per vertex, or per triangle corner (3 t + k) when
+    /// `perCorner` (mesh without normals -> face normals, or several materials in one mesh).
+    std::vector<Vec3> litFront, litBack;   ///< litBack only with two-sided lighting
+    bool perCorner = false;
+    std::size_t size() const { return cx.size(); }
+};
+
+/// Transforms and (for Gouraud) lights every vertex of the draw's mesh, in parallel blocks.
+VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool);
+
+/// The unit world-space face normal of triangle t (counter-clockwise front), (0,0,1) if degenerate.
+Vec3 faceNormal(const VertexBuffer& vb, const Mesh& mesh, std::size_t t);
+
+// ---- stage 2: primitive assembly ----------------------------------------------------------------
+
+struct ClipVertex {
+    Vec4 position;                            ///< homogeneous clip coordinates
+    std::array<float, kMaxVaryings> v{};      ///< varyings, laid out by VaryingLayout
+};
+
+struct ClipTriangle {
+    std::array<ClipVertex, 3> v;
+    bool backFacing = false;  ///< clockwise in window space
+    Vec3 flatColor;           ///< flat shading: the face's one lighting evaluation
+};
+
+/// Window-space facing of a triangle from its clip coordinates, valid even when it crosses the
+/// near plane: the sign of det[x y w] of the three vertices equals the sign of the window-space
+/// area of every piece clipping leaves. > 0: counter-clockwise (front), < 0: back, 0: degenerate.
+double homogeneousOrientation(const Vec4& a, const Vec4& b, const Vec4& c);
+
+/// Whether a triangle with this orientation is drawn under `mode`.
+bool survivesCulling(double orientation, CullMode mode);
+
+/// The guard-band factors for a framebuffer: |x_ndc| <= gx keeps window x within
+/// kGuardBandPixels of the viewport centre.
+inline Vec2 guardBand(int width, int height) {
+    return {2.0f * float(kGuardBandPixels) / float(width), 2.0f * float(kGuardBandPixels) / float(height)};
+}
+
+/// The eye distance AOV of a world-space point: |p - eye|, or -z_eye for orthographic views.
+inline float eyeDistance(const DrawContext& d, const Vec3& p) {
+    return d.orthographic ? dot(d.eye - p, d.viewAxis) : length(p - d.eye);
+}
+
+
+// ---- stage 3: clipping ------------------------------------------------------------------------
+
+/// Outcode bits of a clip-space point: one per plane it is outside of.
+enum ClipPlaneBit : unsigned {
+    kClipNear = 1, kClipFar = 2, kClipLeft = 4, kClipRight = 8, kClipBottom = 16, kClipTop = 32,
+};
+
+struct ClipPolygon {
+    std::array<ClipVertex, kMaxClipVertices> v;
+    int count = 0;
+};
+
+/// The outcode against the exact view volume -w <= x, y, z <= w.
+unsigned outcode(const Vec4& p);
+/// The outcode against near, far and the guard-band side planes |x| <= gx w, |y| <= gy w.
+unsigned guardBandOutcode(const Vec4& p, float gx, float gy);
+
+/// Sutherland-Hodgman: clips the triangle against the planes in `planes` (ClipPlaneBit mask;
+/// the side planes at the guard band gx, gy, use 1, 1 for the exact view volume). Attributes are
+/// interpolated linearly in clip space. Returns the polygon (count 0 if nothing is left).
+ClipPolygon clipTriangle(const ClipTriangle& tri, int varyingCount, unsigned planes, float gx = 1, float gy = 1);
+
+/// Liang-Barsky in clip space against the exact view volume: clips a segment, returns false if
+/// nothing is left; t0, t1 are the parameters of the kept part on the original segment.
+bool clipLine(const Vec4& a, const Vec4& b, float& t0, float& t1);
+
+// ---- stage 4: divide + viewport -----------------------------------------------------------------
+
+struct WindowVertex {
+    float x = 0, y = 0, z = 0;  ///< window coordinates, z in [0, 1]
+    float invW = 1;             ///< 1 / w_clip, for perspective-correct interpolation
+    std::array<float, kMaxVaryings> v{};
+};
+
+/// Perspective divide then the viewport transform `viewportMatrix` (prism::viewport).
+WindowVertex toWindow(const ClipVertex& c, const Mat4& viewportMatrix, int varyingCount);
+
+// ---- stage 5: triangle setup ----------------------------------------------------------------
+
+/// A screen triangle ready to rasterize. Edge function i (opposite vertex i) at fixed-point
+/// sample position (X, Y) is E_i = a_i X + b_i Y + c_i; the sample is inside iff all E_i >= 0
+/// (c_i includes the fill-rule bias of -1 for edges that are neither top nor left).
+/// E_i / area2 is vertex i's screen-space barycentric coordinate.
+struct TriangleSetup {
+    std::array<std::int64_t, 3> c;
+    std::array<std::int32_t, 3> a, b;
+    int minX = 0, minY = 0, maxX = -1, maxY = -1;  ///< inclusive pixel bounds, inside the viewport
+    float invArea2 = 0;                            ///< 1 / (twice the area in fixed-point units^2)
+    std::array<float, 3> z;                        ///< window depth of each vertex
+    std::array<float, 3> invW;                     ///< 1 / w of each vertex
+    std::uint32_t varyingOffset = 0;               ///< into the chunk's varying store: 3 x count
+    std::uint32_t triangle = 0;                    ///< the mesh triangle it came from
+    bool backFacing = false;
+    Rgba8 flatColor = 0;
+};
+
+/// Snaps to kSubpixelBits fixed point and builds the edge functions. Returns nothing for a
+/// triangle with zero snapped area, with a snapped winding that contradicts `backFacing` (a
+/// sliver flipped by snapping) or with no pixel inside the viewport. Vertices are reordered to
+/// counter-clockwise; `order` receives the permutation (order[k] = input index of vertex k).
+std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
+                                           bool backFacing, int width, int height,
+                                           std::array<int, 3>* order = nullptr);
+
+/// Whether the edge from (ax, ay) to (bx, by) (fixed point, counter-clockwise triangle, y up) is a
+/// top or left edge under the fill rule.
+inline bool isTopLeftEdge(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by) {
+    const std::int64_t a = ay - by, b = bx - ax;
+    return a > 0 || (a == 0 && b < 0);
+}
+
+/// A screen line segment ready to rasterize with Bresenham (lines.cpp).
+struct LineSetup {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< end pixels, inside the viewport
+    float z0 = 0, z1 = 0;                ///< window depth at the ends
+    Vec3 color0, color1;                 ///< colour at the ends (interpolated along the line)
+    int width = 1;
+    float d0 = 0, d1 = 0;                ///< eye distance at the ends (distance AOV)
+    int minX = 0, minY = 0, maxX = -1, maxY = -1;
+};
+
+/// Clips a 3D segment in clip space, maps it to the window and rounds its ends to pixels.
+std::optional<LineSetup> setupLine(const Vec4& a, const Vec4& b, const Vec3& colorA, const Vec3& colorB,
+                                   float distA, float distB, float width, const Mat4& viewportMatrix,
+                                   int fbWidth, int fbHeight);
+
+// ---- stage 6: binning -------------------------------------------------------------------------
+
+/// A bin entry: a primitive index in its chunk, with kLineBit set for lines.
+constexpr std::uint32_t kLineBit = 0x80000000u;
+
+/// The primitives of one chunk, sorted by tile (compressed rows: tile t's entries are
+/// entries[start[t] .. start[t + 1]) in submission order).
+struct TileBins {
+    std::vector<std::uint32_t> start;
+    std::vector<std::uint32_t> entries;
+};
+
+struct TileGrid {
+    int width = 0, height = 0;     ///< framebuffer size in pixels
+    int tilesX = 0, tilesY = 0;
+    int count() const { return tilesX * tilesY; }
+    static TileGrid of(int width, int height) {
+        return {width, height, (width + kTileSize - 1) / kTileSize, (height + kTileSize - 1) / kTileSize};
+    }
+};
+
+/// One chunk of set-up primitives from one draw, in submission order.
+struct SetupChunk {
+    const DrawContext* draw = nullptr;
+    const VertexBuffer* vertices = nullptr;
+    std::vector<TriangleSetup> triangles;
+    std::vector<float> varyings;
+    std::vector<LineSetup> lines;
+    std::vector<std::uint32_t> order;  ///< submission order: indices with kLineBit for lines
+    TileBins bins;
+    RasterStats stats;  ///< this chunk's share, summed in chunk order
+};
+
+/// Stages 2 to 5 for triangles [begin, end) of the chunk's draw: fetch, trivially reject, cull,
+/// gather varyings, light flat faces, clip, divide + viewport and set up (or, in wireframe mode,
+/// set up the three edges as lines). Appends to chunk.triangles / lines / order / varyings.
+void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const Mat4& viewportMatrix,
+                   int width, int height);
+
+/// Bins every primitive of the chunk to the tiles its bounds overlap, rejecting tiles that a
+/// triangle's edge functions prove empty.
+void binChunk(SetupChunk& chunk, const TileGrid& grid);
+
+/// True if some sample of the pixel rectangle [x0, x1) x [y0, y1) may be inside the triangle
+/// (conservative: used for tile and block trivial reject).
+bool rectMayOverlap(const TriangleSetup& t, int x0, int y0, int x1, int y1);
+/// True if every point of the pixel rectangle is inside the triangle (trivial accept).
+bool rectFullyInside(const TriangleSetup& t, int x0, int y0, int x1, int y1);
+
+// ---- stage 7: Bresenham -----------------------------------------------------------------------
+
+/// Bresenham's integer line from (x0, y0) to (x1, y1), both ends included, every octant and
+/// direction. Along the major axis each step moves one pixel; the minor coordinate is the one
+/// nearest the ideal line, ties going to the smaller coordinate, so a segment and its reverse
+/// give the same pixels. The state can start at any step (for tiles) without walking from 0.
+class Bresenham {
+public:
+    Bresenham(int x0, int y0, int x1, int y1);
+    int steps() const { return n_; }  ///< number of pixels - 1
+    bool xMajor() const { return xMajor_; }
+    /// Positions the walk at step i in [0, steps()].
+    void seek(int i);
+    /// Advances one step.
+    void next();
+    int x() const { return xMajor_ ? major_ : minor_; }
+    int y() const { return xMajor_ ? minor_ : major_; }
+    int step() const { return i_; }
+    /// All pixels of the line, for tests and simple callers.
+    template <typename F>
+    void forEach(F&& plot) {
+        seek(0);
+        for (;;) {
+            plot(x(), y());
+            if (i_ == n_) break;
+            next();
+        }
+    }
+
+private:
+    bool xMajor_ = true;
+    int major0_ = 0, minor0_ = 0;  ///< start pixel
+    int sMajor_ = 1, sMinor_ = 1;  ///< directions
+    std::int64_t dMinor_ = 0;      ///< |minor extent|
+    int n_ = 0;                    ///< |major extent|
+    bool roundUp_ = false;         ///< ties step away from the start (sMinor < 0)
+    int i_ = 0, major_ = 0, minor_ = 0;
+    std::int64_t err_ = 0;         ///< 2 (i dMinor - k n), in (-n, n]
+};
+
+// ---- stage 8: fragments -------------------------------------------------------------------------
+
+/// What the fragment stage knows about one pixel of one primitive (perspective-correct).
+struct Fragment {
+    int x = 0, y = 0;
+    Vec3 position, normal, color;
+    Vec2 uv;
+    /// Screen-space derivatives of uv (what a 2x2 quad difference gives), for mip selection.
+    Vec2 duvdx, duvdy;
+    bool backFacing = false;
+};
+
+/// The colour of a fragment for the draw's shading mode (flat colours come from setup).
+Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f);
+
+// ---- multisampling ----------------------------------------------------------------------------
+
+/// Sample offsets inside the pixel in fixed point (0 .. kSubpixelOne), for 1, 2, 4 (rotated grid)
+/// or 8 samples. Throws prism::Error for other counts.
+std::span<const std::array<int, 2>> samplePattern(int samples);
+
+}  // namespace prism::raster

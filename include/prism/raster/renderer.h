@@ -1,0 +1,57 @@
+// prism/raster/renderer.h -- the rasterization pipeline's entry point.
+//
+// renderRaster draws a Scene the way OpenGL's fixed-function pipeline does (as Mesa renders it):
+// vertex stage -> primitive assembly + culling -> clipping -> divide + viewport -> triangle
+// setup -> binning to 64x64 tiles -> tiles rasterized in parallel (depth test, shading) ->
+// multisample resolve. See docs/architecture/raster.md for the design and
+// docs/ALGORITHMS.md sections 3-6 and 8 for the algorithms.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "prism/image/framebuffer.h"
+#include "prism/scene/scene.h"
+#include "prism/util/parallel.h"
+
+namespace prism {
+
+/// Renders `scene` with the rasterizer. The bytes of the result do not depend on the number of
+/// threads in `pool`. Throws prism::Error for unsupported settings (size, sample count) or a
+/// material index out of range.
+Framebuffer renderRaster(const Scene& scene, const RenderSettings& settings, ThreadPool& pool);
+
+namespace raster {
+
+/// Counts of what each stage did, for --stats and for tests. Deterministic.
+struct RasterStats {
+    std::uint64_t trianglesIn = 0;       ///< triangles submitted (all meshes)
+    std::uint64_t trianglesCulled = 0;   ///< removed by face culling (or zero area)
+    std::uint64_t trianglesOutside = 0;  ///< trivially rejected: wholly outside one frustum plane
+    std::uint64_t trianglesClipped = 0;  ///< went through Sutherland-Hodgman
+    std::uint64_t trianglesSetUp = 0;    ///< screen triangles after clipping (fan pieces count)
+    std::uint64_t linesSetUp = 0;        ///< screen line segments (wireframe, polylines)
+    std::uint64_t samplesPassed = 0;     ///< samples that passed the depth test and were written
+};
+
+/// Test and inspection hooks that the normal renderRaster never uses.
+struct RasterDebug {
+    /// Instead of depth testing and shading, count how many primitives cover each sample (no
+    /// depth test): RasterResult::coverage gets width * height * samples counts.
+    bool countCoverage = false;
+};
+
+struct RasterResult {
+    Framebuffer framebuffer;
+    /// With RasterDebug::countCoverage: per sample counts, index (y * width + x) * samples + s.
+    std::vector<std::uint32_t> coverage;
+    int samples = 1;
+    RasterStats stats;
+};
+
+/// renderRaster with hooks and statistics.
+RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                                  const RasterDebug& debug = {});
+
+}  // namespace raster
+}  // namespace prism

@@ -1,0 +1,186 @@
+// The pipeline driver: runs the stages in order over the scene, in parallel where each work
+// item owns its output (vertex blocks, triangle chunks, screen tiles), so the image does not
+// depend on the number of threads.
+#include "prism/raster/renderer.h"
+
+#include <algorithm>
+#include <limits>
+#include <string>
+
+#include "prism/raster/pipeline.h"
+#include "prism/util/error.h"
+#include "tile.h"
+
+namespace prism {
+
+namespace raster {
+
+namespace {
+
+void addStats(RasterStats& sum, const RasterStats& s) {
+    sum.trianglesIn += s.trianglesIn;
+    sum.trianglesCulled += s.trianglesCulled;
+    sum.trianglesOutside += s.trianglesOutside;
+    sum.trianglesClipped += s.trianglesClipped;
+    sum.trianglesSetUp += s.trianglesSetUp;
+    sum.linesSetUp += s.linesSetUp;
+    sum.samplesPassed += s.samplesPassed;
+}
+
+/// A tile's sample storage, reused by one thread from tile to tile.
+struct TileScratch {
+    std::vector<Rgba8> color;
+    std::vector<float> depth, distance;
+    std::vector<std::uint32_t> coverage;
+};
+
+}  // namespace
+
+RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                                  const RasterDebug& debug) {
+    const int W = settings.width, H = settings.height;
+    if (W < 1 || H < 1 || W > kMaxFramebufferSize || H > kMaxFramebufferSize)
+        throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
+                    std::to_string(kMaxFramebufferSize));
+    const int S = settings.samples;
+    const std::span<const std::array<int, 2>> pattern = samplePattern(S);  // throws for bad counts
+
+    RasterResult result;
+    result.samples = S;
+    const Rgba8 clear = toRgba8(scene.background);
+    result.framebuffer = Framebuffer(W, H, clear);
+    Framebuffer& fb = result.framebuffer;
+    if (settings.wantDistance) fb.enableDistance();
+    if (debug.countCoverage) result.coverage.assign(std::size_t(W) * std::size_t(H) * std::size_t(S), 0);
+
+    const float aspect = float(W) / float(H);
+    const Mat4 viewProjection = scene.camera.projection(aspect) * scene.camera.view();
+    const Mat4 viewportMatrix = viewport(float(W), float(H));
+    const TileGrid grid = TileGrid::of(W, H);
+
+    // Stage 1 per draw: resolve state, transform and light the vertices.
+    std::vector<DrawContext> draws;
+    draws.reserve(scene.meshes.size() + 1);
+    for (const MeshInstance& inst : scene.meshes)
+        if (inst.mesh && inst.mesh->triangleCount() > 0)
+            draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance));
+    std::vector<VertexBuffer> vertices(draws.size());
+    for (std::size_t d = 0; d < draws.size(); ++d) vertices[d] = runVertexStage(draws[d], pool);
+
+    // Stages 2-5 + binning, per fixed-size chunk of triangles.
+    struct Range { std::size_t begin, end; };
+    std::vector<SetupChunk> chunks;
+    std::vector<Range> ranges;
+    for (std::size_t d = 0; d < draws.size(); ++d) {
+        const std::size_t nt = draws[d].mesh->triangleCount();
+        for (std::size_t b = 0; b < nt; b += kChunkTriangles) {
+            SetupChunk c;
+            c.draw = &draws[d];
+            c.vertices = &vertices[d];
+            chunks.push_back(std::move(c));
+            ranges.push_back({b, std::min(nt, b + kChunkTriangles)});
+        }
+    }
+    const std::size_t meshChunks = chunks.size();
+    // Polylines: one more chunk of lines after the meshes (drawn last, as submitted).
+    if (!scene.polylines.empty()) {
+        SetupChunk c;
+        DrawContext eyeOnly;
+        eyeOnly.eye = scene.camera.eye;
+        eyeOnly.orthographic = scene.camera.orthographic();
+        eyeOnly.viewAxis = normalize(scene.camera.eye - scene.camera.target);
+        for (const Polyline& pl : scene.polylines)
+            for (std::size_t i = 0; i + 1 < pl.points.size(); ++i) {
+                const Vec3 &a = pl.points[i], &b = pl.points[i + 1];
+                std::optional<LineSetup> l =
+                    setupLine(viewProjection * Vec4(a, 1.0f), viewProjection * Vec4(b, 1.0f), pl.color, pl.color,
+                              eyeDistance(eyeOnly, a), eyeDistance(eyeOnly, b), pl.width, viewportMatrix, W, H);
+                if (!l) continue;
+                c.order.push_back(std::uint32_t(c.lines.size()) | kLineBit);
+                c.lines.push_back(*l);
+                ++c.stats.linesSetUp;
+            }
+        chunks.push_back(std::move(c));
+    }
+    pool.parallelFor(int(chunks.size()), [&](int i, int) {
+        SetupChunk& c = chunks[std::size_t(i)];
+        if (std::size_t(i) < meshChunks) assembleChunk(c, ranges[std::size_t(i)].begin, ranges[std::size_t(i)].end,
+                                                       viewportMatrix, W, H);
+        binChunk(c, grid);
+    });
+    for (const SetupChunk& c : chunks) addStats(result.stats, c.stats);
+
+    // Rasterize the tiles in parallel; each tile is drawn by one thread into its own scratch
+    // samples, then resolved into the framebuffer, which no other tile touches.
+    std::vector<TileScratch> scratch(std::size_t(pool.size()));
+    std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
+    const std::size_t tileSamples = std::size_t(kTileSize) * kTileSize * std::size_t(S);
+    pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
+        TileScratch& sc = scratch[std::size_t(thread)];
+        sc.color.assign(tileSamples, clear);
+        sc.depth.assign(tileSamples, 1.0f);
+        if (settings.wantDistance) sc.distance.assign(tileSamples, std::numeric_limits<float>::infinity());
+        if (debug.countCoverage) sc.coverage.assign(tileSamples, 0);
+        TileTarget tile;
+        tile.x0 = (tileIndex % grid.tilesX) * kTileSize;
+        tile.y0 = (tileIndex / grid.tilesX) * kTileSize;
+        tile.x1 = std::min(tile.x0 + kTileSize, W);
+        tile.y1 = std::min(tile.y0 + kTileSize, H);
+        tile.samples = S;
+        tile.pattern = pattern;
+        tile.color = sc.color.data();
+        tile.depth = sc.depth.data();
+        tile.distance = settings.wantDistance ? sc.distance.data() : nullptr;
+        tile.coverage = debug.countCoverage ? sc.coverage.data() : nullptr;
+
+        // The tile's bin: every chunk's list for this tile, in submission order.
+        for (const SetupChunk& c : chunks) {
+            const std::uint32_t b = c.bins.start[std::size_t(tileIndex)], e = c.bins.start[std::size_t(tileIndex) + 1];
+            for (std::uint32_t k = b; k < e; ++k) {
+                const std::uint32_t entry = c.bins.entries[k];
+                if (entry & kLineBit)
+                    drawLineInTile(c.lines[entry & ~kLineBit], tile);
+                else
+                    drawTriangleInTile(c, c.triangles[entry], tile);
+            }
+        }
+        tilePassed[std::size_t(tileIndex)] = tile.samplesPassed;
+
+        // Resolve: average the samples (box filter); depth and distance of the nearest sample.
+        for (int y = tile.y0; y < tile.y1; ++y)
+            for (int x = tile.x0; x < tile.x1; ++x) {
+                const std::size_t base = tile.index(x, y), out = fb.index(x, y);
+                if (debug.countCoverage)
+                    for (int s = 0; s < S; ++s)
+                        result.coverage[out * std::size_t(S) + std::size_t(s)] = sc.coverage[base + std::size_t(s)];
+                if (S == 1) {
+                    fb.color[out] = sc.color[base];
+                    fb.depth[out] = sc.depth[base];
+                    if (tile.distance) fb.distance[out] = sc.distance[base];
+                    continue;
+                }
+                unsigned sum[4] = {0, 0, 0, 0};
+                int nearest = 0;
+                for (int s = 0; s < S; ++s) {
+                    const Rgba8 c = sc.color[base + std::size_t(s)];
+                    for (int ch = 0; ch < 4; ++ch) sum[ch] += channel(c, ch);
+                    if (sc.depth[base + std::size_t(s)] < sc.depth[base + std::size_t(nearest)]) nearest = s;
+                }
+                const unsigned half = unsigned(S) / 2;
+                fb.color[out] = packRgba8(std::uint8_t((sum[0] + half) / unsigned(S)), std::uint8_t((sum[1] + half) / unsigned(S)),
+                                          std::uint8_t((sum[2] + half) / unsigned(S)), std::uint8_t((sum[3] + half) / unsigned(S)));
+                fb.depth[out] = sc.depth[base + std::size_t(nearest)];
+                if (tile.distance) fb.distance[out] = sc.distance[base + std::size_t(nearest)];
+            }
+    });
+    for (std::uint64_t p : tilePassed) result.stats.samplesPassed += p;
+    return result;
+}
+
+}  // namespace raster
+
+Framebuffer renderRaster(const Scene& scene, const RenderSettings& settings, ThreadPool& pool) {
+    return raster::renderRasterDetailed(scene, settings, pool).framebuffer;
+}
+
+}  // namespace prism

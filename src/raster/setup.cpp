@@ -1,0 +1,128 @@
+// Stage 5, triangle and line setup: snap window coordinates to fixed point, build the three
+// edge functions with the fill rule folded in, and the bounds in pixels.
+#include <algorithm>
+#include <cmath>
+
+#include "prism/raster/pipeline.h"
+
+namespace prism::raster {
+
+namespace {
+inline std::int64_t snap(float v) { return std::llround(double(v) * double(kSubpixelOne)); }
+inline std::int64_t floorDiv(std::int64_t v, int shift) { return v >> shift; }  // arithmetic: floor
+}  // namespace
+
+std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
+                                           bool backFacing, int width, int height, std::array<int, 3>* order) {
+    const WindowVertex* in[3] = {&v0, &v1, &v2};
+    std::int64_t X[3], Y[3];
+    for (int k = 0; k < 3; ++k) {
+        X[k] = snap(in[k]->x);
+        Y[k] = snap(in[k]->y);
+    }
+    // Twice the signed area of the snapped triangle (> 0: counter-clockwise, y up).
+    std::int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
+    if (area2 == 0) return std::nullopt;
+    // A sliver that snapping turned over: its neighbours cover its pixels already.
+    if ((area2 < 0) != backFacing) return std::nullopt;
+    std::array<int, 3> idx{0, 1, 2};
+    if (area2 < 0) {
+        std::swap(idx[1], idx[2]);
+        std::swap(X[1], X[2]);
+        std::swap(Y[1], Y[2]);
+        area2 = -area2;
+    }
+
+    // Pixel bounds (conservative for any sample position), clamped to the viewport.
+    TriangleSetup t;
+    const std::int64_t minXf = std::min({X[0], X[1], X[2]}), maxXf = std::max({X[0], X[1], X[2]});
+    const std::int64_t minYf = std::min({Y[0], Y[1], Y[2]}), maxYf = std::max({Y[0], Y[1], Y[2]});
+    t.minX = int(std::max<std::int64_t>(0, floorDiv(minXf, kSubpixelBits)));
+    t.minY = int(std::max<std::int64_t>(0, floorDiv(minYf, kSubpixelBits)));
+    t.maxX = int(std::min<std::int64_t>(width - 1, floorDiv(maxXf - 1, kSubpixelBits)));
+    t.maxY = int(std::min<std::int64_t>(height - 1, floorDiv(maxYf - 1, kSubpixelBits)));
+    if (t.minX > t.maxX || t.minY > t.maxY) return std::nullopt;
+
+    // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k):
+    //   E_k(X, Y) = (Yi - Yj) X + (Xj - Xi) Y + (Xi Yj - Yi Xj),  >= 0 on the inner side.
+    // Samples exactly on an edge (E = 0) belong to the triangle only for top and left edges:
+    // subtracting 1 from the others turns "E >= 0 or (E == 0 and top-left)" into "E >= 0".
+    for (int k = 0; k < 3; ++k) {
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        t.a[std::size_t(k)] = std::int32_t(Y[i] - Y[j]);
+        t.b[std::size_t(k)] = std::int32_t(X[j] - X[i]);
+        t.c[std::size_t(k)] = X[i] * Y[j] - Y[i] * X[j] - (isTopLeftEdge(X[i], Y[i], X[j], Y[j]) ? 0 : 1);
+    }
+    t.invArea2 = float(1.0 / double(area2));
+    for (int k = 0; k < 3; ++k) {
+        t.z[std::size_t(k)] = in[idx[std::size_t(k)]]->z;
+        t.invW[std::size_t(k)] = in[idx[std::size_t(k)]]->invW;
+    }
+    t.backFacing = backFacing;
+    if (order) *order = idx;
+    return t;
+}
+
+bool rectMayOverlap(const TriangleSetup& t, int x0, int y0, int x1, int y1) {
+    const std::int64_t X0 = std::int64_t(x0) << kSubpixelBits, X1 = std::int64_t(x1) << kSubpixelBits;
+    const std::int64_t Y0 = std::int64_t(y0) << kSubpixelBits, Y1 = std::int64_t(y1) << kSubpixelBits;
+    for (int k = 0; k < 3; ++k) {
+        // The rectangle's corner where E_k is largest.
+        const std::int64_t a = t.a[std::size_t(k)], b = t.b[std::size_t(k)];
+        const std::int64_t e = a * (a > 0 ? X1 : X0) + b * (b > 0 ? Y1 : Y0) + t.c[std::size_t(k)];
+        if (e < 0) return false;
+    }
+    return true;
+}
+
+bool rectFullyInside(const TriangleSetup& t, int x0, int y0, int x1, int y1) {
+    const std::int64_t X0 = std::int64_t(x0) << kSubpixelBits, X1 = std::int64_t(x1) << kSubpixelBits;
+    const std::int64_t Y0 = std::int64_t(y0) << kSubpixelBits, Y1 = std::int64_t(y1) << kSubpixelBits;
+    for (int k = 0; k < 3; ++k) {
+        // The rectangle's corner where E_k is smallest.
+        const std::int64_t a = t.a[std::size_t(k)], b = t.b[std::size_t(k)];
+        const std::int64_t e = a * (a > 0 ? X0 : X1) + b * (b > 0 ? Y0 : Y1) + t.c[std::size_t(k)];
+        if (e < 0) return false;
+    }
+    return true;
+}
+
+std::optional<LineSetup> setupLine(const Vec4& a, const Vec4& b, const Vec3& colorA, const Vec3& colorB,
+                                   float distA, float distB, float width, const Mat4& viewportMatrix,
+                                   int fbWidth, int fbHeight) {
+    float t0 = 0, t1 = 1;
+    if (!clipLine(a, b, t0, t1)) return std::nullopt;
+    const Vec4 pa = a + (b - a) * t0, pb = a + (b - a) * t1;
+    if (pa.w <= 0.0f || pb.w <= 0.0f) return std::nullopt;
+    const Vec3 wa = transformPoint(viewportMatrix, pa.xyz() / pa.w);
+    const Vec3 wb = transformPoint(viewportMatrix, pb.xyz() / pb.w);
+    LineSetup l;
+    // The pixel containing each end; an end exactly on the right/top border belongs to the last
+    // pixel.
+    auto px = [](float v, int n) { return std::clamp(int(std::floor(v)), 0, n - 1); };
+    l.x0 = px(wa.x, fbWidth);
+    l.y0 = px(wa.y, fbHeight);
+    l.x1 = px(wb.x, fbWidth);
+    l.y1 = px(wb.y, fbHeight);
+    l.z0 = std::clamp(wa.z, 0.0f, 1.0f);
+    l.z1 = std::clamp(wb.z, 0.0f, 1.0f);
+    l.color0 = lerp(colorA, colorB, t0);
+    l.color1 = lerp(colorA, colorB, t1);
+    l.d0 = distA + (distB - distA) * t0;
+    l.d1 = distA + (distB - distA) * t1;
+    l.width = std::max(1, int(std::lround(width)));
+    // Bounds include the width, replicated along the minor axis.
+    const bool xMajor = std::abs(l.x1 - l.x0) >= std::abs(l.y1 - l.y0);
+    const int lo = (l.width - 1) / 2, hi = l.width / 2;
+    l.minX = std::min(l.x0, l.x1) - (xMajor ? 0 : lo);
+    l.maxX = std::max(l.x0, l.x1) + (xMajor ? 0 : hi);
+    l.minY = std::min(l.y0, l.y1) - (xMajor ? lo : 0);
+    l.maxY = std::max(l.y0, l.y1) + (xMajor ? hi : 0);
+    l.minX = std::max(l.minX, 0);
+    l.minY = std::max(l.minY, 0);
+    l.maxX = std::min(l.maxX, fbWidth - 1);
+    l.maxY = std::min(l.maxY, fbHeight - 1);
+    return l;
+}
+
+}  // namespace prism::raster
