@@ -286,6 +286,44 @@ std::vector<std::vector<P>> toBezierSegments(const BSpline<P>& c) {
     return segs;
 }
 
+template <typename P>
+BSpline<P> reversed(const BSpline<P>& c) {
+    c.validate();
+    BSpline<P> r;
+    r.degree = c.degree;
+    r.points.assign(c.points.rbegin(), c.points.rend());
+    for (auto it = c.knots.rbegin(); it != c.knots.rend(); ++it) r.knots.push_back(-*it);  // t'_i = -t_{m-i}
+    return r;
+}
+
+namespace {
+/// The same curve on its domain, with the left end knot of multiplicity p + 1.
+template <typename P>
+BSpline<P> clampLeft(BSpline<P> c) {
+    const int p = c.degree;
+    const double t0 = c.knots[std::size_t(p)];
+    const auto count = std::size_t(std::count(c.knots.begin(), c.knots.end(), t0));
+    for (std::size_t s = count; s < std::size_t(p); ++s) c = insertKnot(c, t0);
+    // k0: the last knot equal to t0. The first span's Bezier points are P_{k0-p} .. P_{k0}; the
+    // points before it (and the knot t_{k0-p}, never used on the domain) can go.
+    const std::size_t k0 = std::size_t(std::upper_bound(c.knots.begin(), c.knots.end(), t0) - c.knots.begin()) - 1;
+    const std::size_t start = k0 - std::size_t(p);
+    BSpline<P> out;
+    out.degree = p;
+    out.points.assign(c.points.begin() + std::ptrdiff_t(start), c.points.end());
+    out.knots.assign(c.knots.begin() + std::ptrdiff_t(start), c.knots.end());
+    out.knots[0] = t0;
+    return out;
+}
+}  // namespace
+
+template <typename P>
+BSpline<P> clamped(const BSpline<P>& c) {
+    c.validate();
+    if (isClamped(c.knots, c.degree)) return c;
+    return reversed(clampLeft(reversed(clampLeft(c))));
+}
+
 #define PRISM_BSPLINE_INSTANTIATE(P)                                         \
     template struct BSpline<P>;                                              \
     template BSpline<P> periodicBSpline(const std::vector<P>&, int);         \
@@ -295,7 +333,9 @@ std::vector<std::vector<P>> toBezierSegments(const BSpline<P>& c) {
     template P bsplineDerivative(const BSpline<P>&, double);                 \
     template BSpline<P> derivativeCurve(const BSpline<P>&);                  \
     template BSpline<P> insertKnot(const BSpline<P>&, double);               \
-    template std::vector<std::vector<P>> toBezierSegments(const BSpline<P>&);
+    template std::vector<std::vector<P>> toBezierSegments(const BSpline<P>&); \
+    template BSpline<P> reversed(const BSpline<P>&);                         \
+    template BSpline<P> clamped(const BSpline<P>&);
 PRISM_BSPLINE_INSTANTIATE(Vec2d)
 PRISM_BSPLINE_INSTANTIATE(Vec3d)
 PRISM_BSPLINE_INSTANTIATE(Vec4d)

@@ -194,3 +194,22 @@ TEST(BSpline, InvalidKnotsThrowWithAClearMessage) {
     BSpline<Vec2d> ok{3, clampedUniformKnots(4, 3), pts};
     EXPECT_THROW(insertKnot(ok, 2.0), Error);
 }
+
+TEST(BSpline, ClampedKeepsTheCurveOfUnclampedAndPeriodicOnes) {
+    std::mt19937 rng(23);
+    for (int p = 1; p <= 4; ++p)
+        for (const auto& knots : knotVariety(p + 5, p)) {
+            BSpline<Vec3d> c{p, knots, randomPoints(rng, std::size_t(p) + 5)};
+            const auto d = clamped(c);
+            EXPECT_TRUE(isClamped(d.knots, p));
+            EXPECT_EQ(d.domain(), c.domain());
+            const auto [lo, hi] = c.domain();
+            for (int s = 0; s <= 30; ++s) {
+                const double u = lo + (hi - lo) * s / 30.0;
+                EXPECT_LT(length(deBoor(d, u) - deBoor(c, u)), 1e-12);
+            }
+            const auto r = reversed(c);
+            EXPECT_LT(length(deBoor(r, -lo - 0.3 * (hi - lo)) - deBoor(c, lo + 0.3 * (hi - lo))), 1e-12);
+            EXPECT_FALSE(toBezierSegments(d).empty());
+        }
+}

@@ -92,6 +92,12 @@ template <typename P> BSpline<P> insertKnot(const BSpline<P>& c, double t);
 /// knot is inserted until its multiplicity is p (a knot of multiplicity p + 1, a break in the
 /// curve, is kept). Throws prism::Error if the curve is not clamped.
 template <typename P> std::vector<std::vector<P>> toBezierSegments(const BSpline<P>& c);
+/// The same curve with a clamped knot vector: its end knots raised to multiplicity p + 1 by knot
+/// insertion, and the control points that no longer act on the domain dropped. Unclamped and
+/// periodic curves become clamped ones (then toBezierSegments() applies).
+template <typename P> BSpline<P> clamped(const BSpline<P>& c);
+/// The same curve traversed backwards: C_r(u) = C(-u) on [-t_{n+1}, -t_p].
+template <typename P> BSpline<P> reversed(const BSpline<P>& c);
 /// True if the first p + 1 and the last p + 1 knots are equal.
 bool isClamped(const std::vector<double>& knots, int degree);
 
@@ -104,7 +110,9 @@ bool isClamped(const std::vector<double>& knots, int degree);
     extern template P bsplineDerivative(const BSpline<P>&, double);                    \
     extern template BSpline<P> derivativeCurve(const BSpline<P>&);                     \
     extern template BSpline<P> insertKnot(const BSpline<P>&, double);                  \
-    extern template std::vector<std::vector<P>> toBezierSegments(const BSpline<P>&);
+    extern template std::vector<std::vector<P>> toBezierSegments(const BSpline<P>&); \
+    extern template BSpline<P> reversed(const BSpline<P>&);                         \
+    extern template BSpline<P> clamped(const BSpline<P>&);
 PRISM_BSPLINE_EXTERN(Vec2d)
 PRISM_BSPLINE_EXTERN(Vec3d)
 PRISM_BSPLINE_EXTERN(Vec4d)
