@@ -11,6 +11,7 @@
 #include "prism/geometry/mesh.h"
 #include "prism/math/transform.h"
 #include "prism/shading/light.h"
+#include "prism/shading/texture.h"
 
 namespace prism {
 
@@ -54,6 +55,7 @@ struct Scene {
     std::vector<Light> lights;
     LightModel lightModel;
     std::vector<Material> materials{Material{}};
+    std::vector<TextureMap> textures;  ///< indexed by Material::texture
     std::vector<MeshInstance> meshes;
     std::vector<Sphere> spheres;
     std::vector<Plane> planes;

@@ -1,0 +1,171 @@
+// Texture sampling as the OpenGL specification defines it (4.x section 8.14 "Texture
+// Minification" / 8.15 "Texture Magnification"; the same rules as 2.1's 3.8.8-3.8.9):
+// wrap -> texel selection -> nearest or bilinear within a level -> mip level selection from the
+// level of detail -> (optionally) anisotropic probes. This is a hot path: no allocation, no
+// virtual calls, one switch per axis.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "prism/shading/texture.h"
+
+namespace prism {
+
+namespace {
+
+/// A texel-space coordinate kept inside int range (NaN becomes the lower bound), so a wild
+/// texture coordinate selects some texel rather than overflowing.
+inline float tame(float u) {
+    constexpr float kLimit = 1.0e9f;
+    if (!(u >= -kLimit)) u = -kLimit;
+    if (u > kLimit) u = kLimit;
+    return u;
+}
+inline int ifloor(float u) { return int(std::floor(u)); }
+
+inline bool isBorder(int i) { return i < 0; }
+
+inline Vec4 fetch(const Texture& tex, const TextureLevel& level, const Sampler& s, int i, int j) {
+    if (isBorder(i) || isBorder(j)) return s.borderColor;
+    return tex.decode(level.at(i, j));
+}
+
+inline Vec4 mix(const Vec4& a, const Vec4& b, float t) { return a + (b - a) * t; }
+
+/// Whether the magnification filter is linear (a mipmap value counts by its within-level part).
+inline bool isLinearWithin(Filter f) {
+    return f == Filter::Linear || f == Filter::LinearMipmapNearest || f == Filter::LinearMipmapLinear;
+}
+
+/// The threshold c between magnification (lambda <= c) and minification: 0.5 when the mag
+/// filter is LINEAR and the min filter NEAREST_MIPMAP_NEAREST or NEAREST_MIPMAP_LINEAR (so the
+/// switch-over is continuous), else 0.
+inline float magMinThreshold(const Sampler& s) {
+    const bool magLinear = isLinearWithin(s.magFilter);
+    return (magLinear && (s.minFilter == Filter::NearestMipmapNearest || s.minFilter == Filter::NearestMipmapLinear))
+               ? 0.5f : 0.0f;
+}
+
+inline float applyBiasAndClamp(const Sampler& s, float lambdaBase) {
+    float lambda = lambdaBase + s.lodBias;
+    if (std::isnan(lambda)) lambda = 0.0f;
+    return std::clamp(lambda, s.minLod, s.maxLod);
+}
+
+/// One isotropic filtered sample at a final lambda (bias and clamp applied).
+Vec4 sampleAtLod(const Texture& tex, const Sampler& s, Vec2 uv, float lambda) {
+    if (lambda <= magMinThreshold(s)) return sampleLevel(tex, s, uv, 0, isLinearWithin(s.magFilter));
+    const int q = std::max(0, std::min(tex.levelCount() - 1, s.maxLevel));  // the last level used
+    switch (s.minFilter) {
+        case Filter::Nearest: return sampleLevel(tex, s, uv, 0, false);
+        case Filter::Linear: return sampleLevel(tex, s, uv, 0, true);
+        case Filter::NearestMipmapNearest:
+        case Filter::LinearMipmapNearest: {
+            // d = 0 for lambda <= 1/2, else ceil(lambda + 1/2) - 1 (round half down), up to q.
+            const int d = lambda <= 0.5f ? 0 : std::min(q, int(std::ceil(lambda + 0.5f)) - 1);
+            return sampleLevel(tex, s, uv, d, s.minFilter == Filter::LinearMipmapNearest);
+        }
+        case Filter::NearestMipmapLinear:
+        case Filter::LinearMipmapLinear: {
+            // d1 = floor(lambda), d2 = d1 + 1, blended by frac(lambda); level q alone past it.
+            const bool linear = s.minFilter == Filter::LinearMipmapLinear;
+            if (lambda >= float(q)) return sampleLevel(tex, s, uv, q, linear);
+            const int d1 = int(std::floor(lambda));
+            const float f = lambda - float(d1);
+            const Vec4 t1 = sampleLevel(tex, s, uv, d1, linear);
+            if (f == 0.0f) return t1;
+            return mix(t1, sampleLevel(tex, s, uv, d1 + 1, linear), f);
+        }
+    }
+    return {1, 1, 1, 1};
+}
+
+}  // namespace
+
+int wrapIndex(Wrap mode, int i, int size) {
+    switch (mode) {
+        case Wrap::Repeat: {
+            const int r = i % size;
+            return r < 0 ? r + size : r;
+        }
+        case Wrap::ClampToEdge: return std::clamp(i, 0, size - 1);
+        case Wrap::ClampToBorder: return (i >= 0 && i < size) ? i : -1;
+        case Wrap::MirroredRepeat: {
+            int m = i % (2 * size);
+            if (m < 0) m += 2 * size;
+            const int a = m - size;
+            const int mirrored = a >= 0 ? a : -(1 + a);
+            return (size - 1) - mirrored;
+        }
+    }
+    return 0;
+}
+
+Vec4 sampleLevel(const Texture& tex, const Sampler& s, Vec2 uv, int k, bool linear) {
+    if (tex.empty()) return {1, 1, 1, 1};
+    const TextureLevel& level = tex.level(k);
+    const int w = level.width, h = level.height;
+    // Texel space: u = s * width, v = t * height.
+    const float u = tame(uv.x * float(w)), v = tame(uv.y * float(h));
+    if (!linear) {
+        // GL_NEAREST: the texel containing (u, v): i = wrap(floor(u)), j = wrap(floor(v)).
+        return fetch(tex, level, s, wrapIndex(s.wrapS, ifloor(u), w), wrapIndex(s.wrapT, ifloor(v), h));
+    }
+    // GL_LINEAR: i0 = wrap(floor(u - 1/2)), i1 = wrap(floor(u - 1/2) + 1), alpha = frac(u - 1/2).
+    const float uc = u - 0.5f, vc = v - 0.5f;
+    const int iu = ifloor(uc), iv = ifloor(vc);
+    const float alpha = uc - std::floor(uc), beta = vc - std::floor(vc);
+    const int i0 = wrapIndex(s.wrapS, iu, w), i1 = wrapIndex(s.wrapS, iu + 1, w);
+    const int j0 = wrapIndex(s.wrapT, iv, h), j1 = wrapIndex(s.wrapT, iv + 1, h);
+    const Vec4 bottom = mix(fetch(tex, level, s, i0, j0), fetch(tex, level, s, i1, j0), alpha);
+    const Vec4 top = mix(fetch(tex, level, s, i0, j1), fetch(tex, level, s, i1, j1), alpha);
+    return mix(bottom, top, beta);
+}
+
+float lodFromDerivatives(const Texture& tex, Vec2 dx, Vec2 dy, LodMode mode) {
+    const float w = float(tex.width()), h = float(tex.height());
+    float rho;
+    if (mode == LodMode::Exact) {
+        // rho = max(sqrt((du/dx)^2 + (dv/dx)^2), sqrt((du/dy)^2 + (dv/dy)^2)).
+        const float lx = std::hypot(dx.x * w, dx.y * h), ly = std::hypot(dy.x * w, dy.y * h);
+        rho = std::max(lx, ly);
+    } else {
+        rho = std::max(std::max(std::abs(dx.x), std::abs(dy.x)) * w, std::max(std::abs(dx.y), std::abs(dy.y)) * h);
+    }
+    if (!std::isfinite(rho)) rho = 0.0f;  // as llvmpipe: a broken derivative magnifies
+    return std::log2(rho);                // log2(0) = -inf: magnification
+}
+
+Vec4 sampleLod(const Texture& tex, const Sampler& s, Vec2 uv, float lambdaBase) {
+    if (tex.empty()) return {1, 1, 1, 1};
+    return sampleAtLod(tex, s, uv, applyBiasAndClamp(s, lambdaBase));
+}
+
+Vec4 sample(const Texture& tex, const Sampler& s, Vec2 uv, Vec2 dx, Vec2 dy) {
+    if (tex.empty()) return {1, 1, 1, 1};
+    if (s.maxAnisotropy > 1.0f) {
+        // EXT_texture_filter_anisotropic: Px, Py the footprint's axes in texels; N probes along
+        // the longer one, each filtered at the level of Pmax / N. The probe count is limited so
+        // that probes are at least one texel apart (N <= Pmax / max(Pmin, 1)).
+        const float w = float(tex.width()), h = float(tex.height());
+        const float px = std::hypot(dx.x * w, dx.y * h), py = std::hypot(dy.x * w, dy.y * h);
+        const float pmax = std::max(px, py), pmin = std::min(px, py);
+        if (std::isfinite(pmax) && pmax > 1.0f) {
+            const float ratio = pmax / std::max(pmin, 1.0f);
+            const int n = int(std::min(std::ceil(ratio), std::floor(s.maxAnisotropy)));
+            if (n > 1) {
+                const Vec2 major = px >= py ? dx : dy;
+                const float lambda = applyBiasAndClamp(s, std::log2(pmax / float(n)));
+                Vec4 sum{0, 0, 0, 0};
+                for (int k = 0; k < n; ++k) {
+                    const float offset = (float(k) + 0.5f) / float(n) - 0.5f;  // in (-1/2, 1/2)
+                    sum += sampleAtLod(tex, s, uv + major * offset, lambda);
+                }
+                return sum * (1.0f / float(n));
+            }
+        }
+    }
+    return sampleAtLod(tex, s, uv, applyBiasAndClamp(s, lodFromDerivatives(tex, dx, dy, s.lodMode)));
+}
+
+}  // namespace prism
