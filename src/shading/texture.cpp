@@ -41,7 +41,7 @@ const float* tableFor(ColorSpace space) {
 
 std::uint8_t quantize01(float v) {
     const float c = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
-    return std::uint8_t(std::lround(c * 255.0f));
+    return std::uint8_t(int(c * 255.0f + 0.5f));  // round half up (c >= 0)
 }
 
 /// A level as linear floats, 4 per texel (the working format of the mip filter).

@@ -9,6 +9,10 @@
 
 #include "prism/shading/texture.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace prism {
 
 namespace {
@@ -21,13 +25,65 @@ inline float tame(float u) {
     if (u > kLimit) u = kLimit;
     return u;
 }
-inline int ifloor(float u) { return int(std::floor(u)); }
+/// floor() of a tamed coordinate as an int, without the libm call (truncate, then step down
+/// for negative non-integers).
+inline int ifloor(float u) {
+    const int i = int(u);
+    return float(i) > u ? i - 1 : i;
+}
+
+/// wrap() of one integer texel coordinate (see wrapIndex in texture.h). Power-of-two sizes
+/// take a mask instead of the (slow) integer division.
+inline int wrapAxis(Wrap mode, int i, int size) {
+    switch (mode) {
+        case Wrap::Repeat: {
+            if ((size & (size - 1)) == 0) return i & (size - 1);
+            const int r = i % size;
+            return r < 0 ? r + size : r;
+        }
+        case Wrap::ClampToEdge: return std::clamp(i, 0, size - 1);
+        case Wrap::ClampToBorder: return (i >= 0 && i < size) ? i : -1;
+        case Wrap::MirroredRepeat: {
+            const int period = 2 * size;
+            int m = (period & (period - 1)) == 0 ? (i & (period - 1)) : i % period;
+            if (m < 0) m += period;
+            const int a = m - size;
+            const int mirrored = a >= 0 ? a : -(1 + a);
+            return (size - 1) - mirrored;
+        }
+    }
+    return 0;
+}
+
+/// The two texels of a linear filter along one axis: i0 = wrap(i), i1 = wrap(i + 1), with the
+/// second derived from the first where the mode allows (one division at most).
+inline void wrapPair(Wrap mode, int i, int size, int& i0, int& i1) {
+    if (mode == Wrap::Repeat) {
+        i0 = wrapAxis(mode, i, size);
+        i1 = i0 + 1 == size ? 0 : i0 + 1;
+    } else {
+        i0 = wrapAxis(mode, i, size);
+        i1 = wrapAxis(mode, i + 1, size);
+    }
+}
 
 inline bool isBorder(int i) { return i < 0; }
 
+/// Texel (i, j) decoded, or the border colour. Linear textures convert all four channels at
+/// once where SSE2 exists (the same value / 255 as Texture::decode's table, bit for bit).
 inline Vec4 fetch(const Texture& tex, const TextureLevel& level, const Sampler& s, int i, int j) {
     if (isBorder(i) || isBorder(j)) return s.borderColor;
-    return tex.decode(level.at(i, j));
+    const Rgba8 c = level.at(i, j);
+#if defined(__SSE2__)
+    if (tex.colorSpace() == ColorSpace::Linear) {
+        const __m128i zero = _mm_setzero_si128();
+        const __m128i wide = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(int(c)), zero), zero);
+        float f[4];
+        _mm_storeu_ps(f, _mm_div_ps(_mm_cvtepi32_ps(wide), _mm_set1_ps(255.0f)));
+        return {f[0], f[1], f[2], f[3]};
+    }
+#endif
+    return tex.decode(c);
 }
 
 inline Vec4 mix(const Vec4& a, const Vec4& b, float t) { return a + (b - a) * t; }
@@ -82,24 +138,7 @@ Vec4 sampleAtLod(const Texture& tex, const Sampler& s, Vec2 uv, float lambda) {
 
 }  // namespace
 
-int wrapIndex(Wrap mode, int i, int size) {
-    switch (mode) {
-        case Wrap::Repeat: {
-            const int r = i % size;
-            return r < 0 ? r + size : r;
-        }
-        case Wrap::ClampToEdge: return std::clamp(i, 0, size - 1);
-        case Wrap::ClampToBorder: return (i >= 0 && i < size) ? i : -1;
-        case Wrap::MirroredRepeat: {
-            int m = i % (2 * size);
-            if (m < 0) m += 2 * size;
-            const int a = m - size;
-            const int mirrored = a >= 0 ? a : -(1 + a);
-            return (size - 1) - mirrored;
-        }
-    }
-    return 0;
-}
+int wrapIndex(Wrap mode, int i, int size) { return wrapAxis(mode, i, size); }
 
 Vec4 sampleLevel(const Texture& tex, const Sampler& s, Vec2 uv, int k, bool linear) {
     if (tex.empty()) return {1, 1, 1, 1};
@@ -109,14 +148,15 @@ Vec4 sampleLevel(const Texture& tex, const Sampler& s, Vec2 uv, int k, bool line
     const float u = tame(uv.x * float(w)), v = tame(uv.y * float(h));
     if (!linear) {
         // GL_NEAREST: the texel containing (u, v): i = wrap(floor(u)), j = wrap(floor(v)).
-        return fetch(tex, level, s, wrapIndex(s.wrapS, ifloor(u), w), wrapIndex(s.wrapT, ifloor(v), h));
+        return fetch(tex, level, s, wrapAxis(s.wrapS, ifloor(u), w), wrapAxis(s.wrapT, ifloor(v), h));
     }
     // GL_LINEAR: i0 = wrap(floor(u - 1/2)), i1 = wrap(floor(u - 1/2) + 1), alpha = frac(u - 1/2).
     const float uc = u - 0.5f, vc = v - 0.5f;
     const int iu = ifloor(uc), iv = ifloor(vc);
-    const float alpha = uc - std::floor(uc), beta = vc - std::floor(vc);
-    const int i0 = wrapIndex(s.wrapS, iu, w), i1 = wrapIndex(s.wrapS, iu + 1, w);
-    const int j0 = wrapIndex(s.wrapT, iv, h), j1 = wrapIndex(s.wrapT, iv + 1, h);
+    const float alpha = uc - float(iu), beta = vc - float(iv);
+    int i0, i1, j0, j1;
+    wrapPair(s.wrapS, iu, w, i0, i1);
+    wrapPair(s.wrapT, iv, h, j0, j1);
     const Vec4 bottom = mix(fetch(tex, level, s, i0, j0), fetch(tex, level, s, i1, j0), alpha);
     const Vec4 top = mix(fetch(tex, level, s, i0, j1), fetch(tex, level, s, i1, j1), alpha);
     return mix(bottom, top, beta);
@@ -124,16 +164,17 @@ Vec4 sampleLevel(const Texture& tex, const Sampler& s, Vec2 uv, int k, bool line
 
 float lodFromDerivatives(const Texture& tex, Vec2 dx, Vec2 dy, LodMode mode) {
     const float w = float(tex.width()), h = float(tex.height());
-    float rho;
     if (mode == LodMode::Exact) {
-        // rho = max(sqrt((du/dx)^2 + (dv/dx)^2), sqrt((du/dy)^2 + (dv/dy)^2)).
-        const float lx = std::hypot(dx.x * w, dx.y * h), ly = std::hypot(dy.x * w, dy.y * h);
-        rho = std::max(lx, ly);
-    } else {
-        rho = std::max(std::max(std::abs(dx.x), std::abs(dy.x)) * w, std::max(std::abs(dx.y), std::abs(dy.y)) * h);
+        // rho = max(sqrt((du/dx)^2 + (dv/dx)^2), sqrt((du/dy)^2 + (dv/dy)^2)); log2 of rho^2,
+        // halved, saves the square roots.
+        const float ux = dx.x * w, vx = dx.y * h, uy = dy.x * w, vy = dy.y * h;
+        float rho2 = std::max(ux * ux + vx * vx, uy * uy + vy * vy);
+        if (!std::isfinite(rho2)) rho2 = 0.0f;  // as llvmpipe: a broken derivative magnifies
+        return 0.5f * std::log2(rho2);          // log2(0) = -inf: magnification
     }
-    if (!std::isfinite(rho)) rho = 0.0f;  // as llvmpipe: a broken derivative magnifies
-    return std::log2(rho);                // log2(0) = -inf: magnification
+    float rho = std::max(std::max(std::abs(dx.x), std::abs(dy.x)) * w, std::max(std::abs(dx.y), std::abs(dy.y)) * h);
+    if (!std::isfinite(rho)) rho = 0.0f;
+    return std::log2(rho);
 }
 
 Vec4 sampleLod(const Texture& tex, const Sampler& s, Vec2 uv, float lambdaBase) {
@@ -148,7 +189,8 @@ Vec4 sample(const Texture& tex, const Sampler& s, Vec2 uv, Vec2 dx, Vec2 dy) {
         // the longer one, each filtered at the level of Pmax / N. The probe count is limited so
         // that probes are at least one texel apart (N <= Pmax / max(Pmin, 1)).
         const float w = float(tex.width()), h = float(tex.height());
-        const float px = std::hypot(dx.x * w, dx.y * h), py = std::hypot(dy.x * w, dy.y * h);
+        const float px = std::sqrt(dx.x * dx.x * w * w + dx.y * dx.y * h * h);
+        const float py = std::sqrt(dy.x * dy.x * w * w + dy.y * dy.y * h * h);
         const float pmax = std::max(px, py), pmin = std::min(px, py);
         if (std::isfinite(pmax) && pmax > 1.0f) {
             const float ratio = pmax / std::max(pmin, 1.0f);
