@@ -72,6 +72,8 @@ struct RenderSettings {
     int samples = 1;   ///< multisampling (raster) or stratified samples per pixel (ray caster)
     int threads = 0;   ///< 0: all hardware threads
     bool wantDistance = false;
+    bool shadows = false;  ///< ray caster: a shadow ray towards each light
+    int bounces = 0;       ///< ray caster: Whitted reflection/refraction depth (0: none)
 };
 
 }  // namespace prism

@@ -1,0 +1,82 @@
+// prism/raycast/bvh.h -- a bounding volume hierarchy over triangles: binned-SAH build, flat
+// storage, front-to-back traversal with early exit, closest-hit and any-hit queries.
+//
+// The contract with the caster above it is only build / intersect / occluded; the node layout
+// (binary today) is private, so a wider BVH (4 or 8 children tested with SIMD) can replace it
+// without touching the caster.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "prism/math/ray.h"
+
+namespace prism {
+
+class ThreadPool;
+
+/// The closest (or any) triangle a ray hit: t, the barycentric weights of p1 (u) and p2 (v),
+/// and the triangle's index in the input of Bvh::build.
+struct BvhHit {
+    float t = 0, u = 0, v = 0;
+    std::uint32_t prim = ~0u;
+};
+
+struct BvhBuildOptions {
+    int bins = 32;        ///< SAH bins per axis
+    int maxLeafSize = 8;  ///< a node with more triangles than this is always split
+    float traversalCost = 1.0f, intersectionCost = 1.0f;  ///< the SAH's constants
+};
+
+struct BvhStats {
+    std::size_t nodes = 0, leaves = 0, triangles = 0;
+    int maxDepth = 0;
+    double sahCost = 0;  ///< expected cost per ray, in units of intersectionCost
+    std::size_t bytes = 0;
+};
+
+class Bvh {
+public:
+    Bvh() = default;
+    /// Builds over triangles given as 3 corners each (corners.size() = 3 n). Triangles with a
+    /// non-finite corner are left out (no ray can hit them). Uses `pool` for the large top-level
+    /// splits and for the subtrees; the result is the same for any thread count.
+    static Bvh build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOptions& options = {});
+
+    /// Closest hit with t in [ray.tMin, ray.tMax]; on a hit sets ray.tMax = hit.t and fills
+    /// `hit`. Watertight (Woop et al.): a ray through a shared edge or vertex of a closed mesh
+    /// always hits one of the triangles there. Invalid rays (validRay) never hit.
+    bool intersect(Ray& ray, BvhHit& hit) const;
+    /// Any hit with t in [ray.tMin, ray.tMax] (shadow rays): returns at the first one found.
+    bool occluded(const Ray& ray) const;
+
+    bool empty() const { return nodes_.empty(); }
+    std::size_t triangleCount() const { return tris_.size(); }
+    Aabb bounds() const;
+    BvhStats stats(const BvhBuildOptions& options = {}) const;
+
+    /// The node layout, exposed for tests and statistics only. Interior nodes have count == 0
+    /// and their two children at `index` and `index + 1`; leaves hold triangles
+    /// [index, index + count) of the leaf-ordered triangle array. Node 0 is the root; node 1 is
+    /// padding so every pair of children shares one 64-byte cache line.
+    struct alignas(32) Node {
+        Vec3 lo;
+        std::uint32_t index;
+        Vec3 hi;
+        std::uint32_t count;
+    };
+    /// A triangle in leaf order: its corners, for the intersection kernel.
+    struct Triangle {
+        Vec3 p0, p1, p2;
+    };
+    std::span<const Node> nodes() const { return nodes_; }
+
+private:
+    std::vector<Node> nodes_;
+    std::vector<Triangle> tris_;          ///< leaf order
+    std::vector<std::uint32_t> primIds_;  ///< leaf order -> input triangle index
+};
+
+}  // namespace prism

@@ -1,0 +1,63 @@
+// prism/raycast/raycaster.h -- the second renderer: one primary ray per pixel (or per sample),
+// the nearest hit, shaded with the same blinnPhong() as the rasterizer's Phong mode.
+//
+// Differences from the rasterizer, by design:
+// - Nothing is culled: RenderSettings::cull does not apply to rays (a ray sees whatever surface
+//   is nearest, front or back). For closed meshes seen from outside the pictures agree.
+// - Analytic spheres and planes are intersected exactly (the rasterizer tessellates them).
+// - RenderSettings::shade is ignored: shading is always per hit (= Phong), wireframe likewise.
+#pragma once
+
+#include "prism/image/framebuffer.h"
+#include "prism/raycast/accel.h"
+#include "prism/scene/scene.h"
+
+namespace prism {
+
+class ThreadPool;
+
+/// Primary rays from the rasterizer's camera. Window coordinates as the rasterizer's: x right,
+/// y up, pixel (i, j) covers [i, i+1) x [j, j+1), its centre is (i + 0.5, j + 0.5).
+class RayCamera {
+public:
+    RayCamera(const Camera& camera, int width, int height);
+    /// The ray through window point (x, y). Perspective: origin at the eye, direction
+    /// -w + x_c u + y_c v (camera-space z component -1, not normalized), so t is the view depth
+    /// and [tMin, tMax] = [near, far] is exactly the rasterizer's near/far clipping.
+    /// Orthographic: origin on the eye plane at the pixel, direction -w (unit), same t range.
+    Ray ray(float x, float y) const;
+    /// The window depth the rasterizer would store for world point p: (z_ndc + 1) / 2 with z_ndc
+    /// from the projection * view matrix.
+    float windowDepth(const Vec3& p) const;
+    /// The distance AOV for a hit at t on ray(...): |t d| (perspective: from the eye;
+    /// orthographic: from the pixel's point on the eye plane).
+    float distance(const Ray& ray, float t) const;
+    const Vec3& eye() const { return eye_; }
+
+private:
+    Vec3 eye_, u_, v_, w_;
+    float halfW_ = 1, halfH_ = 1;  ///< perspective: tan(fovy/2) * (aspect, 1); ortho: half extents
+    float near_ = 0, far_ = 0;
+    bool ortho_ = false;
+    int width_ = 1, height_ = 1;
+    Mat4 viewProjection_;
+};
+
+/// The sample positions inside a pixel for `samples` samples, as offsets in [0, 1)^2 from its
+/// lower-left corner. 1 sample: the centre. A perfect square n^2: one jittered sample per cell of
+/// an n x n grid. Otherwise n-rooks: sample k in column k and row perm(k) of an n x n grid
+/// (a per-pixel shuffle), jittered. Jitter comes from a hash of (x, y, k): deterministic.
+Vec2 samplePosition(int x, int y, int k, int samples);
+
+/// Renders the scene: colour (RGBA8, alpha 1), window depth (1 where nothing was hit) and, when
+/// settings.wantDistance, the distance AOV. Pixels are computed in 16x16 tiles spread over
+/// `pool`; the bytes do not depend on the thread count. With samples > 1 the colour is the mean
+/// of the samples' colours and depth/distance are those of the nearest sample.
+/// settings.shadows: a shadow ray towards every light that faces the point; settings.bounces:
+/// Whitted mirror reflection and refraction up to that depth, weighted by the material's
+/// reflectivity and transparency: c = (1 - kr - kt) local + kr reflected + kt refracted.
+Framebuffer renderRaycast(const Scene& scene, const RenderSettings& settings, ThreadPool& pool);
+/// The same with a prebuilt accelerator (for rendering one scene many times).
+Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool);
+
+}  // namespace prism

@@ -1,0 +1,246 @@
+// The ray caster: camera rays, nearest hit, blinnPhong shading, shadow rays, Whitted bounces.
+#include "prism/raycast/raycaster.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "prism/shading/illumination.h"
+#include "prism/util/parallel.h"
+
+namespace prism {
+
+namespace {
+
+constexpr int kTile = 16;             ///< tile edge in pixels: one parallelFor item per tile
+constexpr int kMaxSamples = 256;      ///< samples per pixel are clamped to [1, this]
+constexpr float kRelOffset = 1e-4f;   ///< secondary-ray offset, relative to the hit's magnitude
+constexpr float kScaleOffset = 1e-7f; ///< ... plus this fraction of the scene's size (points at 0)
+
+float maxAbs(const Vec3& v) { return std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z))); }
+
+/// A 32-bit integer hash (the "lowbias32" finalizer): good avalanche, cheap, deterministic.
+std::uint32_t hash32(std::uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352dU;
+    x ^= x >> 15;
+    x *= 0x846ca68bU;
+    x ^= x >> 16;
+    return x;
+}
+float hashFloat(std::uint32_t h) { return float(h >> 8) * 0x1p-24f; }  // in [0, 1)
+
+struct Tracer {
+    const SceneAccel& accel;
+    const Scene& scene;
+    const RenderSettings& settings;
+    Vec3 cameraEye;
+    float sceneScale;
+
+    /// Moves p off the surface along the geometric normal, to the side `towards` points to.
+    Vec3 offsetPoint(const Vec3& p, const Vec3& ng, const Vec3& towards) const {
+        const float eps = kRelOffset * maxAbs(p) + kScaleOffset * sceneScale;
+        return dot(ng, towards) >= 0.0f ? p + ng * eps : p - ng * eps;
+    }
+
+    Vec3 shade(const Ray& ray, const Hit& hit, const Vec3& viewer, int depth) const {
+        const SurfacePoint sp = accel.surface(ray, hit);
+        SurfaceColors colors = SurfaceColors::of(*sp.material);
+        if (sp.hasColor) colors.ambient = colors.diffuse = sp.color;  // GL_AMBIENT_AND_DIFFUSE
+        // Two-sided lighting: light the side the viewer sees (the geometric normal decides, as
+        // the rasterizer's facing does); one-sided: the front normal, as OpenGL does.
+        Vec3 n = sp.shadingNormal;
+        const bool backFacing = dot(sp.geometricNormal, ray.dir) > 0.0f;
+        if (scene.lightModel.twoSided && backFacing) n = -n;
+
+        std::array<bool, 64> shadowedStore{};
+        std::span<const bool> shadowed;
+        if (settings.shadows && !scene.lights.empty()) {
+            const std::size_t nl = std::min(scene.lights.size(), shadowedStore.size());
+            for (std::size_t i = 0; i < nl; ++i) {
+                const Light& L = scene.lights[i];
+                const Vec3 l = directionToLight(L, sp.point);
+                if (dot(n, l) <= 0.0f) continue;  // unlit side: no diffuse to block
+                Ray sr;
+                sr.origin = offsetPoint(sp.point, sp.geometricNormal, l);
+                if (L.positional()) {
+                    sr.dir = L.position.xyz() / L.position.w - sr.origin;
+                    sr.tMax = 1.0f - 1e-5f;  // stop just short of the light
+                } else {
+                    sr.dir = l;
+                }
+                shadowedStore[i] = accel.occluded(sr);
+            }
+            shadowed = std::span<const bool>(shadowedStore.data(), nl);
+        }
+        Vec3 local = blinnPhong(sp.point, n, viewer, colors, scene.lights, scene.lightModel, shadowed);
+
+        const Material& m = *sp.material;
+        if (depth >= settings.bounces || (m.reflectivity <= 0.0f && m.transparency <= 0.0f)) return local;
+        // Whitted: mirror reflection and refraction about the normal facing the incoming ray.
+        const Vec3 d = normalize(ray.dir);
+        const Vec3 nf = dot(sp.shadingNormal, d) < 0.0f ? sp.shadingNormal : -sp.shadingNormal;
+        const float kr = std::clamp(m.reflectivity, 0.0f, 1.0f);
+        const float kt = std::clamp(m.transparency, 0.0f, 1.0f - kr);
+        Vec3 c = local * (1.0f - kr - kt);
+        const Vec3 refl = normalize(reflect(d, nf));
+        if (kr > 0.0f) c += trace(spawn(sp, refl), depth + 1) * kr;
+        if (kt > 0.0f) {
+            // Entering when the ray meets the front side (geometric normal against it).
+            const float eta = backFacing ? m.ior : 1.0f / m.ior;
+            const float cosi = -dot(nf, d);
+            const float k = 1.0f - eta * eta * (1.0f - cosi * cosi);
+            const Vec3 dir = k < 0.0f ? refl : normalize(d * eta + nf * (eta * cosi - std::sqrt(k)));
+            c += trace(spawn(sp, dir), depth + 1) * kt;
+        }
+        return clamp01(c);
+    }
+
+    Ray spawn(const SurfacePoint& sp, const Vec3& dir) const {
+        Ray r;
+        r.origin = offsetPoint(sp.point, sp.geometricNormal, dir);
+        r.dir = dir;
+        return r;
+    }
+
+    /// A secondary ray: its colour, or the background.
+    Vec3 trace(Ray ray, int depth) const {
+        Hit hit;
+        const Vec3 origin = ray.origin;
+        if (!accel.intersect(ray, hit)) return scene.background;
+        return shade(ray, hit, origin, depth);
+    }
+};
+
+float sceneScaleOf(const SceneAccel& accel) {
+    const Scene& s = accel.scene();
+    float scale = maxAbs(s.camera.eye);
+    if (!accel.bvh().empty()) {
+        const Aabb b = accel.bvh().bounds();
+        scale = std::max(scale, std::max(maxAbs(b.lo), maxAbs(b.hi)));
+    }
+    for (const Sphere& sp : s.spheres) scale = std::max(scale, maxAbs(sp.center) + sp.radius);
+    for (const Plane& p : s.planes) scale = std::max(scale, maxAbs(p.point) + p.halfSize);
+    return std::isfinite(scale) ? scale : 0.0f;
+}
+
+}  // namespace
+
+// ---- the camera --------------------------------------------------------------------------------
+RayCamera::RayCamera(const Camera& camera, int width, int height)
+    : eye_(camera.eye), near_(camera.near), far_(camera.far), ortho_(camera.orthographic()),
+      width_(std::max(width, 1)), height_(std::max(height, 1)) {
+    const TLookAt<float> frame = lookAtFrame(camera.eye, camera.target, camera.up);
+    u_ = frame.u;
+    v_ = frame.v;
+    w_ = frame.w;
+    const float aspect = float(width_) / float(height_);
+    if (ortho_) {
+        halfH_ = camera.orthoHalfHeight;
+        halfW_ = camera.orthoHalfHeight * aspect;
+    } else {
+        halfH_ = std::tan(radians(camera.fovy) * 0.5f);
+        halfW_ = halfH_ * aspect;
+    }
+    viewProjection_ = camera.projection(aspect) * frame.view;
+}
+
+Ray RayCamera::ray(float x, float y) const {
+    // Window to NDC, then to the camera-space point on the z = -1 plane (or the eye plane).
+    const float nx = 2.0f * x / float(width_) - 1.0f;
+    const float ny = 2.0f * y / float(height_) - 1.0f;
+    Ray r;
+    if (ortho_) {
+        r.origin = eye_ + u_ * (nx * halfW_) + v_ * (ny * halfH_);
+        r.dir = -w_;
+    } else {
+        r.origin = eye_;
+        r.dir = u_ * (nx * halfW_) + v_ * (ny * halfH_) - w_;
+    }
+    r.tMin = near_;
+    r.tMax = far_;
+    return r;
+}
+
+float RayCamera::windowDepth(const Vec3& p) const {
+    const Vec4 clip = viewProjection_ * Vec4(p, 1.0f);
+    return std::clamp((clip.z / clip.w + 1.0f) * 0.5f, 0.0f, 1.0f);
+}
+
+float RayCamera::distance(const Ray& ray, float t) const { return t * length(ray.dir); }
+
+// ---- sampling ----------------------------------------------------------------------------------
+Vec2 samplePosition(int x, int y, int k, int samples) {
+    if (samples <= 1) return {0.5f, 0.5f};
+    const std::uint32_t seed = hash32(std::uint32_t(x) * 0x9e3779b9U ^ hash32(std::uint32_t(y) + 0x632be5abU));
+    const std::uint32_t h = hash32(seed ^ (std::uint32_t(k) * 0x85ebca6bU));
+    const float jx = hashFloat(h), jy = hashFloat(hash32(h ^ 0x27d4eb2fU));
+    const int n = int(std::lround(std::sqrt(double(samples))));
+    if (n * n == samples) return {(float(k % n) + jx) / float(n), (float(k / n) + jy) / float(n)};
+    // n-rooks: the row of sample k is perm(k), a per-pixel Fisher-Yates shuffle of 0..samples-1.
+    std::array<std::uint16_t, kMaxSamples> perm{};
+    for (int i = 0; i < samples; ++i) perm[std::size_t(i)] = std::uint16_t(i);
+    std::uint32_t state = seed;
+    for (int i = samples - 1; i > 0; --i) {
+        state = hash32(state + 0x9e3779b9U);
+        std::swap(perm[std::size_t(i)], perm[state % std::uint32_t(i + 1)]);
+    }
+    return {(float(k) + jx) / float(samples), (float(perm[std::size_t(k)]) + jy) / float(samples)};
+}
+
+// ---- the renderer ------------------------------------------------------------------------------
+Framebuffer renderRaycast(const Scene& scene, const RenderSettings& settings, ThreadPool& pool) {
+    const SceneAccel accel(scene, pool);
+    return renderRaycast(accel, settings, pool);
+}
+
+Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool) {
+    const Scene& scene = accel.scene();
+    const int width = std::max(settings.width, 1), height = std::max(settings.height, 1);
+    Framebuffer fb(width, height, toRgba8(scene.background));
+    if (settings.wantDistance) fb.enableDistance();
+    const RayCamera camera(scene.camera, width, height);
+    const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel)};
+    const int samples = std::clamp(settings.samples, 1, kMaxSamples);
+    const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+
+    pool.parallelFor(tilesX * tilesY, [&](int tile, int) {
+        const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
+        const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                Vec3 sum(0.0f);
+                float bestT = std::numeric_limits<float>::infinity();
+                float depth = 1.0f, dist = std::numeric_limits<float>::infinity();
+                for (int k = 0; k < samples; ++k) {
+                    const Vec2 s = samplePosition(x, y, k, samples);
+                    Ray ray = camera.ray(float(x) + s.x, float(y) + s.y);
+                    const Ray primary = ray;
+                    Hit hit;
+                    if (!accel.intersect(ray, hit)) {
+                        sum += scene.background;
+                        continue;
+                    }
+                    sum += tracer.shade(primary, hit, tracer.cameraEye, 0);
+                    if (hit.t < bestT) {
+                        bestT = hit.t;
+                        const SurfacePoint sp = accel.surface(primary, hit);
+                        depth = camera.windowDepth(sp.point);
+                        dist = camera.distance(primary, hit.t);
+                    }
+                }
+                const std::size_t i = fb.index(x, y);
+                fb.color[i] = toRgba8(samples == 1 ? sum : sum / float(samples));
+                if (bestT < std::numeric_limits<float>::infinity()) {
+                    fb.depth[i] = depth;
+                    if (settings.wantDistance) fb.distance[i] = dist;
+                }
+            }
+    });
+    return fb;
+}
+
+}  // namespace prism

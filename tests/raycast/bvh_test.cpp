@@ -1,0 +1,236 @@
+// The BVH against brute force, watertightness on closed meshes, determinism.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "prism/raycast/bvh.h"
+#include "prism/raycast/intersect.h"
+#include "prism/util/parallel.h"
+#include "support/raycast_models.h"
+
+using namespace prism;
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// The closest hit by testing every triangle with the same watertight kernel.
+bool bruteForce(std::span<const Vec3> c, Ray ray, BvhHit& hit) {
+    bool found = false;
+    for (std::size_t i = 0; i < c.size() / 3; ++i)
+        if (const auto h = intersectWatertight(ray, c[3 * i], c[3 * i + 1], c[3 * i + 2])) {
+            ray.tMax = h->t;
+            hit = {h->t, h->u, h->v, std::uint32_t(i)};
+            found = true;
+        }
+    return found;
+}
+
+std::vector<Vec3> randomSoup(std::mt19937& rng, int count, float spread, float size) {
+    std::uniform_real_distribution<float> u(-1, 1);
+    std::vector<Vec3> c;
+    for (int i = 0; i < count; ++i) {
+        const Vec3 centre(u(rng) * spread, u(rng) * spread, u(rng) * spread);
+        const float s = size * (0.05f + std::abs(u(rng)));
+        for (int k = 0; k < 3; ++k) c.push_back(centre + Vec3(u(rng), u(rng), u(rng)) * s);
+    }
+    return c;
+}
+
+Ray randomRay(std::mt19937& rng, float spread) {
+    std::uniform_real_distribution<float> u(-1, 1);
+    Ray r;
+    r.origin = Vec3(u(rng), u(rng), u(rng)) * (spread * 1.5f);
+    r.dir = Vec3(u(rng), u(rng), u(rng));
+    if (u(rng) > 0.5f) r.tMax = std::abs(u(rng)) * spread;  // some bounded rays
+    return r;
+}
+}  // namespace
+
+TEST(Bvh, EmptyAndInvalidInput) {
+    ThreadPool pool(1);
+    const Bvh empty = Bvh::build({}, pool);
+    Ray r;
+    r.dir = {0, 0, -1};
+    BvhHit h;
+    EXPECT_FALSE(empty.intersect(r, h));
+    EXPECT_FALSE(empty.occluded(r));
+    // A non-finite triangle is left out; the finite one is still hit.
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const std::vector<Vec3> c = {{nan, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, -1, -2}, {1, -1, -2}, {0, 1, -2}};
+    const Bvh bvh = Bvh::build(c, pool);
+    EXPECT_EQ(bvh.triangleCount(), 1u);
+    ASSERT_TRUE(bvh.intersect(r, h));
+    EXPECT_EQ(h.prim, 1u);
+    EXPECT_FLOAT_EQ(h.t, 2.0f);
+    Ray bad = r;
+    bad.dir = {0, 0, 0};
+    EXPECT_FALSE(bvh.intersect(bad, h));
+    EXPECT_FALSE(bvh.occluded(bad));
+}
+
+TEST(Bvh, MatchesBruteForceOnRandomScenes) {
+    ThreadPool pool(2);
+    std::mt19937 rng(1234);
+    int hits = 0, rays = 0;
+    for (int scene = 0; scene < 6; ++scene) {
+        const std::vector<Vec3> c = randomSoup(rng, 300 + scene * 700, 10.0f, scene % 2 ? 0.3f : 2.0f);
+        BvhBuildOptions opt;
+        opt.maxLeafSize = 1 + scene;
+        opt.bins = scene % 2 ? 8 : 32;
+        const Bvh bvh = Bvh::build(c, pool, opt);
+        EXPECT_EQ(bvh.triangleCount(), c.size() / 3);
+        for (int i = 0; i < 1500; ++i) {
+            const Ray r = randomRay(rng, 10.0f);
+            BvhHit a, b;
+            Ray ra = r;
+            const bool ha = bvh.intersect(ra, a);
+            const bool hb = bruteForce(c, r, b);
+            ASSERT_EQ(ha, hb) << "scene " << scene << " ray " << i;
+            EXPECT_EQ(bvh.occluded(r), hb);
+            ++rays;
+            if (!ha) continue;
+            ++hits;
+            EXPECT_EQ(a.t, b.t);  // same kernel, same bits
+            if (a.prim != b.prim) {
+                // Only a tie may pick another triangle.
+                Ray check = r;
+                check.tMin = check.tMax = a.t;
+                EXPECT_TRUE(intersectWatertight(check, c[3 * a.prim], c[3 * a.prim + 1], c[3 * a.prim + 2]));
+            } else {
+                EXPECT_EQ(a.u, b.u);
+                EXPECT_EQ(a.v, b.v);
+            }
+            EXPECT_EQ(ra.tMax, a.t);
+        }
+    }
+    EXPECT_GT(hits, rays / 20);
+}
+
+TEST(Bvh, IdenticalForAnyThreadCount) {
+    std::mt19937 rng(99);
+    // Large enough for the parallel top phase (more than one binning chunk).
+    const std::vector<Vec3> c = prism::test::corners(prism::test::closedSphere(300, 150, 0.1f));
+    ASSERT_GT(c.size() / 3, 80000u);
+    std::vector<std::vector<Bvh::Node>> trees;
+    for (int threads : {1, 2, 3, 4}) {
+        ThreadPool pool(threads);
+        const Bvh bvh = Bvh::build(c, pool);
+        trees.emplace_back(bvh.nodes().begin(), bvh.nodes().end());
+    }
+    for (std::size_t i = 1; i < trees.size(); ++i) {
+        ASSERT_EQ(trees[i].size(), trees[0].size());
+        EXPECT_EQ(std::memcmp(trees[i].data(), trees[0].data(), trees[0].size() * sizeof(Bvh::Node)), 0);
+    }
+}
+
+TEST(Bvh, StatsAreSane) {
+    ThreadPool pool(2);
+    const std::vector<Vec3> c = prism::test::corners(prism::test::closedSphere(64, 32));
+    const Bvh bvh = Bvh::build(c, pool);
+    const BvhStats s = bvh.stats();
+    EXPECT_EQ(s.triangles, c.size() / 3);
+    EXPECT_EQ(s.nodes, 2 * s.leaves - 1);
+    EXPECT_LT(s.maxDepth, 64);
+    EXPECT_GT(s.sahCost, 1.0);
+    EXPECT_LT(s.sahCost, 100.0);
+    // Every child pair starts at an even index (one cache line).
+    for (const Bvh::Node& n : bvh.nodes().subspan(2))
+        if (n.count == 0) {
+            EXPECT_EQ(n.index % 2, 0u);
+        }
+}
+
+namespace {
+/// Rays from random outside (or inside) points aimed exactly at points on the mesh's edges and
+/// at its vertices: a closed mesh must never let one through.
+void expectWatertight(const Mesh& mesh, float outsideRadius, int raysPerKind, unsigned seed) {
+    ThreadPool pool(2);
+    const std::vector<Vec3> c = prism::test::corners(mesh);
+    const Bvh bvh = Bvh::build(c, pool);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1, 1), t01(0, 1);
+    std::uniform_int_distribution<std::size_t> tri(0, mesh.triangleCount() - 1);
+    int misses = 0, total = 0;
+    for (int i = 0; i < raysPerKind * 3; ++i) {
+        const std::size_t t = tri(rng);
+        const int e = int(rng() % 3);
+        const Vec3 a = c[3 * t + std::size_t(e)], b = c[3 * t + std::size_t((e + 1) % 3)];
+        const Vec3 target = i % 2 ? a : lerp(a, b, t01(rng));  // a vertex or an edge point
+        // An interior point q: the segment from o through the target to q crosses the surface
+        // exactly at the target (the meshes are star-shaped around the origin), so the ray is
+        // never a silhouette graze that may legitimately miss.
+        const Vec3 q = Vec3(u(rng), u(rng), u(rng)) * 0.05f;
+        Ray r;
+        if (i < 2 * raysPerKind) {
+            r.origin = target + normalize(target - q) * (outsideRadius * (0.5f + t01(rng)));
+            r.dir = q - r.origin;
+            r.tMax = 1.0f;  // q is at t = 1
+        } else {
+            r.origin = q;  // from inside
+            r.dir = target - q;
+            r.tMax = 2.0f;  // the target is at t = 1
+        }
+        BvhHit h;
+        ++total;
+        if (!bvh.occluded(r)) ++misses;  // before intersect(), which shortens r
+        if (!bvh.intersect(r, h)) ++misses;
+    }
+    EXPECT_EQ(misses, 0) << "of " << total << " rays through edges and vertices";
+}
+}  // namespace
+
+TEST(Bvh, WatertightClosedCube) { expectWatertight(prism::test::closedCube(), 6.0f, 3000, 7); }
+TEST(Bvh, WatertightClosedSphere) { expectWatertight(prism::test::closedSphere(40, 20, 0.05f), 5.0f, 3000, 8); }
+TEST(Bvh, WatertightFineSphereAxisAlignedRays) {
+    // Axis-aligned rays through the vertices of a fine sphere: zero direction components
+    // exercise the box test's 1/0 handling.
+    ThreadPool pool(2);
+    const Mesh m = prism::test::closedSphere(64, 32);
+    const Bvh bvh = Bvh::build(prism::test::corners(m), pool);
+    int misses = 0;
+    for (const Vec3& p : m.positions)
+        for (int axis = 0; axis < 3; ++axis) {
+            if (std::abs(p[axis]) < 0.3f) continue;  // near the silhouette: a graze may miss
+            Ray r;
+            r.origin = p;
+            r.origin[axis] = p[axis] >= 0 ? 5.0f : -5.0f;
+            r.dir = Vec3(0.0f);
+            r.dir[axis] = p[axis] >= 0 ? -1.0f : 1.0f;
+            BvhHit h;
+            misses += !bvh.intersect(r, h);
+        }
+    EXPECT_EQ(misses, 0);
+}
+
+TEST(Bvh, OriginOnTheSurfaceWithOffsetDoesNotSelfIntersect) {
+    ThreadPool pool(1);
+    const Mesh m = prism::test::closedSphere(64, 32);
+    const std::vector<Vec3> c = prism::test::corners(m);
+    const Bvh bvh = Bvh::build(c, pool);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (float scale : {1e-6f, 1.0f, 1e6f}) {
+        std::vector<Vec3> sc = c;
+        for (Vec3& p : sc) p = p * scale;
+        const Bvh b = Bvh::build(sc, pool);
+        int selfHits = 0;
+        for (int i = 0; i < 2000; ++i) {
+            Ray r;
+            r.origin = Vec3(u(rng), u(rng), u(rng)) * (5 * scale);
+            r.dir = -r.origin;
+            BvhHit h;
+            if (!b.intersect(r, h)) continue;
+            const Vec3 p = r.at(h.t);
+            const Vec3 n = normalize(p);  // outwards on a sphere-like mesh
+            // Leave outwards from the hit point, offset relative to its magnitude.
+            Ray out;
+            out.origin = p + n * (1e-4f * std::max(std::abs(p.x), std::max(std::abs(p.y), std::abs(p.z))));
+            out.dir = normalize(n + Vec3(u(rng), u(rng), u(rng)) * 0.3f);
+            selfHits += b.occluded(out);
+        }
+        EXPECT_EQ(selfHits, 0) << "scale " << scale;
+    }
+    (void)bvh;
+}
