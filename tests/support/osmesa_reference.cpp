@@ -1,0 +1,531 @@
+// The OpenGL reference renderer: a prism Scene drawn through OSMesa with fixed-function GL.
+#include "support/osmesa_reference.h"
+
+#include "prism/util/error.h"
+
+#ifdef PRISM_HAVE_OSMESA
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+namespace prism::test {
+
+namespace {
+
+// ---- process-wide Mesa configuration ---------------------------------------------------------
+
+/// Mesa reads GALLIUM_DRIVER and LP_NUM_THREADS when it creates its screen, once per process,
+/// so they are set (if at all) before the first context.
+void configureMesa(const OsmesaOptions& options) {
+    static bool configured = false;
+    if (configured) return;
+    configured = true;
+    if (!options.driver.empty()) setenv("GALLIUM_DRIVER", options.driver.c_str(), 0);
+    if (options.threads > 0) setenv("LP_NUM_THREADS", std::to_string(options.threads).c_str(), 1);
+}
+
+OSMesaContext createContext(const OsmesaOptions& options) {
+    configureMesa(options);
+    // A compatibility profile (fixed function), RGBA, the deepest depth buffer Mesa gives (24).
+    const int attribs[] = {OSMESA_FORMAT,  OSMESA_RGBA,           OSMESA_DEPTH_BITS,           32,
+                           OSMESA_STENCIL_BITS, 0,                OSMESA_ACCUM_BITS,           0,
+                           OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 2,
+                           OSMESA_CONTEXT_MINOR_VERSION, 1,       0};
+    OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (!ctx) throw Error("OSMesa: cannot create a context (OSMesaCreateContextAttribs failed)");
+    return ctx;
+}
+
+void checkGl(const char* where) {
+    const GLenum e = glGetError();
+    if (e != GL_NO_ERROR) throw Error(std::string("OSMesa reference: GL error 0x") + [e] {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, "%04x", unsigned(e));
+        return std::string(buf);
+    }() + " after " + where);
+}
+
+std::array<GLfloat, 4> rgba(const Vec3& c, float a = 1.0f) { return {c.x, c.y, c.z, a}; }
+
+void setMaterial(const Material& m) {
+    if (m.shininess < 0 || m.shininess > 128)
+        throw Error("OSMesa reference: shininess " + std::to_string(m.shininess) + " outside GL's [0, 128]");
+    const GLenum face = GL_FRONT_AND_BACK;
+    glMaterialfv(face, GL_AMBIENT, rgba(m.ambient).data());
+    glMaterialfv(face, GL_DIFFUSE, rgba(m.diffuse).data());
+    glMaterialfv(face, GL_SPECULAR, rgba(m.specular).data());
+    glMaterialfv(face, GL_EMISSION, rgba(m.emission).data());
+    glMaterialf(face, GL_SHININESS, m.shininess);
+}
+
+/// Light i as glLightfv describes it; the current modelview must be the view matrix, so GL
+/// carries the world-space position and spot direction into eye space.
+void setLight(int i, const Light& L) {
+    const GLenum id = GLenum(GL_LIGHT0 + i);
+    glEnable(id);
+    const GLfloat position[4] = {L.position.x, L.position.y, L.position.z, L.position.w};
+    glLightfv(id, GL_POSITION, position);
+    glLightfv(id, GL_AMBIENT, rgba(L.ambient).data());
+    glLightfv(id, GL_DIFFUSE, rgba(L.diffuse).data());
+    glLightfv(id, GL_SPECULAR, rgba(L.specular).data());
+    glLightf(id, GL_CONSTANT_ATTENUATION, L.constantAttenuation);
+    glLightf(id, GL_LINEAR_ATTENUATION, L.linearAttenuation);
+    glLightf(id, GL_QUADRATIC_ATTENUATION, L.quadraticAttenuation);
+    const GLfloat dir[3] = {L.spotDirection.x, L.spotDirection.y, L.spotDirection.z};
+    glLightfv(id, GL_SPOT_DIRECTION, dir);
+    glLightf(id, GL_SPOT_CUTOFF, L.spotCutoff);
+    glLightf(id, GL_SPOT_EXPONENT, L.spotExponent);
+}
+
+/// A run of triangles drawn with one material: indices [first, first + count) of the mesh's
+/// index buffer. materialId < 0: the instance's scene material.
+struct DrawRange {
+    int materialId = -1;
+    GLsizei first = 0, count = 0;
+};
+
+/// One mesh in GL buffer objects.
+struct GpuMesh {
+    GLuint positions = 0, normals = 0, colors = 0, indices = 0;
+    std::vector<DrawRange> ranges;
+    std::size_t triangles = 0;
+};
+
+/// A mesh as arrays ready for upload: vertices shared as in the mesh, or unshared (three per
+/// triangle) carrying face normals; triangles grouped by material, in order within a group.
+struct HostMesh {
+    std::vector<Vec3> positions, normals, colors;
+    std::vector<GLuint> indices;
+    std::vector<DrawRange> ranges;
+};
+
+Vec3 faceNormal(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 n = cross(b - a, c - a);
+    const float len = length(n);
+    // A zero-area triangle covers no pixel; give it a harmless normal rather than NaN.
+    return len > 0.0f ? n / len : Vec3(0, 0, 1);
+}
+
+HostMesh buildHostMesh(const Mesh& mesh, bool unshare) {
+    const std::size_t nt = mesh.triangleCount();
+    const bool ownMaterials = !mesh.materials.empty();
+    auto materialOf = [&](std::size_t t) -> int {
+        if (!ownMaterials) return -1;
+        const int id = mesh.materialIds.empty() ? 0 : mesh.materialIds[t];
+        if (id < 0 || std::size_t(id) >= mesh.materials.size())
+            throw Error("OSMesa reference: triangle " + std::to_string(t) + " has material id " + std::to_string(id) +
+                        " but the mesh has " + std::to_string(mesh.materials.size()) + " materials");
+        return id;
+    };
+    // Group triangles by material (a stable order within each group).
+    std::vector<std::uint32_t> order(nt);
+    std::iota(order.begin(), order.end(), 0u);
+    std::vector<int> ids(nt);
+    for (std::size_t t = 0; t < nt; ++t) ids[t] = materialOf(t);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return ids[a] < ids[b]; });
+
+    HostMesh h;
+    const bool hasNormals = !mesh.normals.empty() && !unshare;
+    const bool hasColors = !mesh.colors.empty();
+    if (!unshare) {
+        h.positions = mesh.positions;
+        if (hasNormals) h.normals = mesh.normals;
+        if (hasColors) h.colors = mesh.colors;
+    } else {
+        h.positions.reserve(3 * nt);
+        h.normals.reserve(3 * nt);
+        if (hasColors) h.colors.reserve(3 * nt);
+    }
+    h.indices.reserve(3 * nt);
+    for (std::size_t k = 0; k < nt; ++k) {
+        const std::uint32_t t = order[k];
+        if (h.ranges.empty() || h.ranges.back().materialId != ids[t])
+            h.ranges.push_back({ids[t], GLsizei(h.indices.size()), 0});
+        h.ranges.back().count += 3;
+        const std::uint32_t* tri = &mesh.indices[3 * std::size_t(t)];
+        if (!unshare) {
+            h.indices.insert(h.indices.end(), tri, tri + 3);
+            continue;
+        }
+        const Vec3 n = faceNormal(mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]);
+        for (int j = 0; j < 3; ++j) {
+            h.indices.push_back(GLuint(h.positions.size()));
+            h.positions.push_back(mesh.positions[tri[j]]);
+            h.normals.push_back(n);
+            if (hasColors) h.colors.push_back(mesh.colors[tri[j]]);
+        }
+    }
+    return h;
+}
+
+GLuint uploadBuffer(GLenum target, const void* data, std::size_t bytes) {
+    if (bytes == 0) return 0;
+    GLuint b = 0;
+    glGenBuffers(1, &b);
+    glBindBuffer(target, b);
+    glBufferData(target, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
+    glBindBuffer(target, 0);
+    return b;
+}
+
+struct ContextInfo {
+    std::string renderer;
+    bool ok = false;
+};
+
+}  // namespace
+
+// ---- the renderer ----------------------------------------------------------------------------
+
+struct OsmesaRenderer::Impl {
+    OsmesaOptions options;
+    OSMesaContext ctx = nullptr;
+    std::vector<Rgba8> colorBuffer;  // OSMesa's colour buffer, bottom row first (OSMESA_Y_UP)
+    int width = 0, height = 0;
+    bool current = false;
+
+    // Multisampling: a framebuffer object drawn into and resolved into the OSMesa buffer.
+    GLuint msFbo = 0, msColor = 0, msDepth = 0;
+    int msSamples = 0;
+
+    // The prepared scene.
+    Scene scene;
+    RenderSettings settings;
+    std::vector<GpuMesh> gpuMeshes;
+    std::vector<std::pair<int, Mat4>> instances;  // gpu mesh, model matrix
+    std::vector<int> instanceMaterial;
+    std::vector<const Mesh*> instanceMesh;
+
+    void makeCurrent(int w, int h) {
+        if (current && w == width && h == height) {
+            if (OSMesaGetCurrentContext() == ctx) return;
+        }
+        if (w != width || h != height) colorBuffer.assign(std::size_t(w) * std::size_t(h), 0);
+        width = w;
+        height = h;
+        if (!OSMesaMakeCurrent(ctx, colorBuffer.data(), GL_UNSIGNED_BYTE, w, h))
+            throw Error("OSMesa: OSMesaMakeCurrent failed for " + std::to_string(w) + "x" + std::to_string(h));
+        OSMesaPixelStore(OSMESA_Y_UP, 1);
+        current = true;
+    }
+
+    void releaseScene() {
+        for (GpuMesh& m : gpuMeshes) {
+            const GLuint b[4] = {m.positions, m.normals, m.colors, m.indices};
+            for (GLuint x : b)
+                if (x) glDeleteBuffers(1, &x);
+        }
+        gpuMeshes.clear();
+        instances.clear();
+        instanceMaterial.clear();
+        instanceMesh.clear();
+        releaseMultisample();
+    }
+
+    void releaseMultisample() {
+        if (msFbo) glDeleteFramebuffers(1, &msFbo);
+        if (msColor) glDeleteRenderbuffers(1, &msColor);
+        if (msDepth) glDeleteRenderbuffers(1, &msDepth);
+        msFbo = msColor = msDepth = 0;
+        msSamples = 0;
+    }
+
+    void setupMultisample(int samples) {
+        GLint maxSamples = 0;
+        glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+        if (samples > maxSamples)
+            throw Error("OSMesa reference: " + std::to_string(samples) + " samples asked, GL_MAX_SAMPLES is " +
+                        std::to_string(maxSamples));
+        glGenFramebuffers(1, &msFbo);
+        glGenRenderbuffers(1, &msColor);
+        glGenRenderbuffers(1, &msDepth);
+        glBindRenderbuffer(GL_RENDERBUFFER, msColor);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+        glBindRenderbuffer(GL_RENDERBUFFER, msDepth);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
+        glBindRenderbuffer(GL_RENDERBUFFER, 0);
+        glBindFramebuffer(GL_FRAMEBUFFER, msFbo);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msColor);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msDepth);
+        const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        if (status != GL_FRAMEBUFFER_COMPLETE) throw Error("OSMesa reference: multisampled framebuffer incomplete");
+        msSamples = samples;
+        checkGl("creating the multisampled framebuffer");
+    }
+};
+
+OsmesaRenderer::OsmesaRenderer(const OsmesaOptions& options) : impl_(std::make_unique<Impl>()) {
+    impl_->options = options;
+    impl_->ctx = createContext(options);
+}
+
+OsmesaRenderer::~OsmesaRenderer() {
+    if (!impl_->ctx) return;
+    if (impl_->current) {
+        // GL objects belong to the context; make it current to free them, then let it go.
+        if (OSMesaMakeCurrent(impl_->ctx, impl_->colorBuffer.data(), GL_UNSIGNED_BYTE, impl_->width, impl_->height))
+            impl_->releaseScene();
+    }
+    OSMesaDestroyContext(impl_->ctx);
+}
+
+std::size_t OsmesaRenderer::triangleCount() const {
+    std::size_t n = 0;
+    for (const auto& inst : impl_->instances) n += impl_->gpuMeshes[std::size_t(inst.first)].triangles;
+    return n;
+}
+
+void OsmesaRenderer::prepare(const Scene& scene, const RenderSettings& settings) {
+    Impl& m = *impl_;
+    if (settings.width <= 0 || settings.height <= 0) throw Error("OSMesa reference: empty image size");
+    if (settings.shade == ShadeMode::Phong)
+        throw Error("OSMesa reference: Phong shading has no fixed-function GL twin");
+    m.makeCurrent(settings.width, settings.height);
+    m.releaseScene();
+
+    GLint maxLights = 0;
+    glGetIntegerv(GL_MAX_LIGHTS, &maxLights);
+    if (scene.lights.size() > std::size_t(maxLights))
+        throw Error("OSMesa reference: " + std::to_string(scene.lights.size()) + " lights, GL has " +
+                    std::to_string(maxLights));
+    m.scene.camera = scene.camera;
+    m.scene.lights = scene.lights;
+    m.scene.lightModel = scene.lightModel;
+    m.scene.materials = scene.materials;
+    m.scene.background = scene.background;
+    m.settings = settings;
+
+    // Upload each distinct mesh once; instances share its buffers.
+    const bool unshareAll = settings.shade == ShadeMode::Flat && m.options.flatFaceNormals;
+    std::map<std::pair<const Mesh*, bool>, int> uploaded;
+    for (const MeshInstance& inst : scene.meshes) {
+        if (!inst.mesh || inst.mesh->triangleCount() == 0) continue;
+        const Mesh& mesh = *inst.mesh;
+        if (mesh.materials.empty() && (inst.material < 0 || std::size_t(inst.material) >= scene.materials.size()))
+            throw Error("OSMesa reference: instance material " + std::to_string(inst.material) + " out of range");
+        const bool unshare = unshareAll || mesh.normals.empty();
+        const auto key = std::make_pair(inst.mesh.get(), unshare);
+        auto it = uploaded.find(key);
+        if (it == uploaded.end()) {
+            const HostMesh h = buildHostMesh(mesh, unshare);
+            GpuMesh g;
+            g.positions = uploadBuffer(GL_ARRAY_BUFFER, h.positions.data(), h.positions.size() * sizeof(Vec3));
+            g.normals = uploadBuffer(GL_ARRAY_BUFFER, h.normals.data(), h.normals.size() * sizeof(Vec3));
+            g.colors = uploadBuffer(GL_ARRAY_BUFFER, h.colors.data(), h.colors.size() * sizeof(Vec3));
+            g.indices = uploadBuffer(GL_ELEMENT_ARRAY_BUFFER, h.indices.data(), h.indices.size() * sizeof(GLuint));
+            g.ranges = h.ranges;
+            g.triangles = mesh.triangleCount();
+            m.gpuMeshes.push_back(std::move(g));
+            it = uploaded.emplace(key, int(m.gpuMeshes.size()) - 1).first;
+        }
+        m.instances.emplace_back(it->second, inst.model);
+        m.instanceMaterial.push_back(inst.material);
+        m.instanceMesh.push_back(inst.mesh.get());
+    }
+    // Keep the meshes' own materials alive with the scene copy (the instances hold the meshes).
+    m.scene.meshes = scene.meshes;
+
+    if (settings.samples > 1) m.setupMultisample(settings.samples);
+    checkGl("uploading the scene");
+}
+
+void OsmesaRenderer::draw() {
+    Impl& m = *impl_;
+    m.makeCurrent(m.width, m.height);
+    const Scene& scene = m.scene;
+    const RenderSettings& s = m.settings;
+
+    glBindFramebuffer(GL_FRAMEBUFFER, m.msFbo);  // 0: OSMesa's own buffer
+    if (m.msFbo) glEnable(GL_MULTISAMPLE);
+    glViewport(0, 0, m.width, m.height);
+    glDepthRange(0.0, 1.0);
+    glClearColor(scene.background.x, scene.background.y, scene.background.z, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+    // Fixed state: depth test, no dithering or blending, lighting with a local viewer.
+    glDisable(GL_DITHER);
+    glDisable(GL_BLEND);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glEnable(GL_LIGHTING);
+    glEnable(GL_NORMALIZE);
+    glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_TRUE);
+    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, rgba(scene.lightModel.ambient).data());
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, scene.lightModel.twoSided ? GL_TRUE : GL_FALSE);
+    glLightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, GL_SINGLE_COLOR);
+    glShadeModel(s.shade == ShadeMode::Flat ? GL_FLAT : GL_SMOOTH);
+    glFrontFace(GL_CCW);
+    if (s.cull == CullMode::None) {
+        glDisable(GL_CULL_FACE);
+    } else {
+        glEnable(GL_CULL_FACE);
+        glCullFace(s.cull == CullMode::Back ? GL_BACK : GL_FRONT);
+    }
+    glPolygonMode(GL_FRONT_AND_BACK, s.wireframe ? GL_LINE : GL_FILL);
+
+    // Camera: projection, then the view matrix while the lights are specified.
+    const float aspect = float(m.width) / float(m.height);
+    const Mat4 projection = scene.camera.projection(aspect);
+    const Mat4 view = scene.camera.view();
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixf(projection.data());
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixf(view.data());
+    GLint maxLights = 0;
+    glGetIntegerv(GL_MAX_LIGHTS, &maxLights);
+    for (int i = 0; i < maxLights; ++i) {
+        if (std::size_t(i) < scene.lights.size())
+            setLight(i, scene.lights[std::size_t(i)]);
+        else
+            glDisable(GLenum(GL_LIGHT0 + i));
+    }
+
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    for (std::size_t k = 0; k < m.instances.size(); ++k) {
+        const GpuMesh& g = m.gpuMeshes[std::size_t(m.instances[k].first)];
+        const Mat4 modelView = view * m.instances[k].second;
+        glLoadMatrixf(modelView.data());
+
+        glBindBuffer(GL_ARRAY_BUFFER, g.positions);
+        glVertexPointer(3, GL_FLOAT, 0, nullptr);
+        if (g.normals) {
+            glEnableClientState(GL_NORMAL_ARRAY);
+            glBindBuffer(GL_ARRAY_BUFFER, g.normals);
+            glNormalPointer(GL_FLOAT, 0, nullptr);
+        } else {
+            glDisableClientState(GL_NORMAL_ARRAY);
+            glNormal3f(0, 0, 1);
+        }
+        if (g.colors) {
+            glEnableClientState(GL_COLOR_ARRAY);
+            glBindBuffer(GL_ARRAY_BUFFER, g.colors);
+            glColorPointer(3, GL_FLOAT, 0, nullptr);
+        } else {
+            glDisableClientState(GL_COLOR_ARRAY);
+        }
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.indices);
+
+        const Mesh& mesh = *m.instanceMesh[k];
+        for (const DrawRange& r : g.ranges) {
+            // Colour material off while the material is set, so glMaterial is not overridden.
+            glDisable(GL_COLOR_MATERIAL);
+            setMaterial(r.materialId < 0 ? scene.materials[std::size_t(m.instanceMaterial[k])]
+                                         : mesh.materials[std::size_t(r.materialId)]);
+            if (g.colors) glEnable(GL_COLOR_MATERIAL);
+            glDrawElements(GL_TRIANGLES, r.count, GL_UNSIGNED_INT,
+                           reinterpret_cast<const void*>(std::uintptr_t(r.first) * sizeof(GLuint)));
+        }
+    }
+    glDisable(GL_COLOR_MATERIAL);
+    glDisableClientState(GL_COLOR_ARRAY);
+    glDisableClientState(GL_NORMAL_ARRAY);
+    glDisableClientState(GL_VERTEX_ARRAY);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+
+    if (m.msFbo) {
+        // Resolve the samples into OSMesa's buffer (depth: one sample per pixel, GL's choice).
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msFbo);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        glBlitFramebuffer(0, 0, m.width, m.height, 0, 0, m.width, m.height, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
+                          GL_NEAREST);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
+    glFinish();
+    checkGl("drawing the scene");
+}
+
+Framebuffer OsmesaRenderer::readBack() const {
+    const Impl& m = *impl_;
+    Framebuffer fb;
+    fb.width = m.width;
+    fb.height = m.height;
+    fb.color = m.colorBuffer;  // RGBA bytes, bottom row first: prism's Rgba8 layout
+    fb.depth.assign(m.colorBuffer.size(), 1.0f);
+    if (m.options.readDepth) {
+        glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        glReadPixels(0, 0, m.width, m.height, GL_DEPTH_COMPONENT, GL_FLOAT, fb.depth.data());
+        checkGl("reading the depth buffer");
+    }
+    return fb;
+}
+
+Framebuffer OsmesaRenderer::render(const Scene& scene, const RenderSettings& settings) {
+    prepare(scene, settings);
+    draw();
+    return readBack();
+}
+
+Framebuffer renderOsmesa(const Scene& scene, const RenderSettings& settings, const OsmesaOptions& options) {
+    OsmesaRenderer r(options);
+    return r.render(scene, settings);
+}
+
+namespace {
+const ContextInfo& contextInfo() {
+    static const ContextInfo info = [] {
+        ContextInfo i;
+        try {
+            OSMesaContext ctx = createContext(OsmesaOptions{});
+            std::vector<Rgba8> buf(16);
+            if (OSMesaMakeCurrent(ctx, buf.data(), GL_UNSIGNED_BYTE, 4, 4)) {
+                const auto str = [](GLenum e) {
+                    const GLubyte* s = glGetString(e);
+                    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+                };
+                i.renderer = str(GL_RENDERER) + "; " + str(GL_VERSION);
+                i.ok = true;
+            }
+            OSMesaDestroyContext(ctx);
+        } catch (const Error&) {
+            i.ok = false;
+        }
+        return i;
+    }();
+    return info;
+}
+}  // namespace
+
+bool osmesaAvailable() { return contextInfo().ok; }
+std::string osmesaRendererString() { return contextInfo().ok ? contextInfo().renderer : "unavailable"; }
+
+}  // namespace prism::test
+
+#else  // !PRISM_HAVE_OSMESA: the tests skip themselves.
+
+namespace prism::test {
+
+struct OsmesaRenderer::Impl {};
+OsmesaRenderer::OsmesaRenderer(const OsmesaOptions&) { throw Error("prism was built without OSMesa"); }
+OsmesaRenderer::~OsmesaRenderer() = default;
+void OsmesaRenderer::prepare(const Scene&, const RenderSettings&) {}
+void OsmesaRenderer::draw() {}
+Framebuffer OsmesaRenderer::readBack() const { return {}; }
+Framebuffer OsmesaRenderer::render(const Scene&, const RenderSettings&) { return {}; }
+std::size_t OsmesaRenderer::triangleCount() const { return 0; }
+Framebuffer renderOsmesa(const Scene&, const RenderSettings&, const OsmesaOptions&) {
+    throw Error("prism was built without OSMesa");
+}
+bool osmesaAvailable() { return false; }
+std::string osmesaRendererString() { return "unavailable"; }
+
+}  // namespace prism::test
+
+#endif
