@@ -257,3 +257,24 @@ TEST(OsmesaSelf, RendererIsReusableAcrossScenesAndSizes) {
     EXPECT_EQ(a.depth, c.depth);
     EXPECT_EQ(r.triangleCount(), 16u * 8u * 2u - 32u);
 }
+
+// Mesa 22.3 evaluates shininess 0 under an attenuated light as (n.l)^(n.l), not the spec's 1;
+// the reference's workaround (a tiny positive shininess) restores the spec's value.
+TEST(OsmesaSelf, ShininessZeroWorkaroundRestoresTheSpec) {
+    REQUIRE_OSMESA();
+    Material m;
+    m.ambient = m.diffuse = {0, 0, 0};
+    m.specular = {1, 1, 1};
+    m.shininess = 0;
+    Scene s = fullScreenQuad(m, {1, 1, 1});
+    s.lightModel.ambient = {0, 0, 0};
+    // Grazing light, n.l = 0.1, with a negligible but non-default attenuation.
+    s.lights = {pointLight(Vec3(0, 0, 0) + Vec3(std::sqrt(1 - 0.01f), 0, 0.1f) * 1000.0f, {1, 1, 1}, 1, 1e-9f)};
+    OsmesaOptions raw;
+    raw.shininessZeroWorkaround = false;
+    const Framebuffer mesa = renderOsmesa(s, settings(8, 8), raw);
+    const Framebuffer spec = renderOsmesa(s, settings(8, 8));
+    const Vec3 want = blinnPhong({0, 0, 0}, {0, 0, 1}, s.camera.eye, SurfaceColors::of(m), s.lights, s.lightModel);
+    EXPECT_LE(maxChannelDistance(spec.pixel(4, 4), toRgba8(want)), 1);
+    EXPECT_NEAR(channel(mesa.pixel(4, 4), 0), 255.0 * std::pow(0.1, 0.1), 3.0) << "Mesa's (n.l)^(n.l) is gone?";
+}

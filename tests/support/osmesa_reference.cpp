@@ -60,15 +60,24 @@ void checkGl(const char* where) {
 
 std::array<GLfloat, 4> rgba(const Vec3& c, float a = 1.0f) { return {c.x, c.y, c.z, a}; }
 
-void setMaterial(const Material& m) {
+/// The smallest shininess Mesa's fixed-function program treats as non-zero: pow(n.h, 1e-30) is 1
+/// to float precision for every n.h > 0, as the spec's (n.h)^0 = 1.
+constexpr float kTinyShininess = 1e-30f;
+
+void setMaterial(const Material& m, bool shininessZeroWorkaround) {
     if (m.shininess < 0 || m.shininess > 128)
         throw Error("OSMesa reference: shininess " + std::to_string(m.shininess) + " outside GL's [0, 128]");
     const GLenum face = GL_FRONT_AND_BACK;
+    // Mesa 22.3's ffvertex_prog.c, for shininess exactly 0 and a light with distance or spot
+    // attenuation, fills every component of its "dots" register with n.l and then runs LIT, so
+    // the specular factor becomes (n.l)^(n.l) instead of (n.h)^0 = 1. A tiny positive shininess
+    // takes Mesa's general path, which follows the spec.
+    const float shininess = shininessZeroWorkaround && m.shininess == 0.0f ? kTinyShininess : m.shininess;
     glMaterialfv(face, GL_AMBIENT, rgba(m.ambient).data());
     glMaterialfv(face, GL_DIFFUSE, rgba(m.diffuse).data());
     glMaterialfv(face, GL_SPECULAR, rgba(m.specular).data());
     glMaterialfv(face, GL_EMISSION, rgba(m.emission).data());
-    glMaterialf(face, GL_SHININESS, m.shininess);
+    glMaterialf(face, GL_SHININESS, shininess);
 }
 
 /// Light i as glLightfv describes it; the current modelview must be the view matrix, so GL
@@ -427,7 +436,8 @@ void OsmesaRenderer::draw() {
             // Colour material off while the material is set, so glMaterial is not overridden.
             glDisable(GL_COLOR_MATERIAL);
             setMaterial(r.materialId < 0 ? scene.materials[std::size_t(m.instanceMaterial[k])]
-                                         : mesh.materials[std::size_t(r.materialId)]);
+                                         : mesh.materials[std::size_t(r.materialId)],
+                        m.options.shininessZeroWorkaround);
             if (g.colors) glEnable(GL_COLOR_MATERIAL);
             glDrawElements(GL_TRIANGLES, r.count, GL_UNSIGNED_INT,
                            reinterpret_cast<const void*>(std::uintptr_t(r.first) * sizeof(GLuint)));

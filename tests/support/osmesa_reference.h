@@ -48,6 +48,10 @@ struct OsmesaOptions {
     bool flatFaceNormals = true;
     /// Read the depth buffer back (the benchmark may skip it).
     bool readDepth = true;
+    /// Mesa 22.3 computes the specular factor of shininess 0 under an attenuated or spot light
+    /// as (n.l)^(n.l) instead of the spec's 1 (see setMaterial in the .cpp). When true (the
+    /// default) shininess 0 is sent as 1e-30, which Mesa evaluates by the spec.
+    bool shininessZeroWorkaround = true;
 };
 
 /// True when the tests were built with OSMesa (PRISM_HAVE_OSMESA) and a context can be created.
