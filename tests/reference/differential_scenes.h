@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,12 @@ struct DifferentialScene {
     /// Pixels covered in both allowed a larger depth difference: at occlusion boundaries a
     /// one-ulp difference in edge evaluation may pick the surface behind. A fraction of coveredBoth.
     double depthOutlierFraction = 5e-4;
+    /// Pixels covered in exactly one of the two, a fraction of all pixels.
+    double coverageMismatchFraction = 1e-3;
 };
+
+/// gtest prints a parameter by its name.
+inline void PrintTo(const DifferentialScene& d, std::ostream* os) { *os << d.name; }
 
 /// Mesh scaled uniformly and centred so that its bounding box's largest extent is 2 (--fit).
 inline Mat4 fitMatrix(const Mesh& m) {
@@ -135,12 +141,17 @@ inline std::vector<DifferentialScene> differentialScenes() {
         Scene s = sceneWith(makeSphere(1.2f, 24, 12));
         s.materials = {shinyMaterial({0.8f, 0.4f, 0.6f}, 20)};
         s.lights = {directionalLight({-1, 1, 1}, {0.8f, 0.8f, 0.8f})};
-        DifferentialScene d{"flat_sphere_directional", s, differentialSettings(ShadeMode::Flat)};
-        out.push_back(d);
+        out.push_back({"flat_sphere_directional", s, differentialSettings(ShadeMode::Flat)});
+        // No specular term and a directional light: the colour depends on the face normal
+        // alone, so GL's provoking vertex and prism's centroid give the same colour.
+        Scene diffuseOnly = s;
+        diffuseOnly.materials[0].specular = {0, 0, 0};
+        out.push_back({"flat_sphere_diffuse", diffuseOnly, differentialSettings(ShadeMode::Flat)});
         // A point light and a local viewer: GL lights at the provoking (last) vertex, prism at
         // its own choice of point; both use the face normal, so the colours differ slightly.
         s.lights = {pointLight({1.5f, 1.5f, 2.5f}, warm)};
-        out.push_back({"flat_sphere_point", s, differentialSettings(ShadeMode::Flat), 30});
+        out.push_back({.name = "flat_sphere_point", .scene = s, .settings = differentialSettings(ShadeMode::Flat),
+                       .minPsnr = 30});
     }
     {  // Culling: the cube from outside with front faces culled shows its inside.
         Scene s = sceneWith(makeCube(1), rotateY(35.0f) * rotateX(20.0f));
@@ -148,6 +159,26 @@ inline std::vector<DifferentialScene> differentialScenes() {
         s.lights = {pointLight({1, 2, 4}, warm)};
         out.push_back({"cull_front", s, differentialSettings(ShadeMode::Gouraud, CullMode::Front)});
         out.push_back({"cull_back", s, differentialSettings(ShadeMode::Gouraud, CullMode::Back)});
+    }
+    {  // Multisampling, 4 samples per pixel, on the lit sphere's silhouette against a bright floor.
+        Scene s = out.front().scene;
+        s.background = {0.9f, 0.9f, 0.9f};
+        RenderSettings rs = differentialSettings();
+        rs.samples = 4;
+        // The depth of a resolved multisampled buffer is not defined by GL (Mesa's blit keeps
+        // one sample of its choosing): colour and coverage only.
+        out.push_back({.name = "msaa4_sphere", .scene = s, .settings = rs, .depthOutlierFraction = 1});
+    }
+    {  // Wireframe: GL's diamond-exit lines against prism's Bresenham lines.
+        Scene s = sceneWith(makeSphere(1.2f, 16, 8));
+        s.materials = {shinyMaterial({0.9f, 0.9f, 0.3f}, 20)};
+        s.lights = {directionalLight({-1, 1, 1}, {0.8f, 0.8f, 0.8f})};
+        RenderSettings rs = differentialSettings();
+        rs.wireframe = true;
+        // Informational bounds: GL's diamond-exit rule and Bresenham's midpoint choice disagree
+        // on ties (lines through pixel centres) and at the ends of segments.
+        out.push_back({.name = "wireframe_sphere", .scene = s, .settings = rs, .minPsnr = 20, .maxDepthDiff = 1e-2,
+                       .depthOutlierFraction = 0.01, .coverageMismatchFraction = 0.05});
     }
     return out;
 }
