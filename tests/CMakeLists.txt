@@ -11,6 +11,7 @@ file(GLOB PRISM_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/suppo
 add_library(prism_test_support STATIC ${PRISM_TEST_SUPPORT})
 target_include_directories(prism_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(prism_test_support PUBLIC prism_lib GTest::gtest)
+target_compile_options(prism_test_support PRIVATE ${PRISM_WARNINGS})
 if(OSMESA_FOUND)
   target_link_libraries(prism_test_support PUBLIC PkgConfig::OSMESA)
   target_compile_definitions(prism_test_support PUBLIC PRISM_HAVE_OSMESA=1)

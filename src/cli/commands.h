@@ -26,6 +26,9 @@ const std::vector<Command>& commands();
 int runRender(const std::vector<std::string>& args);
 int runExplain(const std::vector<std::string>& args);
 int runDiff(const std::vector<std::string>& args);
+/// `prism explain ray ...` and `prism explain curve ...` (args after the sub-command word).
+int runExplainRay(const std::vector<std::string>& args);
+int runExplainCurve(const std::vector<std::string>& args);
 
 /// Walks `--flag value` / `--flag=value` arguments in order (order matters: --light-color
 /// applies to the --light before it).

@@ -14,6 +14,8 @@ namespace prism::cli {
 namespace {
 
 const char* kExplainHelp = R"HELP(usage: prism explain [point] --point X,Y,Z [options]
+       prism explain ray --origin X,Y,Z --dir X,Y,Z (--sphere ... | --plane ... | --triangle ...)
+       prism explain curve (--bezier "x,y;..." | --bspline "x,y;..." --degree P --knots ...) --u U
 
 Shows, with numbers, how a point in object space reaches a pixel: every matrix (M, V = R * T,
 P, viewport) and the point at every stage (object, world, camera, clip, NDC, window), and
@@ -175,6 +177,8 @@ int explainPoint(const std::vector<std::string>& args) {
 
 int runExplain(const std::vector<std::string>& args) {
     if (!args.empty() && args[0] == "point") return explainPoint({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "ray") return runExplainRay({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "curve") return runExplainCurve({args.begin() + 1, args.end()});
     if (args.empty()) {
         std::fputs(kExplainHelp, stderr);
         return 2;

@@ -38,12 +38,6 @@ const char* kHelp =
     "  prism explain curve --bezier \"0,0;1,2;3,3;4,0\" --u 0.3\n"
     "  prism explain curve --bspline \"0,0;1,2;3,3;4,0;5,2\" --degree 3 --knots \"0,0,0,0,1,2,2,2,2\" --u 0.5\n";
 
-/// A finite double (parseFloat's rules, in double precision so 0.3 stays 0.3 in the JSON).
-double parseDouble(const std::string& text, const std::string& what) {
-    parseFloat(text, what);  // the same validation and error message as every other flag
-    return std::strtod(text.c_str(), nullptr);
-}
-
 /// "a,b,c": any number of comma-separated finite numbers.
 std::vector<double> parseList(const std::string& text, const std::string& what) {
     std::vector<double> out;

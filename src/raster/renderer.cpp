@@ -8,6 +8,7 @@
 #include <string>
 
 #include "prism/raster/pipeline.h"
+#include "prism/scene/tessellate.h"
 #include "prism/util/error.h"
 #include "tile.h"
 
@@ -59,11 +60,14 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     const TileGrid grid = TileGrid::of(W, H);
 
     // Stage 1 per draw: resolve state, transform and light the vertices.
+    // Analytic spheres and planes are tessellated here; the ray caster keeps them exact.
+    const std::vector<MeshInstance> analytic = tessellateAnalytic(scene);
     std::vector<DrawContext> draws;
-    draws.reserve(scene.meshes.size() + 1);
-    for (const MeshInstance& inst : scene.meshes)
-        if (inst.mesh && inst.mesh->triangleCount() > 0)
-            draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance));
+    draws.reserve(scene.meshes.size() + analytic.size());
+    for (const auto* list : {&scene.meshes, &analytic})
+        for (const MeshInstance& inst : *list)
+            if (inst.mesh && inst.mesh->triangleCount() > 0)
+                draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance));
     std::vector<VertexBuffer> vertices(draws.size());
     for (std::size_t d = 0; d < draws.size(); ++d) vertices[d] = runVertexStage(draws[d], pool);
 

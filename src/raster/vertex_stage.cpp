@@ -62,7 +62,7 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     d.uniformMaterial = std::all_of(d.triangleMaterial.begin(), d.triangleMaterial.end(),
                                     [&](const Material* m) { return m == d.triangleMaterial.front(); });
 
-    d.shade = settings.shade;
+    d.shade = instance.shade.value_or(settings.shade);
     d.cull = settings.cull;
     d.wireframe = settings.wireframe;
     d.twoSided = scene.lightModel.twoSided;

@@ -333,12 +333,16 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
     const std::string type = n["type"].string();
     const Mat4d model = parent * (n.has("transform") ? transformOf(n["transform"]) : Mat4d());
     const int material = n.has("material") ? materialRef(n["material"], L) : 0;
+    std::optional<ShadeMode> shade;
+    if (n.has("shade"))
+        shade = n["shade"].choice<ShadeMode>({{"flat", ShadeMode::Flat}, {"gouraud", ShadeMode::Gouraud}, {"phong", ShadeMode::Phong}});
     Scene& scene = L.out.scene;
     auto place = [&](Mesh mesh) {
         MeshInstance inst;
         inst.mesh = std::make_shared<Mesh>(std::move(mesh));
         inst.model = Mat4(model);
         inst.material = material;
+        inst.shade = shade;
         scene.meshes.push_back(inst);
     };
     auto intAt = [&](const char* key, int def, int lo, int hi) { return n.has(key) ? n[key].integer(lo, hi) : def; };
@@ -373,7 +377,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         if (root.has("objects")) readObjects(root["objects"], model, L, path);
         L.fileStack.pop_back();
     } else if (type == "mesh") {
-        n.allowKeys({"type", "name", "transform", "material", "file", "normals"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "file", "normals"});
         if (!n.has("file")) n.fail("a mesh needs \"file\" (.obj, .ply, .stl, .gltf, .glb)");
         const std::string path = resolvePath(file, n["file"].string());
         ImportOptions opt;
@@ -394,9 +398,10 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         inst.mesh = mesh;
         inst.model = Mat4(model);
         inst.material = material;
+        inst.shade = shade;
         scene.meshes.push_back(inst);
     } else if (type == "sphere") {
-        n.allowKeys({"type", "name", "transform", "material", "center", "radius", "slices", "stacks"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "center", "radius", "slices", "stacks"});
         const Vec3 center = n.has("center") ? n["center"].vec3() : Vec3(0, 0, 0);
         const double radius = numAt("radius", 1, 1e-30, kBig);
         const int slices = intAt("slices", 48, 3, 4096), stacks = intAt("stacks", 24, 2, 4096);
@@ -407,6 +412,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
             sp.center = Vec3(transformPoint(model, Vec3d(center)));
             sp.radius = float(radius * s);
             sp.material = material;
+            sp.shade = shade;
             sp.slices = slices;
             sp.stacks = stacks;
             scene.spheres.push_back(sp);
@@ -416,23 +422,23 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
             place(std::move(m));
         }
     } else if (type == "plane") {
-        n.allowKeys({"type", "name", "transform", "material", "size", "repeat", "divisions"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "size", "repeat", "divisions"});
         // A square of side `size` in the xz plane, normal +y, before the transform.
         const double size = numAt("size", 2, 1e-30, kBig);
         place(plane(float(size / 2), float(numAt("repeat", 1, 1e-6, 1e6)), intAt("divisions", 1, 1, 4096)));
     } else if (type == "cube") {
-        n.allowKeys({"type", "name", "transform", "material", "size"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "size"});
         place(cube(float(numAt("size", 2, 1e-30, kBig) / 2)));
     } else if (type == "cylinder") {
-        n.allowKeys({"type", "name", "transform", "material", "radius", "height", "slices", "caps"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "radius", "height", "slices", "caps"});
         place(cylinder(float(numAt("radius", 1, 1e-30, kBig)), float(numAt("height", 2, 1e-30, kBig)),
                        intAt("slices", 48, 3, 4096), n.has("caps") ? n["caps"].boolean() : true));
     } else if (type == "cone") {
-        n.allowKeys({"type", "name", "transform", "material", "radius", "height", "slices", "cap"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "radius", "height", "slices", "cap"});
         place(cone(float(numAt("radius", 1, 1e-30, kBig)), float(numAt("height", 2, 1e-30, kBig)),
                    intAt("slices", 48, 3, 4096), n.has("cap") ? n["cap"].boolean() : true));
     } else if (type == "torus") {
-        n.allowKeys({"type", "name", "transform", "material", "major_radius", "minor_radius", "slices", "rings"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "major_radius", "minor_radius", "slices", "rings"});
         place(torus(float(numAt("major_radius", 1, 1e-30, kBig)), float(numAt("minor_radius", 0.25, 1e-30, kBig)),
                     intAt("slices", 64, 3, 4096), intAt("rings", 32, 3, 4096)));
     } else {

@@ -2,6 +2,7 @@
 
 #include "prism/image/compare.h"
 #include "prism/image/image_io.h"
+#include "prism/util/error.h"
 #include "support/cli_run.h"
 
 using namespace prism;

@@ -15,6 +15,9 @@
 
 namespace prism {
 
+enum class ShadeMode { Flat, Gouraud, Phong };
+enum class CullMode { Back, Front, None };
+
 /// The viewing and projection set-up, as gluLookAt + gluPerspective (or glOrtho).
 struct Camera {
     Vec3 eye{0, 0, 5};
@@ -35,6 +38,9 @@ struct MeshInstance {
     Mat4 model;
     /// Index into Scene::materials used for triangles whose mesh has no materials of its own.
     int material = 0;
+    /// This object's shading mode, where it differs from RenderSettings::shade (the demo shows
+    /// flat, Gouraud and Phong side by side).
+    std::optional<ShadeMode> shade;
 };
 
 /// Analytic primitives: the ray caster intersects them exactly; the rasterizer tessellates them.
@@ -42,6 +48,7 @@ struct Sphere {
     Vec3 center;
     float radius = 1;
     int material = 0;
+    std::optional<ShadeMode> shade;
     int slices = 48, stacks = 24;  ///< the rasterizer's tessellation
 };
 struct Plane {
@@ -49,6 +56,7 @@ struct Plane {
     Vec3 normal{0, 1, 0};
     float halfSize = 0;  ///< > 0: a square of this half size centred on `point`; 0: infinite
     int material = 0;
+    std::optional<ShadeMode> shade;
 };
 
 /// A 3D polyline (world space) the rasterizer draws as depth-tested lines of `width` pixels:
@@ -72,8 +80,6 @@ struct Scene {
     Vec3 background{0, 0, 0};
 };
 
-enum class ShadeMode { Flat, Gouraud, Phong };
-enum class CullMode { Back, Front, None };
 
 /// How to draw: everything that is not the scene itself.
 struct RenderSettings {

@@ -1,0 +1,45 @@
+#include "prism/scene/tessellate.h"
+
+#include <cmath>
+
+#include "prism/geometry/primitives.h"
+
+namespace prism {
+
+namespace {
+/// The rotation taking +y onto the unit vector n.
+Mat4 rotateYOnto(const Vec3& n) {
+    const Vec3 y(0, 1, 0);
+    const float c = std::clamp(dot(y, n), -1.0f, 1.0f);
+    if (c > 1.0f - 1e-7f) return Mat4();
+    if (c < -1.0f + 1e-7f) return rotate(180.0f, Vec3(1, 0, 0));
+    return rotate(degrees(std::acos(c)), cross(y, n));
+}
+}  // namespace
+
+std::vector<MeshInstance> tessellateAnalytic(const Scene& scene) {
+    std::vector<MeshInstance> out;
+    for (const Sphere& s : scene.spheres) {
+        MeshInstance inst;
+        inst.mesh = std::make_shared<Mesh>(uvSphere(1.0f, s.slices, s.stacks));
+        inst.model = translate(s.center) * prism::scale(Vec3(s.radius));
+        inst.material = s.material;
+        inst.shade = s.shade;
+        out.push_back(inst);
+    }
+    for (const Plane& p : scene.planes) {
+        const float len = length(p.normal);
+        if (!(len > 0)) continue;
+        float half = p.halfSize;
+        if (!(half > 0)) half = 2.0f * (scene.camera.far + distance(scene.camera.eye, p.point));
+        MeshInstance inst;
+        inst.mesh = std::make_shared<Mesh>(plane(half, 1.0f, p.halfSize > 0 ? 8 : 64));
+        inst.model = translate(p.point) * rotateYOnto(p.normal / len);
+        inst.material = p.material;
+        inst.shade = p.shade;
+        out.push_back(inst);
+    }
+    return out;
+}
+
+}  // namespace prism
