@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "prism/geometry/normals.h"
+#include "prism/scene/import.h"
 #include "reference/reference_scenes.h"
 
 namespace prism::test {
@@ -27,16 +29,8 @@ struct DifferentialScene {
 /// gtest prints a parameter by its name.
 inline void PrintTo(const DifferentialScene& d, std::ostream* os) { *os << d.name; }
 
-/// Mesh scaled uniformly and centred so that its bounding box's largest extent is 2 (--fit).
-inline Mat4 fitMatrix(const Mesh& m) {
-    Vec3 lo = m.positions.front(), hi = lo;
-    for (const Vec3& p : m.positions) {
-        lo = min(lo, p);
-        hi = max(hi, p);
-    }
-    const float s = 2.0f / maxComponent(hi - lo);
-    return scale(Vec3(s)) * translate(-(lo + hi) * 0.5f);
-}
+/// --fit: the bounding box's centre to the origin, its largest extent scaled to 2.
+inline Mat4 fitMatrix(const Mesh& m) { return fitTransform(m.bounds()); }
 
 inline Material shinyMaterial(const Vec3& diffuse, float shininess = 32) {
     Material m;
@@ -58,6 +52,9 @@ inline RenderSettings differentialSettings(ShadeMode shade = ShadeMode::Gouraud,
 }
 
 inline std::string wusonPath() { return std::string(PRISM_ASSIMP_MODELS) + "/PLY/Wuson.ply"; }
+/// An OBJ with twelve MTL materials (no textures) and no normals: per-triangle materials and
+/// computed vertex normals.
+inline std::string objMaterialsPath() { return std::string(PRISM_ASSIMP_MODELS) + "/OBJ/regr01.obj"; }
 
 /// The Gouraud scenes of the acceptance criteria, then the flat, culling and colour variants.
 inline std::vector<DifferentialScene> differentialScenes() {
@@ -85,13 +82,21 @@ inline std::vector<DifferentialScene> differentialScenes() {
         out.push_back({"cube_near_plane", s, differentialSettings(ShadeMode::Gouraud, CullMode::None)});
     }
     if (std::filesystem::exists(wusonPath())) {  // A real model from assimp-testmodels.
-        Mesh wuson = readAsciiPly(wusonPath());
+        Mesh wuson = loadMesh(wusonPath());
         const Mat4 fit = fitMatrix(wuson);
         Scene s = sceneWith(std::move(wuson), rotateY(110.0f) * fit);
         s.camera.eye = {0.3f, 0.5f, 2.3f};
         s.materials = {shinyMaterial({0.75f, 0.7f, 0.6f}, 24)};
         s.lights = {pointLight({2, 3, 4}, warm, 1, 0.05f, 0.01f), directionalLight({-1, 0.2f, 0.5f}, {0.25f, 0.25f, 0.3f})};
         out.push_back({"wuson", s, differentialSettings()});
+    }
+    if (std::filesystem::exists(objMaterialsPath())) {  // Per-triangle materials from an MTL file.
+        Mesh obj = loadMesh(objMaterialsPath());
+        const Mat4 fit = fitMatrix(obj);
+        Scene s = sceneWith(std::move(obj), rotateY(35.0f) * rotateX(-70.0f) * fit);
+        s.camera.eye = {0.4f, 1.2f, 3.0f};
+        s.lights = {pointLight({2, 3, 4}, {0.6f, 0.6f, 0.6f}, 1, 0.05f, 0.01f), directionalLight({-1, 0.5f, 0.5f}, {0.3f, 0.3f, 0.3f})};
+        out.push_back({"obj_materials", s, differentialSettings(ShadeMode::Gouraud, CullMode::None)});
     }
     {  // Several lights with attenuation: point, directional and spot, on a fine floor and a sphere.
         Scene s;

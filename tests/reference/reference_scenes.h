@@ -1,12 +1,10 @@
 // tests/reference/reference_scenes.h -- meshes and scenes the OpenGL differential tests draw.
-// Meshes are built here by hand so the reference tests depend only on the foundation; the
-// real model is read by a small ASCII PLY reader of the one file it needs.
+// Simple meshes are built here by hand, with exact normals, so a failure points at the
+// renderers and not at a tessellator; real models come through prism::loadMesh.
 #pragma once
 
 #include <cmath>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -74,61 +72,6 @@ inline Mesh makeGrid(float h, int n) {
                                 d = a + std::uint32_t(n) + 1;
             m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
         }
-    return m;
-}
-
-/// Reads an ASCII PLY with float x y z [nx ny nz ...] vertices and polygon faces (fans), as
-/// PLY/Wuson.ply from assimp-testmodels. Enough for the reference tests, not a general reader.
-inline Mesh readAsciiPly(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open");
-    std::string line, word;
-    std::size_t vertices = 0, faces = 0;
-    std::vector<std::string> props;
-    bool inVertex = false;
-    std::getline(in, line);
-    if (line.rfind("ply", 0) != 0) throw Error(path + ": not a PLY file");
-    while (std::getline(in, line)) {
-        std::istringstream s(line);
-        s >> word;
-        if (word == "format" && line.find("ascii") == std::string::npos) throw Error(path + ": not ASCII PLY");
-        if (word == "element") {
-            std::string kind;
-            std::size_t count = 0;
-            s >> kind >> count;
-            inVertex = kind == "vertex";
-            if (inVertex) vertices = count;
-            if (kind == "face") faces = count;
-        } else if (word == "property" && inVertex) {
-            std::string type, name;
-            s >> type >> name;
-            props.push_back(name);
-        } else if (word == "end_header") {
-            break;
-        }
-    }
-    auto find = [&](const char* name) {
-        for (std::size_t i = 0; i < props.size(); ++i)
-            if (props[i] == name) return int(i);
-        return -1;
-    };
-    const int ix = find("x"), inx = find("nx");
-    if (ix < 0) throw Error(path + ": no vertex positions");
-    Mesh m;
-    std::vector<float> v(props.size());
-    for (std::size_t i = 0; i < vertices; ++i) {
-        for (float& f : v) in >> f;
-        m.positions.push_back({v[std::size_t(ix)], v[std::size_t(ix) + 1], v[std::size_t(ix) + 2]});
-        if (inx >= 0) m.normals.push_back({v[std::size_t(inx)], v[std::size_t(inx) + 1], v[std::size_t(inx) + 2]});
-    }
-    for (std::size_t f = 0; f < faces; ++f) {
-        std::size_t n = 0;
-        in >> n;
-        std::vector<std::uint32_t> idx(n);
-        for (auto& k : idx) in >> k;
-        for (std::size_t k = 2; k < n; ++k) m.indices.insert(m.indices.end(), {idx[0], idx[k - 1], idx[k]});
-    }
-    if (!in) throw Error(path + ": truncated");
     return m;
 }
 

@@ -30,7 +30,7 @@ TEST(ReferenceScenes, EachDrawsPartOfTheImage) {
 
 TEST(ReferenceScenes, WusonIsTheRealModel) {
     if (!std::filesystem::exists(wusonPath())) GTEST_SKIP() << wusonPath() << " is not installed";
-    const Mesh m = readAsciiPly(wusonPath());
+    const Mesh m = loadMesh(wusonPath());
     EXPECT_EQ(m.positions.size(), 11184u);
     EXPECT_EQ(m.normals.size(), 11184u);
     EXPECT_EQ(m.triangleCount(), 3732u);

@@ -17,7 +17,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
-#include <numeric>
 #include <utility>
 #include <vector>
 
@@ -114,7 +113,9 @@ struct GpuMesh {
 };
 
 /// A mesh as arrays ready for upload: vertices shared as in the mesh, or unshared (three per
-/// triangle) carrying face normals; triangles grouped by material, in order within a group.
+/// triangle) carrying face normals. Triangles keep the mesh's order (so depth ties between
+/// coplanar triangles resolve as in prism, first drawn wins under GL_LESS), one draw range per
+/// run of consecutive triangles with the same material.
 struct HostMesh {
     std::vector<Vec3> positions, normals, colors;
     std::vector<GLuint> indices;
@@ -139,12 +140,8 @@ HostMesh buildHostMesh(const Mesh& mesh, bool unshare) {
                         " but the mesh has " + std::to_string(mesh.materials.size()) + " materials");
         return id;
     };
-    // Group triangles by material (a stable order within each group).
-    std::vector<std::uint32_t> order(nt);
-    std::iota(order.begin(), order.end(), 0u);
     std::vector<int> ids(nt);
     for (std::size_t t = 0; t < nt; ++t) ids[t] = materialOf(t);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return ids[a] < ids[b]; });
 
     HostMesh h;
     const bool hasNormals = !mesh.normals.empty() && !unshare;
@@ -159,8 +156,7 @@ HostMesh buildHostMesh(const Mesh& mesh, bool unshare) {
         if (hasColors) h.colors.reserve(3 * nt);
     }
     h.indices.reserve(3 * nt);
-    for (std::size_t k = 0; k < nt; ++k) {
-        const std::uint32_t t = order[k];
+    for (std::size_t t = 0; t < nt; ++t) {
         if (h.ranges.empty() || h.ranges.back().materialId != ids[t])
             h.ranges.push_back({ids[t], GLsizei(h.indices.size()), 0});
         h.ranges.back().count += 3;
