@@ -26,9 +26,10 @@ namespace {
 
 /// Appends one screen triangle (after clipping) to the chunk.
 void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex& w1, const WindowVertex& w2,
-                  bool backFacing, std::uint32_t triangle, Rgba8 flatColor, int nv, int width, int height) {
+                  bool backFacing, std::uint32_t triangle, Rgba8 flatColor, int nv, int width, int height,
+                  const std::array<double, 3>& depthPlane) {
     std::array<int, 3> order;
-    std::optional<TriangleSetup> s = setupTriangle(w0, w1, w2, backFacing, width, height, &order);
+    std::optional<TriangleSetup> s = setupTriangle(w0, w1, w2, backFacing, width, height, &order, &depthPlane);
     if (!s) return;
     s->triangle = triangle;
     s->flatColor = flatColor;
@@ -151,12 +152,15 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             continue;
         }
 
+        // One depth plane for the triangle and every piece clipping cuts from it.
+        const std::array<double, 3> depthPlane = windowDepthPlane(p0, p1, p2, orientation, width, height);
         // Clip only against the planes some vertex is outside of (near, far, guard band).
         const unsigned planes = guardBandOutcode(p0, gb.x, gb.y) | guardBandOutcode(p1, gb.x, gb.y) |
                                 guardBandOutcode(p2, gb.x, gb.y);
         if (!planes) {
             emitTriangle(chunk, toWindow(tri.v[0], viewportMatrix, nv), toWindow(tri.v[1], viewportMatrix, nv),
-                         toWindow(tri.v[2], viewportMatrix, nv), back, std::uint32_t(t), flatColor, nv, width, height);
+                         toWindow(tri.v[2], viewportMatrix, nv), back, std::uint32_t(t), flatColor, nv, width, height,
+                         depthPlane);
             continue;
         }
         ++chunk.stats.trianglesClipped;
@@ -166,7 +170,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         WindowVertex w[kMaxClipVertices];
         for (int k = 0; k < poly.count; ++k) w[k] = toWindow(poly.v[std::size_t(k)], viewportMatrix, nv);
         for (int k = 1; k + 1 < poly.count; ++k)
-            emitTriangle(chunk, w[0], w[k], w[k + 1], back, std::uint32_t(t), flatColor, nv, width, height);
+            emitTriangle(chunk, w[0], w[k], w[k + 1], back, std::uint32_t(t), flatColor, nv, width, height, depthPlane);
     }
 }
 

@@ -45,11 +45,6 @@ inline void barycentrics(const TriangleSetup& t, const std::int64_t e[3], float 
     l[2] = float(e[2]) * t.invArea2;
 }
 
-/// Window depth, affine in screen space: z = z0 + l1 (z1 - z0) + l2 (z2 - z0).
-inline float depthAt(const TriangleSetup& t, const std::int64_t e[3]) {
-    const float l1 = float(e[1]) * t.invArea2, l2 = float(e[2]) * t.invArea2;
-    return t.z[0] + l1 * (t.z[1] - t.z[0]) + l2 * (t.z[2] - t.z[0]);
-}
 
 template <bool Single>
 void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& tile) {
@@ -71,6 +66,12 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
         for (int k = 0; k < 3; ++k)
             sampleOff[s][k] = std::int64_t(t.a[std::size_t(k)]) * tile.pattern[std::size_t(s)][0] +
                               std::int64_t(t.b[std::size_t(k)]) * tile.pattern[std::size_t(s)][1];
+    // Window depth is affine in screen space: z = zRef + dzdx (x - xRef) + dzdy (y - yRef),
+    // evaluated directly per sample (no accumulation, so no drift across a big triangle).
+    float sampleDz[kMaxSamples];
+    for (int s = 0; s < S; ++s)
+        sampleDz[s] = t.dzdx * (float(tile.pattern[std::size_t(s)][0]) / float(kSubpixelOne)) +
+                      t.dzdy * (float(tile.pattern[std::size_t(s)][1]) / float(kSubpixelOne));
     std::int64_t centreOff[3], stepX[3], stepY[3];
     for (int k = 0; k < 3; ++k) {
         centreOff[k] = (std::int64_t(t.a[std::size_t(k)]) + t.b[std::size_t(k)]) * kSubpixelHalf;
@@ -117,9 +118,10 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                     // Early depth test, per sample, before any shading.
                     float zs[kMaxSamples];
                     unsigned pass = 0;
+                    const float zCorner = t.zRef + t.dzdx * (float(px) - t.xRef) + t.dzdy * (float(py) - t.yRef);
                     for (int s = 0; s < S; ++s) {
                         if (!(mask & (1u << s))) continue;
-                        zs[s] = depthAt(t, es[s]);
+                        zs[s] = std::clamp(zCorner + sampleDz[s], 0.0f, 1.0f);
                         if (zs[s] < tile.depth[base + std::size_t(s)]) pass |= 1u << s;
                     }
                     if (!pass) continue;

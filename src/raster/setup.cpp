@@ -12,8 +12,21 @@ inline std::int64_t snap(float v) { return std::llround(double(v) * double(kSubp
 inline std::int64_t floorDiv(std::int64_t v, int shift) { return v >> shift; }  // arithmetic: floor
 }  // namespace
 
+std::array<double, 3> windowDepthPlane(const Vec4& p0, const Vec4& p1, const Vec4& p2, double det, int width,
+                                       int height) {
+    // Cramer's rule on [x_k y_k w_k] (a, b, c)^T = z_k.
+    const double x0 = p0.x, y0 = p0.y, w0 = p0.w, x1 = p1.x, y1 = p1.y, w1 = p1.w, x2 = p2.x, y2 = p2.y, w2 = p2.w;
+    const double z0 = p0.z, z1 = p1.z, z2 = p2.z;
+    const double a = (z0 * (y1 * w2 - w1 * y2) - y0 * (z1 * w2 - w1 * z2) + w0 * (z1 * y2 - y1 * z2)) / det;
+    const double b = (x0 * (z1 * w2 - w1 * z2) - z0 * (x1 * w2 - w1 * x2) + w0 * (x1 * z2 - z1 * x2)) / det;
+    const double c = (x0 * (y1 * z2 - z1 * y2) - y0 * (x1 * z2 - z1 * x2) + z0 * (x1 * y2 - y1 * x2)) / det;
+    // x_ndc = 2 x_w / W - 1, y_ndc = 2 y_w / H - 1, z_w = (z_ndc + 1) / 2.
+    return {a / width, b / height, (c - a - b + 1.0) / 2.0};
+}
+
 std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
-                                           bool backFacing, int width, int height, std::array<int, 3>* order) {
+                                           bool backFacing, int width, int height, std::array<int, 3>* order,
+                                           const std::array<double, 3>* depthPlane) {
     const WindowVertex* in[3] = {&v0, &v1, &v2};
     std::int64_t X[3], Y[3];
     for (int k = 0; k < 3; ++k) {
@@ -57,6 +70,36 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     for (int k = 0; k < 3; ++k) {
         t.z[std::size_t(k)] = in[idx[std::size_t(k)]]->z;
         t.invW[std::size_t(k)] = in[idx[std::size_t(k)]]->invW;
+    }
+    // The depth plane through the three unsnapped vertices (double: the gradients come from
+    // differences of nearby numbers). A sliver whose float area is tiny or of the other sign
+    // uses its snapped positions instead.
+    if (depthPlane) {
+        // Evaluated relative to the bounds' corner, so the float sum stays small.
+        const std::array<double, 3>& p = *depthPlane;
+        t.xRef = float(t.minX);
+        t.yRef = float(t.minY);
+        t.zRef = float(p[0] * t.xRef + p[1] * t.yRef + p[2]);
+        t.dzdx = float(p[0]);
+        t.dzdy = float(p[1]);
+    } else {
+        const WindowVertex& A = *in[idx[0]];
+        const WindowVertex& B = *in[idx[1]];
+        const WindowVertex& C = *in[idx[2]];
+        double bx = double(B.x) - A.x, by = double(B.y) - A.y, cx = double(C.x) - A.x, cy = double(C.y) - A.y;
+        double det = bx * cy - cx * by;
+        if (!(det > 1.0 / 4096.0)) {
+            const double s = 1.0 / double(kSubpixelOne);
+            bx = double(X[1] - X[0]) * s, by = double(Y[1] - Y[0]) * s;
+            cx = double(X[2] - X[0]) * s, cy = double(Y[2] - Y[0]) * s;
+            det = double(area2) * s * s;
+        }
+        const double dz1 = double(B.z) - A.z, dz2 = double(C.z) - A.z;
+        t.xRef = A.x;
+        t.yRef = A.y;
+        t.zRef = A.z;
+        t.dzdx = float((dz1 * cy - dz2 * by) / det);
+        t.dzdy = float((bx * dz2 - cx * dz1) / det);
     }
     t.backFacing = backFacing;
     if (order) *order = idx;

@@ -179,6 +179,10 @@ struct TriangleSetup {
     int minX = 0, minY = 0, maxX = -1, maxY = -1;  ///< inclusive pixel bounds, inside the viewport
     float invArea2 = 0;                            ///< 1 / (twice the area in fixed-point units^2)
     std::array<float, 3> z;                        ///< window depth of each vertex
+    /// The depth plane z(x, y) = zRef + dzdx (x - xRef) + dzdy (y - yRef) in pixels, from the
+    /// unsnapped window positions (snapping moves vertices by up to 1/512 px, which would tilt
+    /// the plane of a guard-band-sized triangle by more than a depth buffer's resolution).
+    float xRef = 0, yRef = 0, zRef = 0, dzdx = 0, dzdy = 0;
     std::array<float, 3> invW;                     ///< 1 / w of each vertex
     std::uint32_t varyingOffset = 0;               ///< into the chunk's varying store: 3 x count
     std::uint32_t triangle = 0;                    ///< the mesh triangle it came from
@@ -190,9 +194,20 @@ struct TriangleSetup {
 /// triangle with zero snapped area, with a snapped winding that contradicts `backFacing` (a
 /// sliver flipped by snapping) or with no pixel inside the viewport. Vertices are reordered to
 /// counter-clockwise; `order` receives the permutation (order[k] = input index of vertex k).
+/// `depthPlane`, when given, is the window depth plane z = p[0] x + p[1] y + p[2] of the
+/// unclipped triangle (windowDepthPlane); otherwise the plane comes from the three vertices.
 std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                            bool backFacing, int width, int height,
-                                           std::array<int, 3>* order = nullptr);
+                                           std::array<int, 3>* order = nullptr,
+                                           const std::array<double, 3>* depthPlane = nullptr);
+
+/// The window-space depth plane z_w = p[0] x_w + p[1] y_w + p[2] of a triangle, from its clip
+/// coordinates: solving z = a x + b y + c w at the three vertices gives z_ndc = a x_ndc + b y_ndc
+/// + c, which holds for every piece clipping cuts from it. Computed in double from the original
+/// vertices, it avoids the float rounding of clipped vertices far out in the guard band (an ulp
+/// is 1/1024 px at x = 8192), which would tilt the plane. `det` = homogeneousOrientation != 0.
+std::array<double, 3> windowDepthPlane(const Vec4& p0, const Vec4& p1, const Vec4& p2, double det, int width,
+                                       int height);
 
 /// Whether the edge from (ax, ay) to (bx, by) (fixed point, counter-clockwise triangle, y up) is a
 /// top or left edge under the fill rule.
