@@ -31,6 +31,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG QUIET)
+find_package(TinyGLTF CONFIG QUIET)
 
 # ---- the library: one folder per stage, every .cpp in src/<stage>/ -------------------------
 set(PRISM_STAGES util math geometry shading image scene raster raycast)
@@ -49,6 +50,10 @@ target_compile_options(prism_lib PRIVATE ${PRISM_WARNINGS})
 target_link_libraries(prism_lib
   PUBLIC Threads::Threads
   PRIVATE PkgConfig::STB tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)
+if(TARGET TinyGLTF::TinyGLTF)
+  target_link_libraries(prism_lib PRIVATE TinyGLTF::TinyGLTF)
+  target_compile_definitions(prism_lib PRIVATE PRISM_HAVE_TINYGLTF=1)
+endif()
 add_library(prism::prism ALIAS prism_lib)
 
 # ---- the command-line tool -----------------------------------------------------------------

@@ -1,11 +1,351 @@
-// src/scene/import_gltf.cpp -- glTF 2.0 (placeholder until the tinygltf importer lands).
+// src/scene/import_gltf.cpp -- glTF 2.0 (.gltf + buffers, or .glb) through tinygltf.
+//
+// tinygltf parses the JSON and loads the buffers; it does not check that accessors stay inside
+// their buffers, that indices stay inside the vertex arrays, or that the node graph is a tree.
+// All of that is checked here before a byte is read, so a hostile file is an error, never an
+// out-of-bounds read. Error places are JSON paths ("meshes[0].primitives[1].indices").
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <optional>
+
 #include "scene/import_common.h"
+
+#ifdef PRISM_HAVE_TINYGLTF
+#include <tiny_gltf.h>
+
+#include "prism/math/transform.h"
+#endif
 
 namespace prism {
 
+#ifndef PRISM_HAVE_TINYGLTF
+
 Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     (void)import_detail::readWholeFile(path, options);
-    import_detail::fail(path, "glTF import is not implemented yet");
+    import_detail::fail(path, "glTF import is not available: prism was built without tinygltf");
 }
+
+#else
+
+namespace {
+
+using namespace import_detail;
+
+/// Images are not decoded here (the texture stage reads image files itself): accept any.
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+    return true;
+}
+
+/// A checked view of one accessor: element i's bytes start at base + i * stride.
+struct View {
+    const unsigned char* base = nullptr;
+    std::size_t stride = 0, count = 0;
+    int componentType = 0, components = 0;
+    bool normalized = false;
+};
+
+class Reader {
+public:
+    Reader(const std::string& path, const tinygltf::Model& model) : path_(path), model_(model) {}
+
+    [[noreturn]] void failAt(const std::string& where, const std::string& what) const {
+        fail(path_, where + ": " + what);
+    }
+
+    /// Checks accessor `index` (used at JSON path `where`) and returns a view of it.
+    View accessor(int index, const std::string& where) const {
+        if (index < 0 || std::size_t(index) >= model_.accessors.size())
+            failAt(where, "accessor " + std::to_string(index) + " does not exist (" +
+                              std::to_string(model_.accessors.size()) + " accessors)");
+        const tinygltf::Accessor& a = model_.accessors[std::size_t(index)];
+        const std::string at = "accessors[" + std::to_string(index) + "]";
+        if (a.sparse.isSparse) failAt(at, "sparse accessors are not supported");
+        if (a.bufferView < 0 || std::size_t(a.bufferView) >= model_.bufferViews.size())
+            failAt(at, "bufferView " + std::to_string(a.bufferView) + " does not exist");
+        const tinygltf::BufferView& bv = model_.bufferViews[std::size_t(a.bufferView)];
+        if (bv.buffer < 0 || std::size_t(bv.buffer) >= model_.buffers.size())
+            failAt("bufferViews[" + std::to_string(a.bufferView) + "]", "buffer " + std::to_string(bv.buffer) + " does not exist");
+        const std::vector<unsigned char>& data = model_.buffers[std::size_t(bv.buffer)].data;
+        const int csize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+        const int ncomp = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+        if (csize <= 0 || ncomp <= 0) failAt(at, "unknown componentType or type");
+        const std::size_t elem = std::size_t(csize) * std::size_t(ncomp);
+        const std::size_t stride = bv.byteStride ? bv.byteStride : elem;
+        if (stride < elem) failAt(at, "byteStride " + std::to_string(stride) + " is smaller than an element");
+        if (bv.byteOffset > data.size() || bv.byteLength > data.size() - bv.byteOffset)
+            failAt("bufferViews[" + std::to_string(a.bufferView) + "]",
+                   "byteOffset + byteLength = " + std::to_string(bv.byteOffset + bv.byteLength) +
+                       " runs past the end of its buffer (" + std::to_string(data.size()) + " bytes)");
+        if (a.count == 0) failAt(at, "count is 0");
+        // The last element must end inside the view: offset + stride * (count - 1) + elem.
+        if (a.byteOffset > bv.byteLength || (a.count - 1) > (bv.byteLength - a.byteOffset) / stride ||
+            a.byteOffset + stride * (a.count - 1) + elem > bv.byteLength)
+            failAt(at, std::to_string(a.count) + " elements of " + std::to_string(elem) + " bytes (stride " +
+                           std::to_string(stride) + ") at offset " + std::to_string(a.byteOffset) +
+                           " do not fit in the buffer view's " + std::to_string(bv.byteLength) + " bytes");
+        View v;
+        v.base = data.data() + bv.byteOffset + a.byteOffset;
+        v.stride = stride;
+        v.count = a.count;
+        v.componentType = a.componentType;
+        v.components = ncomp;
+        v.normalized = a.normalized;
+        return v;
+    }
+
+    /// Component k of element i as a float (normalised integers scaled to [0, 1] or [-1, 1]).
+    static float component(const View& v, std::size_t i, int k) {
+        const unsigned char* p = v.base + i * v.stride;
+        switch (v.componentType) {
+            case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p + 4 * k, 4); return f; }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: { const float f = p[k]; return v.normalized ? f / 255.0f : f; }
+            case TINYGLTF_COMPONENT_TYPE_BYTE: { std::int8_t b; std::memcpy(&b, p + k, 1); return v.normalized ? std::max(b / 127.0f, -1.0f) : float(b); }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t s; std::memcpy(&s, p + 2 * k, 2); return v.normalized ? s / 65535.0f : float(s); }
+            case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t s; std::memcpy(&s, p + 2 * k, 2); return v.normalized ? std::max(s / 32767.0f, -1.0f) : float(s); }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t u; std::memcpy(&u, p + 4 * k, 4); return float(u); }
+            default: return 0;
+        }
+    }
+
+    static std::uint32_t index(const View& v, std::size_t i) {
+        const unsigned char* p = v.base + i * v.stride;
+        switch (v.componentType) {
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[0];
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t s; std::memcpy(&s, p, 2); return s; }
+            default: { std::uint32_t u; std::memcpy(&u, p, 4); return u; }
+        }
+    }
+
+private:
+    const std::string& path_;
+    const tinygltf::Model& model_;
+};
+
+Mat4 nodeMatrix(const tinygltf::Node& n) {
+    if (n.matrix.size() == 16) {
+        Mat4 m;
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) m(r, c) = float(n.matrix[std::size_t(c * 4 + r)]);
+        return m;
+    }
+    Mat4 t, r, s;
+    if (n.translation.size() == 3) t = translate(Vec3{float(n.translation[0]), float(n.translation[1]), float(n.translation[2])});
+    if (n.rotation.size() == 4) {
+        // Unit quaternion (x, y, z, w) to a rotation matrix.
+        const double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
+        r = Mat4::rows({float(1 - 2 * (y * y + z * z)), float(2 * (x * y - z * w)), float(2 * (x * z + y * w)), 0},
+                       {float(2 * (x * y + z * w)), float(1 - 2 * (x * x + z * z)), float(2 * (y * z - x * w)), 0},
+                       {float(2 * (x * z - y * w)), float(2 * (y * z + x * w)), float(1 - 2 * (x * x + y * y)), 0},
+                       {0, 0, 0, 1});
+    }
+    if (n.scale.size() == 3) s = scale(Vec3{float(n.scale[0]), float(n.scale[1]), float(n.scale[2])});
+    return t * r * s;  // T * R * S, as the spec says
+}
+
+Material toMaterial(const tinygltf::Material& g) {
+    Material m;
+    const auto& pbr = g.pbrMetallicRoughness;
+    const Vec3 base = pbr.baseColorFactor.size() >= 3
+                          ? Vec3{float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])}
+                          : Vec3{1, 1, 1};
+    const float metallic = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
+    const float roughness = std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f);
+    m.diffuse = clamp01(base);
+    m.ambient = m.diffuse * 0.2f;                                          // OpenGL's 0.2 : 0.8 ratio
+    m.specular = lerp(Vec3{0.04f, 0.04f, 0.04f}, m.diffuse, metallic);     // dielectric F0, or metal tint
+    m.shininess = 128.0f * (1 - roughness) * (1 - roughness);
+    if (g.emissiveFactor.size() == 3)
+        m.emission = clamp01(Vec3{float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])});
+    return m;
+}
+
+}  // namespace
+
+Mesh loadGltf(const std::string& path, const ImportOptions& options) {
+    // Read (and size-check) the file ourselves first: missing, empty and oversized files get
+    // prism's messages; then tinygltf parses the bytes.
+    const std::string bytes = readWholeFile(path, options);
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(skipImage, nullptr);
+    tinygltf::Model model;
+    std::string err, warnText;
+    const std::string base = folderOf(path);
+    const bool binary = lowerExtension(path) == ".glb" || bytes.compare(0, 4, "glTF") == 0;
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+    const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warnText, data, unsigned(bytes.size()), base)
+                           : loader.LoadASCIIFromString(&model, &err, &warnText, bytes.data(), unsigned(bytes.size()), base);
+    if (!ok) {
+        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+        fail(path, "glTF: " + (err.empty() ? std::string("cannot parse the file") : err));
+    }
+    if (!warnText.empty()) warn(options, path, "tinygltf: " + warnText);
+
+    Reader rd(path, model);
+    Mesh mesh;
+    for (const tinygltf::Material& g : model.materials) {
+        mesh.materials.push_back(toMaterial(g));
+        std::string tex;
+        const int ti = g.pbrMetallicRoughness.baseColorTexture.index;
+        if (ti >= 0 && std::size_t(ti) < model.textures.size()) {
+            const int src = model.textures[std::size_t(ti)].source;
+            if (src >= 0 && std::size_t(src) < model.images.size()) {
+                const std::string& uri = model.images[std::size_t(src)].uri;
+                if (!uri.empty() && uri.rfind("data:", 0) != 0) tex = uri[0] == '/' ? uri : base + uri;
+                else warn(options, path, "material '" + g.name + "': embedded base colour texture not extracted");
+            }
+        }
+        mesh.textureFiles.push_back(tex);
+    }
+    int defaultMaterial = -1;
+    bool anyNormals = false, anyUvs = false, anyColors = false;
+
+    // Appends primitive `pi` of mesh `mi`, transformed by `world`.
+    auto addPrimitive = [&](int mi, std::size_t pi, const Mat4& world) {
+        const tinygltf::Primitive& prim = model.meshes[std::size_t(mi)].primitives[pi];
+        const std::string where = "meshes[" + std::to_string(mi) + "].primitives[" + std::to_string(pi) + "]";
+        if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+            prim.mode != TINYGLTF_MODE_TRIANGLE_FAN && prim.mode != -1) {
+            warn(options, path, where + ": points and lines skipped");
+            return;
+        }
+        const auto posIt = prim.attributes.find("POSITION");
+        if (posIt == prim.attributes.end()) rd.failAt(where, "no POSITION attribute");
+        const View pos = rd.accessor(posIt->second, where + ".attributes.POSITION");
+        if (pos.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || pos.components != 3)
+            rd.failAt(where + ".attributes.POSITION", "must be a float VEC3");
+        auto optional = [&](const char* name, int comps) -> std::optional<View> {
+            const auto it = prim.attributes.find(name);
+            if (it == prim.attributes.end()) return std::nullopt;
+            const View v = rd.accessor(it->second, where + ".attributes." + name);
+            if (v.count != pos.count) rd.failAt(where + ".attributes." + name, "count differs from POSITION's");
+            if (v.components < comps) rd.failAt(where + ".attributes." + name, "too few components");
+            return v;
+        };
+        const auto nrm = optional("NORMAL", 3);
+        const auto uv = optional("TEXCOORD_0", 2);
+        const auto col = optional("COLOR_0", 3);
+
+        const std::size_t first = mesh.positions.size();
+        if (first + pos.count > std::numeric_limits<std::uint32_t>::max()) rd.failAt(where, "too many vertices");
+        const Mat3 nmat = transpose(inverse(world.upper3x3()));
+        for (std::size_t i = 0; i < pos.count; ++i) {
+            const Vec3 p{Reader::component(pos, i, 0), Reader::component(pos, i, 1), Reader::component(pos, i, 2)};
+            if (!isFinite(p)) rd.failAt(where + ".attributes.POSITION", "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+            mesh.positions.push_back(transformPoint(world, p));
+            Vec3 n{0, 0, 0};
+            if (nrm) {
+                n = nmat * Vec3{Reader::component(*nrm, i, 0), Reader::component(*nrm, i, 1), Reader::component(*nrm, i, 2)};
+                if (!isFinite(n)) n = Vec3{0, 0, 0};
+            }
+            mesh.normals.push_back(n);
+            Vec2 t{0, 0};
+            if (uv) t = {Reader::component(*uv, i, 0), 1.0f - Reader::component(*uv, i, 1)};  // glTF t = 0 is the top
+            mesh.uvs.push_back(t);
+            Vec3 c{1, 1, 1};
+            if (col) c = {Reader::component(*col, i, 0), Reader::component(*col, i, 1), Reader::component(*col, i, 2)};
+            mesh.colors.push_back(c);
+        }
+        anyNormals |= bool(nrm);
+        anyUvs |= bool(uv);
+        anyColors |= bool(col);
+
+        // The corner list: the indices, or 0..count-1.
+        std::vector<std::uint32_t> corners;
+        if (prim.indices >= 0) {
+            const View iv = rd.accessor(prim.indices, where + ".indices");
+            if (iv.components != 1 || (iv.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                                       iv.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                                       iv.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+                rd.failAt(where + ".indices", "indices must be unsigned byte, short or int scalars");
+            corners.reserve(iv.count);
+            for (std::size_t i = 0; i < iv.count; ++i) {
+                const std::uint32_t k = Reader::index(iv, i);
+                if (k >= pos.count)
+                    rd.failAt(where + ".indices", "index " + std::to_string(k) + " at position " + std::to_string(i) +
+                                                      " out of range (" + std::to_string(pos.count) + " vertices)");
+                corners.push_back(k);
+            }
+        } else {
+            for (std::size_t i = 0; i < pos.count; ++i) corners.push_back(std::uint32_t(i));
+        }
+        // A mirroring transform (negative determinant) turns CCW into CW: swap to keep fronts.
+        const bool flip = determinant(world.upper3x3()) < 0;
+        int mat = prim.material;
+        if (mat < 0 || std::size_t(mat) >= model.materials.size()) {
+            if (defaultMaterial < 0) {
+                defaultMaterial = int(mesh.materials.size());
+                mesh.materials.push_back(Material{});
+                mesh.textureFiles.push_back("");
+            }
+            mat = defaultMaterial;
+        }
+        auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+            if (flip) std::swap(b, c);
+            mesh.indices.insert(mesh.indices.end(), {std::uint32_t(first) + a, std::uint32_t(first) + b, std::uint32_t(first) + c});
+            mesh.materialIds.push_back(mat);
+        };
+        if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            for (std::size_t i = 0; i + 2 < corners.size(); ++i)
+                if (i % 2 == 0) tri(corners[i], corners[i + 1], corners[i + 2]);
+                else tri(corners[i + 1], corners[i], corners[i + 2]);
+        } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+            for (std::size_t i = 1; i + 1 < corners.size(); ++i) tri(corners[0], corners[i], corners[i + 1]);
+        } else {
+            if (corners.size() % 3 != 0)
+                warn(options, path, where + ": " + std::to_string(corners.size() % 3) + " trailing indices ignored");
+            for (std::size_t i = 0; i + 2 < corners.size(); i += 3) tri(corners[i], corners[i + 1], corners[i + 2]);
+        }
+        if (mesh.triangleCount() > options.maxTriangles)
+            rd.failAt(where, "more than " + std::to_string(options.maxTriangles) + " triangles in all");
+    };
+
+    // Walk the node tree; a node seen twice on one path is a cycle.
+    std::vector<int> onPath(model.nodes.size(), 0);
+    std::function<void(int, const Mat4&, int)> visit = [&](int ni, const Mat4& parent, int depth) {
+        const std::string where = "nodes[" + std::to_string(ni) + "]";
+        if (ni < 0 || std::size_t(ni) >= model.nodes.size()) fail(path, "node " + std::to_string(ni) + " does not exist");
+        if (onPath[std::size_t(ni)]) rd.failAt(where, "the node is its own ancestor (a cycle in the node graph)");
+        if (depth > 1000) rd.failAt(where, "the node hierarchy is deeper than 1000");
+        const tinygltf::Node& node = model.nodes[std::size_t(ni)];
+        const Mat4 world = parent * nodeMatrix(node);
+        if (node.mesh >= 0) {
+            if (std::size_t(node.mesh) >= model.meshes.size()) rd.failAt(where, "mesh " + std::to_string(node.mesh) + " does not exist");
+            for (std::size_t p = 0; p < model.meshes[std::size_t(node.mesh)].primitives.size(); ++p) addPrimitive(node.mesh, p, world);
+        }
+        onPath[std::size_t(ni)] = 1;
+        for (int c : node.children) visit(c, world, depth + 1);
+        onPath[std::size_t(ni)] = 0;
+    };
+    if (!model.scenes.empty()) {
+        const int si = model.defaultScene >= 0 && std::size_t(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
+        for (int n : model.scenes[std::size_t(si)].nodes) visit(n, Mat4{}, 0);
+    } else {
+        // No scene: every node that is nobody's child is a root.
+        std::vector<bool> isChild(model.nodes.size(), false);
+        for (const auto& n : model.nodes)
+            for (int c : n.children)
+                if (c >= 0 && std::size_t(c) < isChild.size()) isChild[std::size_t(c)] = true;
+        for (std::size_t i = 0; i < model.nodes.size(); ++i)
+            if (!isChild[i]) visit(int(i), Mat4{}, 0);
+    }
+
+    if (!anyUvs) mesh.uvs.clear();
+    if (!anyColors) mesh.colors.clear();
+    // Vertices of primitives without NORMAL hold zero normals: finishMesh computes those.
+    if (!anyNormals) mesh.normals.clear();
+    if (model.materials.empty() && defaultMaterial >= 0) {
+        mesh.materials.clear();
+        mesh.textureFiles.clear();
+        mesh.materialIds.clear();
+    }
+    if (mesh.indices.empty()) warn(options, path, "no triangles in the default scene");
+    finishMesh(mesh, path, options);
+    return mesh;
+}
+
+#endif
 
 }  // namespace prism
