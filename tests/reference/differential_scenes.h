@@ -19,9 +19,9 @@ struct DifferentialScene {
     RenderSettings settings;
     double minPsnr = 40;        ///< dB, over RGB
     double maxDepthDiff = 1e-4; ///< over pixels covered in both, outliers aside
-    /// Pixels covered in both allowed a larger depth difference: at occlusion boundaries a
-    /// one-ulp difference in edge evaluation may pick the surface behind. A fraction of coveredBoth.
-    double depthOutlierFraction = 5e-4;
+    /// Pixels covered in both allowed a larger depth difference, a fraction of coveredBoth.
+    /// 0 for the Gouraud scenes: every pixel within maxDepthDiff (measured: 4.5e-6 at worst).
+    double depthOutlierFraction = 0;
     /// Pixels covered in exactly one of the two, a fraction of all pixels.
     double coverageMismatchFraction = 1e-3;
 };
