@@ -93,15 +93,6 @@ inline bool isLinearWithin(Filter f) {
     return f == Filter::Linear || f == Filter::LinearMipmapNearest || f == Filter::LinearMipmapLinear;
 }
 
-/// The threshold c between magnification (lambda <= c) and minification: 0.5 when the mag
-/// filter is LINEAR and the min filter NEAREST_MIPMAP_NEAREST or NEAREST_MIPMAP_LINEAR (so the
-/// switch-over is continuous), else 0.
-inline float magMinThreshold(const Sampler& s) {
-    const bool magLinear = isLinearWithin(s.magFilter);
-    return (magLinear && (s.minFilter == Filter::NearestMipmapNearest || s.minFilter == Filter::NearestMipmapLinear))
-               ? 0.5f : 0.0f;
-}
-
 inline float applyBiasAndClamp(const Sampler& s, float lambdaBase) {
     float lambda = lambdaBase + s.lodBias;
     if (std::isnan(lambda)) lambda = 0.0f;
@@ -110,7 +101,7 @@ inline float applyBiasAndClamp(const Sampler& s, float lambdaBase) {
 
 /// One isotropic filtered sample at a final lambda (bias and clamp applied).
 Vec4 sampleAtLod(const Texture& tex, const Sampler& s, Vec2 uv, float lambda) {
-    if (lambda <= magMinThreshold(s)) return sampleLevel(tex, s, uv, 0, isLinearWithin(s.magFilter));
+    if (lambda <= 0.0f) return sampleLevel(tex, s, uv, 0, isLinearWithin(s.magFilter));
     const int q = std::max(0, std::min(tex.levelCount() - 1, s.maxLevel));  // the last level used
     switch (s.minFilter) {
         case Filter::Nearest: return sampleLevel(tex, s, uv, 0, false);
@@ -162,6 +153,13 @@ Vec4 sampleLevel(const Texture& tex, const Sampler& s, Vec2 uv, int k, bool line
     return mix(bottom, top, beta);
 }
 
+float fastLog2(float x) {
+    if (!(x > 0.0f)) return x == 0.0f ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
+    int e = 0;
+    const float f = std::frexp(x, &e);  // x = f 2^e, f in [1/2, 1)
+    return float(e - 1) + (2.0f * f - 1.0f);
+}
+
 float lodFromDerivatives(const Texture& tex, Vec2 dx, Vec2 dy, LodMode mode) {
     const float w = float(tex.width()), h = float(tex.height());
     if (mode == LodMode::Exact) {
@@ -172,9 +170,10 @@ float lodFromDerivatives(const Texture& tex, Vec2 dx, Vec2 dy, LodMode mode) {
         if (!std::isfinite(rho2)) rho2 = 0.0f;  // as llvmpipe: a broken derivative magnifies
         return 0.5f * std::log2(rho2);          // log2(0) = -inf: magnification
     }
+    // llvmpipe: the largest scaled component, squared, through the piecewise-linear log2.
     float rho = std::max(std::max(std::abs(dx.x), std::abs(dy.x)) * w, std::max(std::abs(dx.y), std::abs(dy.y)) * h);
     if (!std::isfinite(rho)) rho = 0.0f;
-    return std::log2(rho);
+    return 0.5f * fastLog2(rho * rho);
 }
 
 Vec4 sampleLod(const Texture& tex, const Sampler& s, Vec2 uv, float lambdaBase) {

@@ -239,8 +239,11 @@ TEST(TextureLod, FromDerivatives) {
     EXPECT_NEAR(lodFromDerivatives(tex, {4 * d, 0}, {0, 4 * d}), 2.0f, 1e-6);    // 4x minified
     EXPECT_NEAR(lodFromDerivatives(tex, {4 * d, 0}, {0, d}), 2.0f, 1e-6);        // the longer axis
     EXPECT_NEAR(lodFromDerivatives(tex, {0.5f * d, 0}, {0, 0.5f * d}), -1.0f, 1e-6);  // magnified
-    EXPECT_NEAR(lodFromDerivatives(tex, {3 * d, 4 * d}, {0, 0}), std::log2(5.0f), 1e-6);  // a length
-    EXPECT_NEAR(lodFromDerivatives(tex, {3 * d, 4 * d}, {0, 0}, LodMode::MaxComponent), 2.0f, 1e-6);
+    EXPECT_NEAR(lodFromDerivatives(tex, {3 * d, 4 * d}, {0, 0}, LodMode::Exact), std::log2(5.0f), 1e-6);  // a length
+    EXPECT_NEAR(lodFromDerivatives(tex, {3 * d, 4 * d}, {0, 0}, LodMode::Llvmpipe), 2.0f, 1e-6);  // the larger component
+    // llvmpipe's piecewise-linear log2 between powers of two: rho = 1.5 -> fastLog2(2.25) / 2.
+    EXPECT_NEAR(lodFromDerivatives(tex, {1.5f * d, 0}, {0, 0}, LodMode::Llvmpipe), 0.5f * (1 + 0.125f), 1e-6);
+    EXPECT_NEAR(lodFromDerivatives(tex, {1.5f * d, 0}, {0, 0}, LodMode::Exact), std::log2(1.5f), 1e-6);
     EXPECT_TRUE(std::isinf(lodFromDerivatives(tex, {0, 0}, {0, 0})));
     // Scaled by the texture's own size per axis.
     const Texture wide = Texture::fromTexels(128, 32, std::vector<Rgba8>(128 * 32, 0));
@@ -294,16 +297,24 @@ TEST(TextureLod, NearestMipmapLevelSelectionRoundsHalfDown) {
     EXPECT_FLOAT_EQ(sampleLod(tex, sm, uv, 9.0f).x, red(112));  // clamped to the last level
 }
 
-TEST(TextureLod, MagnificationThresholdIsHalfForLinearMagWithNearestMipmaps) {
+TEST(TextureLod, FastLog2IsPiecewiseLinear) {
+    EXPECT_FLOAT_EQ(fastLog2(1.0f), 0.0f);
+    EXPECT_FLOAT_EQ(fastLog2(8.0f), 3.0f);
+    EXPECT_FLOAT_EQ(fastLog2(0.25f), -2.0f);
+    EXPECT_FLOAT_EQ(fastLog2(3.0f), 1.5f);   // 2 * 1.5: 1 + 0.5
+    EXPECT_FLOAT_EQ(fastLog2(0.75f), -0.5f); // 0.5 * 1.5
+    EXPECT_TRUE(std::isinf(fastLog2(0.0f)));
+}
+
+TEST(TextureLod, MagnificationIsLambdaAtMostZero) {
     const Texture tex = pixelChecker(4);
     Sampler sm;
     sm.magFilter = Filter::Linear;
     sm.minFilter = Filter::NearestMipmapNearest;
     const Vec2 uv{0.25f, 0.125f};  // between texels (0,0) white and (1,0) black
-    // lambda = 0.4 <= c = 0.5: magnification, bilinear: the mean of white and black.
-    EXPECT_NEAR(sampleLod(tex, sm, uv, 0.4f).x, 0.5f, 1e-6);
-    // With a linear mipmap filter c = 0: minification at level 0, nearest: texel (1, 0), black.
-    sm.minFilter = Filter::Nearest;
+    // lambda = 0: magnification, bilinear: the mean of white and black.
+    EXPECT_NEAR(sampleLod(tex, sm, uv, 0.0f).x, 0.5f, 1e-6);
+    // lambda = 0.4 > c = 0 (GL 3.1+, llvmpipe): minification, level 0 nearest: texel (1, 0).
     EXPECT_FLOAT_EQ(sampleLod(tex, sm, uv, 0.4f).x, 0.0f);
 }
 
@@ -320,6 +331,7 @@ TEST(TextureTrilinear, BlendsAdjacentLevelsByTheFraction) {
     EXPECT_NEAR(sampleLod(tex, sm, uv, 5.0f).x, grey, 1e-6);
     EXPECT_FLOAT_EQ(sampleLod(tex, sm, uv, 0.0f).x, 1.0f);  // lambda <= 0 magnifies
     // The same through the derivatives: rho = 2^0.25.
+    sm.lodMode = LodMode::Exact;
     const float d = std::pow(2.0f, 0.25f) / 4.0f;
     EXPECT_NEAR(sample(tex, sm, uv, {d, 0}, {0, d}).x, 0.75f + 0.25f * grey, 1e-5);
 }

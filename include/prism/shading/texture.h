@@ -108,15 +108,23 @@ enum class Wrap { Repeat, ClampToEdge, MirroredRepeat, ClampToBorder };
 
 /// GL_TEXTURE_MIN_FILTER / _MAG_FILTER values. Magnification uses only Nearest and Linear (a
 /// mipmap value there acts as its within-level part: *MipmapNearest/Linear's first word).
+/// Magnification happens for lambda <= 0 (c = 0, the GL 3.1+ rule that llvmpipe follows; GL
+/// 1.x-3.0 used c = 1/2 for LINEAR mag with NEAREST_MIPMAP_* min).
 enum class Filter { Nearest, Linear, NearestMipmapNearest, LinearMipmapNearest, NearestMipmapLinear, LinearMipmapLinear };
 
-/// How rho (the scale factor of the level of detail) is computed from the derivatives.
+/// How lambda = log2(rho) is computed from the derivatives (u = s * width, v = t * height).
 enum class LodMode {
-    /// The specification's rho = max(|d(u,v)/dx|, |d(u,v)/dy|) with u = s * width, v = t * height.
+    /// The specification's formula: rho = max(|d(u,v)/dx|, |d(u,v)/dy|), lambda = log2(rho).
     Exact,
-    /// llvmpipe's default approximation: rho = max(max(|du/dx|, |du/dy|), max(|dv/dx|, |dv/dy|)).
-    MaxComponent,
+    /// What llvmpipe (and so OSMesa) computes by default, an approximation the specification
+    /// allows: rho = max(|du/dx|, |du/dy|, |dv/dx|, |dv/dy|), and lambda = fastLog2(rho^2) / 2 with
+    /// the piecewise-linear fastLog2(m 2^e) = e + m - 1 (m in [1, 2)). The default, because prism
+    /// is checked against OSMesa.
+    Llvmpipe,
 };
+
+/// The piecewise-linear log2 of LodMode::Llvmpipe: exact at powers of two, e + (m - 1) between.
+float fastLog2(float x);
 
 /// The texture parameters of glTexParameter plus EXT_texture_filter_anisotropic. The defaults
 /// are OpenGL's, except minFilter (GL's default is NEAREST_MIPMAP_LINEAR; prism defaults to
@@ -130,7 +138,7 @@ struct Sampler {
     float minLod = -1000, maxLod = 1000;  ///< GL_TEXTURE_MIN_LOD / _MAX_LOD
     int maxLevel = 1000;           ///< GL_TEXTURE_MAX_LEVEL (the base level is always 0)
     float maxAnisotropy = 1;       ///< GL_TEXTURE_MAX_ANISOTROPY_EXT; 1 = isotropic
-    LodMode lodMode = LodMode::Exact;
+    LodMode lodMode = LodMode::Llvmpipe;
 
     bool usesMipmaps() const { return minFilter != Filter::Nearest && minFilter != Filter::Linear; }
 };
@@ -143,10 +151,10 @@ struct Sampler {
 ///   MirroredRepeat: (size - 1) - mirror((i mod 2 size) - size), mirror(a) = a >= 0 ? a : -(1 + a)
 int wrapIndex(Wrap mode, int i, int size);
 
-/// log2(rho) for the derivatives of (s, t) with respect to window x and y, with rho computed on
-/// the texture's level 0 as `mode` says. -infinity for zero derivatives (pure magnification).
+/// lambda = log2(rho) for the derivatives of (s, t) with respect to window x and y, with rho
+/// computed on the texture's level 0 and the logarithm taken as `mode` says. -infinity for zero derivatives (pure magnification).
 /// This is lambda_base; the sampler's bias and clamp are applied by sample()/sampleLod().
-float lodFromDerivatives(const Texture& tex, Vec2 dUVdx, Vec2 dUVdy, LodMode mode = LodMode::Exact);
+float lodFromDerivatives(const Texture& tex, Vec2 dUVdx, Vec2 dUVdy, LodMode mode = LodMode::Llvmpipe);
 
 /// The filtered colour at (s, t) = uv for a fragment whose texture coordinates change by dUVdx
 /// and dUVdy per pixel step in window x and y (from the 2x2 quad in the rasterizer, from ray
