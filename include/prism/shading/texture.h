@@ -128,7 +128,7 @@ float fastLog2(float x);
 
 /// The texture parameters of glTexParameter plus EXT_texture_filter_anisotropic. The defaults
 /// are OpenGL's, except minFilter (GL's default is NEAREST_MIPMAP_LINEAR; prism defaults to
-/// trilinear).
+/// trilinear) and lodMode (llvmpipe's approximation, to match OSMesa).
 struct Sampler {
     Wrap wrapS = Wrap::Repeat, wrapT = Wrap::Repeat;
     Filter magFilter = Filter::Linear;
