@@ -175,8 +175,14 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     const std::string base = folderOf(path);
     const bool binary = lowerExtension(path) == ".glb" || bytes.compare(0, 4, "glTF") == 0;
     const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-    const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warnText, data, unsigned(bytes.size()), base)
-                           : loader.LoadASCIIFromString(&model, &err, &warnText, bytes.data(), unsigned(bytes.size()), base);
+    if (bytes.size() > std::numeric_limits<unsigned>::max()) fail(path, "glTF files over 4 GiB are not supported");
+    bool ok = false;
+    try {
+        ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warnText, data, unsigned(bytes.size()), base)
+                    : loader.LoadASCIIFromString(&model, &err, &warnText, bytes.data(), unsigned(bytes.size()), base);
+    } catch (const std::exception& e) {  // exceptions never leave an importer as anything but Error
+        fail(path, std::string("glTF: ") + e.what());
+    }
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         fail(path, "glTF: " + (err.empty() ? std::string("cannot parse the file") : err));

@@ -50,7 +50,7 @@ struct ScanResult {
 
 /// Checks one index of a face corner: 1-based, or negative = relative to the end so far.
 void checkIndex(const std::string& path, std::size_t line, std::string_view text, std::size_t count,
-                const char* what) {
+                const char* what, const char* plural) {
     long long idx = 0;
     const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), idx);
     if (ec != std::errc() || p != text.data() + text.size())
@@ -59,7 +59,7 @@ void checkIndex(const std::string& path, std::size_t line, std::string_view text
     const long long n = static_cast<long long>(count);
     if (idx > n || idx < -n)
         failAtLine(path, line, std::string(what) + " index " + std::to_string(idx) + " out of range (" +
-                                   std::to_string(count) + " " + what + "s defined so far)");
+                                   std::to_string(count) + " " + plural + " defined so far)");
 }
 
 ScanResult scan(const std::string& path, std::string_view data) {
@@ -109,14 +109,14 @@ ScanResult scan(const std::string& path, std::string_view data) {
                 // v, v/t, v//n or v/t/n
                 const std::string_view corner = w[k];
                 const std::size_t s1 = corner.find('/');
-                checkIndex(path, line, corner.substr(0, s1), r.vertices, "vertex");
+                checkIndex(path, line, corner.substr(0, s1), r.vertices, "vertex", "vertices");
                 if (s1 == std::string_view::npos) continue;
                 const std::size_t s2 = corner.find('/', s1 + 1);
                 const std::string_view t = corner.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
-                if (!t.empty()) checkIndex(path, line, t, r.texcoords, "texture coordinate");
+                if (!t.empty()) checkIndex(path, line, t, r.texcoords, "texture coordinate", "texture coordinates");
                 if (s2 != std::string_view::npos) {
                     const std::string_view n = corner.substr(s2 + 1);
-                    if (!n.empty()) checkIndex(path, line, n, r.normals, "normal");
+                    if (!n.empty()) checkIndex(path, line, n, r.normals, "normal", "normals");
                 }
             }
         }
@@ -151,8 +151,13 @@ Mesh loadObj(const std::string& path, const ImportOptions& options) {
     std::string warnText, errText;
     std::istringstream stream(data);
     tinyobj::MaterialFileReader mtlReader(folderOf(path));
-    const bool ok = tinyobj::LoadObj(&attrib, &shapes, &mats, &warnText, &errText, &stream, &mtlReader,
-                                     /*triangulate=*/true, /*default_vcols_fallback=*/false);
+    bool ok = false;
+    try {
+        ok = tinyobj::LoadObj(&attrib, &shapes, &mats, &warnText, &errText, &stream, &mtlReader,
+                              /*triangulate=*/true, /*default_vcols_fallback=*/false);
+    } catch (const std::exception& e) {  // exceptions never leave an importer as anything but Error
+        fail(path, std::string("tinyobjloader: ") + e.what());
+    }
     if (!ok) fail(path, "tinyobjloader: " + (errText.empty() ? std::string("failed to parse") : errText));
     {
         std::istringstream ws(warnText + errText);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <random>
 
 #include "prism/geometry/mesh_stats.h"
 #include "prism/scene/import.h"
@@ -195,7 +196,7 @@ TEST(ImportObj, BadInput) {
     EXPECT_IMPORT_ERROR(loadObj(assimpModel("OBJ/box_UTF16BE.obj")), "box_UTF16BE.obj:1:", "UTF-16");
     TempDir dir;
     EXPECT_IMPORT_ERROR(loadObj(dir.write("a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")), "a.obj:4:",
-                        "vertex index 4 out of range", "3 vertexs");
+                        "vertex index 4 out of range", "3 vertices defined so far");
     EXPECT_IMPORT_ERROR(loadObj(dir.write("b.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")), "b.obj:4:", "index 0");
     EXPECT_IMPORT_ERROR(loadObj(dir.write("c.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n")), "c.obj:2:", "NaN");
     EXPECT_IMPORT_ERROR(loadObj(dir.write("d.obj", "v 0 0 0\nv 1 inf 0\n")), "d.obj:2:", "infinite");
@@ -466,4 +467,42 @@ TEST(Import, TruncatedCopiesNeverCrash) {
     EXPECT_GT(files, 15);
     EXPECT_GT(errors, cuts / 2);
     std::printf("truncated copies: %d models, %d cuts, %d errors\n", files, cuts, errors);
+}
+
+// A small deterministic fuzz: random byte edits of small valid models in every format. Only
+// prism::Error may come out (anything else fails the test; a crash fails the program).
+TEST(Import, MutatedCopiesOnlyThrowError) {
+    TempDir dir;
+    std::mt19937 rng(12345);
+    int errors = 0, loads = 0;
+    for (const char* f : {"OBJ/box.obj", "OBJ/cube_usemtl.obj", "PLY/cube.ply", "PLY/cube_binary.ply", "PLY/cube_uv.ply",
+                          "STL/triangle.stl", "STL/Spider_binary.stl", "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"}) {
+        const std::string bytes = prism::test::readBytes(assimpModel(f));
+        const std::string ext = std::filesystem::path(f).extension().string();
+        for (int iter = 0; iter < 150; ++iter) {
+            std::vector<char> m(bytes.begin(), bytes.end());  // (a vector: GCC 12 -Wrestrict misfires on string edits)
+            const int edits = 1 + int(rng() % 8);
+            for (int e = 0; e < edits; ++e) {
+                const std::size_t at = rng() % m.size();
+                const auto it = m.begin() + std::ptrdiff_t(at);
+                switch (rng() % 3) {
+                    case 0: *it = char(rng()); break;  // overwrite
+                    case 1: m.erase(it, it + std::ptrdiff_t(std::min<std::size_t>(1 + rng() % 16, m.size() - at))); break;
+                    default: m.insert(it, "0123456789-.e \n/"[rng() % 16]);  // insert a plausible char
+                }
+                if (m.empty()) m.push_back('x');
+            }
+            const std::string path = dir.write("fuzz" + ext, std::string_view(m.data(), m.size()));
+            try {
+                (void)loadMesh(path);
+                ++loads;
+            } catch (const Error&) {
+                ++errors;
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << f << " iteration " << iter << ": non-prism exception " << e.what();
+            }
+        }
+    }
+    std::printf("mutated copies: %d loaded, %d errors\n", loads, errors);
+    EXPECT_GT(errors, 0);
 }
