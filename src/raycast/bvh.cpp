@@ -29,17 +29,35 @@ constexpr int kMaxDepth = 48;                  ///< below this, splits fall back
 constexpr int kStackSize = 128;                ///< traversal stack (depth <= kMaxDepth + log2 n)
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-/// A triangle's box and input index: what the builder sorts.
-struct PrimRef {
-    Vec3 lo;
+/// Four floats in one SSE/NEON register (GCC/Clang vector extension): the builder's boxes.
+typedef float F4 __attribute__((vector_size(16)));
+inline F4 min4(F4 a, F4 b) { return a < b ? a : b; }
+inline F4 max4(F4 a, F4 b) { return a > b ? a : b; }
+constexpr float kBig = std::numeric_limits<float>::infinity();
+
+/// A triangle's box (lanes x, y, z; lane 3 unused) and input index: what the builder sorts.
+struct alignas(16) PrimRef {
+    F4 lo, hi;
     std::uint32_t id;
-    Vec3 hi;
-    std::uint32_t pad;
-    Vec3 centroid2() const { return lo + hi; }  // twice the box centre: saves a multiply
+    F4 centroid2() const { return lo + hi; }  // twice the box centre: saves a multiply
 };
 
+/// A box in registers, empty by default.
+struct Box4 {
+    F4 lo{kBig, kBig, kBig, kBig}, hi{-kBig, -kBig, -kBig, -kBig};
+    void extend(F4 p) { lo = min4(lo, p); hi = max4(hi, p); }
+    void extend(F4 l, F4 h) { lo = min4(lo, l); hi = max4(hi, h); }
+    void extend(const Box4& b) { extend(b.lo, b.hi); }
+    Aabb aabb() const { return Aabb{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+    float area() const {
+        const F4 d = hi - lo;
+        return lo[0] > hi[0] ? 0.0f : 2.0f * (d[0] * d[1] + d[1] * d[2] + d[2] * d[0]);
+    }
+};
+F4 toF4(const Vec3& v) { return F4{v.x, v.y, v.z, 0.0f}; }
+
 struct Bin {
-    Aabb box, cbox;  // union of the triangles' boxes, and of their doubled centroids
+    Box4 box;  // union of the triangles' boxes
     std::uint32_t count = 0;
 };
 struct Bins {
@@ -54,18 +72,16 @@ struct Binner {
         const Vec3 ext = cbox.diagonal();
         for (int k = 0; k < 3; ++k) scale[k] = ext[k] > 0.0f ? float(bins) * 0.99999f / ext[k] : 0.0f;
     }
-    int bin(const Vec3& c2, int k) const { return std::clamp(int((c2[k] - lo[k]) * scale[k]), 0, n - 1); }
+    int bin(F4 c2, int k) const { return std::clamp(int((c2[k] - lo[k]) * scale[k]), 0, n - 1); }
 };
 
 void binRange(const PrimRef* refs, std::size_t count, const Binner& b, Bins& out) {
     for (std::size_t i = 0; i < count; ++i) {
         const PrimRef& r = refs[i];
-        const Vec3 c2 = r.centroid2();
+        const F4 c2 = r.centroid2();
         for (int k = 0; k < 3; ++k) {
-            Bin& bin = out.axis[k][b.bin(c2, k)];
-            bin.box.extend(r.lo);
-            bin.box.extend(r.hi);
-            bin.cbox.extend(c2);
+            Bin& bin = out.axis[k][std::size_t(b.bin(c2, k))];
+            bin.box.extend(r.lo, r.hi);
             ++bin.count;
         }
     }
@@ -79,7 +95,6 @@ void mergeBins(Bins& into, const Bins& from, int n) {
     for (int k = 0; k < 3; ++k)
         for (int i = 0; i < n; ++i) {
             into.axis[k][i].box.extend(from.axis[k][i].box);
-            into.axis[k][i].cbox.extend(from.axis[k][i].cbox);
             into.axis[k][i].count += from.axis[k][i].count;
         }
 }
@@ -114,21 +129,21 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
             const auto& ab = bins.axis[k];
             // Sweep from the right: the area and count of bins [i, nb).
             std::array<float, kMaxBins> rightCost{};
-            Aabb acc;
+            Box4 acc;
             std::uint32_t cnt = 0;
             for (int i = nb - 1; i > 0; --i) {
                 acc.extend(ab[i].box);
                 cnt += ab[i].count;
-                rightCost[i] = acc.surfaceArea() * float(cnt);
+                rightCost[i] = acc.area() * float(cnt);
             }
             // Sweep from the left, evaluating the split before bin i.
-            acc = Aabb();
+            acc = Box4();
             cnt = 0;
             for (int i = 1; i < nb; ++i) {
                 acc.extend(ab[i - 1].box);
                 cnt += ab[i - 1].count;
                 if (cnt == 0 || cnt == n) continue;
-                const float cost = acc.surfaceArea() * float(cnt) + rightCost[i];
+                const float cost = acc.area() * float(cnt) + rightCost[i];
                 if (cost < bestCost) {
                     bestCost = cost;
                     bestAxis = k;
@@ -150,28 +165,27 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
     if (bestAxis >= 0) {
         PrimRef* mid = std::partition(first, last, [&](const PrimRef& r) { return binner.bin(r.centroid2(), bestAxis) < bestBin; });
         s.mid = std::uint32_t(mid - refs);
-        const auto& ab = bins.axis[bestAxis];
-        for (int i = 0; i < nb; ++i) {
-            (i < bestBin ? s.leftBox : s.rightBox).extend(ab[i].box);
-            (i < bestBin ? s.leftCbox : s.rightCbox).extend(ab[i].cbox);
-        }
-        return s;
+    } else {
+        // No usable SAH split (identical centroids, or too deep): split at the median along
+        // the longest centroid axis.
+        const int axis = task.cbox.longestAxis();
+        s.mid = task.begin + n / 2;
+        std::nth_element(first, refs + s.mid, last, [&](const PrimRef& a, const PrimRef& b) {
+            const float ca = a.centroid2()[axis], cb = b.centroid2()[axis];
+            return ca < cb || (ca == cb && a.id < b.id);
+        });
     }
-    // No usable SAH split (identical centroids, or too deep): split at the median along the
-    // longest centroid axis, then measure the halves.
-    const int axis = task.cbox.longestAxis();
-    s.mid = task.begin + n / 2;
-    std::nth_element(first, refs + s.mid, last, [&](const PrimRef& a, const PrimRef& b) {
-        const float ca = a.centroid2()[axis], cb = b.centroid2()[axis];
-        return ca < cb || (ca == cb && a.id < b.id);
-    });
+    // The halves' boxes and centroid boxes, in one pass.
+    Box4 box[2], cbox[2];
     for (std::uint32_t i = task.begin; i < task.end; ++i) {
-        Aabb& box = i < s.mid ? s.leftBox : s.rightBox;
-        Aabb& cbox = i < s.mid ? s.leftCbox : s.rightCbox;
-        box.extend(refs[i].lo);
-        box.extend(refs[i].hi);
-        cbox.extend(refs[i].centroid2());
+        const int side = i < s.mid ? 0 : 1;
+        box[side].extend(refs[i].lo, refs[i].hi);
+        cbox[side].extend(refs[i].centroid2());
     }
+    s.leftBox = box[0].aabb();
+    s.rightBox = box[1].aabb();
+    s.leftCbox = cbox[0].aabb();
+    s.rightCbox = cbox[1].aabb();
     return s;
 }
 
@@ -246,15 +260,14 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     // Triangle references, leaving out the non-finite ones.
     std::vector<PrimRef> refs;
     refs.reserve(triCount);
-    Aabb rootBox, rootCbox;
+    Box4 rootBox, rootCbox;
     for (std::size_t i = 0; i < triCount; ++i) {
         const Vec3& a = corners[3 * i];
         const Vec3& b = corners[3 * i + 1];
         const Vec3& c = corners[3 * i + 2];
         if (!isFinite(a) || !isFinite(b) || !isFinite(c)) continue;
-        PrimRef r{min(a, min(b, c)), std::uint32_t(i), max(a, max(b, c)), 0};
-        rootBox.extend(r.lo);
-        rootBox.extend(r.hi);
+        PrimRef r{toF4(min(a, min(b, c))), toF4(max(a, max(b, c))), std::uint32_t(i)};
+        rootBox.extend(r.lo, r.hi);
         rootCbox.extend(r.centroid2());
         refs.push_back(r);
     }
@@ -262,7 +275,7 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
 
     // Phase 1: the top of the tree, breadth first.
     bvh.nodes_.resize(2);  // the root and the padding node
-    std::vector<Task> top{{0, std::uint32_t(refs.size()), 0, 0, rootBox, rootCbox}};
+    std::vector<Task> top{{0, std::uint32_t(refs.size()), 0, 0, rootBox.aabb(), rootCbox.aabb()}};
     std::vector<Task> subtrees;
     std::vector<Bins> chunkBins;
     for (std::size_t q = 0; q < top.size(); ++q) {
