@@ -257,20 +257,36 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     const std::size_t triCount = corners.size() / 3;
     PRISM_CHECK(triCount < std::size_t(std::numeric_limits<std::uint32_t>::max()));
 
-    // Triangle references, leaving out the non-finite ones.
-    std::vector<PrimRef> refs;
-    refs.reserve(triCount);
+    // Triangle references in parallel chunks; non-finite triangles are marked, then dropped.
+    std::vector<PrimRef> refs(triCount);
+    const int refChunks = int((triCount + kBinChunk - 1) / kBinChunk);
+    const auto chunkCount = static_cast<std::size_t>(refChunks);
+    std::vector<Box4> chunkBox(chunkCount), chunkCbox(chunkCount);
+    std::vector<char> chunkBad(chunkCount, 0);
+    pool.parallelFor(refChunks, [&](int c, int) {
+        const std::size_t b = std::size_t(c) * kBinChunk, e = std::min(triCount, b + kBinChunk);
+        for (std::size_t i = b; i < e; ++i) {
+            const Vec3& p0 = corners[3 * i];
+            const Vec3& p1 = corners[3 * i + 1];
+            const Vec3& p2 = corners[3 * i + 2];
+            if (!isFinite(p0) || !isFinite(p1) || !isFinite(p2)) {
+                refs[i].id = ~0u;
+                chunkBad[std::size_t(c)] = 1;
+                continue;
+            }
+            PrimRef& r = refs[i];
+            r = {toF4(min(p0, min(p1, p2))), toF4(max(p0, max(p1, p2))), std::uint32_t(i)};
+            chunkBox[std::size_t(c)].extend(r.lo, r.hi);
+            chunkCbox[std::size_t(c)].extend(r.centroid2());
+        }
+    });
     Box4 rootBox, rootCbox;
-    for (std::size_t i = 0; i < triCount; ++i) {
-        const Vec3& a = corners[3 * i];
-        const Vec3& b = corners[3 * i + 1];
-        const Vec3& c = corners[3 * i + 2];
-        if (!isFinite(a) || !isFinite(b) || !isFinite(c)) continue;
-        PrimRef r{toF4(min(a, min(b, c))), toF4(max(a, max(b, c))), std::uint32_t(i)};
-        rootBox.extend(r.lo, r.hi);
-        rootCbox.extend(r.centroid2());
-        refs.push_back(r);
+    for (int c = 0; c < refChunks; ++c) {
+        rootBox.extend(chunkBox[std::size_t(c)]);
+        rootCbox.extend(chunkCbox[std::size_t(c)]);
     }
+    if (std::find(chunkBad.begin(), chunkBad.end(), 1) != chunkBad.end())
+        refs.erase(std::remove_if(refs.begin(), refs.end(), [](const PrimRef& r) { return r.id == ~0u; }), refs.end());
     if (refs.empty()) return bvh;
 
     // Phase 1: the top of the tree, breadth first.
@@ -325,11 +341,14 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     // Triangles in leaf order.
     bvh.tris_.resize(refs.size());
     bvh.primIds_.resize(refs.size());
-    for (std::size_t i = 0; i < refs.size(); ++i) {
-        const std::uint32_t id = refs[i].id;
-        bvh.tris_[i] = {corners[3 * std::size_t(id)], corners[3 * std::size_t(id) + 1], corners[3 * std::size_t(id) + 2]};
-        bvh.primIds_[i] = id;
-    }
+    pool.parallelFor(int((refs.size() + kBinChunk - 1) / kBinChunk), [&](int c, int) {
+        const std::size_t b = std::size_t(c) * kBinChunk, e = std::min(refs.size(), b + kBinChunk);
+        for (std::size_t i = b; i < e; ++i) {
+            const std::size_t id = refs[i].id;
+            bvh.tris_[i] = {corners[3 * id], corners[3 * id + 1], corners[3 * id + 2]};
+            bvh.primIds_[i] = std::uint32_t(id);
+        }
+    });
     return bvh;
 }
 
