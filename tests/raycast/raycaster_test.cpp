@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 
+#include "prism/image/image_io.h"
 #include "prism/raycast/raycaster.h"
 #include "prism/shading/illumination.h"
 #include "prism/util/parallel.h"
@@ -282,4 +284,10 @@ TEST(Raycaster, BytesIndependentOfThreadCount) {
     EXPECT_EQ(a.depth, b.depth);
     EXPECT_EQ(a.depth, c.depth);
     EXPECT_EQ(a.distance, b.distance);
+    // PRISM_RAYCAST_DUMP=dir writes a bigger version of this picture there, to look at.
+    if (const char* dir = std::getenv("PRISM_RAYCAST_DUMP")) {
+        rs.width = 640;
+        rs.height = 480;
+        writeImage(std::string(dir) + "/raycast_scene.png", toImage(renderRaycast(s, rs, p2)));
+    }
 }
