@@ -16,7 +16,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-set(PRISM_WARNINGS -Wall -Wextra -Wpedantic)
+# -Wmissing-field-initializers is off: GCC 12 warns on aggregates whose omitted members have
+# default initializers, which is how the scene structs are meant to be filled.
+set(PRISM_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 if(PRISM_WERROR)
   list(APPEND PRISM_WARNINGS -Werror)
 endif()

@@ -105,8 +105,8 @@ inline std::vector<DifferentialScene> differentialScenes() {
         s.camera.near = 1;
         s.camera.far = 30;
         s.materials = {shinyMaterial({0.7f, 0.7f, 0.7f}, 20), shinyMaterial({0.9f, 0.3f, 0.3f}, 60)};
-        s.meshes.push_back({std::make_shared<const Mesh>(makeGrid(4, 96)), rotateX(-90.0f), 0});
-        s.meshes.push_back({std::make_shared<const Mesh>(makeSphere(0.8f, 48, 24)), translate(Vec3(0.8f, 0.8f, 0)), 1});
+        s.meshes.push_back({std::make_shared<const Mesh>(makeGrid(4, 96)), rotateX(-90.0f), 0, {}});
+        s.meshes.push_back({std::make_shared<const Mesh>(makeSphere(0.8f, 48, 24)), translate(Vec3(0.8f, 0.8f, 0)), 1, {}});
         Light spot = pointLight({-1.5f, 3, 1}, {0.9f, 0.9f, 0.6f}, 1, 0.05f, 0.02f);
         spot.spotDirection = Vec3(-1, 0, 0) - spot.position.xyz();
         spot.spotCutoff = 30;
@@ -124,8 +124,8 @@ inline std::vector<DifferentialScene> differentialScenes() {
         s.camera.near = 1;
         s.camera.far = 20;
         s.materials = {shinyMaterial({0.3f, 0.8f, 0.4f}, 30), shinyMaterial({0.8f, 0.8f, 0.3f}, 10)};
-        s.meshes.push_back({std::make_shared<const Mesh>(makeCube(0.9f)), translate(Vec3(-0.6f, 0, -0.8f)) * rotateY(30.0f), 0});
-        s.meshes.push_back({std::make_shared<const Mesh>(makeSphere(0.9f, 48, 24)), translate(Vec3(0.7f, 0.2f, 0.6f)), 1});
+        s.meshes.push_back({std::make_shared<const Mesh>(makeCube(0.9f)), translate(Vec3(-0.6f, 0, -0.8f)) * rotateY(30.0f), 0, {}});
+        s.meshes.push_back({std::make_shared<const Mesh>(makeSphere(0.9f, 48, 24)), translate(Vec3(0.7f, 0.2f, 0.6f)), 1, {}});
         s.lights = {directionalLight({1, 2, 3}, warm), pointLight({-2, 3, 2}, {0.4f, 0.4f, 0.5f}, 1, 0.1f, 0)};
         out.push_back({"orthographic", s, differentialSettings()});
     }
@@ -137,8 +137,8 @@ inline std::vector<DifferentialScene> differentialScenes() {
         s.camera.eye = {0, 0, 7};
         s.camera.near = 1;
         s.materials = {shinyMaterial({1, 1, 1}, 50)};
-        s.meshes.push_back({shared, translate(Vec3(-1.4f, 0, 0)) * scale(Vec3(0.6f, 1.4f, 0.8f)), 0});
-        s.meshes.push_back({shared, translate(Vec3(1.3f, 0.3f, 0)) * rotateZ(40.0f) * scale(Vec3(1.2f, 0.5f, 1)), 0});
+        s.meshes.push_back({shared, translate(Vec3(-1.4f, 0, 0)) * scale(Vec3(0.6f, 1.4f, 0.8f)), 0, {}});
+        s.meshes.push_back({shared, translate(Vec3(1.3f, 0.3f, 0)) * rotateZ(40.0f) * scale(Vec3(1.2f, 0.5f, 1)), 0, {}});
         s.lights = {pointLight({0, 3, 5}, warm)};
         out.push_back({"vertex_colors_instances", s, differentialSettings()});
     }

@@ -157,7 +157,7 @@ TEST(Lighting, BlinnPhongMatchesGlVertexLightingOnRandomScenes) {
                 tri.normals = {r.unit(), r.unit(), n};
                 tri.indices = {0, 1, 2};
                 s.materials.push_back(randomMaterial(r));
-                s.meshes.push_back({std::make_shared<const Mesh>(tri), Mat4{}, int(s.materials.size()) - 1});
+                s.meshes.push_back({std::make_shared<const Mesh>(tri), Mat4{}, int(s.materials.size()) - 1, {}});
                 // GL lights a back face with the reversed normal when two-sided lighting is on.
                 const Vec3 litNormal = back && s.lightModel.twoSided ? -n : n;
                 expects.push_back({cx * kCell + 4, cy * kCell + 4, c, litNormal, int(s.materials.size()) - 1});
@@ -211,7 +211,7 @@ void compareGouraudTriangle(bool orthographic) {
     s.materials[0].diffuse = {0.7f, 0.5f, 0.3f};
     s.materials[0].specular = {0.6f, 0.6f, 0.6f};
     s.materials[0].shininess = 12;
-    s.meshes.push_back({std::make_shared<const Mesh>(tri), Mat4{}, 0});
+    s.meshes.push_back({std::make_shared<const Mesh>(tri), Mat4{}, 0, {}});
     s.lights = {pointLight({3, 2, 4}, {0.9f, 0.9f, 0.8f}, 1, 0.05f, 0.01f), directionalLight({-1, 0.5f, 1}, {0.3f, 0.3f, 0.4f})};
     RenderSettings rs;
     rs.width = w;

@@ -78,7 +78,7 @@ inline Mesh makeGrid(float h, int n) {
 /// A scene with one mesh instance, the default material and no lights; the camera at +Z.
 inline Scene sceneWith(Mesh mesh, const Mat4& model = Mat4{}) {
     Scene s;
-    s.meshes.push_back({std::make_shared<const Mesh>(std::move(mesh)), model, 0});
+    s.meshes.push_back({std::make_shared<const Mesh>(std::move(mesh)), model, 0, {}});
     s.camera.eye = {0, 0, 5};
     s.camera.target = {0, 0, 0};
     s.camera.near = 1;
