@@ -16,6 +16,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ccache, when the machine has it, makes rebuilds of unchanged files free.
+find_program(PRISM_CCACHE ccache)
+if(PRISM_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${PRISM_CCACHE})
+endif()
+
 # -Wmissing-field-initializers is off: GCC 12 warns on aggregates whose omitted members have
 # default initializers, which is how the scene structs are meant to be filled.
 set(PRISM_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)

@@ -12,6 +12,7 @@
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
 #include "prism/raster/renderer.h"
+#include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
 #include "prism/util/error.h"
@@ -47,11 +48,15 @@ lights (world space; each of the --light-* flags and --atten applies to the --li
 material (replaces the file's own materials):
   --mat-ambient r,g,b --mat-diffuse r,g,b --mat-specular r,g,b --mat-emission r,g,b --shininess S
 drawing:
-  --shade flat|gouraud|phong   (default gouraud)
+  --renderer raster|raycast    the pipeline (default) or the ray caster
+  --shade flat|gouraud|phong   (default gouraud; the ray caster always shades per pixel)
   --cull back|front|none       (default back; counter-clockwise faces are front faces)
   --wire                    draw the triangle edges only
   --background r,g,b        (default 0,0,0)
-  --samples N               multisampling, 1 (off) or 4 (rotated grid)
+  --samples N               raster: multisampling, 1 (off), 4 (rotated grid) or 8;
+                            raycast: N stratified samples per pixel
+  --shadows                 raycast: a shadow ray towards each light
+  --bounces N               raycast: mirror reflection and refraction up to N bounces
   --threads N               worker threads (default: all cores)
 output:
   -o, --output FILE         .png or .ppm (default prism.png)
@@ -86,6 +91,7 @@ struct Options {
     std::optional<Material> material;
     std::optional<Vec3> background;
     RenderSettings settings;
+    std::optional<RendererKind> renderer;
     int frames = 0;
     bool stats = false;
     bool quiet = false;
@@ -178,7 +184,14 @@ Options parse(const std::vector<std::string>& args) {
             else if (v == "front") o.settings.cull = CullMode::Front;
             else if (v == "none") o.settings.cull = CullMode::None;
             else throw UsageError("--cull: '" + v + "' is not one of back, front, none");
-        } else if (f == "--wire") o.settings.wireframe = true;
+        } else if (f == "--renderer") {
+            const std::string v = r.value();
+            if (v == "raster") o.renderer = RendererKind::Raster;
+            else if (v == "raycast") o.renderer = RendererKind::Raycast;
+            else throw UsageError("--renderer: '" + v + "' is not one of raster, raycast");
+        } else if (f == "--shadows") o.settings.shadows = true;
+        else if (f == "--bounces") o.settings.bounces = r.intValue(0, 16);
+        else if (f == "--wire") o.settings.wireframe = true;
         else if (f == "--background") o.background = rgb(r);
         else if (f == "--samples") o.settings.samples = r.intValue(1, 64);
         else if (f == "--threads") o.settings.threads = r.intValue(1, 256);
@@ -304,6 +317,9 @@ SceneFile buildScene(const Options& o) {
     if (o.given.count("--cull")) s.cull = f.cull;
     if (o.given.count("--wire")) s.wireframe = true;
     if (o.given.count("--samples")) s.samples = f.samples;
+    if (o.given.count("--shadows")) s.shadows = true;
+    if (o.given.count("--bounces")) s.bounces = f.bounces;
+    if (o.renderer) file.renderer = *o.renderer;
     s.threads = f.threads;
     // Validate the camera now, so a bad one is reported before any work.
     (void)cam.view();
@@ -331,12 +347,18 @@ int runRender(const std::vector<std::string>& args) {
     settings.wantDistance = o.distanceOut.has_value();
     ThreadPool pool(settings.threads);
 
-    Framebuffer fb = renderRaster(scene, settings, pool);
+    // The ray caster's acceleration structure is built once and reused for every frame.
+    std::optional<SceneAccel> accel;
+    if (file.renderer == RendererKind::Raycast) accel.emplace(scene, pool);
+    auto renderOnce = [&] {
+        return accel ? renderRaycast(*accel, settings, pool) : renderRaster(scene, settings, pool);
+    };
+    Framebuffer fb = renderOnce();
     if (o.frames > 0) {
         std::vector<double> ms;
         for (int i = 0; i < o.frames; ++i) {
             const auto t0 = std::chrono::steady_clock::now();
-            fb = renderRaster(scene, settings, pool);
+            fb = renderOnce();
             ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
         std::sort(ms.begin(), ms.end());
