@@ -1,0 +1,67 @@
+// The image is the same, byte for byte, at any thread count.
+#include <gtest/gtest.h>
+
+#include "prism/raster/renderer.h"
+#include "support/raster_reference.h"
+
+namespace prism {
+namespace {
+
+Scene busyScene() {
+    Scene s;
+    s.camera.eye = {0.4f, 0.9f, 3.2f};
+    s.camera.near = 0.5f;  // clips the nearest sphere
+    Light a, b;
+    a.position = {1, 2, 3, 0};
+    b.position = {-2, 1, 1, 1};
+    b.diffuse = {0.3f, 0.6f, 1};
+    b.quadraticAttenuation = 0.1f;
+    s.lights = {a, b};
+    s.materials[0].specular = {0.7f, 0.7f, 0.7f};
+    s.materials[0].shininess = 30;
+    Material red;
+    red.diffuse = {0.9f, 0.2f, 0.1f};
+    s.materials.push_back(red);
+    auto sphere = test::uvSphere(40, 60);
+    for (int i = 0; i < 3; ++i) {
+        MeshInstance inst = test::instanceOf(sphere);
+        inst.model = translate(Vec3(float(i) - 1.0f, 0.0f, -float(i) * 0.7f + 1.6f)) * scale(Vec3(0.8f));
+        inst.material = i % 2;
+        s.meshes.push_back(inst);
+    }
+    s.polylines.push_back({{{-2, -1, 0}, {2, 1, -1}, {0, 2, -2}}, {1, 1, 0}, 2});
+    return s;
+}
+
+TEST(Determinism, SameBytesAtAnyThreadCount) {
+    const Scene s = busyScene();
+    for (ShadeMode mode : {ShadeMode::Flat, ShadeMode::Gouraud, ShadeMode::Phong})
+        for (int samples : {1, 4})
+            for (bool wire : {false, true}) {
+                RenderSettings rs;
+                rs.width = 203;  // not a multiple of the tile size
+                rs.height = 157;
+                rs.shade = mode;
+                rs.samples = samples;
+                rs.wireframe = wire;
+                rs.wantDistance = true;
+                Framebuffer first;
+                for (int threads : {1, 2, 3, 8}) {
+                    ThreadPool pool(threads);
+                    const Framebuffer fb = renderRaster(s, rs, pool);
+                    if (threads == 1) {
+                        first = fb;
+                        int drawn = 0;
+                        for (float d : fb.depth) drawn += d < 1.0f;
+                        ASSERT_GT(drawn, 2000);
+                        continue;
+                    }
+                    ASSERT_EQ(fb.color, first.color) << threads << " threads, mode " << int(mode);
+                    ASSERT_EQ(fb.depth, first.depth) << threads << " threads";
+                    ASSERT_EQ(fb.distance, first.distance) << threads << " threads";
+                }
+            }
+}
+
+}  // namespace
+}  // namespace prism
