@@ -92,7 +92,7 @@ void drawLineInTile(const LineSetup& l, TileTarget& tile) {
             bool any = false;
             for (int s = 0; s < tile.samples; ++s) any |= z < tile.depth[base + std::size_t(s)];
             if (!any) continue;
-            const Rgba8 c = toRgba8(lerp(l.color0, l.color1, t));
+            const Rgba8 c = quantizeRgba8(lerp(l.color0, l.color1, t));
             const float d = l.d0 + (l.d1 - l.d0) * t;
             for (int s = 0; s < tile.samples; ++s) {
                 const std::size_t k = base + std::size_t(s);

@@ -165,7 +165,7 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                                     f.duvdy = interp2(var, nv, L.uv, qy) - f.uv;
                                 }
                             }
-                            rgba = toRgba8(shadeFragment(draw, material, f));
+                            rgba = quantizeRgba8(shadeFragment(draw, material, f));
                         }
                         if (tile.distance)
                             dist = draw.orthographic ? dot(draw.eye - f.position, draw.viewAxis)

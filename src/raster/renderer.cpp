@@ -117,10 +117,6 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     const std::size_t tileSamples = std::size_t(kTileSize) * kTileSize * std::size_t(S);
     pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
         TileScratch& sc = scratch[std::size_t(thread)];
-        sc.color.assign(tileSamples, clear);
-        sc.depth.assign(tileSamples, 1.0f);
-        if (settings.wantDistance) sc.distance.assign(tileSamples, std::numeric_limits<float>::infinity());
-        if (debug.countCoverage) sc.coverage.assign(tileSamples, 0);
         TileTarget tile;
         tile.x0 = (tileIndex % grid.tilesX) * kTileSize;
         tile.y0 = (tileIndex / grid.tilesX) * kTileSize;
@@ -128,10 +124,26 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
         tile.y1 = std::min(tile.y0 + kTileSize, H);
         tile.samples = S;
         tile.pattern = pattern;
-        tile.color = sc.color.data();
-        tile.depth = sc.depth.data();
-        tile.distance = settings.wantDistance ? sc.distance.data() : nullptr;
-        tile.coverage = debug.countCoverage ? sc.coverage.data() : nullptr;
+        if (debug.countCoverage) {
+            sc.coverage.assign(tileSamples, 0);
+            tile.coverage = sc.coverage.data();
+        }
+        // One sample: draw straight into the (cleared) framebuffer; the coverage hook uses scratch.
+        const bool direct = S == 1 && !debug.countCoverage;
+        if (direct) {
+            const std::size_t origin = fb.index(tile.x0, tile.y0);
+            tile.stride = W;
+            tile.color = fb.color.data() + origin;
+            tile.depth = fb.depth.data() + origin;
+            tile.distance = settings.wantDistance ? fb.distance.data() + origin : nullptr;
+        } else {
+            sc.color.assign(tileSamples, clear);
+            sc.depth.assign(tileSamples, 1.0f);
+            if (settings.wantDistance) sc.distance.assign(tileSamples, std::numeric_limits<float>::infinity());
+            tile.color = sc.color.data();
+            tile.depth = sc.depth.data();
+            tile.distance = settings.wantDistance ? sc.distance.data() : nullptr;
+        }
 
         // The tile's bin: every chunk's list for this tile, in submission order.
         for (const SetupChunk& c : chunks) {
@@ -146,13 +158,18 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
         }
         tilePassed[std::size_t(tileIndex)] = tile.samplesPassed;
 
+        if (debug.countCoverage)
+            for (int y = tile.y0; y < tile.y1; ++y)
+                for (int x = tile.x0; x < tile.x1; ++x)
+                    for (int s = 0; s < S; ++s)
+                        result.coverage[fb.index(x, y) * std::size_t(S) + std::size_t(s)] =
+                            sc.coverage[tile.index(x, y) + std::size_t(s)];
+        if (direct) return;
+
         // Resolve: average the samples (box filter); depth and distance of the nearest sample.
         for (int y = tile.y0; y < tile.y1; ++y)
             for (int x = tile.x0; x < tile.x1; ++x) {
                 const std::size_t base = tile.index(x, y), out = fb.index(x, y);
-                if (debug.countCoverage)
-                    for (int s = 0; s < S; ++s)
-                        result.coverage[out * std::size_t(S) + std::size_t(s)] = sc.coverage[base + std::size_t(s)];
                 if (S == 1) {
                     fb.color[out] = sc.color[base];
                     fb.depth[out] = sc.depth[base];

@@ -9,10 +9,13 @@
 namespace prism::raster {
 
 /// The samples of one screen tile, owned by exactly one thread while it draws the tile's bin.
-/// Sample s of pixel (x, y) is at index ((y - y0) * kTileSize + (x - x0)) * samples + s.
+/// Sample s of pixel (x, y) is at index ((y - y0) * stride + (x - x0)) * samples + s. With one
+/// sample the pointers go straight into the framebuffer (stride = its width); with several they
+/// point to the thread's scratch tile (stride = kTileSize), resolved afterwards.
 struct TileTarget {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixel rectangle [x0, x1) x [y0, y1)
     int samples = 1;
+    int stride = kTileSize;
     std::span<const std::array<int, 2>> pattern;  ///< sample offsets, fixed point
     Rgba8* color = nullptr;
     float* depth = nullptr;
@@ -21,9 +24,19 @@ struct TileTarget {
     std::uint64_t samplesPassed = 0;
 
     std::size_t index(int x, int y) const {
-        return (std::size_t(y - y0) * kTileSize + std::size_t(x - x0)) * std::size_t(samples);
+        return (std::size_t(y - y0) * std::size_t(stride) + std::size_t(x - x0)) * std::size_t(samples);
     }
 };
+
+/// toRgba8, bit for bit, without the libm call: for v >= 0, lround(v) = floor(double(v) + 0.5)
+/// exactly (a float plus 0.5 is exact in double).
+inline Rgba8 quantizeRgba8(const Vec3& c) {
+    auto q = [](float v) {
+        const float x = (v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f) * 255.0f;  // NaN -> 0
+        return std::uint32_t(double(x) + 0.5);
+    };
+    return q(c.x) | (q(c.y) << 8) | (q(c.z) << 16) | (255u << 24);
+}
 
 /// Rasterizes one set-up triangle of `chunk` inside the tile: block reject/accept, coverage,
 /// early depth test, then the fragment stage for surviving pixels (rasterize.cpp).

@@ -113,3 +113,26 @@ TEST(Msaa, UnsupportedSampleCountsAreErrors) {
 
 }  // namespace
 }  // namespace prism
+
+#include "raster/tile.h"
+
+namespace prism {
+namespace {
+
+TEST(Quantize, FastPathEqualsToRgba8) {
+    // The rasterizer's inline quantizer must give toRgba8's bytes exactly, ties included.
+    std::vector<float> values = {0.0f, 1.0f, -1.0f, 2.0f, 0.5f / 255.0f, 1.5f / 255.0f, 127.5f / 255.0f, 0.5f,
+                                 std::nextafter(0.5f, 0.0f), std::nanf("")};
+    for (int i = 0; i <= 100000; ++i) values.push_back(float(i) / 100000.0f);
+    for (int k = 0; k <= 255; ++k) {
+        const float mid = (float(k) + 0.5f) / 255.0f;
+        values.insert(values.end(), {mid, std::nextafter(mid, 0.0f), std::nextafter(mid, 1.0f)});
+    }
+    for (float v : values) {
+        const Vec3 c{v, 1.0f - v, v * 0.5f};
+        ASSERT_EQ(raster::quantizeRgba8(c), toRgba8(c)) << v;
+    }
+}
+
+}  // namespace
+}  // namespace prism
