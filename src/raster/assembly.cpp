@@ -2,6 +2,8 @@
 // facing for two-sided lighting, the varyings each vertex carries, flat shading's one lighting
 // evaluation per face; then it drives clipping (clip.cpp), the divide (viewport.cpp) and
 // setup (setup.cpp) for the triangles that survive.
+#include <cmath>
+
 #include "prism/raster/pipeline.h"
 
 namespace prism::raster {
@@ -63,6 +65,11 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         const Vec4& p1 = tri.v[1].position;
         const Vec4& p2 = tri.v[2].position;
 
+        // A vertex that is not a number (NaN or infinite input) invalidates the triangle.
+        if (!std::isfinite(p0.x + p0.y + p0.z + p0.w + p1.x + p1.y + p1.z + p1.w + p2.x + p2.y + p2.z + p2.w)) {
+            ++chunk.stats.trianglesOutside;
+            continue;
+        }
         // Trivial reject: all three vertices outside the same plane of the view volume.
         if (outcode(p0) & outcode(p1) & outcode(p2)) {
             ++chunk.stats.trianglesOutside;

@@ -58,6 +58,7 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
     const Material& material = *draw.triangleMaterial[t.triangle];
     const bool flat = draw.shade == ShadeMode::Flat;
     const bool wantUvDerivatives = L.uv >= 0 && material.texture >= 0;
+    const bool gouraudOnly = draw.shade == ShadeMode::Gouraud && material.texture < 0;
     const int S = Single ? 1 : tile.samples;
 
     // Edge offsets from a pixel's corner to each sample and to the centre.
@@ -165,7 +166,10 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                                     f.duvdy = interp2(var, nv, L.uv, qy) - f.uv;
                                 }
                             }
-                            rgba = quantizeRgba8(shadeFragment(draw, material, f));
+                            // Gouraud without a texture needs no fragment stage: the colour is
+                            // the interpolated (already clamped) vertex colour.
+                            rgba = gouraudOnly ? quantizeRgba8(f.color)
+                                               : quantizeRgba8(shadeFragment(draw, material, f));
                         }
                         if (tile.distance)
                             dist = draw.orthographic ? dot(draw.eye - f.position, draw.viewAxis)

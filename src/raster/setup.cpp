@@ -106,30 +106,6 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     return t;
 }
 
-bool rectMayOverlap(const TriangleSetup& t, int x0, int y0, int x1, int y1) {
-    const std::int64_t X0 = std::int64_t(x0) << kSubpixelBits, X1 = std::int64_t(x1) << kSubpixelBits;
-    const std::int64_t Y0 = std::int64_t(y0) << kSubpixelBits, Y1 = std::int64_t(y1) << kSubpixelBits;
-    for (int k = 0; k < 3; ++k) {
-        // The rectangle's corner where E_k is largest.
-        const std::int64_t a = t.a[std::size_t(k)], b = t.b[std::size_t(k)];
-        const std::int64_t e = a * (a > 0 ? X1 : X0) + b * (b > 0 ? Y1 : Y0) + t.c[std::size_t(k)];
-        if (e < 0) return false;
-    }
-    return true;
-}
-
-bool rectFullyInside(const TriangleSetup& t, int x0, int y0, int x1, int y1) {
-    const std::int64_t X0 = std::int64_t(x0) << kSubpixelBits, X1 = std::int64_t(x1) << kSubpixelBits;
-    const std::int64_t Y0 = std::int64_t(y0) << kSubpixelBits, Y1 = std::int64_t(y1) << kSubpixelBits;
-    for (int k = 0; k < 3; ++k) {
-        // The rectangle's corner where E_k is smallest.
-        const std::int64_t a = t.a[std::size_t(k)], b = t.b[std::size_t(k)];
-        const std::int64_t e = a * (a > 0 ? X0 : X1) + b * (b > 0 ? Y0 : Y1) + t.c[std::size_t(k)];
-        if (e < 0) return false;
-    }
-    return true;
-}
-
 std::optional<LineSetup> setupLine(const Vec4& a, const Vec4& b, const Vec3& colorA, const Vec3& colorB,
                                    float distA, float distB, float width, const Mat4& viewportMatrix,
                                    int fbWidth, int fbHeight) {

@@ -189,3 +189,25 @@ TEST(ClipRender, GuardBandTriangleMuchLargerThanScreen) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+TEST(ClipRender, NonFiniteVerticesDropOnlyTheirTriangle) {
+    Scene s;
+    s.camera = test::screenCamera(32, 32);
+    const float nan = std::nanf("");
+    s.meshes.push_back(test::instanceOf(test::meshOfTriangles(
+        {{1, 1, 0}, {30, 1, 0}, {nan, 30, 0}, {1, 1, 0}, {30, 1, 0}, {16, 30, 0}})));
+    RenderSettings rs;
+    rs.width = 32;
+    rs.height = 32;
+    ThreadPool pool(1);
+    const raster::RasterResult r = raster::renderRasterDetailed(s, rs, pool);
+    EXPECT_EQ(r.stats.trianglesOutside, 1u);
+    EXPECT_EQ(r.stats.trianglesSetUp, 1u);
+    EXPECT_LT(r.framebuffer.depth[r.framebuffer.index(16, 10)], 1.0f);
+}
+
+}  // namespace
+}  // namespace prism

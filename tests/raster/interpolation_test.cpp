@@ -160,3 +160,50 @@ TEST(Interpolation, OrthographicDistanceIsEyePlaneDistance) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+TEST(Interpolation, AttributesStayCorrectAcrossTheNearPlaneClip) {
+    // The floor now starts behind the camera (z = +2): it is clipped at the near plane, and the
+    // colours at the new vertices must be the clip-space interpolation of the originals, so the
+    // image still shows the exact affine colour of each visible floor point. Phong mode with
+    // vertex colours and only ambient light: the pixel colour is the interpolated vertex colour.
+    const int W = 120, H = 90;
+    Scene s;
+    s.camera.eye = {0, 0, 0};
+    s.camera.target = {0, -1, -1};
+    s.camera.fovy = 60;
+    s.camera.near = 0.1f;
+    s.camera.far = 100;
+    s.lights.clear();
+    s.lightModel.ambient = {1, 1, 1};
+    auto m = test::meshOfTriangles({{-4, -1, 2}, {4, -1, 2}, {4, -1, -12}, {-4, -1, 2}, {4, -1, -12}, {-4, -1, -12}});
+    for (const Vec3& p : m->positions) m->colors.push_back({(p.x + 4) / 8, (2 - p.z) / 14, 0.25f});
+    s.meshes.push_back(test::instanceOf(m));
+    RenderSettings rs;
+    rs.width = W;
+    rs.height = H;
+    rs.shade = ShadeMode::Phong;
+    ThreadPool pool(2);
+    const raster::RasterResult r = raster::renderRasterDetailed(s, rs, pool);
+    EXPECT_EQ(r.stats.trianglesClipped, 2u);
+    const auto frame = lookAtFrame(Vec3d(s.camera.eye), Vec3d(s.camera.target), Vec3d(s.camera.up));
+    const double t = std::tan(radians(double(s.camera.fovy)) / 2), aspect = double(W) / H;
+    int checked = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const double xn = (x + 0.5) / W * 2 - 1, yn = (y + 0.5) / H * 2 - 1;
+            const Vec3d dir = frame.u * (xn * t * aspect) + frame.v * (yn * t) - frame.w;
+            const Vec3d p = dir * (-1.0 / dir.y);
+            if (std::fabs(p.x) > 3.9 || p.z < -11.8) continue;
+            const Rgba8 c = r.framebuffer.pixel(x, y);
+            ASSERT_NEAR(channel(c, 0), (p.x + 4) / 8 * 255, 1.0) << x << "," << y;
+            ASSERT_NEAR(channel(c, 1), (2 - p.z) / 14 * 255, 1.0) << x << "," << y;
+            ++checked;
+        }
+    EXPECT_GT(checked, 3000);
+}
+
+}  // namespace
+}  // namespace prism
