@@ -12,6 +12,7 @@ const std::vector<Command>& commands() {
         {"render", runRender},
         {"explain", runExplain},
         {"diff", runDiff},
+        {"bench", runBench},
     };
     return list;
 }

@@ -26,6 +26,7 @@ const std::vector<Command>& commands();
 int runRender(const std::vector<std::string>& args);
 int runExplain(const std::vector<std::string>& args);
 int runDiff(const std::vector<std::string>& args);
+int runBench(const std::vector<std::string>& args);
 /// `prism explain ray ...` and `prism explain curve ...` (args after the sub-command word).
 int runExplainRay(const std::vector<std::string>& args);
 int runExplainCurve(const std::vector<std::string>& args);

@@ -17,6 +17,7 @@ void printUsage() {
         "commands:\n"
         "  render [INPUT] [-o OUT.png]   render a mesh or scene file, or the built-in demo\n"
         "  explain ...                   show, with numbers, how the pipeline computes\n"
+        "  bench [INPUT]                 time both renderers on a scene (make bench compares with llvmpipe, Embree)\n"
         "  diff A.png B.png              compare two images (PSNR, max difference); exit 1 if over a threshold\n"
         "\n"
         "'prism <command> --help' describes each command, with examples.");

@@ -1,8 +1,10 @@
 // prism render: a mesh file, a scene file or the built-in demo, to an image.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -15,6 +17,7 @@
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
+#include "prism/scene/tessellate.h"
 #include "prism/util/error.h"
 #include "prism/util/parallel.h"
 
@@ -62,6 +65,8 @@ output:
   -o, --output FILE         .png or .ppm (default prism.png)
   --depth-out FILE.pfm      window depth in [0, 1] (1 where nothing is drawn), rows bottom to top
   --distance-out FILE.pfm   distance from the eye to the visible point (+inf where nothing is drawn)
+  --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
+  --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
   --frames N --stats        render N times after one warm-up and print the frame times
   --quiet                   print nothing but errors
 
@@ -93,6 +98,8 @@ struct Options {
     RenderSettings settings;
     std::optional<RendererKind> renderer;
     int frames = 0;
+    int orbit = 0;
+    bool gamma = false;
     bool stats = false;
     bool quiet = false;
     std::set<std::string> given;  ///< the flags on the command line
@@ -198,6 +205,8 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--depth-out") o.depthOut = r.value();
         else if (f == "--distance-out") o.distanceOut = r.value();
         else if (f == "--frames") o.frames = r.intValue(1, 100000);
+        else if (f == "--orbit") o.orbit = r.intValue(1, 100000);
+        else if (f == "--gamma") o.gamma = true;
         else if (f == "--stats") o.stats = true;
         else if (f == "--quiet" || f == "-q") o.quiet = true;
         else throw UsageError("unknown option '" + f + "' (see 'prism render --help')");
@@ -219,9 +228,11 @@ void frameBox(Camera& cam, const Aabb& box, const Options& o) {
     cam.far = o.farPlane.value_or(reach * 1.5f);
 }
 
+/// Triangles drawn by the rasterizer: the meshes and the tessellated analytic primitives.
 std::size_t triangleCount(const Scene& s) {
     std::size_t n = 0;
     for (const auto& m : s.meshes) n += m.mesh->triangleCount();
+    for (const auto& m : tessellateAnalytic(s)) n += m.mesh->triangleCount();
     return n;
 }
 
@@ -334,25 +345,90 @@ void refuseOverwritingInput(const Options& o, const std::string& out) {
         throw UsageError("the output '" + out + "' is the input file; refusing to overwrite it");
 }
 
+/// Fails early, before any rendering, on an output path that could not be written.
+void checkOutputPath(const std::string& path, std::initializer_list<const char*> extensions, const char* flag) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    bool ok = false;
+    std::string names;
+    for (const char* e : extensions) {
+        ok = ok || ext == e;
+        names += std::string(names.empty() ? "" : " or ") + e;
+    }
+    if (!ok) throw UsageError(std::string(flag) + ": '" + path + "' must end in " + names);
+    const auto dir = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+        throw UsageError(std::string(flag) + ": the folder '" + dir.string() + "' does not exist");
+}
+
+/// "out.png" -> "out_0007.png" for frame 7 of an orbit.
+std::string numbered(const std::string& path, int frame) {
+    const std::filesystem::path p(path);
+    char suffix[16];
+    std::snprintf(suffix, sizeof suffix, "_%04d", frame);
+    return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+}
+
+/// The sRGB transfer function applied to 8-bit values (--gamma): for viewers that expect
+/// sRGB-encoded files, where prism's colours (as OpenGL's) are linear.
+Image8 encodeSrgb(Image8 img) {
+    std::uint8_t lut[256];
+    for (int i = 0; i < 256; ++i) {
+        const float v = float(i) / 255.0f;
+        const float e = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+        lut[i] = std::uint8_t(std::lround(std::clamp(e, 0.0f, 1.0f) * 255.0f));
+    }
+    for (Rgba8& px : img.pixels)
+        px = packRgba8(lut[channel(px, 0)], lut[channel(px, 1)], lut[channel(px, 2)], channel(px, 3));
+    return img;
+}
+
 }  // namespace
 
 int runRender(const std::vector<std::string>& args) {
     const Options o = parse(args);
+    checkOutputPath(o.output, {".png", ".ppm"}, "--output");
+    if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm"}, "--depth-out");
+    if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm"}, "--distance-out");
     refuseOverwritingInput(o, o.output);
     if (o.depthOut) refuseOverwritingInput(o, *o.depthOut);
     if (o.distanceOut) refuseOverwritingInput(o, *o.distanceOut);
-    const SceneFile file = buildScene(o);
-    const Scene& scene = file.scene;
+    SceneFile file = buildScene(o);
+    Scene& scene = file.scene;
     RenderSettings settings = file.settings;
     settings.wantDistance = o.distanceOut.has_value();
     ThreadPool pool(settings.threads);
 
-    // The ray caster's acceleration structure is built once and reused for every frame.
+    // The ray caster's acceleration structure is built once and reused for every frame (it
+    // refers to `scene`, whose camera may move for an orbit).
     std::optional<SceneAccel> accel;
     if (file.renderer == RendererKind::Raycast) accel.emplace(scene, pool);
     auto renderOnce = [&] {
         return accel ? renderRaycast(*accel, settings, pool) : renderRaster(scene, settings, pool);
     };
+    auto writeOutputs = [&](const Framebuffer& fb, int frame) {
+        auto name = [&](const std::string& path) { return frame < 0 ? path : numbered(path, frame); };
+        const Image8 img = toImage(fb);
+        writeImage(name(o.output), o.gamma ? encodeSrgb(img) : img);
+        if (o.depthOut) writePfm(name(*o.depthOut), fb.width, fb.height, fb.depth);
+        if (o.distanceOut) writePfm(name(*o.distanceOut), fb.width, fb.height, fb.distance);
+        if (!o.quiet && !o.stats)
+            std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", name(o.output).c_str(), fb.width, fb.height);
+    };
+
+    if (o.orbit > 0) {
+        // A turntable: the eye circles the target about the up axis, one frame per step.
+        const Camera start = scene.camera;
+        const Vec3 axis = normalize(start.up);
+        for (int i = 0; i < o.orbit; ++i) {
+            const Mat4 turn = rotate(360.0f * float(i) / float(o.orbit), axis);
+            scene.camera.eye = start.target + transformVector(turn, start.eye - start.target);
+            writeOutputs(renderOnce(), i);
+        }
+        return 0;
+    }
+
     Framebuffer fb = renderOnce();
     if (o.frames > 0) {
         std::vector<double> ms;
@@ -370,10 +446,71 @@ int runRender(const std::vector<std::string>& args) {
         std::printf("triangles=%zu pixels=%lld\n", triangleCount(scene),
                     static_cast<long long>(settings.width) * settings.height);
     }
-    writeImage(o.output, toImage(fb));
-    if (o.depthOut) writePfm(*o.depthOut, fb.width, fb.height, fb.depth);
-    if (o.distanceOut) writePfm(*o.distanceOut, fb.width, fb.height, fb.distance);
-    if (!o.quiet && !o.stats) std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", o.output.c_str(), fb.width, fb.height);
+    writeOutputs(fb, -1);
+    return 0;
+}
+
+const char* kBenchHelp = R"HELP(usage: prism bench [INPUT] [--frames N] [render options]
+
+Times both renderers on INPUT (a scene or mesh file; the built-in demo when none): one warm-up
+frame, then N frames (default 10) each, and prints one line per renderer:
+  renderer=raster triangles=... pixels=... threads=... frame_ms_median=... frame_ms_min=...
+The ray caster's BVH build is timed separately (build_ms). Any `prism render` option applies
+(--width, --height, --threads, --shade, --samples...). For the side-by-side comparison with
+Mesa's llvmpipe and Embree, run `make bench`.
+
+examples:
+  prism bench
+  prism bench /usr/share/assimp/models/PLY/Wuson.ply --width 1920 --height 1080 --threads 2
+)HELP";
+
+int runBench(const std::vector<std::string>& args) {
+    std::vector<std::string> rest;
+    int frames = 10;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == "--help" || args[i] == "-h") {
+            std::fputs(kBenchHelp, stdout);
+            return 0;
+        }
+        if (args[i] == "--frames") {
+            const std::vector<std::string> pair{args[i], i + 1 < args.size() ? args[i + 1] : std::string()};
+            ArgReader r(pair);
+            r.next();
+            frames = r.intValue(1, 100000);
+            ++i;
+            continue;
+        }
+        rest.push_back(args[i]);
+    }
+    const Options o = parse(rest);
+    SceneFile file = buildScene(o);
+    const Scene& scene = file.scene;
+    const RenderSettings& settings = file.settings;
+    ThreadPool pool(settings.threads);
+    auto timeFrames = [&](const std::function<Framebuffer()>& render) {
+        render();  // warm-up
+        std::vector<double> ms;
+        for (int i = 0; i < frames; ++i) {
+            const auto t0 = std::chrono::steady_clock::now();
+            render();
+            ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        std::sort(ms.begin(), ms.end());
+        const double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+        return std::pair(median, ms.front());
+    };
+    const long long pixels = static_cast<long long>(settings.width) * settings.height;
+    const auto [rm, rmin] = timeFrames([&] { return renderRaster(scene, settings, pool); });
+    std::printf("renderer=raster triangles=%zu pixels=%lld threads=%d frame_ms_median=%.3f frame_ms_min=%.3f\n",
+                triangleCount(scene), pixels, pool.size(), rm, rmin);
+    const auto t0 = std::chrono::steady_clock::now();
+    const SceneAccel accel(scene, pool);
+    const double buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const auto [cm, cmin] = timeFrames([&] { return renderRaycast(accel, settings, pool); });
+    std::printf("renderer=raycast triangles=%zu pixels=%lld threads=%d build_ms=%.3f frame_ms_median=%.3f "
+                "frame_ms_min=%.3f mrays_per_s=%.2f\n",
+                triangleCount(scene), pixels, pool.size(), buildMs, cm, cmin,
+                double(pixels) * std::max(1, settings.samples) / (cm * 1e3));
     return 0;
 }
 
