@@ -236,6 +236,45 @@ std::size_t triangleCount(const Scene& s) {
     return n;
 }
 
+/// A glTF camera: the node's origin is the eye, it looks down its -z with +y up.
+void useImportedCamera(Camera& cam, const ImportedCamera& c, const Aabb& box, const Options& o) {
+    cam.eye = transformPoint(c.world, Vec3(0, 0, 0));
+    cam.target = cam.eye + normalize(transformVector(c.world, Vec3(0, 0, -1)));
+    cam.up = normalize(transformVector(c.world, Vec3(0, 1, 0)));
+    if (c.orthographic) cam.orthoHalfHeight = c.yHalfHeight;
+    else cam.fovy = c.yfovDegrees;
+    cam.near = o.nearPlane.value_or(c.znear > 0 ? c.znear : cam.near);
+    const float reach = box.empty() ? 100.0f : distance(cam.eye, box.center()) + length(box.diagonal());
+    cam.far = o.farPlane.value_or(c.zfar > cam.near ? c.zfar : std::max(reach * 1.5f, cam.near * 2));
+}
+
+/// KHR_lights_punctual lights as OpenGL lights: the colour times the intensity, divided by the
+/// largest intensity in the file (so the brightest light has its full colour; glTF's photometric
+/// units have no fixed-function equivalent); point and spot lights unattenuated, as OpenGL's
+/// default; a spot's cutoff is its outer cone angle.
+std::vector<Light> importedLights(const std::vector<ImportedLight>& in) {
+    float brightest = 0;
+    for (const auto& l : in) brightest = std::max(brightest, l.intensity);
+    std::vector<Light> out;
+    for (const auto& l : in) {
+        Light g;
+        const Vec3 c = l.color * (brightest > 0 ? l.intensity / brightest : 1.0f);
+        g.diffuse = g.specular = c;
+        const Vec3 forward = normalize(transformVector(l.world, Vec3(0, 0, -1)));
+        if (l.type == "directional") {
+            g.position = {-forward, 0};
+        } else {
+            g.position = {transformPoint(l.world, Vec3(0, 0, 0)), 1};
+            if (l.type == "spot") {
+                g.spotDirection = forward;
+                g.spotCutoff = std::clamp(l.outerConeDegrees, 0.0f, 90.0f);
+            }
+        }
+        out.push_back(g);
+    }
+    return out;
+}
+
 bool isSceneFile(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
@@ -245,11 +284,14 @@ bool isSceneFile(const std::string& path) {
 /// The scene to draw and how: from the demo, a scene file or a mesh file, then the flags.
 SceneFile buildScene(const Options& o) {
     SceneFile file;
+    ImportedScene imported;  // a glTF file's cameras and lights
     const bool meshInput = o.input && !isSceneFile(*o.input);
     if (!o.input) file = demoSceneFile();
     else if (!meshInput) file = loadSceneFile(*o.input);
     else {
-        auto mesh = std::make_shared<Mesh>(loadMesh(*o.input));
+        ImportOptions importOptions;
+        importOptions.scene = &imported;
+        auto mesh = std::make_shared<Mesh>(loadMesh(*o.input, importOptions));
         if (mesh->normals.empty()) computeVertexNormals(*mesh);
         MeshInstance inst;
         inst.mesh = mesh;
@@ -279,6 +321,7 @@ SceneFile buildScene(const Options& o) {
         for (const auto& inst : scene.meshes)
             for (const Vec3& p : inst.mesh->positions) box.extend(transformPoint(inst.model, p));
         frameBox(cam, box, o);
+        if (!imported.cameras.empty() && !o.eye && !o.target) useImportedCamera(cam, imported.cameras.front(), box, o);
     } else {
         if (o.eye) cam.eye = *o.eye;
         if (o.target) cam.target = *o.target;
@@ -288,6 +331,7 @@ SceneFile buildScene(const Options& o) {
     if (o.up) cam.up = *o.up;
     if (o.fovy) cam.fovy = *o.fovy;
     if (o.ortho) cam.orthoHalfHeight = *o.ortho;
+    if (o.lights.empty() && !imported.lights.empty()) scene.lights = importedLights(imported.lights);
     if (!o.lights.empty()) scene.lights = o.lights;
     else if (scene.lights.empty() && !file.hasLights) {
         // A default light: directional, from over the viewer's right shoulder.

@@ -162,6 +162,51 @@ Material toMaterial(const tinygltf::Material& g) {
     return m;
 }
 
+/// The camera and the KHR_lights_punctual light a node holds, if any, placed by its world matrix.
+void collectCameraAndLight(const tinygltf::Model& model, const tinygltf::Node& node, const Mat4& world,
+                           const std::string& where, const Reader& rd, ImportedScene& out) {
+    if (node.camera >= 0) {
+        if (std::size_t(node.camera) >= model.cameras.size())
+            rd.failAt(where, "camera " + std::to_string(node.camera) + " does not exist");
+        const tinygltf::Camera& c = model.cameras[std::size_t(node.camera)];
+        ImportedCamera cam;
+        cam.world = world;
+        if (c.type == "orthographic") {
+            cam.orthographic = true;
+            cam.yHalfHeight = float(c.orthographic.ymag);
+            cam.znear = float(c.orthographic.znear);
+            cam.zfar = float(c.orthographic.zfar);
+            if (!(cam.yHalfHeight > 0)) rd.failAt(where, "orthographic camera with ymag <= 0");
+        } else {
+            cam.yfovDegrees = degrees(float(c.perspective.yfov));
+            cam.znear = float(c.perspective.znear);
+            cam.zfar = float(c.perspective.zfar);
+            if (!(cam.yfovDegrees > 0 && cam.yfovDegrees < 180)) rd.failAt(where, "camera yfov outside (0, pi)");
+            if (!(cam.znear > 0)) rd.failAt(where, "camera znear must be > 0");
+        }
+        out.cameras.push_back(cam);
+    }
+    const auto ext = node.extensions.find("KHR_lights_punctual");
+    if (ext == node.extensions.end() || !ext->second.Has("light")) return;
+    const tinygltf::Value& index = ext->second.Get("light");
+    if (!index.IsInt() || index.Get<int>() < 0 || std::size_t(index.Get<int>()) >= model.lights.size())
+        rd.failAt(where + ".extensions.KHR_lights_punctual", "light index out of range");
+    const tinygltf::Light& l = model.lights[std::size_t(index.Get<int>())];
+    ImportedLight light;
+    light.world = world;
+    light.type = l.type;
+    if (l.type != "directional" && l.type != "point" && l.type != "spot")
+        rd.failAt(where + ".extensions.KHR_lights_punctual", "unknown light type '" + l.type + "'");
+    if (l.color.size() == 3) light.color = {float(l.color[0]), float(l.color[1]), float(l.color[2])};
+    light.intensity = float(l.intensity);
+    light.range = float(l.range);
+    light.innerConeDegrees = degrees(float(l.spot.innerConeAngle));
+    light.outerConeDegrees = degrees(float(l.spot.outerConeAngle));
+    if (!isFinite(light.color) || !std::isfinite(light.intensity) || light.intensity < 0)
+        rd.failAt(where + ".extensions.KHR_lights_punctual", "light colour and intensity must be finite and >= 0");
+    out.lights.push_back(light);
+}
+
 }  // namespace
 
 Mesh loadGltf(const std::string& path, const ImportOptions& options) {
@@ -317,6 +362,7 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
         if (depth > 1000) rd.failAt(where, "the node hierarchy is deeper than 1000");
         const tinygltf::Node& node = model.nodes[std::size_t(ni)];
         const Mat4 world = parent * nodeMatrix(node);
+        if (options.scene) collectCameraAndLight(model, node, world, where, rd, *options.scene);
         if (node.mesh >= 0) {
             if (std::size_t(node.mesh) >= model.meshes.size()) rd.failAt(where, "mesh " + std::to_string(node.mesh) + " does not exist");
             for (std::size_t p = 0; p < model.meshes[std::size_t(node.mesh)].primitives.size(); ++p) addPrimitive(node.mesh, p, world);

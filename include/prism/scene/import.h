@@ -24,6 +24,28 @@
 
 namespace prism {
 
+/// What a glTF file says besides its meshes: its cameras and KHR_lights_punctual lights, in
+/// world space (each with the world matrix of the node that holds it).
+struct ImportedCamera {
+    Mat4 world;                 ///< the camera looks down its local -z, +y up
+    bool orthographic = false;
+    float yfovDegrees = 45;     ///< perspective
+    float yHalfHeight = 1;      ///< orthographic: ymag
+    float znear = 0.1f, zfar = 0;  ///< zfar 0: not given (glTF's infinite projection)
+};
+struct ImportedLight {
+    Mat4 world;                 ///< the light shines down its local -z
+    std::string type;           ///< "directional", "point" or "spot"
+    Vec3 color{1, 1, 1};
+    float intensity = 1;
+    float range = 0;            ///< 0: unlimited
+    float innerConeDegrees = 0, outerConeDegrees = 45;
+};
+struct ImportedScene {
+    std::vector<ImportedCamera> cameras;
+    std::vector<ImportedLight> lights;
+};
+
 struct ImportOptions {
     /// Compute vertex normals (computeVertexNormals) when the file has none.
     bool computeMissingNormals = true;
@@ -34,6 +56,8 @@ struct ImportOptions {
     /// If set, receives one line per recoverable oddity (skipped degenerate faces, missing MTL,
     /// unknown material, ...), each prefixed with the file name.
     std::vector<std::string>* warnings = nullptr;
+    /// If set, a glTF import fills in the file's cameras and lights.
+    ImportedScene* scene = nullptr;
 };
 
 /// Loads a mesh file, choosing the format by extension (.obj, .ply, .stl, .gltf, .glb; case
