@@ -282,7 +282,8 @@ void readCamera(const Node& n, Camera& c) {
 
 void readRender(const Node& n, SceneFile& f) {
     n.requireObject("render settings");
-    n.allowKeys({"width", "height", "renderer", "shade", "cull", "samples", "background", "wireframe", "two_sided"});
+    n.allowKeys({"width", "height", "renderer", "shade", "cull", "samples", "background", "wireframe", "two_sided",
+                 "shadows", "bounces"});
     RenderSettings& s = f.settings;
     if (n.has("width")) { s.width = n["width"].integer(1, 16384); f.hasResolution = true; }
     if (n.has("height")) { s.height = n["height"].integer(1, 16384); f.hasResolution = true; }
@@ -294,6 +295,8 @@ void readRender(const Node& n, SceneFile& f) {
         s.cull = n["cull"].choice<CullMode>({{"back", CullMode::Back}, {"front", CullMode::Front}, {"none", CullMode::None}});
     if (n.has("samples")) s.samples = n["samples"].integer(1, 64);
     if (n.has("wireframe")) s.wireframe = n["wireframe"].boolean();
+    if (n.has("shadows")) s.shadows = n["shadows"].boolean();
+    if (n.has("bounces")) s.bounces = n["bounces"].integer(0, 16);
     if (n.has("background")) f.scene.background = n["background"].color();
     if (n.has("two_sided")) f.scene.lightModel.twoSided = n["two_sided"].boolean();
 }
@@ -377,7 +380,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         if (root.has("objects")) readObjects(root["objects"], model, L, path);
         L.fileStack.pop_back();
     } else if (type == "mesh") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "file", "normals"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "file", "normals", "fit"});
         if (!n.has("file")) n.fail("a mesh needs \"file\" (.obj, .ply, .stl, .gltf, .glb)");
         const std::string path = resolvePath(file, n["file"].string());
         ImportOptions opt;
@@ -396,7 +399,9 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         }
         MeshInstance inst;
         inst.mesh = mesh;
-        inst.model = Mat4(model);
+        // "fit": first centre the mesh's box on the origin and scale its largest extent to 2.
+        const bool fit = n.has("fit") && n["fit"].boolean();
+        inst.model = fit ? Mat4(model) * fitTransform(mesh->bounds()) : Mat4(model);
         inst.material = material;
         inst.shade = shade;
         scene.meshes.push_back(inst);

@@ -169,3 +169,23 @@ TEST(SceneFile, EveryGalleryScenePasses) {
     }
     EXPECT_GE(count, 1);
 }
+
+TEST(SceneFile, RayCasterSettingsAndFit) {
+    const std::string dir = prism::test::scratchDir("scene-file-fit");
+    write(dir + "/big.stl",
+          "solid t\nfacet normal 0 0 1\nouter loop\nvertex 10 10 0\nvertex 50 10 0\nvertex 10 30 0\nendloop\nendfacet\nendsolid t\n");
+    write(dir + "/s.json", R"({"render": {"shadows": true, "bounces": 3},
+        "objects": [{"type": "mesh", "file": "big.stl", "fit": true, "transform": {"translate": [0, 5, 0]}}]})");
+    const SceneFile f = loadSceneFile(dir + "/s.json");
+    EXPECT_TRUE(f.settings.shadows);
+    EXPECT_EQ(f.settings.bounces, 3);
+    ASSERT_EQ(f.scene.meshes.size(), 1u);
+    // The box [10, 50] x [10, 30] is centred and its largest extent (40) scaled to 2, then moved up 5.
+    const Vec3 a = transformPoint(f.scene.meshes[0].model, Vec3(10, 10, 0));
+    const Vec3 b = transformPoint(f.scene.meshes[0].model, Vec3(50, 30, 0));
+    EXPECT_NEAR(a.x, -1, 1e-5);
+    EXPECT_NEAR(b.x, 1, 1e-5);
+    EXPECT_NEAR(a.y, 5 - 0.5, 1e-5);
+    EXPECT_NEAR(b.y, 5 + 0.5, 1e-5);
+    EXPECT_NE(errorOf(R"({"render": {"bounces": 99}})").find("/render/bounces"), std::string::npos);
+}
