@@ -46,19 +46,144 @@ inline void barycentrics(const TriangleSetup& t, const std::int64_t e[3], float 
 }
 
 
-template <bool Single>
-void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& tile) {
-    const DrawContext& draw = *chunk.draw;
+/// What the shading of one triangle's pixels needs, gathered once per triangle.
+struct ShadeContext {
+    const DrawContext* draw;
+    const Material* material;
+    const float* var;            ///< the triangle's varyings: 3 x layout.count
+    std::int64_t stepX[3], stepY[3];
+    bool flat, gouraudOnly, wantUvDerivatives, wantDistance;
+};
+
+/// The colour (and eye distance) of the pixel whose centre has edge values ec: perspective-
+/// correct varyings, then the fragment stage.
+inline void shadePixel(const ShadeContext& c, const TriangleSetup& t, const std::int64_t ec[3], int px, int py,
+                       Rgba8& rgba, float& dist) {
+    rgba = t.flatColor;
+    dist = 0;
+    if (c.flat && !c.wantDistance) return;
+    const DrawContext& draw = *c.draw;
     const VaryingLayout& L = draw.layout;
     const int nv = L.count;
-    const float* var = chunk.varyings.data() + t.varyingOffset;
+    const float* var = c.var;
+    float l[3], q[3];
+    barycentrics(t, ec, l);
+    perspectiveWeights(t, l, q);
+    if (c.gouraudOnly) {
+        // Gouraud without a texture needs no fragment stage: the colour is the interpolated
+        // (already clamped) vertex colour.
+        rgba = quantizeRgba8(interp3(var, nv, L.color, q));
+        if (c.wantDistance) dist = eyeDistance(draw, interp3(var, nv, L.position, q));
+        return;
+    }
+    Fragment f;
+    f.x = px;
+    f.y = py;
+    f.backFacing = t.backFacing;
+    if (L.position >= 0) f.position = interp3(var, nv, L.position, q);
+    if (c.wantDistance) dist = eyeDistance(draw, f.position);
+    if (c.flat) return;
+    if (L.color >= 0) f.color = interp3(var, nv, L.color, q);
+    if (L.normal >= 0) {
+        const Vec3 n = interp3(var, nv, L.normal, q);
+        const float len = length(n);
+        f.normal = len > 0.0f ? n / len : Vec3(0, 0, 0);
+    }
+    if (L.uv >= 0) {
+        f.uv = interp2(var, nv, L.uv, q);
+        if (c.wantUvDerivatives) {
+            // The uv one pixel right and one pixel up: the 2x2 quad differences.
+            std::int64_t ex[3], ey[3];
+            float lx[3], ly[3], qx[3], qy[3];
+            for (int k = 0; k < 3; ++k) {
+                ex[k] = ec[k] + c.stepX[k];
+                ey[k] = ec[k] + c.stepY[k];
+            }
+            barycentrics(t, ex, lx);
+            barycentrics(t, ey, ly);
+            perspectiveWeights(t, lx, qx);
+            perspectiveWeights(t, ly, qy);
+            f.duvdx = interp2(var, nv, L.uv, qx) - f.uv;
+            f.duvdy = interp2(var, nv, L.uv, qy) - f.uv;
+        }
+    }
+    rgba = quantizeRgba8(shadeFragment(draw, *c.material, f));
+}
+
+ShadeContext shadeContextOf(const SetupChunk& chunk, const TriangleSetup& t, const TileTarget& tile) {
+    ShadeContext c;
+    c.draw = chunk.draw;
+    c.material = chunk.draw->triangleMaterial[t.triangle];
+    c.var = chunk.varyings.data() + t.varyingOffset;
+    for (int k = 0; k < 3; ++k) {
+        c.stepX[k] = std::int64_t(t.a[std::size_t(k)]) << kSubpixelBits;
+        c.stepY[k] = std::int64_t(t.b[std::size_t(k)]) << kSubpixelBits;
+    }
+    const VaryingLayout& L = chunk.draw->layout;
+    c.flat = chunk.draw->shade == ShadeMode::Flat;
+    c.gouraudOnly = chunk.draw->shade == ShadeMode::Gouraud && c.material->texture < 0;
+    c.wantUvDerivatives = L.uv >= 0 && c.material->texture >= 0;
+    c.wantDistance = tile.distance != nullptr;
+    return c;
+}
+
+/// One sample per pixel, at its centre: the common case, kept lean. Edge values are stepped
+/// incrementally along a block row; depth is evaluated directly from the plane.
+void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& tile) {
     const int x0 = std::max(t.minX, tile.x0), x1 = std::min(t.maxX + 1, tile.x1);
     const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
     if (x0 >= x1 || y0 >= y1) return;
-    const Material& material = *draw.triangleMaterial[t.triangle];
-    const bool flat = draw.shade == ShadeMode::Flat;
-    const bool wantUvDerivatives = L.uv >= 0 && material.texture >= 0;
-    const bool gouraudOnly = draw.shade == ShadeMode::Gouraud && material.texture < 0;
+    const ShadeContext ctx = shadeContextOf(chunk, t, tile);
+    const std::int64_t a0 = t.a[0], a1 = t.a[1], a2 = t.a[2], b0 = t.b[0], b1 = t.b[1], b2 = t.b[2];
+    const std::int64_t sx0 = a0 << kSubpixelBits, sx1 = a1 << kSubpixelBits, sx2 = a2 << kSubpixelBits;
+    const int bx0 = tile.x0 + ((x0 - tile.x0) & ~(kBlockSize - 1));
+    const int by0 = tile.y0 + ((y0 - tile.y0) & ~(kBlockSize - 1));
+    for (int by = by0; by < y1; by += kBlockSize) {
+        const int ry0 = std::max(by, y0), ry1 = std::min(by + kBlockSize, y1);
+        for (int bx = bx0; bx < x1; bx += kBlockSize) {
+            const int rx0 = std::max(bx, x0), rx1 = std::min(bx + kBlockSize, x1);
+            // Trivial reject / accept of the block.
+            if (!rectMayOverlap(t, rx0, ry0, rx1, ry1)) continue;
+            const bool full = rectFullyInside(t, rx0, ry0, rx1, ry1);
+            const std::int64_t X = (std::int64_t(rx0) << kSubpixelBits) + kSubpixelHalf;
+            for (int py = ry0; py < ry1; ++py) {
+                // Edge values at the centre of pixel (rx0, py).
+                const std::int64_t Y = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
+                std::int64_t e0 = a0 * X + b0 * Y + t.c[0], e1 = a1 * X + b1 * Y + t.c[1], e2 = a2 * X + b2 * Y + t.c[2];
+                const float zRow = t.zRef + t.dzdy * (float(py) + 0.5f - t.yRef);
+                const std::size_t row = tile.index(0, py);  // + px (index is affine in x)
+                for (int px = rx0; px < rx1; ++px, e0 += sx0, e1 += sx1, e2 += sx2) {
+                    if (!full && (e0 | e1 | e2) < 0) continue;
+                    const std::size_t k = row + std::size_t(px);
+                    if (tile.coverage) {
+                        ++tile.coverage[k];
+                        continue;
+                    }
+                    // Early depth test (GL_LESS), before shading.
+                    const float z = std::clamp(zRow + t.dzdx * (float(px) + 0.5f - t.xRef), 0.0f, 1.0f);
+                    if (!(z < tile.depth[k])) continue;
+                    const std::int64_t ec[3] = {e0, e1, e2};
+                    Rgba8 rgba;
+                    float dist;
+                    shadePixel(ctx, t, ec, px, py, rgba, dist);
+                    tile.depth[k] = z;
+                    tile.color[k] = rgba;
+                    if (tile.distance) tile.distance[k] = dist;
+                    ++tile.samplesPassed;
+                }
+            }
+        }
+    }
+}
+
+/// Several samples per pixel: coverage and depth per sample, shading once per pixel at its
+/// centre. Single = true is the same algorithm with one centre sample (drawTriangle1 is used).
+template <bool Single>
+void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& tile) {
+    const int x0 = std::max(t.minX, tile.x0), x1 = std::min(t.maxX + 1, tile.x1);
+    const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
+    if (x0 >= x1 || y0 >= y1) return;
+    const ShadeContext ctx = shadeContextOf(chunk, t, tile);
     const int S = Single ? 1 : tile.samples;
 
     // Edge offsets from a pixel's corner to each sample and to the centre.
@@ -128,53 +253,11 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                     if (!pass) continue;
 
                     // Shade once per pixel, at the pixel centre.
-                    Rgba8 rgba = t.flatColor;
-                    float dist = 0;
-                    if (!flat || tile.distance) {
-                        std::int64_t ec[3];
-                        for (int k = 0; k < 3; ++k) ec[k] = Single ? es[0][k] : e[k] + centreOff[k];
-                        float l[3], q[3];
-                        barycentrics(t, ec, l);
-                        perspectiveWeights(t, l, q);
-                        Fragment f;
-                        f.x = px;
-                        f.y = py;
-                        f.backFacing = t.backFacing;
-                        if (L.position >= 0) f.position = interp3(var, nv, L.position, q);
-                        if (!flat) {
-                            if (L.color >= 0) f.color = interp3(var, nv, L.color, q);
-                            if (L.normal >= 0) {
-                                const Vec3 n = interp3(var, nv, L.normal, q);
-                                const float len = length(n);
-                                f.normal = len > 0.0f ? n / len : Vec3(0, 0, 0);
-                            }
-                            if (L.uv >= 0) {
-                                f.uv = interp2(var, nv, L.uv, q);
-                                if (wantUvDerivatives) {
-                                    // The uv one pixel right and one pixel up: the 2x2 quad differences.
-                                    std::int64_t ex[3], ey[3];
-                                    float lx[3], ly[3], qx[3], qy[3];
-                                    for (int k = 0; k < 3; ++k) {
-                                        ex[k] = ec[k] + stepX[k];
-                                        ey[k] = ec[k] + stepY[k];
-                                    }
-                                    barycentrics(t, ex, lx);
-                                    barycentrics(t, ey, ly);
-                                    perspectiveWeights(t, lx, qx);
-                                    perspectiveWeights(t, ly, qy);
-                                    f.duvdx = interp2(var, nv, L.uv, qx) - f.uv;
-                                    f.duvdy = interp2(var, nv, L.uv, qy) - f.uv;
-                                }
-                            }
-                            // Gouraud without a texture needs no fragment stage: the colour is
-                            // the interpolated (already clamped) vertex colour.
-                            rgba = gouraudOnly ? quantizeRgba8(f.color)
-                                               : quantizeRgba8(shadeFragment(draw, material, f));
-                        }
-                        if (tile.distance)
-                            dist = draw.orthographic ? dot(draw.eye - f.position, draw.viewAxis)
-                                                     : length(f.position - draw.eye);
-                    }
+                    Rgba8 rgba;
+                    float dist;
+                    std::int64_t ec[3];
+                    for (int k = 0; k < 3; ++k) ec[k] = Single ? es[0][k] : e[k] + centreOff[k];
+                    shadePixel(ctx, t, ec, px, py, rgba, dist);
                     for (int s = 0; s < S; ++s) {
                         if (!(pass & (1u << s))) continue;
                         const std::size_t k = base + std::size_t(s);
@@ -193,7 +276,7 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
 
 void drawTriangleInTile(const SetupChunk& chunk, const TriangleSetup& tri, TileTarget& tile) {
     if (tile.samples == 1)
-        drawTriangle<true>(chunk, tri, tile);
+        drawTriangle1(chunk, tri, tile);
     else
         drawTriangle<false>(chunk, tri, tile);
 }

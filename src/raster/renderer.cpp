@@ -4,6 +4,7 @@
 #include "prism/raster/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <string>
 
@@ -38,6 +39,9 @@ struct TileScratch {
 
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                                   const RasterDebug& debug) {
+    using Clock = std::chrono::steady_clock;
+    auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    const Clock::time_point t0 = Clock::now();
     const int W = settings.width, H = settings.height;
     if (W < 1 || H < 1 || W > kMaxFramebufferSize || H > kMaxFramebufferSize)
         throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
@@ -58,6 +62,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     const Mat4 viewportMatrix = viewport(float(W), float(H));
     const TileGrid grid = TileGrid::of(W, H);
 
+    const Clock::time_point t1 = Clock::now();
     // Stage 1 per draw: resolve state, transform and light the vertices.
     std::vector<DrawContext> draws;
     draws.reserve(scene.meshes.size() + 1);
@@ -67,6 +72,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     std::vector<VertexBuffer> vertices(draws.size());
     for (std::size_t d = 0; d < draws.size(); ++d) vertices[d] = runVertexStage(draws[d], pool);
 
+    const Clock::time_point t2 = Clock::now();
     // Stages 2-5 + binning, per fixed-size chunk of triangles.
     struct Range { std::size_t begin, end; };
     std::vector<SetupChunk> chunks;
@@ -109,6 +115,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
         binChunk(c, grid);
     });
     for (const SetupChunk& c : chunks) addStats(result.stats, c.stats);
+    const Clock::time_point t3 = Clock::now();
 
     // Rasterize the tiles in parallel; each tile is drawn by one thread into its own scratch
     // samples, then resolved into the framebuffer, which no other tile touches.
@@ -191,6 +198,8 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
             }
     });
     for (std::uint64_t p : tilePassed) result.stats.samplesPassed += p;
+    const Clock::time_point t4 = Clock::now();
+    result.times = {ms(t1, t2), ms(t2, t3), ms(t3, t4), ms(t0, t4)};
     return result;
 }
 

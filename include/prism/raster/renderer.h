@@ -41,12 +41,21 @@ struct RasterDebug {
     bool countCoverage = false;
 };
 
+/// Wall-clock time of each phase of one render, in milliseconds (not deterministic).
+struct StageTimes {
+    double vertex = 0;   ///< vertex stage, all meshes
+    double setup = 0;    ///< assembly, clipping, setup and binning
+    double raster = 0;   ///< tile rasterization, shading and resolve
+    double total = 0;    ///< including the framebuffer allocation
+};
+
 struct RasterResult {
     Framebuffer framebuffer;
     /// With RasterDebug::countCoverage: per sample counts, index (y * width + x) * samples + s.
     std::vector<std::uint32_t> coverage;
     int samples = 1;
     RasterStats stats;
+    StageTimes times;
 };
 
 /// renderRaster with hooks and statistics.
