@@ -87,7 +87,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         const Material& material = *draw.triangleMaterial[t];
 
         // Gather the varyings of each vertex.
-        const Vec3 fn = (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(vb, mesh, t) : Vec3(0, 0, 1);
+        const Vec3 fn = (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(draw, t) : Vec3(0, 0, 1);
         for (int k = 0; k < 3; ++k) {
             float* v = tri.v[std::size_t(k)].v.data();
             if (L.color >= 0) {

@@ -83,11 +83,12 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     return d;
 }
 
-Vec3 faceNormal(const VertexBuffer& vb, const Mesh& mesh, std::size_t t) {
-    const Vec3& p0 = vb.worldPosition[mesh.indices[3 * t]];
-    const Vec3& p1 = vb.worldPosition[mesh.indices[3 * t + 1]];
-    const Vec3& p2 = vb.worldPosition[mesh.indices[3 * t + 2]];
-    const Vec3 n = cross(p1 - p0, p2 - p0);
+Vec3 faceNormal(const DrawContext& draw, std::size_t t) {
+    const Mesh& mesh = *draw.mesh;
+    const Vec3& p0 = mesh.positions[mesh.indices[3 * t]];
+    const Vec3& p1 = mesh.positions[mesh.indices[3 * t + 1]];
+    const Vec3& p2 = mesh.positions[mesh.indices[3 * t + 2]];
+    const Vec3 n = draw.normalMatrix * cross(p1 - p0, p2 - p0);
     const float len = length(n);
     return len > 0.0f ? n / len : Vec3(0, 0, 1);
 }
@@ -137,7 +138,7 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
         for (std::size_t k = begin; k < end; ++k) {
             const std::size_t vi = vb.perCorner ? mesh.indices[k] : k;
             const Material& mat = vb.perCorner ? *draw.triangleMaterial[k / 3] : *draw.triangleMaterial.front();
-            const Vec3 nrm = draw.hasNormals ? vb.worldNormal[vi] : faceNormal(vb, mesh, k / 3);
+            const Vec3 nrm = draw.hasNormals ? vb.worldNormal[vi] : faceNormal(draw, k / 3);
             const SurfaceColors sc = surfaceColors(mat, draw.hasColors ? &mesh.colors[vi] : nullptr);
             vb.litFront[k] = blinnPhong(vb.worldPosition[vi], nrm, draw.eye, sc, draw.lights, *draw.lightModel);
             if (draw.twoSided)

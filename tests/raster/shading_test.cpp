@@ -240,3 +240,33 @@ TEST(Culling, ClosedSphereBackCullingDropsAboutHalf) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+TEST(Shading, FaceNormalsOfMirroredInstancesFollowTheNormalMatrix) {
+    // A triangle without normals facing +Z, mirrored in x by its model matrix: OpenGL would
+    // transform the object-space normal (0, 0, 1) by the normal matrix, giving (0, 0, 1), lit by
+    // a light on +Z. (A world-space cross product would point to -Z and leave it dark.)
+    Scene s;
+    s.camera.eye = {0, 0, 4};
+    Light l;
+    l.position = {0, 0, 1, 0};
+    s.lights = {l};
+    MeshInstance inst = test::instanceOf(test::meshOfTriangles({{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}}));
+    inst.model = scale(Vec3(-1, 1, 1));
+    s.meshes.push_back(inst);
+    RenderSettings rs;
+    rs.width = 32;
+    rs.height = 32;
+    rs.cull = CullMode::None;  // the mirror turns the winding clockwise
+    ThreadPool pool(1);
+    for (ShadeMode mode : {ShadeMode::Flat, ShadeMode::Gouraud, ShadeMode::Phong}) {
+        rs.shade = mode;
+        // 0.2 * 0.2 (global ambient) + 0.8 * 1 (diffuse, n.l = 1) = 0.84 -> 214.
+        EXPECT_EQ(channel(renderRaster(s, rs, pool).pixel(16, 14), 0), 214) << int(mode);
+    }
+}
+
+}  // namespace
+}  // namespace prism

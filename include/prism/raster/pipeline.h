@@ -94,8 +94,11 @@ struct VertexBuffer {
 /// Transforms and (for Gouraud) lights every vertex of the draw's mesh, in parallel blocks.
 VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool);
 
-/// The unit world-space face normal of triangle t (counter-clockwise front), (0,0,1) if degenerate.
-Vec3 faceNormal(const VertexBuffer& vb, const Mesh& mesh, std::size_t t);
+/// The unit world-space face normal of triangle t: the object-space normal of its
+/// counter-clockwise front, (p1 - p0) x (p2 - p0), taken to world space by the normal matrix
+/// (as OpenGL transforms any normal, so a mirroring model matrix behaves as in GL); (0,0,1) if
+/// degenerate.
+Vec3 faceNormal(const DrawContext& draw, std::size_t t);
 
 // ---- stage 2: primitive assembly ----------------------------------------------------------------
 
