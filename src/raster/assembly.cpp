@@ -2,6 +2,7 @@
 // facing for two-sided lighting, the varyings each vertex carries, flat shading's one lighting
 // evaluation per face; then it drives clipping (clip.cpp), the divide (viewport.cpp) and
 // setup (setup.cpp) for the triangles that survive.
+#include <algorithm>
 #include <cmath>
 
 #include "prism/raster/pipeline.h"
@@ -35,10 +36,13 @@ void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex&
     if (!s) return;
     s->triangle = triangle;
     s->flatColor = flatColor;
-    s->varyingOffset = std::uint32_t(chunk.varyings.size());
+    const std::size_t offset = chunk.varyings.size();
+    s->varyingOffset = std::uint32_t(offset);
+    chunk.varyings.resize(offset + 3 * std::size_t(nv));
+    float* out = chunk.varyings.data() + offset;
     const WindowVertex* w[3] = {&w0, &w1, &w2};
-    for (int k = 0; k < 3; ++k)
-        for (int j = 0; j < nv; ++j) chunk.varyings.push_back(w[order[std::size_t(k)]]->v[std::size_t(j)]);
+    for (int k = 0; k < 3; ++k, out += nv)
+        std::copy_n(w[order[std::size_t(k)]]->v.data(), nv, out);
     chunk.order.push_back(std::uint32_t(chunk.triangles.size()));
     chunk.triangles.push_back(*s);
     ++chunk.stats.trianglesSetUp;
@@ -54,6 +58,12 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     const VaryingLayout& L = draw.layout;
     const int nv = L.count;
     const Vec2 gb = guardBand(width, height);
+    // Most triangles give one screen triangle (or, in wireframe mode, three lines).
+    const std::size_t n = end - begin;
+    chunk.triangles.reserve(n);
+    chunk.varyings.reserve(n * 3 * std::size_t(nv));
+    chunk.order.reserve(draw.wireframe ? 3 * n : n);
+    if (draw.wireframe) chunk.lines.reserve(3 * n);
 
     for (std::size_t t = begin; t < end; ++t) {
         ++chunk.stats.trianglesIn;

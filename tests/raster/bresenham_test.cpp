@@ -184,3 +184,36 @@ TEST(Lines, WireframeDrawsEdgesOnly) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+TEST(Lines, LineCrossingTheNearPlaneIsClippedNotWrapped) {
+    // A segment along the floor from behind the camera to far ahead: only the part in front is
+    // drawn, in the lower half of the picture, straight up the middle column.
+    Scene s;
+    s.camera.eye = {0, 0, 0};
+    s.camera.target = {0, 0, -1};
+    s.camera.fovy = 90;
+    s.camera.near = 0.1f;
+    s.camera.far = 100;
+    s.polylines.push_back({{{0.01f, -1, 5}, {0.01f, -1, -50}}, {1, 1, 1}, 1});
+    RenderSettings rs;
+    rs.width = 64;
+    rs.height = 64;
+    ThreadPool pool(2);
+    const raster::RasterResult r = raster::renderRasterDetailed(s, rs, pool);
+    EXPECT_EQ(r.stats.linesSetUp, 1u);
+    int lit = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            if (r.framebuffer.pixel(x, y) == packRgba8(255, 255, 255)) {
+                ++lit;
+                EXPECT_EQ(x, 32) << y;
+                EXPECT_LT(y, 32);
+            }
+    EXPECT_GE(lit, 30);  // from the bottom row nearly up to the horizon
+}
+
+}  // namespace
+}  // namespace prism
