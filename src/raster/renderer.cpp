@@ -37,8 +37,12 @@ struct TileScratch {
 
 }  // namespace
 
-RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
-                                  const RasterDebug& debug) {
+namespace {
+
+/// The whole pipeline into `fb`. `fbCleared`: fb already holds the background, depth 1 and
+/// (if wanted) distance +inf everywhere; otherwise each tile clears its own pixels first.
+RasterResult renderInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                        const RasterDebug& debug, Framebuffer& fb, bool fbCleared) {
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const Clock::time_point t0 = Clock::now();
@@ -52,9 +56,16 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     RasterResult result;
     result.samples = S;
     const Rgba8 clear = toRgba8(scene.background);
-    result.framebuffer = Framebuffer(W, H, clear);
-    Framebuffer& fb = result.framebuffer;
-    if (settings.wantDistance) fb.enableDistance();
+    if (!fbCleared) {
+        // Reuse the storage; the tiles clear it in parallel.
+        const std::size_t n = std::size_t(W) * std::size_t(H);
+        fb.width = W;
+        fb.height = H;
+        fb.color.resize(n);
+        fb.depth.resize(n);
+        if (settings.wantDistance) fb.distance.resize(n);
+        else fb.distance.clear();
+    }
     if (debug.countCoverage) result.coverage.assign(std::size_t(W) * std::size_t(H) * std::size_t(S), 0);
 
     const float aspect = float(W) / float(H);
@@ -143,6 +154,13 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
             tile.color = fb.color.data() + origin;
             tile.depth = fb.depth.data() + origin;
             tile.distance = settings.wantDistance ? fb.distance.data() + origin : nullptr;
+            if (!fbCleared)
+                for (int y = tile.y0; y < tile.y1; ++y) {
+                    const std::size_t row = fb.index(tile.x0, y), n = std::size_t(tile.x1 - tile.x0);
+                    std::fill_n(fb.color.data() + row, n, clear);
+                    std::fill_n(fb.depth.data() + row, n, 1.0f);
+                    if (tile.distance) std::fill_n(fb.distance.data() + row, n, std::numeric_limits<float>::infinity());
+                }
         } else {
             sc.color.assign(tileSamples, clear);
             sc.depth.assign(tileSamples, 1.0f);
@@ -201,6 +219,21 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     const Clock::time_point t4 = Clock::now();
     result.times = {ms(t1, t2), ms(t2, t3), ms(t3, t4), ms(t0, t4)};
     return result;
+}
+
+}  // namespace
+
+RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                                  const RasterDebug& debug) {
+    Framebuffer fb;
+    RasterResult r = renderInto(scene, settings, pool, debug, fb, false);
+    r.framebuffer = std::move(fb);
+    return r;
+}
+
+RasterStats renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                             Framebuffer& target) {
+    return renderInto(scene, settings, pool, {}, target, false).stats;
 }
 
 }  // namespace raster

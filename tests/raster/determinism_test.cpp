@@ -65,3 +65,34 @@ TEST(Determinism, SameBytesAtAnyThreadCount) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+TEST(Determinism, RenderIntoReusedFramebufferGivesTheSameBytes) {
+    const Scene s = busyScene();
+    Scene other = busyScene();
+    other.background = {0.2f, 0.3f, 0.4f};
+    other.meshes.pop_back();
+    ThreadPool pool(2);
+    Framebuffer reused;
+    for (int round = 0; round < 2; ++round)
+        for (const Scene* sc : std::initializer_list<const Scene*>{&s, &other})
+            for (int samples : {1, 4}) {
+                RenderSettings rs;
+                rs.width = round ? 120 : 203;
+                rs.height = round ? 90 : 157;
+                rs.samples = samples;
+                rs.wantDistance = round == 0;
+                const Framebuffer fresh = renderRaster(*sc, rs, pool);
+                raster::renderRasterInto(*sc, rs, pool, reused);
+                ASSERT_EQ(reused.width, fresh.width);
+                ASSERT_EQ(reused.height, fresh.height);
+                ASSERT_EQ(reused.color, fresh.color);
+                ASSERT_EQ(reused.depth, fresh.depth);
+                ASSERT_EQ(reused.distance, fresh.distance);
+            }
+}
+
+}  // namespace
+}  // namespace prism

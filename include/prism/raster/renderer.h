@@ -58,6 +58,11 @@ struct RasterResult {
     StageTimes times;
 };
 
+/// renderRaster into an existing framebuffer, reusing its storage (no allocation when the size
+/// is unchanged): for repeated frames (--frames) and benchmarks. Same bytes as renderRaster.
+RasterStats renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                             Framebuffer& target);
+
 /// renderRaster with hooks and statistics.
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                                   const RasterDebug& debug = {});
