@@ -4,6 +4,7 @@
 #include "prism/raster/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <string>
 
@@ -37,8 +38,15 @@ struct TileScratch {
 
 }  // namespace
 
-RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
-                                  const RasterDebug& debug) {
+namespace {
+
+/// The whole pipeline into `fb`. `fbCleared`: fb already holds the background, depth 1 and
+/// (if wanted) distance +inf everywhere; otherwise each tile clears its own pixels first.
+RasterResult renderInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                        const RasterDebug& debug, Framebuffer& fb, bool fbCleared) {
+    using Clock = std::chrono::steady_clock;
+    auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    const Clock::time_point t0 = Clock::now();
     const int W = settings.width, H = settings.height;
     if (W < 1 || H < 1 || W > kMaxFramebufferSize || H > kMaxFramebufferSize)
         throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
@@ -49,9 +57,16 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     RasterResult result;
     result.samples = S;
     const Rgba8 clear = toRgba8(scene.background);
-    result.framebuffer = Framebuffer(W, H, clear);
-    Framebuffer& fb = result.framebuffer;
-    if (settings.wantDistance) fb.enableDistance();
+    if (!fbCleared) {
+        // Reuse the storage; the tiles clear it in parallel.
+        const std::size_t n = std::size_t(W) * std::size_t(H);
+        fb.width = W;
+        fb.height = H;
+        fb.color.resize(n);
+        fb.depth.resize(n);
+        if (settings.wantDistance) fb.distance.resize(n);
+        else fb.distance.clear();
+    }
     if (debug.countCoverage) result.coverage.assign(std::size_t(W) * std::size_t(H) * std::size_t(S), 0);
 
     const float aspect = float(W) / float(H);
@@ -59,6 +74,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     const Mat4 viewportMatrix = viewport(float(W), float(H));
     const TileGrid grid = TileGrid::of(W, H);
 
+    const Clock::time_point t1 = Clock::now();
     // Stage 1 per draw: resolve state, transform and light the vertices.
     // Analytic spheres and planes are tessellated here; the ray caster keeps them exact.
     const std::vector<MeshInstance> analytic = tessellateAnalytic(scene);
@@ -71,6 +87,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     std::vector<VertexBuffer> vertices(draws.size());
     for (std::size_t d = 0; d < draws.size(); ++d) vertices[d] = runVertexStage(draws[d], pool);
 
+    const Clock::time_point t2 = Clock::now();
     // Stages 2-5 + binning, per fixed-size chunk of triangles.
     struct Range { std::size_t begin, end; };
     std::vector<SetupChunk> chunks;
@@ -113,6 +130,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
         binChunk(c, grid);
     });
     for (const SetupChunk& c : chunks) addStats(result.stats, c.stats);
+    const Clock::time_point t3 = Clock::now();
 
     // Rasterize the tiles in parallel; each tile is drawn by one thread into its own scratch
     // samples, then resolved into the framebuffer, which no other tile touches.
@@ -140,6 +158,13 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
             tile.color = fb.color.data() + origin;
             tile.depth = fb.depth.data() + origin;
             tile.distance = settings.wantDistance ? fb.distance.data() + origin : nullptr;
+            if (!fbCleared)
+                for (int y = tile.y0; y < tile.y1; ++y) {
+                    const std::size_t row = fb.index(tile.x0, y), n = std::size_t(tile.x1 - tile.x0);
+                    std::fill_n(fb.color.data() + row, n, clear);
+                    std::fill_n(fb.depth.data() + row, n, 1.0f);
+                    if (tile.distance) std::fill_n(fb.distance.data() + row, n, std::numeric_limits<float>::infinity());
+                }
         } else {
             sc.color.assign(tileSamples, clear);
             sc.depth.assign(tileSamples, 1.0f);
@@ -195,7 +220,24 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
             }
     });
     for (std::uint64_t p : tilePassed) result.stats.samplesPassed += p;
+    const Clock::time_point t4 = Clock::now();
+    result.times = {ms(t1, t2), ms(t2, t3), ms(t3, t4), ms(t0, t4)};
     return result;
+}
+
+}  // namespace
+
+RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                                  const RasterDebug& debug) {
+    Framebuffer fb;
+    RasterResult r = renderInto(scene, settings, pool, debug, fb, false);
+    r.framebuffer = std::move(fb);
+    return r;
+}
+
+RasterStats renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                             Framebuffer& target) {
+    return renderInto(scene, settings, pool, {}, target, false).stats;
 }
 
 }  // namespace raster
