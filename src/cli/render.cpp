@@ -1,6 +1,11 @@
 // prism render: a mesh file, a scene file or the built-in demo, to an image.
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -430,6 +435,44 @@ Image8 encodeSrgb(Image8 img) {
 
 }  // namespace
 
+/// A progress bar on standard error, only when it is a terminal and only once a render has
+/// taken half a second; erased when done.
+class ProgressBar {
+public:
+    ProgressBar(Progress& p, bool enabled) : progress_(p) {
+        if (enabled && ::isatty(2)) thread_ = std::thread([this] { loop(); });
+    }
+    ~ProgressBar() {
+        {
+            std::lock_guard lock(mutex_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        if (thread_.joinable()) thread_.join();
+        if (shown_) std::fputs("\r\033[K", stderr);
+    }
+
+private:
+    void loop() {
+        std::unique_lock lock(mutex_);
+        if (wake_.wait_for(lock, std::chrono::milliseconds(500), [&] { return stop_; })) return;
+        while (!stop_) {
+            const long long total = progress_.total, done = std::min<long long>(progress_.done, total);
+            const int width = 30, filled = total > 0 ? int(width * done / total) : 0;
+            std::fprintf(stderr, "\rprism: [%s%s] %3d%%", std::string(std::size_t(filled), '#').c_str(),
+                         std::string(std::size_t(width - filled), '.').c_str(), total > 0 ? int(100 * done / total) : 0);
+            std::fflush(stderr);
+            shown_ = true;
+            wake_.wait_for(lock, std::chrono::milliseconds(100), [&] { return stop_; });
+        }
+    }
+    Progress& progress_;
+    std::thread thread_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool stop_ = false, shown_ = false;
+};
+
 int runRender(const std::vector<std::string>& args) {
     const Options o = parse(args);
     checkOutputPath(o.output, {".png", ".ppm"}, "--output");
@@ -443,6 +486,9 @@ int runRender(const std::vector<std::string>& args) {
     RenderSettings settings = file.settings;
     settings.wantDistance = o.distanceOut.has_value();
     ThreadPool pool(settings.threads);
+    Progress progress;
+    settings.progress = &progress;
+    ProgressBar bar(progress, !o.quiet);
 
     // The ray caster's acceleration structure is built once and reused for every frame (it
     // refers to `scene`, whose camera may move for an orbit).
@@ -458,7 +504,8 @@ int runRender(const std::vector<std::string>& args) {
         if (o.depthOut) writePfm(name(*o.depthOut), fb.width, fb.height, fb.depth);
         if (o.distanceOut) writePfm(name(*o.distanceOut), fb.width, fb.height, fb.distance);
         if (!o.quiet && !o.stats)
-            std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", name(o.output).c_str(), fb.width, fb.height);
+            std::fprintf(stderr, "%sprism: wrote %s (%d x %d)\n", ::isatty(2) ? "\r\033[K" : "", name(o.output).c_str(),
+                         fb.width, fb.height);
     };
 
     if (o.orbit > 0) {

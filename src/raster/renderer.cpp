@@ -137,7 +137,9 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     std::vector<TileScratch> scratch(std::size_t(pool.size()));
     std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
     const std::size_t tileSamples = std::size_t(kTileSize) * kTileSize * std::size_t(S);
+    if (settings.progress) settings.progress->total += grid.count();
     pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
+        if (settings.progress) ++settings.progress->done;
         TileScratch& sc = scratch[std::size_t(thread)];
         TileTarget tile;
         tile.x0 = (tileIndex % grid.tilesX) * kTileSize;

@@ -207,7 +207,9 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
     const int samples = std::clamp(settings.samples, 1, kMaxSamples);
     const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
 
+    if (settings.progress) settings.progress->total += tilesX * tilesY;
     pool.parallelFor(tilesX * tilesY, [&](int tile, int) {
+        if (settings.progress) ++settings.progress->done;
         const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
         const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
         for (int y = y0; y < y1; ++y)

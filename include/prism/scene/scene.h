@@ -12,6 +12,7 @@
 #include "prism/math/transform.h"
 #include "prism/shading/light.h"
 #include "prism/shading/texture.h"
+#include "prism/util/progress.h"
 
 namespace prism {
 
@@ -92,6 +93,7 @@ struct RenderSettings {
     bool wantDistance = false;
     bool shadows = false;  ///< ray caster: a shadow ray towards each light
     int bounces = 0;       ///< ray caster: Whitted reflection/refraction depth (0: none)
+    Progress* progress = nullptr;  ///< if set, the renderer counts its tiles there
 };
 
 }  // namespace prism
