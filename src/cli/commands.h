@@ -30,6 +30,8 @@ int runBench(const std::vector<std::string>& args);
 /// `prism explain ray ...` and `prism explain curve ...` (args after the sub-command word).
 int runExplainRay(const std::vector<std::string>& args);
 int runExplainCurve(const std::vector<std::string>& args);
+/// `prism explain line|clip|triangle|shade ...`.
+int runExplainPipeline(const std::string& what, const std::vector<std::string>& args);
 
 /// Walks `--flag value` / `--flag=value` arguments in order (order matters: --light-color
 /// applies to the --light before it).

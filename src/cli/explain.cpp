@@ -16,6 +16,10 @@ namespace {
 const char* kExplainHelp = R"HELP(usage: prism explain [point] --point X,Y,Z [options]
        prism explain ray --origin X,Y,Z --dir X,Y,Z (--sphere ... | --plane ... | --triangle ...)
        prism explain curve (--bezier "x,y;..." | --bspline "x,y;..." --degree P --knots ...) --u U
+       prism explain line --from X0,Y0 --to X1,Y1          (Bresenham, step by step)
+       prism explain clip --v0 X,Y,Z,W --v1 ... --v2 ...   (Sutherland-Hodgman in clip space)
+       prism explain triangle --v0 X,Y --v1 ... --v2 ... [--pixel PX,PY]   (edge functions, fill rule)
+       prism explain shade --point X,Y,Z --normal X,Y,Z [--light ...]      (Blinn-Phong, term by term)
 
 Shows, with numbers, how a point in object space reaches a pixel: every matrix (M, V = R * T,
 P, viewport) and the point at every stage (object, world, camera, clip, NDC, window), and
@@ -179,6 +183,8 @@ int runExplain(const std::vector<std::string>& args) {
     if (!args.empty() && args[0] == "point") return explainPoint({args.begin() + 1, args.end()});
     if (!args.empty() && args[0] == "ray") return runExplainRay({args.begin() + 1, args.end()});
     if (!args.empty() && args[0] == "curve") return runExplainCurve({args.begin() + 1, args.end()});
+    for (const char* topic : {"line", "clip", "triangle", "shade"})
+        if (!args.empty() && args[0] == topic) return runExplainPipeline(topic, {args.begin() + 1, args.end()});
     if (args.empty()) {
         std::fputs(kExplainHelp, stderr);
         return 2;

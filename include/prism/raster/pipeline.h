@@ -323,6 +323,10 @@ public:
     int x() const { return xMajor_ ? major_ : minor_; }
     int y() const { return xMajor_ ? minor_ : major_; }
     int step() const { return i_; }
+    /// The decision variable 2 (i dMinor - k n): twice the distance from the pixel to the ideal
+    /// line, scaled by n (prism explain line prints it).
+    std::int64_t error() const { return err_; }
+    std::int64_t minorExtent() const { return dMinor_; }
     /// All pixels of the line, for tests and simple callers.
     template <typename F>
     void forEach(F&& plot) {
