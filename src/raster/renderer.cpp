@@ -33,6 +33,7 @@ struct TileScratch {
     std::vector<Rgba8> color;
     std::vector<float> depth, distance;
     std::vector<std::uint32_t> coverage;
+    LineScratch lines;
 };
 
 }  // namespace
@@ -86,24 +87,43 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
         }
     }
     const std::size_t meshChunks = chunks.size();
-    // Polylines: one more chunk of lines after the meshes (drawn last, as submitted).
-    if (!scene.polylines.empty()) {
+    // Polylines, then curves (flattened now, with this frame's projection, and expanded into
+    // their overlays): one more chunk of lines after the meshes, drawn last, as submitted.
+    std::vector<Stroke> strokes;
+    for (const Polyline& pl : scene.polylines) {
+        Stroke st;
+        st.points = pl.points;
+        st.color = pl.color;
+        st.width = pl.width;
+        st.style.antialiased = pl.antialiased;
+        strokes.push_back(std::move(st));
+    }
+    for (const SceneCurve& curve : scene.curves)
+        for (Stroke& st : curveStrokes(curve, viewProjection, W, H, scene.background)) strokes.push_back(std::move(st));
+    if (!strokes.empty()) {
         SetupChunk c;
         DrawContext eyeOnly;
         eyeOnly.eye = scene.camera.eye;
         eyeOnly.orthographic = scene.camera.orthographic();
         eyeOnly.viewAxis = normalize(scene.camera.eye - scene.camera.target);
-        for (const Polyline& pl : scene.polylines)
-            for (std::size_t i = 0; i + 1 < pl.points.size(); ++i) {
-                const Vec3 &a = pl.points[i], &b = pl.points[i + 1];
-                std::optional<LineSetup> l =
-                    setupLine(viewProjection * Vec4(a, 1.0f), viewProjection * Vec4(b, 1.0f), pl.color, pl.color,
-                              eyeDistance(eyeOnly, a), eyeDistance(eyeOnly, b), pl.width, viewportMatrix, W, H);
-                if (!l) continue;
-                c.order.push_back(std::uint32_t(c.lines.size()) | kLineBit);
-                c.lines.push_back(*l);
-                ++c.stats.linesSetUp;
-            }
+        auto add = [&](const Stroke& st, const Vec3& a, const Vec3& b, const LineStyle& style) {
+            std::optional<LineSetup> l =
+                setupLine(viewProjection * Vec4(a, 1.0f), viewProjection * Vec4(b, 1.0f), st.color, st.color,
+                          eyeDistance(eyeOnly, a), eyeDistance(eyeOnly, b), st.width, viewportMatrix, W, H, style);
+            if (!l) return;
+            c.order.push_back(std::uint32_t(c.lines.size()) | kLineBit);
+            c.lines.push_back(*l);
+            ++c.stats.linesSetUp;
+        };
+        for (std::size_t si = 0; si < strokes.size(); ++si) {
+            const Stroke& st = strokes[si];
+            LineStyle style = st.style;
+            style.stroke = std::uint32_t(si) + 1;
+            if (style.marker)
+                for (const Vec3& p : st.points) add(st, p, p, style);
+            else
+                for (std::size_t i = 0; i + 1 < st.points.size(); ++i) add(st, st.points[i], st.points[i + 1], style);
+        }
         chunks.push_back(std::move(c));
     }
     pool.parallelFor(int(chunks.size()), [&](int i, int) {
@@ -128,6 +148,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
         tile.y1 = std::min(tile.y0 + kTileSize, H);
         tile.samples = S;
         tile.pattern = pattern;
+        tile.lineScratch = &sc.lines;
         if (debug.countCoverage) {
             sc.coverage.assign(tileSamples, 0);
             tile.coverage = sc.coverage.data();
@@ -152,12 +173,14 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
         // The tile's bin: every chunk's list for this tile, in submission order.
         for (const SetupChunk& c : chunks) {
             const std::uint32_t b = c.bins.start[std::size_t(tileIndex)], e = c.bins.start[std::size_t(tileIndex) + 1];
-            for (std::uint32_t k = b; k < e; ++k) {
+            for (std::uint32_t k = b; k < e;) {
                 const std::uint32_t entry = c.bins.entries[k];
-                if (entry & kLineBit)
-                    drawLineInTile(c.lines[entry & ~kLineBit], tile);
-                else
+                if (entry & kLineBit) {
+                    k = drawLinesInTile(c, k, e, tile);  // a line, or a run of one anti-aliased stroke
+                } else {
                     drawTriangleInTile(c, c.triangles[entry], tile);
+                    ++k;
+                }
             }
         }
         tilePassed[std::size_t(tileIndex)] = tile.samplesPassed;

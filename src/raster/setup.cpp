@@ -108,7 +108,7 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
 
 std::optional<LineSetup> setupLine(const Vec4& a, const Vec4& b, const Vec3& colorA, const Vec3& colorB,
                                    float distA, float distB, float width, const Mat4& viewportMatrix,
-                                   int fbWidth, int fbHeight) {
+                                   int fbWidth, int fbHeight, const LineStyle& style) {
     float t0 = 0, t1 = 1;
     if (!clipLine(a, b, t0, t1)) return std::nullopt;
     const Vec4 pa = a + (b - a) * t0, pb = a + (b - a) * t1;
@@ -130,6 +130,31 @@ std::optional<LineSetup> setupLine(const Vec4& a, const Vec4& b, const Vec3& col
     l.d0 = distA + (distB - distA) * t0;
     l.d1 = distA + (distB - distA) * t1;
     l.width = std::max(1, int(std::lround(width)));
+    l.antialiased = style.antialiased;
+    l.depthWrite = style.depthWrite;
+    l.depthBias = style.depthBias;
+    l.stroke = style.stroke;
+    if (style.antialiased) {
+        // Exact ends; the bounds reach half the width plus the one-pixel falloff.
+        l.fx0 = wa.x, l.fy0 = wa.y, l.fx1 = wb.x, l.fy1 = wb.y;
+        l.halfWidth = std::max(width, 0.05f) * 0.5f;
+        const float r = l.halfWidth + 0.5f;
+        l.minX = std::max(0, int(std::floor(std::min(wa.x, wb.x) - r)));
+        l.minY = std::max(0, int(std::floor(std::min(wa.y, wb.y) - r)));
+        l.maxX = std::min(fbWidth - 1, int(std::floor(std::max(wa.x, wb.x) + r)));
+        l.maxY = std::min(fbHeight - 1, int(std::floor(std::max(wa.y, wb.y) + r)));
+        return l;
+    }
+    if (style.marker) {
+        // A width x width square around the first end's pixel: a horizontal line of that width.
+        const int lo = (l.width - 1) / 2, hi = l.width / 2;
+        l.x1 = l.x0 + hi;
+        l.x0 -= lo;
+        l.y1 = l.y0;
+        l.z1 = l.z0;
+        l.color1 = l.color0;
+        l.d1 = l.d0;
+    }
     // Bounds include the width, replicated along the minor axis.
     const bool xMajor = std::abs(l.x1 - l.x0) >= std::abs(l.y1 - l.y0);
     const int lo = (l.width - 1) / 2, hi = l.width / 2;

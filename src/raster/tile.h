@@ -3,10 +3,18 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "prism/raster/pipeline.h"
 
 namespace prism::raster {
+
+/// Per-thread scratch for anti-aliased strokes: the best coverage found so far for each pixel of
+/// the tile, with the depth, colour and distance of the segment that gave it (lines.cpp).
+struct LineScratch {
+    std::vector<float> coverage, depth, distance;
+    std::vector<Vec3> color;
+};
 
 /// The samples of one screen tile, owned by exactly one thread while it draws the tile's bin.
 /// Sample s of pixel (x, y) is at index ((y - y0) * stride + (x - x0)) * samples + s. With one
@@ -22,6 +30,7 @@ struct TileTarget {
     float* distance = nullptr;           ///< null unless the distance AOV is wanted
     std::uint32_t* coverage = nullptr;   ///< non-null: count coverage instead of shading
     std::uint64_t samplesPassed = 0;
+    LineScratch* lineScratch = nullptr;  ///< null: drawLinesInTile uses its own
 
     std::size_t index(int x, int y) const {
         return (std::size_t(y - y0) * std::size_t(stride) + std::size_t(x - x0)) * std::size_t(samples);
@@ -44,5 +53,10 @@ void drawTriangleInTile(const SetupChunk& chunk, const TriangleSetup& tri, TileT
 
 /// Draws the part of a Bresenham line inside the tile, depth tested (lines.cpp).
 void drawLineInTile(const LineSetup& line, TileTarget& tile);
+
+/// Draws the line at bin entry k of `chunk`'s list for this tile (entries[k .. end) of
+/// chunk.bins): one aliased line, or the run of consecutive anti-aliased segments of one stroke,
+/// which share their coverage by maximum. Returns the index of the next entry (lines.cpp).
+std::uint32_t drawLinesInTile(const SetupChunk& chunk, std::uint32_t k, std::uint32_t end, TileTarget& tile);
 
 }  // namespace prism::raster

@@ -9,11 +9,15 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
+#include "prism/geometry/bspline.h"
 #include "prism/geometry/normals.h"
+#include "prism/geometry/patch.h"
 #include "prism/geometry/primitives.h"
+#include "prism/geometry/teapot.h"
 #include "prism/scene/import.h"
 #include "prism/util/error.h"
 
@@ -326,10 +330,118 @@ bool isTranslateUniformScale(const Mat4d& m, double& s) {
 
 void readObjects(const Node& list, const Mat4d& parent, Loader& L, const std::string& file);
 
+// ---- curves and patches ------------------------------------------------------------------------
+/// Control points: an array of [x, y, z] (or [x, y], z = 0), mapped by the object's transform.
+std::vector<Vec3d> controlPointsOf(const Node& n, const Mat4d& model, std::size_t minCount) {
+    if (!n.j.is_array()) n.fail("expected an array of control points [x, y, z]");
+    if (n.j.size() < minCount)
+        n.fail("expected at least " + std::to_string(minCount) + " control points, got " + std::to_string(n.j.size()));
+    std::vector<Vec3d> pts;
+    for (std::size_t i = 0; i < n.j.size(); ++i) {
+        const Node p = n.at(i);
+        if (!p.j.is_array() || (p.j.size() != 2 && p.j.size() != 3)) p.fail("expected a point [x, y, z] or [x, y]");
+        const double z = p.j.size() == 3 ? p.at(2).number() : 0.0;
+        pts.push_back(transformPoint(model, Vec3d(p.at(0).number(), p.at(1).number(), z)));
+    }
+    return pts;
+}
+
+std::vector<double> numberList(const Node& n) {
+    if (!n.j.is_array()) n.fail("expected an array of numbers");
+    std::vector<double> v;
+    for (std::size_t i = 0; i < n.j.size(); ++i) v.push_back(n.at(i).number());
+    return v;
+}
+
+/// An integer or a pair [u, v] of integers (subdivisions, degrees, sizes per direction).
+std::pair<int, int> intPair(const Node& n, int lo, int hi) {
+    if (n.j.is_array()) {
+        if (n.j.size() != 2) n.fail("expected an integer or [u, v]");
+        return {n.at(0).integer(lo, hi), n.at(1).integer(lo, hi)};
+    }
+    const int v = n.integer(lo, hi);
+    return {v, v};
+}
+
+/// Runs f; a prism::Error from the geometry library gets the JSON path of `n` in front.
+template <typename F>
+void withPath(const Node& n, F&& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        n.fail(e.what());
+    }
+}
+
+/// The control net of a patch: "points" with "size": [columns (along u), rows (along v)]; 16
+/// points without a size are a bicubic 4 x 4 net.
+std::pair<int, int> patchSize(const Node& n, std::size_t pointCount) {
+    if (n.has("size")) return intPair(n["size"], 2, 64);
+    if (pointCount == 16) return {4, 4};
+    n.fail("a patch needs \"size\": [columns, rows] unless it has 16 points (a bicubic 4 x 4 net)");
+}
+
+void readCurve(const Node& n, const Mat4d& model, Scene& scene) {
+    n.allowKeys({"type", "name", "transform", "kind", "points", "degree", "knots", "weights", "closed", "color",
+                 "width", "antialiased", "control_polygon", "construction_u", "tolerance"});
+    SceneCurve c;
+    if (n.has("kind"))
+        c.kind = n["kind"].choice<SceneCurve::Kind>({{"bezier", SceneCurve::Kind::Bezier},
+                                                     {"rational", SceneCurve::Kind::Rational},
+                                                     {"bspline", SceneCurve::Kind::BSpline}});
+    if (!n.has("points")) n.fail("a curve needs \"points\": its control points [[x, y, z], ...]");
+    c.points = controlPointsOf(n["points"], model, 2);
+    const bool bspline = c.kind == SceneCurve::Kind::BSpline;
+    for (const char* key : {"degree", "knots", "closed"})
+        if (n.has(key) && !bspline) n[key].fail(std::string("\"") + key + "\" belongs to B-splines: set \"kind\": \"bspline\"");
+    if (n.has("weights") && c.kind != SceneCurve::Kind::Rational)
+        n["weights"].fail("weights make a curve rational: set \"kind\": \"rational\"");
+    if (c.kind == SceneCurve::Kind::Rational) {
+        if (!n.has("weights")) n.fail("a rational curve needs \"weights\", one per control point");
+        const Node wn = n["weights"];
+        c.weights = numberList(wn);
+        if (c.weights.size() != c.points.size())
+            wn.fail("expected " + std::to_string(c.points.size()) + " weights (one per control point), got " +
+                    std::to_string(c.weights.size()));
+        for (std::size_t i = 0; i < c.weights.size(); ++i)
+            if (!(c.weights[i] > 0)) wn.at(i).fail("weights must be > 0");
+    }
+    if (bspline) {
+        c.degree = n.has("degree") ? n["degree"].integer(1, 20) : 3;
+        if (c.points.size() < std::size_t(c.degree) + 1)
+            n["points"].fail("a B-spline of degree " + std::to_string(c.degree) + " needs at least " +
+                             std::to_string(c.degree + 1) + " control points, got " + std::to_string(c.points.size()));
+        const bool closed = n.has("closed") && n["closed"].boolean();
+        if (closed && n.has("knots")) n["knots"].fail("a closed B-spline makes its own (periodic) knots");
+        if (closed) {
+            const BSpline<Vec3d> b = periodicBSpline(c.points, c.degree);
+            c.points = b.points;
+            c.knots = b.knots;
+        } else if (n.has("knots")) {
+            c.knots = numberList(n["knots"]);
+            withPath(n["knots"], [&] { validateKnots(c.knots, c.points.size(), c.degree); });
+        } else {
+            c.knots = clampedUniformKnots(c.points.size(), c.degree);
+        }
+    }
+    if (n.has("color")) c.color = n["color"].color();
+    if (n.has("width")) c.width = float(n["width"].number(0.1, 64));
+    if (n.has("antialiased")) c.antialiased = n["antialiased"].boolean();
+    if (n.has("control_polygon")) c.showControlPolygon = n["control_polygon"].boolean();
+    if (n.has("tolerance")) c.tolerancePx = n["tolerance"].number(0.01, 100);
+    if (n.has("construction_u")) {
+        double lo = 0, hi = 1;
+        if (bspline) std::tie(lo, hi) = BSpline<Vec3d>{c.degree, c.knots, c.points}.domain();
+        c.constructionU = n["construction_u"].number(lo, hi);
+    }
+    scene.curves.push_back(std::move(c));
+}
+
 void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string& file) {
     n.requireObject("an object");
     if (!n.has("type"))
-        n.fail("an object needs a \"type\": mesh, sphere, plane, cube, cylinder, cone, torus, group or include");
+        n.fail("an object needs a \"type\": mesh, sphere, plane, cube, cylinder, cone, torus, teapot, bezier_patch, "
+               "bspline_patch, curve, group or include");
     const std::string type = n["type"].string();
     const Mat4d model = parent * (n.has("transform") ? transformOf(n["transform"]) : Mat4d());
     const int material = n.has("material") ? materialRef(n["material"], L) : 0;
@@ -441,8 +553,56 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         n.allowKeys({"type", "name", "transform", "material", "shade", "major_radius", "minor_radius", "slices", "rings"});
         place(torus(float(numAt("major_radius", 1, 1e-30, kBig)), float(numAt("minor_radius", 0.25, 1e-30, kBig)),
                     intAt("slices", 64, 3, 4096), intAt("rings", 32, 3, 4096)));
+    } else if (type == "teapot") {
+        n.allowKeys({"type", "name", "transform", "material", "shade", "subdivisions"});
+        place(teapot(intAt("subdivisions", 8, 1, 64)));
+    } else if (type == "bezier_patch") {
+        n.allowKeys({"type", "name", "transform", "material", "shade", "points", "size", "subdivisions"});
+        if (!n.has("points")) n.fail("a Bezier patch needs \"points\": its control net, row by row");
+        BezierPatch patch;
+        patch.points = controlPointsOf(n["points"], Mat4d(), 4);
+        const auto [cu, cv] = patchSize(n, patch.points.size());
+        if (patch.points.size() != std::size_t(cu) * std::size_t(cv))
+            n["points"].fail("expected " + std::to_string(cu * cv) + " points (size " + std::to_string(cu) + " x " +
+                             std::to_string(cv) + "), got " + std::to_string(patch.points.size()));
+        patch.degreeU = cu - 1;
+        patch.degreeV = cv - 1;
+        TessellationOptions to;
+        if (n.has("subdivisions")) std::tie(to.segmentsU, to.segmentsV) = intPair(n["subdivisions"], 1, 1024);
+        place(tessellate(patch, to));
+    } else if (type == "bspline_patch") {
+        n.allowKeys({"type", "name", "transform", "material", "shade", "points", "size", "degree", "knots_u", "knots_v",
+                     "subdivisions"});
+        if (!n.has("points")) n.fail("a B-spline patch needs \"points\": its control net, row by row");
+        BSplinePatch patch;
+        patch.points = controlPointsOf(n["points"], Mat4d(), 4);
+        std::tie(patch.countU, patch.countV) = patchSize(n, patch.points.size());
+        if (patch.points.size() != std::size_t(patch.countU) * std::size_t(patch.countV))
+            n["points"].fail("expected " + std::to_string(patch.countU * patch.countV) + " points (size " +
+                             std::to_string(patch.countU) + " x " + std::to_string(patch.countV) + "), got " +
+                             std::to_string(patch.points.size()));
+        std::tie(patch.degreeU, patch.degreeV) = n.has("degree") ? intPair(n["degree"], 1, 20) : std::pair{3, 3};
+        if (patch.degreeU >= patch.countU || patch.degreeV >= patch.countV)
+            n[n.has("degree") ? "degree" : "size"].fail(
+                "a B-spline patch of degree " + std::to_string(patch.degreeU) + " x " + std::to_string(patch.degreeV) +
+                " needs at least " + std::to_string(patch.degreeU + 1) + " x " + std::to_string(patch.degreeV + 1) +
+                " control points");
+        auto knots = [&](const char* key, std::size_t count, int degree) {
+            if (!n.has(key)) return clampedUniformKnots(count, degree);
+            std::vector<double> k = numberList(n[key]);
+            withPath(n[key], [&] { validateKnots(k, count, degree); });
+            return k;
+        };
+        patch.knotsU = knots("knots_u", std::size_t(patch.countU), patch.degreeU);
+        patch.knotsV = knots("knots_v", std::size_t(patch.countV), patch.degreeV);
+        TessellationOptions to;
+        if (n.has("subdivisions")) std::tie(to.segmentsU, to.segmentsV) = intPair(n["subdivisions"], 1, 1024);
+        withPath(n, [&] { place(tessellate(patch, to)); });
+    } else if (type == "curve") {
+        readCurve(n, model, scene);
     } else {
-        n["type"].fail("'" + type + "' is not an object type (mesh, sphere, plane, cube, cylinder, cone, torus, group, include)");
+        n["type"].fail("'" + type + "' is not an object type (mesh, sphere, plane, cube, cylinder, cone, torus, "
+                       "teapot, bezier_patch, bspline_patch, curve, group, include)");
     }
 }
 

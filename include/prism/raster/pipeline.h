@@ -216,7 +216,26 @@ inline bool isTopLeftEdge(std::int64_t ax, std::int64_t ay, std::int64_t bx, std
     return a > 0 || (a == 0 && b < 0);
 }
 
-/// A screen line segment ready to rasterize with Bresenham (lines.cpp).
+/// How a line is drawn, beyond its colour and width.
+struct LineStyle {
+    /// false: Bresenham, `width` pixels replicated along the minor axis (OpenGL's aliased wide
+    /// lines). true: coverage from the pixel centre's distance to the segment, blended over the
+    /// framebuffer (see drawLinesInTile).
+    bool antialiased = false;
+    bool depthWrite = true;  ///< aliased: always; anti-aliased: where the coverage is >= 1/2
+    /// Subtracted from the line's window depth before the depth test, so an overlay drawn on top
+    /// of its own curve is not hidden by the curve's depth (kOverlayDepthBias).
+    float depthBias = 0;
+    /// A point marker at the segment's first end: a width x width square (aliased) or a disc of
+    /// diameter width (anti-aliased).
+    bool marker = false;
+    /// Anti-aliased: the polyline the segment belongs to (> 0). Consecutive segments of one
+    /// stroke take the maximum coverage per pixel, so joints are not blended twice.
+    std::uint32_t stroke = 0;
+};
+
+/// A screen line segment ready to rasterize with Bresenham or, anti-aliased, by distance
+/// (lines.cpp).
 struct LineSetup {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< end pixels, inside the viewport
     float z0 = 0, z1 = 0;                ///< window depth at the ends
@@ -224,12 +243,56 @@ struct LineSetup {
     int width = 1;
     float d0 = 0, d1 = 0;                ///< eye distance at the ends (distance AOV)
     int minX = 0, minY = 0, maxX = -1, maxY = -1;
+    // Drawing state (LineStyle), and for anti-aliased lines the exact window positions of the
+    // (clipped) ends and half the width, in pixels.
+    bool antialiased = false, depthWrite = true;
+    float depthBias = 0;
+    std::uint32_t stroke = 0;
+    float fx0 = 0, fy0 = 0, fx1 = 0, fy1 = 0, halfWidth = 0.5f;
 };
 
-/// Clips a 3D segment in clip space, maps it to the window and rounds its ends to pixels.
+/// Clips a 3D segment in clip space, maps it to the window and rounds its ends to pixels
+/// (anti-aliased lines keep them exact).
 std::optional<LineSetup> setupLine(const Vec4& a, const Vec4& b, const Vec3& colorA, const Vec3& colorB,
                                    float distA, float distB, float width, const Mat4& viewportMatrix,
-                                   int fbWidth, int fbHeight);
+                                   int fbWidth, int fbHeight, const LineStyle& style = {});
+
+/// The anti-aliased line profile: the overlap of the line's cross-section [-halfWidth, halfWidth]
+/// with a one-pixel box centred at the pixel centre's distance `d` from the line. For a line at
+/// least one pixel wide it is 1 up to halfWidth - 1/2 and falls linearly to 0 at halfWidth + 1/2;
+/// summed across a long straight line it gives the width.
+inline float lineCoverage(float d, float halfWidth) {
+    const float hi = d + 0.5f < halfWidth ? d + 0.5f : halfWidth;
+    const float lo = d - 0.5f > -halfWidth ? d - 0.5f : -halfWidth;
+    return hi > lo ? (hi - lo < 1.0f ? hi - lo : 1.0f) : 0.0f;
+}
+
+/// The window-depth bias of overlay strokes (control polygons, constructions, markers): about
+/// 40 steps of a 24-bit depth buffer, a few thousandths of a unit at typical viewing distances.
+constexpr float kOverlayDepthBias = 1.0f / (1 << 18);
+
+/// A polyline to draw (world space) with its style: what Scene::polylines and the expansion of a
+/// SceneCurve become before line setup.
+struct Stroke {
+    std::vector<Vec3> points;
+    Vec3 color{1, 1, 1};
+    float width = 1;
+    LineStyle style;  ///< with style.marker every point is drawn as a marker
+};
+
+/// What a curve draws, in this order: its control polygon (dimmed towards `background`, thinner)
+/// when asked for or when a construction is shown; the curve, flattened adaptively to
+/// c.tolerancePx with the frame's projection (viewProjection and a width x height viewport);
+/// the control points' markers; then the construction at c.constructionU (de Casteljau for Bezier and rational
+/// curves, de Boor for B-splines), one colour per level with markers at its points, and the
+/// point C(u). Overlays carry kOverlayDepthBias and do not write depth. Throws prism::Error for
+/// an invalid curve (knots, weights, too few points).
+std::vector<Stroke> curveStrokes(const SceneCurve& c, const Mat4& viewProjection, int width, int height,
+                                 const Vec3& background);
+
+/// The colour of construction level r >= 1 (cycled through a palette); level 0, the control
+/// polygon, is the curve's colour dimmed, and the point C(u) has constructionLevelColor(0).
+Vec3 constructionLevelColor(int level);
 
 // ---- stage 6: binning -------------------------------------------------------------------------
 

@@ -65,6 +65,29 @@ struct Polyline {
     std::vector<Vec3> points;
     Vec3 color{1, 1, 1};
     float width = 1;
+    /// Coverage from the pixel centre's distance to the line, blended (lines.cpp); false:
+    /// Bresenham, wide lines replicated along the minor axis (as OpenGL's aliased wide lines).
+    bool antialiased = false;
+};
+
+/// A curve given by its control points (world space), flattened by the rasterizer at render
+/// time to a pixel tolerance with the frame's own projection, so it is smooth at any zoom, and
+/// drawn as a depth-tested polyline; optionally with its control polygon and the de Casteljau
+/// (Bezier) or de Boor (B-spline) construction of one point as an overlay. The ray caster
+/// ignores curves.
+struct SceneCurve {
+    enum class Kind { Bezier, Rational, BSpline };
+    Kind kind = Kind::Bezier;
+    std::vector<Vec3d> points;
+    std::vector<double> weights;  ///< Rational: one weight > 0 per point
+    int degree = 3;               ///< BSpline
+    std::vector<double> knots;    ///< BSpline: points.size() + degree + 1 values
+    Vec3 color{1, 1, 1};
+    float width = 1;              ///< pixels
+    bool antialiased = false;
+    bool showControlPolygon = false;
+    std::optional<double> constructionU;  ///< draw the construction of C(u) at this u
+    double tolerancePx = 0.25;            ///< flattening: largest curve-to-polyline distance, px
 };
 
 struct Scene {
@@ -77,6 +100,7 @@ struct Scene {
     std::vector<Sphere> spheres;
     std::vector<Plane> planes;
     std::vector<Polyline> polylines;
+    std::vector<SceneCurve> curves;  ///< drawn after the polylines
     Vec3 background{0, 0, 0};
 };
 
