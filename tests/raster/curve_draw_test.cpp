@@ -80,6 +80,23 @@ TEST(CurveDraw, PixelsLieOnTheTrueCurveAndEveryColumnIsCovered) {
         for (int x = 10; x <= 190; ++x) EXPECT_EQ(columns.count(x), 1u) << "gap at column " << x << " width " << width;
         EXPECT_GT(drawn, 180 * int(width));
     }
+    // Anti-aliased: every touched pixel is within width/2 + 1 of the curve (the falloff reaches
+    // half a pixel further, the polyline is within 0.25 px), and every column has a pixel at
+    // least half covered.
+    for (float width : {1.0f, 2.5f}) {
+        Scene s = screenScene(W, H);
+        s.curves.push_back(bezier(ctrl, {1, 1, 1}, width, true));
+        const Framebuffer fb = renderRaster(s, sized(W, H), pool);
+        std::vector<int> peak(std::size_t(W), 0);
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const int v = channel(fb.pixel(x, y), 0);
+                if (v == 0) continue;
+                peak[std::size_t(x)] = std::max(peak[std::size_t(x)], v);
+                ASSERT_LE(distanceToSamples(truth, x + 0.5, y + 0.5), width / 2 + 1.0) << x << "," << y;
+            }
+        for (int x = 11; x <= 189; ++x) EXPECT_GE(peak[std::size_t(x)], 128) << "column " << x << " width " << width;
+    }
 }
 
 TEST(CurveDraw, SegmentCountFollowsTheZoom) {
