@@ -381,6 +381,25 @@ std::pair<int, int> patchSize(const Node& n, std::size_t pointCount) {
     n.fail("a patch needs \"size\": [columns, rows] unless it has 16 points (a bicubic 4 x 4 net)");
 }
 
+/// "control_net": true or a colour: the net's rows and columns as anti-aliased polylines
+/// (world space), drawn depth-tested with the surface.
+void addControlNet(const Node& key, const std::vector<Vec3d>& pts, int countU, int countV, const Mat4d& model,
+                   Scene& scene) {
+    Vec3 color(0.95f, 0.8f, 0.35f);
+    if (key.j.is_array()) color = key.color();
+    else if (!key.boolean()) return;
+    auto line = [&](int i0, int j0, int di, int dj, int count) {
+        Polyline pl;
+        for (int k = 0; k < count; ++k)
+            pl.points.emplace_back(transformPoint(model, pts[std::size_t((j0 + k * dj) * countU + i0 + k * di)]));
+        pl.color = color;
+        pl.antialiased = true;
+        scene.polylines.push_back(std::move(pl));
+    };
+    for (int j = 0; j < countV; ++j) line(0, j, 1, 0, countU);
+    for (int i = 0; i < countU; ++i) line(i, 0, 0, 1, countV);
+}
+
 void readCurve(const Node& n, const Mat4d& model, Scene& scene) {
     n.allowKeys({"type", "name", "transform", "kind", "points", "degree", "knots", "weights", "closed", "color",
                  "width", "antialiased", "control_polygon", "construction_u", "tolerance"});
@@ -554,10 +573,12 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         place(torus(float(numAt("major_radius", 1, 1e-30, kBig)), float(numAt("minor_radius", 0.25, 1e-30, kBig)),
                     intAt("slices", 64, 3, 4096), intAt("rings", 32, 3, 4096)));
     } else if (type == "teapot") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "subdivisions"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "subdivisions", "control_net"});
         place(teapot(intAt("subdivisions", 8, 1, 64)));
+        if (n.has("control_net"))
+            for (const BezierPatch& p : teapotPatches()) addControlNet(n["control_net"], p.points, 4, 4, model, scene);
     } else if (type == "bezier_patch") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "points", "size", "subdivisions"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "points", "size", "subdivisions", "control_net"});
         if (!n.has("points")) n.fail("a Bezier patch needs \"points\": its control net, row by row");
         BezierPatch patch;
         patch.points = controlPointsOf(n["points"], Mat4d(), 4);
@@ -570,9 +591,10 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         TessellationOptions to;
         if (n.has("subdivisions")) std::tie(to.segmentsU, to.segmentsV) = intPair(n["subdivisions"], 1, 1024);
         place(tessellate(patch, to));
+        if (n.has("control_net")) addControlNet(n["control_net"], patch.points, cu, cv, model, scene);
     } else if (type == "bspline_patch") {
         n.allowKeys({"type", "name", "transform", "material", "shade", "points", "size", "degree", "knots_u", "knots_v",
-                     "subdivisions"});
+                     "subdivisions", "control_net"});
         if (!n.has("points")) n.fail("a B-spline patch needs \"points\": its control net, row by row");
         BSplinePatch patch;
         patch.points = controlPointsOf(n["points"], Mat4d(), 4);
@@ -598,6 +620,8 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         TessellationOptions to;
         if (n.has("subdivisions")) std::tie(to.segmentsU, to.segmentsV) = intPair(n["subdivisions"], 1, 1024);
         withPath(n, [&] { place(tessellate(patch, to)); });
+        if (n.has("control_net"))
+            addControlNet(n["control_net"], patch.points, patch.countU, patch.countV, model, scene);
     } else if (type == "curve") {
         readCurve(n, model, scene);
     } else {

@@ -71,6 +71,26 @@ TEST(CurveScene, BezierPatchTessellatesWithNormalsAndUvs) {
     EXPECT_TRUE(corner);
 }
 
+TEST(CurveScene, ControlNetsArePolylines) {
+    const SceneFile f = parseSceneFile(std::string(R"({"objects": [
+        {"type": "teapot", "subdivisions": 2, "control_net": true},
+        {"type": "bezier_patch", "control_net": [0, 1, 0], "transform": {"translate": [10, 0, 0]}, "points": )") +
+                                           kBicubic + R"(},
+        {"type": "bezier_patch", "control_net": false, "points": )" + kBicubic + "}]}",
+                                       "n.json");
+    // The teapot: 32 nets of 4 rows and 4 columns; the patch: 4 + 4 lines, moved by its transform.
+    ASSERT_EQ(f.scene.polylines.size(), 32u * 8u + 8u);
+    for (const Polyline& pl : f.scene.polylines) {
+        EXPECT_EQ(pl.points.size(), 4u);
+        EXPECT_TRUE(pl.antialiased);
+    }
+    const Polyline& row = f.scene.polylines[32 * 8];
+    EXPECT_EQ(row.color, Vec3(0, 1, 0));
+    EXPECT_EQ(row.points[3], Vec3(13, 0, 0));                     // row 0 runs along u
+    EXPECT_EQ(f.scene.polylines[32 * 8 + 4].points[3], Vec3(10, 3, 0));  // column 0 along v
+    EXPECT_EQ(f.scene.meshes.size(), 3u);
+}
+
 TEST(CurveScene, BSplinePatchWithDegreesAndKnots) {
     std::string pts;
     for (int j = 0; j < 4; ++j)
