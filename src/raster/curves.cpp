@@ -82,6 +82,16 @@ std::vector<Stroke> curveStrokes(const SceneCurve& c, const Mat4& viewProjection
     }
     if (c.kind == SceneCurve::Kind::BSpline) validateKnots(c.knots, n, c.degree);
 
+    // Wholly behind the near plane: so are the curve and every construction point (they lie in
+    // the control points' convex hull), and a curve behind the eye would flatten to the depth
+    // limit for nothing.
+    bool behind = true;
+    for (const Vec3d& p : c.points) {
+        const Vec4 q = viewProjection * Vec4(Vec3(p), 1.0f);
+        behind = behind && q.z < -q.w;
+    }
+    if (behind) return {};
+
     FlattenOptions fo;
     fo.tolerancePx = c.tolerancePx;
     fo.maxDepth = 12;  // a curve crossing the eye plane stops at 4096 segments per Bezier piece

@@ -132,6 +132,10 @@ TEST(CurveDraw, SegmentCountFollowsTheZoom) {
     s.camera.eye = {0, 0, 3};
     const auto nearer = raster::renderRasterDetailed(s, sized(W, H), pool).stats.linesSetUp;
     EXPECT_GT(double(nearer), 1.5 * double(far)) << far << " -> " << nearer;
+    // Behind the eye: nothing is flattened or set up.
+    s.camera.eye = {0, 0, -3};
+    s.camera.target = {0, 0, -10};
+    EXPECT_EQ(raster::renderRasterDetailed(s, sized(W, H), pool).stats.linesSetUp, 0u);
 }
 
 TEST(CurveDraw, AntialiasedHorizontalLineSplitsCoverageBetweenTwoRows) {
