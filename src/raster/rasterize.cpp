@@ -1,4 +1,4 @@
-// Stage 6 and 7, rasterization inside one tile: hierarchical 8x8 block trivial reject and
+// Rasterization inside one tile (after binning): hierarchical 8x8 block trivial reject and
 // accept, incremental fixed-point edge stepping, per-sample coverage and early depth test
 // (GL_LESS, window depth linear in screen space), perspective-correct attribute interpolation,
 // then the fragment stage for pixels that survive.
