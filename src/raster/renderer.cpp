@@ -40,6 +40,15 @@ struct TileScratch {
 
 namespace {
 
+/// Throws prism::Error for an image size or sample count the rasterizer does not support.
+void checkSettings(const RenderSettings& settings) {
+    const int W = settings.width, H = settings.height;
+    if (W < 1 || H < 1 || W > kMaxFramebufferSize || H > kMaxFramebufferSize)
+        throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
+                    std::to_string(kMaxFramebufferSize));
+    samplePattern(settings.samples);  // throws for unsupported counts
+}
+
 /// The whole pipeline into `fb`. `fbCleared`: fb already holds the background, depth 1 and
 /// (if wanted) distance +inf everywhere; otherwise each tile clears its own pixels first.
 RasterResult renderInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
@@ -47,12 +56,10 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const Clock::time_point t0 = Clock::now();
+    checkSettings(settings);
     const int W = settings.width, H = settings.height;
-    if (W < 1 || H < 1 || W > kMaxFramebufferSize || H > kMaxFramebufferSize)
-        throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
-                    std::to_string(kMaxFramebufferSize));
     const int S = settings.samples;
-    const std::span<const std::array<int, 2>> pattern = samplePattern(S);  // throws for bad counts
+    const std::span<const std::array<int, 2>> pattern = samplePattern(S);
 
     RasterResult result;
     result.samples = S;
@@ -229,8 +236,12 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
 
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                                   const RasterDebug& debug) {
-    Framebuffer fb;
-    RasterResult r = renderInto(scene, settings, pool, debug, fb, false);
+    checkSettings(settings);
+    // A fresh image is filled once by its constructor (a resize would zero it, then the tiles
+    // would clear it again).
+    Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
+    if (settings.wantDistance) fb.enableDistance();
+    RasterResult r = renderInto(scene, settings, pool, debug, fb, true);
     r.framebuffer = std::move(fb);
     return r;
 }

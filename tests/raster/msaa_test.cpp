@@ -136,3 +136,22 @@ TEST(Quantize, FastPathEqualsToRgba8) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+TEST(Settings, BadImageSizesAreErrors) {
+    Scene s;
+    ThreadPool pool(1);
+    for (auto [w, h] : {std::pair{0, 10}, {10, -3}, {9000, 10}, {10, 8193}}) {
+        RenderSettings rs;
+        rs.width = w;
+        rs.height = h;
+        EXPECT_THROW(renderRaster(s, rs, pool), Error) << w << "x" << h;
+        Framebuffer fb;
+        EXPECT_THROW(raster::renderRasterInto(s, rs, pool, fb), Error) << w << "x" << h;
+    }
+}
+
+}  // namespace
+}  // namespace prism
