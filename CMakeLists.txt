@@ -42,7 +42,7 @@ find_package(CLI11 CONFIG QUIET)
 find_package(TinyGLTF CONFIG QUIET)
 
 # ---- the library: one folder per stage, every .cpp in src/<stage>/ -------------------------
-set(PRISM_STAGES util math geometry shading image scene raster raycast)
+set(PRISM_STAGES util math geometry shading image scene raster raycast api)
 set(PRISM_LIB_SOURCES)
 foreach(stage IN LISTS PRISM_STAGES)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
@@ -87,4 +87,81 @@ if(PRISM_BUILD_TESTS)
 endif()
 if(PRISM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# ==== library API: version, examples, install and package export ============================
+# (find_package(prism) -> prism::prism, pkg-config prism; see docs/LIBRARY.md)
+option(PRISM_BUILD_EXAMPLES "Build the example programs under examples/" ON)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Only the file that reports it, so a version bump recompiles one file.
+set_source_files_properties(src/api/prism.cpp PROPERTIES COMPILE_DEFINITIONS PRISM_VERSION_STRING="${PROJECT_VERSION}")
+set_target_properties(prism_lib PROPERTIES EXPORT_NAME prism)
+# prism.h is C++20 (designated initializers, defaulted comparisons): consumers get it too.
+target_compile_features(prism_lib PUBLIC cxx_std_20)
+
+if(PRISM_BUILD_EXAMPLES)
+  add_executable(hello_prism examples/hello_prism.cpp)
+  target_compile_options(hello_prism PRIVATE ${PRISM_WARNINGS})
+  target_link_libraries(hello_prism PRIVATE prism::prism)
+endif()
+
+# The man page and bash completion are printed by the freshly built tool, from its help texts.
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/prism.1 ${CMAKE_CURRENT_BINARY_DIR}/prism-completion.bash
+  COMMAND prism help --man > ${CMAKE_CURRENT_BINARY_DIR}/prism.1
+  COMMAND prism completion bash > ${CMAKE_CURRENT_BINARY_DIR}/prism-completion.bash
+  DEPENDS prism
+  COMMENT "Generating the prism man page and bash completion from the --help texts")
+add_custom_target(prism_docs ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/prism.1 ${CMAKE_CURRENT_BINARY_DIR}/prism-completion.bash)
+
+install(TARGETS prism_lib EXPORT prismTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS prism RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/prism DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prism.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prism-completion.bash
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME prism)
+install(FILES examples/hello_prism.cpp examples/CMakeLists.txt DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+
+# CMake package: the static library's private dependencies are found again by the config.
+set(PRISM_HAVE_TINYGLTF_DEP OFF)
+if(TARGET TinyGLTF::TinyGLTF)
+  set(PRISM_HAVE_TINYGLTF_DEP ON)
+endif()
+set(PRISM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/prism)
+install(EXPORT prismTargets NAMESPACE prism:: DESTINATION ${PRISM_CMAKE_DIR})
+configure_package_config_file(cmake/prismConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/prismConfig.cmake
+  INSTALL_DESTINATION ${PRISM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/prismConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prismConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/prismConfigVersion.cmake
+  DESTINATION ${PRISM_CMAKE_DIR})
+
+# pkg-config: static library, so the dependencies go in Requires.private / Libs.private
+# (`pkg-config --static --libs prism`).
+set(PRISM_PC_REQUIRES_PRIVATE "stb tinyobjloader nlohmann_json")
+if(PRISM_HAVE_TINYGLTF_DEP)
+  string(APPEND PRISM_PC_REQUIRES_PRIVATE " tinygltf")
+endif()
+# Relocatable: the prefix is found from where the .pc file is (pkg-config's ${pcfiledir}).
+file(RELATIVE_PATH PRISM_PC_PREFIX_REL "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+configure_file(prism.pc.in ${CMAKE_CURRENT_BINARY_DIR}/prism.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prism.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(PRISM_BUILD_TESTS)
+  # The example's output is checked by tests/api; the install test builds a consumer against
+  # a temporary install prefix, with find_package and with pkg-config.
+  if(TARGET test_api AND TARGET hello_prism)
+    target_compile_definitions(test_api PRIVATE PRISM_HELLO_PATH="$<TARGET_FILE:hello_prism>")
+    add_dependencies(test_api hello_prism)
+  endif()
+  add_test(NAME install.consumer
+    COMMAND ${CMAKE_COMMAND} -DPRISM_BUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}
+            -DPRISM_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+            -DPRISM_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/test-scratch/install
+            -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.cmake)
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 180)
 endif()

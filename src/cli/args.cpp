@@ -9,9 +9,21 @@ namespace prism::cli {
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> list = {
-        {"render", runRender},
-        {"explain", runExplain},
-        {"diff", runDiff},
+        {"render", runRender, "[INPUT] [-o OUT.png] [options]", "render a mesh or scene file, or the built-in demo", renderHelp},
+        {"info", runInfo, "FILE [--json]", "what a mesh or scene file holds: counts, bounds, materials, problems", infoHelp},
+        {"explain", runExplain, "[point|ray|curve] ...", "show, with numbers, how the pipeline computes", explainHelp},
+        {"diff", runDiff, "A.png B.png [options]", "compare two images (PSNR, max difference); exit 1 over a threshold", diffHelp},
+        {"help", runHelp, "[COMMAND] [--man]", "describe a command, or print the man page", helpHelp},
+        {"completion", runCompletion, "bash", "print the bash completion script", completionHelp},
+    };
+    return list;
+}
+
+const std::vector<SubCommand>& subCommands() {
+    static const std::vector<SubCommand> list = {
+        {"explain", "point", explainHelp},
+        {"explain", "ray", explainRayHelp},
+        {"explain", "curve", explainCurveHelp},
     };
     return list;
 }

@@ -17,18 +17,47 @@ public:
     explicit UsageError(const std::string& m) : std::runtime_error(m) {}
 };
 
+/// One sub-command: what `prism --help`, `prism help --man` and the shell completion list.
+/// `{"name", run}` alone is enough to add a command; the rest fills in the overview, man page
+/// and completion.
 struct Command {
     const char* name;
     std::function<int(const std::vector<std::string>&)> run;
+    const char* synopsis = "";        ///< the arguments, for the command list ("[INPUT] [-o OUT.png]")
+    const char* summary = "";         ///< one line
+    const char* (*help)() = nullptr;  ///< the full `--help` text (usage, options, examples)
 };
 const std::vector<Command>& commands();
+/// Sub-commands of a command (`explain ray`, `explain curve`), with their own --help.
+struct SubCommand {
+    const char* parent;
+    const char* name;
+    const char* (*help)();
+};
+const std::vector<SubCommand>& subCommands();
 
 int runRender(const std::vector<std::string>& args);
 int runExplain(const std::vector<std::string>& args);
 int runDiff(const std::vector<std::string>& args);
+int runInfo(const std::vector<std::string>& args);
+/// `prism help [COMMAND]`, `prism help --man` (the man page, roff), `prism completion bash`.
+int runHelp(const std::vector<std::string>& args);
+int runCompletion(const std::vector<std::string>& args);
 /// `prism explain ray ...` and `prism explain curve ...` (args after the sub-command word).
 int runExplainRay(const std::vector<std::string>& args);
 int runExplainCurve(const std::vector<std::string>& args);
+
+/// The --help texts, printed as they are and turned into the man page and completion.
+const char* renderHelp();
+const char* explainHelp();
+const char* explainRayHelp();
+const char* explainCurveHelp();
+const char* diffHelp();
+const char* infoHelp();
+const char* helpHelp();
+const char* completionHelp();
+/// The overview `prism --help` prints.
+std::string usageText();
 
 /// Walks `--flag value` / `--flag=value` arguments in order (order matters: --light-color
 /// applies to the --light before it).

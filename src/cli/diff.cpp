@@ -23,7 +23,7 @@ options:
   --max-diff N     the largest channel difference allowed (0-255, default 0)
   --min-psnr DB    the smallest PSNR allowed (instead of --max-diff)
   --out FILE.png   write a picture of where the images differ
-  --quiet          print nothing; only the exit status tells
+  -q, --quiet      print nothing; only the exit status tells
 
 examples:
   prism diff expected.png actual.png
@@ -69,5 +69,7 @@ int runDiff(const std::vector<std::string>& args) {
         return 2;
     }
 }
+
+const char* diffHelp() { return kDiffHelp; }
 
 }  // namespace prism::cli

@@ -186,4 +186,6 @@ int runExplain(const std::vector<std::string>& args) {
     return explainPoint(args);
 }
 
+const char* explainHelp() { return kExplainHelp; }
+
 }  // namespace prism::cli

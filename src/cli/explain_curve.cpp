@@ -258,4 +258,6 @@ int runExplainCurve(const std::vector<std::string>& args) {
     return 0;
 }
 
+const char* explainCurveHelp() { return kHelp; }
+
 }  // namespace prism::cli

@@ -180,4 +180,6 @@ int runExplainRay(const std::vector<std::string>& args) {
     return 0;
 }
 
+const char* explainRayHelp() { return kUsage; }
+
 }  // namespace prism::cli

@@ -5,29 +5,17 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "prism/util/error.h"
-
-namespace {
-void printUsage() {
-    std::puts(
-        "prism: a CPU software renderer (rasterizer and ray caster)\n"
-        "\n"
-        "usage: prism <command> [options]\n"
-        "\n"
-        "commands:\n"
-        "  render [INPUT] [-o OUT.png]   render a mesh or scene file, or the built-in demo\n"
-        "  explain ...                   show, with numbers, how the pipeline computes\n"
-        "  diff A.png B.png              compare two images (PSNR, max difference); exit 1 if over a threshold\n"
-        "\n"
-        "'prism <command> --help' describes each command, with examples.");
-}
-}  // namespace
+#include "prism/prism.h"
 
 int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
-    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-        printUsage();
+    if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+        std::fputs(prism::cli::usageText().c_str(), args.empty() ? stderr : stdout);
         return args.empty() ? 2 : 0;
+    }
+    if (args[0] == "--version") {
+        std::printf("prism %s\n", prism::version());
+        return 0;
     }
     const std::string command = args[0];
     args.erase(args.begin());

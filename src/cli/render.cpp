@@ -63,11 +63,11 @@ output:
   --depth-out FILE.pfm      window depth in [0, 1] (1 where nothing is drawn), rows bottom to top
   --distance-out FILE.pfm   distance from the eye to the visible point (+inf where nothing is drawn)
   --frames N --stats        render N times after one warm-up and print the frame times
-  --quiet                   print nothing but errors
+  -q, --quiet               print nothing but errors
 
 examples:
   prism render -o demo.png
-  prism render /usr/share/assimp/models/PLY/Wuson.ply --fit --eye 0,1,4 -o wuson.png
+  prism render /usr/share/assimp/models/PLY/Wuson.ply --fit --eye 4,1,0 -o wuson.png
   prism render bunny.ply --fit --light 1,1,1,0 --light-color 1,0.9,0.8 --shade phong \
       --mat-specular 0.5,0.5,0.5 --shininess 40 -o bunny.png
 )HELP";
@@ -322,9 +322,27 @@ SceneFile buildScene(const Options& o) {
     if (o.renderer) file.renderer = *o.renderer;
     s.threads = f.threads;
     // Validate the camera now, so a bad one is reported before any work.
+    if (!(cam.near < cam.far))
+        throw Error("the near plane (" + std::to_string(cam.near) + ") must be closer than the far plane (" +
+                    std::to_string(cam.far) + ")");
     (void)cam.view();
     (void)cam.projection(float(s.width) / float(s.height));
     return file;
+}
+
+/// Output formats are chosen by extension: check them before any work, so a typo in one name
+/// neither wastes a render nor leaves the other files written.
+void checkOutputExtensions(const Options& o) {
+    auto ext = [](const std::string& path) {
+        std::string e = std::filesystem::path(path).extension().string();
+        for (char& ch : e) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+        return e;
+    };
+    if (ext(o.output) != ".png" && ext(o.output) != ".ppm")
+        throw UsageError(o.output + ": unknown image format '" + ext(o.output) + "' (use .png or .ppm)");
+    for (const auto* aov : {&o.depthOut, &o.distanceOut})
+        if (*aov && ext(**aov) != ".pfm")
+            throw UsageError(**aov + ": depth and distance images are written as .pfm");
 }
 
 void refuseOverwritingInput(const Options& o, const std::string& out) {
@@ -341,6 +359,7 @@ int runRender(const std::vector<std::string>& args) {
     refuseOverwritingInput(o, o.output);
     if (o.depthOut) refuseOverwritingInput(o, *o.depthOut);
     if (o.distanceOut) refuseOverwritingInput(o, *o.distanceOut);
+    checkOutputExtensions(o);
     const SceneFile file = buildScene(o);
     const Scene& scene = file.scene;
     RenderSettings settings = file.settings;
@@ -376,5 +395,7 @@ int runRender(const std::vector<std::string>& args) {
     if (!o.quiet && !o.stats) std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", o.output.c_str(), fb.width, fb.height);
     return 0;
 }
+
+const char* renderHelp() { return kRenderHelp; }
 
 }  // namespace prism::cli

@@ -1,0 +1,228 @@
+// src/api/prism.cpp -- the one-header facade (include/prism/prism.h) over the scene model and
+// the two renderers. Nothing here renders or parses by itself; it fills in the scene types and
+// calls renderRaster / renderRaycast / loadSceneFile / loadMesh.
+#include "prism/prism.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "prism/raster/renderer.h"
+#include "prism/raycast/raycaster.h"
+#include "prism/shading/texture.h"
+#include "prism/util/parallel.h"
+
+#ifndef PRISM_VERSION_STRING
+#define PRISM_VERSION_STRING "0.0.0"
+#endif
+
+namespace prism {
+
+const char* version() { return PRISM_VERSION_STRING; }
+
+// ---- scenes ------------------------------------------------------------------------------------
+
+namespace {
+bool isSceneFile(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".json";
+}
+}  // namespace
+
+SceneFile loadScene(const std::string& path) {
+    if (isSceneFile(path)) return loadSceneFile(path);
+    SceneFile file;
+    addMesh(file.scene, loadMesh(path));
+    frameCamera(file.scene);
+    // The CLI's default light: directional, from over the viewer's right shoulder.
+    const Camera& cam = file.scene.camera;
+    const auto frame = lookAtFrame(cam.eye, cam.target, cam.up);
+    Light light;
+    light.position = {normalize(frame.u * 0.5f + frame.v + frame.w), 0};
+    file.scene.lights.push_back(light);
+    return file;
+}
+
+int addMaterial(Scene& scene, const Material& material) {
+    scene.materials.push_back(material);
+    return int(scene.materials.size()) - 1;
+}
+
+int addTexture(Scene& scene, const std::string& imagePath) {
+    TextureMap map;
+    map.texture = std::make_shared<const Texture>(Texture::load(imagePath));
+    scene.textures.push_back(map);
+    return int(scene.textures.size()) - 1;
+}
+
+MeshInstance& addMesh(Scene& scene, std::shared_ptr<const Mesh> mesh, const Mat4& model, int material) {
+    if (!mesh) throw Error("addMesh: the mesh is null");
+    MeshInstance inst;
+    inst.mesh = std::move(mesh);
+    inst.model = model;
+    inst.material = material;
+    scene.meshes.push_back(std::move(inst));
+    return scene.meshes.back();
+}
+
+MeshInstance& addMesh(Scene& scene, Mesh mesh, const Mat4& model, int material) {
+    return addMesh(scene, std::make_shared<const Mesh>(std::move(mesh)), model, material);
+}
+
+Sphere& addSphere(Scene& scene, const Vec3& center, float radius, int material) {
+    if (!(radius > 0) || !std::isfinite(radius)) throw Error("addSphere: the radius must be > 0");
+    Sphere s;
+    s.center = center;
+    s.radius = radius;
+    s.material = material;
+    scene.spheres.push_back(s);
+    return scene.spheres.back();
+}
+
+Light pointLight(const Vec3& position, const Vec3& color, const Vec3& attenuation) {
+    if (attenuation.x < 0 || attenuation.y < 0 || attenuation.z < 0 ||
+        (attenuation.x == 0 && attenuation.y == 0 && attenuation.z == 0))
+        throw Error("pointLight: attenuation (kc, kl, kq) must be >= 0 and not all 0");
+    Light l;
+    l.position = {position, 1};
+    l.diffuse = l.specular = color;
+    l.constantAttenuation = attenuation.x;
+    l.linearAttenuation = attenuation.y;
+    l.quadraticAttenuation = attenuation.z;
+    return l;
+}
+
+Light directionalLight(const Vec3& direction, const Vec3& color) {
+    if (!(length(direction) > 0)) throw Error("directionalLight: the direction must be non-zero");
+    Light l;
+    l.position = {-direction, 0};
+    l.diffuse = l.specular = color;
+    return l;
+}
+
+Light spotLight(const Vec3& position, const Vec3& direction, float cutoffDegrees, float exponent, const Vec3& color) {
+    if (!(length(direction) > 0)) throw Error("spotLight: the direction must be non-zero");
+    if (!(cutoffDegrees >= 0 && cutoffDegrees <= 90)) throw Error("spotLight: the cutoff must be in [0, 90] degrees");
+    if (!(exponent >= 0 && exponent <= 128)) throw Error("spotLight: the exponent must be in [0, 128]");
+    Light l = pointLight(position, color);
+    l.spotDirection = direction;
+    l.spotCutoff = cutoffDegrees;
+    l.spotExponent = exponent;
+    return l;
+}
+
+Aabb bounds(const Scene& scene) {
+    Aabb box;
+    for (const auto& inst : scene.meshes)
+        if (inst.mesh)
+            for (const Vec3& p : inst.mesh->positions) box.extend(transformPoint(inst.model, p));
+    for (const auto& s : scene.spheres) {
+        box.extend(s.center - Vec3(s.radius));
+        box.extend(s.center + Vec3(s.radius));
+    }
+    for (const auto& pl : scene.planes)
+        if (pl.halfSize > 0) {
+            box.extend(pl.point - Vec3(pl.halfSize));
+            box.extend(pl.point + Vec3(pl.halfSize));
+        }
+    return box;
+}
+
+void frameCamera(Scene& scene, const Vec3& direction) {
+    if (!(length(direction) > 0)) throw Error("frameCamera: the direction must be non-zero");
+    const Aabb box = bounds(scene);
+    Camera& cam = scene.camera;
+    const Vec3 c = box.empty() ? Vec3(0, 0, 0) : box.center();
+    const float radius = box.empty() ? 1.0f : std::max(0.5f * length(box.diagonal()), 1e-6f);
+    const float dist = radius / std::sin(radians(cam.fovy) * 0.5f) * 1.05f;
+    cam.target = c;
+    cam.eye = c + normalize(direction) * dist;
+    // Keep "up" usable when looking straight down or up.
+    if (length(cross(cam.up, normalize(direction))) < 1e-3f) cam.up = {0, 0, -1};
+    const float reach = dist + radius;
+    cam.near = std::max(reach * 1e-3f, dist - radius * 1.5f);
+    cam.far = reach * 1.5f;
+}
+
+// ---- images ------------------------------------------------------------------------------------
+
+Image::Image(Framebuffer framebuffer) : fb_(std::move(framebuffer)) {
+    rgba_.resize(std::size_t(fb_.width) * std::size_t(fb_.height) * 4);
+    for (int y = 0; y < fb_.height; ++y)
+        for (int x = 0; x < fb_.width; ++x) {
+            const Rgba8 p = fb_.pixel(x, fb_.height - 1 - y);
+            std::uint8_t* out = &rgba_[(std::size_t(y) * std::size_t(fb_.width) + std::size_t(x)) * 4];
+            for (int c = 0; c < 4; ++c) out[c] = channel(p, c);
+        }
+}
+
+std::size_t Image::fbIndex(int x, int y) const {
+    if (x < 0 || y < 0 || x >= fb_.width || y >= fb_.height)
+        throw std::out_of_range("prism::Image: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                                ") is outside the " + std::to_string(fb_.width) + " x " + std::to_string(fb_.height) +
+                                " image");
+    return fb_.index(x, fb_.height - 1 - y);
+}
+
+Image::Pixel Image::pixel(int x, int y) const {
+    (void)fbIndex(x, y);
+    const std::uint8_t* p = &rgba_[(std::size_t(y) * std::size_t(fb_.width) + std::size_t(x)) * 4];
+    return {p[0], p[1], p[2], p[3]};
+}
+
+float Image::depth(int x, int y) const { return fb_.depth[fbIndex(x, y)]; }
+
+float Image::distance(int x, int y) const {
+    const std::size_t i = fbIndex(x, y);
+    if (fb_.distance.empty())
+        throw std::out_of_range("prism::Image: no distance AOV (set RenderSettings::wantDistance)");
+    return fb_.distance[i];
+}
+
+void Image::save(const std::string& path) const {
+    if (empty()) throw Error(path + ": the image is empty");
+    writeImage(path, toImage(fb_));
+}
+
+void Image::saveDepth(const std::string& path) const {
+    if (empty()) throw Error(path + ": the image is empty");
+    writePfm(path, fb_.width, fb_.height, fb_.depth);
+}
+
+void Image::saveDistance(const std::string& path) const {
+    if (fb_.distance.empty()) throw Error(path + ": no distance AOV was rendered (set RenderSettings::wantDistance)");
+    writePfm(path, fb_.width, fb_.height, fb_.distance);
+}
+
+// ---- rendering ---------------------------------------------------------------------------------
+
+Renderer::Renderer(const RendererOptions& options) {
+    if (options.threads < 0) throw Error("Renderer: threads must be >= 0 (0: one per hardware thread)");
+    pool_ = std::make_unique<ThreadPool>(options.threads);
+}
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+int Renderer::threads() const { return pool_ ? pool_->size() : 0; }
+
+ThreadPool& Renderer::pool() {
+    if (!pool_) throw std::logic_error("prism::Renderer: used after being moved from");
+    return *pool_;
+}
+
+Image Renderer::render(const Scene& scene, const RenderSettings& settings, RendererKind kind) {
+    ThreadPool& p = pool();
+    // Validate the camera first, so a bad one is an Error before any work.
+    (void)scene.camera.view();
+    (void)scene.camera.projection(float(settings.width) / float(std::max(settings.height, 1)));
+    if (kind == RendererKind::Raycast) return Image(renderRaycast(scene, settings, p));
+    return Image(renderRaster(scene, settings, p));
+}
+
+Image Renderer::render(const SceneFile& file) { return render(file.scene, file.settings, file.renderer); }
+
+}  // namespace prism

@@ -1,0 +1,176 @@
+// --help on every sub-command, the man page made from the help texts and the bash completion:
+// each lists every command and every flag the code accepts.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "support/cli_run.h"
+
+using prism::test::CliResult;
+using prism::test::runCli;
+
+namespace {
+
+const std::vector<std::string> kCommands = {"render", "info", "explain", "diff", "help", "completion"};
+
+std::string readFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// The flags a CLI source file tests for: `f == "--flag"` (the hand-written ArgReader loops).
+std::set<std::string> flagsInSource(const std::string& file) {
+    const std::string src = readFile(std::string(PRISM_SOURCE_DIR) + "/src/cli/" + file);
+    std::set<std::string> flags;
+    static const std::regex re(R"re(f == "(-[-a-zA-Z0-9]+)")re");
+    for (auto it = std::sregex_iterator(src.begin(), src.end(), re); it != std::sregex_iterator(); ++it)
+        flags.insert((*it)[1]);
+    flags.erase("--help");  // every command takes these; its help need not say so
+    flags.erase("-h");
+    return flags;
+}
+
+std::string roffFlag(const std::string& flag) {
+    std::string out;
+    for (char c : flag) out += c == '-' ? std::string("\\-") : std::string(1, c);
+    return out;
+}
+
+/// Runs a bash script and returns its standard output.
+std::string bash(const std::string& script, const std::string& dir) {
+    const std::string file = dir + "/script.sh";
+    std::ofstream(file) << script;
+    std::string out;
+    FILE* p = ::popen(("bash --norc --noprofile " + file + " 2>&1").c_str(), "r");
+    if (!p) return "popen failed";
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    ::pclose(p);
+    return out;
+}
+
+}  // namespace
+
+TEST(Help, EveryCommandHasHelpWithExamples) {
+    for (const auto& c : kCommands) {
+        const CliResult r = runCli({c, "--help"});
+        EXPECT_EQ(r.status, 0) << c << ": " << r.err;
+        EXPECT_EQ(r.out.rfind("usage: prism " + c, 0), 0u) << c << ":\n" << r.out;
+        EXPECT_NE(r.out.find("example"), std::string::npos) << c;
+        EXPECT_EQ(runCli({"help", c}).out, r.out) << "prism help " << c;
+    }
+    for (const std::string sub : {"ray", "curve"}) {
+        const CliResult r = runCli({"explain", sub, "--help"});
+        EXPECT_EQ(r.status, 0) << sub;
+        EXPECT_EQ(r.out.rfind("usage: prism explain " + sub, 0), 0u) << r.out;
+        EXPECT_NE(r.out.find("example"), std::string::npos) << sub;
+        EXPECT_EQ(runCli({"help", "explain", sub}).out, r.out);
+    }
+    // The overview lists every command.
+    const CliResult top = runCli({"--help"});
+    EXPECT_EQ(top.status, 0);
+    for (const auto& c : kCommands) EXPECT_NE(top.out.find("\n  " + c + " "), std::string::npos) << c;
+    EXPECT_EQ(runCli({}).status, 2);  // no command: the overview on stderr, status 2
+    EXPECT_EQ(runCli({"help"}).out, top.out);
+    EXPECT_EQ(runCli({"help", "nope"}).status, 2);
+    EXPECT_EQ(runCli({"help", "render", "nope"}).status, 2);
+    EXPECT_EQ(runCli({"frobnicate"}).status, 2);
+    EXPECT_EQ(runCli({"--version"}).out.rfind("prism ", 0), 0u);
+}
+
+TEST(Help, EveryAcceptedFlagIsDocumented) {
+    // The flags the parsers accept, read from their source, against what --help says.
+    const std::vector<std::pair<std::string, std::vector<std::string>>> sources = {
+        {"render.cpp", {"render"}}, {"info.cpp", {"info"}}, {"diff.cpp", {"diff"}}, {"explain.cpp", {"explain"}},
+        {"explain_ray.cpp", {"explain", "ray"}}, {"explain_curve.cpp", {"explain", "curve"}}};
+    for (const auto& [file, command] : sources) {
+        const std::set<std::string> flags = flagsInSource(file);
+        EXPECT_GT(flags.size(), 1u) << file;
+        std::vector<std::string> args = command;
+        args.push_back("--help");
+        const std::string help = runCli(args).out;
+        for (const auto& f : flags) EXPECT_NE(help.find(f), std::string::npos) << file << ": " << f << " is not in --help";
+    }
+}
+
+TEST(Help, ManPageListsEveryCommandAndRenderFlag) {
+    const CliResult r = runCli({"help", "--man"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string& man = r.out;
+    EXPECT_EQ(man.find(".TH PRISM 1"), man.find(".TH")) << "a man page header";
+    EXPECT_NE(man.find(".SH NAME\nprism \\- "), std::string::npos);
+    for (const auto& c : kCommands) EXPECT_NE(man.find(".SS \"prism " + c + "\""), std::string::npos) << c;
+    EXPECT_NE(man.find(".SS \"prism explain ray\""), std::string::npos);
+    EXPECT_NE(man.find(".SS \"prism explain curve\""), std::string::npos);
+    const std::set<std::string> renderFlags = flagsInSource("render.cpp");
+    EXPECT_GT(renderFlags.size(), 30u);
+    for (const auto& f : renderFlags) EXPECT_NE(man.find(roffFlag(f)), std::string::npos) << f;
+    // Every option of the issue's list is a tagged paragraph of its own or shares one.
+    EXPECT_NE(man.find(".TP\n.B \\-\\-width W \\-\\-height H\nimage size in pixels"), std::string::npos);
+    // No line starts with a stray '.' or '\'' that roff would read as a request.
+    std::istringstream lines(man);
+    std::string line;
+    static const std::regex request(R"(^\.(\\"|TH|SH|SS|TP|B|PP|RS|RE|nf|fi)( |$).*)");
+    while (std::getline(lines, line))
+        if (!line.empty() && (line[0] == '.' || line[0] == '\'')) {
+            EXPECT_TRUE(std::regex_match(line, request)) << "stray request: " << line;
+        }
+    // groff, if present, formats it without warnings.
+    if (std::system("command -v groff >/dev/null 2>&1") == 0) {
+        const std::string dir = prism::test::scratchDir("help-man");
+        std::ofstream(dir + "/prism.1") << man;
+        const std::string out = bash("groff -man -Tutf8 -ww -z " + dir + "/prism.1\n", dir);
+        EXPECT_EQ(out, "") << out;
+    }
+}
+
+TEST(Help, BashCompletionOffersCommandsFlagsAndValues) {
+    const CliResult r = runCli({"completion", "bash"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string dir = prism::test::scratchDir("help-completion");
+    std::ofstream(dir + "/prism.bash") << r.out;
+    if (std::system("command -v bash >/dev/null 2>&1") != 0) GTEST_SKIP() << "no bash";
+    // Completes the command line `words`, the last word being the one under the cursor.
+    auto complete = [&](const std::vector<std::string>& words) {
+        std::string script = "source " + dir + "/prism.bash\nCOMP_WORDS=(";
+        for (const auto& w : words) script += "'" + w + "' ";
+        script += ")\nCOMP_CWORD=" + std::to_string(words.size() - 1) + "\n_prism\nprintf '%s\\n' \"${COMPREPLY[@]}\"\n";
+        std::set<std::string> out;
+        std::istringstream in(bash(script, dir));
+        std::string w;
+        while (std::getline(in, w)) out.insert(w);
+        return out;
+    };
+    using Set = std::set<std::string>;
+    EXPECT_EQ(complete({"prism", "ren"}), Set{"render"});
+    EXPECT_EQ(complete({"prism", "i"}), Set{"info"});
+    const Set all = complete({"prism", ""});
+    for (const auto& c : kCommands) EXPECT_TRUE(all.count(c)) << c;
+    EXPECT_EQ(complete({"prism", "render", "--sha"}), (Set{"--shade", "--shadows"}));
+    EXPECT_EQ(complete({"prism", "render", "--light-"}), (Set{"--light-color", "--light-specular", "--light-ambient"}));
+    EXPECT_EQ(complete({"prism", "render", "--shade", ""}), (Set{"flat", "gouraud", "phong"}));
+    EXPECT_EQ(complete({"prism", "render", "--cull", "f"}), Set{"front"});
+    EXPECT_EQ(complete({"prism", "render", "--renderer", "r"}), (Set{"raster", "raycast"}));
+    const Set renderFlags = complete({"prism", "render", "-"});
+    for (const auto& f : flagsInSource("render.cpp")) EXPECT_TRUE(renderFlags.count(f)) << f;
+    EXPECT_EQ(complete({"prism", "explain", "r"}), Set{"ray"});
+    EXPECT_EQ(complete({"prism", "explain", "ray", "--or"}), Set{"--origin"});
+    EXPECT_EQ(complete({"prism", "explain", "curve", "--b"}), (Set{"--bezier", "--bspline"}));
+    EXPECT_EQ(complete({"prism", "info", "--j"}), Set{"--json"});
+    EXPECT_EQ(complete({"prism", "diff", "--min"}), Set{"--min-psnr"});
+    EXPECT_EQ(complete({"prism", "help", "exp"}), Set{"explain"});
+    EXPECT_EQ(complete({"prism", "completion", ""}), Set{"bash"});
+    // File names after -o and for the input.
+    std::ofstream(dir + "/model-a.obj") << "";
+    EXPECT_EQ(complete({"prism", "render", dir + "/model-"}), Set{dir + "/model-a.obj"});
+    EXPECT_EQ(complete({"prism", "render", "-o", dir + "/model-"}), Set{dir + "/model-a.obj"});
+    EXPECT_EQ(runCli({"completion", "zsh"}).status, 2);
+}
