@@ -147,6 +147,7 @@ if(PRISM_HAVE_TINYGLTF_DEP)
 endif()
 # Relocatable: the prefix is found from where the .pc file is (pkg-config's ${pcfiledir}).
 file(RELATIVE_PATH PRISM_PC_PREFIX_REL "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" PRISM_PC_PREFIX_REL "${PRISM_PC_PREFIX_REL}")
 configure_file(prism.pc.in ${CMAKE_CURRENT_BINARY_DIR}/prism.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prism.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
