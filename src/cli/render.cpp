@@ -15,6 +15,7 @@
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
+#include "prism/scene/tessellate.h"
 #include "prism/util/error.h"
 #include "prism/util/parallel.h"
 
@@ -53,7 +54,7 @@ drawing:
   --cull back|front|none       (default back; counter-clockwise faces are front faces)
   --wire                    draw the triangle edges only
   --background r,g,b        (default 0,0,0)
-  --samples N               raster: multisampling, 1 (off), 4 (rotated grid) or 8;
+  --samples N               raster: multisampling, 1 (off), 2, 4 (rotated grid) or 8;
                             raycast: N stratified samples per pixel
   --shadows                 raycast: a shadow ray towards each light
   --bounces N               raycast: mirror reflection and refraction up to N bounces
@@ -219,9 +220,13 @@ void frameBox(Camera& cam, const Aabb& box, const Options& o) {
     cam.far = o.farPlane.value_or(reach * 1.5f);
 }
 
-std::size_t triangleCount(const Scene& s) {
+/// The triangles drawn: the meshes' and, for the rasterizer, those of the tessellated analytic
+/// spheres and planes (the ray caster intersects those exactly).
+std::size_t triangleCount(const Scene& s, bool tessellated) {
     std::size_t n = 0;
     for (const auto& m : s.meshes) n += m.mesh->triangleCount();
+    if (tessellated)
+        for (const auto& m : tessellateAnalytic(s)) n += m.mesh->triangleCount();
     return n;
 }
 
@@ -383,10 +388,10 @@ int runRender(const std::vector<std::string>& args) {
         std::sort(ms.begin(), ms.end());
         const double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
         if (o.stats)
-            std::printf("triangles=%zu pixels=%lld frame_ms_median=%.3f frame_ms_min=%.3f\n", triangleCount(scene),
+            std::printf("triangles=%zu pixels=%lld frame_ms_median=%.3f frame_ms_min=%.3f\n", triangleCount(scene, !accel),
                         static_cast<long long>(settings.width) * settings.height, median, ms.front());
     } else if (o.stats) {
-        std::printf("triangles=%zu pixels=%lld\n", triangleCount(scene),
+        std::printf("triangles=%zu pixels=%lld\n", triangleCount(scene, !accel),
                     static_cast<long long>(settings.width) * settings.height);
     }
     writeImage(o.output, toImage(fb));

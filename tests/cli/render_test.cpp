@@ -516,6 +516,19 @@ TEST_F(Render, FramesAndStatsPrintOneLine) {
     EXPECT_TRUE(std::filesystem::exists(out));
 }
 
+TEST_F(Render, StatsCountTheTrianglesDrawn) {
+    // The rasterizer draws a sphere of 8 slices and 4 stacks as 2 * 8 * (4 - 1) = 48 triangles,
+    // plus the quad's 2; the ray caster intersects the sphere itself and counts the quad only.
+    const std::string scene = dir + "/scene.json";
+    writeText(scene, R"({"objects": [{"type": "sphere", "radius": 1, "slices": 8, "stacks": 4},
+                                     {"type": "mesh", "file": "quad.obj"}]})");
+    CliResult r = runCli({"render", scene, "--width", "16", "--height", "16", "--stats", "-o", out});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out, "triangles=50 pixels=256\n");
+    r = runCli({"render", scene, "--width", "16", "--height", "16", "--stats", "--renderer", "raycast", "-o", out});
+    EXPECT_EQ(r.out, "triangles=2 pixels=256\n");
+}
+
 TEST_F(Render, RealModelFromAssimp) {
     const std::string model = std::string(PRISM_ASSIMP_MODELS) + "/PLY/Wuson.ply";
     if (!std::filesystem::exists(model)) GTEST_SKIP() << "assimp-testmodels is not installed";
