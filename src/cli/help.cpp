@@ -40,7 +40,7 @@ or install it for every shell (cmake --install does):
 
 examples:
   source <(prism completion bash)
-  prism completion bash > /etc/bash_completion.d/prism
+  prism completion bash > ~/.local/share/bash-completion/completions/prism
 )HELP";
 
 const char* kDescription =

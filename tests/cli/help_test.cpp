@@ -174,3 +174,62 @@ TEST(Help, BashCompletionOffersCommandsFlagsAndValues) {
     EXPECT_EQ(complete({"prism", "render", "-o", dir + "/model-"}), Set{dir + "/model-a.obj"});
     EXPECT_EQ(runCli({"completion", "zsh"}).status, 2);
 }
+
+TEST(Help, EveryExampleRuns) {
+    // Every example line of every help text (and the overview) is run by bash, in a folder
+    // holding the files the examples name, with `prism` the tool under test and HOME that folder.
+    const std::string dir = prism::test::scratchDir("help-examples");
+    std::filesystem::create_directories(dir + "/home/.local/share/bash-completion/completions");
+    const std::string tetra = std::string(PRISM_SOURCE_DIR) + "/tests/api/data/tetra.obj";
+    std::filesystem::copy_file(tetra, dir + "/model.obj");
+    std::ofstream(dir + "/scene.json") << R"({"objects": [{"type": "sphere", "radius": 1}]})";
+    std::ofstream(dir + "/bunny.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                         "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                         "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    ASSERT_EQ(runCli({"render", "--width", "32", "--height", "24", "-o", dir + "/expected.png", "--quiet"}).status, 0);
+    for (const char* copy : {"actual.png", "golden.png", "new.png"})
+        std::filesystem::copy_file(dir + "/expected.png", dir + "/" + copy);
+
+    std::vector<std::string> texts = {runCli({"--help"}).out};
+    for (const auto& c : kCommands) texts.push_back(runCli({c, "--help"}).out);
+    for (const std::string sub : {"ray", "curve"}) texts.push_back(runCli({"explain", sub, "--help"}).out);
+    std::vector<std::string> examples;
+    for (const auto& text : texts) {
+        std::istringstream in(text);
+        std::string line;
+        bool inExamples = false;
+        while (std::getline(in, line)) {
+            if (line.rfind("example", 0) == 0) {
+                inExamples = true;
+                const std::size_t colon = line.find(':');
+                if (colon + 1 < line.size()) line = line.substr(colon + 1);  // "example: prism ..."
+                else continue;
+            }
+            if (!inExamples) continue;
+            const std::size_t start = line.find_first_not_of(' ');
+            if (start == std::string::npos) {
+                inExamples = false;
+                continue;
+            }
+            if (!examples.empty() && examples.back().back() == '\\') examples.back() += "\n" + line;
+            else if (line.compare(start, 6, "prism ") == 0 || line.compare(start, 7, "source ") == 0)
+                examples.push_back(line.substr(start));
+        }
+    }
+    EXPECT_GT(examples.size(), 15u);
+    std::string script = "cd " + dir + "\nexport HOME=" + dir + "/home\nprism() { '" PRISM_CLI_PATH "' \"$@\"; }\n";
+    for (std::size_t k = 0; k < examples.size(); ++k)
+        script += "( " + examples[k] + "\n) >/dev/null 2>err" + std::to_string(k) + " || echo \"FAILED " +
+                  std::to_string(k) + ": $(cat err" + std::to_string(k) + ")\"\n";
+    const std::string out = bash(script, dir);
+    EXPECT_EQ(out, "") << out;
+    for (std::size_t k = 0; k < examples.size(); ++k)
+        if (out.find("FAILED " + std::to_string(k) + ":") != std::string::npos) ADD_FAILURE() << examples[k];
+    // They did what they say.
+    for (const char* made : {"demo.png", "bunny.png", "model.png", "where.png", "prism.1",
+                             "home/.local/share/bash-completion/completions/prism"})
+        EXPECT_TRUE(std::filesystem::exists(dir + "/" + made)) << made;
+    if (std::filesystem::exists("/usr/share/assimp/models/PLY/Wuson.ply")) {
+        EXPECT_TRUE(std::filesystem::exists(dir + "/wuson.png"));
+    }
+}
