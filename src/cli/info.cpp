@@ -63,24 +63,29 @@ std::string fmt(const Vec3& v) {
     return s;
 }
 
-/// The problems of a mesh, as (json key, what it means) and count; zero counts are left out.
-/// Boundary edges (an open mesh) and vertices sharing a position (split at seams) are legal,
-/// so they are reported as topology, not as problems.
-std::vector<std::pair<std::pair<const char*, const char*>, std::size_t>> problems(const MeshStats& s) {
-    const std::vector<std::pair<std::pair<const char*, const char*>, std::size_t>> all = {
-        {{"index_count_not_multiple_of_3", "index count not a multiple of 3 (left over)"}, s.indexCountNotMultipleOf3},
-        {{"out_of_range_indices", "indices past the last vertex"}, s.outOfRangeIndices},
-        {{"bad_array_sizes", "attribute arrays of the wrong length"}, s.badArraySizes},
-        {{"bad_material_ids", "material ids out of range"}, s.badMaterialIds},
-        {{"non_finite_positions", "positions with NaN or infinite coordinates"}, s.nonFinitePositions},
-        {{"degenerate_triangles", "degenerate triangles (repeated vertex or zero area)"}, s.degenerateTriangles},
-        {{"zero_length_normals", "zero-length normals"}, s.zeroLengthNormals},
-        {{"non_manifold_edges", "non-manifold edges (shared by 3 or more triangles)"}, s.nonManifoldEdges},
-        {{"unreferenced_vertices", "vertices no triangle uses"}, s.unreferencedVertices},
+struct Problem {
+    const char* key;   ///< the JSON key
+    const char* what;  ///< the text, after the count
+    std::size_t count;
+};
+
+/// The problems found in a mesh; zero counts are left out. Boundary edges (an open mesh) and
+/// vertices sharing a position (split at seams) are legal, so they are reported as topology.
+std::vector<Problem> problems(const MeshStats& s) {
+    const Problem all[] = {
+        {"index_count_not_multiple_of_3", "index count not a multiple of 3 (left over)", s.indexCountNotMultipleOf3},
+        {"out_of_range_indices", "indices past the last vertex", s.outOfRangeIndices},
+        {"bad_array_sizes", "attribute arrays of the wrong length", s.badArraySizes},
+        {"bad_material_ids", "material ids out of range", s.badMaterialIds},
+        {"non_finite_positions", "positions with NaN or infinite coordinates", s.nonFinitePositions},
+        {"degenerate_triangles", "degenerate triangles (repeated vertex or zero area)", s.degenerateTriangles},
+        {"zero_length_normals", "zero-length normals", s.zeroLengthNormals},
+        {"non_manifold_edges", "non-manifold edges (shared by 3 or more triangles)", s.nonManifoldEdges},
+        {"unreferenced_vertices", "vertices no triangle uses", s.unreferencedVertices},
     };
-    std::vector<std::pair<std::pair<const char*, const char*>, std::size_t>> found;
-    for (const auto& p : all)
-        if (p.second) found.push_back(p);
+    std::vector<Problem> found;
+    for (const Problem& p : all)
+        if (p.count) found.push_back(p);
     return found;
 }
 
@@ -125,7 +130,7 @@ json meshJson(const Mesh& mesh) {
                      {"closed", s.boundaryEdges == 0 && s.nonManifoldEdges == 0 && s.triangles > 0},
                      {"shared_positions", s.duplicatePositions}};
     json probs = json::object();
-    for (const auto& [what, count] : problems(s)) probs[what.first] = count;
+    for (const Problem& p : problems(s)) probs[p.key] = p.count;
     j["problems"] = probs;
     return j;
 }
@@ -156,7 +161,7 @@ void printMesh(const Mesh& mesh, const std::string& indent) {
     if (found.empty()) std::printf("%sproblems:    none\n", in);
     else {
         std::printf("%sproblems:\n", in);
-        for (const auto& [what, count] : found) std::printf("%s  %zu %s\n", in, count, what.second);
+        for (const Problem& p : found) std::printf("%s  %zu %s\n", in, p.count, p.what);
     }
 }
 
