@@ -358,6 +358,11 @@ int explainShade(const std::vector<std::string>& args) {
 
 }  // namespace
 
+const char* explainLineHelp() { return kLineHelp; }
+const char* explainClipHelp() { return kClipHelp; }
+const char* explainTriangleHelp() { return kTriangleHelp; }
+const char* explainShadeHelp() { return kShadeHelp; }
+
 int runExplainPipeline(const std::string& what, const std::vector<std::string>& args) {
     if (what == "line") return explainLine(args);
     if (what == "clip") return explainClip(args);

@@ -61,7 +61,7 @@ drawing:
   --cull back|front|none       (default back; counter-clockwise faces are front faces)
   --wire                    draw the triangle edges only
   --background r,g,b        (default 0,0,0)
-  --samples N               raster: multisampling, 1 (off), 4 (rotated grid) or 8;
+  --samples N               raster: multisampling, 1 (off), 2, 4 (rotated grid) or 8;
                             raycast: N stratified samples per pixel
   --shadows                 raycast: a shadow ray towards each light
   --bounces N               raycast: mirror reflection and refraction up to N bounces
@@ -73,11 +73,11 @@ output:
   --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
   --frames N --stats        render N times after one warm-up and print the frame times
-  --quiet                   print nothing but errors
+  -q, --quiet               print nothing but errors
 
 examples:
   prism render -o demo.png
-  prism render /usr/share/assimp/models/PLY/Wuson.ply --fit --eye 0,1,4 -o wuson.png
+  prism render /usr/share/assimp/models/PLY/Wuson.ply --fit --eye 4,1,0 -o wuson.png
   prism render bunny.ply --fit --light 1,1,1,0 --light-color 1,0.9,0.8 --shade phong \
       --mat-specular 0.5,0.5,0.5 --shininess 40 -o bunny.png
 )HELP";
@@ -233,11 +233,13 @@ void frameBox(Camera& cam, const Aabb& box, const Options& o) {
     cam.far = o.farPlane.value_or(reach * 1.5f);
 }
 
-/// Triangles drawn by the rasterizer: the meshes and the tessellated analytic primitives.
-std::size_t triangleCount(const Scene& s) {
+/// The triangles drawn: the meshes' and, for the rasterizer, those of the tessellated analytic
+/// spheres and planes (the ray caster intersects those exactly).
+std::size_t triangleCount(const Scene& s, bool tessellated) {
     std::size_t n = 0;
     for (const auto& m : s.meshes) n += m.mesh->triangleCount();
-    for (const auto& m : tessellateAnalytic(s)) n += m.mesh->triangleCount();
+    if (tessellated)
+        for (const auto& m : tessellateAnalytic(s)) n += m.mesh->triangleCount();
     return n;
 }
 
@@ -382,6 +384,9 @@ SceneFile buildScene(const Options& o) {
     if (o.renderer) file.renderer = *o.renderer;
     s.threads = f.threads;
     // Validate the camera now, so a bad one is reported before any work.
+    if (!(cam.near < cam.far))
+        throw Error("the near plane (" + std::to_string(cam.near) + ") must be closer than the far plane (" +
+                    std::to_string(cam.far) + ")");
     (void)cam.view();
     (void)cam.projection(float(s.width) / float(s.height));
     return file;
@@ -531,10 +536,10 @@ int runRender(const std::vector<std::string>& args) {
         std::sort(ms.begin(), ms.end());
         const double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
         if (o.stats)
-            std::printf("triangles=%zu pixels=%lld frame_ms_median=%.3f frame_ms_min=%.3f\n", triangleCount(scene),
+            std::printf("triangles=%zu pixels=%lld frame_ms_median=%.3f frame_ms_min=%.3f\n", triangleCount(scene, !accel),
                         static_cast<long long>(settings.width) * settings.height, median, ms.front());
     } else if (o.stats) {
-        std::printf("triangles=%zu pixels=%lld\n", triangleCount(scene),
+        std::printf("triangles=%zu pixels=%lld\n", triangleCount(scene, !accel),
                     static_cast<long long>(settings.width) * settings.height);
     }
     writeOutputs(fb, -1);
@@ -593,16 +598,19 @@ int runBench(const std::vector<std::string>& args) {
     const long long pixels = static_cast<long long>(settings.width) * settings.height;
     const auto [rm, rmin] = timeFrames([&] { return renderRaster(scene, settings, pool); });
     std::printf("renderer=raster triangles=%zu pixels=%lld threads=%d frame_ms_median=%.3f frame_ms_min=%.3f\n",
-                triangleCount(scene), pixels, pool.size(), rm, rmin);
+                triangleCount(scene, true), pixels, pool.size(), rm, rmin);
     const auto t0 = std::chrono::steady_clock::now();
     const SceneAccel accel(scene, pool);
     const double buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const auto [cm, cmin] = timeFrames([&] { return renderRaycast(accel, settings, pool); });
     std::printf("renderer=raycast triangles=%zu pixels=%lld threads=%d build_ms=%.3f frame_ms_median=%.3f "
                 "frame_ms_min=%.3f mrays_per_s=%.2f\n",
-                triangleCount(scene), pixels, pool.size(), buildMs, cm, cmin,
+                triangleCount(scene, false), pixels, pool.size(), buildMs, cm, cmin,
                 double(pixels) * std::max(1, settings.samples) / (cm * 1e3));
     return 0;
 }
+
+const char* renderHelp() { return kRenderHelp; }
+const char* benchHelp() { return kBenchHelp; }
 
 }  // namespace prism::cli
