@@ -90,7 +90,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         const Vec3 fn = (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(vb, mesh, t) : Vec3(0, 0, 1);
         for (int k = 0; k < 3; ++k) {
             float* v = tri.v[std::size_t(k)].v.data();
-            if (L.color >= 0) {
+            if (L.color >= 0 && draw.shade != ShadeMode::Flat) {
                 Vec3 c;
                 if (draw.shade == ShadeMode::Gouraud) {
                     const std::size_t li = vb.perCorner ? 3 * t + std::size_t(k) : vi[k];
@@ -126,6 +126,12 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &avg : nullptr);
             flatLit = blinnPhong(centroid, useBack ? -fn : fn, draw.eye, sc, draw.lights, *draw.lightModel);
             flatColor = toRgba8(flatLit);
+            // Textured flat faces carry the face colour to the fragments, which texture it.
+            if (L.color >= 0)
+                for (int k = 0; k < 3; ++k) {
+                    float* v = tri.v[std::size_t(k)].v.data();
+                    v[L.color] = flatLit.x, v[L.color + 1] = flatLit.y, v[L.color + 2] = flatLit.z;
+                }
         }
 
         if (draw.wireframe) {

@@ -1,20 +1,32 @@
 // Stage 8, the fragment stage: the colour of one pixel of a triangle.
 //
-// Flat shading never gets here (its one colour per face is computed in assembly.cpp). Gouraud
-// returns the interpolated vertex colour; Phong evaluates prism::blinnPhong with the
-// interpolated, renormalized normal at the interpolated world position.
+// Untextured flat shading never gets here (its one colour per face is computed in
+// assembly.cpp), nor does untextured Gouraud (rasterize.cpp stores the interpolated colour).
+// The lit colour is Gouraud's interpolated vertex colour, flat's face colour, or Phong's
+// prism::blinnPhong with the interpolated, renormalized normal at the interpolated world
+// position. A texture is then applied to that lit colour, as fixed-function OpenGL does
+// (lighting first, texturing after; GL_SINGLE_COLOR, so the highlight is textured too).
 #include "prism/raster/pipeline.h"
+#include "prism/shading/texenv.h"
 
 namespace prism::raster {
 
 Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f) {
-    // Texture sampling goes here: a texture in GL_MODULATE mode multiplies the material's
-    // ambient and diffuse (Phong) or the lit colour (Gouraud) by texel(f.uv, f.duvdx, f.duvdy).
-    if (draw.shade == ShadeMode::Gouraud) return clamp01(f.color);
-    const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &f.color : nullptr);
-    // Two-sided lighting lights back faces with the flipped normal.
-    const Vec3 n = (f.backFacing && draw.twoSided) ? -f.normal : f.normal;
-    return blinnPhong(f.position, n, draw.eye, sc, draw.lights, *draw.lightModel);
+    Vec3 lit;
+    if (draw.shade == ShadeMode::Phong) {
+        const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &f.color : nullptr);
+        // Two-sided lighting lights back faces with the flipped normal.
+        const Vec3 n = (f.backFacing && draw.twoSided) ? -f.normal : f.normal;
+        lit = blinnPhong(f.position, n, draw.eye, sc, draw.lights, *draw.lightModel);
+    } else {
+        lit = clamp01(f.color);  // Gouraud: interpolated; flat: the face colour
+    }
+    if (material.texture < 0) return lit;
+    // One texture sample per pixel (at the pixel centre, also under multisampling), with the
+    // level of detail from the quad derivatives.
+    const TextureMap& map = draw.textures[std::size_t(material.texture)];
+    const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
+    return applyTextureToLitColor(lit, texel, map.env, map.envColor);
 }
 
 }  // namespace prism::raster

@@ -45,6 +45,33 @@ inline void barycentrics(const TriangleSetup& t, const std::int64_t e[3], float 
     l[2] = float(e[2]) * t.invArea2;
 }
 
+/// The perspective-correct uv at the pixel centre whose edge values are e.
+inline Vec2 uvAt(const TriangleSetup& t, const float* var, int nv, int uvOffset, const std::int64_t e[3]) {
+    float l[3], q[3];
+    barycentrics(t, e, l);
+    perspectiveWeights(t, l, q);
+    return interp2(var, nv, uvOffset, q);
+}
+
+/// The uv derivatives of pixel (px, py), whose centre has edge values ec, over its 2x2 quad, as
+/// GL's implicit derivatives: one value for the whole quad (d/dx across the quad's row
+/// kQuadRowY, d/dy down its left column), with uv extrapolated at quad pixels the triangle does
+/// not cover (GL's helper pixels).
+inline void quadUvDerivatives(const TriangleSetup& t, const float* var, int nv, int uvOffset, const std::int64_t ec[3],
+                              int px, int py, const std::int64_t stepX[3], const std::int64_t stepY[3], Vec2& ddx,
+                              Vec2& ddy) {
+    const std::int64_t dx = quadOriginX(px) - px, dy = quadOriginY(py) - py;
+    std::int64_t e00[3], e10[3], e01[3];  // quad pixels (0, 0), (1, 0), (0, 1) relative to its origin
+    for (int k = 0; k < 3; ++k) {
+        e00[k] = ec[k] + dx * stepX[k] + dy * stepY[k];
+        e01[k] = e00[k] + stepY[k];
+        e10[k] = (kQuadRowY ? e01[k] : e00[k]) + stepX[k];
+    }
+    const Vec2 uv00 = uvAt(t, var, nv, uvOffset, e00), uv01 = uvAt(t, var, nv, uvOffset, e01);
+    ddx = uvAt(t, var, nv, uvOffset, e10) - (kQuadRowY ? uv01 : uv00);
+    ddy = uv01 - uv00;
+}
+
 
 template <bool Single>
 void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& tile) {
@@ -56,7 +83,8 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
     const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
     if (x0 >= x1 || y0 >= y1) return;
     const Material& material = *draw.triangleMaterial[t.triangle];
-    const bool flat = draw.shade == ShadeMode::Flat;
+    // Textured flat faces go through the fragment stage (which textures the face colour).
+    const bool flat = draw.shade == ShadeMode::Flat && material.texture < 0;
     const bool wantUvDerivatives = L.uv >= 0 && material.texture >= 0;
     const bool gouraudOnly = draw.shade == ShadeMode::Gouraud && material.texture < 0;
     const int S = Single ? 1 : tile.samples;
@@ -150,21 +178,8 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                             }
                             if (L.uv >= 0) {
                                 f.uv = interp2(var, nv, L.uv, q);
-                                if (wantUvDerivatives) {
-                                    // The uv one pixel right and one pixel up: the 2x2 quad differences.
-                                    std::int64_t ex[3], ey[3];
-                                    float lx[3], ly[3], qx[3], qy[3];
-                                    for (int k = 0; k < 3; ++k) {
-                                        ex[k] = ec[k] + stepX[k];
-                                        ey[k] = ec[k] + stepY[k];
-                                    }
-                                    barycentrics(t, ex, lx);
-                                    barycentrics(t, ey, ly);
-                                    perspectiveWeights(t, lx, qx);
-                                    perspectiveWeights(t, ly, qy);
-                                    f.duvdx = interp2(var, nv, L.uv, qx) - f.uv;
-                                    f.duvdy = interp2(var, nv, L.uv, qy) - f.uv;
-                                }
+                                if (wantUvDerivatives)
+                                    quadUvDerivatives(t, var, nv, L.uv, ec, px, py, stepX, stepY, f.duvdx, f.duvdy);
                             }
                             // Gouraud without a texture needs no fragment stage: the colour is
                             // the interpolated (already clamped) vertex colour.

@@ -71,11 +71,21 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     d.viewAxis = normalize(scene.camera.eye - scene.camera.target);
     d.lights = scene.lights;
     d.lightModel = &scene.lightModel;
+    d.textures = scene.textures;
+    for (const Material* m : d.triangleMaterial) {
+        if (m->texture < 0) continue;
+        if (std::size_t(m->texture) >= scene.textures.size())
+            throw Error("a material uses texture " + std::to_string(m->texture) + " but the scene has " +
+                        std::to_string(scene.textures.size()));
+        d.textured = true;
+    }
 
     // The varyings this draw carries through clipping to the fragments.
     VaryingLayout& L = d.layout;
     auto take = [&](int n) { const int o = L.count; L.count += n; return o; };
-    if (d.shade == ShadeMode::Gouraud || (d.shade == ShadeMode::Phong && d.hasColors)) L.color = take(3);
+    if (d.shade == ShadeMode::Gouraud || (d.shade == ShadeMode::Phong && d.hasColors) ||
+        (d.shade == ShadeMode::Flat && d.textured))
+        L.color = take(3);
     if (d.shade == ShadeMode::Phong) L.normal = take(3);
     if (d.shade == ShadeMode::Phong || wantDistance) L.position = take(3);
     if (d.hasUvs) L.uv = take(2);

@@ -170,10 +170,13 @@ float lodFromDerivatives(const Texture& tex, Vec2 dx, Vec2 dy, LodMode mode) {
         if (!std::isfinite(rho2)) rho2 = 0.0f;  // as llvmpipe: a broken derivative magnifies
         return 0.5f * std::log2(rho2);          // log2(0) = -inf: magnification
     }
-    // llvmpipe: the largest scaled component, squared, through the piecewise-linear log2.
-    float rho = std::max(std::max(std::abs(dx.x), std::abs(dy.x)) * w, std::max(std::abs(dx.y), std::abs(dy.y)) * h);
-    if (!std::isfinite(rho)) rho = 0.0f;
-    return 0.5f * fastLog2(rho * rho);
+    // llvmpipe: the same squared lengths, through the piecewise-linear log2 (measured against
+    // OSMesa on perspective views, where the derivative vectors are not axis-aligned:
+    // tests/reference/texture_differential_test.cpp).
+    const float ux = dx.x * w, vx = dx.y * h, uy = dy.x * w, vy = dy.y * h;
+    float rho2 = std::max(ux * ux + vx * vx, uy * uy + vy * vy);
+    if (!std::isfinite(rho2)) rho2 = 0.0f;
+    return 0.5f * fastLog2(rho2);
 }
 
 Vec4 sampleLod(const Texture& tex, const Sampler& s, Vec2 uv, float lambdaBase) {

@@ -240,7 +240,8 @@ TEST(TextureLod, FromDerivatives) {
     EXPECT_NEAR(lodFromDerivatives(tex, {4 * d, 0}, {0, d}), 2.0f, 1e-6);        // the longer axis
     EXPECT_NEAR(lodFromDerivatives(tex, {0.5f * d, 0}, {0, 0.5f * d}), -1.0f, 1e-6);  // magnified
     EXPECT_NEAR(lodFromDerivatives(tex, {3 * d, 4 * d}, {0, 0}, LodMode::Exact), std::log2(5.0f), 1e-6);  // a length
-    EXPECT_NEAR(lodFromDerivatives(tex, {3 * d, 4 * d}, {0, 0}, LodMode::Llvmpipe), 2.0f, 1e-6);  // the larger component
+    // llvmpipe: the same length squared (25) through the piecewise-linear log2: (4 + 9/16) / 2.
+    EXPECT_NEAR(lodFromDerivatives(tex, {3 * d, 4 * d}, {0, 0}, LodMode::Llvmpipe), 0.5f * (4 + 0.5625f), 1e-6);
     // llvmpipe's piecewise-linear log2 between powers of two: rho = 1.5 -> fastLog2(2.25) / 2.
     EXPECT_NEAR(lodFromDerivatives(tex, {1.5f * d, 0}, {0, 0}, LodMode::Llvmpipe), 0.5f * (1 + 0.125f), 1e-6);
     EXPECT_NEAR(lodFromDerivatives(tex, {1.5f * d, 0}, {0, 0}, LodMode::Exact), std::log2(1.5f), 1e-6);

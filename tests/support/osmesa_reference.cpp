@@ -10,6 +10,8 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include "support/texture_gl.h"
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -107,7 +109,7 @@ struct DrawRange {
 
 /// One mesh in GL buffer objects.
 struct GpuMesh {
-    GLuint positions = 0, normals = 0, colors = 0, indices = 0;
+    GLuint positions = 0, normals = 0, colors = 0, uvs = 0, indices = 0;
     std::vector<DrawRange> ranges;
     std::size_t triangles = 0;
 };
@@ -118,6 +120,7 @@ struct GpuMesh {
 /// run of consecutive triangles with the same material.
 struct HostMesh {
     std::vector<Vec3> positions, normals, colors;
+    std::vector<Vec2> uvs;
     std::vector<GLuint> indices;
     std::vector<DrawRange> ranges;
 };
@@ -146,10 +149,12 @@ HostMesh buildHostMesh(const Mesh& mesh, bool unshare) {
     HostMesh h;
     const bool hasNormals = !mesh.normals.empty() && !unshare;
     const bool hasColors = !mesh.colors.empty();
+    const bool hasUvs = !mesh.uvs.empty();
     if (!unshare) {
         h.positions = mesh.positions;
         if (hasNormals) h.normals = mesh.normals;
         if (hasColors) h.colors = mesh.colors;
+        if (hasUvs) h.uvs = mesh.uvs;
     } else {
         h.positions.reserve(3 * nt);
         h.normals.reserve(3 * nt);
@@ -171,6 +176,7 @@ HostMesh buildHostMesh(const Mesh& mesh, bool unshare) {
             h.positions.push_back(mesh.positions[tri[j]]);
             h.normals.push_back(n);
             if (hasColors) h.colors.push_back(mesh.colors[tri[j]]);
+            if (hasUvs) h.uvs.push_back(mesh.uvs[tri[j]]);
         }
     }
     return h;
@@ -213,6 +219,7 @@ struct OsmesaRenderer::Impl {
     std::vector<std::pair<int, Mat4>> instances;  // gpu mesh, model matrix
     std::vector<int> instanceMaterial;
     std::vector<const Mesh*> instanceMesh;
+    std::vector<GLuint> textures;  // one GL texture object per Scene::textures entry (0: none)
 
     void makeCurrent(int w, int h) {
         if (current && w == width && h == height) {
@@ -229,11 +236,14 @@ struct OsmesaRenderer::Impl {
 
     void releaseScene() {
         for (GpuMesh& m : gpuMeshes) {
-            const GLuint b[4] = {m.positions, m.normals, m.colors, m.indices};
+            const GLuint b[5] = {m.positions, m.normals, m.colors, m.uvs, m.indices};
             for (GLuint x : b)
                 if (x) glDeleteBuffers(1, &x);
         }
         gpuMeshes.clear();
+        for (GLuint t : textures)
+            if (t) glDeleteTextures(1, &t);
+        textures.clear();
         instances.clear();
         instanceMaterial.clear();
         instanceMesh.clear();
@@ -331,6 +341,7 @@ void OsmesaRenderer::prepare(const Scene& scene, const RenderSettings& settings)
             g.positions = uploadBuffer(GL_ARRAY_BUFFER, h.positions.data(), h.positions.size() * sizeof(Vec3));
             g.normals = uploadBuffer(GL_ARRAY_BUFFER, h.normals.data(), h.normals.size() * sizeof(Vec3));
             g.colors = uploadBuffer(GL_ARRAY_BUFFER, h.colors.data(), h.colors.size() * sizeof(Vec3));
+            g.uvs = uploadBuffer(GL_ARRAY_BUFFER, h.uvs.data(), h.uvs.size() * sizeof(Vec2));
             g.indices = uploadBuffer(GL_ELEMENT_ARRAY_BUFFER, h.indices.data(), h.indices.size() * sizeof(GLuint));
             g.ranges = h.ranges;
             g.triangles = mesh.triangleCount();
@@ -343,6 +354,11 @@ void OsmesaRenderer::prepare(const Scene& scene, const RenderSettings& settings)
     }
     // Keep the meshes' own materials alive with the scene copy (the instances hold the meshes).
     m.scene.meshes = scene.meshes;
+    // Textures: prism's own mip chains and parameters (texture_gl.h), one object per map.
+    m.scene.textures = scene.textures;
+    for (const TextureMap& map : scene.textures)
+        m.textures.push_back(map.texture ? uploadTextureGL(*map.texture, map.sampler) : 0);
+    glBindTexture(GL_TEXTURE_2D, 0);
 
     if (settings.samples > 1) m.setupMultisample(settings.samples);
     checkGl("uploading the scene");
@@ -418,6 +434,14 @@ void OsmesaRenderer::draw() {
             glDisableClientState(GL_NORMAL_ARRAY);
             glNormal3f(0, 0, 1);
         }
+        if (g.uvs) {
+            glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+            glBindBuffer(GL_ARRAY_BUFFER, g.uvs);
+            glTexCoordPointer(2, GL_FLOAT, 0, nullptr);
+        } else {
+            glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+            glTexCoord2f(0, 0);
+        }
         if (g.colors) {
             glEnableClientState(GL_COLOR_ARRAY);
             glBindBuffer(GL_ARRAY_BUFFER, g.colors);
@@ -431,15 +455,27 @@ void OsmesaRenderer::draw() {
         for (const DrawRange& r : g.ranges) {
             // Colour material off while the material is set, so glMaterial is not overridden.
             glDisable(GL_COLOR_MATERIAL);
-            setMaterial(r.materialId < 0 ? scene.materials[std::size_t(m.instanceMaterial[k])]
-                                         : mesh.materials[std::size_t(r.materialId)],
-                        m.options.shininessZeroWorkaround);
+            const Material& mat = r.materialId < 0 ? scene.materials[std::size_t(m.instanceMaterial[k])]
+                                                   : mesh.materials[std::size_t(r.materialId)];
+            setMaterial(mat, m.options.shininessZeroWorkaround);
             if (g.colors) glEnable(GL_COLOR_MATERIAL);
+            // Texturing after lighting: GL_TEXTURE_ENV_MODE on the lit (single) colour.
+            if (mat.texture >= 0 && std::size_t(mat.texture) < m.textures.size() && m.textures[std::size_t(mat.texture)]) {
+                const TextureMap& map = scene.textures[std::size_t(mat.texture)];
+                glBindTexture(GL_TEXTURE_2D, m.textures[std::size_t(mat.texture)]);
+                setTexEnvGL(map.env, map.envColor);
+                glEnable(GL_TEXTURE_2D);
+            } else {
+                glDisable(GL_TEXTURE_2D);
+            }
             glDrawElements(GL_TRIANGLES, r.count, GL_UNSIGNED_INT,
                            reinterpret_cast<const void*>(std::uintptr_t(r.first) * sizeof(GLuint)));
         }
     }
     glDisable(GL_COLOR_MATERIAL);
+    glDisable(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     glDisableClientState(GL_COLOR_ARRAY);
     glDisableClientState(GL_NORMAL_ARRAY);
     glDisableClientState(GL_VERTEX_ARRAY);

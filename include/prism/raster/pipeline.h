@@ -63,6 +63,11 @@ struct DrawContext {
     Vec3 viewAxis;              ///< the camera's w axis, normalize(eye - target)
     std::span<const Light> lights;
     const LightModel* lightModel = nullptr;
+    /// Scene::textures, indexed by Material::texture (validated by makeDrawContext).
+    std::span<const TextureMap> textures;
+    /// Some triangle's material has a texture: flat shading then carries its face colour as a
+    /// varying, so the fragment stage can texture it.
+    bool textured = false;
 };
 
 /// Builds the DrawContext of one instance. Throws prism::Error on a bad material index.
@@ -347,15 +352,30 @@ private:
 /// What the fragment stage knows about one pixel of one primitive (perspective-correct).
 struct Fragment {
     int x = 0, y = 0;
+    /// color: Gouraud's interpolated lit colour, flat's face colour (textured draws only), or
+    /// Phong's interpolated vertex colour.
     Vec3 position, normal, color;
     Vec2 uv;
-    /// Screen-space derivatives of uv (what a 2x2 quad difference gives), for mip selection.
+    /// Screen-space derivatives of uv over the pixel's 2x2 quad (quadUvDerivatives), one value
+    /// for the four pixels of a quad, as GL's implicit derivatives; for mip selection.
     Vec2 duvdx, duvdy;
     bool backFacing = false;
 };
 
-/// The colour of a fragment for the draw's shading mode (flat colours come from setup).
+/// The colour of a fragment for the draw's shading mode: Gouraud's interpolated colour, flat's
+/// face colour or Phong's blinnPhong, then, when the material has a texture, the texture
+/// environment applied to that lit colour (GL: texturing follows lighting):
+/// applyTextureToLitColor(lit, sample(map, uv, duvdx, duvdy), map.env, map.envColor).
 Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f);
+
+/// The 2x2 pixel quad a pixel belongs to: quads start at even window x and y. The derivatives
+/// of a varying are differences across the quad, one pair per quad (as llvmpipe's implicit
+/// derivatives): d/dx along the quad's row kQuadRowY (0 or 1), d/dy along its left column.
+/// kQuadRowY = 1 is the quad's upper row in GL window coordinates (y up), which is llvmpipe's
+/// "top" row since gallium rasterizes with y down.
+constexpr int kQuadRowY = 0;
+inline int quadOriginX(int x) { return x & ~1; }
+inline int quadOriginY(int y) { return y & ~1; }
 
 // ---- multisampling ----------------------------------------------------------------------------
 

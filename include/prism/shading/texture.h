@@ -117,9 +117,9 @@ enum class LodMode {
     /// The specification's formula: rho = max(|d(u,v)/dx|, |d(u,v)/dy|), lambda = log2(rho).
     Exact,
     /// What llvmpipe (and so OSMesa) computes by default, an approximation the specification
-    /// allows: rho = max(|du/dx|, |du/dy|, |dv/dx|, |dv/dy|), and lambda = fastLog2(rho^2) / 2 with
-    /// the piecewise-linear fastLog2(m 2^e) = e + m - 1 (m in [1, 2)). The default, because prism
-    /// is checked against OSMesa.
+    /// allows: rho^2 = max(|d(u,v)/dx|^2, |d(u,v)/dy|^2) as the spec's, but lambda =
+    /// fastLog2(rho^2) / 2 with the piecewise-linear fastLog2(m 2^e) = e + m - 1 (m in [1, 2)).
+    /// The default, because prism is checked against OSMesa.
     Llvmpipe,
 };
 

@@ -1,0 +1,190 @@
+// Textures on a scene: sources, parameter names, generated coordinates, mesh textures (see
+// texturing.h).
+#include "prism/scene/texturing.h"
+
+#include <filesystem>
+#include <map>
+#include <utility>
+
+#include "prism/geometry/primitives.h"
+#include "prism/shading/texcoords.h"
+#include "prism/util/error.h"
+
+namespace prism {
+
+namespace {
+
+template <typename E>
+struct Named {
+    const char* name;
+    E value;
+};
+
+template <typename E, std::size_t N>
+std::optional<E> lookup(const Named<E> (&table)[N], std::string_view name) {
+    for (const auto& e : table)
+        if (name == e.name) return e.value;
+    return std::nullopt;
+}
+
+constexpr Named<Wrap> kWraps[] = {
+    {"repeat", Wrap::Repeat}, {"clamp", Wrap::ClampToEdge}, {"mirror", Wrap::MirroredRepeat}, {"border", Wrap::ClampToBorder}};
+constexpr Named<Filter> kFilters[] = {
+    {"nearest", Filter::Nearest},
+    {"linear", Filter::Linear},
+    {"nearest_mipmap_nearest", Filter::NearestMipmapNearest},
+    {"linear_mipmap_nearest", Filter::LinearMipmapNearest},
+    {"nearest_mipmap_linear", Filter::NearestMipmapLinear},
+    {"linear_mipmap_linear", Filter::LinearMipmapLinear},
+    {"mipmap", Filter::LinearMipmapLinear},
+};
+constexpr Named<TexEnv> kEnvs[] = {
+    {"modulate", TexEnv::Modulate}, {"replace", TexEnv::Replace}, {"decal", TexEnv::Decal},
+    {"blend", TexEnv::Blend},       {"add", TexEnv::Add}};
+constexpr Named<UvMapping> kMappings[] = {
+    {"mesh", UvMapping::Mesh}, {"sphere", UvMapping::Sphere}, {"cylinder", UvMapping::Cylinder}};
+
+/// A private copy of an instance's mesh, made once per shared mesh (`copies` remembers them).
+Mesh& ownMesh(MeshInstance& inst, std::map<const Mesh*, std::shared_ptr<Mesh>>& copies) {
+    auto it = copies.find(inst.mesh.get());
+    if (it == copies.end()) it = copies.emplace(inst.mesh.get(), std::make_shared<Mesh>(*inst.mesh)).first;
+    inst.mesh = it->second;
+    return *it->second;
+}
+
+}  // namespace
+
+bool isProceduralTextureName(std::string_view name) { return name == "checker" || name == "grid" || name == "uvtest"; }
+
+Texture makeTexture(const TextureSource& src) {
+    if (!src.file.empty()) {
+        std::error_code ec;
+        if (!std::filesystem::exists(src.file, ec)) throw Error(src.file + ": no such texture file");
+        Texture t = Texture::load(src.file, src.space);  // names the file on any failure
+        if (t.width() <= 0 || t.height() <= 0) throw Error(src.file + ": the texture image has zero size");
+        return t;
+    }
+    if (src.size < 1 || src.size > 8192)
+        throw Error("procedural texture '" + src.procedural + "': size " + std::to_string(src.size) +
+                    " is outside 1..8192");
+    if (src.cells < 1 || src.cells > src.size)
+        throw Error("procedural texture '" + src.procedural + "': cells " + std::to_string(src.cells) +
+                    " is outside 1.." + std::to_string(src.size));
+    if (src.procedural == "checker")
+        return checkerTexture(src.size, src.size, src.cells, src.cells, src.color0.value_or(Vec4{1, 1, 1, 1}),
+                              src.color1.value_or(Vec4{0, 0, 0, 1}));
+    if (src.procedural == "grid") {
+        Texture t = gridTexture(src.size, src.size, src.cells, src.cells, std::max(1, src.size / (src.cells * 16)),
+                                src.color0.value_or(Vec4{1, 1, 1, 1}), src.color1.value_or(Vec4{0.1f, 0.1f, 0.1f, 1}));
+        return t;
+    }
+    if (src.procedural == "uvtest") return uvTestTexture(src.size, src.cells);
+    throw Error("'" + src.procedural + "' is not a procedural texture (checker, grid, uvtest)");
+}
+
+std::optional<Wrap> wrapFromName(std::string_view name) { return lookup(kWraps, name); }
+std::optional<Filter> filterFromName(std::string_view name) { return lookup(kFilters, name); }
+std::optional<TexEnv> texEnvFromName(std::string_view name) { return lookup(kEnvs, name); }
+std::optional<UvMapping> uvMappingFromName(std::string_view name) { return lookup(kMappings, name); }
+
+bool applyFilterPreset(std::string_view name, Sampler& s) {
+    if (name == "nearest") s.magFilter = s.minFilter = Filter::Nearest;
+    else if (name == "linear") s.magFilter = s.minFilter = Filter::Linear;
+    else if (name == "mipmap") {
+        s.magFilter = Filter::Linear;
+        s.minFilter = Filter::LinearMipmapLinear;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+const char* wrapNames() { return "repeat, clamp, mirror, border"; }
+const char* filterNames() {
+    return "nearest, linear, nearest_mipmap_nearest, linear_mipmap_nearest, nearest_mipmap_linear, "
+           "linear_mipmap_linear (mipmap)";
+}
+const char* filterPresetNames() { return "nearest, linear, mipmap"; }
+const char* texEnvNames() { return "modulate, replace, decal, blend, add"; }
+
+void applyUvMapping(Mesh& mesh, UvMapping mapping) {
+    if (mapping == UvMapping::Mesh || mesh.positions.empty()) return;
+    const Aabb box = mesh.bounds();
+    UvFrame frame;
+    frame.center = box.center();
+    if (mapping == UvMapping::Sphere) {
+        generateSphericalUVs(mesh, frame);
+    } else {
+        frame.center.y = box.lo.y;
+        generateCylindricalUVs(mesh, frame, 0.0f);  // t spans the mesh's height
+    }
+}
+
+void applyUvMapping(Scene& scene, UvMapping mapping) {
+    if (mapping == UvMapping::Mesh) return;
+    std::map<const Mesh*, std::shared_ptr<Mesh>> copies;
+    for (MeshInstance& inst : scene.meshes) {
+        if (!inst.mesh) continue;
+        const bool fresh = !copies.count(inst.mesh.get());
+        Mesh& m = ownMesh(inst, copies);
+        if (fresh) applyUvMapping(m, mapping);
+    }
+    if (mapping != UvMapping::Cylinder) return;
+    for (const Sphere& s : scene.spheres) {
+        MeshInstance inst;
+        Mesh m = uvSphere(1.0f, s.slices, s.stacks);
+        applyUvMapping(m, mapping);
+        inst.mesh = std::make_shared<Mesh>(std::move(m));
+        inst.model = translate(s.center) * scale(Vec3(s.radius));
+        inst.material = s.material;
+        inst.shade = s.shade;
+        scene.meshes.push_back(std::move(inst));
+    }
+    scene.spheres.clear();
+}
+
+void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpace space) {
+    std::map<std::string, int> byFile;
+    std::map<const Mesh*, std::shared_ptr<Mesh>> copies;
+    for (MeshInstance& inst : scene.meshes) {
+        if (!inst.mesh || inst.mesh->textureFiles.empty()) continue;
+        bool wants = false;
+        for (std::size_t k = 0; k < inst.mesh->materials.size() && k < inst.mesh->textureFiles.size(); ++k)
+            wants |= !inst.mesh->textureFiles[k].empty() && inst.mesh->materials[k].texture < 0;
+        if (!wants) continue;
+        Mesh& m = ownMesh(inst, copies);
+        for (std::size_t k = 0; k < m.materials.size() && k < m.textureFiles.size(); ++k) {
+            const std::string& file = m.textureFiles[k];
+            if (file.empty() || m.materials[k].texture >= 0) continue;
+            auto it = byFile.find(file);
+            if (it == byFile.end()) {
+                TextureSource src;
+                src.file = file;
+                src.space = space;
+                TextureMap map;
+                map.texture = std::make_shared<const Texture>(makeTexture(src));
+                map.sampler = sampler;
+                map.env = env;
+                scene.textures.push_back(std::move(map));
+                it = byFile.emplace(file, int(scene.textures.size()) - 1).first;
+            }
+            m.materials[k].texture = it->second;
+        }
+    }
+}
+
+void textureEveryMaterial(Scene& scene, const TextureMap& map) {
+    scene.textures.push_back(map);
+    const int index = int(scene.textures.size()) - 1;
+    for (Material& m : scene.materials) m.texture = index;
+    std::map<const Mesh*, std::shared_ptr<Mesh>> copies;
+    for (MeshInstance& inst : scene.meshes) {
+        if (!inst.mesh || inst.mesh->materials.empty()) continue;
+        const bool fresh = !copies.count(inst.mesh.get());
+        Mesh& m = ownMesh(inst, copies);
+        if (fresh)
+            for (Material& mm : m.materials) mm.texture = index;
+    }
+}
+
+}  // namespace prism
