@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "prism/shading/illumination.h"
+#include "prism/shading/texcoords.h"
+#include "prism/shading/texenv.h"
 #include "prism/util/parallel.h"
 
 namespace prism {
@@ -33,6 +35,12 @@ std::uint32_t hash32(std::uint32_t x) {
 }
 float hashFloat(std::uint32_t h) { return float(h >> 8) * 0x1p-24f; }  // in [0, 1)
 
+/// The rays through the neighbouring pixel positions (x + 1, y) and (x, y + 1) of a primary
+/// ray: the pixel footprint, from which the texture's (s, t) derivatives are taken.
+struct RayDifferential {
+    Ray dx, dy;
+};
+
 struct Tracer {
     const SceneAccel& accel;
     const Scene& scene;
@@ -46,7 +54,59 @@ struct Tracer {
         return dot(ng, towards) >= 0.0f ? p + ng * eps : p - ng * eps;
     }
 
-    Vec3 shade(const Ray& ray, const Hit& hit, const Vec3& viewer, int depth) const {
+    /// The texture coordinates where `r` meets the tangent plane of the surface at the hit:
+    /// the hit's own (s, t) extended linearly over the plane, as the rasterizer's plane
+    /// equations extend them to a quad's neighbouring pixels.
+    Vec2 uvOnTangentPlane(const Ray& r, const Ray& ray, const Hit& hit, const SurfacePoint& sp) const {
+        const Vec3& n = sp.geometricNormal;
+        const float denom = dot(r.dir, n);
+        if (!(std::abs(denom) > 1e-12f)) return sp.uv;  // grazing: no usable footprint
+        const Vec3 q = r.origin + r.dir * (dot(sp.point - r.origin, n) / denom);
+        switch (hit.kind) {
+        case HitKind::Triangle: {
+            const MeshInstance& inst = scene.meshes[hit.instance];
+            const Mesh& m = *inst.mesh;
+            const std::uint32_t* tri = &m.indices[3 * std::size_t(hit.prim)];
+            const Vec3 p0 = transformPoint(inst.model, m.positions[tri[0]]);
+            const Vec3 e1 = transformPoint(inst.model, m.positions[tri[1]]) - p0;
+            const Vec3 e2 = transformPoint(inst.model, m.positions[tri[2]]) - p0;
+            const Vec3 e = q - p0;
+            const float d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2);
+            const float det = d11 * d22 - d12 * d12;
+            if (!(std::abs(det) > 0.0f)) return sp.uv;
+            const float b1 = (d22 * dot(e, e1) - d12 * dot(e, e2)) / det;
+            const float b2 = (d11 * dot(e, e2) - d12 * dot(e, e1)) / det;
+            if (m.uvs.empty()) return {b1, b2};
+            return m.uvs[tri[0]] * (1.0f - b1 - b2) + m.uvs[tri[1]] * b1 + m.uvs[tri[2]] * b2;
+        }
+        case HitKind::Sphere: {
+            // The tangent-plane point projected back onto the sphere, then the sphere's own
+            // mapping there (the seam is handled by the caller's seamAwareDelta).
+            const Sphere& s = scene.spheres[hit.prim];
+            const Vec3 radial = q - s.center;
+            const float len = length(radial);
+            if (!(len > 0.0f)) return sp.uv;
+            Ray probe;
+            probe.origin = s.center + radial * (2.0f * s.radius / len);
+            probe.dir = -radial / len;
+            const auto h = intersectSphere(probe, s.center, s.radius);
+            return h ? h->uv : sp.uv;
+        }
+        case HitKind::Plane: {
+            const Plane& p = scene.planes[hit.prim];
+            const auto a = intersectPlane(r, p.point, p.normal), b = intersectPlane(ray, p.point, p.normal);
+            if (!a || !b) return sp.uv;
+            // The infinite plane's (s, t) are lengths; a square's span [0, 1] over its side.
+            const float k = p.halfSize > 0 ? 0.5f / p.halfSize : 1.0f;
+            return sp.uv + (a->uv - b->uv) * k;
+        }
+        case HitKind::None: break;
+        }
+        return sp.uv;
+    }
+
+    Vec3 shade(const Ray& ray, const Hit& hit, const Vec3& viewer, int depth,
+               const RayDifferential* footprint = nullptr) const {
         const SurfacePoint sp = accel.surface(ray, hit);
         SurfaceColors colors = SurfaceColors::of(*sp.material);
         if (sp.hasColor) colors.ambient = colors.diffuse = sp.color;  // GL_AMBIENT_AND_DIFFUSE
@@ -79,6 +139,18 @@ struct Tracer {
         Vec3 local = blinnPhong(sp.point, n, viewer, colors, scene.lights, scene.lightModel, shadowed);
 
         const Material& m = *sp.material;
+        if (m.texture >= 0 && std::size_t(m.texture) < scene.textures.size()) {
+            // Texturing after lighting, as the rasterizer (and GL) do. The (s, t) derivatives
+            // are those of the neighbouring pixels' rays on the hit's tangent plane; secondary
+            // rays have no footprint and sample at the finest level (magnification).
+            Vec2 ddx{0, 0}, ddy{0, 0};
+            if (footprint) {
+                ddx = seamAwareDelta(uvOnTangentPlane(footprint->dx, ray, hit, sp) - sp.uv);
+                ddy = seamAwareDelta(uvOnTangentPlane(footprint->dy, ray, hit, sp) - sp.uv);
+            }
+            const TextureMap& map = scene.textures[std::size_t(m.texture)];
+            local = applyTextureToLitColor(local, sample(map, sp.uv, ddx, ddy), map.env, map.envColor);
+        }
         if (depth >= settings.bounces || (m.reflectivity <= 0.0f && m.transparency <= 0.0f)) return local;
         // Whitted: mirror reflection and refraction about the normal facing the incoming ray.
         const Vec3 d = normalize(ray.dir);
@@ -224,7 +296,9 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
                         sum += scene.background;
                         continue;
                     }
-                    sum += tracer.shade(primary, hit, tracer.cameraEye, 0);
+                    const RayDifferential footprint{camera.ray(float(x) + s.x + 1.0f, float(y) + s.y),
+                                                    camera.ray(float(x) + s.x, float(y) + s.y + 1.0f)};
+                    sum += tracer.shade(primary, hit, tracer.cameraEye, 0, &footprint);
                     if (hit.t < bestT) {
                         bestT = hit.t;
                         const SurfacePoint sp = accel.surface(primary, hit);

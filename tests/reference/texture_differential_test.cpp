@@ -189,3 +189,25 @@ TEST(TextureDifferential, TexturedQuadMultisampled) {
     std::printf("[ reference ] tex_quad_msaa4 (colour only)     PSNR %.1f dB\n", db);
     EXPECT_GE(db, 35.0);
 }
+// The two renderers of prism on the same textured scene, Phong in both (the ray caster shades
+// per hit). The raster's LOD comes from 2x2 quad differences, the ray caster's from the
+// neighbouring pixels' rays meeting the hit's tangent plane: the same derivatives up to where
+// they are taken (the quad's corner vs the pixel itself), so trilinear weights differ a little
+// where the LOD changes fast, and by the raster's float barycentrics against the ray caster's
+// watertight hit. Bound: 40 dB (measured 55 dB on the quad, 65 dB on the sphere mesh); the
+// OpenGL bound of 35 dB is for a different renderer and stays as it is.
+TEST(TextureDifferential, RasterAgreesWithRayCaster) {
+    for (const char* which : {"quad", "sphere"}) {
+        Sampler s;
+        const Scene scene = std::string(which) == "quad" ? quadScene(s) : sphereScene(ShadeMode::Phong);
+        const RenderSettings rs = settings(ShadeMode::Phong);
+        ThreadPool pool(rs.threads);
+        const Framebuffer r = renderRaster(scene, rs, pool);
+        const Framebuffer c = renderRaycast(scene, rs, pool);
+        const ImageDiff d = compare(r, c, toRgba8(scene.background), 1e-3);
+        writeComparison(std::string("tex_raster_vs_raycast_") + which, r, c, toRgba8(scene.background));
+        std::printf("[ reference ] tex_raster_vs_raycast_%-8s %s\n", which, d.summary().c_str());
+        EXPECT_GE(d.psnr, 40.0) << which << ": " << d.summary();
+    }
+}
+
