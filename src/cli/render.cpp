@@ -15,6 +15,7 @@
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
+#include "prism/scene/texturing.h"
 #include "prism/util/error.h"
 #include "prism/util/parallel.h"
 
@@ -47,6 +48,19 @@ lights (world space; each of the --light-* flags and --atten applies to the --li
   --two-sided               light back faces too, with the normal flipped
 material (replaces the file's own materials):
   --mat-ambient r,g,b --mat-diffuse r,g,b --mat-specular r,g,b --mat-emission r,g,b --shininess S
+textures (a mesh's own map_Kd textures load by themselves; these flags override):
+  --texture FILE|checker|grid|uvtest   texture every material with an image or a pattern
+  --uv sphere|cylinder|mesh generate texture coordinates (about each mesh's box centre, +y axis)
+                            or keep the mesh's own (default)
+  --wrap repeat|clamp|mirror|border    both axes; --wrap-s, --wrap-t for one
+  --border r,g,b,a          the border colour of --wrap border (default 0,0,0,0)
+  --filter nearest|linear|mipmap       mipmap = trilinear minification, linear magnification (default)
+  --mag-filter nearest|linear
+  --min-filter nearest|linear|nearest_mipmap_nearest|linear_mipmap_nearest|
+               nearest_mipmap_linear|linear_mipmap_linear
+  --anisotropy N            anisotropic filtering with up to N probes (default 1: off)
+  --tex-env modulate|replace|decal|blend|add   how the texel meets the lit colour (default modulate)
+  --srgb-texture            decode image files as sRGB (default: linear, as fixed-function GL)
 drawing:
   --renderer raster|raycast    the pipeline (default) or the ray caster
   --shade flat|gouraud|phong   (default gouraud; the ray caster always shades per pixel)
@@ -92,6 +106,15 @@ struct Options {
     std::optional<Vec3> background;
     RenderSettings settings;
     std::optional<RendererKind> renderer;
+    // Textures (all optional: only what was given overrides).
+    std::optional<std::string> texture;
+    std::optional<UvMapping> uv;
+    std::optional<Wrap> wrapS, wrapT;
+    std::optional<Vec4> border;
+    std::optional<Filter> magFilter, minFilter;
+    std::optional<float> anisotropy;
+    std::optional<TexEnv> texEnv;
+    bool srgbTexture = false;
     int frames = 0;
     bool stats = false;
     bool quiet = false;
@@ -105,6 +128,43 @@ Light& lastLight(Options& o, const std::string& flag) {
 Material& material(Options& o) {
     if (!o.material) o.material = Material{};
     return *o.material;
+}
+
+/// The value of the current flag looked up by `fromName`, or a usage error listing `names`.
+template <typename F>
+auto named(ArgReader& r, F fromName, const char* names) {
+    const std::string flag = r.current(), v = r.value();
+    const auto e = fromName(v);
+    if (!e) throw UsageError(flag + ": '" + v + "' is not one of " + names);
+    return *e;
+}
+
+/// The texture flags: generated coordinates, the --texture map on every material (else the
+/// meshes' own map_Kd textures), then the sampler and environment flags on every texture.
+void applyTextureFlags(const Options& o, Scene& scene) {
+    if (o.uv) applyUvMapping(scene, *o.uv);
+    const ColorSpace space = o.srgbTexture ? ColorSpace::Srgb : ColorSpace::Linear;
+    if (o.texture) {
+        TextureSource src;
+        if (isProceduralTextureName(*o.texture)) src.procedural = *o.texture;
+        else src.file = *o.texture;
+        src.space = space;
+        TextureMap map;
+        map.texture = std::make_shared<const Texture>(makeTexture(src));
+        textureEveryMaterial(scene, map);
+    } else {
+        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space);
+    }
+    for (TextureMap& map : scene.textures) {
+        Sampler& s = map.sampler;
+        if (o.wrapS) s.wrapS = *o.wrapS;
+        if (o.wrapT) s.wrapT = *o.wrapT;
+        if (o.border) s.borderColor = *o.border;
+        if (o.magFilter) s.magFilter = *o.magFilter;
+        if (o.minFilter) s.minFilter = *o.minFilter;
+        if (o.anisotropy) s.maxAnisotropy = *o.anisotropy;
+        if (o.texEnv) map.env = *o.texEnv;
+    }
 }
 
 Options parse(const std::vector<std::string>& args) {
@@ -189,7 +249,32 @@ Options parse(const std::vector<std::string>& args) {
             if (v == "raster") o.renderer = RendererKind::Raster;
             else if (v == "raycast") o.renderer = RendererKind::Raycast;
             else throw UsageError("--renderer: '" + v + "' is not one of raster, raycast");
-        } else if (f == "--shadows") o.settings.shadows = true;
+        } else if (f == "--texture") o.texture = r.value();
+        else if (f == "--uv") o.uv = named(r, uvMappingFromName, "sphere, cylinder, mesh");
+        else if (f == "--wrap") o.wrapS = o.wrapT = named(r, wrapFromName, wrapNames());
+        else if (f == "--wrap-s") o.wrapS = named(r, wrapFromName, wrapNames());
+        else if (f == "--wrap-t") o.wrapT = named(r, wrapFromName, wrapNames());
+        else if (f == "--border") {
+            const Vec4 c = r.vec4Value();
+            if (!(c.x >= 0 && c.y >= 0 && c.z >= 0 && c.w >= 0 && c.x <= 1 && c.y <= 1 && c.z <= 1 && c.w <= 1))
+                throw UsageError("--border: r, g, b, a must be in [0, 1]");
+            o.border = c;
+        } else if (f == "--filter") {
+            const std::string v = r.value();
+            Sampler preset;
+            if (!applyFilterPreset(v, preset))
+                throw UsageError("--filter: '" + v + "' is not one of " + filterPresetNames());
+            o.magFilter = preset.magFilter;
+            o.minFilter = preset.minFilter;
+        } else if (f == "--mag-filter") {
+            o.magFilter = named(r, filterFromName, "nearest, linear");
+            if (*o.magFilter != Filter::Nearest && *o.magFilter != Filter::Linear)
+                throw UsageError("--mag-filter: magnification is nearest or linear");
+        } else if (f == "--min-filter") o.minFilter = named(r, filterFromName, filterNames());
+        else if (f == "--anisotropy") o.anisotropy = float(r.intValue(1, 16));
+        else if (f == "--tex-env") o.texEnv = named(r, texEnvFromName, texEnvNames());
+        else if (f == "--srgb-texture") o.srgbTexture = true;
+        else if (f == "--shadows") o.settings.shadows = true;
         else if (f == "--bounces") o.settings.bounces = r.intValue(0, 16);
         else if (f == "--wire") o.settings.wireframe = true;
         else if (f == "--background") o.background = rgb(r);
@@ -304,6 +389,7 @@ SceneFile buildScene(const Options& o) {
             }
         }
     }
+    applyTextureFlags(o, scene);
     // Settings: the file's, then the flags that were given.
     RenderSettings& s = file.settings;
     const RenderSettings& f = o.settings;
