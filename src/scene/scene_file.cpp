@@ -15,6 +15,7 @@
 #include "prism/geometry/normals.h"
 #include "prism/geometry/primitives.h"
 #include "prism/scene/import.h"
+#include "prism/scene/texturing.h"
 #include "prism/util/error.h"
 
 namespace prism {
@@ -201,11 +202,81 @@ Mat4d transformOf(const Node& n) {
     }
 }
 
+// ---- textures ----------------------------------------------------------------------------------
+Vec4 rgbaOf(const Node& n) {
+    if (!n.j.is_array() || (n.j.size() != 3 && n.j.size() != 4)) n.fail("expected a colour [r, g, b] or [r, g, b, a]");
+    Vec4 c{0, 0, 0, 1};
+    for (std::size_t i = 0; i < n.j.size(); ++i) c[int(i)] = float(n.at(i).number(0, 1));
+    return c;
+}
+
+template <typename E, typename F>
+E namedValue(const Node& n, F fromName, const char* names) {
+    const std::string v = n.string();
+    const auto e = fromName(v);
+    if (!e) n.fail("'" + v + "' is not one of " + names);
+    return *e;
+}
+
+/// A material's "texture": the image (a file or a procedural pattern) and its parameters, added
+/// to scene.textures; returns its index.
+int textureOf(const Node& n, Scene& scene, const std::string& file) {
+    n.requireObject("a texture, e.g. {\"file\": \"wood.png\"} or {\"procedural\": \"checker\"}");
+    n.allowKeys({"file", "procedural", "size", "cells", "colors", "wrap", "wrap_s", "wrap_t", "border", "filter",
+                 "min_filter", "mag_filter", "anisotropy", "env", "env_color", "srgb"});
+    if (n.has("file") == n.has("procedural")) n.fail("a texture needs exactly one of \"file\" and \"procedural\"");
+    TextureSource src;
+    if (n.has("file")) {
+        src.file = resolvePath(file, n["file"].string());
+        if (n.has("size") || n.has("cells") || n.has("colors"))
+            n.fail("\"size\", \"cells\" and \"colors\" are for procedural textures");
+    } else {
+        src.procedural = n["procedural"].string();
+        if (!isProceduralTextureName(src.procedural))
+            n["procedural"].fail("'" + src.procedural + "' is not one of checker, grid, uvtest");
+        if (n.has("size")) src.size = n["size"].integer(1, 8192);
+        if (n.has("cells")) src.cells = n["cells"].integer(1, src.size);
+        if (n.has("colors")) {
+            const Node c = n["colors"];
+            if (!c.j.is_array() || c.j.size() != 2) c.fail("expected two colours [[r, g, b], [r, g, b]]");
+            src.color0 = rgbaOf(c.at(0));
+            src.color1 = rgbaOf(c.at(1));
+        }
+    }
+    if (n.has("srgb")) src.space = n["srgb"].boolean() ? ColorSpace::Srgb : ColorSpace::Linear;
+    TextureMap map;
+    try {
+        map.texture = std::make_shared<const Texture>(makeTexture(src));
+    } catch (const Error& e) {
+        n[n.has("file") ? "file" : "procedural"].fail(e.what());
+    }
+    Sampler& s = map.sampler;
+    if (n.has("wrap")) s.wrapS = s.wrapT = namedValue<Wrap>(n["wrap"], wrapFromName, wrapNames());
+    if (n.has("wrap_s")) s.wrapS = namedValue<Wrap>(n["wrap_s"], wrapFromName, wrapNames());
+    if (n.has("wrap_t")) s.wrapT = namedValue<Wrap>(n["wrap_t"], wrapFromName, wrapNames());
+    if (n.has("border")) s.borderColor = rgbaOf(n["border"]);
+    if (n.has("filter") && !applyFilterPreset(n["filter"].string(), s))
+        n["filter"].fail("'" + n["filter"].string() + "' is not one of " + filterPresetNames());
+    if (n.has("min_filter")) s.minFilter = namedValue<Filter>(n["min_filter"], filterFromName, filterNames());
+    if (n.has("mag_filter")) {
+        s.magFilter = namedValue<Filter>(n["mag_filter"], filterFromName, "nearest, linear");
+        if (s.magFilter != Filter::Nearest && s.magFilter != Filter::Linear)
+            n["mag_filter"].fail("magnification is nearest or linear");
+    }
+    if (n.has("anisotropy")) s.maxAnisotropy = float(n["anisotropy"].number(1, 16));
+    if (n.has("env")) map.env = namedValue<TexEnv>(n["env"], texEnvFromName, texEnvNames());
+    if (n.has("env_color")) map.envColor = n["env_color"].color();
+    scene.textures.push_back(std::move(map));
+    return int(scene.textures.size()) - 1;
+}
+
 // ---- materials and lights --------------------------------------------------------------------
-Material materialOf(const Node& n) {
+Material materialOf(const Node& n, Scene& scene) {
     n.requireObject("a material");
-    n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior"});
+    n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior",
+                 "texture"});
     Material m;
+    if (n.has("texture")) m.texture = textureOf(n["texture"], scene, n.file);
     if (n.has("ambient")) m.ambient = n["ambient"].color();
     if (n.has("diffuse")) m.diffuse = n["diffuse"].color();
     if (n.has("specular")) m.specular = n["specular"].color();
@@ -312,7 +383,7 @@ int materialRef(const Node& n, Loader& L) {
         }
         return it->second;
     }
-    L.out.scene.materials.push_back(materialOf(n));
+    L.out.scene.materials.push_back(materialOf(n, L.out.scene));
     return int(L.out.scene.materials.size()) - 1;
 }
 
@@ -337,7 +408,10 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
     if (n.has("shade"))
         shade = n["shade"].choice<ShadeMode>({{"flat", ShadeMode::Flat}, {"gouraud", ShadeMode::Gouraud}, {"phong", ShadeMode::Phong}});
     Scene& scene = L.out.scene;
+    const UvMapping uv = n.has("uv") ? namedValue<UvMapping>(n["uv"], uvMappingFromName, "sphere, cylinder, mesh")
+                                     : UvMapping::Mesh;
     auto place = [&](Mesh mesh) {
+        applyUvMapping(mesh, uv);
         MeshInstance inst;
         inst.mesh = std::make_shared<Mesh>(std::move(mesh));
         inst.model = Mat4(model);
@@ -377,7 +451,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         if (root.has("objects")) readObjects(root["objects"], model, L, path);
         L.fileStack.pop_back();
     } else if (type == "mesh") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "file", "normals"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "file", "normals", "uv"});
         if (!n.has("file")) n.fail("a mesh needs \"file\" (.obj, .ply, .stl, .gltf, .glb)");
         const std::string path = resolvePath(file, n["file"].string());
         ImportOptions opt;
@@ -394,6 +468,11 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
             }
             L.meshCache[key] = mesh;
         }
+        if (uv != UvMapping::Mesh) {
+            auto mapped = std::make_shared<Mesh>(*mesh);
+            applyUvMapping(*mapped, uv);
+            mesh = mapped;
+        }
         MeshInstance inst;
         inst.mesh = mesh;
         inst.model = Mat4(model);
@@ -401,12 +480,12 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         inst.shade = shade;
         scene.meshes.push_back(inst);
     } else if (type == "sphere") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "center", "radius", "slices", "stacks"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "center", "radius", "slices", "stacks", "uv"});
         const Vec3 center = n.has("center") ? n["center"].vec3() : Vec3(0, 0, 0);
         const double radius = numAt("radius", 1, 1e-30, kBig);
         const int slices = intAt("slices", 48, 3, 4096), stacks = intAt("stacks", 24, 2, 4096);
         double s = 1;
-        if (isTranslateUniformScale(model, s)) {
+        if (isTranslateUniformScale(model, s) && uv != UvMapping::Cylinder) {
             // Stays analytic: the ray caster intersects it exactly, the rasterizer tessellates it.
             Sphere sp;
             sp.center = Vec3(transformPoint(model, Vec3d(center)));
@@ -422,23 +501,23 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
             place(std::move(m));
         }
     } else if (type == "plane") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "size", "repeat", "divisions"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "size", "repeat", "divisions", "uv"});
         // A square of side `size` in the xz plane, normal +y, before the transform.
         const double size = numAt("size", 2, 1e-30, kBig);
         place(plane(float(size / 2), float(numAt("repeat", 1, 1e-6, 1e6)), intAt("divisions", 1, 1, 4096)));
     } else if (type == "cube") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "size"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "size", "uv"});
         place(cube(float(numAt("size", 2, 1e-30, kBig) / 2)));
     } else if (type == "cylinder") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "radius", "height", "slices", "caps"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "radius", "height", "slices", "caps", "uv"});
         place(cylinder(float(numAt("radius", 1, 1e-30, kBig)), float(numAt("height", 2, 1e-30, kBig)),
                        intAt("slices", 48, 3, 4096), n.has("caps") ? n["caps"].boolean() : true));
     } else if (type == "cone") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "radius", "height", "slices", "cap"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "radius", "height", "slices", "cap", "uv"});
         place(cone(float(numAt("radius", 1, 1e-30, kBig)), float(numAt("height", 2, 1e-30, kBig)),
                    intAt("slices", 48, 3, 4096), n.has("cap") ? n["cap"].boolean() : true));
     } else if (type == "torus") {
-        n.allowKeys({"type", "name", "transform", "material", "shade", "major_radius", "minor_radius", "slices", "rings"});
+        n.allowKeys({"type", "name", "transform", "material", "shade", "major_radius", "minor_radius", "slices", "rings", "uv"});
         place(torus(float(numAt("major_radius", 1, 1e-30, kBig)), float(numAt("minor_radius", 0.25, 1e-30, kBig)),
                     intAt("slices", 64, 3, 4096), intAt("rings", 32, 3, 4096)));
     } else {
@@ -493,11 +572,17 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path) {
         const Node mats = root["materials"];
         mats.requireObject("materials by name, e.g. {\"red\": {\"diffuse\": [1, 0, 0]}}");
         for (auto it = mats.j.begin(); it != mats.j.end(); ++it) {
-            scene.materials.push_back(materialOf(mats[it.key()]));
+            scene.materials.push_back(materialOf(mats[it.key()], scene));
             L.materialIndex[it.key()] = int(scene.materials.size()) - 1;
         }
     }
     if (root.has("objects")) readObjects(root["objects"], Mat4d(), L, path);
+    // The mesh files' own textures (OBJ map_Kd) for materials that have none.
+    try {
+        loadMeshTextures(scene);
+    } catch (const Error& e) {
+        throw Error(path + ": " + e.what());
+    }
     return std::move(L.out);
 }
 
