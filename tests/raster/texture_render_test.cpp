@@ -10,6 +10,7 @@
 #include "prism/image/image_io.h"
 #include "prism/raster/renderer.h"
 #include "prism/raycast/raycaster.h"
+#include "prism/scene/demo.h"
 #include "prism/scene/import.h"
 #include "prism/scene/texturing.h"
 #include "support/cli_run.h"
@@ -171,4 +172,16 @@ TEST(TextureRender, UntexturedImagesUnchangedByTexturingCode) {
         rs.shade = mode;
         EXPECT_EQ(renderRaster(a, rs, pool).color, renderRaster(b, rs, pool).color);
     }
+}
+
+TEST(TextureRender, TexturedDemoSameBytesAtAnyThreadCount) {
+    // The demo has three textured materials (trilinear checker floor, UV-test sphere, grid
+    // cylinder); sampling is per pixel and pure, so the thread count cannot matter.
+    SceneFile f = demoSceneFile();
+    RenderSettings rs = f.settings;
+    rs.width = 320;
+    rs.height = 180;
+    ThreadPool one(1), three(3);
+    EXPECT_EQ(renderRaster(f.scene, rs, one).color, renderRaster(f.scene, rs, three).color);
+    EXPECT_EQ(renderRaycast(f.scene, rs, one).color, renderRaycast(f.scene, rs, three).color);
 }
