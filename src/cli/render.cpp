@@ -50,6 +50,7 @@ material (replaces the file's own materials):
   --mat-ambient r,g,b --mat-diffuse r,g,b --mat-specular r,g,b --mat-emission r,g,b --shininess S
 textures (a mesh's own map_Kd textures load by themselves; these flags override):
   --texture FILE|checker|grid|uvtest   texture every material with an image or a pattern
+                            (a mesh without texture coordinates needs --uv as well)
   --uv sphere|cylinder|mesh generate texture coordinates (about each mesh's box centre, +y axis)
                             or keep the mesh's own (default)
   --wrap repeat|clamp|mirror|border    both axes; --wrap-s, --wrap-t for one
@@ -84,6 +85,7 @@ examples:
   prism render /usr/share/assimp/models/PLY/Wuson.ply --fit --eye 0,1,4 -o wuson.png
   prism render bunny.ply --fit --light 1,1,1,0 --light-color 1,0.9,0.8 --shade phong \
       --mat-specular 0.5,0.5,0.5 --shininess 40 -o bunny.png
+  prism render bunny.ply --fit --texture uvtest --uv sphere --filter mipmap -o bunny-uv.png
 )HELP";
 
 Vec3 rgb(ArgReader& r) {
