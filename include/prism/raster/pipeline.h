@@ -373,7 +373,7 @@ Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Frag
 /// derivatives): d/dx along the quad's row kQuadRowY (0 or 1), d/dy along its left column.
 /// kQuadRowY = 1 is the quad's upper row in GL window coordinates (y up), which is llvmpipe's
 /// "top" row since gallium rasterizes with y down.
-constexpr int kQuadRowY = 0;
+constexpr int kQuadRowY = 1;
 inline int quadOriginX(int x) { return x & ~1; }
 inline int quadOriginY(int y) { return y & ~1; }
 
