@@ -53,12 +53,20 @@ bool validRay(const Ray& ray) {
 
 // ---- planes ------------------------------------------------------------------------------------
 PlaneFrame planeFrame(const Vec3& normal) {
-    const Vec3 n = normalize(normal);
-    const float ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
-    // The world axis least aligned with n (ties to the earlier axis).
-    Vec3 a = ax <= ay && ax <= az ? Vec3(1, 0, 0) : (ay <= az ? Vec3(0, 1, 0) : Vec3(0, 0, 1));
-    const Vec3 t = normalize(cross(a, n));
-    return {t, cross(n, t), n};
+    // The shortest-arc rotation R taking +y onto n (the one tessellateAnalytic applies to
+    // plane()), applied to plane()'s s direction +x and t direction -z: R = I + [v]x + [v]x^2 / (1 + c)
+    // with v = y x n = (nz, 0, -nx), c = ny. Near n = -y the arc is undefined and, as there, a
+    // half turn about +x is used.
+    const Vec3d n = normalize(Vec3d(normal));
+    Vec3d t(1, 0, 0), b(0, 0, -1);
+    if (n.y < -1.0 + 1e-7) {
+        b = Vec3d(0, 0, 1);
+    } else if (n.y <= 1.0 - 1e-7) {
+        const double k = 1.0 / (1.0 + n.y);
+        t = normalize(Vec3d(1.0 - n.x * n.x * k, -n.x, -n.x * n.z * k));
+        b = normalize(cross(n, t));
+    }
+    return {Vec3(t), Vec3(b), Vec3(n)};
 }
 
 std::optional<SurfaceHit> intersectPlane(const Ray& ray, const Vec3& point, const Vec3& normal) {
@@ -144,8 +152,9 @@ std::optional<SurfaceHit> intersectSphere(const Ray& ray, const Vec3& center, fl
     h.point = Vec3(c + n * double(radius));  // re-projected onto the sphere: no drift off it
     h.geometricNormal = Vec3(n);
     h.shadingNormal = h.geometricNormal;
-    double theta = std::atan2(-n.z, n.x);
-    if (theta < 0.0) theta += 2.0 * kPi;
+    // The geometry's convention (primitives.h): theta = pi + atan2(x, z), s = 0 at -z.
+    double theta = kPi + std::atan2(n.x, n.z);
+    if (theta >= 2.0 * kPi) theta = 0.0;
     const double phi = std::acos(std::clamp(n.y, -1.0, 1.0));
     h.uv = Vec2(float(theta / (2.0 * kPi)), float(1.0 - phi / kPi));
     return h;

@@ -1,6 +1,7 @@
 #include "prism/scene/tessellate.h"
 
 #include <cmath>
+#include <utility>
 
 #include "prism/geometry/primitives.h"
 
@@ -33,7 +34,12 @@ std::vector<MeshInstance> tessellateAnalytic(const Scene& scene) {
         float half = p.halfSize;
         if (!(half > 0)) half = 2.0f * (scene.camera.far + distance(scene.camera.eye, p.point));
         MeshInstance inst;
-        inst.mesh = std::make_shared<Mesh>(plane(half, 1.0f, p.halfSize > 0 ? 8 : 64));
+        Mesh m = plane(half, 1.0f, p.halfSize > 0 ? 8 : 64);
+        // An infinite plane repeats its texture once per unit length, as the ray caster's does:
+        // uv = the point's coordinates along +x and -z (planeFrame's tangent and bitangent).
+        if (!(p.halfSize > 0))
+            for (std::size_t v = 0; v < m.positions.size(); ++v) m.uvs[v] = {m.positions[v].x, -m.positions[v].z};
+        inst.mesh = std::make_shared<Mesh>(std::move(m));
         inst.model = translate(p.point) * rotateYOnto(p.normal / len);
         inst.material = p.material;
         inst.shade = p.shade;

@@ -14,6 +14,7 @@
 
 #include "prism/raycast/bvh.h"
 #include "prism/raycast/raycaster.h"
+#include "prism/scene/import.h"
 #include "prism/util/parallel.h"
 #include "support/raycast_embree.h"
 #include "support/raycast_models.h"
@@ -122,7 +123,7 @@ TEST(Embree, SameHitsOnRealModel) {
     if (!prism::test::haveEmbree()) GTEST_SKIP() << "built without Embree";
     const std::string path = std::string(PRISM_ASSIMP_MODELS) + "/PLY/Wuson.ply";
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not installed (assimp-testmodels)";
-    const Mesh mesh = prism::test::loadAsciiPly(path);
+    const Mesh mesh = loadMesh(path);
     ASSERT_GT(mesh.triangleCount(), 3000u);
     ThreadPool pool(1);
     const Bvh bvh = Bvh::build(prism::test::corners(mesh), pool);

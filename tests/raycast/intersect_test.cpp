@@ -55,8 +55,8 @@ TEST(Sphere, HeadOnFromOutside) {
     expectNear(h->point, {0, 0, 1}, 1e-6f);
     expectNear(h->geometricNormal, {0, 0, 1}, 1e-6f);
     expectNear(h->shadingNormal, {0, 0, 1}, 1e-6f);
-    // (0,0,1): azimuth atan2(-1, 0) = -pi/2 -> 3pi/2 -> s = 0.75; equator -> t = 0.5.
-    EXPECT_NEAR(h->uv.x, 0.75f, 1e-6f);
+    // (0,0,1): theta = pi + atan2(0, 1) = pi -> s = 0.5 (uvSphere faces +z there); equator -> t = 0.5.
+    EXPECT_NEAR(h->uv.x, 0.5f, 1e-6f);
     EXPECT_NEAR(h->uv.y, 0.5f, 1e-6f);
 }
 
@@ -114,8 +114,12 @@ TEST(Sphere, UvPoles) {
     EXPECT_NEAR(north->uv.y, 1.0f, 1e-6f);
     const auto east = intersectSphere(makeRay({5, 0, 0}, {-1, 0, 0}), {0, 0, 0}, 1);
     ASSERT_TRUE(east);
-    EXPECT_NEAR(east->uv.x, 0.0f, 1e-6f);
+    EXPECT_NEAR(east->uv.x, 0.75f, 1e-6f);  // +x: theta = pi + atan2(1, 0) = 3pi/2
     EXPECT_NEAR(east->uv.y, 0.5f, 1e-6f);
+    // -z is the seam, s = 0 (uvSphere's first column).
+    const auto back = intersectSphere(makeRay({0, 0, -5}, {0, 0, 1}), {0, 0, 0}, 1);
+    ASSERT_TRUE(back);
+    EXPECT_NEAR(back->uv.x, 0.0f, 1e-6f);
 }
 
 TEST(Plane, InfinitePlane) {

@@ -1,18 +1,13 @@
-// Test-only meshes for the ray caster: an ASCII PLY reader (for the assimp test models until
-// the importers land) and generated closed meshes.
+// Test-only meshes for the ray caster: generated closed meshes (real models come from
+// prism::loadMesh).
 #pragma once
 
 #include <cstdint>
-#include <string>
 #include <vector>
 
 #include "prism/geometry/mesh.h"
 
 namespace prism::test {
-
-/// Reads an ASCII PLY's vertex x, y, z (and nx, ny, nz, s, t when present) and its faces
-/// (polygons fanned into triangles). Throws std::runtime_error on anything else.
-Mesh loadAsciiPly(const std::string& path);
 
 /// The closed unit cube [-1, 1]^3: 8 shared vertices, 12 triangles, counter-clockwise outside.
 Mesh closedCube();

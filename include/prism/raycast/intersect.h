@@ -34,10 +34,12 @@ struct SurfaceHit {
 bool validRay(const Ray& ray);
 
 // ---- planes ------------------------------------------------------------------------------------
-/// A right-handed orthonormal frame (tangent, bitangent, normal) for a unit normal n, chosen
-/// deterministically (tangent = normalize(cross(a, n)) with a the world axis least aligned with n,
-/// ties to the earlier axis). Planes use it for their texture coordinates and the square's
-/// orientation; the rasterizer's tessellation of a `Plane` uses the same frame.
+/// A right-handed orthonormal frame (tangent, bitangent, normal) for a normal n: the images of
+/// +x and -z under the shortest-arc rotation taking +y onto n (a half turn about +x when n is
+/// -y). That rotation is the one tessellateAnalytic applies to plane() (s along +x, t along -z),
+/// so for n = +y the tangent is +x and the bitangent -z, and a Plane's uv is the same for rays
+/// and for the rasterizer's tessellated twin. Planes use it for their texture coordinates and
+/// the square's orientation.
 struct PlaneFrame {
     Vec3 tangent, bitangent, normal;
 };
@@ -69,9 +71,9 @@ struct SphereRoots {
 };
 SphereRoots sphereRoots(const Ray& ray, const Vec3& center, float radius);
 /// The nearest root in [tMin, tMax]: the near one from outside, the far one when the origin is
-/// inside. The normal points outwards; uv is the spherical mapping s = theta / 2pi (theta the
-/// azimuth atan2(-z, x) around +Y, in [0, 2pi)), t = 1 - phi / pi (phi the polar angle from +Y),
-/// so t = 1 at the north pole, as glu/the geometry's uvSphere.
+/// inside. The normal points outwards; uv is uvSphere's spherical mapping s = theta / 2pi (theta =
+/// pi + atan2(x, z) around +Y, in [0, 2pi): s = 0 at -z, 0.5 at +z), t = 1 - phi / pi (phi the
+/// polar angle from +Y), so t = 1 at the north pole.
 std::optional<SurfaceHit> intersectSphere(const Ray& ray, const Vec3& center, float radius);
 
 // ---- triangles ---------------------------------------------------------------------------------
