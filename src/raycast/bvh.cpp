@@ -1,10 +1,13 @@
-// The BVH: binned SAH build (parallel, deterministic) and scalar front-to-back traversal.
+// The BVH: binned SAH build (parallel, deterministic), collapsed into 4-wide nodes, traversed
+// front to back with SIMD box tests.
 //
-// Build, in two phases:
+// Build, in three phases:
 //  1. Top: nodes with more than kSubtreeGrain triangles are split one after another in
 //     breadth-first order; their binning pass runs over fixed-size chunks in parallel.
 //  2. Subtrees: every remaining node is a task; tasks run in parallel, each building its own
 //     node array, and the arrays are appended in task order.
+//  3. Collapse: the binary tree becomes a 4-wide one (each wide node opens its largest interior
+//     children until it has four), laid out depth first.
 // Neither the chunking nor the task list depends on the thread count, and bin bounds are min/max
 // (exact in any order), so the tree is bit-identical for any number of threads.
 #include "prism/raycast/bvh.h"
@@ -13,6 +16,10 @@
 #include <array>
 #include <cmath>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "prism/util/error.h"
 #include "prism/util/parallel.h"
@@ -26,8 +33,17 @@ constexpr int kMaxBins = 64;
 constexpr std::uint32_t kSubtreeGrain = 8192;  ///< top-phase nodes are larger than this
 constexpr std::uint32_t kBinChunk = 32768;     ///< triangles per parallel binning chunk
 constexpr int kMaxDepth = 48;                  ///< below this, splits fall back to the median
-constexpr int kStackSize = 128;                ///< traversal stack (depth <= kMaxDepth + log2 n)
+constexpr int kStackSize = 256;                ///< traversal stack: <= 3 pushes per level, depth <= kMaxDepth + 32
 constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// A binary node of the build: interior nodes (count 0) have their children at index and
+/// index + 1; leaves hold refs [index, index + count).
+struct Node2 {
+    Vec3 lo;
+    std::uint32_t index;
+    Vec3 hi;
+    std::uint32_t count;
+};
 
 /// Four floats in one SSE/NEON register (GCC/Clang vector extension): the builder's boxes.
 typedef float F4 __attribute__((vector_size(16)));
@@ -189,12 +205,12 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
     return s;
 }
 
-Bvh::Node makeLeaf(const Task& t) { return {t.box.lo, t.begin, t.box.hi, t.size()}; }
-Bvh::Node makeInterior(const Aabb& box, std::uint32_t children) { return {box.lo, children, box.hi, 0}; }
+Node2 makeLeaf(const Task& t) { return {t.box.lo, t.begin, t.box.hi, t.size()}; }
+Node2 makeInterior(const Aabb& box, std::uint32_t children) { return {box.lo, children, box.hi, 0}; }
 
 /// Phase 2: builds the subtree of `root` serially into `nodes` (nodes[0] is the root; children
 /// come in adjacent pairs from index 1).
-void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, std::vector<Bvh::Node>& nodes) {
+void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, std::vector<Node2>& nodes) {
     nodes.clear();
     nodes.push_back({});
     std::vector<Task> stack{root};
@@ -221,41 +237,164 @@ void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, s
     }
 }
 
-/// The per-ray constants of the box test: origin and reciprocal direction (zero components
-/// replaced by +-1e-18 so no 0 * inf NaN arises; Embree does the same).
-struct BoxRay {
-    Vec3 o, inv;
-    explicit BoxRay(const Ray& r) : o(r.origin) {
-        for (int k = 0; k < 3; ++k) {
-            const float d = std::abs(r.dir[k]) < 1e-18f ? std::copysign(1e-18f, r.dir[k]) : r.dir[k];
-            inv[k] = 1.0f / d;
+// ---- the 4-wide tree ---------------------------------------------------------------------------
+
+constexpr std::uint32_t kLeafBit = Bvh::kLeafBit;
+constexpr int kCountBits = Bvh::kCountBits;
+constexpr std::uint32_t kCountMask = (1u << kCountBits) - 1;
+
+void initEmpty(Bvh::Node& n) {
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 4; ++i) {
+            n.bounds[2 * k][i] = kInf;
+            n.bounds[2 * k + 1][i] = -kInf;
         }
+    for (std::uint32_t& c : n.child) c = Bvh::kEmpty;
+}
+
+void setChildBox(Bvh::Node& n, int i, const Vec3& lo, const Vec3& hi) {
+    for (int k = 0; k < 3; ++k) {
+        n.bounds[2 * k][i] = lo[k];
+        n.bounds[2 * k + 1][i] = hi[k];
+    }
+}
+
+std::uint32_t leafRef(const Node2& n) { return kLeafBit | (n.index << kCountBits) | n.count; }
+
+/// Collapses the binary tree into 4-wide nodes, depth first: a wide node takes its binary
+/// node's two children and, while it has fewer than 4, opens the interior child with the
+/// largest surface area (the one a ray is most likely to enter).
+struct Collapser {
+    const std::vector<Node2>& bin;
+    std::vector<Bvh::Node>& wide;
+
+    static float area(const Node2& n) { return Aabb{n.lo, n.hi}.surfaceArea(); }
+
+    std::uint32_t collapse(std::uint32_t b) {
+        std::array<std::uint32_t, 4> kids{bin[b].index, bin[b].index + 1, 0, 0};
+        std::size_t n = 2;
+        while (n < 4) {
+            std::size_t best = 4;
+            float bestArea = -1.0f;
+            for (std::size_t i = 0; i < n; ++i) {
+                const Node2& c = bin[kids[i]];
+                if (c.count == 0 && area(c) > bestArea) {
+                    bestArea = area(c);
+                    best = i;
+                }
+            }
+            if (best == 4) break;
+            const std::uint32_t opened = kids[best];
+            kids[best] = bin[opened].index;
+            kids[n++] = bin[opened].index + 1;
+        }
+        const auto self = std::uint32_t(wide.size());
+        wide.emplace_back();
+        initEmpty(wide[self]);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Node2& c = bin[kids[i]];
+            setChildBox(wide[self], int(i), c.lo, c.hi);
+            const std::uint32_t ref = c.count > 0 ? leafRef(c) : collapse(kids[i]);
+            wide[self].child[i] = ref;  // after the recursion: `wide` may have moved
+        }
+        return self;
     }
 };
 
 /// 1 + 2 gamma(3): widens a slab's far t so rounding never rejects a box the ray touches.
 constexpr float kWiden = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
 
-inline bool hitNode(const Bvh::Node& n, const BoxRay& r, float tMin, float tMax, float& tEnter) {
-    const float x0 = (n.lo.x - r.o.x) * r.inv.x, x1 = (n.hi.x - r.o.x) * r.inv.x;
-    const float y0 = (n.lo.y - r.o.y) * r.inv.y, y1 = (n.hi.y - r.o.y) * r.inv.y;
-    const float z0 = (n.lo.z - r.o.z) * r.inv.z, z1 = (n.hi.z - r.o.z) * r.inv.z;
-    const float tNear = std::max(std::max(std::min(x0, x1), std::min(y0, y1)), std::max(std::min(z0, z1), tMin));
-    const float tFar = std::min(std::min(std::max(x0, x1), std::max(y0, y1)), std::max(z0, z1)) * kWiden;
-    tEnter = tNear;
-    return tNear <= std::min(tFar, tMax);
+/// The per-ray constants of the box test: origin and reciprocal direction (zero components
+/// replaced by +-1e-18 so no 0 * inf NaN arises; Embree does the same), and for each axis the
+/// bounds row that is nearer the origin (the lower bounds when the direction is positive).
+/// Near and far then need no min/max: (lo - o) * inv <= (hi - o) * inv for inv > 0 exactly,
+/// since rounding is monotonic, so the values are those of the min/max formulation.
+struct BoxRay {
+    Vec3 o, inv;
+    int nearRow[3], farRow[3];
+    explicit BoxRay(const Ray& r) : o(r.origin) {
+        for (int k = 0; k < 3; ++k) {
+            const float d = std::abs(r.dir[k]) < 1e-18f ? std::copysign(1e-18f, r.dir[k]) : r.dir[k];
+            inv[k] = 1.0f / d;
+            nearRow[k] = 2 * k + (inv[k] < 0.0f ? 1 : 0);
+            farRow[k] = 2 * k + (inv[k] < 0.0f ? 0 : 1);
+        }
+    }
+};
+
+#if defined(__SSE2__)
+/// The slab test of a wide node's four children at once (SSE, the x86-64 baseline): a bit per
+/// child whose box the ray enters within [tMin, tMax], and the entry distances.
+struct WideBoxRay {
+    __m128 ox, oy, oz, ix, iy, iz;
+    const BoxRay& r;
+    explicit WideBoxRay(const BoxRay& br)
+        : ox(_mm_set1_ps(br.o.x)), oy(_mm_set1_ps(br.o.y)), oz(_mm_set1_ps(br.o.z)), ix(_mm_set1_ps(br.inv.x)),
+          iy(_mm_set1_ps(br.inv.y)), iz(_mm_set1_ps(br.inv.z)), r(br) {}
+
+    int hit(const Bvh::Node& n, float tMin, float tMax, float* tNear) const {
+        const __m128 nx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[0]]), ox), ix);
+        const __m128 ny = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[1]]), oy), iy);
+        const __m128 nz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[2]]), oz), iz);
+        const __m128 fx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[0]]), ox), ix);
+        const __m128 fy = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[1]]), oy), iy);
+        const __m128 fz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[2]]), oz), iz);
+        const __m128 tn = _mm_max_ps(_mm_max_ps(nx, ny), _mm_max_ps(nz, _mm_set1_ps(tMin)));
+        const __m128 tf = _mm_mul_ps(_mm_min_ps(_mm_min_ps(fx, fy), fz), _mm_set1_ps(kWiden));
+        _mm_storeu_ps(tNear, tn);
+        return _mm_movemask_ps(_mm_cmple_ps(tn, _mm_min_ps(tf, _mm_set1_ps(tMax))));
+    }
+};
+#else
+/// The same test one child at a time, with the same operations (no SSE on this target).
+struct WideBoxRay {
+    const BoxRay& r;
+    explicit WideBoxRay(const BoxRay& br) : r(br) {}
+    int hit(const Bvh::Node& n, float tMin, float tMax, float* tNear) const {
+        int mask = 0;
+        for (int i = 0; i < 4; ++i) {
+            const float nx = (n.bounds[r.nearRow[0]][i] - r.o.x) * r.inv.x;
+            const float ny = (n.bounds[r.nearRow[1]][i] - r.o.y) * r.inv.y;
+            const float nz = (n.bounds[r.nearRow[2]][i] - r.o.z) * r.inv.z;
+            const float fx = (n.bounds[r.farRow[0]][i] - r.o.x) * r.inv.x;
+            const float fy = (n.bounds[r.farRow[1]][i] - r.o.y) * r.inv.y;
+            const float fz = (n.bounds[r.farRow[2]][i] - r.o.z) * r.inv.z;
+            const float tn = std::max(std::max(nx, ny), std::max(nz, tMin));
+            const float tf = std::min(std::min(fx, fy), fz) * kWiden;
+            tNear[i] = tn;
+            mask |= (tn <= std::min(tf, tMax)) << i;
+        }
+        return mask;
+    }
+};
+#endif
+
+/// Whether the ray meets the box at all in [tMin, tMax] (the root's bounds: a quick reject).
+bool hitBox(const Aabb& b, const BoxRay& r, float tMin, float tMax) {
+    float tn = tMin, tf = kInf;
+    for (int k = 0; k < 3; ++k) {
+        const float lo = (r.inv[k] < 0.0f ? b.hi[k] : b.lo[k]) - r.o[k];
+        const float hi = (r.inv[k] < 0.0f ? b.lo[k] : b.hi[k]) - r.o[k];
+        tn = std::max(tn, lo * r.inv[k]);
+        tf = std::min(tf, hi * r.inv[k]);
+    }
+    return tn <= std::min(tf * kWiden, tMax);
 }
 
-}  // namespace
+struct StackEntry {
+    std::uint32_t ref;
+    float t;
+};
 
+}  // namespace
 Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOptions& options) {
     PRISM_CHECK(corners.size() % 3 == 0);
     BvhBuildOptions opt = options;
     opt.bins = std::clamp(opt.bins, 2, kMaxBins);
-    opt.maxLeafSize = std::max(opt.maxLeafSize, 1);
+    opt.maxLeafSize = std::clamp(opt.maxLeafSize, 1, (1 << kCountBits) - 1);
     Bvh bvh;
     const std::size_t triCount = corners.size() / 3;
-    PRISM_CHECK(triCount < std::size_t(std::numeric_limits<std::uint32_t>::max()));
+    PRISM_CHECK(triCount < (std::size_t(1) << (31 - kCountBits)));  // leaf refs: 27 bits of index
 
     // Triangle references in parallel chunks; non-finite triangles are marked, then dropped.
     std::vector<PrimRef> refs(triCount);
@@ -290,7 +429,7 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     if (refs.empty()) return bvh;
 
     // Phase 1: the top of the tree, breadth first.
-    bvh.nodes_.resize(2);  // the root and the padding node
+    std::vector<Node2> bin(2);  // the root and the padding node
     std::vector<Task> top{{0, std::uint32_t(refs.size()), 0, 0, rootBox.aabb(), rootCbox.aabb()}};
     std::vector<Task> subtrees;
     std::vector<Bins> chunkBins;
@@ -311,31 +450,43 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
         for (int c = 1; c < chunks; ++c) mergeBins(chunkBins[0], chunkBins[std::size_t(c)], opt.bins);
         const Split s = chooseAndPartition(refs.data(), t, chunkBins[0], binner, opt);
         if (s.leaf) {
-            bvh.nodes_[t.node] = makeLeaf(t);
+            bin[t.node] = makeLeaf(t);
             continue;
         }
-        const auto child = std::uint32_t(bvh.nodes_.size());
-        bvh.nodes_.resize(bvh.nodes_.size() + 2);
-        bvh.nodes_[t.node] = makeInterior(t.box, child);
+        const auto child = std::uint32_t(bin.size());
+        bin.resize(bin.size() + 2);
+        bin[t.node] = makeInterior(t.box, child);
         top.push_back({t.begin, s.mid, child, t.depth + 1, s.leftBox, s.leftCbox});
         top.push_back({s.mid, t.end, child + 1, t.depth + 1, s.rightBox, s.rightCbox});
     }
 
     // Phase 2: the subtrees, in parallel, appended in task order.
-    std::vector<std::vector<Node>> local(subtrees.size());
+    std::vector<std::vector<Node2>> local(subtrees.size());
     pool.parallelFor(int(subtrees.size()), [&](int i, int) {
         buildSubtree(refs.data(), subtrees[std::size_t(i)], opt, local[std::size_t(i)]);
     });
     for (std::size_t i = 0; i < subtrees.size(); ++i) {
-        const std::vector<Node>& sub = local[i];
+        const std::vector<Node2>& sub = local[i];
         // Local node j >= 1 lands at offset + j - 1 (offset is even: pairs stay in one line).
-        const auto offset = std::uint32_t(bvh.nodes_.size());
-        auto remap = [&](Node n) {
+        const auto offset = std::uint32_t(bin.size());
+        auto remap = [&](Node2 n) {
             if (n.count == 0) n.index = offset + n.index - 1;
             return n;
         };
-        bvh.nodes_[subtrees[i].node] = remap(sub[0]);
-        for (std::size_t j = 1; j < sub.size(); ++j) bvh.nodes_.push_back(remap(sub[j]));
+        bin[subtrees[i].node] = remap(sub[0]);
+        for (std::size_t j = 1; j < sub.size(); ++j) bin.push_back(remap(sub[j]));
+    }
+
+    // Phase 3: the 4-wide tree.
+    bvh.bounds_ = rootBox.aabb();
+    bvh.nodes_.reserve(bin.size() / 3 + 1);
+    if (bin[0].count > 0) {
+        bvh.nodes_.emplace_back();
+        initEmpty(bvh.nodes_[0]);
+        setChildBox(bvh.nodes_[0], 0, bin[0].lo, bin[0].hi);
+        bvh.nodes_[0].child[0] = leafRef(bin[0]);
+    } else {
+        Collapser{bin, bvh.nodes_}.collapse(0);
     }
 
     // Triangles in leaf order.
@@ -352,57 +503,55 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     return bvh;
 }
 
-Aabb Bvh::bounds() const {
-    Aabb b;
-    if (!nodes_.empty()) {
-        b.lo = nodes_[0].lo;
-        b.hi = nodes_[0].hi;
-    }
-    return b;
-}
+Aabb Bvh::bounds() const { return nodes_.empty() ? Aabb{} : bounds_; }
 
 bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
     if (nodes_.empty() || !validRay(ray)) return false;
-    const WatertightRay wr(ray);
     const BoxRay br(ray);
+    if (!hitBox(bounds_, br, ray.tMin, ray.tMax)) return false;
+    const WatertightRay wr(ray);
+    const WideBoxRay wb(br);
     const Node* nodes = nodes_.data();
     const Triangle* tris = tris_.data();
     std::uint32_t hitSlot = ~0u;
-    float tEnter;
-    if (!hitNode(nodes[0], br, ray.tMin, ray.tMax, tEnter)) return false;
-
-    struct Entry {
-        std::uint32_t node;
-        float t;
-    };
-    Entry stack[kStackSize];
+    StackEntry stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
+    alignas(16) float tNear[4];
     for (;;) {
-        const Node& n = nodes[current];
-        if (n.count == 0) {
-            // Interior: test both children, descend into the nearer, push the farther.
-            const std::uint32_t l = n.index;
-            float tl, tr;
-            const bool hl = hitNode(nodes[l], br, ray.tMin, ray.tMax, tl);
-            const bool hr = hitNode(nodes[l + 1], br, ray.tMin, ray.tMax, tr);
-            if (hl && hr) {
-                if (tr < tl) {
-                    stack[sp++] = {l, tl};
-                    current = l + 1;
-                } else {
-                    stack[sp++] = {l + 1, tr};
-                    current = l;
+        // Down: through interior nodes, nearest child first, the others pushed far to near.
+        while (!(current & kLeafBit)) {
+            const Node& n = nodes[current];
+            int mask = wb.hit(n, ray.tMin, ray.tMax, tNear);
+            if (mask == 0) goto pop;
+            int i = __builtin_ctz(unsigned(mask));
+            mask &= mask - 1;
+            if (mask == 0) {
+                current = n.child[i];
+                continue;
+            }
+            // Two or more: sort them by entry distance (at most 4, insertion sort).
+            StackEntry hits[4];
+            int count = 0;
+            for (;;) {
+                StackEntry e{n.child[i], tNear[i]};
+                int j = count++;
+                while (j > 0 && hits[j - 1].t < e.t) {  // descending: the nearest last
+                    hits[j] = hits[j - 1];
+                    --j;
                 }
-                continue;
+                hits[j] = e;
+                if (mask == 0) break;
+                i = __builtin_ctz(unsigned(mask));
+                mask &= mask - 1;
             }
-            if (hl || hr) {
-                current = hl ? l : l + 1;
-                continue;
-            }
-        } else {
+            for (int k = 0; k + 1 < count; ++k) stack[sp++] = hits[k];
+            current = hits[count - 1].ref;
+        }
+        {
             // Leaf: test its triangles; every hit shortens the ray.
-            for (std::uint32_t i = n.index, e = n.index + n.count; i < e; ++i) {
+            const std::uint32_t first = (current & ~kLeafBit) >> kCountBits, count = current & kCountMask;
+            for (std::uint32_t i = first, e = first + count; i < e; ++i) {
                 const Triangle& tri = tris[i];
                 if (detail::watertight(wr, tri.p0, tri.p1, tri.p2, ray.tMin, ray.tMax, hit.t, hit.u, hit.v)) {
                     ray.tMax = hit.t;
@@ -410,6 +559,7 @@ bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
                 }
             }
         }
+    pop:
         // Pop the next node that is still nearer than the closest hit.
         for (;;) {
             if (sp == 0) {
@@ -417,9 +567,9 @@ bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
                 hit.prim = primIds_[hitSlot];
                 return true;
             }
-            const Entry e = stack[--sp];
+            const StackEntry e = stack[--sp];
             if (e.t <= ray.tMax) {
-                current = e.node;
+                current = e.ref;
                 break;
             }
         }
@@ -428,34 +578,29 @@ bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
 
 bool Bvh::occluded(const Ray& ray) const {
     if (nodes_.empty() || !validRay(ray)) return false;
-    const WatertightRay wr(ray);
     const BoxRay br(ray);
+    if (!hitBox(bounds_, br, ray.tMin, ray.tMax)) return false;
+    const WatertightRay wr(ray);
+    const WideBoxRay wb(br);
     const Node* nodes = nodes_.data();
     const Triangle* tris = tris_.data();
-    float tEnter;
-    if (!hitNode(nodes[0], br, ray.tMin, ray.tMax, tEnter)) return false;
+    // Any hit ends the search, so there is nothing to order: children are pushed as found.
     std::uint32_t stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
+    alignas(16) float tNear[4];
+    float t, u, v;
     for (;;) {
-        const Node& n = nodes[current];
-        if (n.count == 0) {
-            const std::uint32_t l = n.index;
-            float tl, tr;
-            const bool hl = hitNode(nodes[l], br, ray.tMin, ray.tMax, tl);
-            const bool hr = hitNode(nodes[l + 1], br, ray.tMin, ray.tMax, tr);
-            if (hl && hr) {
-                stack[sp++] = tr < tl ? l : l + 1;
-                current = tr < tl ? l + 1 : l;
-                continue;
-            }
-            if (hl || hr) {
-                current = hl ? l : l + 1;
-                continue;
+        if (!(current & kLeafBit)) {
+            const Node& n = nodes[current];
+            int mask = wb.hit(n, ray.tMin, ray.tMax, tNear);
+            while (mask) {
+                stack[sp++] = n.child[__builtin_ctz(unsigned(mask))];
+                mask &= mask - 1;
             }
         } else {
-            float t, u, v;
-            for (std::uint32_t i = n.index, e = n.index + n.count; i < e; ++i) {
+            const std::uint32_t first = (current & ~kLeafBit) >> kCountBits, count = current & kCountMask;
+            for (std::uint32_t i = first, e = first + count; i < e; ++i) {
                 const Triangle& tri = tris[i];
                 if (detail::watertight(wr, tri.p0, tri.p1, tri.p2, ray.tMin, ray.tMax, t, u, v)) return true;
             }
@@ -470,26 +615,32 @@ BvhStats Bvh::stats(const BvhBuildOptions& opt) const {
     s.triangles = tris_.size();
     s.bytes = nodes_.size() * sizeof(Node) + tris_.size() * sizeof(Triangle) + primIds_.size() * sizeof(std::uint32_t);
     if (nodes_.empty()) return s;
-    const float rootArea = Aabb{nodes_[0].lo, nodes_[0].hi}.surfaceArea();
+    const float rootArea = bounds_.surfaceArea();
+    auto rel = [&](const Aabb& b) { return rootArea > 0.0f ? double(b.surfaceArea()) / rootArea : 1.0; };
     struct Item {
         std::uint32_t node;
         int depth;
+        Aabb box;
     };
-    std::vector<Item> stack{{0, 1}};
+    std::vector<Item> stack{{0, 1, bounds_}};
     while (!stack.empty()) {
         const Item it = stack.back();
         stack.pop_back();
         const Node& n = nodes_[it.node];
         ++s.nodes;
         s.maxDepth = std::max(s.maxDepth, it.depth);
-        const double rel = rootArea > 0.0f ? double(Aabb{n.lo, n.hi}.surfaceArea()) / rootArea : 1.0;
-        if (n.count > 0) {
-            ++s.leaves;
-            s.sahCost += rel * opt.intersectionCost * n.count;
-        } else {
-            s.sahCost += rel * opt.traversalCost;
-            stack.push_back({n.index, it.depth + 1});
-            stack.push_back({n.index + 1, it.depth + 1});
+        s.sahCost += rel(it.box) * opt.traversalCost;
+        for (int i = 0; i < 4; ++i) {
+            const std::uint32_t c = n.child[i];
+            if (c == kEmpty) continue;
+            const Aabb box{{n.bounds[0][i], n.bounds[2][i], n.bounds[4][i]}, {n.bounds[1][i], n.bounds[3][i], n.bounds[5][i]}};
+            if (c & kLeafBit) {
+                ++s.leaves;
+                s.maxDepth = std::max(s.maxDepth, it.depth + 1);
+                s.sahCost += rel(box) * opt.intersectionCost * double(c & kCountMask);
+            } else {
+                stack.push_back({c, it.depth + 1, box});
+            }
         }
     }
     return s;

@@ -131,15 +131,38 @@ TEST(Bvh, StatsAreSane) {
     const Bvh bvh = Bvh::build(c, pool);
     const BvhStats s = bvh.stats();
     EXPECT_EQ(s.triangles, c.size() / 3);
-    EXPECT_EQ(s.nodes, 2 * s.leaves - 1);
+    EXPECT_LT(s.nodes, s.leaves);  // 4-wide: about a third as many nodes as leaves
+    EXPECT_GE(s.leaves, s.triangles / 8);
     EXPECT_LT(s.maxDepth, 64);
     EXPECT_GT(s.sahCost, 1.0);
     EXPECT_LT(s.sahCost, 100.0);
-    // Every child pair starts at an even index (one cache line).
-    for (const Bvh::Node& n : bvh.nodes().subspan(2))
-        if (n.count == 0) {
-            EXPECT_EQ(n.index % 2, 0u);
+    // Every triangle is in exactly one leaf; every node but a lone root has 2 to 4 children,
+    // each node referenced once; empty slots have empty boxes.
+    std::vector<int> seen(s.triangles, 0), parents(bvh.nodes().size(), 0);
+    for (const Bvh::Node& n : bvh.nodes()) {
+        int children = 0;
+        for (int i = 0; i < 4; ++i) {
+            const std::uint32_t ref = n.child[i];
+            if (ref == Bvh::kEmpty) {
+                EXPECT_GT(n.bounds[0][i], n.bounds[1][i]);
+                continue;
+            }
+            ++children;
+            EXPECT_LE(n.bounds[0][i], n.bounds[1][i]);
+            if (ref & Bvh::kLeafBit) {
+                const std::uint32_t first = (ref & ~Bvh::kLeafBit) >> Bvh::kCountBits, count = ref & 15u;
+                EXPECT_GE(count, 1u);
+                EXPECT_LE(count, 8u);
+                for (std::uint32_t t = first; t < first + count; ++t) ++seen.at(t);
+            } else {
+                ++parents.at(ref);
+            }
         }
+        EXPECT_GE(children, bvh.nodes().size() == 1 ? 1 : 2);
+    }
+    for (std::size_t t = 0; t < seen.size(); ++t) ASSERT_EQ(seen[t], 1) << "triangle " << t;
+    EXPECT_EQ(parents[0], 0);
+    for (std::size_t i = 1; i < parents.size(); ++i) ASSERT_EQ(parents[i], 1) << "node " << i;
 }
 
 namespace {

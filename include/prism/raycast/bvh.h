@@ -2,8 +2,7 @@
 // storage, front-to-back traversal with early exit, closest-hit and any-hit queries.
 //
 // The contract with the caster above it is only build / intersect / occluded; the node layout
-// (binary today) is private, so a wider BVH (4 or 8 children tested with SIMD) can replace it
-// without touching the caster.
+// (4-wide, SIMD box tests) is private to it.
 #pragma once
 
 #include <cstddef>
@@ -26,7 +25,7 @@ struct BvhHit {
 
 struct BvhBuildOptions {
     int bins = 32;        ///< SAH bins per axis
-    int maxLeafSize = 8;  ///< a node with more triangles than this is always split
+    int maxLeafSize = 8;  ///< a node with more triangles than this is always split (clamped to 1..15)
     float traversalCost = 1.0f, intersectionCost = 1.0f;  ///< the SAH's constants
 };
 
@@ -57,16 +56,19 @@ public:
     Aabb bounds() const;
     BvhStats stats(const BvhBuildOptions& options = {}) const;
 
-    /// The node layout, exposed for tests and statistics only. Interior nodes have count == 0
-    /// and their two children at `index` and `index + 1`; leaves hold triangles
-    /// [index, index + count) of the leaf-ordered triangle array. Node 0 is the root; node 1 is
-    /// padding so every pair of children shares one 64-byte cache line.
-    struct alignas(32) Node {
-        Vec3 lo;
-        std::uint32_t index;
-        Vec3 hi;
-        std::uint32_t count;
+    /// The node layout, exposed for tests and statistics only. The binary SAH tree is collapsed
+    /// into 4-wide nodes: each holds its children's boxes as structure-of-arrays rows (row 2k:
+    /// the children's lower bounds on axis k, row 2k + 1 the upper ones), so one SIMD slab test
+    /// checks all four. A child reference is kEmpty (an unused slot; its box is empty), an
+    /// interior node's index, or a leaf: kLeafBit | first << kCountBits | count, the triangles
+    /// [first, first + count) of the leaf-ordered triangle array. Node 0 is the root.
+    struct alignas(64) Node {
+        float bounds[6][4];
+        std::uint32_t child[4];
     };
+    static constexpr std::uint32_t kEmpty = 0xffffffffu;
+    static constexpr std::uint32_t kLeafBit = 0x80000000u;
+    static constexpr int kCountBits = 4;  ///< leaves hold at most 15 triangles
     /// A triangle in leaf order: its corners, for the intersection kernel.
     struct Triangle {
         Vec3 p0, p1, p2;
@@ -77,6 +79,7 @@ private:
     std::vector<Node> nodes_;
     std::vector<Triangle> tris_;          ///< leaf order
     std::vector<std::uint32_t> primIds_;  ///< leaf order -> input triangle index
+    Aabb bounds_;
 };
 
 }  // namespace prism
