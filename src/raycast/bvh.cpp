@@ -130,6 +130,10 @@ struct Split {
     Aabb leftBox, leftCbox, rightBox, rightCbox;
 };
 
+/// Leaves are tested four triangles at a time, so the SAH counts packets of four, as Embree's
+/// builders count blocks: a leaf of 1 to 4 triangles costs the same.
+inline float blocks(std::uint32_t n) { return float((n + 3) / 4); }
+
 /// Chooses the cheapest binned SAH split of `task` (or a leaf) and partitions its refs.
 /// `bins` holds the task's bins (computed by the caller, serially or in parallel).
 Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, const Binner& binner,
@@ -150,7 +154,7 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
             for (int i = nb - 1; i > 0; --i) {
                 acc.extend(ab[i].box);
                 cnt += ab[i].count;
-                rightCost[i] = acc.area() * float(cnt);
+                rightCost[i] = acc.area() * blocks(cnt);
             }
             // Sweep from the left, evaluating the split before bin i.
             acc = Box4();
@@ -159,7 +163,7 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
                 acc.extend(ab[i - 1].box);
                 cnt += ab[i - 1].count;
                 if (cnt == 0 || cnt == n) continue;
-                const float cost = acc.area() * float(cnt) + rightCost[i];
+                const float cost = acc.area() * blocks(cnt) + rightCost[i];
                 if (cost < bestCost) {
                     bestCost = cost;
                     bestAxis = k;
@@ -172,7 +176,7 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
     const float splitCost = bestAxis >= 0 && area > 0.0f
                                 ? opt.traversalCost + opt.intersectionCost * bestCost / area
                                 : kInf;
-    const float leafCost = opt.intersectionCost * float(n);
+    const float leafCost = opt.intersectionCost * blocks(n);
     if (n == 1 || (n <= std::uint32_t(opt.maxLeafSize) && leafCost <= splitCost)) return s;
 
     PrimRef* first = refs + task.begin;
@@ -259,7 +263,18 @@ void setChildBox(Bvh::Node& n, int i, const Vec3& lo, const Vec3& hi) {
     }
 }
 
-std::uint32_t leafRef(const Node2& n) { return kLeafBit | (n.index << kCountBits) | n.count; }
+/// A leaf of the wide tree: its refs [begin, begin + count) fill packets from `packet` on.
+struct LeafSpan {
+    std::uint32_t begin, count, packet;
+};
+
+/// Gives binary leaf `n` its packets and returns its wide child reference.
+std::uint32_t leafRef(const Node2& n, std::vector<LeafSpan>& leaves, std::uint32_t& packets) {
+    leaves.push_back({n.index, n.count, packets});
+    const std::uint32_t ref = kLeafBit | (packets << kCountBits) | n.count;
+    packets += (n.count + 3) / 4;
+    return ref;
+}
 
 /// Collapses the binary tree into 4-wide nodes, depth first: a wide node takes its binary
 /// node's two children and, while it has fewer than 4, opens the interior child with the
@@ -267,6 +282,8 @@ std::uint32_t leafRef(const Node2& n) { return kLeafBit | (n.index << kCountBits
 struct Collapser {
     const std::vector<Node2>& bin;
     std::vector<Bvh::Node>& wide;
+    std::vector<LeafSpan>& leaves;
+    std::uint32_t packets = 0;
 
     static float area(const Node2& n) { return Aabb{n.lo, n.hi}.surfaceArea(); }
 
@@ -294,7 +311,7 @@ struct Collapser {
         for (std::size_t i = 0; i < n; ++i) {
             const Node2& c = bin[kids[i]];
             setChildBox(wide[self], int(i), c.lo, c.hi);
-            const std::uint32_t ref = c.count > 0 ? leafRef(c) : collapse(kids[i]);
+            const std::uint32_t ref = c.count > 0 ? leafRef(c, leaves, packets) : collapse(kids[i]);
             wide[self].child[i] = ref;  // after the recursion: `wide` may have moved
         }
         return self;
@@ -369,16 +386,86 @@ struct WideBoxRay {
 };
 #endif
 
-/// Whether the ray meets the box at all in [tMin, tMax] (the root's bounds: a quick reject).
-bool hitBox(const Aabb& b, const BoxRay& r, float tMin, float tMax) {
-    float tn = tMin, tf = kInf;
-    for (int k = 0; k < 3; ++k) {
-        const float lo = (r.inv[k] < 0.0f ? b.hi[k] : b.lo[k]) - r.o[k];
-        const float hi = (r.inv[k] < 0.0f ? b.lo[k] : b.hi[k]) - r.o[k];
-        tn = std::max(tn, lo * r.inv[k]);
-        tf = std::min(tf, hi * r.inv[k]);
+/// The watertight ray-triangle test (raycast/watertight.h) on the four lanes of a packet. Each
+/// lane runs exactly the scalar kernel's float operations in the same order (no FMA, a true
+/// division), so its t, u, v have the scalar kernel's bits and the hits do not depend on which
+/// kernel ran; an edge function that rounds to 0 is redone in double, as there.
+struct PacketRay {
+    const WatertightRay& r;
+#if defined(__SSE2__)
+    __m128 okx, oky, okz, sx, sy, sz;
+    explicit PacketRay(const WatertightRay& wr)
+        : r(wr), okx(_mm_set1_ps(wr.origin[wr.kx])), oky(_mm_set1_ps(wr.origin[wr.ky])), okz(_mm_set1_ps(wr.origin[wr.kz])),
+          sx(_mm_set1_ps(wr.sx)), sy(_mm_set1_ps(wr.sy)), sz(_mm_set1_ps(wr.sz)) {}
+
+    /// The lanes of `valid` that hit with t in [tMin, tMax]; their t, u, v in the arrays.
+    int hit(const Bvh::Packet& p, int valid, float tMin, float tMax, float* tOut, float* uOut, float* vOut) const {
+        const int kx = r.kx, ky = r.ky, kz = r.kz;
+        const __m128 az0 = _mm_sub_ps(_mm_load_ps(p.corner[kz]), okz);
+        const __m128 bz0 = _mm_sub_ps(_mm_load_ps(p.corner[3 + kz]), okz);
+        const __m128 cz0 = _mm_sub_ps(_mm_load_ps(p.corner[6 + kz]), okz);
+        const __m128 ax = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[kx]), okx), _mm_mul_ps(sx, az0));
+        const __m128 ay = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[ky]), oky), _mm_mul_ps(sy, az0));
+        const __m128 bx = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[3 + kx]), okx), _mm_mul_ps(sx, bz0));
+        const __m128 by = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[3 + ky]), oky), _mm_mul_ps(sy, bz0));
+        const __m128 cx = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[6 + kx]), okx), _mm_mul_ps(sx, cz0));
+        const __m128 cy = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[6 + ky]), oky), _mm_mul_ps(sy, cz0));
+        __m128 u = _mm_sub_ps(_mm_mul_ps(cx, by), _mm_mul_ps(cy, bx));
+        __m128 v = _mm_sub_ps(_mm_mul_ps(ax, cy), _mm_mul_ps(ay, cx));
+        __m128 w = _mm_sub_ps(_mm_mul_ps(bx, ay), _mm_mul_ps(by, ax));
+        const __m128 zero = _mm_setzero_ps();
+        const int zeros = valid & _mm_movemask_ps(_mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(u, zero), _mm_cmpeq_ps(v, zero)), _mm_cmpeq_ps(w, zero)));
+        if (zeros) [[unlikely]] {
+            alignas(16) float U[4], V[4], W[4], AX[4], AY[4], BX[4], BY[4], CX[4], CY[4];
+            _mm_store_ps(U, u), _mm_store_ps(V, v), _mm_store_ps(W, w);
+            _mm_store_ps(AX, ax), _mm_store_ps(AY, ay), _mm_store_ps(BX, bx), _mm_store_ps(BY, by);
+            _mm_store_ps(CX, cx), _mm_store_ps(CY, cy);
+            for (int i = 0; i < 4; ++i)
+                if (zeros & (1 << i)) {
+                    U[i] = float(double(CX[i]) * double(BY[i]) - double(CY[i]) * double(BX[i]));
+                    V[i] = float(double(AX[i]) * double(CY[i]) - double(AY[i]) * double(CX[i]));
+                    W[i] = float(double(BX[i]) * double(AY[i]) - double(BY[i]) * double(AX[i]));
+                }
+            u = _mm_load_ps(U), v = _mm_load_ps(V), w = _mm_load_ps(W);
+        }
+        // Inside when no edge function has the other sign (NaN lanes fail both).
+        const __m128 allPos = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(u, zero), _mm_cmpge_ps(v, zero)), _mm_cmpge_ps(w, zero));
+        const __m128 allNeg = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(u, zero), _mm_cmple_ps(v, zero)), _mm_cmple_ps(w, zero));
+        const __m128 det = _mm_add_ps(_mm_add_ps(u, v), w);
+        const __m128 tScaled = _mm_add_ps(_mm_add_ps(_mm_mul_ps(u, _mm_mul_ps(sz, az0)), _mm_mul_ps(v, _mm_mul_ps(sz, bz0))),
+                                          _mm_mul_ps(w, _mm_mul_ps(sz, cz0)));
+        const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), det);
+        const __m128 t = _mm_mul_ps(tScaled, inv);
+        const __m128 ok = _mm_and_ps(_mm_and_ps(_mm_or_ps(allPos, allNeg), _mm_cmpneq_ps(det, zero)),
+                                     _mm_and_ps(_mm_cmpge_ps(t, _mm_set1_ps(tMin)), _mm_cmple_ps(t, _mm_set1_ps(tMax))));
+        const int mask = valid & _mm_movemask_ps(ok);
+        if (mask) {
+            _mm_storeu_ps(tOut, t);
+            _mm_storeu_ps(uOut, _mm_mul_ps(v, inv));
+            _mm_storeu_ps(vOut, _mm_mul_ps(w, inv));
+        }
+        return mask;
     }
-    return tn <= std::min(tf * kWiden, tMax);
+#else
+    explicit PacketRay(const WatertightRay& wr) : r(wr) {}
+    int hit(const Bvh::Packet& p, int valid, float tMin, float tMax, float* tOut, float* uOut, float* vOut) const {
+        int mask = 0;
+        for (int i = 0; i < 4; ++i) {
+            if (!(valid & (1 << i))) continue;
+            const Vec3 p0(p.corner[0][i], p.corner[1][i], p.corner[2][i]);
+            const Vec3 p1(p.corner[3][i], p.corner[4][i], p.corner[5][i]);
+            const Vec3 p2(p.corner[6][i], p.corner[7][i], p.corner[8][i]);
+            if (detail::watertight(r, p0, p1, p2, tMin, tMax, tOut[i], uOut[i], vOut[i])) mask |= 1 << i;
+        }
+        return mask;
+    }
+#endif
+};
+
+/// The lanes in use in packet j (0-based) of a leaf of `count` triangles.
+inline int laneMask(std::uint32_t count, std::uint32_t j) {
+    const std::uint32_t left = count - 4 * j;
+    return left >= 4 ? 0xf : (1 << left) - 1;
 }
 
 struct StackEntry {
@@ -477,27 +564,42 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
         for (std::size_t j = 1; j < sub.size(); ++j) bin.push_back(remap(sub[j]));
     }
 
-    // Phase 3: the 4-wide tree.
+    // Phase 3: the 4-wide tree, and the leaves' packets.
     bvh.bounds_ = rootBox.aabb();
+    bvh.triangleCount_ = refs.size();
     bvh.nodes_.reserve(bin.size() / 3 + 1);
+    std::vector<LeafSpan> leaves;
+    leaves.reserve(bin.size() / 2 + 1);
+    Collapser collapser{bin, bvh.nodes_, leaves};
     if (bin[0].count > 0) {
         bvh.nodes_.emplace_back();
         initEmpty(bvh.nodes_[0]);
         setChildBox(bvh.nodes_[0], 0, bin[0].lo, bin[0].hi);
-        bvh.nodes_[0].child[0] = leafRef(bin[0]);
+        bvh.nodes_[0].child[0] = leafRef(bin[0], leaves, collapser.packets);
     } else {
-        Collapser{bin, bvh.nodes_}.collapse(0);
+        collapser.collapse(0);
     }
 
-    // Triangles in leaf order.
-    bvh.tris_.resize(refs.size());
-    bvh.primIds_.resize(refs.size());
-    pool.parallelFor(int((refs.size() + kBinChunk - 1) / kBinChunk), [&](int c, int) {
-        const std::size_t b = std::size_t(c) * kBinChunk, e = std::min(refs.size(), b + kBinChunk);
-        for (std::size_t i = b; i < e; ++i) {
-            const std::size_t id = refs[i].id;
-            bvh.tris_[i] = {corners[3 * id], corners[3 * id + 1], corners[3 * id + 2]};
-            bvh.primIds_[i] = std::uint32_t(id);
+    // Triangles in leaf order, four to a packet.
+    bvh.packets_.resize(collapser.packets);
+    bvh.primIds_.assign(std::size_t(collapser.packets) * 4, ~0u);
+    constexpr int kLeafChunk = 8192;
+    pool.parallelFor(int((leaves.size() + kLeafChunk - 1) / kLeafChunk), [&](int c, int) {
+        const std::size_t b = std::size_t(c) * kLeafChunk, e = std::min(leaves.size(), b + kLeafChunk);
+        for (std::size_t l = b; l < e; ++l) {
+            const LeafSpan& leaf = leaves[l];
+            for (std::uint32_t j = 0; j < leaf.count; ++j) {
+                Packet& p = bvh.packets_[leaf.packet + j / 4];
+                const std::size_t lane = j % 4, id = refs[leaf.begin + j].id;
+                for (int corner = 0; corner < 3; ++corner)
+                    for (int k = 0; k < 3; ++k) p.corner[3 * corner + k][lane] = corners[3 * id + std::size_t(corner)][k];
+                bvh.primIds_[4 * std::size_t(leaf.packet) + j] = std::uint32_t(id);
+            }
+            // Unused lanes: copies of the first triangle (never reported: masked out).
+            for (std::uint32_t j = leaf.count; j % 4 != 0; ++j) {
+                Packet& p = bvh.packets_[leaf.packet + j / 4];
+                for (int r = 0; r < 9; ++r) p.corner[r][j % 4] = p.corner[r][0];
+            }
         }
     });
     return bvh;
@@ -508,11 +610,11 @@ Aabb Bvh::bounds() const { return nodes_.empty() ? Aabb{} : bounds_; }
 bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
     if (nodes_.empty() || !validRay(ray)) return false;
     const BoxRay br(ray);
-    if (!hitBox(bounds_, br, ray.tMin, ray.tMax)) return false;
     const WatertightRay wr(ray);
     const WideBoxRay wb(br);
     const Node* nodes = nodes_.data();
-    const Triangle* tris = tris_.data();
+    const Packet* packets = packets_.data();
+    const PacketRay pr(wr);
     std::uint32_t hitSlot = ~0u;
     StackEntry stack[kStackSize];
     int sp = 0;
@@ -549,13 +651,21 @@ bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
             current = hits[count - 1].ref;
         }
         {
-            // Leaf: test its triangles; every hit shortens the ray.
+            // Leaf: its packets of four triangles; every hit shortens the ray.
             const std::uint32_t first = (current & ~kLeafBit) >> kCountBits, count = current & kCountMask;
-            for (std::uint32_t i = first, e = first + count; i < e; ++i) {
-                const Triangle& tri = tris[i];
-                if (detail::watertight(wr, tri.p0, tri.p1, tri.p2, ray.tMin, ray.tMax, hit.t, hit.u, hit.v)) {
-                    ray.tMax = hit.t;
-                    hitSlot = i;
+            alignas(16) float t[4], u[4], v[4];
+            for (std::uint32_t j = 0; 4 * j < count; ++j) {
+                int mask = pr.hit(packets[first + j], laneMask(count, j), ray.tMin, ray.tMax, t, u, v);
+                // In lane order, as the scalar loop would: the nearest, ties to the later lane.
+                while (mask) {
+                    const int i = __builtin_ctz(unsigned(mask));
+                    mask &= mask - 1;
+                    if (t[i] <= ray.tMax) {
+                        ray.tMax = hit.t = t[i];
+                        hit.u = u[i];
+                        hit.v = v[i];
+                        hitSlot = 4 * (first + j) + std::uint32_t(i);
+                    }
                 }
             }
         }
@@ -579,17 +689,17 @@ bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
 bool Bvh::occluded(const Ray& ray) const {
     if (nodes_.empty() || !validRay(ray)) return false;
     const BoxRay br(ray);
-    if (!hitBox(bounds_, br, ray.tMin, ray.tMax)) return false;
     const WatertightRay wr(ray);
     const WideBoxRay wb(br);
     const Node* nodes = nodes_.data();
-    const Triangle* tris = tris_.data();
+    const Packet* packets = packets_.data();
+    const PacketRay pr(wr);
     // Any hit ends the search, so there is nothing to order: children are pushed as found.
     std::uint32_t stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
     alignas(16) float tNear[4];
-    float t, u, v;
+    alignas(16) float t[4], u[4], v[4];
     for (;;) {
         if (!(current & kLeafBit)) {
             const Node& n = nodes[current];
@@ -600,10 +710,8 @@ bool Bvh::occluded(const Ray& ray) const {
             }
         } else {
             const std::uint32_t first = (current & ~kLeafBit) >> kCountBits, count = current & kCountMask;
-            for (std::uint32_t i = first, e = first + count; i < e; ++i) {
-                const Triangle& tri = tris[i];
-                if (detail::watertight(wr, tri.p0, tri.p1, tri.p2, ray.tMin, ray.tMax, t, u, v)) return true;
-            }
+            for (std::uint32_t j = 0; 4 * j < count; ++j)
+                if (pr.hit(packets[first + j], laneMask(count, j), ray.tMin, ray.tMax, t, u, v)) return true;
         }
         if (sp == 0) return false;
         current = stack[--sp];
@@ -612,8 +720,8 @@ bool Bvh::occluded(const Ray& ray) const {
 
 BvhStats Bvh::stats(const BvhBuildOptions& opt) const {
     BvhStats s;
-    s.triangles = tris_.size();
-    s.bytes = nodes_.size() * sizeof(Node) + tris_.size() * sizeof(Triangle) + primIds_.size() * sizeof(std::uint32_t);
+    s.triangles = triangleCount_;
+    s.bytes = nodes_.size() * sizeof(Node) + packets_.size() * sizeof(Packet) + primIds_.size() * sizeof(std::uint32_t);
     if (nodes_.empty()) return s;
     const float rootArea = bounds_.surfaceArea();
     auto rel = [&](const Aabb& b) { return rootArea > 0.0f ? double(b.surfaceArea()) / rootArea : 1.0; };
@@ -637,7 +745,7 @@ BvhStats Bvh::stats(const BvhBuildOptions& opt) const {
             if (c & kLeafBit) {
                 ++s.leaves;
                 s.maxDepth = std::max(s.maxDepth, it.depth + 1);
-                s.sahCost += rel(box) * opt.intersectionCost * double(c & kCountMask);
+                s.sahCost += rel(box) * opt.intersectionCost * double(((c & kCountMask) + 3) / 4);
             } else {
                 stack.push_back({c, it.depth + 1, box});
             }

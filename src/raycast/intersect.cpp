@@ -44,13 +44,6 @@ SurfaceHit planeHit(double t, const Vec3& point, const Vec3& normal, Vec2 uv) {
 
 }  // namespace
 
-bool validRay(const Ray& ray) {
-    if (!isFinite(ray.origin) || !isFinite(ray.dir) || !std::isfinite(ray.tMin) || std::isnan(ray.tMax))
-        return false;
-    if (ray.dir.x == 0.0f && ray.dir.y == 0.0f && ray.dir.z == 0.0f) return false;
-    return ray.tMin <= ray.tMax;
-}
-
 // ---- planes ------------------------------------------------------------------------------------
 PlaneFrame planeFrame(const Vec3& normal) {
     // The shortest-arc rotation R taking +y onto n (the one tessellateAnalytic applies to
@@ -177,17 +170,6 @@ std::optional<TriangleT> mollerTrumbore(const Ray& ray, const Vec3& p0, const Ve
     const float t = dot(e2, qv) * inv;
     if (!(t >= ray.tMin && t <= ray.tMax)) return std::nullopt;
     return TriangleT{t, u, v};
-}
-
-WatertightRay::WatertightRay(const Ray& ray) : origin(ray.origin) {
-    const Vec3 ad(std::abs(ray.dir.x), std::abs(ray.dir.y), std::abs(ray.dir.z));
-    kz = ad.x >= ad.y && ad.x >= ad.z ? 0 : (ad.y >= ad.z ? 1 : 2);
-    kx = (kz + 1) % 3;
-    ky = (kx + 1) % 3;
-    if (ray.dir[kz] < 0.0f) std::swap(kx, ky);  // keep the winding of the projection
-    sx = ray.dir[kx] / ray.dir[kz];
-    sy = ray.dir[ky] / ray.dir[kz];
-    sz = 1.0f / ray.dir[kz];
 }
 
 std::optional<TriangleT> intersectWatertight(const WatertightRay& r, const Vec3& p0, const Vec3& p1,

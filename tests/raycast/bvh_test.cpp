@@ -136,9 +136,10 @@ TEST(Bvh, StatsAreSane) {
     EXPECT_LT(s.maxDepth, 64);
     EXPECT_GT(s.sahCost, 1.0);
     EXPECT_LT(s.sahCost, 100.0);
-    // Every triangle is in exactly one leaf; every node but a lone root has 2 to 4 children,
-    // each node referenced once; empty slots have empty boxes.
-    std::vector<int> seen(s.triangles, 0), parents(bvh.nodes().size(), 0);
+    // The leaves hold every triangle once, in packets of their own; every node but a lone root
+    // has 2 to 4 children, each node is referenced once; empty slots have empty boxes.
+    std::vector<int> seen, parents(bvh.nodes().size(), 0);
+    std::size_t inLeaves = 0;
     for (const Bvh::Node& n : bvh.nodes()) {
         int children = 0;
         for (int i = 0; i < 4; ++i) {
@@ -153,14 +154,19 @@ TEST(Bvh, StatsAreSane) {
                 const std::uint32_t first = (ref & ~Bvh::kLeafBit) >> Bvh::kCountBits, count = ref & 15u;
                 EXPECT_GE(count, 1u);
                 EXPECT_LE(count, 8u);
-                for (std::uint32_t t = first; t < first + count; ++t) ++seen.at(t);
+                inLeaves += count;
+                for (std::uint32_t p = first; p < first + (count + 3) / 4; ++p) {
+                    if (p >= seen.size()) seen.resize(p + 1, 0);
+                    ++seen[p];
+                }
             } else {
                 ++parents.at(ref);
             }
         }
         EXPECT_GE(children, bvh.nodes().size() == 1 ? 1 : 2);
     }
-    for (std::size_t t = 0; t < seen.size(); ++t) ASSERT_EQ(seen[t], 1) << "triangle " << t;
+    EXPECT_EQ(inLeaves, s.triangles);
+    for (std::size_t p = 0; p < seen.size(); ++p) ASSERT_EQ(seen[p], 1) << "packet " << p;
     EXPECT_EQ(parents[0], 0);
     for (std::size_t i = 1; i < parents.size(); ++i) ASSERT_EQ(parents[i], 1) << "node " << i;
 }

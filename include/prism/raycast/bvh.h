@@ -26,7 +26,8 @@ struct BvhHit {
 struct BvhBuildOptions {
     int bins = 32;        ///< SAH bins per axis
     int maxLeafSize = 8;  ///< a node with more triangles than this is always split (clamped to 1..15)
-    float traversalCost = 1.0f, intersectionCost = 1.0f;  ///< the SAH's constants
+    /// The SAH's constants: a node visit, and a test of one packet of up to 4 triangles.
+    float traversalCost = 1.0f, intersectionCost = 1.0f;
 };
 
 struct BvhStats {
@@ -52,7 +53,7 @@ public:
     bool occluded(const Ray& ray) const;
 
     bool empty() const { return nodes_.empty(); }
-    std::size_t triangleCount() const { return tris_.size(); }
+    std::size_t triangleCount() const { return triangleCount_; }
     Aabb bounds() const;
     BvhStats stats(const BvhBuildOptions& options = {}) const;
 
@@ -60,8 +61,8 @@ public:
     /// into 4-wide nodes: each holds its children's boxes as structure-of-arrays rows (row 2k:
     /// the children's lower bounds on axis k, row 2k + 1 the upper ones), so one SIMD slab test
     /// checks all four. A child reference is kEmpty (an unused slot; its box is empty), an
-    /// interior node's index, or a leaf: kLeafBit | first << kCountBits | count, the triangles
-    /// [first, first + count) of the leaf-ordered triangle array. Node 0 is the root.
+    /// interior node's index, or a leaf: kLeafBit | first << kCountBits | count, its count
+    /// triangles in the packets [first, first + ceil(count / 4)) of four. Node 0 is the root.
     struct alignas(64) Node {
         float bounds[6][4];
         std::uint32_t child[4];
@@ -69,16 +70,19 @@ public:
     static constexpr std::uint32_t kEmpty = 0xffffffffu;
     static constexpr std::uint32_t kLeafBit = 0x80000000u;
     static constexpr int kCountBits = 4;  ///< leaves hold at most 15 triangles
-    /// A triangle in leaf order: its corners, for the intersection kernel.
-    struct Triangle {
-        Vec3 p0, p1, p2;
+    /// Four triangles of a leaf, structure of arrays, for the SIMD intersection kernel:
+    /// corner[3 c + k][lane] is coordinate k of corner c. A leaf's last packet may have unused
+    /// lanes (their primIds are ~0u).
+    struct alignas(16) Packet {
+        float corner[9][4];
     };
     std::span<const Node> nodes() const { return nodes_; }
 
 private:
     std::vector<Node> nodes_;
-    std::vector<Triangle> tris_;          ///< leaf order
-    std::vector<std::uint32_t> primIds_;  ///< leaf order -> input triangle index
+    std::vector<Packet> packets_;         ///< leaf order, each leaf starting a packet
+    std::vector<std::uint32_t> primIds_;  ///< 4 per packet: lane -> input triangle index
+    std::size_t triangleCount_ = 0;
     Aabb bounds_;
 };
 

@@ -12,8 +12,10 @@
 //   two-sided lighting asks for it.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
+#include <utility>
 
 #include "prism/math/ray.h"
 
@@ -31,7 +33,11 @@ struct SurfaceHit {
 
 /// True when the ray has finite components, a non-zero direction and tMin <= tMax
 /// (tMax may be +inf; tMin must be finite).
-bool validRay(const Ray& ray);
+inline bool validRay(const Ray& ray) {
+    if (!isFinite(ray.origin) || !isFinite(ray.dir) || !std::isfinite(ray.tMin) || std::isnan(ray.tMax)) return false;
+    if (ray.dir.x == 0.0f && ray.dir.y == 0.0f && ray.dir.z == 0.0f) return false;
+    return ray.tMin <= ray.tMax;
+}
 
 // ---- planes ------------------------------------------------------------------------------------
 /// A right-handed orthonormal frame (tangent, bitangent, normal) for a normal n: the images of
@@ -93,7 +99,16 @@ struct WatertightRay {
     Vec3 origin;
     int kx = 0, ky = 1, kz = 2;
     float sx = 0, sy = 0, sz = 1;
-    explicit WatertightRay(const Ray& ray);
+    explicit WatertightRay(const Ray& ray) : origin(ray.origin) {
+        const float ax = std::abs(ray.dir.x), ay = std::abs(ray.dir.y), az = std::abs(ray.dir.z);
+        kz = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
+        kx = (kz + 1) % 3;
+        ky = (kx + 1) % 3;
+        if (ray.dir[kz] < 0.0f) std::swap(kx, ky);  // keep the winding of the projection
+        sx = ray.dir[kx] / ray.dir[kz];
+        sy = ray.dir[ky] / ray.dir[kz];
+        sz = 1.0f / ray.dir[kz];
+    }
 };
 /// The watertight test: vertices are translated to the origin and sheared, then the 2D edge
 /// functions U, V, W of the projected triangle decide coverage; an edge function that rounds to
