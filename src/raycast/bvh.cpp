@@ -224,7 +224,7 @@ void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, s
         const Task t = stack.back();
         stack.pop_back();
         // Fewer bins for small nodes: the sweep costs O(bins), the binning O(n).
-        const Binner binner(t.cbox, std::min(opt.bins, std::max(8, int(t.size()))));
+        const Binner binner(t.cbox, std::min(opt.bins, std::max(8, int(t.size() / 4))));
         resetBins(bins, binner.n);
         binRange(refs + t.begin, t.size(), binner, bins);
         const Split s = chooseAndPartition(refs, t, bins, binner, opt);
@@ -607,7 +607,16 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
 
 Aabb Bvh::bounds() const { return nodes_.empty() ? Aabb{} : bounds_; }
 
-bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
+// x86-64: an AVX2 clone besides the baseline (SSE2) one, chosen at load time by the CPU (the
+// 3-operand VEX forms save register copies). Both run the same operations (no FMA contraction in
+// ISO C++ mode), so the hits are the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define PRISM_BVH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define PRISM_BVH_CLONES
+#endif
+
+PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
     if (nodes_.empty() || !validRay(ray)) return false;
     const BoxRay br(ray);
     const WatertightRay wr(ray);
@@ -686,7 +695,7 @@ bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
     }
 }
 
-bool Bvh::occluded(const Ray& ray) const {
+PRISM_BVH_CLONES bool Bvh::occluded(const Ray& ray) const {
     if (nodes_.empty() || !validRay(ray)) return false;
     const BoxRay br(ray);
     const WatertightRay wr(ray);
