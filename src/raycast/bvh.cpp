@@ -641,7 +641,15 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
                 current = n.child[i];
                 continue;
             }
-            // Two or more: sort them by entry distance (at most 4, insertion sort).
+            const int j = __builtin_ctz(unsigned(mask));
+            if ((mask & (mask - 1)) == 0) {
+                // Exactly two (the common case): the nearer next, the farther pushed.
+                const bool jFirst = tNear[j] < tNear[i];
+                stack[sp++] = jFirst ? StackEntry{n.child[i], tNear[i]} : StackEntry{n.child[j], tNear[j]};
+                current = jFirst ? n.child[j] : n.child[i];
+                continue;
+            }
+            // Three or four: sort them by entry distance (insertion sort).
             StackEntry hits[4];
             int count = 0;
             for (;;) {
