@@ -649,7 +649,20 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
                 current = jFirst ? n.child[j] : n.child[i];
                 continue;
             }
-            // Three or four: sort them by entry distance (insertion sort).
+            const unsigned rest = unsigned(mask) & (unsigned(mask) - 1);  // hit children after i and j
+            if ((rest & (rest - 1)) == 0) {
+                // Exactly three: a sorting network, far to near; the nearest next.
+                const int k = __builtin_ctz(rest);
+                StackEntry a{n.child[i], tNear[i]}, b{n.child[j], tNear[j]}, c{n.child[k], tNear[k]};
+                if (a.t < b.t) std::swap(a, b);
+                if (b.t < c.t) std::swap(b, c);
+                if (a.t < b.t) std::swap(a, b);
+                stack[sp++] = a;
+                stack[sp++] = b;
+                current = c.ref;
+                continue;
+            }
+            // Four: sort them by entry distance (insertion sort).
             StackEntry hits[4];
             int count = 0;
             for (;;) {
