@@ -1,10 +1,13 @@
-// The BVH: binned SAH build (parallel, deterministic) and scalar front-to-back traversal.
+// The BVH: binned SAH build (parallel, deterministic), collapsed into 4-wide nodes, traversed
+// front to back with SIMD box tests.
 //
-// Build, in two phases:
+// Build, in three phases:
 //  1. Top: nodes with more than kSubtreeGrain triangles are split one after another in
 //     breadth-first order; their binning pass runs over fixed-size chunks in parallel.
 //  2. Subtrees: every remaining node is a task; tasks run in parallel, each building its own
 //     node array, and the arrays are appended in task order.
+//  3. Collapse: the binary tree becomes a 4-wide one (each wide node opens its largest interior
+//     children until it has four), laid out depth first.
 // Neither the chunking nor the task list depends on the thread count, and bin bounds are min/max
 // (exact in any order), so the tree is bit-identical for any number of threads.
 #include "prism/raycast/bvh.h"
@@ -13,6 +16,10 @@
 #include <array>
 #include <cmath>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "prism/util/error.h"
 #include "prism/util/parallel.h"
@@ -26,8 +33,17 @@ constexpr int kMaxBins = 64;
 constexpr std::uint32_t kSubtreeGrain = 8192;  ///< top-phase nodes are larger than this
 constexpr std::uint32_t kBinChunk = 32768;     ///< triangles per parallel binning chunk
 constexpr int kMaxDepth = 48;                  ///< below this, splits fall back to the median
-constexpr int kStackSize = 128;                ///< traversal stack (depth <= kMaxDepth + log2 n)
+constexpr int kStackSize = 256;                ///< traversal stack: <= 3 pushes per level, depth <= kMaxDepth + 32
 constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// A binary node of the build: interior nodes (count 0) have their children at index and
+/// index + 1; leaves hold refs [index, index + count).
+struct Node2 {
+    Vec3 lo;
+    std::uint32_t index;
+    Vec3 hi;
+    std::uint32_t count;
+};
 
 /// Four floats in one SSE/NEON register (GCC/Clang vector extension): the builder's boxes.
 typedef float F4 __attribute__((vector_size(16)));
@@ -114,6 +130,10 @@ struct Split {
     Aabb leftBox, leftCbox, rightBox, rightCbox;
 };
 
+/// Leaves are tested four triangles at a time, so the SAH counts packets of four, as Embree's
+/// builders count blocks: a leaf of 1 to 4 triangles costs the same.
+inline float blocks(std::uint32_t n) { return float((n + 3) / 4); }
+
 /// Chooses the cheapest binned SAH split of `task` (or a leaf) and partitions its refs.
 /// `bins` holds the task's bins (computed by the caller, serially or in parallel).
 Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, const Binner& binner,
@@ -134,7 +154,7 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
             for (int i = nb - 1; i > 0; --i) {
                 acc.extend(ab[i].box);
                 cnt += ab[i].count;
-                rightCost[i] = acc.area() * float(cnt);
+                rightCost[i] = acc.area() * blocks(cnt);
             }
             // Sweep from the left, evaluating the split before bin i.
             acc = Box4();
@@ -143,7 +163,7 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
                 acc.extend(ab[i - 1].box);
                 cnt += ab[i - 1].count;
                 if (cnt == 0 || cnt == n) continue;
-                const float cost = acc.area() * float(cnt) + rightCost[i];
+                const float cost = acc.area() * blocks(cnt) + rightCost[i];
                 if (cost < bestCost) {
                     bestCost = cost;
                     bestAxis = k;
@@ -156,7 +176,7 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
     const float splitCost = bestAxis >= 0 && area > 0.0f
                                 ? opt.traversalCost + opt.intersectionCost * bestCost / area
                                 : kInf;
-    const float leafCost = opt.intersectionCost * float(n);
+    const float leafCost = opt.intersectionCost * blocks(n);
     if (n == 1 || (n <= std::uint32_t(opt.maxLeafSize) && leafCost <= splitCost)) return s;
 
     PrimRef* first = refs + task.begin;
@@ -189,12 +209,12 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
     return s;
 }
 
-Bvh::Node makeLeaf(const Task& t) { return {t.box.lo, t.begin, t.box.hi, t.size()}; }
-Bvh::Node makeInterior(const Aabb& box, std::uint32_t children) { return {box.lo, children, box.hi, 0}; }
+Node2 makeLeaf(const Task& t) { return {t.box.lo, t.begin, t.box.hi, t.size()}; }
+Node2 makeInterior(const Aabb& box, std::uint32_t children) { return {box.lo, children, box.hi, 0}; }
 
 /// Phase 2: builds the subtree of `root` serially into `nodes` (nodes[0] is the root; children
 /// come in adjacent pairs from index 1).
-void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, std::vector<Bvh::Node>& nodes) {
+void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, std::vector<Node2>& nodes) {
     nodes.clear();
     nodes.push_back({});
     std::vector<Task> stack{root};
@@ -204,7 +224,7 @@ void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, s
         const Task t = stack.back();
         stack.pop_back();
         // Fewer bins for small nodes: the sweep costs O(bins), the binning O(n).
-        const Binner binner(t.cbox, std::min(opt.bins, std::max(8, int(t.size()))));
+        const Binner binner(t.cbox, std::min(opt.bins, std::max(8, int(t.size() / 4))));
         resetBins(bins, binner.n);
         binRange(refs + t.begin, t.size(), binner, bins);
         const Split s = chooseAndPartition(refs, t, bins, binner, opt);
@@ -221,41 +241,247 @@ void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, s
     }
 }
 
-/// The per-ray constants of the box test: origin and reciprocal direction (zero components
-/// replaced by +-1e-18 so no 0 * inf NaN arises; Embree does the same).
-struct BoxRay {
-    Vec3 o, inv;
-    explicit BoxRay(const Ray& r) : o(r.origin) {
-        for (int k = 0; k < 3; ++k) {
-            const float d = std::abs(r.dir[k]) < 1e-18f ? std::copysign(1e-18f, r.dir[k]) : r.dir[k];
-            inv[k] = 1.0f / d;
+// ---- the 4-wide tree ---------------------------------------------------------------------------
+
+constexpr std::uint32_t kLeafBit = Bvh::kLeafBit;
+constexpr int kCountBits = Bvh::kCountBits;
+constexpr std::uint32_t kCountMask = (1u << kCountBits) - 1;
+
+void initEmpty(Bvh::Node& n) {
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 4; ++i) {
+            n.bounds[2 * k][i] = kInf;
+            n.bounds[2 * k + 1][i] = -kInf;
         }
+    for (std::uint32_t& c : n.child) c = Bvh::kEmpty;
+}
+
+void setChildBox(Bvh::Node& n, int i, const Vec3& lo, const Vec3& hi) {
+    for (int k = 0; k < 3; ++k) {
+        n.bounds[2 * k][i] = lo[k];
+        n.bounds[2 * k + 1][i] = hi[k];
+    }
+}
+
+/// A leaf of the wide tree: its refs [begin, begin + count) fill packets from `packet` on.
+struct LeafSpan {
+    std::uint32_t begin, count, packet;
+};
+
+/// Gives binary leaf `n` its packets and returns its wide child reference.
+std::uint32_t leafRef(const Node2& n, std::vector<LeafSpan>& leaves, std::uint32_t& packets) {
+    leaves.push_back({n.index, n.count, packets});
+    const std::uint32_t ref = kLeafBit | (packets << kCountBits) | n.count;
+    packets += (n.count + 3) / 4;
+    return ref;
+}
+
+/// Collapses the binary tree into 4-wide nodes, depth first: a wide node takes its binary
+/// node's two children and, while it has fewer than 4, opens the interior child with the
+/// largest surface area (the one a ray is most likely to enter).
+struct Collapser {
+    const std::vector<Node2>& bin;
+    std::vector<Bvh::Node>& wide;
+    std::vector<LeafSpan>& leaves;
+    std::uint32_t packets = 0;
+
+    static float area(const Node2& n) { return Aabb{n.lo, n.hi}.surfaceArea(); }
+
+    std::uint32_t collapse(std::uint32_t b) {
+        std::array<std::uint32_t, 4> kids{bin[b].index, bin[b].index + 1, 0, 0};
+        std::size_t n = 2;
+        while (n < 4) {
+            std::size_t best = 4;
+            float bestArea = -1.0f;
+            for (std::size_t i = 0; i < n; ++i) {
+                const Node2& c = bin[kids[i]];
+                if (c.count == 0 && area(c) > bestArea) {
+                    bestArea = area(c);
+                    best = i;
+                }
+            }
+            if (best == 4) break;
+            const std::uint32_t opened = kids[best];
+            kids[best] = bin[opened].index;
+            kids[n++] = bin[opened].index + 1;
+        }
+        const auto self = std::uint32_t(wide.size());
+        wide.emplace_back();
+        initEmpty(wide[self]);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Node2& c = bin[kids[i]];
+            setChildBox(wide[self], int(i), c.lo, c.hi);
+            const std::uint32_t ref = c.count > 0 ? leafRef(c, leaves, packets) : collapse(kids[i]);
+            wide[self].child[i] = ref;  // after the recursion: `wide` may have moved
+        }
+        return self;
     }
 };
 
 /// 1 + 2 gamma(3): widens a slab's far t so rounding never rejects a box the ray touches.
 constexpr float kWiden = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
 
-inline bool hitNode(const Bvh::Node& n, const BoxRay& r, float tMin, float tMax, float& tEnter) {
-    const float x0 = (n.lo.x - r.o.x) * r.inv.x, x1 = (n.hi.x - r.o.x) * r.inv.x;
-    const float y0 = (n.lo.y - r.o.y) * r.inv.y, y1 = (n.hi.y - r.o.y) * r.inv.y;
-    const float z0 = (n.lo.z - r.o.z) * r.inv.z, z1 = (n.hi.z - r.o.z) * r.inv.z;
-    const float tNear = std::max(std::max(std::min(x0, x1), std::min(y0, y1)), std::max(std::min(z0, z1), tMin));
-    const float tFar = std::min(std::min(std::max(x0, x1), std::max(y0, y1)), std::max(z0, z1)) * kWiden;
-    tEnter = tNear;
-    return tNear <= std::min(tFar, tMax);
+/// The per-ray constants of the box test: origin and reciprocal direction (zero components
+/// replaced by +-1e-18 so no 0 * inf NaN arises; Embree does the same), and for each axis the
+/// bounds row that is nearer the origin (the lower bounds when the direction is positive).
+/// Near and far then need no min/max: (lo - o) * inv <= (hi - o) * inv for inv > 0 exactly,
+/// since rounding is monotonic, so the values are those of the min/max formulation.
+struct BoxRay {
+    Vec3 o, inv;
+    int nearRow[3], farRow[3];
+    explicit BoxRay(const Ray& r) : o(r.origin) {
+        for (int k = 0; k < 3; ++k) {
+            const float d = std::abs(r.dir[k]) < 1e-18f ? std::copysign(1e-18f, r.dir[k]) : r.dir[k];
+            inv[k] = 1.0f / d;
+            nearRow[k] = 2 * k + (inv[k] < 0.0f ? 1 : 0);
+            farRow[k] = 2 * k + (inv[k] < 0.0f ? 0 : 1);
+        }
+    }
+};
+
+#if defined(__SSE2__)
+/// The slab test of a wide node's four children at once (SSE, the x86-64 baseline): a bit per
+/// child whose box the ray enters within [tMin, tMax], and the entry distances.
+struct WideBoxRay {
+    __m128 ox, oy, oz, ix, iy, iz;
+    const BoxRay& r;
+    explicit WideBoxRay(const BoxRay& br)
+        : ox(_mm_set1_ps(br.o.x)), oy(_mm_set1_ps(br.o.y)), oz(_mm_set1_ps(br.o.z)), ix(_mm_set1_ps(br.inv.x)),
+          iy(_mm_set1_ps(br.inv.y)), iz(_mm_set1_ps(br.inv.z)), r(br) {}
+
+    int hit(const Bvh::Node& n, float tMin, float tMax, float* tNear) const {
+        const __m128 nx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[0]]), ox), ix);
+        const __m128 ny = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[1]]), oy), iy);
+        const __m128 nz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[2]]), oz), iz);
+        const __m128 fx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[0]]), ox), ix);
+        const __m128 fy = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[1]]), oy), iy);
+        const __m128 fz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[2]]), oz), iz);
+        const __m128 tn = _mm_max_ps(_mm_max_ps(nx, ny), _mm_max_ps(nz, _mm_set1_ps(tMin)));
+        const __m128 tf = _mm_mul_ps(_mm_min_ps(_mm_min_ps(fx, fy), fz), _mm_set1_ps(kWiden));
+        _mm_storeu_ps(tNear, tn);
+        return _mm_movemask_ps(_mm_cmple_ps(tn, _mm_min_ps(tf, _mm_set1_ps(tMax))));
+    }
+};
+#else
+/// The same test one child at a time, with the same operations (no SSE on this target).
+struct WideBoxRay {
+    const BoxRay& r;
+    explicit WideBoxRay(const BoxRay& br) : r(br) {}
+    int hit(const Bvh::Node& n, float tMin, float tMax, float* tNear) const {
+        int mask = 0;
+        for (int i = 0; i < 4; ++i) {
+            const float nx = (n.bounds[r.nearRow[0]][i] - r.o.x) * r.inv.x;
+            const float ny = (n.bounds[r.nearRow[1]][i] - r.o.y) * r.inv.y;
+            const float nz = (n.bounds[r.nearRow[2]][i] - r.o.z) * r.inv.z;
+            const float fx = (n.bounds[r.farRow[0]][i] - r.o.x) * r.inv.x;
+            const float fy = (n.bounds[r.farRow[1]][i] - r.o.y) * r.inv.y;
+            const float fz = (n.bounds[r.farRow[2]][i] - r.o.z) * r.inv.z;
+            const float tn = std::max(std::max(nx, ny), std::max(nz, tMin));
+            const float tf = std::min(std::min(fx, fy), fz) * kWiden;
+            tNear[i] = tn;
+            mask |= (tn <= std::min(tf, tMax)) << i;
+        }
+        return mask;
+    }
+};
+#endif
+
+/// The watertight ray-triangle test (raycast/watertight.h) on the four lanes of a packet. Each
+/// lane runs exactly the scalar kernel's float operations in the same order (no FMA, a true
+/// division), so its t, u, v have the scalar kernel's bits and the hits do not depend on which
+/// kernel ran; an edge function that rounds to 0 is redone in double, as there.
+struct PacketRay {
+    const WatertightRay& r;
+#if defined(__SSE2__)
+    __m128 okx, oky, okz, sx, sy, sz;
+    explicit PacketRay(const WatertightRay& wr)
+        : r(wr), okx(_mm_set1_ps(wr.origin[wr.kx])), oky(_mm_set1_ps(wr.origin[wr.ky])), okz(_mm_set1_ps(wr.origin[wr.kz])),
+          sx(_mm_set1_ps(wr.sx)), sy(_mm_set1_ps(wr.sy)), sz(_mm_set1_ps(wr.sz)) {}
+
+    /// The lanes of `valid` that hit with t in [tMin, tMax]; their t, u, v in the arrays.
+    int hit(const Bvh::Packet& p, int valid, float tMin, float tMax, float* tOut, float* uOut, float* vOut) const {
+        const int kx = r.kx, ky = r.ky, kz = r.kz;
+        const __m128 az0 = _mm_sub_ps(_mm_load_ps(p.corner[kz]), okz);
+        const __m128 bz0 = _mm_sub_ps(_mm_load_ps(p.corner[3 + kz]), okz);
+        const __m128 cz0 = _mm_sub_ps(_mm_load_ps(p.corner[6 + kz]), okz);
+        const __m128 ax = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[kx]), okx), _mm_mul_ps(sx, az0));
+        const __m128 ay = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[ky]), oky), _mm_mul_ps(sy, az0));
+        const __m128 bx = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[3 + kx]), okx), _mm_mul_ps(sx, bz0));
+        const __m128 by = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[3 + ky]), oky), _mm_mul_ps(sy, bz0));
+        const __m128 cx = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[6 + kx]), okx), _mm_mul_ps(sx, cz0));
+        const __m128 cy = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(p.corner[6 + ky]), oky), _mm_mul_ps(sy, cz0));
+        __m128 u = _mm_sub_ps(_mm_mul_ps(cx, by), _mm_mul_ps(cy, bx));
+        __m128 v = _mm_sub_ps(_mm_mul_ps(ax, cy), _mm_mul_ps(ay, cx));
+        __m128 w = _mm_sub_ps(_mm_mul_ps(bx, ay), _mm_mul_ps(by, ax));
+        const __m128 zero = _mm_setzero_ps();
+        const int zeros = valid & _mm_movemask_ps(_mm_or_ps(_mm_or_ps(_mm_cmpeq_ps(u, zero), _mm_cmpeq_ps(v, zero)), _mm_cmpeq_ps(w, zero)));
+        if (zeros) [[unlikely]] {
+            alignas(16) float U[4], V[4], W[4], AX[4], AY[4], BX[4], BY[4], CX[4], CY[4];
+            _mm_store_ps(U, u), _mm_store_ps(V, v), _mm_store_ps(W, w);
+            _mm_store_ps(AX, ax), _mm_store_ps(AY, ay), _mm_store_ps(BX, bx), _mm_store_ps(BY, by);
+            _mm_store_ps(CX, cx), _mm_store_ps(CY, cy);
+            for (int i = 0; i < 4; ++i)
+                if (zeros & (1 << i)) {
+                    U[i] = float(double(CX[i]) * double(BY[i]) - double(CY[i]) * double(BX[i]));
+                    V[i] = float(double(AX[i]) * double(CY[i]) - double(AY[i]) * double(CX[i]));
+                    W[i] = float(double(BX[i]) * double(AY[i]) - double(BY[i]) * double(AX[i]));
+                }
+            u = _mm_load_ps(U), v = _mm_load_ps(V), w = _mm_load_ps(W);
+        }
+        // Inside when no edge function has the other sign (NaN lanes fail both).
+        const __m128 allPos = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(u, zero), _mm_cmpge_ps(v, zero)), _mm_cmpge_ps(w, zero));
+        const __m128 allNeg = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(u, zero), _mm_cmple_ps(v, zero)), _mm_cmple_ps(w, zero));
+        const __m128 det = _mm_add_ps(_mm_add_ps(u, v), w);
+        const __m128 tScaled = _mm_add_ps(_mm_add_ps(_mm_mul_ps(u, _mm_mul_ps(sz, az0)), _mm_mul_ps(v, _mm_mul_ps(sz, bz0))),
+                                          _mm_mul_ps(w, _mm_mul_ps(sz, cz0)));
+        const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), det);
+        const __m128 t = _mm_mul_ps(tScaled, inv);
+        const __m128 ok = _mm_and_ps(_mm_and_ps(_mm_or_ps(allPos, allNeg), _mm_cmpneq_ps(det, zero)),
+                                     _mm_and_ps(_mm_cmpge_ps(t, _mm_set1_ps(tMin)), _mm_cmple_ps(t, _mm_set1_ps(tMax))));
+        const int mask = valid & _mm_movemask_ps(ok);
+        if (mask) {
+            _mm_storeu_ps(tOut, t);
+            _mm_storeu_ps(uOut, _mm_mul_ps(v, inv));
+            _mm_storeu_ps(vOut, _mm_mul_ps(w, inv));
+        }
+        return mask;
+    }
+#else
+    explicit PacketRay(const WatertightRay& wr) : r(wr) {}
+    int hit(const Bvh::Packet& p, int valid, float tMin, float tMax, float* tOut, float* uOut, float* vOut) const {
+        int mask = 0;
+        for (int i = 0; i < 4; ++i) {
+            if (!(valid & (1 << i))) continue;
+            const Vec3 p0(p.corner[0][i], p.corner[1][i], p.corner[2][i]);
+            const Vec3 p1(p.corner[3][i], p.corner[4][i], p.corner[5][i]);
+            const Vec3 p2(p.corner[6][i], p.corner[7][i], p.corner[8][i]);
+            if (detail::watertight(r, p0, p1, p2, tMin, tMax, tOut[i], uOut[i], vOut[i])) mask |= 1 << i;
+        }
+        return mask;
+    }
+#endif
+};
+
+/// The lanes in use in packet j (0-based) of a leaf of `count` triangles.
+inline int laneMask(std::uint32_t count, std::uint32_t j) {
+    const std::uint32_t left = count - 4 * j;
+    return left >= 4 ? 0xf : (1 << left) - 1;
 }
 
-}  // namespace
+struct StackEntry {
+    std::uint32_t ref;
+    float t;
+};
 
+}  // namespace
 Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOptions& options) {
     PRISM_CHECK(corners.size() % 3 == 0);
     BvhBuildOptions opt = options;
     opt.bins = std::clamp(opt.bins, 2, kMaxBins);
-    opt.maxLeafSize = std::max(opt.maxLeafSize, 1);
+    opt.maxLeafSize = std::clamp(opt.maxLeafSize, 1, (1 << kCountBits) - 1);
     Bvh bvh;
     const std::size_t triCount = corners.size() / 3;
-    PRISM_CHECK(triCount < std::size_t(std::numeric_limits<std::uint32_t>::max()));
+    PRISM_CHECK(triCount < (std::size_t(1) << (31 - kCountBits)));  // leaf refs: 27 bits of index
 
     // Triangle references in parallel chunks; non-finite triangles are marked, then dropped.
     std::vector<PrimRef> refs(triCount);
@@ -290,7 +516,7 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     if (refs.empty()) return bvh;
 
     // Phase 1: the top of the tree, breadth first.
-    bvh.nodes_.resize(2);  // the root and the padding node
+    std::vector<Node2> bin(2);  // the root and the padding node
     std::vector<Task> top{{0, std::uint32_t(refs.size()), 0, 0, rootBox.aabb(), rootCbox.aabb()}};
     std::vector<Task> subtrees;
     std::vector<Bins> chunkBins;
@@ -311,105 +537,169 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
         for (int c = 1; c < chunks; ++c) mergeBins(chunkBins[0], chunkBins[std::size_t(c)], opt.bins);
         const Split s = chooseAndPartition(refs.data(), t, chunkBins[0], binner, opt);
         if (s.leaf) {
-            bvh.nodes_[t.node] = makeLeaf(t);
+            bin[t.node] = makeLeaf(t);
             continue;
         }
-        const auto child = std::uint32_t(bvh.nodes_.size());
-        bvh.nodes_.resize(bvh.nodes_.size() + 2);
-        bvh.nodes_[t.node] = makeInterior(t.box, child);
+        const auto child = std::uint32_t(bin.size());
+        bin.resize(bin.size() + 2);
+        bin[t.node] = makeInterior(t.box, child);
         top.push_back({t.begin, s.mid, child, t.depth + 1, s.leftBox, s.leftCbox});
         top.push_back({s.mid, t.end, child + 1, t.depth + 1, s.rightBox, s.rightCbox});
     }
 
     // Phase 2: the subtrees, in parallel, appended in task order.
-    std::vector<std::vector<Node>> local(subtrees.size());
+    std::vector<std::vector<Node2>> local(subtrees.size());
     pool.parallelFor(int(subtrees.size()), [&](int i, int) {
         buildSubtree(refs.data(), subtrees[std::size_t(i)], opt, local[std::size_t(i)]);
     });
     for (std::size_t i = 0; i < subtrees.size(); ++i) {
-        const std::vector<Node>& sub = local[i];
+        const std::vector<Node2>& sub = local[i];
         // Local node j >= 1 lands at offset + j - 1 (offset is even: pairs stay in one line).
-        const auto offset = std::uint32_t(bvh.nodes_.size());
-        auto remap = [&](Node n) {
+        const auto offset = std::uint32_t(bin.size());
+        auto remap = [&](Node2 n) {
             if (n.count == 0) n.index = offset + n.index - 1;
             return n;
         };
-        bvh.nodes_[subtrees[i].node] = remap(sub[0]);
-        for (std::size_t j = 1; j < sub.size(); ++j) bvh.nodes_.push_back(remap(sub[j]));
+        bin[subtrees[i].node] = remap(sub[0]);
+        for (std::size_t j = 1; j < sub.size(); ++j) bin.push_back(remap(sub[j]));
     }
 
-    // Triangles in leaf order.
-    bvh.tris_.resize(refs.size());
-    bvh.primIds_.resize(refs.size());
-    pool.parallelFor(int((refs.size() + kBinChunk - 1) / kBinChunk), [&](int c, int) {
-        const std::size_t b = std::size_t(c) * kBinChunk, e = std::min(refs.size(), b + kBinChunk);
-        for (std::size_t i = b; i < e; ++i) {
-            const std::size_t id = refs[i].id;
-            bvh.tris_[i] = {corners[3 * id], corners[3 * id + 1], corners[3 * id + 2]};
-            bvh.primIds_[i] = std::uint32_t(id);
+    // Phase 3: the 4-wide tree, and the leaves' packets.
+    bvh.bounds_ = rootBox.aabb();
+    bvh.triangleCount_ = refs.size();
+    bvh.nodes_.reserve(bin.size() / 3 + 1);
+    std::vector<LeafSpan> leaves;
+    leaves.reserve(bin.size() / 2 + 1);
+    Collapser collapser{bin, bvh.nodes_, leaves};
+    if (bin[0].count > 0) {
+        bvh.nodes_.emplace_back();
+        initEmpty(bvh.nodes_[0]);
+        setChildBox(bvh.nodes_[0], 0, bin[0].lo, bin[0].hi);
+        bvh.nodes_[0].child[0] = leafRef(bin[0], leaves, collapser.packets);
+    } else {
+        collapser.collapse(0);
+    }
+
+    // Triangles in leaf order, four to a packet.
+    bvh.packets_.resize(collapser.packets);
+    bvh.primIds_.assign(std::size_t(collapser.packets) * 4, ~0u);
+    constexpr int kLeafChunk = 8192;
+    pool.parallelFor(int((leaves.size() + kLeafChunk - 1) / kLeafChunk), [&](int c, int) {
+        const std::size_t b = std::size_t(c) * kLeafChunk, e = std::min(leaves.size(), b + kLeafChunk);
+        for (std::size_t l = b; l < e; ++l) {
+            const LeafSpan& leaf = leaves[l];
+            for (std::uint32_t j = 0; j < leaf.count; ++j) {
+                Packet& p = bvh.packets_[leaf.packet + j / 4];
+                const std::size_t lane = j % 4, id = refs[leaf.begin + j].id;
+                for (int corner = 0; corner < 3; ++corner)
+                    for (int k = 0; k < 3; ++k) p.corner[3 * corner + k][lane] = corners[3 * id + std::size_t(corner)][k];
+                bvh.primIds_[4 * std::size_t(leaf.packet) + j] = std::uint32_t(id);
+            }
+            // Unused lanes: copies of the first triangle (never reported: masked out).
+            for (std::uint32_t j = leaf.count; j % 4 != 0; ++j) {
+                Packet& p = bvh.packets_[leaf.packet + j / 4];
+                for (int r = 0; r < 9; ++r) p.corner[r][j % 4] = p.corner[r][0];
+            }
         }
     });
     return bvh;
 }
 
-Aabb Bvh::bounds() const {
-    Aabb b;
-    if (!nodes_.empty()) {
-        b.lo = nodes_[0].lo;
-        b.hi = nodes_[0].hi;
-    }
-    return b;
-}
+Aabb Bvh::bounds() const { return nodes_.empty() ? Aabb{} : bounds_; }
 
-bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
+// x86-64: an AVX2 clone besides the baseline (SSE2) one, chosen at load time by the CPU (the
+// 3-operand VEX forms save register copies). Both run the same operations (no FMA contraction in
+// ISO C++ mode), so the hits are the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define PRISM_BVH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define PRISM_BVH_CLONES
+#endif
+
+PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
     if (nodes_.empty() || !validRay(ray)) return false;
-    const WatertightRay wr(ray);
     const BoxRay br(ray);
+    const WatertightRay wr(ray);
+    const WideBoxRay wb(br);
     const Node* nodes = nodes_.data();
-    const Triangle* tris = tris_.data();
+    const Packet* packets = packets_.data();
+    const PacketRay pr(wr);
     std::uint32_t hitSlot = ~0u;
-    float tEnter;
-    if (!hitNode(nodes[0], br, ray.tMin, ray.tMax, tEnter)) return false;
-
-    struct Entry {
-        std::uint32_t node;
-        float t;
-    };
-    Entry stack[kStackSize];
+    StackEntry stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
+    alignas(16) float tNear[4];
     for (;;) {
-        const Node& n = nodes[current];
-        if (n.count == 0) {
-            // Interior: test both children, descend into the nearer, push the farther.
-            const std::uint32_t l = n.index;
-            float tl, tr;
-            const bool hl = hitNode(nodes[l], br, ray.tMin, ray.tMax, tl);
-            const bool hr = hitNode(nodes[l + 1], br, ray.tMin, ray.tMax, tr);
-            if (hl && hr) {
-                if (tr < tl) {
-                    stack[sp++] = {l, tl};
-                    current = l + 1;
-                } else {
-                    stack[sp++] = {l + 1, tr};
-                    current = l;
+        // Down: through interior nodes, nearest child first, the others pushed far to near.
+        while (!(current & kLeafBit)) {
+            const Node& n = nodes[current];
+            int mask = wb.hit(n, ray.tMin, ray.tMax, tNear);
+            if (mask == 0) goto pop;
+            int i = __builtin_ctz(unsigned(mask));
+            mask &= mask - 1;
+            if (mask == 0) {
+                current = n.child[i];
+                continue;
+            }
+            const int j = __builtin_ctz(unsigned(mask));
+            if ((mask & (mask - 1)) == 0) {
+                // Exactly two (the common case): the nearer next, the farther pushed.
+                const bool jFirst = tNear[j] < tNear[i];
+                stack[sp++] = jFirst ? StackEntry{n.child[i], tNear[i]} : StackEntry{n.child[j], tNear[j]};
+                current = jFirst ? n.child[j] : n.child[i];
+                continue;
+            }
+            const unsigned rest = unsigned(mask) & (unsigned(mask) - 1);  // hit children after i and j
+            if ((rest & (rest - 1)) == 0) {
+                // Exactly three: a sorting network, far to near; the nearest next.
+                const int k = __builtin_ctz(rest);
+                StackEntry a{n.child[i], tNear[i]}, b{n.child[j], tNear[j]}, c{n.child[k], tNear[k]};
+                if (a.t < b.t) std::swap(a, b);
+                if (b.t < c.t) std::swap(b, c);
+                if (a.t < b.t) std::swap(a, b);
+                stack[sp++] = a;
+                stack[sp++] = b;
+                current = c.ref;
+                continue;
+            }
+            // Four: sort them by entry distance (insertion sort).
+            StackEntry hits[4];
+            int count = 0;
+            for (;;) {
+                StackEntry e{n.child[i], tNear[i]};
+                int j = count++;
+                while (j > 0 && hits[j - 1].t < e.t) {  // descending: the nearest last
+                    hits[j] = hits[j - 1];
+                    --j;
                 }
-                continue;
+                hits[j] = e;
+                if (mask == 0) break;
+                i = __builtin_ctz(unsigned(mask));
+                mask &= mask - 1;
             }
-            if (hl || hr) {
-                current = hl ? l : l + 1;
-                continue;
-            }
-        } else {
-            // Leaf: test its triangles; every hit shortens the ray.
-            for (std::uint32_t i = n.index, e = n.index + n.count; i < e; ++i) {
-                const Triangle& tri = tris[i];
-                if (detail::watertight(wr, tri.p0, tri.p1, tri.p2, ray.tMin, ray.tMax, hit.t, hit.u, hit.v)) {
-                    ray.tMax = hit.t;
-                    hitSlot = i;
+            for (int k = 0; k + 1 < count; ++k) stack[sp++] = hits[k];
+            current = hits[count - 1].ref;
+        }
+        {
+            // Leaf: its packets of four triangles; every hit shortens the ray.
+            const std::uint32_t first = (current & ~kLeafBit) >> kCountBits, count = current & kCountMask;
+            alignas(16) float t[4], u[4], v[4];
+            for (std::uint32_t j = 0; 4 * j < count; ++j) {
+                int mask = pr.hit(packets[first + j], laneMask(count, j), ray.tMin, ray.tMax, t, u, v);
+                // In lane order, as the scalar loop would: the nearest, ties to the later lane.
+                while (mask) {
+                    const int i = __builtin_ctz(unsigned(mask));
+                    mask &= mask - 1;
+                    if (t[i] <= ray.tMax) {
+                        ray.tMax = hit.t = t[i];
+                        hit.u = u[i];
+                        hit.v = v[i];
+                        hitSlot = 4 * (first + j) + std::uint32_t(i);
+                    }
                 }
             }
         }
+    pop:
         // Pop the next node that is still nearer than the closest hit.
         for (;;) {
             if (sp == 0) {
@@ -417,48 +707,41 @@ bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
                 hit.prim = primIds_[hitSlot];
                 return true;
             }
-            const Entry e = stack[--sp];
+            const StackEntry e = stack[--sp];
             if (e.t <= ray.tMax) {
-                current = e.node;
+                current = e.ref;
                 break;
             }
         }
     }
 }
 
-bool Bvh::occluded(const Ray& ray) const {
+PRISM_BVH_CLONES bool Bvh::occluded(const Ray& ray) const {
     if (nodes_.empty() || !validRay(ray)) return false;
-    const WatertightRay wr(ray);
     const BoxRay br(ray);
+    const WatertightRay wr(ray);
+    const WideBoxRay wb(br);
     const Node* nodes = nodes_.data();
-    const Triangle* tris = tris_.data();
-    float tEnter;
-    if (!hitNode(nodes[0], br, ray.tMin, ray.tMax, tEnter)) return false;
+    const Packet* packets = packets_.data();
+    const PacketRay pr(wr);
+    // Any hit ends the search, so there is nothing to order: children are pushed as found.
     std::uint32_t stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
+    alignas(16) float tNear[4];
+    alignas(16) float t[4], u[4], v[4];
     for (;;) {
-        const Node& n = nodes[current];
-        if (n.count == 0) {
-            const std::uint32_t l = n.index;
-            float tl, tr;
-            const bool hl = hitNode(nodes[l], br, ray.tMin, ray.tMax, tl);
-            const bool hr = hitNode(nodes[l + 1], br, ray.tMin, ray.tMax, tr);
-            if (hl && hr) {
-                stack[sp++] = tr < tl ? l : l + 1;
-                current = tr < tl ? l + 1 : l;
-                continue;
-            }
-            if (hl || hr) {
-                current = hl ? l : l + 1;
-                continue;
+        if (!(current & kLeafBit)) {
+            const Node& n = nodes[current];
+            int mask = wb.hit(n, ray.tMin, ray.tMax, tNear);
+            while (mask) {
+                stack[sp++] = n.child[__builtin_ctz(unsigned(mask))];
+                mask &= mask - 1;
             }
         } else {
-            float t, u, v;
-            for (std::uint32_t i = n.index, e = n.index + n.count; i < e; ++i) {
-                const Triangle& tri = tris[i];
-                if (detail::watertight(wr, tri.p0, tri.p1, tri.p2, ray.tMin, ray.tMax, t, u, v)) return true;
-            }
+            const std::uint32_t first = (current & ~kLeafBit) >> kCountBits, count = current & kCountMask;
+            for (std::uint32_t j = 0; 4 * j < count; ++j)
+                if (pr.hit(packets[first + j], laneMask(count, j), ray.tMin, ray.tMax, t, u, v)) return true;
         }
         if (sp == 0) return false;
         current = stack[--sp];
@@ -467,29 +750,35 @@ bool Bvh::occluded(const Ray& ray) const {
 
 BvhStats Bvh::stats(const BvhBuildOptions& opt) const {
     BvhStats s;
-    s.triangles = tris_.size();
-    s.bytes = nodes_.size() * sizeof(Node) + tris_.size() * sizeof(Triangle) + primIds_.size() * sizeof(std::uint32_t);
+    s.triangles = triangleCount_;
+    s.bytes = nodes_.size() * sizeof(Node) + packets_.size() * sizeof(Packet) + primIds_.size() * sizeof(std::uint32_t);
     if (nodes_.empty()) return s;
-    const float rootArea = Aabb{nodes_[0].lo, nodes_[0].hi}.surfaceArea();
+    const float rootArea = bounds_.surfaceArea();
+    auto rel = [&](const Aabb& b) { return rootArea > 0.0f ? double(b.surfaceArea()) / rootArea : 1.0; };
     struct Item {
         std::uint32_t node;
         int depth;
+        Aabb box;
     };
-    std::vector<Item> stack{{0, 1}};
+    std::vector<Item> stack{{0, 1, bounds_}};
     while (!stack.empty()) {
         const Item it = stack.back();
         stack.pop_back();
         const Node& n = nodes_[it.node];
         ++s.nodes;
         s.maxDepth = std::max(s.maxDepth, it.depth);
-        const double rel = rootArea > 0.0f ? double(Aabb{n.lo, n.hi}.surfaceArea()) / rootArea : 1.0;
-        if (n.count > 0) {
-            ++s.leaves;
-            s.sahCost += rel * opt.intersectionCost * n.count;
-        } else {
-            s.sahCost += rel * opt.traversalCost;
-            stack.push_back({n.index, it.depth + 1});
-            stack.push_back({n.index + 1, it.depth + 1});
+        s.sahCost += rel(it.box) * opt.traversalCost;
+        for (int i = 0; i < 4; ++i) {
+            const std::uint32_t c = n.child[i];
+            if (c == kEmpty) continue;
+            const Aabb box{{n.bounds[0][i], n.bounds[2][i], n.bounds[4][i]}, {n.bounds[1][i], n.bounds[3][i], n.bounds[5][i]}};
+            if (c & kLeafBit) {
+                ++s.leaves;
+                s.maxDepth = std::max(s.maxDepth, it.depth + 1);
+                s.sahCost += rel(box) * opt.intersectionCost * double(((c & kCountMask) + 3) / 4);
+            } else {
+                stack.push_back({c, it.depth + 1, box});
+            }
         }
     }
     return s;

@@ -131,15 +131,44 @@ TEST(Bvh, StatsAreSane) {
     const Bvh bvh = Bvh::build(c, pool);
     const BvhStats s = bvh.stats();
     EXPECT_EQ(s.triangles, c.size() / 3);
-    EXPECT_EQ(s.nodes, 2 * s.leaves - 1);
+    EXPECT_LT(s.nodes, s.leaves);  // 4-wide: about a third as many nodes as leaves
+    EXPECT_GE(s.leaves, s.triangles / 8);
     EXPECT_LT(s.maxDepth, 64);
     EXPECT_GT(s.sahCost, 1.0);
     EXPECT_LT(s.sahCost, 100.0);
-    // Every child pair starts at an even index (one cache line).
-    for (const Bvh::Node& n : bvh.nodes().subspan(2))
-        if (n.count == 0) {
-            EXPECT_EQ(n.index % 2, 0u);
+    // The leaves hold every triangle once, in packets of their own; every node but a lone root
+    // has 2 to 4 children, each node is referenced once; empty slots have empty boxes.
+    std::vector<int> seen, parents(bvh.nodes().size(), 0);
+    std::size_t inLeaves = 0;
+    for (const Bvh::Node& n : bvh.nodes()) {
+        int children = 0;
+        for (int i = 0; i < 4; ++i) {
+            const std::uint32_t ref = n.child[i];
+            if (ref == Bvh::kEmpty) {
+                EXPECT_GT(n.bounds[0][i], n.bounds[1][i]);
+                continue;
+            }
+            ++children;
+            EXPECT_LE(n.bounds[0][i], n.bounds[1][i]);
+            if (ref & Bvh::kLeafBit) {
+                const std::uint32_t first = (ref & ~Bvh::kLeafBit) >> Bvh::kCountBits, count = ref & 15u;
+                EXPECT_GE(count, 1u);
+                EXPECT_LE(count, 8u);
+                inLeaves += count;
+                for (std::uint32_t p = first; p < first + (count + 3) / 4; ++p) {
+                    if (p >= seen.size()) seen.resize(p + 1, 0);
+                    ++seen[p];
+                }
+            } else {
+                ++parents.at(ref);
+            }
         }
+        EXPECT_GE(children, bvh.nodes().size() == 1 ? 1 : 2);
+    }
+    EXPECT_EQ(inLeaves, s.triangles);
+    for (std::size_t p = 0; p < seen.size(); ++p) ASSERT_EQ(seen[p], 1) << "packet " << p;
+    EXPECT_EQ(parents[0], 0);
+    for (std::size_t i = 1; i < parents.size(); ++i) ASSERT_EQ(parents[i], 1) << "node " << i;
 }
 
 namespace {

@@ -12,8 +12,10 @@
 //   two-sided lighting asks for it.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
+#include <utility>
 
 #include "prism/math/ray.h"
 
@@ -31,13 +33,19 @@ struct SurfaceHit {
 
 /// True when the ray has finite components, a non-zero direction and tMin <= tMax
 /// (tMax may be +inf; tMin must be finite).
-bool validRay(const Ray& ray);
+inline bool validRay(const Ray& ray) {
+    if (!isFinite(ray.origin) || !isFinite(ray.dir) || !std::isfinite(ray.tMin) || std::isnan(ray.tMax)) return false;
+    if (ray.dir.x == 0.0f && ray.dir.y == 0.0f && ray.dir.z == 0.0f) return false;
+    return ray.tMin <= ray.tMax;
+}
 
 // ---- planes ------------------------------------------------------------------------------------
-/// A right-handed orthonormal frame (tangent, bitangent, normal) for a unit normal n, chosen
-/// deterministically (tangent = normalize(cross(a, n)) with a the world axis least aligned with n,
-/// ties to the earlier axis). Planes use it for their texture coordinates and the square's
-/// orientation; the rasterizer's tessellation of a `Plane` uses the same frame.
+/// A right-handed orthonormal frame (tangent, bitangent, normal) for a normal n: the images of
+/// +x and -z under the shortest-arc rotation taking +y onto n (a half turn about +x when n is
+/// -y). That rotation is the one tessellateAnalytic applies to plane() (s along +x, t along -z),
+/// so for n = +y the tangent is +x and the bitangent -z, and a Plane's uv is the same for rays
+/// and for the rasterizer's tessellated twin. Planes use it for their texture coordinates and
+/// the square's orientation.
 struct PlaneFrame {
     Vec3 tangent, bitangent, normal;
 };
@@ -69,9 +77,9 @@ struct SphereRoots {
 };
 SphereRoots sphereRoots(const Ray& ray, const Vec3& center, float radius);
 /// The nearest root in [tMin, tMax]: the near one from outside, the far one when the origin is
-/// inside. The normal points outwards; uv is the spherical mapping s = theta / 2pi (theta the
-/// azimuth atan2(-z, x) around +Y, in [0, 2pi)), t = 1 - phi / pi (phi the polar angle from +Y),
-/// so t = 1 at the north pole, as glu/the geometry's uvSphere.
+/// inside. The normal points outwards; uv is uvSphere's spherical mapping s = theta / 2pi (theta =
+/// pi + atan2(x, z) around +Y, in [0, 2pi): s = 0 at -z, 0.5 at +z), t = 1 - phi / pi (phi the
+/// polar angle from +Y), so t = 1 at the north pole.
 std::optional<SurfaceHit> intersectSphere(const Ray& ray, const Vec3& center, float radius);
 
 // ---- triangles ---------------------------------------------------------------------------------
@@ -91,7 +99,16 @@ struct WatertightRay {
     Vec3 origin;
     int kx = 0, ky = 1, kz = 2;
     float sx = 0, sy = 0, sz = 1;
-    explicit WatertightRay(const Ray& ray);
+    explicit WatertightRay(const Ray& ray) : origin(ray.origin) {
+        const float ax = std::abs(ray.dir.x), ay = std::abs(ray.dir.y), az = std::abs(ray.dir.z);
+        kz = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
+        kx = (kz + 1) % 3;
+        ky = (kx + 1) % 3;
+        if (ray.dir[kz] < 0.0f) std::swap(kx, ky);  // keep the winding of the projection
+        sx = ray.dir[kx] / ray.dir[kz];
+        sy = ray.dir[ky] / ray.dir[kz];
+        sz = 1.0f / ray.dir[kz];
+    }
 };
 /// The watertight test: vertices are translated to the origin and sheared, then the 2D edge
 /// functions U, V, W of the projected triangle decide coverage; an edge function that rounds to
