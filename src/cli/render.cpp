@@ -155,7 +155,7 @@ auto named(ArgReader& r, F fromName, const char* names) {
 
 /// The texture flags: generated coordinates, the --texture map on every material (else the
 /// meshes' own map_Kd textures), then the sampler and environment flags on every texture.
-void applyTextureFlags(const Options& o, Scene& scene) {
+void applyTextureFlags(const Options& o, Scene& scene, std::vector<std::string>& warnings) {
     if (o.uv) applyUvMapping(scene, *o.uv);
     const ColorSpace space = o.srgbTexture ? ColorSpace::Srgb : ColorSpace::Linear;
     if (o.texture) {
@@ -167,7 +167,7 @@ void applyTextureFlags(const Options& o, Scene& scene) {
         map.texture = std::make_shared<const Texture>(makeTexture(src));
         textureEveryMaterial(scene, map);
     } else {
-        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space);
+        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings);
     }
     for (TextureMap& map : scene.textures) {
         Sampler& s = map.sampler;
@@ -453,7 +453,7 @@ SceneFile buildScene(const Options& o) {
             }
         }
     }
-    applyTextureFlags(o, scene);
+    applyTextureFlags(o, scene, file.warnings);
     // Settings: the file's, then the flags that were given.
     RenderSettings& s = file.settings;
     const RenderSettings& f = o.settings;
@@ -501,7 +501,9 @@ void checkOutputPath(const std::string& path, std::initializer_list<const char*>
     const auto dir = std::filesystem::path(path).parent_path();
     std::error_code ec;
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
-        throw UsageError(std::string(flag) + ": the folder '" + dir.string() + "' does not exist");
+        throw Error(path + ": the folder '" + dir.string() + "' does not exist");
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        throw Error(path + ": exists and is not a regular file; prism replaces only regular files");
 }
 
 /// "out.png" -> "out_0007.png" for frame 7 of an orbit.
@@ -568,12 +570,12 @@ private:
 
 int runRender(const std::vector<std::string>& args) {
     const Options o = parse(args);
-    checkOutputPath(o.output, {".png", ".ppm"}, "--output");
-    if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm"}, "--depth-out");
-    if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm"}, "--distance-out");
     refuseOverwritingInput(o, o.output);
     if (o.depthOut) refuseOverwritingInput(o, *o.depthOut);
     if (o.distanceOut) refuseOverwritingInput(o, *o.distanceOut);
+    checkOutputPath(o.output, {".png", ".ppm"}, "--output");
+    if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm"}, "--depth-out");
+    if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm"}, "--distance-out");
     SceneFile file = buildScene(o);
     Scene& scene = file.scene;
     RenderSettings settings = file.settings;

@@ -28,6 +28,9 @@ void writeFileAtomic(const std::string& path, const std::string& bytes) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) throw Error(path + ": the folder " + dir.string() + " does not exist");
     if (fs::is_directory(target, ec)) throw Error(path + ": is a folder, not a file");
+    // The file is replaced by a rename: never do that to a device, a pipe or a socket.
+    if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
+        throw Error(path + ": exists and is not a regular file; prism replaces only regular files");
     // A unique temporary name beside the target, so the rename stays on one file system.
     std::string hidden = ".";  // (built step by step: GCC 12 warns falsely on "." + string)
     hidden += target.filename().string();

@@ -768,7 +768,7 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path) {
     if (root.has("objects")) readObjects(root["objects"], Mat4d(), L, path);
     // The mesh files' own textures (OBJ map_Kd) for materials that have none.
     try {
-        loadMeshTextures(scene);
+        loadMeshTextures(scene, {}, TexEnv::Modulate, ColorSpace::Linear, &L.out.warnings);
     } catch (const Error& e) {
         throw Error(path + ": " + e.what());
     }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "prism/geometry/primitives.h"
@@ -143,7 +144,9 @@ void applyUvMapping(Scene& scene, UvMapping mapping) {
     scene.spheres.clear();
 }
 
-void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpace space) {
+void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpace space,
+                      std::vector<std::string>* warnings) {
+    std::set<std::string> missing;
     std::map<std::string, int> byFile;
     std::map<const Mesh*, std::shared_ptr<Mesh>> copies;
     for (MeshInstance& inst : scene.meshes) {
@@ -156,6 +159,12 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
         for (std::size_t k = 0; k < m.materials.size() && k < m.textureFiles.size(); ++k) {
             const std::string& file = m.textureFiles[k];
             if (file.empty() || m.materials[k].texture >= 0) continue;
+            std::error_code ec;
+            if (!std::filesystem::exists(file, ec)) {
+                if (missing.insert(file).second && warnings)
+                    warnings->push_back(file + ": texture file not found; its material is drawn untextured");
+                continue;
+            }
             auto it = byFile.find(file);
             if (it == byFile.end()) {
                 TextureSource src;

@@ -43,8 +43,11 @@ TEST(RenderOutput, BadOutputPathsFailBeforeRendering) {
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("must end in .png or .ppm"), std::string::npos) << r.err;
     r = runCli({"render", "-o", dir + "/nope/x.png"});
-    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+    // A device is never replaced (the atomic write would rename over it).
+    r = runCli({"render", "-o", "/dev/null"});
+    EXPECT_NE(r.status, 0);
     r = runCli({"render", "-o", dir + "/x.png", "--depth-out", dir + "/d.png"});
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("--depth-out"), std::string::npos) << r.err;

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
+
 #include "prism/image/framebuffer.h"
 #include "prism/image/image_io.h"
 #include "prism/util/error.h"
@@ -105,6 +107,19 @@ TEST(ImageIo, WritesAreAtomicAndErrorsNameTheFile) {
     // No temporary files are left behind.
     for (const auto& e : fs::directory_iterator(dir))
         EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(ImageIo, NeverReplacesAnythingButARegularFile) {
+    const std::string dir = test::scratchDir("image-io-fifo");
+    const std::string fifo = dir + "/pipe.png";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    try {
+        writeImage(fifo, toImage(pattern()));
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(fs::is_fifo(fifo));
 }
 
 TEST(ImageIo, ReadErrorsNameTheFile) {

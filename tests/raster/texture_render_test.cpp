@@ -145,9 +145,10 @@ TEST(TextureRender, ObjAndPngAreUpright) {
 }
 
 TEST(TextureRender, BadTextureFlagsAreUsageErrors) {
-    EXPECT_EQ(test::runCli({"render", "--texture", "checker", "--wrap", "sideways", "-o", "/dev/null"}).status, 2);
-    EXPECT_EQ(test::runCli({"render", "--filter", "bicubic", "-o", "/dev/null"}).status, 2);
-    const test::CliResult missing = test::runCli({"render", "--texture", "/no/such/texture.png", "-o", "/dev/null"});
+    const std::string out = test::scratchDir("texture-bad-flags") + "/out.png";
+    EXPECT_EQ(test::runCli({"render", "--texture", "checker", "--wrap", "sideways", "-o", out}).status, 2);
+    EXPECT_EQ(test::runCli({"render", "--filter", "bicubic", "-o", out}).status, 2);
+    const test::CliResult missing = test::runCli({"render", "--texture", "/no/such/texture.png", "-o", out});
     EXPECT_EQ(missing.status, 1);
     EXPECT_NE(missing.err.find("/no/such/texture.png"), std::string::npos) << missing.err;
 }

@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "prism/scene/scene.h"
 
@@ -24,6 +25,8 @@ struct SceneFile {
     RendererKind renderer = RendererKind::Raster;
     /// Which settings the file set explicitly (so the CLI knows what it may default).
     bool hasCamera = false, hasLights = false, hasResolution = false;
+    /// Problems that did not stop the load (e.g. a mesh's missing texture file).
+    std::vector<std::string> warnings;
 };
 
 /// Parses JSON text. `path` names the file in messages and is where relative asset paths

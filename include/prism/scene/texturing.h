@@ -67,9 +67,11 @@ void applyUvMapping(Mesh& mesh, UvMapping mapping);
 /// Loads each mesh's own textures (Mesh::textureFiles, an OBJ's map_Kd) into scene.textures
 /// with `sampler`, `env` and `space`, once per file, and points the meshes' materials at them
 /// (copying meshes that are shared with another instance only once). Materials that already
-/// have a texture keep it. Throws Error naming the file.
+/// have a texture keep it. A texture file that does not exist (common in models found in the
+/// wild) leaves its material untextured and adds a line to `warnings`; a file that exists but
+/// cannot be decoded throws Error naming the file.
 void loadMeshTextures(Scene& scene, const Sampler& sampler = {}, TexEnv env = TexEnv::Modulate,
-                      ColorSpace space = ColorSpace::Linear);
+                      ColorSpace space = ColorSpace::Linear, std::vector<std::string>* warnings = nullptr);
 
 /// Adds `map` to scene.textures and gives it to every material: the scene's and the meshes'
 /// own (the --texture flag).
