@@ -43,6 +43,7 @@
 #include "prism/geometry/mesh_stats.h"
 #include "prism/geometry/normals.h"
 #include "prism/geometry/primitives.h"
+#include "prism/geometry/teapot.h"
 #include "prism/image/framebuffer.h"
 #include "prism/image/image_io.h"
 #include "prism/math/transform.h"

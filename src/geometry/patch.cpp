@@ -22,11 +22,11 @@ double netScale(const std::vector<Vec3d>& pts) {
     return s;
 }
 
-using Evaluator = std::function<SurfacePoint(double, double)>;
+using Evaluator = std::function<PatchPoint(double, double)>;
 
 /// Fills in the unit normal: S_u x S_v where it exists, else the limit from inside the domain
 /// [u0, u1] x [v0, v1], else a sample slightly inside. `raw` evaluates without normals.
-void setNormal(SurfacePoint& s, double u, double v, double u0, double u1, double v0, double v1, double scale,
+void setNormal(PatchPoint& s, double u, double v, double u0, double u1, double v0, double v1, double scale,
                const Evaluator& raw) {
     const double eps = 1e-12 * scale * scale;  // |cross| below this: no direction
     Vec3d n = cross(s.du, s.dv);
@@ -49,7 +49,7 @@ void setNormal(SurfacePoint& s, double u, double v, double u0, double u1, double
     // Higher-order degeneracy: a sample a little towards the middle of the domain.
     for (double f : {1e-5, 1e-4, 1e-3, 1e-2, 5e-2}) {
         const double uu = u + f * (0.5 * (u0 + u1) - u), vv = v + f * (0.5 * (v0 + v1) - v);
-        const SurfacePoint t = raw(uu, vv);
+        const PatchPoint t = raw(uu, vv);
         n = cross(t.du, t.dv);
         if (length(n) > eps) {
             s.normal = normalize(n);
@@ -61,9 +61,9 @@ void setNormal(SurfacePoint& s, double u, double v, double u0, double u1, double
 
 /// Evaluates a "curve of curves": rows(u) gives, per row j, the row's point and its first and
 /// second u-derivatives; colEval(points, v, order) evaluates the column curve or its derivative.
-SurfacePoint combine(const std::vector<Vec3d>& r0, const std::vector<Vec3d>& r1, const std::vector<Vec3d>& r2,
+PatchPoint combine(const std::vector<Vec3d>& r0, const std::vector<Vec3d>& r1, const std::vector<Vec3d>& r2,
                      const std::function<Vec3d(const std::vector<Vec3d>&, int)>& col) {
-    SurfacePoint s;
+    PatchPoint s;
     s.position = col(r0, 0);
     s.du = col(r1, 0);
     s.dv = col(r0, 1);
@@ -73,7 +73,7 @@ SurfacePoint combine(const std::vector<Vec3d>& r0, const std::vector<Vec3d>& r1,
     return s;
 }
 
-SurfacePoint rawBezier(const BezierPatch& p, double u, double v) {
+PatchPoint rawBezier(const BezierPatch& p, double u, double v) {
     const int nu = p.degreeU + 1, nv = p.degreeV + 1;
     const auto snv = static_cast<std::size_t>(nv);
     std::vector<Vec3d> r0(snv), r1(snv), r2(snv), row(static_cast<std::size_t>(nu));
@@ -86,7 +86,7 @@ SurfacePoint rawBezier(const BezierPatch& p, double u, double v) {
     return combine(r0, r1, r2, [v](const std::vector<Vec3d>& c, int order) { return bezierDerivative(c, v, order); });
 }
 
-SurfacePoint rawBSpline(const BSplinePatch& p, double u, double v) {
+PatchPoint rawBSpline(const BSplinePatch& p, double u, double v) {
     std::vector<Vec3d> r0, r1, r2;
     BSpline<Vec3d> row{p.degreeU, p.knotsU, std::vector<Vec3d>(std::size_t(p.countU))};
     for (int j = 0; j < p.countV; ++j) {
@@ -122,7 +122,7 @@ void appendGrid(Mesh& mesh, const Evaluator& eval, double u0, double u1, double 
         for (int i = 0; i < nu; ++i) {
             const double a = double(i) / o.segmentsU, b = double(j) / o.segmentsV;
             const double u = u0 + a * (u1 - u0), v = v0 + b * (v1 - v0);
-            SurfacePoint s = eval(u, v);
+            PatchPoint s = eval(u, v);
             setNormal(s, u, v, u0, u1, v0, v1, scale, eval);
             pos.push_back(s.position);
             mesh.positions.emplace_back(s.position);
@@ -171,17 +171,17 @@ std::pair<double, double> BSplinePatch::domainV() const {
     return {knotsV[std::size_t(degreeV)], knotsV[std::size_t(countV)]};
 }
 
-SurfacePoint evaluate(const BezierPatch& patch, double u, double v) {
+PatchPoint evaluate(const BezierPatch& patch, double u, double v) {
     patch.validate();
-    SurfacePoint s = rawBezier(patch, u, v);
+    PatchPoint s = rawBezier(patch, u, v);
     setNormal(s, u, v, 0, 1, 0, 1, netScale(patch.points), [&](double a, double b) { return rawBezier(patch, a, b); });
     return s;
 }
 
-SurfacePoint evaluate(const BSplinePatch& patch, double u, double v) {
+PatchPoint evaluate(const BSplinePatch& patch, double u, double v) {
     const auto [u0, u1] = patch.domainU();
     const auto [v0, v1] = patch.domainV();
-    SurfacePoint s = rawBSpline(patch, u, v);
+    PatchPoint s = rawBSpline(patch, u, v);
     setNormal(s, u, v, u0, u1, v0, v1, netScale(patch.points),
               [&](double a, double b) { return rawBSpline(patch, a, b); });
     return s;

@@ -48,16 +48,16 @@ struct BSplinePatch {
 };
 
 /// A surface point with its first and second partial derivatives and unit normal.
-struct SurfacePoint {
+struct PatchPoint {
     Vec3d position, du, dv;
     Vec3d duu, duv, dvv;
     Vec3d normal;  ///< unit, S_u x S_v direction (the limit at degenerate points)
 };
 
 /// S(u, v) and its derivatives; u, v in [0, 1].
-SurfacePoint evaluate(const BezierPatch& patch, double u, double v);
+PatchPoint evaluate(const BezierPatch& patch, double u, double v);
 /// S(u, v) and its derivatives; u, v in the patch's domain.
-SurfacePoint evaluate(const BSplinePatch& patch, double u, double v);
+PatchPoint evaluate(const BSplinePatch& patch, double u, double v);
 
 /// The same surface with the u direction reversed: its normals point the other way.
 BezierPatch reversedU(const BezierPatch& patch);
