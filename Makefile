@@ -1,16 +1,28 @@
 # prism -- the two set-up commands are `make demo` and `make test`; both install what is
 # missing first and are safe to run again.
+#
+# `make test` (what CI runs, .ci/run) is the whole reliability gate, in this order:
+#   1. the release build and its test suite (build/);
+#   2. `make sanitize`: the same suite built with clang under AddressSanitizer +
+#      UndefinedBehaviorSanitizer (build-sanitize/), plus a short libFuzzer run of every parser
+#      (PRISM_FUZZ_SECONDS each, default 8; CTest label "fuzz");
+#   3. `make valgrind`: memcheck on the demo render at a small size, --error-exitcode=1.
+# docs/RELIABILITY.md explains each part and how long it takes.
 BUILD ?= build
+SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+FUZZ_SECONDS ?= 600
 
-.PHONY: demo test build deps bench sanitize fuzz clean
+.PHONY: demo test unit build deps bench sanitize sanitize-build valgrind fuzz clean
 
 demo: build
 	./$(BUILD)/prism render -o prism.png
 	@echo "prism: wrote prism.png"
 
-test: build
+test: unit sanitize valgrind
+
+unit: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 deps:
@@ -20,9 +32,27 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
-# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
-sanitize:
-	@$(MAKE) --no-print-directory test BUILD=build-sanitize CMAKE_FLAGS="-DPRISM_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo"
+# clang, -O1 -g1: the cheapest build that keeps ASan's reports readable (file:line) while the
+# suite still runs in a few minutes; the fuzz targets come from the same build (one compile of
+# the library serves both).
+sanitize-build: deps
+	@CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+
+# The whole suite under ASan + UBSan, and the fuzz smoke runs.
+sanitize: sanitize-build
+	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	    ctest --output-on-failure -j $(JOBS)
+
+valgrind: build
+	@scripts/valgrind-demo.sh $(BUILD)/prism
+
+# A long fuzzing run (FUZZ_SECONDS per target, at low priority), corpora kept in
+# $(SANITIZE_BUILD)/fuzz/corpus; findings land in $(SANITIZE_BUILD)/fuzz/findings.
+fuzz: sanitize-build
+	@scripts/fuzz.sh $(SANITIZE_BUILD) $(FUZZ_SECONDS)
 
 bench:
 	@scripts/install-deps.sh --bench
@@ -31,4 +61,4 @@ bench:
 	./$(BUILD)/bench/prism_bench_scenes
 
 clean:
-	rm -rf build build-sanitize
+	rm -rf $(BUILD) $(SANITIZE_BUILD)

@@ -7,7 +7,8 @@ set -euo pipefail
 
 packages=(cmake make g++ pkg-config libgtest-dev libgmock-dev
           libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
-          libglm-dev libosmesa6-dev libembree-dev assimp-testmodels)
+          libglm-dev libosmesa6-dev libembree-dev assimp-testmodels
+          clang libclang-rt-14-dev valgrind)
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(libbenchmark-dev python3)
 fi

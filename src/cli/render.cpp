@@ -1,6 +1,7 @@
 // prism render: a mesh file, a scene file or the built-in demo, to an image.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -9,12 +10,14 @@
 #include <set>
 
 #include "cli/commands.h"
+#include "prism/geometry/mesh_stats.h"
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
 #include "prism/raster/renderer.h"
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
+#include "prism/scene/scene_file.h"
 #include "prism/util/error.h"
 #include "prism/util/parallel.h"
 
@@ -63,7 +66,12 @@ output:
   --depth-out FILE.pfm      window depth in [0, 1] (1 where nothing is drawn), rows bottom to top
   --distance-out FILE.pfm   distance from the eye to the visible point (+inf where nothing is drawn)
   --frames N --stats        render N times after one warm-up and print the frame times
-  --quiet                   print nothing but errors
+  --quiet                   print nothing but errors (warnings included)
+limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.md):
+  --max-pixels N            width x height x samples at most N (default 67108864 = 8192^2)
+  --max-triangles N         triangles in the scene at most N (default 20000000)
+  --max-depth N             groups and includes nest at most N levels, and --bounces is at
+                            most N (default 64, at most 1000)
 
 examples:
   prism render -o demo.png
@@ -96,7 +104,25 @@ struct Options {
     bool stats = false;
     bool quiet = false;
     std::set<std::string> given;  ///< the flags on the command line
+    // Limits (docs/RELIABILITY.md).
+    std::size_t maxPixels = std::size_t(1) << 26;
+    SceneLimits limits;
 };
+
+/// A positive count up to 2^48, for the --max-* flags.
+std::size_t countValue(ArgReader& r) {
+    const std::string flag = r.current(), v = r.value();
+    std::size_t used = 0;
+    unsigned long long n = 0;
+    try {
+        n = std::stoull(v, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != v.size() || v.empty() || v[0] == '-' || n == 0 || n > (1ull << 48))
+        throw UsageError(flag + ": expected a positive whole number, got '" + v + "'");
+    return std::size_t(n);
+}
 
 Light& lastLight(Options& o, const std::string& flag) {
     if (o.lights.empty()) throw UsageError(flag + " applies to the --light before it; give a --light first");
@@ -200,8 +226,14 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--frames") o.frames = r.intValue(1, 100000);
         else if (f == "--stats") o.stats = true;
         else if (f == "--quiet" || f == "-q") o.quiet = true;
+        else if (f == "--max-pixels") o.maxPixels = countValue(r);
+        else if (f == "--max-triangles") o.limits.maxTriangles = countValue(r);
+        else if (f == "--max-depth") o.limits.maxDepth = r.intValue(1, kMaxSceneDepth);
         else throw UsageError("unknown option '" + f + "' (see 'prism render --help')");
     }
+    if (o.settings.bounces > o.limits.maxDepth)
+        throw UsageError("--bounces " + std::to_string(o.settings.bounces) + " is over --max-depth " +
+                         std::to_string(o.limits.maxDepth));
     return o;
 }
 
@@ -236,9 +268,11 @@ SceneFile buildScene(const Options& o) {
     SceneFile file;
     const bool meshInput = o.input && !isSceneFile(*o.input);
     if (!o.input) file = demoSceneFile();
-    else if (!meshInput) file = loadSceneFile(*o.input);
+    else if (!meshInput) file = loadSceneFile(*o.input, o.limits);
     else {
-        auto mesh = std::make_shared<Mesh>(loadMesh(*o.input));
+        ImportOptions opt;
+        opt.maxTriangles = o.limits.maxTriangles;
+        auto mesh = std::make_shared<Mesh>(loadMesh(*o.input, opt));
         if (mesh->normals.empty()) computeVertexNormals(*mesh);
         MeshInstance inst;
         inst.mesh = mesh;
@@ -334,6 +368,86 @@ void refuseOverwritingInput(const Options& o, const std::string& out) {
         throw UsageError("the output '" + out + "' is the input file; refusing to overwrite it");
 }
 
+// ---- reliability: outputs checked before any work, limits, warnings (docs/RELIABILITY.md) ----
+
+/// Refuses an output that cannot be written (unknown format, missing folder, a folder) before
+/// anything is loaded or rendered, so that no output of a failed render is replaced.
+void checkOutputPath(const std::string& path, std::initializer_list<const char*> formats, const char* flag) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    if (std::find_if(formats.begin(), formats.end(), [&](const char* f) { return ext == f; }) == formats.end()) {
+        std::string list;
+        for (const char* f : formats) list += std::string(list.empty() ? "" : " or ") + f;
+        throw UsageError(std::string(flag) + " '" + path + "': unknown image format '" + ext + "' (use " + list + ")");
+    }
+    const std::filesystem::path p(path);
+    const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw Error(path + ": the folder " + dir.string() + " does not exist");
+    if (std::filesystem::is_directory(p, ec)) throw Error(path + ": is a folder, not a file");
+}
+
+/// Width x height x samples against --max-pixels, before the framebuffer is allocated.
+void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
+    const std::size_t n = std::size_t(s.width) * std::size_t(s.height) * std::size_t(std::max(s.samples, 1));
+    if (n > maxPixels)
+        throw Error(std::to_string(s.width) + " x " + std::to_string(s.height) + " pixels x " +
+                    std::to_string(s.samples) + " samples = " + std::to_string(n) + " is over the limit of " +
+                    std::to_string(maxPixels) + " (--max-pixels raises it)");
+}
+
+/// Legal but awkward input: counted, printed as one line ("prism: 5 warnings (3 degenerate
+/// triangles, 2 duplicated vertices)"), and the image is still rendered.
+std::string warningSummary(const Scene& scene, const std::vector<std::string>& importWarnings) {
+    std::vector<std::pair<std::size_t, std::string>> items;
+    std::size_t degenerate = 0, zeroNormals = 0, duplicates = 0, behind = 0, huge = 0;
+    std::set<const Mesh*> seen;
+    const Camera& cam = scene.camera;
+    const Vec3 gaze = normalize(cam.target - cam.eye);
+    bool inside = false;
+    for (const auto& inst : scene.meshes) {
+        if (seen.insert(inst.mesh.get()).second) {
+            const MeshStats st = stats(*inst.mesh);
+            degenerate += st.degenerateTriangles;
+            zeroNormals += st.zeroLengthNormals;
+            duplicates += st.duplicatePositions;
+        }
+        Aabb box;
+        for (const Vec3& p : inst.mesh->positions) box.extend(transformPoint(inst.model, p));
+        if (box.empty()) continue;
+        const Vec3 lo = box.lo, hi = box.hi;
+        if (std::max({std::fabs(lo.x), std::fabs(lo.y), std::fabs(lo.z), std::fabs(hi.x), std::fabs(hi.y), std::fabs(hi.z)}) > 1e15f)
+            ++huge;
+        if (cam.eye.x > lo.x && cam.eye.x < hi.x && cam.eye.y > lo.y && cam.eye.y < hi.y && cam.eye.z > lo.z && cam.eye.z < hi.z)
+            inside = true;
+        // Behind the camera: every corner of the box on the far side of the eye's plane.
+        bool allBehind = true;
+        for (int c = 0; c < 8 && allBehind; ++c) {
+            const Vec3 corner{(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z};
+            allBehind = dot(corner - cam.eye, gaze) < 0;
+        }
+        if (allBehind) ++behind;
+    }
+    if (degenerate) items.push_back({degenerate, "degenerate triangle"});
+    if (zeroNormals) items.push_back({zeroNormals, "zero-length normal"});
+    if (duplicates) items.push_back({duplicates, "duplicated vertex"});
+    if (behind) items.push_back({behind, "object behind the camera"});
+    if (huge) items.push_back({huge, "object with coordinates beyond 1e15"});
+    if (inside) items.push_back({1, "camera inside an object's bounds"});
+    if (cam.orthoHalfHeight <= 0 && cam.near > 0 && cam.far / cam.near > 1e6f)
+        items.push_back({1, "far / near ratio over 1e6 (depth precision is lost)"});
+    if (!importWarnings.empty()) items.push_back({importWarnings.size(), "importer warning"});
+    std::size_t total = 0;
+    std::string list;
+    for (const auto& [n, what] : items) {
+        total += n;
+        list += (list.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+        if (n != 1) list += what.back() == 'x' ? "es" : "s";
+    }
+    if (!total) return "";
+    return "prism: " + std::to_string(total) + (total == 1 ? " warning (" : " warnings (") + list + ")";
+}
+
 }  // namespace
 
 int runRender(const std::vector<std::string>& args) {
@@ -341,7 +455,18 @@ int runRender(const std::vector<std::string>& args) {
     refuseOverwritingInput(o, o.output);
     if (o.depthOut) refuseOverwritingInput(o, *o.depthOut);
     if (o.distanceOut) refuseOverwritingInput(o, *o.distanceOut);
+    checkOutputPath(o.output, {".png", ".ppm"}, "-o");
+    if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm"}, "--depth-out");
+    if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm"}, "--distance-out");
     const SceneFile file = buildScene(o);
+    checkPixels(file.settings, o.maxPixels);
+    if (file.settings.bounces > o.limits.maxDepth)
+        throw Error("the scene asks for " + std::to_string(file.settings.bounces) + " bounces, over --max-depth " +
+                    std::to_string(o.limits.maxDepth));
+    if (!o.quiet) {
+        const std::string w = warningSummary(file.scene, {});
+        if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
+    }
     const Scene& scene = file.scene;
     RenderSettings settings = file.settings;
     settings.wantDistance = o.distanceOut.has_value();

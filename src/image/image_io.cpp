@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <sys/stat.h>
@@ -126,10 +127,19 @@ std::string readWholeFile(const std::string& path) {
 }
 }  // namespace
 
-Image8 readImage(const std::string& path) {
+Image8 readImage(const std::string& path, int maxSize) {
     const std::string bytes = readWholeFile(path);
     if (bytes.empty()) throw Error(path + ": the file is empty");
+    if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
+        throw Error(path + ": the file is too large to be an image (" + std::to_string(bytes.size()) + " bytes)");
     int w = 0, h = 0, n = 0;
+    // The header first: a bogus or huge size is refused before anything is allocated.
+    if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n))
+        throw Error(path + ": cannot decode the image: " + stbi_failure_reason());
+    if (w <= 0 || h <= 0) throw Error(path + ": the image is " + std::to_string(w) + " x " + std::to_string(h) + " pixels");
+    if (w > maxSize || h > maxSize)
+        throw Error(path + ": the image is " + std::to_string(w) + " x " + std::to_string(h) +
+                    " pixels, over the limit of " + std::to_string(maxSize) + " per side");
     stbi_uc* data = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n, 4);
     if (!data) throw Error(path + ": cannot decode the image: " + stbi_failure_reason());
     Image8 img{w, h, std::vector<Rgba8>(std::size_t(w) * std::size_t(h))};

@@ -47,6 +47,8 @@ struct Loader {
     std::map<std::string, int> materialIndex;
     std::map<std::string, std::shared_ptr<const Mesh>> meshCache;
     int depth = 0;
+    SceneLimits limits;
+    std::size_t triangles = 0;  ///< so far, all objects (an instanced mesh counts each time)
 };
 
 /// A JSON value with its location, for messages.
@@ -144,6 +146,14 @@ struct Node {
         return ss.str();
     }
 };
+
+/// Counts `n` more triangles against the limit, before the object is built.
+void addTriangles(Loader& L, std::size_t n, const Node& at) {
+    if (n > L.limits.maxTriangles || L.triangles > L.limits.maxTriangles - n)
+        at.fail("the scene would hold more than " + std::to_string(L.limits.maxTriangles) +
+                " triangles (the limit; prism render --max-triangles raises it)");
+    L.triangles += n;
+}
 
 std::string resolvePath(const std::string& sceneFile, const std::string& asset) {
     const fs::path p(asset);
@@ -360,7 +370,9 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         for (const auto& open : L.fileStack)
             if (fs::equivalent(open, path, ec))
                 n["file"].fail("'" + path + "' includes itself (through " + std::to_string(L.fileStack.size()) + " file(s))");
-        if (L.fileStack.size() >= 16) n["file"].fail("includes nest deeper than 16 files");
+        if (L.depth >= L.limits.maxDepth)
+            n["file"].fail("groups and includes nest deeper than " + std::to_string(L.limits.maxDepth) +
+                           " levels (the limit; prism render --max-depth raises it)");
         std::ifstream in(path, std::ios::binary);
         if (!in) n["file"].fail("cannot open '" + path + "'");
         std::stringstream ss;
@@ -374,13 +386,16 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         L.fileStack.push_back(path);
         const Node root{sub, "", L.fileStack.back()};
         root.requireObject("a scene");
+        ++L.depth;
         if (root.has("objects")) readObjects(root["objects"], model, L, path);
+        --L.depth;
         L.fileStack.pop_back();
     } else if (type == "mesh") {
         n.allowKeys({"type", "name", "transform", "material", "shade", "file", "normals"});
         if (!n.has("file")) n.fail("a mesh needs \"file\" (.obj, .ply, .stl, .gltf, .glb)");
         const std::string path = resolvePath(file, n["file"].string());
         ImportOptions opt;
+        opt.maxTriangles = L.limits.maxTriangles - L.triangles;
         if (n.has("normals"))
             opt.weighting = n["normals"].choice<NormalWeighting>({{"area", NormalWeighting::Area}, {"angle", NormalWeighting::Angle}});
         std::shared_ptr<const Mesh> mesh;
@@ -394,6 +409,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
             }
             L.meshCache[key] = mesh;
         }
+        addTriangles(L, mesh->triangleCount(), n["file"]);
         MeshInstance inst;
         inst.mesh = mesh;
         inst.model = Mat4(model);
@@ -405,6 +421,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         const Vec3 center = n.has("center") ? n["center"].vec3() : Vec3(0, 0, 0);
         const double radius = numAt("radius", 1, 1e-30, kBig);
         const int slices = intAt("slices", 48, 3, 4096), stacks = intAt("stacks", 24, 2, 4096);
+        addTriangles(L, std::size_t(slices) * std::size_t(stacks) * 2, n);  // as the rasterizer tessellates it
         double s = 1;
         if (isTranslateUniformScale(model, s)) {
             // Stays analytic: the ray caster intersects it exactly, the rasterizer tessellates it.
@@ -425,20 +442,26 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         n.allowKeys({"type", "name", "transform", "material", "shade", "size", "repeat", "divisions"});
         // A square of side `size` in the xz plane, normal +y, before the transform.
         const double size = numAt("size", 2, 1e-30, kBig);
+        const std::size_t div = std::size_t(intAt("divisions", 1, 1, 4096));
+        addTriangles(L, div * div * 2, n);
         place(plane(float(size / 2), float(numAt("repeat", 1, 1e-6, 1e6)), intAt("divisions", 1, 1, 4096)));
     } else if (type == "cube") {
         n.allowKeys({"type", "name", "transform", "material", "shade", "size"});
+        addTriangles(L, 12, n);
         place(cube(float(numAt("size", 2, 1e-30, kBig) / 2)));
     } else if (type == "cylinder") {
         n.allowKeys({"type", "name", "transform", "material", "shade", "radius", "height", "slices", "caps"});
+        addTriangles(L, std::size_t(intAt("slices", 48, 3, 4096)) * 4, n);
         place(cylinder(float(numAt("radius", 1, 1e-30, kBig)), float(numAt("height", 2, 1e-30, kBig)),
                        intAt("slices", 48, 3, 4096), n.has("caps") ? n["caps"].boolean() : true));
     } else if (type == "cone") {
         n.allowKeys({"type", "name", "transform", "material", "shade", "radius", "height", "slices", "cap"});
+        addTriangles(L, std::size_t(intAt("slices", 48, 3, 4096)) * 2, n);
         place(cone(float(numAt("radius", 1, 1e-30, kBig)), float(numAt("height", 2, 1e-30, kBig)),
                    intAt("slices", 48, 3, 4096), n.has("cap") ? n["cap"].boolean() : true));
     } else if (type == "torus") {
         n.allowKeys({"type", "name", "transform", "material", "shade", "major_radius", "minor_radius", "slices", "rings"});
+        addTriangles(L, std::size_t(intAt("slices", 64, 3, 4096)) * std::size_t(intAt("rings", 32, 3, 4096)) * 2, n);
         place(torus(float(numAt("major_radius", 1, 1e-30, kBig)), float(numAt("minor_radius", 0.25, 1e-30, kBig)),
                     intAt("slices", 64, 3, 4096), intAt("rings", 32, 3, 4096)));
     } else {
@@ -448,14 +471,16 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
 
 void readObjects(const Node& list, const Mat4d& parent, Loader& L, const std::string& file) {
     if (!list.j.is_array()) list.fail("expected an array of objects");
-    if (++L.depth > 64) list.fail("groups nest deeper than 64 levels");
+    if (++L.depth > L.limits.maxDepth)
+        list.fail("groups and includes nest deeper than " + std::to_string(L.limits.maxDepth) +
+                  " levels (the limit; prism render --max-depth raises it)");
     for (std::size_t i = 0; i < list.j.size(); ++i) readObject(list.at(i), parent, L, file);
     --L.depth;
 }
 
 }  // namespace
 
-SceneFile parseSceneFile(const std::string& text, const std::string& path) {
+SceneFile parseSceneFile(const std::string& text, const std::string& path, const SceneLimits& limits) {
     json j;
     try {
         j = json::parse(text);
@@ -472,6 +497,9 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path) {
                     (colon != std::string::npos ? what.substr(colon) : ": " + what));
     }
     Loader L;
+    L.limits = limits;
+    if (L.limits.maxDepth < 1 || L.limits.maxDepth > kMaxSceneDepth)
+        throw Error(path + ": SceneLimits::maxDepth must be in [1, " + std::to_string(kMaxSceneDepth) + "]");
     L.fileStack.push_back(path);
     const Node root{j, "", path};
     root.requireObject("a scene");
@@ -501,12 +529,12 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path) {
     return std::move(L.out);
 }
 
-SceneFile loadSceneFile(const std::string& path) {
+SceneFile loadSceneFile(const std::string& path, const SceneLimits& limits) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path + ": cannot open the scene file");
     std::stringstream ss;
     ss << in.rdbuf();
-    return parseSceneFile(ss.str(), path);
+    return parseSceneFile(ss.str(), path, limits);
 }
 
 }  // namespace prism

@@ -24,8 +24,12 @@ void writeImage(const std::string& path, const Image8& image);
 /// Writes a one-channel PFM ("Pf", little-endian, rows bottom to top as the format says).
 /// `values` are width * height floats, bottom row first (a Framebuffer's order).
 void writePfm(const std::string& path, int width, int height, const std::vector<float>& values);
-/// Reads a PNG (or anything stb_image reads) as 8-bit RGBA. Throws prism::Error.
-Image8 readImage(const std::string& path);
+/// The largest width or height readImage accepts by default: a texture is decoded to RGBA8 and
+/// its mip chain is built in float (16 bytes a texel), so 8192 x 8192 costs about 1.3 GiB.
+inline constexpr int kDefaultMaxImageSize = 8192;
+/// Reads a PNG (or anything stb_image reads) as 8-bit RGBA. Throws prism::Error, also when
+/// the header announces a width or height over maxSize (checked before decoding).
+Image8 readImage(const std::string& path, int maxSize = kDefaultMaxImageSize);
 /// Reads a one-channel PFM, bottom row first.
 std::vector<float> readPfm(const std::string& path, int& width, int& height);
 

@@ -26,10 +26,22 @@ struct SceneFile {
     bool hasCamera = false, hasLights = false, hasResolution = false;
 };
 
+/// Limits, so a hostile scene gives an error instead of exhausting memory or the stack
+/// (docs/RELIABILITY.md; `prism render --max-triangles / --max-depth` set them).
+struct SceneLimits {
+    /// Triangles in all objects together (mesh files, and primitives as tessellated), checked
+    /// before each object is built.
+    std::size_t maxTriangles = 20'000'000;
+    /// Nesting of groups and includes (each counts one level). At most kMaxSceneDepth.
+    int maxDepth = 64;
+};
+/// The highest maxDepth accepted: each level costs stack in the recursive reader.
+inline constexpr int kMaxSceneDepth = 1000;
+
 /// Parses JSON text. `path` names the file in messages and is where relative asset paths
 /// resolve from. Throws prism::Error.
-SceneFile parseSceneFile(const std::string& text, const std::string& path);
+SceneFile parseSceneFile(const std::string& text, const std::string& path, const SceneLimits& limits = {});
 /// Reads and parses a scene file.
-SceneFile loadSceneFile(const std::string& path);
+SceneFile loadSceneFile(const std::string& path, const SceneLimits& limits = {});
 
 }  // namespace prism
