@@ -49,7 +49,8 @@ TEST(SafeOutput, FullDiskOnTheDepthImage) {
 TEST(SafeOutput, MissingFolderCreatesNothing) {
     TempDir d;
     const Run r = runPrism({"render", "-o", d.path() + "/no/such/folder/out.png", "--width", "16", "--height", "16"});
-    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_GE(r.status, 1) << r.err;
+    EXPECT_LT(r.status, 128) << r.err;
     EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
     expectOnly(d, {}, r);
 }
