@@ -249,7 +249,10 @@ Options parse(const std::vector<std::string>& args) {
 /// bounding sphere fits the vertical field of view.
 void frameBox(Camera& cam, const Aabb& box, const Options& o) {
     const Vec3 c = box.empty() ? Vec3(0, 0, 0) : box.center();
-    const float radius = box.empty() ? 1.0f : std::max(0.5f * length(box.diagonal()), 1e-6f);
+    // The diagonal's length in double: at coordinates near 1e30 its square overflows a float.
+    const Vec3 dg = box.empty() ? Vec3(0, 0, 0) : box.diagonal();
+    const double diag = std::sqrt(double(dg.x) * dg.x + double(dg.y) * dg.y + double(dg.z) * dg.z);
+    const float radius = box.empty() ? 1.0f : std::max(float(0.5 * diag), 1e-6f);
     const float fovy = o.fovy.value_or(cam.fovy);
     const float dist = radius / std::sin(radians(fovy) * 0.5f) * 1.05f;
     cam.target = o.target.value_or(c);
@@ -432,6 +435,21 @@ void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
                     std::to_string(maxPixels) + " (--max-pixels raises it)");
 }
 
+/// Vertices equal in every attribute to an earlier one (position, normal, uv, colour): pure
+/// redundancy. (Equal positions alone are normal: a cube's corners, a sphere's seam.)
+std::size_t exactDuplicates(const Mesh& m) {
+    std::set<std::vector<float>> seen;
+    std::size_t dup = 0;
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        std::vector<float> key{m.positions[i].x, m.positions[i].y, m.positions[i].z};
+        if (i < m.normals.size()) key.insert(key.end(), {m.normals[i].x, m.normals[i].y, m.normals[i].z});
+        if (i < m.uvs.size()) key.insert(key.end(), {m.uvs[i].x, m.uvs[i].y});
+        if (i < m.colors.size()) key.insert(key.end(), {m.colors[i].x, m.colors[i].y, m.colors[i].z});
+        if (!seen.insert(std::move(key)).second) ++dup;
+    }
+    return dup;
+}
+
 /// Legal but awkward input: counted, printed as one line ("prism: 5 warnings (3 degenerate
 /// triangles, 2 duplicated vertices)"), and the image is still rendered.
 std::string warningSummary(const Scene& scene, const std::vector<std::string>& importWarnings) {
@@ -446,7 +464,7 @@ std::string warningSummary(const Scene& scene, const std::vector<std::string>& i
             const MeshStats st = stats(*inst.mesh);
             degenerate += st.degenerateTriangles;
             zeroNormals += st.zeroLengthNormals;
-            duplicates += st.duplicatePositions;
+            duplicates += exactDuplicates(*inst.mesh);
         }
         Aabb box;
         for (const Vec3& p : inst.mesh->positions) box.extend(transformPoint(inst.model, p));

@@ -11,6 +11,7 @@
 #include <limits>
 #include <optional>
 
+#include "scene/gltf_schema.h"
 #include "scene/import_common.h"
 
 #ifdef PRISM_HAVE_TINYGLTF
@@ -233,6 +234,8 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
         fail(path, "glTF: " + (err.empty() ? std::string("cannot parse the file") : err));
     }
     if (!warnText.empty()) warn(options, path, "tinygltf: " + warnText);
+    // tinygltf skips properties of the wrong type silently: check the schema's types.
+    checkGltfSchema(path, binary ? glbJsonChunk(bytes) : std::string_view(bytes));
 
     Reader rd(path, model);
     Mesh mesh;

@@ -105,6 +105,8 @@ ScanResult scan(const std::string& path, std::string_view data) {
             }
             (w[0] == "vt" ? r.texcoords : r.normals)++;
         } else if (w[0] == "f") {
+            if (w.size() < 4)
+                failAtLine(path, line, "a face needs at least 3 vertices, found " + std::to_string(w.size() - 1));
             for (std::size_t k = 1; k < w.size(); ++k) {
                 // v, v/t, v//n or v/t/n
                 const std::string_view corner = w[k];

@@ -382,6 +382,8 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
             sub = json::parse(ss.str());
         } catch (const json::parse_error& e) {
             throw Error(path + ": byte " + std::to_string(e.byte) + ": invalid JSON: " + e.what());
+        } catch (const json::exception& e) {  // e.g. a number too large for a double
+            throw Error(path + ": invalid JSON: " + e.what());
         }
         L.fileStack.push_back(path);
         const Node root{sub, "", L.fileStack.back()};
@@ -495,6 +497,8 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
         const auto colon = what.find(": ", what.find("parse error"));
         throw Error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON" +
                     (colon != std::string::npos ? what.substr(colon) : ": " + what));
+    } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
+        throw Error(path + ": invalid JSON: " + e.what());
     }
     Loader L;
     L.limits = limits;

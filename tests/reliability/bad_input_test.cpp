@@ -23,13 +23,13 @@ const std::string kSentinel = "an existing output that a failed render must not 
 
 /// Runs `prism render input` with an existing -o file and a --depth-out that does not exist,
 /// and checks the failure was clean. Returns the run for further checks.
-Run expectRefused(const std::string& input, const std::string& mustName, const std::vector<std::string>& extra = {}) {
+Outcome expectRefused(const std::string& input, const std::string& mustName, const std::vector<std::string>& extra = {}) {
     TempDir out;
     const std::string existing = out.write("existing.png", kSentinel);
     std::vector<std::string> args{"render", input, "-o", existing, "--depth-out", out.path() + "/new.pfm",
                                   "--width", "32", "--height", "24", "--threads", "2"};
     args.insert(args.end(), extra.begin(), extra.end());
-    const Run r = runPrism(args);
+    const Outcome r = runPrism(args);
     const std::string what = "input " + input + "\nstderr: " + r.err;
     EXPECT_FALSE(r.timedOut) << what;
     EXPECT_GE(r.status, 1) << what;
@@ -49,7 +49,7 @@ bool haveInfo() {
 }
 void expectInfoRefused(const std::string& input) {
     if (!haveInfo()) return;
-    const Run r = runPrism({"info", input});
+    const Outcome r = runPrism({"info", input});
     EXPECT_FALSE(r.timedOut) << input;
     EXPECT_LT(r.status, 128) << input << "\n" << r.err;
     EXPECT_FALSE(hasSanitizerReport(r.err)) << input << "\n" << r.err;
@@ -93,7 +93,7 @@ TEST(BadInput, AssimpGltfMalformed) {
 }
 
 TEST(BadInput, Utf16Obj) {
-    const Run r = expectRefused(assimpModel("OBJ/box_UTF16BE.obj"), "box_UTF16BE.obj:1:");
+    const Outcome r = expectRefused(assimpModel("OBJ/box_UTF16BE.obj"), "box_UTF16BE.obj:1:");
     EXPECT_NE(r.err.find("UTF-16"), std::string::npos) << r.err;
 }
 
@@ -137,7 +137,7 @@ TEST(BadInput, TruncatedCopiesEndToEnd) {
                                              bytes.substr(0, std::size_t(double(bytes.size()) * cut)));
             TempDir out;
             const std::string png = out.path() + "/out.png";
-            const Run r = runPrism({"render", copy, "-o", png, "--width", "32", "--height", "24", "--threads", "2"});
+            const Outcome r = runPrism({"render", copy, "-o", png, "--width", "32", "--height", "24", "--threads", "2"});
             ++tried;
             EXPECT_FALSE(r.timedOut) << copy;
             EXPECT_FALSE(hasSanitizerReport(r.err)) << copy << "\n" << r.err;
@@ -242,12 +242,12 @@ TEST(BadInput, CraftedFiles) {
 TEST(BadInput, SceneThatIncludesItself) {
     TempDir d;
     const std::string self = d.write("self.json", R"({"objects": [{"type": "include", "file": "self.json"}]})");
-    const Run r = expectRefused(self, "self.json");
+    const Outcome r = expectRefused(self, "self.json");
     EXPECT_NE(r.err.find("includes itself"), std::string::npos) << r.err;
     // Through a second file: a.json -> b.json -> a.json.
     d.write("b.json", R"({"objects": [{"type": "include", "file": "a.json"}]})");
     const std::string a = d.write("a.json", R"({"objects": [{"type": "group", "children": [{"type": "include", "file": "b.json"}]}]})");
-    const Run r2 = expectRefused(a, "/objects/0/file");
+    const Outcome r2 = expectRefused(a, "/objects/0/file");
     EXPECT_NE(r2.err.find("includes itself"), std::string::npos) << r2.err;
 }
 
@@ -266,7 +266,7 @@ TEST(BadInput, BadTextures) {
         const std::string obj = d.write("m_" + name + ".obj", "mtllib m_" + name + ".mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
                                                                 "vt 0 0\nvt 1 0\nvt 0 1\nusemtl t\nf 1/1 2/2 3/3\n");
         TempDir out;
-        const Run r = runPrism({"render", obj, "-o", out.path() + "/out.png", "--width", "16", "--height", "16"});
+        const Outcome r = runPrism({"render", obj, "-o", out.path() + "/out.png", "--width", "16", "--height", "16"});
         EXPECT_FALSE(r.timedOut);
         EXPECT_LT(r.status, 128) << r.err;
         EXPECT_FALSE(hasSanitizerReport(r.err)) << r.err;
@@ -285,7 +285,7 @@ TEST(BadInput, BadCommandLines) {
              {"render", "--frobnicate"}, {"render", "--eye", "1,2"}, {"render", "--samples", "1000"}}) {
         std::vector<std::string> a = args;
         a.insert(a.end(), {"-o", out.path() + "/out.png"});
-        const Run r = runPrism(a);
+        const Outcome r = runPrism(a);
         EXPECT_EQ(r.status, 2) << a[1] << "\n" << r.err;
         EXPECT_FALSE(hasSanitizerReport(r.err));
     }

@@ -22,7 +22,7 @@
 
 namespace prism::test {
 
-struct Run {
+struct Outcome {
     int status = -1;        ///< exit status, 128 + signal if killed by one, -2 on timeout
     bool timedOut = false;
     std::string out, err;
@@ -38,7 +38,7 @@ inline std::string slurpFile(const std::string& path) {
 /// Runs PRISM_CLI_PATH with args, killing it after `seconds`. A non-zero fileSizeLimit caps
 /// every file the process writes at that many bytes (RLIMIT_FSIZE, with SIGXFSZ ignored, so a
 /// write past it fails with EFBIG): a full disk, without needing to mount one.
-inline Run runPrism(const std::vector<std::string>& args, double seconds = 120, rlim_t fileSizeLimit = 0) {
+inline Outcome runPrism(const std::vector<std::string>& args, double seconds = 120, rlim_t fileSizeLimit = 0) {
     TempDir io;
     const std::string outPath = io.path() + "/stdout", errPath = io.path() + "/stderr";
     const pid_t pid = ::fork();
@@ -61,7 +61,7 @@ inline Run runPrism(const std::vector<std::string>& args, double seconds = 120, 
         ::execv(exe.c_str(), argv.data());
         ::_exit(127);
     }
-    Run r;
+    Outcome r;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     int status = 0;
     for (;;) {

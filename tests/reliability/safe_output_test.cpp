@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 const std::string kOld = "the previous good image\n";
 const std::string kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 
-void expectOnly(const TempDir& d, const std::map<std::string, std::string>& want, const Run& r) {
+void expectOnly(const TempDir& d, const std::map<std::string, std::string>& want, const Outcome& r) {
     EXPECT_EQ(folderContents(d.path()), want) << r.err;
 }
 
@@ -27,7 +27,7 @@ TEST(SafeOutput, FullDiskLeavesTheOldImageAndNoTemporary) {
     TempDir d;
     const std::string out = d.write("out.png", kOld);
     // Every file the process writes is capped at 2 KiB: the PNG of a 200 x 150 render is larger.
-    const Run r = runPrism({"render", "-o", out, "--width", "200", "--height", "150", "--threads", "2"}, 120, 2048);
+    const Outcome r = runPrism({"render", "-o", out, "--width", "200", "--height", "150", "--threads", "2"}, 120, 2048);
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find("out.png"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("write failed"), std::string::npos) << r.err;
@@ -38,7 +38,7 @@ TEST(SafeOutput, FullDiskOnTheDepthImage) {
     TempDir d;
     const std::string out = d.write("out.png", kOld), depth = d.write("depth.pfm", kOld);
     // 40 x 30: the PNG fits in 8 KiB, the depth PFM (4800 bytes + header) does not fit in 4 KiB.
-    const Run r = runPrism({"render", "-o", out, "--depth-out", depth, "--width", "40", "--height", "30"}, 120, 4096);
+    const Outcome r = runPrism({"render", "-o", out, "--depth-out", depth, "--width", "40", "--height", "30"}, 120, 4096);
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find("depth.pfm"), std::string::npos) << r.err;
     const auto left = folderContents(d.path());
@@ -48,7 +48,7 @@ TEST(SafeOutput, FullDiskOnTheDepthImage) {
 
 TEST(SafeOutput, MissingFolderCreatesNothing) {
     TempDir d;
-    const Run r = runPrism({"render", "-o", d.path() + "/no/such/folder/out.png", "--width", "16", "--height", "16"});
+    const Outcome r = runPrism({"render", "-o", d.path() + "/no/such/folder/out.png", "--width", "16", "--height", "16"});
     EXPECT_GE(r.status, 1) << r.err;
     EXPECT_LT(r.status, 128) << r.err;
     EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
@@ -58,7 +58,7 @@ TEST(SafeOutput, MissingFolderCreatesNothing) {
 TEST(SafeOutput, OutputIsAFolder) {
     TempDir d;
     fs::create_directory(d.path() + "/out.png");
-    const Run r = runPrism({"render", "-o", d.path() + "/out.png", "--width", "16", "--height", "16"});
+    const Outcome r = runPrism({"render", "-o", d.path() + "/out.png", "--width", "16", "--height", "16"});
     EXPECT_GE(r.status, 1);
     EXPECT_LT(r.status, 128);
     expectOnly(d, {{"out.png", "<folder>"}}, r);
@@ -69,12 +69,12 @@ TEST(SafeOutput, UnknownOutputFormatIsRefusedBeforeRendering) {
     // the -o image must not be replaced when --depth-out is unusable.
     TempDir d;
     const std::string out = d.write("out.png", kOld);
-    const Run r = runPrism({"render", "-o", out, "--depth-out", d.path() + "/depth.png", "--width", "16", "--height", "16"});
+    const Outcome r = runPrism({"render", "-o", out, "--depth-out", d.path() + "/depth.png", "--width", "16", "--height", "16"});
     EXPECT_GE(r.status, 1) << r.err;
     EXPECT_LT(r.status, 128);
     EXPECT_NE(r.err.find("depth.png"), std::string::npos) << r.err;
     expectOnly(d, {{"out.png", kOld}}, r);
-    const Run r2 = runPrism({"render", "-o", d.path() + "/out.bmp", "--width", "16", "--height", "16"});
+    const Outcome r2 = runPrism({"render", "-o", d.path() + "/out.bmp", "--width", "16", "--height", "16"});
     EXPECT_GE(r2.status, 1) << r2.err;
     EXPECT_NE(r2.err.find("out.bmp"), std::string::npos) << r2.err;
     expectOnly(d, {{"out.png", kOld}}, r2);
@@ -87,7 +87,7 @@ TEST(SafeOutput, ErrorAfterParsingLeavesTheOldImage) {
     const std::string scene = d.write("scene.json", R"({"objects": [{"type": "cube"}, {"type": "mesh", "file": "broken.obj"}]})");
     TempDir o;
     const std::string out = o.write("out.png", kOld);
-    const Run r = runPrism({"render", scene, "-o", out, "--width", "16", "--height", "16"});
+    const Outcome r = runPrism({"render", scene, "-o", out, "--width", "16", "--height", "16"});
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find("broken.obj:2:"), std::string::npos) << r.err;
     expectOnly(o, {{"out.png", kOld}}, r);
@@ -98,7 +98,7 @@ TEST(SafeOutput, ReadOnlyFolder) {
     TempDir d;
     const std::string out = d.write("out.png", kOld);
     fs::permissions(d.path(), fs::perms::owner_read | fs::perms::owner_exec);
-    const Run r = runPrism({"render", "-o", out, "--width", "16", "--height", "16"});
+    const Outcome r = runPrism({"render", "-o", out, "--width", "16", "--height", "16"});
     fs::permissions(d.path(), fs::perms::owner_all);
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find("out.png"), std::string::npos) << r.err;
@@ -121,22 +121,24 @@ TEST(SafeOutput, OutputEqualToInputIsRefused) {
         std::vector<std::string> args{"render", obj, "--width", "16", "--height", "16"};
         args.insert(args.end(), extra.begin(), extra.end());
         if (extra[0] != "-o") args.insert(args.end(), {"-o", d.path() + "/fine.png"});
-        const Run r = runPrism(args);
+        const Outcome r = runPrism(args);
         EXPECT_GE(r.status, 1) << extra[1] << "\n" << r.err;
         EXPECT_LT(r.status, 128);
-        EXPECT_NE(r.err.find("refusing"), std::string::npos) << extra[1] << "\n" << r.err;
+        // (-o model.obj is already refused by its extension.)
+        EXPECT_TRUE(r.err.find("refusing") != std::string::npos || r.err.find("must end in") != std::string::npos)
+            << extra[1] << "\n" << r.err;
         EXPECT_EQ(folderContents(d.path()), before) << extra[1];
     }
     // A scene file as the output of its own render.
     const std::string scene = d.write("scene.json", R"({"objects": [{"type": "cube"}]})");
-    const Run r = runPrism({"render", scene, "-o", scene});
+    const Outcome r = runPrism({"render", scene, "-o", scene});
     EXPECT_GE(r.status, 1);
     EXPECT_EQ(readBytes(scene), R"({"objects": [{"type": "cube"}]})");
 }
 
 TEST(SafeOutput, SuccessfulRenderLeavesOnlyItsOutputs) {
     TempDir d;
-    const Run r = runPrism({"render", "-o", d.path() + "/a.png", "--depth-out", d.path() + "/a.pfm", "--distance-out",
+    const Outcome r = runPrism({"render", "-o", d.path() + "/a.png", "--depth-out", d.path() + "/a.pfm", "--distance-out",
                             d.path() + "/b.pfm", "--width", "24", "--height", "16", "--quiet"});
     EXPECT_EQ(r.status, 0) << r.err;
     const auto left = folderContents(d.path());

@@ -1,0 +1,188 @@
+// src/scene/gltf_schema.cpp -- type checks of glTF 2.0's core schema (gltf_schema.h). Only the
+// properties prism reads or that hold the structure together are checked, each where the
+// schema defines it; unknown properties are left alone (glTF allows them).
+#include "scene/gltf_schema.h"
+
+#include <cstdint>
+#include <cstring>
+#include <initializer_list>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/import_common.h"
+
+namespace prism::import_detail {
+
+namespace {
+
+using nlohmann::json;
+
+enum class Kind { Uint, Number, String, Bool, Object, Array, Numbers, Uints, Strings, TextureInfo };
+
+class Checker {
+public:
+    explicit Checker(const std::string& path) : path_(path) {}
+
+    [[noreturn]] void bad(const std::string& at, const std::string& what) const { fail(path_, at + ": " + what); }
+
+    void expect(const json& j, Kind k, const std::string& at) const {
+        switch (k) {
+            case Kind::Uint:
+                if (!j.is_number_integer() || (j.is_number_integer() && !j.is_number_unsigned() && j.get<std::int64_t>() < 0))
+                    bad(at, "expected a non-negative integer, got " + show(j));
+                break;
+            case Kind::Number:
+                if (!j.is_number()) bad(at, "expected a number, got " + show(j));
+                break;
+            case Kind::String:
+                if (!j.is_string()) bad(at, "expected a string, got " + show(j));
+                break;
+            case Kind::Bool:
+                if (!j.is_boolean()) bad(at, "expected true or false, got " + show(j));
+                break;
+            case Kind::Object:
+                if (!j.is_object()) bad(at, "expected an object, got " + show(j));
+                common(j, at);
+                break;
+            case Kind::Array:
+                if (!j.is_array()) bad(at, "expected an array, got " + show(j));
+                break;
+            case Kind::Numbers:
+            case Kind::Uints:
+            case Kind::Strings: {
+                if (!j.is_array()) bad(at, "expected an array, got " + show(j));
+                const Kind e = k == Kind::Numbers ? Kind::Number : k == Kind::Uints ? Kind::Uint : Kind::String;
+                for (std::size_t i = 0; i < j.size(); ++i) expect(j[i], e, at + "[" + std::to_string(i) + "]");
+                break;
+            }
+            case Kind::TextureInfo:
+                expect(j, Kind::Object, at);
+                fields(j, at, {{"index", Kind::Uint}, {"texCoord", Kind::Uint}, {"scale", Kind::Number}, {"strength", Kind::Number}});
+                break;
+        }
+    }
+
+    /// Properties every glTF object may have: name (string), extensions (object of objects).
+    void common(const json& o, const std::string& at) const {
+        if (auto it = o.find("name"); it != o.end()) expect(*it, Kind::String, at + ".name");
+        if (auto it = o.find("extensions"); it != o.end()) {
+            if (!it->is_object()) bad(at + ".extensions", "expected an object, got " + show(*it));
+            for (auto e = it->begin(); e != it->end(); ++e) expect(e.value(), Kind::Object, at + ".extensions." + e.key());
+        }
+    }
+
+    void fields(const json& o, const std::string& at, std::initializer_list<std::pair<const char*, Kind>> list) const {
+        for (const auto& [key, kind] : list)
+            if (auto it = o.find(key); it != o.end()) expect(*it, kind, at + "." + key);
+    }
+
+    /// A top-level array of objects: checks each with `each`.
+    template <typename F>
+    void arrayOf(const json& root, const char* key, F each) const {
+        const auto it = root.find(key);
+        if (it == root.end()) return;
+        expect(*it, Kind::Array, key);
+        for (std::size_t i = 0; i < it->size(); ++i) {
+            const std::string at = std::string(key) + "[" + std::to_string(i) + "]";
+            expect((*it)[i], Kind::Object, at);
+            each((*it)[i], at);
+        }
+    }
+
+private:
+    static std::string show(const json& j) {
+        std::string s = j.dump();
+        if (s.size() > 40) s = s.substr(0, 40) + "...";
+        return std::string(j.type_name()) + " " + s;
+    }
+    const std::string& path_;
+};
+
+}  // namespace
+
+std::string_view glbJsonChunk(std::string_view bytes) {
+    if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0) return {};
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);  // little endian, as every host prism runs on
+    if (bytes.compare(16, 4, "JSON") != 0 || length > bytes.size() - 20) return {};
+    return bytes.substr(20, length);
+}
+
+void checkGltfSchema(const std::string& path, std::string_view jsonText) {
+    json root;
+    try {
+        root = json::parse(jsonText.begin(), jsonText.end());
+    } catch (const json::exception& e) {
+        fail(path, std::string("invalid JSON: ") + e.what());
+    }
+    const Checker c(path);
+    c.expect(root, Kind::Object, "(root)");
+    c.fields(root, "(root)", {{"scene", Kind::Uint}, {"asset", Kind::Object}, {"extensionsUsed", Kind::Strings},
+                              {"extensionsRequired", Kind::Strings}});
+    c.arrayOf(root, "scenes", [&](const json& s, const std::string& at) { c.fields(s, at, {{"nodes", Kind::Uints}}); });
+    c.arrayOf(root, "nodes", [&](const json& n, const std::string& at) {
+        c.fields(n, at, {{"children", Kind::Uints}, {"mesh", Kind::Uint}, {"camera", Kind::Uint}, {"skin", Kind::Uint},
+                         {"matrix", Kind::Numbers}, {"rotation", Kind::Numbers}, {"scale", Kind::Numbers},
+                         {"translation", Kind::Numbers}, {"weights", Kind::Numbers}});
+    });
+    c.arrayOf(root, "meshes", [&](const json& m, const std::string& at) {
+        c.fields(m, at, {{"weights", Kind::Numbers}});
+        const auto p = m.find("primitives");
+        if (p == m.end()) c.bad(at, "a mesh needs \"primitives\"");
+        c.expect(*p, Kind::Array, at + ".primitives");
+        for (std::size_t i = 0; i < p->size(); ++i) {
+            const std::string pa = at + ".primitives[" + std::to_string(i) + "]";
+            const json& prim = (*p)[i];
+            c.expect(prim, Kind::Object, pa);
+            c.fields(prim, pa, {{"attributes", Kind::Object}, {"indices", Kind::Uint}, {"material", Kind::Uint},
+                                {"mode", Kind::Uint}, {"targets", Kind::Array}});
+            if (auto a = prim.find("attributes"); a != prim.end())
+                for (auto e = a->begin(); e != a->end(); ++e)
+                    c.expect(e.value(), Kind::Uint, pa + ".attributes." + e.key());
+        }
+    });
+    c.arrayOf(root, "accessors", [&](const json& a, const std::string& at) {
+        c.fields(a, at, {{"bufferView", Kind::Uint}, {"byteOffset", Kind::Uint}, {"componentType", Kind::Uint},
+                         {"normalized", Kind::Bool}, {"count", Kind::Uint}, {"type", Kind::String},
+                         {"max", Kind::Numbers}, {"min", Kind::Numbers}, {"sparse", Kind::Object}});
+    });
+    c.arrayOf(root, "bufferViews", [&](const json& v, const std::string& at) {
+        c.fields(v, at, {{"buffer", Kind::Uint}, {"byteOffset", Kind::Uint}, {"byteLength", Kind::Uint},
+                         {"byteStride", Kind::Uint}, {"target", Kind::Uint}});
+    });
+    c.arrayOf(root, "buffers", [&](const json& b, const std::string& at) {
+        c.fields(b, at, {{"uri", Kind::String}, {"byteLength", Kind::Uint}});
+    });
+    c.arrayOf(root, "materials", [&](const json& m, const std::string& at) {
+        c.fields(m, at, {{"pbrMetallicRoughness", Kind::Object}, {"normalTexture", Kind::TextureInfo},
+                         {"occlusionTexture", Kind::TextureInfo}, {"emissiveTexture", Kind::TextureInfo},
+                         {"emissiveFactor", Kind::Numbers}, {"alphaMode", Kind::String}, {"alphaCutoff", Kind::Number},
+                         {"doubleSided", Kind::Bool}});
+        if (auto p = m.find("pbrMetallicRoughness"); p != m.end())
+            c.fields(*p, at + ".pbrMetallicRoughness",
+                     {{"baseColorFactor", Kind::Numbers}, {"baseColorTexture", Kind::TextureInfo},
+                      {"metallicFactor", Kind::Number}, {"roughnessFactor", Kind::Number},
+                      {"metallicRoughnessTexture", Kind::TextureInfo}});
+    });
+    c.arrayOf(root, "textures", [&](const json& t, const std::string& at) {
+        c.fields(t, at, {{"sampler", Kind::Uint}, {"source", Kind::Uint}});
+    });
+    c.arrayOf(root, "images", [&](const json& i, const std::string& at) {
+        c.fields(i, at, {{"uri", Kind::String}, {"mimeType", Kind::String}, {"bufferView", Kind::Uint}});
+    });
+    c.arrayOf(root, "samplers", [&](const json& s, const std::string& at) {
+        c.fields(s, at, {{"magFilter", Kind::Uint}, {"minFilter", Kind::Uint}, {"wrapS", Kind::Uint}, {"wrapT", Kind::Uint}});
+    });
+    c.arrayOf(root, "cameras", [&](const json& cam, const std::string& at) {
+        c.fields(cam, at, {{"type", Kind::String}, {"perspective", Kind::Object}, {"orthographic", Kind::Object}});
+    });
+    c.arrayOf(root, "skins", [&](const json& s, const std::string& at) {
+        c.fields(s, at, {{"joints", Kind::Uints}, {"skeleton", Kind::Uint}, {"inverseBindMatrices", Kind::Uint}});
+    });
+    c.arrayOf(root, "animations", [&](const json& a, const std::string& at) {
+        c.fields(a, at, {{"channels", Kind::Array}, {"samplers", Kind::Array}});
+    });
+}
+
+}  // namespace prism::import_detail

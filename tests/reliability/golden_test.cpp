@@ -1,0 +1,126 @@
+// Golden images and determinism.
+//
+// Golden: the demo and every gallery scene (scenes/*.json), by both renderers, at 160 x 120,
+// compared pixel for pixel with tests/golden/<scene>-<renderer>.png (exact: both renderers are
+// deterministic by design, so any difference is a change to review). To accept a change:
+//     PRISM_UPDATE_GOLDEN=1 ctest -R golden        (from the build folder)
+// then review and commit tests/golden/. A mismatch writes the new picture to
+// <build>/test-scratch/golden/ for a look.
+//
+// Determinism: the same scenes give the same output bytes (colour PNG and depth PFM) at 1, 2,
+// 3 and 8 threads.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "prism/image/image_io.h"
+#include "reliability/cli.h"
+#include "support/cli_run.h"
+#include "support/geometry_files.h"
+
+namespace prism::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Case {
+    std::string name;   ///< "demo" or the scene file's stem
+    std::string input;  ///< "" for the built-in demo
+};
+
+std::vector<Case> scenes() {
+    std::vector<Case> out{{"demo", ""}};
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(std::string(PRISM_SOURCE_DIR) + "/scenes"))
+        if (e.path().extension() == ".json" && e.path().stem() != "demo") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) out.push_back({fs::path(f).stem().string(), f});
+    return out;
+}
+
+std::vector<std::string> renderArgs(const Case& c, const std::string& renderer, const std::string& out, int threads) {
+    std::vector<std::string> a{"render"};
+    if (!c.input.empty()) a.push_back(c.input);
+    a.insert(a.end(), {"--renderer", renderer, "--width", "160", "--height", "120", "--threads", std::to_string(threads),
+                       "--quiet", "-o", out});
+    return a;
+}
+
+bool updating() {
+    const char* v = std::getenv("PRISM_UPDATE_GOLDEN");
+    return v && std::string(v) == "1";
+}
+
+class Golden : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Golden, MatchesCheckedInImages) {
+    const std::string renderer = GetParam();
+    const std::string goldenDir = std::string(PRISM_SOURCE_DIR) + "/tests/golden";
+    const std::string scratch = scratchDir("golden-" + renderer);
+    for (const Case& c : scenes()) {
+        SCOPED_TRACE(c.name + " / " + renderer);
+        const std::string file = c.name + "-" + renderer + ".png";
+        const std::string actual = scratch + "/" + file;
+        const Outcome r = runPrism(renderArgs(c, renderer, actual, 2), 300);
+        ASSERT_EQ(r.status, 0) << r.err;
+        const std::string golden = goldenDir + "/" + file;
+        if (updating()) {
+            fs::copy_file(actual, golden, fs::copy_options::overwrite_existing);
+            continue;
+        }
+        ASSERT_TRUE(fs::exists(golden)) << "no golden image " << golden
+                                        << "; create it with PRISM_UPDATE_GOLDEN=1 ctest -R golden";
+        const Image8 want = readImage(golden), got = readImage(actual);
+        ASSERT_EQ(got.width, want.width);
+        ASSERT_EQ(got.height, want.height);
+        std::size_t differing = 0;
+        int maxDiff = 0;
+        for (std::size_t i = 0; i < got.pixels.size(); ++i) {
+            if (got.pixels[i] == want.pixels[i]) continue;
+            ++differing;
+            for (int k = 0; k < 4; ++k)
+                maxDiff = std::max(maxDiff, std::abs(int((got.pixels[i] >> (8 * k)) & 255) - int((want.pixels[i] >> (8 * k)) & 255)));
+        }
+        EXPECT_EQ(differing, 0u) << differing << " pixels differ (max " << maxDiff << "/255) from " << golden
+                                 << "; the new picture is " << actual
+                                 << ". If the change is intended: PRISM_UPDATE_GOLDEN=1 ctest -R golden";
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Renderers, Golden, ::testing::Values("raster", "raycast"));
+
+class Determinism : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Determinism, SameBytesAtAnyThreadCount) {
+    const std::string renderer = GetParam();
+    const std::string scratch = scratchDir("determinism-" + renderer);
+    for (const Case& c : scenes()) {
+        SCOPED_TRACE(c.name + " / " + renderer);
+        std::string firstPng, firstPfm;
+        for (int threads : {1, 2, 3, 8}) {
+            const std::string png = scratch + "/" + c.name + "-" + std::to_string(threads) + ".png";
+            const std::string pfm = scratch + "/" + c.name + "-" + std::to_string(threads) + ".pfm";
+            std::vector<std::string> args = renderArgs(c, renderer, png, threads);
+            args.insert(args.end(), {"--depth-out", pfm});
+            const Outcome r = runPrism(args, 300);
+            ASSERT_EQ(r.status, 0) << r.err;
+            const std::string a = readBytes(png), b = readBytes(pfm);
+            if (threads == 1) {
+                firstPng = a;
+                firstPfm = b;
+                continue;
+            }
+            EXPECT_TRUE(a == firstPng) << threads << " threads: the colour image differs from 1 thread";
+            EXPECT_TRUE(b == firstPfm) << threads << " threads: the depth image differs from 1 thread";
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Renderers, Determinism, ::testing::Values("raster", "raycast"));
+
+}  // namespace
+}  // namespace prism::test
