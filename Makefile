@@ -34,12 +34,15 @@ build: deps
 
 # clang, -O1 -g1: the cheapest build that keeps ASan's reports readable (file:line) while the
 # suite still runs in a few minutes; the fuzz targets come from the same build (one compile of
-# the library serves both).
+# the library serves both). Warnings are errors in the gcc build (make build); clang's extra
+# warnings (e.g. -Wunused-const-variable) are shown here but do not stop the sanitizer run.
+# (ccache: paths relative to the checkout and the folder not hashed, so another clone of the
+# same sources reuses the objects despite -g.)
 sanitize-build: deps
-	@CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=ON $(CMAKE_FLAGS) >/dev/null
-	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=OFF $(CMAKE_FLAGS) >/dev/null
+	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 
 # The whole suite under ASan + UBSan, and the fuzz smoke runs.
 sanitize: sanitize-build

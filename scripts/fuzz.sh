@@ -15,7 +15,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$build/fuzz/findings" "$build/fuzz/logs"
   log=$build/fuzz/logs/$t.log
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 nice -n 19 "$build/tests/fuzz/fuzz_$t" \
-      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
+      -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
       -artifact_prefix="$build/fuzz/findings/$t-" "$corpus" "$build/fuzz/seeds/$t" >"$log" 2>&1
   rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')

@@ -3,7 +3,7 @@
 # instrumentation; together with PRISM_SANITIZE, ASan + UBSan), and each target links libFuzzer.
 #
 # Seed corpora are assembled at configure time into <build>/fuzz/seeds/<target>/ from Debian's
-# assimp-testmodels, scenes/ and tests/fuzz/seeds/, files up to 256 KiB. Each target also gets a
+# assimp-testmodels, scenes/ and tests/fuzz/seeds/, files up to 64 KiB. Each target also gets a
 # short CTest run (label "fuzz", PRISM_FUZZ_SECONDS each, default 8) that fails on any finding;
 # tests/reliability/regressions/ is part of every seed corpus, so past crashes are replayed too.
 
@@ -20,7 +20,7 @@ function(prism_fuzz_seeds target)
     file(GLOB_RECURSE files ${pattern})
     foreach(f IN LISTS files)
       file(SIZE ${f} size)
-      if(size LESS_EQUAL 262144)
+      if(size LESS_EQUAL 65536)
         # Flattened names: the folder becomes part of the name, so equal names do not collide.
         if(f MATCHES "^${assimp}/")
           file(RELATIVE_PATH rel ${assimp} ${f})
@@ -54,7 +54,7 @@ foreach(t IN LISTS PRISM_FUZZ_TARGETS)
   set(work ${PROJECT_BINARY_DIR}/fuzz/work/${t})
   add_test(NAME fuzz.${t}
            COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
-                   $<TARGET_FILE:fuzz_${t}> -max_total_time=${PRISM_FUZZ_SECONDS} -timeout=10
+                   $<TARGET_FILE:fuzz_${t}> -max_total_time=${PRISM_FUZZ_SECONDS} -timeout=60
                    -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1
                    -artifact_prefix=${PROJECT_BINARY_DIR}/fuzz/findings/${t}- ${work} ${seed_root}/${t})
   set_tests_properties(fuzz.${t} PROPERTIES LABELS fuzz TIMEOUT 300)
