@@ -185,8 +185,12 @@ TEST(ImportObj, UnknownMaterialGetsADefault) {
     std::vector<std::string> warnings;
     ImportOptions opt;
     opt.warnings = &warnings;
-    const Mesh m = loadObj(assimpModel("invalid/malformed2.obj"), opt);
+    // (assimp's invalid/malformed2.obj also has an empty "f" line, which is now an error.)
+    TempDir d;
+    const std::string obj = d.write("unknown_mtl.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl DoesNotExist\nf 1 2 3\n");
+    const Mesh m = loadObj(obj, opt);
     EXPECT_GT(m.triangleCount(), 0u);
+    EXPECT_IMPORT_ERROR(loadObj(assimpModel("invalid/malformed2.obj")), "malformed2.obj:", "at least 3 vertices");
     EXPECT_FALSE(warnings.empty());
     for (int id : m.materialIds) EXPECT_LT(std::size_t(id), m.materials.size());
 }
