@@ -6,6 +6,7 @@ option(PRISM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(PRISM_WERROR "Treat compiler warnings as errors" OFF)
 option(PRISM_BUILD_TESTS "Build the test suite (needs GoogleTest, GLM, OSMesa, Embree)" ON)
 option(PRISM_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, OSMesa, Embree)" OFF)
+option(PRISM_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -31,6 +32,13 @@ endif()
 if(PRISM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(PRISM_BUILD_FUZZ)
+  # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer's main.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PRISM_BUILD_FUZZ needs clang (cmake -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Threads REQUIRED)
@@ -165,4 +173,9 @@ if(PRISM_BUILD_TESTS)
             -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.cmake)
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 180)
+endif()
+
+if(PRISM_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

@@ -16,12 +16,14 @@
 #include <set>
 
 #include "cli/commands.h"
+#include "prism/geometry/mesh_stats.h"
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
 #include "prism/raster/renderer.h"
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
+#include "prism/scene/scene_file.h"
 #include "prism/scene/tessellate.h"
 #include "prism/scene/texturing.h"
 #include "prism/util/error.h"
@@ -88,7 +90,12 @@ output:
   --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
   --frames N --stats        render N times after one warm-up and print the frame times
-  -q, --quiet               print nothing but errors
+  -q, --quiet               print nothing but errors (warnings included)
+limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.md):
+  --max-pixels N            width x height x samples at most N (default 67108864 = 8192^2)
+  --max-triangles N         triangles in the scene at most N (default 20000000)
+  --max-depth N             groups and includes nest at most N levels, and --bounces is at
+                            most N (default 64, at most 1000)
 
 examples:
   prism render -o demo.png
@@ -133,7 +140,25 @@ struct Options {
     bool stats = false;
     bool quiet = false;
     std::set<std::string> given;  ///< the flags on the command line
+    // Limits (docs/RELIABILITY.md).
+    std::size_t maxPixels = std::size_t(1) << 26;
+    SceneLimits limits;
 };
+
+/// A positive count up to 2^48, for the --max-* flags.
+std::size_t countValue(ArgReader& r) {
+    const std::string flag = r.current(), v = r.value();
+    std::size_t used = 0;
+    unsigned long long n = 0;
+    try {
+        n = std::stoull(v, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != v.size() || v.empty() || v[0] == '-' || n == 0 || n > (1ull << 48))
+        throw UsageError(flag + ": expected a positive whole number, got '" + v + "'");
+    return std::size_t(n);
+}
 
 Light& lastLight(Options& o, const std::string& flag) {
     if (o.lights.empty()) throw UsageError(flag + " applies to the --light before it; give a --light first");
@@ -301,8 +326,14 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--gamma") o.gamma = true;
         else if (f == "--stats") o.stats = true;
         else if (f == "--quiet" || f == "-q") o.quiet = true;
+        else if (f == "--max-pixels") o.maxPixels = countValue(r);
+        else if (f == "--max-triangles") o.limits.maxTriangles = countValue(r);
+        else if (f == "--max-depth") o.limits.maxDepth = r.intValue(1, kMaxSceneDepth);
         else throw UsageError("unknown option '" + f + "' (see 'prism render --help')");
     }
+    if (o.settings.bounces > o.limits.maxDepth)
+        throw UsageError("--bounces " + std::to_string(o.settings.bounces) + " is over --max-depth " +
+                         std::to_string(o.limits.maxDepth));
     return o;
 }
 
@@ -310,7 +341,10 @@ Options parse(const std::vector<std::string>& args) {
 /// bounding sphere fits the vertical field of view.
 void frameBox(Camera& cam, const Aabb& box, const Options& o) {
     const Vec3 c = box.empty() ? Vec3(0, 0, 0) : box.center();
-    const float radius = box.empty() ? 1.0f : std::max(0.5f * length(box.diagonal()), 1e-6f);
+    // The diagonal's length in double: at coordinates near 1e30 its square overflows a float.
+    const Vec3 dg = box.empty() ? Vec3(0, 0, 0) : box.diagonal();
+    const double diag = std::sqrt(double(dg.x) * dg.x + double(dg.y) * dg.y + double(dg.z) * dg.z);
+    const float radius = box.empty() ? 1.0f : std::max(float(0.5 * diag), 1e-6f);
     const float fovy = o.fovy.value_or(cam.fovy);
     const float dist = radius / std::sin(radians(fovy) * 0.5f) * 1.05f;
     cam.target = o.target.value_or(c);
@@ -381,14 +415,16 @@ SceneFile buildScene(const Options& o) {
     ImportedScene imported;  // a glTF file's cameras and lights
     const bool meshInput = o.input && !isSceneFile(*o.input);
     if (!o.input) file = demoSceneFile();
-    else if (!meshInput) file = loadSceneFile(*o.input);
+    else if (!meshInput) file = loadSceneFile(*o.input, o.limits);
     else {
         ImportOptions importOptions;
         importOptions.scene = &imported;
+        importOptions.maxTriangles = o.limits.maxTriangles;
         auto mesh = std::make_shared<Mesh>(loadMesh(*o.input, importOptions));
         if (mesh->normals.empty()) computeVertexNormals(*mesh);
         MeshInstance inst;
         inst.mesh = mesh;
+        inst.fromFile = true;
         file.scene.meshes.push_back(inst);
     }
     Scene& scene = file.scene;
@@ -487,6 +523,85 @@ void refuseOverwritingInput(const Options& o, const std::string& out) {
         throw UsageError("the output '" + out + "' is the input file; refusing to overwrite it");
 }
 
+// ---- reliability: outputs checked before any work, limits, warnings (docs/RELIABILITY.md) ----
+
+/// Width x height x samples against --max-pixels, before the framebuffer is allocated.
+void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
+    const std::size_t n = std::size_t(s.width) * std::size_t(s.height) * std::size_t(std::max(s.samples, 1));
+    if (n > maxPixels)
+        throw Error(std::to_string(s.width) + " x " + std::to_string(s.height) + " pixels x " +
+                    std::to_string(s.samples) + " samples = " + std::to_string(n) + " is over the limit of " +
+                    std::to_string(maxPixels) + " (--max-pixels raises it)");
+}
+
+/// Vertices equal in every attribute to an earlier one (position, normal, uv, colour): pure
+/// redundancy. (Equal positions alone are normal: a cube's corners, a sphere's seam.)
+std::size_t exactDuplicates(const Mesh& m) {
+    std::set<std::vector<float>> seen;
+    std::size_t dup = 0;
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        std::vector<float> key{m.positions[i].x, m.positions[i].y, m.positions[i].z};
+        if (i < m.normals.size()) key.insert(key.end(), {m.normals[i].x, m.normals[i].y, m.normals[i].z});
+        if (i < m.uvs.size()) key.insert(key.end(), {m.uvs[i].x, m.uvs[i].y});
+        if (i < m.colors.size()) key.insert(key.end(), {m.colors[i].x, m.colors[i].y, m.colors[i].z});
+        if (!seen.insert(std::move(key)).second) ++dup;
+    }
+    return dup;
+}
+
+/// Legal but awkward input: counted, printed as one line ("prism: 5 warnings (3 degenerate
+/// triangles, 2 duplicated vertices)"), and the image is still rendered.
+std::string warningSummary(const Scene& scene, const std::vector<std::string>& importWarnings) {
+    std::vector<std::pair<std::size_t, std::string>> items;
+    std::size_t degenerate = 0, zeroNormals = 0, duplicates = 0, behind = 0, huge = 0;
+    std::set<const Mesh*> seen;
+    const Camera& cam = scene.camera;
+    const Vec3 gaze = normalize(cam.target - cam.eye);
+    bool inside = false;
+    for (const auto& inst : scene.meshes) {
+        if (seen.insert(inst.mesh.get()).second) {
+            const MeshStats st = stats(*inst.mesh);
+            degenerate += st.degenerateTriangles;
+            zeroNormals += st.zeroLengthNormals;
+            if (inst.fromFile) duplicates += exactDuplicates(*inst.mesh);
+        }
+        Aabb box;
+        for (const Vec3& p : inst.mesh->positions) box.extend(transformPoint(inst.model, p));
+        if (box.empty()) continue;
+        const Vec3 lo = box.lo, hi = box.hi;
+        if (std::max({std::fabs(lo.x), std::fabs(lo.y), std::fabs(lo.z), std::fabs(hi.x), std::fabs(hi.y), std::fabs(hi.z)}) > 1e15f)
+            ++huge;
+        if (cam.eye.x > lo.x && cam.eye.x < hi.x && cam.eye.y > lo.y && cam.eye.y < hi.y && cam.eye.z > lo.z && cam.eye.z < hi.z)
+            inside = true;
+        // Behind the camera: every corner of the box on the far side of the eye's plane.
+        bool allBehind = true;
+        for (int c = 0; c < 8 && allBehind; ++c) {
+            const Vec3 corner{(c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z};
+            allBehind = dot(corner - cam.eye, gaze) < 0;
+        }
+        if (allBehind) ++behind;
+    }
+    if (degenerate) items.push_back({degenerate, "degenerate triangle"});
+    if (zeroNormals) items.push_back({zeroNormals, "zero-length normal"});
+    if (duplicates) items.push_back({duplicates, "duplicated vertex"});
+    if (behind) items.push_back({behind, "object behind the camera"});
+    if (huge) items.push_back({huge, "object with coordinates beyond 1e15"});
+    if (inside) items.push_back({1, "camera inside an object's bounds"});
+    if (cam.orthoHalfHeight <= 0 && cam.near > 0 && cam.far / cam.near > 1e6f)
+        items.push_back({1, "far / near ratio over 1e6 (depth precision is lost)"});
+    if (!importWarnings.empty()) items.push_back({importWarnings.size(), "importer warning"});
+    std::size_t total = 0;
+    std::string list;
+    for (const auto& [n, what] : items) {
+        total += n;
+        list += (list.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+        if (n != 1 && what == "duplicated vertex") list.replace(list.size() - 6, 6, "vertices");
+        else if (n != 1) list += what.back() == 'x' ? "es" : "s";
+    }
+    if (!total) return "";
+    return "prism: " + std::to_string(total) + (total == 1 ? " warning (" : " warnings (") + list + ")";
+}
+
 /// Fails early, before any rendering, on an output path that could not be written.
 void checkOutputPath(const std::string& path, std::initializer_list<const char*> extensions, const char* flag) {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -577,6 +692,14 @@ int runRender(const std::vector<std::string>& args) {
     if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm"}, "--depth-out");
     if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm"}, "--distance-out");
     SceneFile file = buildScene(o);
+    checkPixels(file.settings, o.maxPixels);
+    if (file.settings.bounces > o.limits.maxDepth)
+        throw Error("the scene asks for " + std::to_string(file.settings.bounces) + " bounces, over --max-depth " +
+                    std::to_string(o.limits.maxDepth));
+    if (!o.quiet) {
+        const std::string w = warningSummary(file.scene, {});
+        if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
+    }
     Scene& scene = file.scene;
     RenderSettings settings = file.settings;
     settings.wantDistance = o.distanceOut.has_value();
