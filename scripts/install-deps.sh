@@ -9,7 +9,7 @@ packages=(cmake make g++ pkg-config libgtest-dev libgmock-dev
           libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
           libglm-dev libosmesa6-dev libembree-dev assimp-testmodels)
 if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(libbenchmark-dev python3)
+  packages+=(libbenchmark-dev python3 python3-matplotlib)
 fi
 
 missing=()

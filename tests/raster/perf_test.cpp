@@ -1,11 +1,9 @@
-// Timing of a 1920x1080 render of a ~100k-triangle sphere (printed), with a check that the
-// picture is the sphere's disk.
+// A 1920x1080 render of a ~100k-triangle sphere in both shading modes, checked to be the
+// sphere's disk. The timing of such renders lives in bench/ (prism_bench_scenes), since speed
+// is shown by benchmarks against the references, not by tests.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 
 #include "prism/raster/renderer.h"
 #include "support/raster_reference.h"
@@ -13,7 +11,7 @@
 namespace prism {
 namespace {
 
-TEST(Perf, Sphere100kTriangles1080p) {
+TEST(Perf, Sphere100kTriangles1080pCoverage) {
     Scene s;
     s.camera.eye = {0, 0, 3};
     s.camera.fovy = 45;
@@ -31,17 +29,7 @@ TEST(Perf, Sphere100kTriangles1080p) {
     ThreadPool pool(2);
     for (ShadeMode mode : {ShadeMode::Gouraud, ShadeMode::Phong}) {
         rs.shade = mode;
-        std::vector<double> ms;
-        Framebuffer fb;
-        for (int i = 0; i < 4; ++i) {
-            const auto t0 = std::chrono::steady_clock::now();
-            fb = renderRaster(s, rs, pool);
-            ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-        }
-        ms.erase(ms.begin());  // warm-up
-        std::sort(ms.begin(), ms.end());
-        std::printf("[perf] %s 1920x1080, %zu triangles, 2 threads: median %.1f ms, min %.1f ms\n",
-                    mode == ShadeMode::Phong ? "Phong" : "Gouraud", sphere->triangleCount(), ms[1], ms[0]);
+        const Framebuffer fb = renderRaster(s, rs, pool);
         // The projected disk: radius in pixels = H/2 * tan(asin(1/3)) / tan(22.5 deg).
         const double r = 540.0 * std::tan(std::asin(1.0 / 3.0)) / std::tan(kPi / 8);
         int covered = 0;

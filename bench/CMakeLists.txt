@@ -1,0 +1,32 @@
+# Benchmarks (PRISM_BUILD_BENCH=ON):
+#   prism_bench_micro   Google Benchmark kernels: every bench/micro/*.cpp in one program
+#   prism_bench_scenes  prism vs the references (OSMesa/llvmpipe, Embree) on the same scenes, one run
+find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(embree 3 CONFIG REQUIRED)
+
+# The references (shared with the tests, compiled here so the benchmarks do not need the test
+# build) and the benchmark meshes.
+add_library(prism_bench_support STATIC
+  ${PROJECT_SOURCE_DIR}/tests/support/osmesa_reference.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/raycast_embree.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/bench_meshes.cpp)
+target_include_directories(prism_bench_support PUBLIC
+  ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(prism_bench_support PRIVATE ${PRISM_WARNINGS})
+target_link_libraries(prism_bench_support PUBLIC prism_lib PkgConfig::OSMESA embree)
+target_compile_definitions(prism_bench_support PUBLIC
+  PRISM_HAVE_OSMESA=1 PRISM_HAVE_EMBREE=1
+  PRISM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PRISM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  PRISM_ASSIMP_MODELS="/usr/share/assimp/models")
+
+file(GLOB PRISM_MICRO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/*.cpp)
+add_executable(prism_bench_micro ${PRISM_MICRO_SOURCES})
+target_compile_options(prism_bench_micro PRIVATE ${PRISM_WARNINGS})
+target_link_libraries(prism_bench_micro PRIVATE prism_bench_support benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(prism_bench_scenes scenes.cpp)
+target_compile_options(prism_bench_scenes PRIVATE ${PRISM_WARNINGS})
+target_link_libraries(prism_bench_scenes PRIVATE prism_bench_support)
