@@ -2,7 +2,8 @@
 //
 // Rasterizer: prism::renderRaster vs Mesa's llvmpipe through OSMesa (tests/support/
 // osmesa_reference.h: fixed-function Gouraud, one attenuated point light, the same camera and
-// mesh). Timed: prism's renderRaster (framebuffer allocation + clear + all stages) against
+// mesh). Timed: prism's renderRaster into a kept framebuffer (each tile cleared, then all
+// stages), as a GL context keeps its framebuffer between frames, against
 // OsmesaRenderer::draw (glClear + glDrawElements + glFinish); medians over N frames after
 // warm-up. Ray caster: primary rays (one per pixel centre, prism's RayCamera) through prism's
 // Bvh::intersect vs Embree's rtcIntersect1 and rtcIntersect8 (4x2 pixel packets), the same
@@ -60,6 +61,7 @@ struct Options {
     std::vector<int> threads;         // empty: by mode
     int childThreads = 0;             // > 0: this process is a child measuring one thread count
     std::string rowsFile;             // child: where to append its rows
+    bool noReference = false;         // prism only (for profiling under callgrind)
 };
 
 std::vector<std::string> splitList(const std::string& s) {
@@ -97,6 +99,7 @@ Options parseOptions(int argc, char** argv) {
         else if (a == "--threads") for (const auto& t : splitList(value())) o.threads.push_back(std::atoi(t.c_str()));
         else if (a == "--child-threads") o.childThreads = std::atoi(value().c_str());
         else if (a == "--rows-file") o.rowsFile = value();
+        else if (a == "--no-reference") o.noReference = true;
         else if (a == "--help" || a == "-h") usage("help");
         else usage(("unknown option " + a).c_str());
     }
@@ -353,9 +356,14 @@ private:
         Framebuffer mine;
         PeakMeter meter;
         meter.start();
-        const double prismMs = timeMedian(warmup, frames, [&] { mine = renderRaster(scene, rs, pool_); });
+        const double prismMs = timeMedian(warmup, frames, [&] { renderRaster(scene, rs, pool_, mine); });
         const std::size_t rise = meter.rise();
 
+        if (options_.noReference) {
+            std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raster: prism %.2f ms\n", options_.childThreads,
+                         name.c_str(), res.w, res.h, prismMs);
+            return;
+        }
         // llvmpipe
         if (!osmesa_) {
             test::OsmesaOptions oo;
@@ -383,7 +391,7 @@ private:
             rs.shade = ShadeMode::Phong;
             Row p = base;
             p.what = "raster-phong";
-            p.prismMs = timeMedian(warmup, frames, [&] { mine = renderRaster(scene, rs, pool_); });
+            p.prismMs = timeMedian(warmup, frames, [&] { renderRaster(scene, rs, pool_, mine); });
             p.refMs = refMs;
             p.note = "ref = llvmpipe Gouraud (no fixed-function per-pixel twin)";
             emit(p);
@@ -570,6 +578,7 @@ int runParent(const Options& o, const char* self) {
     if (o.mode == Mode::Full) args += " --full";
     if (o.frames) args += " --frames " + std::to_string(o.frames);
     if (!o.only.empty()) args += " --only " + o.only;
+    if (o.noReference) args += " --no-reference";
     if (!o.scenes.empty()) {
         std::string s;
         for (const auto& x : o.scenes) s += (s.empty() ? "" : ",") + x;

@@ -1,4 +1,5 @@
 // prism render: a mesh file, a scene file or the built-in demo, to an image.
+#include <cstdlib>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -345,6 +346,8 @@ int runRender(const std::vector<std::string>& args) {
     const Scene& scene = file.scene;
     RenderSettings settings = file.settings;
     settings.wantDistance = o.distanceOut.has_value();
+    // PRISM_SIMD=0 forces the scalar kernels (the SIMD ones give the same bytes; for comparisons).
+    if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") settings.simd = false;
     ThreadPool pool(settings.threads);
 
     // The ray caster's acceleration structure is built once and reused for every frame.

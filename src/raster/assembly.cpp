@@ -71,7 +71,9 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             continue;
         }
         // Trivial reject: all three vertices outside the same plane of the view volume.
-        if (outcode(p0) & outcode(p1) & outcode(p2)) {
+        const unsigned c0 = vb.clipCodes[vi[0]], c1 = vb.clipCodes[vi[1]], c2 = vb.clipCodes[vi[2]];
+        constexpr unsigned kPlanes = (1u << VertexBuffer::kGuardBandShift) - 1;
+        if (c0 & c1 & c2 & kPlanes) {
             ++chunk.stats.trianglesOutside;
             continue;
         }
@@ -162,8 +164,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         // One depth plane for the triangle and every piece clipping cuts from it.
         const std::array<double, 3> depthPlane = windowDepthPlane(p0, p1, p2, orientation, width, height);
         // Clip only against the planes some vertex is outside of (near, far, guard band).
-        const unsigned planes = guardBandOutcode(p0, gb.x, gb.y) | guardBandOutcode(p1, gb.x, gb.y) |
-                                guardBandOutcode(p2, gb.x, gb.y);
+        const unsigned planes = ((c0 | c1 | c2) >> VertexBuffer::kGuardBandShift) & kPlanes;
         if (!planes) {
             emitTriangle(chunk, toWindow(tri.v[0], viewportMatrix, nv), toWindow(tri.v[1], viewportMatrix, nv),
                          toWindow(tri.v[2], viewportMatrix, nv), back, std::uint32_t(t), flatColor, nv, width, height,

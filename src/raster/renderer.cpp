@@ -39,6 +39,13 @@ struct TileScratch {
 
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                                   const RasterDebug& debug) {
+    RasterResult result;
+    renderRasterInto(scene, settings, pool, debug, result);
+    return result;
+}
+
+void renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool, const RasterDebug& debug,
+                      RasterResult& result) {
     const int W = settings.width, H = settings.height;
     if (W < 1 || H < 1 || W > kMaxFramebufferSize || H > kMaxFramebufferSize)
         throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
@@ -46,12 +53,19 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     const int S = settings.samples;
     const std::span<const std::array<int, 2>> pattern = samplePattern(S);  // throws for bad counts
 
-    RasterResult result;
     result.samples = S;
+    result.stats = {};
+    result.coverage.clear();
     const Rgba8 clear = toRgba8(scene.background);
-    result.framebuffer = Framebuffer(W, H, clear);
     Framebuffer& fb = result.framebuffer;
-    if (settings.wantDistance) fb.enableDistance();
+    const std::size_t pixels = std::size_t(W) * std::size_t(H);
+    // Reuse the storage when it fits; then every tile clears its own pixels (below).
+    const bool reuse = fb.width == W && fb.height == H && fb.color.size() == pixels && fb.depth.size() == pixels &&
+                       fb.distance.size() == (settings.wantDistance ? pixels : 0);
+    if (!reuse) {
+        fb = Framebuffer(W, H, clear);
+        if (settings.wantDistance) fb.enableDistance();
+    }
     if (debug.countCoverage) result.coverage.assign(std::size_t(W) * std::size_t(H) * std::size_t(S), 0);
 
     const float aspect = float(W) / float(H);
@@ -116,6 +130,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
 
     // Rasterize the tiles in parallel; each tile is drawn by one thread into its own scratch
     // samples, then resolved into the framebuffer, which no other tile touches.
+    const bool simd = settings.simd && simdKernelsAvailable();
     std::vector<TileScratch> scratch(std::size_t(pool.size()));
     std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
     const std::size_t tileSamples = std::size_t(kTileSize) * kTileSize * std::size_t(S);
@@ -128,12 +143,21 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
         tile.y1 = std::min(tile.y0 + kTileSize, H);
         tile.samples = S;
         tile.pattern = pattern;
+        tile.simd = simd;
         if (debug.countCoverage) {
             sc.coverage.assign(tileSamples, 0);
             tile.coverage = sc.coverage.data();
         }
         // One sample: draw straight into the (cleared) framebuffer; the coverage hook uses scratch.
         const bool direct = S == 1 && !debug.countCoverage;
+        if (reuse)
+            for (int y = tile.y0; y < tile.y1; ++y) {
+                const std::size_t row = fb.index(tile.x0, y), n = std::size_t(tile.x1 - tile.x0);
+                std::fill_n(fb.color.data() + row, n, clear);
+                std::fill_n(fb.depth.data() + row, n, 1.0f);
+                if (settings.wantDistance)
+                    std::fill_n(fb.distance.data() + row, n, std::numeric_limits<float>::infinity());
+            }
         if (direct) {
             const std::size_t origin = fb.index(tile.x0, tile.y0);
             tile.stride = W;
@@ -195,13 +219,19 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
             }
     });
     for (std::uint64_t p : tilePassed) result.stats.samplesPassed += p;
-    return result;
 }
 
 }  // namespace raster
 
 Framebuffer renderRaster(const Scene& scene, const RenderSettings& settings, ThreadPool& pool) {
     return raster::renderRasterDetailed(scene, settings, pool).framebuffer;
+}
+
+void renderRaster(const Scene& scene, const RenderSettings& settings, ThreadPool& pool, Framebuffer& target) {
+    raster::RasterResult result;
+    result.framebuffer = std::move(target);
+    raster::renderRasterInto(scene, settings, pool, {}, result);
+    target = std::move(result.framebuffer);
 }
 
 }  // namespace prism

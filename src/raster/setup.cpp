@@ -8,7 +8,13 @@
 namespace prism::raster {
 
 namespace {
-inline std::int64_t snap(float v) { return std::llround(double(v) * double(kSubpixelOne)); }
+/// llround(v * 256) without the libm call: v * 256 is exact in double and below 2^31 in magnitude
+/// (the guard band), so adding +-0.5 is exact too and truncation gives round-half-away-from-zero,
+/// llround's rule. Non-finite input never gets here (assembly drops such triangles).
+inline std::int64_t snap(float v) {
+    const double d = double(v) * double(kSubpixelOne);
+    return std::int64_t(d < 0.0 ? d - 0.5 : d + 0.5);
+}
 inline std::int64_t floorDiv(std::int64_t v, int shift) { return v >> shift; }  // arithmetic: floor
 }  // namespace
 

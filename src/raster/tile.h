@@ -22,6 +22,7 @@ struct TileTarget {
     float* distance = nullptr;           ///< null unless the distance AOV is wanted
     std::uint32_t* coverage = nullptr;   ///< non-null: count coverage instead of shading
     std::uint64_t samplesPassed = 0;
+    bool simd = false;                   ///< run the SIMD row kernel (same bytes as the scalar loop)
 
     std::size_t index(int x, int y) const {
         return (std::size_t(y - y0) * std::size_t(stride) + std::size_t(x - x0)) * std::size_t(samples);
@@ -37,6 +38,9 @@ inline Rgba8 quantizeRgba8(const Vec3& c) {
     };
     return q(c.x) | (q(c.y) << 8) | (q(c.z) << 16) | (255u << 24);
 }
+
+/// Whether this build and CPU have the rasterizer's SIMD kernels (AVX2 on x86-64).
+bool simdKernelsAvailable();
 
 /// Rasterizes one set-up triangle of `chunk` inside the tile: block reject/accept, coverage,
 /// early depth test, then the fragment stage for surviving pixels (rasterize.cpp).

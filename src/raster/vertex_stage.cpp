@@ -71,6 +71,9 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     d.viewAxis = normalize(scene.camera.eye - scene.camera.target);
     d.lights = scene.lights;
     d.lightModel = &scene.lightModel;
+    const Vec2 gb = guardBand(settings.width, settings.height);
+    d.guardBandX = gb.x;
+    d.guardBandY = gb.y;
 
     // The varyings this draw carries through clipping to the fragments.
     VaryingLayout& L = d.layout;
@@ -101,6 +104,7 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
     vb.cz.resize(nv);
     vb.cw.resize(nv);
     vb.worldPosition.resize(nv);
+    vb.clipCodes.resize(nv);
     if (draw.hasNormals) vb.worldNormal.resize(nv);
 
     // Transform: clip = MVP p, world = M p, normal = normalize(N n).
@@ -115,6 +119,8 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
             vb.cy[i] = c.y;
             vb.cz[i] = c.z;
             vb.cw[i] = c.w;
+            vb.clipCodes[i] = std::uint16_t(outcode(c) | (guardBandOutcode(c, draw.guardBandX, draw.guardBandY)
+                                                           << VertexBuffer::kGuardBandShift));
             vb.worldPosition[i] = transformPoint(draw.model, p);
             if (draw.hasNormals) {
                 const Vec3 n = draw.normalMatrix * mesh.normals[i];

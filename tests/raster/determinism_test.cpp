@@ -65,3 +65,67 @@ TEST(Determinism, SameBytesAtAnyThreadCount) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+// The SIMD row kernel (RenderSettings::simd, one sample, no distance AOV) gives the same bytes as
+// the scalar loop, for every shading mode, culling mode and thread count; a big screen-filling
+// triangle and a fine mesh exercise the full-block and partial-block paths.
+TEST(Determinism, SimdAndScalarKernelsGiveTheSameBytes) {
+    Scene s = busyScene();
+    s.polylines.clear();
+    auto quad = std::make_shared<Mesh>();
+    quad->positions = {{-3, -3, -1}, {3, -3, -1.5f}, {3, 3, -2}, {-3, 3, -1}};
+    quad->normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    quad->indices = {0, 1, 2, 0, 2, 3};
+    s.meshes.push_back(test::instanceOf(quad));
+    for (ShadeMode mode : {ShadeMode::Flat, ShadeMode::Gouraud, ShadeMode::Phong})
+        for (CullMode cull : {CullMode::Back, CullMode::None})
+            for (int threads : {1, 2}) {
+                RenderSettings rs;
+                rs.width = 203;
+                rs.height = 157;
+                rs.shade = mode;
+                rs.cull = cull;
+                ThreadPool pool(threads);
+                rs.simd = false;
+                const Framebuffer scalar = renderRaster(s, rs, pool);
+                rs.simd = true;
+                const Framebuffer simd = renderRaster(s, rs, pool);
+                ASSERT_EQ(simd.color, scalar.color) << "mode " << int(mode) << " cull " << int(cull);
+                ASSERT_EQ(simd.depth, scalar.depth) << "mode " << int(mode) << " cull " << int(cull);
+            }
+}
+
+}  // namespace
+}  // namespace prism
+
+namespace prism {
+namespace {
+
+// Rendering into a framebuffer that holds an older picture (renderRaster's reusing overload)
+// gives the bytes of a fresh render: every tile clears its pixels before drawing.
+TEST(Determinism, ReusedFramebufferGivesTheSameBytes) {
+    const Scene s = busyScene();
+    Scene other = s;
+    other.camera.eye = {-1, 0.3f, 2.5f};
+    other.background = {0.3f, 0.1f, 0.2f};
+    for (bool distance : {false, true}) {
+        RenderSettings rs;
+        rs.width = 203;
+        rs.height = 157;
+        rs.wantDistance = distance;
+        ThreadPool pool(2);
+        Framebuffer reused;
+        renderRaster(other, rs, pool, reused);
+        renderRaster(s, rs, pool, reused);
+        const Framebuffer fresh = renderRaster(s, rs, pool);
+        ASSERT_EQ(reused.color, fresh.color);
+        ASSERT_EQ(reused.depth, fresh.depth);
+        ASSERT_EQ(reused.distance, fresh.distance);
+    }
+}
+
+}  // namespace
+}  // namespace prism

@@ -63,6 +63,9 @@ struct DrawContext {
     Vec3 viewAxis;              ///< the camera's w axis, normalize(eye - target)
     std::span<const Light> lights;
     const LightModel* lightModel = nullptr;
+    /// The guard-band factors of the framebuffer (guardBand(width, height)), for the per-vertex
+    /// clip codes the vertex stage computes.
+    float guardBandX = 1, guardBandY = 1;
 };
 
 /// Builds the DrawContext of one instance. Throws prism::Error on a bad material index.
@@ -88,6 +91,10 @@ struct VertexBuffer {
     /// `perCorner` (mesh without normals -> face normals, or several materials in one mesh).
     std::vector<Vec3> litFront, litBack;   ///< litBack only with two-sided lighting
     bool perCorner = false;
+    /// Per vertex: outcode() in bits 0-5, guardBandOutcode() at the draw's guard band in bits
+    /// 6-11 (kGuardBandShift), so assembly tests each vertex once, not once per triangle.
+    std::vector<std::uint16_t> clipCodes;
+    static constexpr int kGuardBandShift = 6;
     std::size_t size() const { return cx.size(); }
 };
 

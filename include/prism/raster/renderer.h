@@ -21,6 +21,12 @@ namespace prism {
 /// material index out of range.
 Framebuffer renderRaster(const Scene& scene, const RenderSettings& settings, ThreadPool& pool);
 
+/// renderRaster into `target`, reusing its storage when its size (and distance AOV) already
+/// match, as a GL context keeps its framebuffer from frame to frame: each tile clears its own
+/// pixels in parallel, right before drawing them, instead of one thread allocating and
+/// clearing the whole image. The bytes are those renderRaster returns.
+void renderRaster(const Scene& scene, const RenderSettings& settings, ThreadPool& pool, Framebuffer& target);
+
 namespace raster {
 
 /// Counts of what each stage did, for --stats and for tests. Deterministic.
@@ -52,6 +58,10 @@ struct RasterResult {
 /// renderRaster with hooks and statistics.
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                                   const RasterDebug& debug = {});
+
+/// renderRasterDetailed into `result`, reusing result.framebuffer's storage when it fits.
+void renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool, const RasterDebug& debug,
+                      RasterResult& result);
 
 }  // namespace raster
 }  // namespace prism
