@@ -34,8 +34,9 @@ std::optional<Mesh> loadBunny(const std::string& binaryDir, std::string* why = n
 /// A model file through prism's importer (loadMesh), or nothing (with `why` set) on an error.
 std::optional<Mesh> loadModel(const std::string& path, std::string* why = nullptr);
 
-/// The scene the benchmarks draw: the mesh scaled into the unit sphere and centred at the
-/// origin, seen from +z at a distance that fills ~90% of the image height (fovy 40), one point
+/// The scene the benchmarks draw: the mesh centred at the origin and scaled so the sphere around
+/// its bounding box has radius 1, seen from +z so that sphere fills ~95% of the image height
+/// (fovy 40; a round mesh itself covers less, ~12% of the pixels for the spheres), one point
 /// light above-right of the camera with linear and quadratic attenuation, a grey material with
 /// a white highlight (shininess 32), back-face culling.
 Scene benchScene(std::shared_ptr<const Mesh> mesh);
