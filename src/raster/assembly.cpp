@@ -88,10 +88,11 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         const bool useBack = back && draw.twoSided;
         const Material& material = *draw.triangleMaterial[t];
 
-        // Gather the varyings of each vertex.
+        // The varyings of vertex k (colour, normal, position, uv as the layout says). Gathered
+        // into the clip vertices only where clipping or wireframe needs them; the common
+        // unclipped triangle gets them straight into the chunk once setup has accepted it.
         const Vec3 fn = (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(vb, mesh, t) : Vec3(0, 0, 1);
-        for (int k = 0; k < 3; ++k) {
-            float* v = tri.v[std::size_t(k)].v.data();
+        auto gatherVaryings = [&](int k, float* v) {
             if (L.color >= 0) {
                 Vec3 c;
                 if (draw.shade == ShadeMode::Gouraud) {
@@ -114,7 +115,10 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
                 const Vec2& uv = mesh.uvs[vi[k]];
                 v[L.uv] = uv.x, v[L.uv + 1] = uv.y;
             }
-        }
+        };
+        const unsigned planes = ((c0 | c1 | c2) >> VertexBuffer::kGuardBandShift) & kPlanes;
+        if (draw.wireframe || planes)
+            for (int k = 0; k < 3; ++k) gatherVaryings(k, tri.v[std::size_t(k)].v.data());
 
         // Flat shading: one lighting evaluation per face, face normal at the centroid (vertex
         // colours, when present, averaged).
@@ -164,11 +168,22 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         // One depth plane for the triangle and every piece clipping cuts from it.
         const std::array<double, 3> depthPlane = windowDepthPlane(p0, p1, p2, orientation, width, height);
         // Clip only against the planes some vertex is outside of (near, far, guard band).
-        const unsigned planes = ((c0 | c1 | c2) >> VertexBuffer::kGuardBandShift) & kPlanes;
         if (!planes) {
-            emitTriangle(chunk, toWindow(tri.v[0], viewportMatrix, nv), toWindow(tri.v[1], viewportMatrix, nv),
-                         toWindow(tri.v[2], viewportMatrix, nv), back, std::uint32_t(t), flatColor, nv, width, height,
-                         depthPlane);
+            // Window positions only (toWindow's arithmetic), then the varyings once accepted.
+            std::array<int, 3> order;
+            std::optional<TriangleSetup> st =
+                setupTriangle(toWindow(tri.v[0], viewportMatrix, 0), toWindow(tri.v[1], viewportMatrix, 0),
+                              toWindow(tri.v[2], viewportMatrix, 0), back, width, height, &order, &depthPlane);
+            if (!st) continue;
+            st->triangle = std::uint32_t(t);
+            st->flatColor = flatColor;
+            st->varyingOffset = std::uint32_t(chunk.varyings.size());
+            chunk.varyings.resize(chunk.varyings.size() + 3 * std::size_t(nv));
+            float* out = chunk.varyings.data() + st->varyingOffset;
+            for (int k = 0; k < 3; ++k) gatherVaryings(order[std::size_t(k)], out + k * nv);
+            chunk.order.push_back(std::uint32_t(chunk.triangles.size()));
+            chunk.triangles.push_back(*st);
+            ++chunk.stats.trianglesSetUp;
             continue;
         }
         ++chunk.stats.trianglesClipped;
