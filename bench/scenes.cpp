@@ -15,7 +15,7 @@
 // threads rasterize) and gathers their rows into one table.
 //
 //   prism_bench_scenes [--quick | --full] [--frames N] [--csv FILE] [--only raster|raycast]
-//                      [--scenes a,b,...] [--threads 1,2] [--no-reference]
+//                      [--scenes a,b,...] [--threads 1,2] [--scalar] [--no-reference]
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -62,6 +62,7 @@ struct Options {
     int childThreads = 0;             // > 0: this process is a child measuring one thread count
     std::string rowsFile;             // child: where to append its rows
     bool noReference = false;         // prism only (for profiling under callgrind)
+    bool scalar = false;              // RenderSettings::simd = false (compare the kernels)
 };
 
 std::vector<std::string> splitList(const std::string& s) {
@@ -100,6 +101,7 @@ Options parseOptions(int argc, char** argv) {
         else if (a == "--child-threads") o.childThreads = std::atoi(value().c_str());
         else if (a == "--rows-file") o.rowsFile = value();
         else if (a == "--no-reference") o.noReference = true;
+        else if (a == "--scalar") o.scalar = true;
         else if (a == "--help" || a == "-h") usage("help");
         else usage(("unknown option " + a).c_str());
     }
@@ -351,6 +353,7 @@ private:
         rs.height = res.h;
         rs.threads = options_.childThreads;
         rs.shade = ShadeMode::Gouraud;
+        rs.simd = !options_.scalar;
 
         // prism
         Framebuffer mine;
@@ -579,6 +582,7 @@ int runParent(const Options& o, const char* self) {
     if (o.frames) args += " --frames " + std::to_string(o.frames);
     if (!o.only.empty()) args += " --only " + o.only;
     if (o.noReference) args += " --no-reference";
+    if (o.scalar) args += " --scalar";
     if (!o.scenes.empty()) {
         std::string s;
         for (const auto& x : o.scenes) s += (s.empty() ? "" : ",") + x;

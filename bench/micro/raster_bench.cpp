@@ -85,7 +85,7 @@ void BM_TriangleSetup(benchmark::State& state) {
 BENCHMARK(BM_TriangleSetup);
 
 /// Stage 7: one 64x64 tile covered by a big triangle (4096 pixels, Gouraud or Phong), depth
-/// cleared every iteration so every pixel passes.
+/// cleared every iteration so every pixel passes; range(1) = 1: the AVX2 row kernel, 0: scalar.
 void BM_TileRasterizeFull(benchmark::State& state) {
     const bool phong = state.range(0) != 0;
     Draw d(1000, phong ? ShadeMode::Phong : ShadeMode::Gouraud);
@@ -110,12 +110,13 @@ void BM_TileRasterizeFull(benchmark::State& state) {
         tile.pattern = std::span<const std::array<int, 2>>(&centre, 1);
         tile.color = color.data();
         tile.depth = depth.data();
+        tile.simd = state.range(1) != 0 && simdKernelsAvailable();
         drawTriangleInTile(chunk, *t, tile);
         benchmark::DoNotOptimize(tile.samplesPassed);
     }
     state.SetItemsProcessed(state.iterations() * 64 * 64);
 }
-BENCHMARK(BM_TileRasterizeFull)->ArgName("phong")->Arg(0)->Arg(1);
+BENCHMARK(BM_TileRasterizeFull)->ArgNames({"phong", "simd"})->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1});
 
 /// The shared illumination function, one attenuated point light (per vertex for Gouraud, per
 /// pixel for Phong).

@@ -1,5 +1,6 @@
 // prism render: a mesh file, a scene file or the built-in demo, to an image.
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -580,6 +581,8 @@ int runRender(const std::vector<std::string>& args) {
     Scene& scene = file.scene;
     RenderSettings settings = file.settings;
     settings.wantDistance = o.distanceOut.has_value();
+    // PRISM_SIMD=0 forces the scalar kernels (the SIMD ones give the same bytes; for comparisons).
+    if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") settings.simd = false;
     ThreadPool pool(settings.threads);
     Progress progress;
     settings.progress = &progress;

@@ -3,13 +3,128 @@
 // (GL_LESS, window depth linear in screen space), perspective-correct attribute interpolation,
 // then the fragment stage for pixels that survive.
 #include <algorithm>
+#include <bit>
 
 #include "prism/raster/pipeline.h"
 #include "tile.h"
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define PRISM_RASTER_AVX2 1
+#include <immintrin.h>
+#endif
+
 namespace prism::raster {
 
 namespace {
+
+#ifdef PRISM_RASTER_AVX2
+/// The per-triangle constants of the 8-pixel row kernel (one sample per pixel, at its centre).
+struct RowConstants {
+    std::int64_t stepX[3];  ///< edge steps for one pixel to the right
+    float invArea2, invW[3];
+    float xRef, dzdx;
+    const float* color[3];  ///< the colour varyings of the three vertices (Gouraud)
+    Rgba8 flatColor;
+};
+
+/// Whether this CPU runs the AVX2 kernels (checked once per frame, cheap).
+bool cpuHasAvx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"); }
+
+/// int64 -> double, exact for |v| < 2^51 (edge values are below 2^47, limits.h): the integer is
+/// added to the mantissa of 1.5 * 2^52 and the bias subtracted, the classic SSE/AVX2 idiom.
+__attribute__((target("avx2"))) inline __m256d exactToDouble(__m256i v) {
+    const __m256d bias = _mm256_set1_pd(6755399441055744.0);  // 1.5 * 2^52
+    return _mm256_sub_pd(_mm256_castsi256_pd(_mm256_add_epi64(v, _mm256_castpd_si256(bias))), bias);
+}
+
+/// float(e) for 8 int64 edge values (exact to double, then one rounding to float: float(int64)).
+__attribute__((target("avx2"))) inline __m256 edgeToFloat(__m256i lo, __m256i hi) {
+    return _mm256_set_m128(_mm256_cvtpd_ps(exactToDouble(hi)), _mm256_cvtpd_ps(exactToDouble(lo)));
+}
+
+/// quantizeRgba8's per-channel rule on 8 lanes: clamp (NaN -> 0), * 255, + 0.5 in double, truncate.
+__attribute__((target("avx2"))) inline __m256i quantize8(__m256 v) {
+    const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+    __m256 r = _mm256_blendv_ps(one, v, _mm256_cmp_ps(v, one, _CMP_LT_OQ));  // v < 1 ? v : 1
+    r = _mm256_blendv_ps(zero, r, _mm256_cmp_ps(v, zero, _CMP_GT_OQ));       // v > 0 ? r : 0
+    r = _mm256_mul_ps(r, _mm256_set1_ps(255.0f));
+    const __m256d half = _mm256_set1_pd(0.5);
+    const __m128i lo = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(r)), half));
+    const __m128i hi = _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(r, 1)), half));
+    return _mm256_set_m128i(hi, lo);
+}
+
+/// Up to 8 pixels of one block row, one sample each at the pixel centre: coverage from the int64
+/// edge functions, the early depth test, and (Shade = Gouraud or flat) the colour, stored for
+/// passing pixels. `ec` holds the edge values at the centre of pixel (px0, py), zRow the depth
+/// row term of drawTriangle1; n <= 8 pixels. Returns the mask of pixels that passed; with
+/// Shade = Other the caller shades and stores them (zs receives the depths). Every lane computes
+/// what drawTriangle1's scalar loop and shadePixel compute, operation for operation, so the bytes
+/// are the same.
+enum class RowShade { Gouraud, Flat, Other };
+template <RowShade Shade>
+__attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, const std::int64_t ec[3], int px0,
+                                                        float zRow, int n, bool full, Rgba8* color, float* depth,
+                                                        float* zs, std::uint64_t& passed) {
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), iota);
+    unsigned covered = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
+    __m256i elo[3], ehi[3];
+    for (int j = 0; j < 3; ++j) {
+        const std::int64_t e0 = ec[j], s = k.stepX[j];
+        elo[j] = _mm256_setr_epi64x(e0, e0 + s, e0 + 2 * s, e0 + 3 * s);
+        ehi[j] = _mm256_add_epi64(elo[j], _mm256_set1_epi64x(4 * s));
+    }
+    if (!full) {
+        const __m256i olo = _mm256_or_si256(_mm256_or_si256(elo[0], elo[1]), elo[2]);
+        const __m256i ohi = _mm256_or_si256(_mm256_or_si256(ehi[0], ehi[1]), ehi[2]);
+        const unsigned outside = unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(olo))) |
+                                 (unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(ohi))) << 4);
+        covered &= ~outside;
+        if (!covered) return 0;
+    }
+    // Depth, as drawTriangle1: clamp(zRow + dzdx * ((float(px) + 0.5f) - xRef), 0, 1), std::clamp's way.
+    const __m256 px = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(px0), iota));
+    const __m256 dx = _mm256_sub_ps(_mm256_add_ps(px, _mm256_set1_ps(0.5f)), _mm256_set1_ps(k.xRef));
+    __m256 z = _mm256_add_ps(_mm256_set1_ps(zRow), _mm256_mul_ps(_mm256_set1_ps(k.dzdx), dx));
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+    z = _mm256_blendv_ps(z, zero, _mm256_cmp_ps(z, zero, _CMP_LT_OQ));
+    z = _mm256_blendv_ps(z, one, _mm256_cmp_ps(one, z, _CMP_LT_OQ));
+    const __m256 old = _mm256_maskload_ps(depth, valid);
+    const unsigned pass = covered & unsigned(_mm256_movemask_ps(_mm256_cmp_ps(z, old, _CMP_LT_OQ)));
+    if (!pass) return 0;
+    passed += unsigned(_mm_popcnt_u32(pass));
+    const __m256i bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    const __m256i store = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(pass)), bits), bits);
+    if constexpr (Shade == RowShade::Other) {
+        _mm256_storeu_ps(zs, z);
+        return pass;
+    }
+    __m256i rgba;
+    if constexpr (Shade == RowShade::Flat) {
+        rgba = _mm256_set1_epi32(int(k.flatColor));
+    } else {
+        // Barycentrics, perspective weights, the colour: barycentrics + perspectiveWeights + interp3.
+        __m256 q[3];
+        for (int j = 0; j < 3; ++j)
+            q[j] = _mm256_mul_ps(_mm256_mul_ps(edgeToFloat(elo[j], ehi[j]), _mm256_set1_ps(k.invArea2)),
+                                 _mm256_set1_ps(k.invW[j]));
+        const __m256 inv = _mm256_div_ps(one, _mm256_add_ps(_mm256_add_ps(q[0], q[1]), q[2]));
+        for (auto& qj : q) qj = _mm256_mul_ps(qj, inv);
+        __m256i packed = _mm256_set1_epi32(int(255u << 24));
+        for (int c = 0; c < 3; ++c) {
+            const __m256 v = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(q[0], _mm256_set1_ps(k.color[0][c])),
+                                                         _mm256_mul_ps(q[1], _mm256_set1_ps(k.color[1][c]))),
+                                           _mm256_mul_ps(q[2], _mm256_set1_ps(k.color[2][c])));
+            packed = _mm256_or_si256(packed, _mm256_slli_epi32(quantize8(v), 8 * c));
+        }
+        rgba = packed;
+    }
+    _mm256_maskstore_ps(depth, store, z);
+    _mm256_maskstore_epi32(reinterpret_cast<int*>(color), store, rgba);
+    return pass;
+}
+#endif
 
 /// Perspective-correct weights from screen-space barycentrics: attribute/w and 1/w are linear in
 /// screen space, so  a = sum(l_k a_k / w_k) / sum(l_k / w_k).
@@ -153,6 +268,66 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
     const std::int64_t sx0 = a0 << kSubpixelBits, sx1 = a1 << kSubpixelBits, sx2 = a2 << kSubpixelBits;
     const int bx0 = tile.x0 + ((x0 - tile.x0) & ~(kBlockSize - 1));
     const int by0 = tile.y0 + ((y0 - tile.y0) & ~(kBlockSize - 1));
+#ifdef PRISM_RASTER_AVX2
+    // No distance AOV, no coverage hook: 8 pixels of a block row at a time (the same bytes).
+    const VaryingLayout& L = chunk.draw->layout;
+    if (tile.simd && !tile.coverage && !tile.distance && (!ctx.gouraudOnly || L.color >= 0)) {
+        RowConstants kc;
+        for (int k = 0; k < 3; ++k) {
+            kc.stepX[k] = ctx.stepX[k];
+            kc.invW[k] = t.invW[std::size_t(k)];
+            kc.color[k] = ctx.gouraudOnly ? ctx.var + k * L.count + L.color : nullptr;
+        }
+        kc.invArea2 = t.invArea2;
+        kc.xRef = t.xRef;
+        kc.dzdx = t.dzdx;
+        kc.flatColor = t.flatColor;
+        const RowShade mode = ctx.flat ? RowShade::Flat : ctx.gouraudOnly ? RowShade::Gouraud : RowShade::Other;
+        for (int by = by0; by < y1; by += kBlockSize) {
+            const int ry0 = std::max(by, y0), ry1 = std::min(by + kBlockSize, y1);
+            for (int bx = bx0; bx < x1; bx += kBlockSize) {
+                const int rx0 = std::max(bx, x0), rx1 = std::min(bx + kBlockSize, x1);
+                if (!rectMayOverlap(t, rx0, ry0, rx1, ry1)) continue;
+                const bool full = rectFullyInside(t, rx0, ry0, rx1, ry1);
+                const std::int64_t X = (std::int64_t(rx0) << kSubpixelBits) + kSubpixelHalf;
+                for (int py = ry0; py < ry1; ++py) {
+                    const std::int64_t Y = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
+                    const std::int64_t ec[3] = {a0 * X + b0 * Y + t.c[0], a1 * X + b1 * Y + t.c[1],
+                                                a2 * X + b2 * Y + t.c[2]};
+                    const float zRow = t.zRef + t.dzdy * (float(py) + 0.5f - t.yRef);
+                    const std::size_t base = tile.index(rx0, py);
+                    Rgba8* color = tile.color + base;
+                    float* depth = tile.depth + base;
+                    float zs[8];
+                    const int n = rx1 - rx0;
+                    switch (mode) {
+                        case RowShade::Gouraud:
+                            rowAvx2<RowShade::Gouraud>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                            break;
+                        case RowShade::Flat:
+                            rowAvx2<RowShade::Flat>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                            break;
+                        default: {
+                            const unsigned pass = rowAvx2<RowShade::Other>(kc, ec, rx0, zRow, n, full, color, depth,
+                                                                           zs, tile.samplesPassed);
+                            // Per-pixel shading (Phong, textures) for the pixels that passed.
+                            for (unsigned m = pass; m; m &= m - 1) {
+                                const int i = std::countr_zero(m);
+                                const std::int64_t ei[3] = {ec[0] + std::int64_t(i) * sx0, ec[1] + std::int64_t(i) * sx1,
+                                                            ec[2] + std::int64_t(i) * sx2};
+                                float dist;
+                                shadePixel(ctx, t, ei, rx0 + i, py, color[i], dist);
+                                depth[i] = zs[i];
+                            }
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        return;
+    }
+#endif
     for (int by = by0; by < y1; by += kBlockSize) {
         const int ry0 = std::max(by, y0), ry1 = std::min(by + kBlockSize, y1);
         for (int bx = bx0; bx < x1; bx += kBlockSize) {
@@ -288,6 +463,14 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
 }
 
 }  // namespace
+
+bool simdKernelsAvailable() {
+#ifdef PRISM_RASTER_AVX2
+    return cpuHasAvx2();
+#else
+    return false;
+#endif
+}
 
 void drawTriangleInTile(const SetupChunk& chunk, const TriangleSetup& tri, TileTarget& tile) {
     if (tile.samples == 1)

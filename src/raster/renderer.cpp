@@ -165,6 +165,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
     const std::size_t tileSamples = std::size_t(kTileSize) * kTileSize * std::size_t(S);
     if (settings.progress) settings.progress->total += grid.count();
+    const bool simd = settings.simd && simdKernelsAvailable();
     pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
         if (settings.progress) ++settings.progress->done;
         TileScratch& sc = scratch[std::size_t(thread)];
@@ -176,6 +177,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         tile.samples = S;
         tile.pattern = pattern;
         tile.lineScratch = &sc.lines;
+        tile.simd = simd;
         if (debug.countCoverage) {
             sc.coverage.assign(tileSamples, 0);
             tile.coverage = sc.coverage.data();

@@ -31,6 +31,7 @@ struct TileTarget {
     std::uint32_t* coverage = nullptr;   ///< non-null: count coverage instead of shading
     std::uint64_t samplesPassed = 0;
     LineScratch* lineScratch = nullptr;  ///< null: drawLinesInTile uses its own
+    bool simd = false;                   ///< one sample: the AVX2 row kernel (same bytes as the scalar loop)
 
     std::size_t index(int x, int y) const {
         return (std::size_t(y - y0) * std::size_t(stride) + std::size_t(x - x0)) * std::size_t(samples);
@@ -50,6 +51,9 @@ inline Rgba8 quantizeRgba8(const Vec3& c) {
 /// Rasterizes one set-up triangle of `chunk` inside the tile: block reject/accept, coverage,
 /// early depth test, then the fragment stage for surviving pixels (rasterize.cpp).
 void drawTriangleInTile(const SetupChunk& chunk, const TriangleSetup& tri, TileTarget& tile);
+
+/// Whether this build and CPU have the rasterizer's SIMD kernels (AVX2 on x86-64).
+bool simdKernelsAvailable();
 
 /// Draws the part of a Bresenham line inside the tile, depth tested (lines.cpp).
 void drawLineInTile(const LineSetup& line, TileTarget& tile);

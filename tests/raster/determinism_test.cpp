@@ -96,3 +96,38 @@ TEST(Determinism, RenderIntoReusedFramebufferGivesTheSameBytes) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+// The SIMD row kernel (RenderSettings::simd, one sample, no distance AOV) gives the same bytes as
+// the scalar loop, for every shading mode, culling mode and thread count; a big screen-filling
+// triangle and a fine mesh exercise the full-block and partial-block paths.
+TEST(Determinism, SimdAndScalarKernelsGiveTheSameBytes) {
+    Scene s = busyScene();
+    s.polylines.clear();
+    auto quad = std::make_shared<Mesh>();
+    quad->positions = {{-3, -3, -1}, {3, -3, -1.5f}, {3, 3, -2}, {-3, 3, -1}};
+    quad->normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+    quad->indices = {0, 1, 2, 0, 2, 3};
+    s.meshes.push_back(test::instanceOf(quad));
+    for (ShadeMode mode : {ShadeMode::Flat, ShadeMode::Gouraud, ShadeMode::Phong})
+        for (CullMode cull : {CullMode::Back, CullMode::None})
+            for (int threads : {1, 2}) {
+                RenderSettings rs;
+                rs.width = 203;
+                rs.height = 157;
+                rs.shade = mode;
+                rs.cull = cull;
+                ThreadPool pool(threads);
+                rs.simd = false;
+                const Framebuffer scalar = renderRaster(s, rs, pool);
+                rs.simd = true;
+                const Framebuffer simd = renderRaster(s, rs, pool);
+                ASSERT_EQ(simd.color, scalar.color) << "mode " << int(mode) << " cull " << int(cull);
+                ASSERT_EQ(simd.depth, scalar.depth) << "mode " << int(mode) << " cull " << int(cull);
+            }
+}
+
+}  // namespace
+}  // namespace prism

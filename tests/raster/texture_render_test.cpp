@@ -186,3 +186,25 @@ TEST(TextureRender, TexturedDemoSameBytesAtAnyThreadCount) {
     EXPECT_EQ(renderRaster(f.scene, rs, one).color, renderRaster(f.scene, rs, three).color);
     EXPECT_EQ(renderRaycast(f.scene, rs, one).color, renderRaycast(f.scene, rs, three).color);
 }
+
+TEST(TextureRender, TexturedDemoSimdAndScalarKernelsGiveTheSameBytes) {
+    // The AVX2 row kernel tests coverage and depth 8 pixels at a time and hands textured (and
+    // Phong) pixels to the same per-pixel shading as the scalar loop: the same bytes, with the
+    // demo's textures, curves, flat, Gouraud and Phong materials, one sample and four.
+    SceneFile f = demoSceneFile();
+    RenderSettings rs = f.settings;
+    rs.width = 320;
+    rs.height = 180;
+    ThreadPool pool(2);
+    for (int samples : {1, 4})
+        for (ShadeMode mode : {ShadeMode::Flat, ShadeMode::Gouraud, ShadeMode::Phong}) {
+            rs.samples = samples;
+            rs.shade = mode;
+            rs.simd = false;
+            const Framebuffer scalar = renderRaster(f.scene, rs, pool);
+            rs.simd = true;
+            const Framebuffer simd = renderRaster(f.scene, rs, pool);
+            EXPECT_EQ(simd.color, scalar.color) << "samples " << samples << " mode " << int(mode);
+            EXPECT_EQ(simd.depth, scalar.depth) << "samples " << samples << " mode " << int(mode);
+        }
+}

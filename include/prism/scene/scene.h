@@ -117,6 +117,9 @@ struct RenderSettings {
     bool wantDistance = false;
     bool shadows = false;  ///< ray caster: a shadow ray towards each light
     int bounces = 0;       ///< ray caster: Whitted reflection/refraction depth (0: none)
+    /// Use SIMD kernels where the CPU has them (the rasterizer's AVX2 row kernel, one sample per
+    /// pixel). They give the same bytes as the scalar code; false forces scalar (the CLI: PRISM_SIMD=0).
+    bool simd = true;
     Progress* progress = nullptr;  ///< if set, the renderer counts its tiles there
 };
 
