@@ -10,7 +10,7 @@ packages=(cmake make g++ pkg-config libgtest-dev libgmock-dev
           libglm-dev libosmesa6-dev libembree-dev assimp-testmodels
           clang libclang-rt-14-dev valgrind)
 if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(libbenchmark-dev python3)
+  packages+=(libbenchmark-dev python3 python3-matplotlib)
 fi
 
 missing=()

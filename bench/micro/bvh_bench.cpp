@@ -5,8 +5,9 @@
 //
 // Self-contained (the mesh is generated here, Embree is called directly) so it builds as part of
 // bench/'s one Google Benchmark program (bench/micro/*.cpp). Standalone, from the repository:
-//   g++ -std=c++20 -O2 -DNDEBUG -Iinclude -Isrc bench/micro/bvh_bench.cpp build/libprism.a \
+//   g++ -std=c++20 -O2 -DNDEBUG -Iinclude -Isrc bench/micro/bvh_bench.cpp build/libprism.a
 //       -lembree3 -lbenchmark -lbenchmark_main -lpthread -o build/bvh_bench && build/bvh_bench
+// (one command line).
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 

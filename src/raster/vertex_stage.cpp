@@ -79,6 +79,9 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
                         std::to_string(scene.textures.size()));
         d.textured = true;
     }
+    const Vec2 gb = guardBand(settings.width, settings.height);
+    d.guardBandX = gb.x;
+    d.guardBandY = gb.y;
 
     // The varyings this draw carries through clipping to the fragments.
     VaryingLayout& L = d.layout;
@@ -112,6 +115,7 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
     vb.cz.resize(nv);
     vb.cw.resize(nv);
     vb.worldPosition.resize(nv);
+    vb.clipCodes.resize(nv);
     if (draw.hasNormals) vb.worldNormal.resize(nv);
 
     // Transform: clip = MVP p, world = M p, normal = normalize(N n).
@@ -126,6 +130,8 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
             vb.cy[i] = c.y;
             vb.cz[i] = c.z;
             vb.cw[i] = c.w;
+            vb.clipCodes[i] = std::uint16_t(outcode(c) | (guardBandOutcode(c, draw.guardBandX, draw.guardBandY)
+                                                           << VertexBuffer::kGuardBandShift));
             vb.worldPosition[i] = transformPoint(draw.model, p);
             if (draw.hasNormals) {
                 const Vec3 n = draw.normalMatrix * mesh.normals[i];

@@ -68,6 +68,9 @@ struct DrawContext {
     /// Some triangle's material has a texture: flat shading then carries its face colour as a
     /// varying, so the fragment stage can texture it.
     bool textured = false;
+    /// The guard-band factors of the framebuffer (guardBand(width, height)), for the per-vertex
+    /// clip codes the vertex stage computes.
+    float guardBandX = 1, guardBandY = 1;
 };
 
 /// Builds the DrawContext of one instance. Throws prism::Error on a bad material index.
@@ -93,6 +96,10 @@ struct VertexBuffer {
     /// `perCorner` (mesh without normals -> face normals, or several materials in one mesh).
     std::vector<Vec3> litFront, litBack;   ///< litBack only with two-sided lighting
     bool perCorner = false;
+    /// Per vertex: outcode() in bits 0-5, guardBandOutcode() at the draw's guard band in bits
+    /// 6-11 (kGuardBandShift), so assembly tests each vertex once, not once per triangle.
+    std::vector<std::uint16_t> clipCodes;
+    static constexpr int kGuardBandShift = 6;
     std::size_t size() const { return cx.size(); }
 };
 
