@@ -7,6 +7,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <sstream>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -375,10 +376,14 @@ Mesh loadPly(const std::string& path, const ImportOptions& options) {
                     poly.clear();
                     for (std::size_t j = 0; j < count; ++j) {
                         const double idx = in.read(pr.type, "a vertex index");
-                        if (idx < 0 || idx >= double(nv))
-                            in.failHere("face " + std::to_string(i) + ": vertex index " +
-                                        std::to_string(static_cast<long long>(idx)) + " out of range (" +
-                                        std::to_string(nv) + " vertices)");
+                        // Written so that NaN fails too; the message prints the value as read
+                        // (a float index such as 4e25 has no integer to convert to).
+                        if (!(idx >= 0 && idx < double(nv)) || idx != std::floor(idx)) {
+                            std::ostringstream v;
+                            v << idx;
+                            in.failHere("face " + std::to_string(i) + ": vertex index " + v.str() +
+                                        " out of range (" + std::to_string(nv) + " vertices)");
+                        }
                         poly.push_back(static_cast<std::uint32_t>(idx));
                     }
                     if (poly.size() < 3) {

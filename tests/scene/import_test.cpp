@@ -323,6 +323,10 @@ TEST(ImportPly, BadInput) {
     EXPECT_IMPORT_ERROR(loadPly(dir.write("a.ply", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n")), "a.ply:13:",
                         "vertex index 3 out of range");
     EXPECT_IMPORT_ERROR(loadPly(dir.write("b.ply", head + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n")), "b.ply:11:", "NaN");
+    // Found by the PLY fuzzer: an ASCII index such as 4e25 is integer-valued but fits no integer
+    // type; the message converted it to long long (undefined behaviour).
+    EXPECT_IMPORT_ERROR(loadPly(dir.write("h.ply", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 4e25\n")), "h.ply:13:",
+                        "vertex index 4e+25 out of range");
     EXPECT_IMPORT_ERROR(loadPly(dir.write("c.ply", head + "0 0 0\n1 0 0\n0 1\n")), "c.ply:", "end of file");
     EXPECT_IMPORT_ERROR(loadPly(dir.write("d.ply", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2.5\n")), "d.ply:13:", "integer");
     EXPECT_IMPORT_ERROR(loadPly(dir.write("e.ply", "plx\nformat ascii 1.0\n")), "e.ply:1:", "not a PLY");
