@@ -1,5 +1,7 @@
 #include "support/image_compare.h"
 
+#include "prism/image/compare.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -43,15 +45,8 @@ bool covered(const Framebuffer& fb, int x, int y, Rgba8 background) {
 
 double psnr(const Framebuffer& a, const Framebuffer& b) {
     requireSameSize(a, b);
-    double sse = 0;
-    for (std::size_t i = 0; i < a.color.size(); ++i)
-        for (int c = 0; c < 3; ++c) {
-            const double d = channelDiff(a.color[i], b.color[i], c);
-            sse += d * d;
-        }
-    if (sse == 0) return std::numeric_limits<double>::infinity();
-    const double mse = sse / (3.0 * double(a.color.size()));
-    return 10.0 * std::log10(255.0 * 255.0 / mse);
+    // The library's measure (prism diff uses it too); row order does not change it.
+    return compareImages(toImage(a), toImage(b)).psnr;
 }
 
 ImageDiff compare(const Framebuffer& a, const Framebuffer& b, Rgba8 background, double depthTolerance) {
