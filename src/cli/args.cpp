@@ -11,7 +11,7 @@ const std::vector<Command>& commands() {
     static const std::vector<Command> list = {
         {"render", runRender, "[INPUT] [-o OUT.png] [options]", "render a mesh or scene file, or the built-in demo", renderHelp},
         {"info", runInfo, "FILE [--json]", "what a mesh or scene file holds: counts, bounds, materials, problems", infoHelp},
-        {"explain", runExplain, "[point|ray|curve|line|clip|triangle|shade] ...", "show, with numbers, how the pipeline computes", explainHelp},
+        {"explain", runExplain, "[point|ray|curve|line|clip|triangle|shade|texture|normals] ...", "show, with numbers, how the pipeline computes", explainHelp},
         {"diff", runDiff, "A.png B.png [options]", "compare two images (PSNR, max difference); exit 1 over a threshold", diffHelp},
         {"bench", runBench, "[INPUT] [--frames N] [options]", "time both renderers on a scene (make bench compares with llvmpipe and Embree)", benchHelp},
         {"help", runHelp, "[COMMAND] [--man]", "describe a command, or print the man page", helpHelp},
@@ -29,6 +29,8 @@ const std::vector<SubCommand>& subCommands() {
         {"explain", "clip", explainClipHelp},
         {"explain", "triangle", explainTriangleHelp},
         {"explain", "shade", explainShadeHelp},
+        {"explain", "texture", explainTextureHelp},
+        {"explain", "normals", explainNormalsHelp},
     };
     return list;
 }

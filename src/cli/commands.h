@@ -47,6 +47,9 @@ int runCompletion(const std::vector<std::string>& args);
 /// `prism explain ray ...` and `prism explain curve ...` (args after the sub-command word).
 int runExplainRay(const std::vector<std::string>& args);
 int runExplainCurve(const std::vector<std::string>& args);
+/// `prism explain texture ...` and `prism explain normals ...`.
+int runExplainTexture(const std::vector<std::string>& args);
+int runExplainNormals(const std::vector<std::string>& args);
 /// `prism explain line|clip|triangle|shade ...`.
 int runExplainPipeline(const std::string& what, const std::vector<std::string>& args);
 
@@ -64,6 +67,8 @@ const char* explainLineHelp();
 const char* explainClipHelp();
 const char* explainTriangleHelp();
 const char* explainShadeHelp();
+const char* explainTextureHelp();
+const char* explainNormalsHelp();
 /// The overview `prism --help` prints.
 std::string usageText();
 

@@ -20,6 +20,10 @@ const char* kExplainHelp = R"HELP(usage: prism explain [point] --point X,Y,Z [op
        prism explain clip --v0 X,Y,Z,W --v1 ... --v2 ...   (Sutherland-Hodgman in clip space)
        prism explain triangle --v0 X,Y --v1 ... --v2 ... [--pixel PX,PY]   (edge functions, fill rule)
        prism explain shade --point X,Y,Z --normal X,Y,Z [--light ...]      (Blinn-Phong, term by term)
+       prism explain shade --triangle "P0;P1;P2" --normals "N0;N1;N2" --bary L0,L1,L2  (flat vs Gouraud vs Phong)
+       prism explain texture --uv S,T [--wrap ...] [--filter ...] [--lod L | --duv ...]  (wrap, texels, weights, mip)
+       prism explain texture --map sphere|cylinder --point X,Y,Z     (generated texture coordinates)
+       prism explain normals --mesh FILE|cube|sphere --vertex N [--weight area|angle]  (vertex normals)
 
 Shows, with numbers, how a point in object space reaches a pixel: every matrix (M, V = R * T,
 P, viewport) and the point at every stage (object, world, camera, clip, NDC, window), and
@@ -183,6 +187,8 @@ int runExplain(const std::vector<std::string>& args) {
     if (!args.empty() && args[0] == "point") return explainPoint({args.begin() + 1, args.end()});
     if (!args.empty() && args[0] == "ray") return runExplainRay({args.begin() + 1, args.end()});
     if (!args.empty() && args[0] == "curve") return runExplainCurve({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "texture") return runExplainTexture({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "normals") return runExplainNormals({args.begin() + 1, args.end()});
     for (const char* topic : {"line", "clip", "triangle", "shade"})
         if (!args.empty() && args[0] == topic) return runExplainPipeline(topic, {args.begin() + 1, args.end()});
     if (args.empty()) {

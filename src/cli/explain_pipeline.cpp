@@ -1,12 +1,14 @@
 // prism explain line | clip | triangle | shade: the rasterizer's and the lighting's algebra
 // with numbers. The figures come from the library's own functions (Bresenham, clipTriangle,
 // setupTriangle, blinnPhong); this file only prints them.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "cli/commands.h"
+#include "prism/geometry/normals.h"
 #include "prism/raster/limits.h"
 #include "prism/raster/pipeline.h"
 #include "prism/shading/illumination.h"
@@ -246,10 +248,100 @@ default 1,1,1,0) with --light-color, --light-specular, --light-ambient, --atten 
 dx,dy,dz,cutoff,exponent after it; --ambient r,g,b; --mat-ambient, --mat-diffuse, --mat-specular,
 --mat-emission r,g,b, --shininess S (the defaults are OpenGL's).
 
-example:
+Flat, Gouraud and Phong shading compared at a point of a triangle: give --triangle instead of
+--point and --normal, the vertex normals with --normals (default: the face normal at every
+vertex) and the point's barycentric coordinates with --bary. Flat lights the centroid once with
+the face normal; Gouraud lights the three vertices with their normals and interpolates the
+colours; Phong interpolates the position and the normal, renormalizes, and lights the point.
+All three call prism::blinnPhong, as the rasterizer's three modes do.
+  --triangle "X,Y,Z;X,Y,Z;X,Y,Z"   the triangle (world space, counter-clockwise)
+  --normals "X,Y,Z;X,Y,Z;X,Y,Z"    its vertex normals
+  --bary L0,L1,L2                  the point: l0 v0 + l1 v1 + l2 v2 (sum 1; default the centroid)
+  --mode flat|gouraud|phong|all    which to show (default all)
+
+examples:
   prism explain shade --point 0,0,0 --normal 0,0,1 --eye 0,0,5 --light 2,2,2,1 --atten 1,0.1,0 \
       --mat-specular 1,1,1 --shininess 20
+  prism explain shade --triangle "-1,-1,0;1,-1,0;0,1,0" --normals "-0.5,-0.5,1;0.5,-0.5,1;0,0.5,1" \
+      --bary 0.3,0.3,0.4 --light 0,0,2,1 --mat-specular 1,1,1 --shininess 50
 )HELP";
+
+std::vector<Vec3> points3(ArgReader& r) {
+    const std::string text = r.value();
+    std::vector<Vec3> out;
+    std::string item;
+    std::istringstream in(text);
+    while (std::getline(in, item, ';')) {
+        const auto f = parseFloats(item, 3, r.current());
+        out.push_back({f[0], f[1], f[2]});
+    }
+    if (out.size() != 3) throw UsageError(r.current() + ": expected three points \"x,y,z;x,y,z;x,y,z\", got '" + text + "'");
+    return out;
+}
+
+/// Flat vs Gouraud vs Phong at one barycentric point of a triangle, each through blinnPhong.
+int explainShadingModes(const std::vector<Vec3>& tri, std::vector<Vec3> normals, Vec3 bary, const std::string& mode,
+                        const Vec3& eye, const std::vector<Light>& lights, const LightModel& model, const SurfaceColors& sc) {
+    const Vec3 face = faceNormal(tri[0], tri[1], tri[2]);
+    if (face == Vec3(0, 0, 0)) throw UsageError("--triangle: the triangle has zero area (no face normal)");
+    const bool defaultNormals = normals.empty();
+    if (defaultNormals) normals = {face, face, face};
+    for (const Vec3& n : normals)
+        if (!(length(n) > 0)) throw UsageError("--normals: a normal is zero");
+    for (Vec3& n : normals) n = normalize(n);
+    const Vec3 p = tri[0] * bary.x + tri[1] * bary.y + tri[2] * bary.z;
+    const bool all = mode == "all";
+    auto rgb8 = [](const Vec3& c) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "(%ld, %ld, %ld)", std::lround(c.x * 255), std::lround(c.y * 255), std::lround(c.z * 255));
+        return std::string(buf);
+    };
+    std::ostream& out = std::cout;
+    out << "Flat, Gouraud and Phong shading of the triangle v0 " << vec(tri[0], 3) << ", v1 " << vec(tri[1], 3) << ", v2 "
+        << vec(tri[2], 3) << "\n"
+        << "at the barycentric point (" << num(bary.x) << ", " << num(bary.y) << ", " << num(bary.z) << "): p = " << vec(p, 3)
+        << ", eye " << vec(eye, 3) << ", " << lights.size() << " light" << (lights.size() == 1 ? "" : "s") << "\n"
+        << "face normal normalize((v1 - v0) x (v2 - v0)) = " << vec(face, 3) << "\n"
+        << "vertex normals (normalized)" << (defaultNormals ? ", none given so the face normal" : "") << ": n0 "
+        << vec(normals[0], 3) << ", n1 " << vec(normals[1], 3) << ", n2 " << vec(normals[2], 3) << "\n";
+    Vec3 flat, gouraud, phong;
+    if (all || mode == "flat") {
+        const Vec3 centroid = (tri[0] + tri[1] + tri[2]) / 3.0f;
+        flat = blinnPhong(centroid, face, eye, sc, lights, model);
+        out << "\nflat: one blinnPhong per face, at the centroid " << vec(centroid, 3) << " with the face normal\n"
+            << "  colour (every pixel of the face) = " << vec(flat, 3) << " = 8-bit " << rgb8(flat) << "\n";
+    }
+    if (all || mode == "gouraud") {
+        Vec3 c[3];
+        out << "\nGouraud: blinnPhong at each vertex with its normal (clamped there), then the colours interpolated\n";
+        for (int k = 0; k < 3; ++k) {
+            c[k] = blinnPhong(tri[std::size_t(k)], normals[std::size_t(k)], eye, sc, lights, model);
+            out << "  c" << k << " = blinnPhong(v" << k << ", n" << k << ") = " << vec(c[k], 3) << "\n";
+        }
+        gouraud = c[0] * bary.x + c[1] * bary.y + c[2] * bary.z;
+        out << "  colour = " << num(bary.x) << " c0 + " << num(bary.y) << " c1 + " << num(bary.z) << " c2 = " << vec(gouraud, 3)
+            << " = 8-bit " << rgb8(gouraud) << "\n";
+    }
+    if (all || mode == "phong") {
+        const Vec3 ni = normals[0] * bary.x + normals[1] * bary.y + normals[2] * bary.z;
+        const Vec3 n = normalize(ni);
+        phong = blinnPhong(p, n, eye, sc, lights, model);
+        out << "\nPhong: the normal interpolated, renormalized, and blinnPhong at the point\n"
+            << "  n = normalize(" << num(bary.x) << " n0 + " << num(bary.y) << " n1 + " << num(bary.z) << " n2) = normalize("
+            << vec(ni, 3) << ") = " << vec(n, 3) << "\n"
+            << "  colour = blinnPhong(p, n) = " << vec(phong, 3) << " = 8-bit " << rgb8(phong) << "\n";
+    }
+    if (all) {
+        auto diff8 = [](const Vec3& a, const Vec3& b) {
+            return std::lround(255 * std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)}));
+        };
+        out << "\ndifferences at this point (8-bit, max over r, g, b): Gouraud - Phong "
+            << diff8(gouraud, phong) << ", flat - Phong "
+            << diff8(flat, phong) << "\n"
+            << "(Gouraud misses a highlight that falls between the vertices; flat shows the face's one colour)\n";
+    }
+    return 0;
+}
 
 int explainShade(const std::vector<std::string>& args) {
     std::optional<Vec3> point, normal;
@@ -257,6 +349,9 @@ int explainShade(const std::vector<std::string>& args) {
     std::vector<Light> lights;
     LightModel model;
     Material m;
+    std::vector<Vec3> triangle, triNormals;
+    std::optional<Vec3> bary;
+    std::string mode = "all";
     ArgReader r(args);
     auto last = [&]() -> Light& {
         if (lights.empty()) throw UsageError(r.current() + " applies to the --light before it; give a --light first");
@@ -294,8 +389,30 @@ int explainShade(const std::vector<std::string>& args) {
         else if (f == "--mat-specular") m.specular = r.vec3Value();
         else if (f == "--mat-emission") m.emission = r.vec3Value();
         else if (f == "--shininess") m.shininess = r.floatValue();
+        else if (f == "--triangle") triangle = points3(r);
+        else if (f == "--normals") triNormals = points3(r);
+        else if (f == "--bary") bary = r.vec3Value();
+        else if (f == "--mode") {
+            mode = r.value();
+            if (mode != "flat" && mode != "gouraud" && mode != "phong" && mode != "all")
+                throw UsageError("--mode: '" + mode + "' is not a shading mode (flat, gouraud, phong, all)");
+        }
         else throw UsageError("unknown option '" + f + "' (see 'prism explain shade --help')");
     }
+    if (!triangle.empty()) {
+        if (point || normal) throw UsageError("--triangle replaces --point and --normal; give one or the other");
+        const Vec3 l = bary.value_or(Vec3(1.0f / 3, 1.0f / 3, 1.0f / 3));
+        if (!(std::abs(l.x + l.y + l.z - 1) <= 1e-4f))
+            throw UsageError("--bary: the barycentric coordinates must sum to 1, got " + num(l.x + l.y + l.z));
+        if (lights.empty()) {
+            Light def;
+            def.position = {1, 1, 1, 0};
+            lights.push_back(def);
+        }
+        return explainShadingModes(triangle, triNormals, l, mode, eye, lights, model, SurfaceColors::of(m));
+    }
+    if (!triNormals.empty() || bary || mode != "all")
+        throw UsageError("--normals, --bary and --mode need --triangle (see 'prism explain shade --help')");
     if (!point || !normal) throw UsageError("--point and --normal are required (see 'prism explain shade --help')");
     if (!(length(*normal) > 0)) throw UsageError("--normal must not be zero");
     if (lights.empty()) {

@@ -6,6 +6,7 @@
 
 #include "geometry/normals_weld.h"
 #include "prism/math/transform.h"
+#include "prism/util/error.h"
 
 namespace prism {
 
@@ -24,6 +25,17 @@ double cornerAngle(const Vec3d& p, const Vec3d& q, const Vec3d& r) {
     // atan2(|e1 x e2|, e1 . e2) is accurate for small and for nearly straight angles alike.
     const double s = length(cross(e1, e2)), c = dot(e1, e2);
     return s == 0 && c == 0 ? 0.0 : std::atan2(s, c);
+}
+
+/// A corner's weight in its vertex's sum (`len` = |(b - a) x (c - a)| of the triangle).
+double cornerWeight(NormalWeighting weighting, double len, const Vec3d p[3], int k) {
+    return weighting == NormalWeighting::Area ? 0.5 * len : cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+}
+
+/// Whether a summed normal of length `len` is too short (relative to the total weight) to give
+/// a direction, so the fallback is taken.
+bool sumVanishes(double len, double totalWeight) {
+    return !(std::isfinite(len) && len > 1e-9 * totalWeight && len > 0);
 }
 
 }  // namespace
@@ -60,9 +72,7 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosi
         if (!(len > 0) || !std::isfinite(len)) continue;  // zero-area faces contribute nothing
         const Vec3d unit = c / len;
         for (int k = 0; k < 3; ++k) {
-            const double w = weighting == NormalWeighting::Area
-                                 ? 0.5 * len
-                                 : cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+            const double w = cornerWeight(weighting, len, p, k);
             sum[group[ids[k]]] += unit * w;
             weights[group[ids[k]]] += w;
             Vec3& fb = fallback[group[ids[k]]];
@@ -75,7 +85,7 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosi
     std::vector<Vec3> result(groups);
     for (std::size_t g = 0; g < groups; ++g) {
         const double len = length(sum[g]);
-        if (std::isfinite(len) && len > 1e-9 * weights[g] && len > 0) {
+        if (!sumVanishes(len, weights[g])) {
             result[g] = Vec3(sum[g] / len);
         } else {
             result[g] = fallback[g] == Vec3{0, 0, 0} ? Vec3{0, 0, 1} : fallback[g];
@@ -83,6 +93,57 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosi
     }
     mesh.normals.resize(n);
     for (std::size_t i = 0; i < n; ++i) mesh.normals[i] = result[group[i]];
+}
+
+VertexNormalExplanation explainVertexNormal(const Mesh& mesh, std::uint32_t vertex, NormalWeighting weighting,
+                                            bool weldByPosition) {
+    const std::size_t n = mesh.positions.size();
+    if (vertex >= n)
+        throw Error("vertex " + std::to_string(vertex) + " does not exist: the mesh has " + std::to_string(n) +
+                    " vertices (0.." + std::to_string(n == 0 ? 0 : n - 1) + ")");
+    VertexNormalExplanation e;
+    std::vector<char> member(n, 0);
+    const weld::PositionKey key(mesh.positions[vertex]);
+    e.welded.push_back(vertex);
+    member[vertex] = 1;
+    if (weldByPosition)
+        for (std::size_t i = 0; i < n; ++i)
+            if (i != vertex && weld::PositionKey(mesh.positions[i]) == key) {
+                e.welded.push_back(std::uint32_t(i));
+                member[i] = 1;
+            }
+    // The same loop as computeVertexNormals, restricted to the corners in this vertex's group.
+    Vec3 fallback{0, 0, 0};
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const std::uint32_t ids[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
+        if (ids[0] >= n || ids[1] >= n || ids[2] >= n) continue;
+        const Vec3d p[3] = {Vec3d(mesh.positions[ids[0]]), Vec3d(mesh.positions[ids[1]]), Vec3d(mesh.positions[ids[2]])};
+        const Vec3d c = cross(p[1] - p[0], p[2] - p[0]);
+        const double len = length(c);
+        const bool degenerate = !(len > 0) || !std::isfinite(len);
+        for (int k = 0; k < 3; ++k) {
+            if (!member[ids[k]]) continue;
+            VertexNormalTerm term;
+            term.triangle = t / 3;
+            for (int q = 0; q < 3; ++q) term.corners[q] = ids[q];
+            term.corner = k;
+            term.area = degenerate ? 0.0 : 0.5 * len;
+            term.angle = cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+            if (!degenerate) {
+                term.faceNormal = c / len;
+                term.weight = cornerWeight(weighting, len, p, k);
+                e.sum += term.faceNormal * term.weight;
+                e.totalWeight += term.weight;
+                if (fallback == Vec3{0, 0, 0}) fallback = Vec3(term.faceNormal);
+            }
+            e.terms.push_back(term);
+        }
+    }
+    const double len = length(e.sum);
+    e.fallback = sumVanishes(len, e.totalWeight);
+    if (!e.fallback) e.normal = Vec3(e.sum / len);
+    else e.normal = fallback == Vec3{0, 0, 0} ? Vec3{0, 0, 1} : fallback;
+    return e;
 }
 
 Mat4 fitTransform(const Aabb& box) {

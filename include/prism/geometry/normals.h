@@ -2,6 +2,9 @@
 // transform. Called by the importers (when ImportOptions asks) and by anyone building a Mesh.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "prism/geometry/mesh.h"
 #include "prism/math/mat.h"
 
@@ -22,6 +25,33 @@ enum class NormalWeighting {
 /// none: the result never holds NaN.
 void computeVertexNormals(Mesh& mesh, NormalWeighting weighting = NormalWeighting::Area,
                           bool weldByPosition = true);
+
+/// One triangle's contribution to a vertex normal (see explainVertexNormal).
+struct VertexNormalTerm {
+    std::size_t triangle = 0;       ///< the triangle's index (its corners are indices[3t..3t+2])
+    std::uint32_t corners[3] = {};  ///< its three vertex indices
+    int corner = 0;                 ///< which corner (0, 1, 2) lies at the vertex (or a welded copy)
+    Vec3d faceNormal{0, 0, 0};      ///< unit normal from the CCW winding; 0 for a zero-area face
+    double area = 0;                ///< |(b - a) x (c - a)| / 2
+    double angle = 0;               ///< the angle at the corner, radians
+    double weight = 0;              ///< area or angle, as the weighting says; 0 for a zero-area face
+};
+
+/// computeVertexNormals' sum for one vertex, term by term: the triangles around the vertex (or
+/// around any vertex welded to it), each with its face normal and weight, the weighted sum and
+/// the result -- the same normal computeVertexNormals stores for that vertex.
+struct VertexNormalExplanation {
+    std::vector<std::uint32_t> welded;  ///< the vertices sharing the sum (the vertex itself first)
+    std::vector<VertexNormalTerm> terms;
+    Vec3d sum{0, 0, 0};      ///< sum of weight * faceNormal
+    double totalWeight = 0;  ///< sum of the weights
+    bool fallback = false;   ///< the sum was (near) zero: the normal is a face's or (0, 0, 1)
+    Vec3 normal{0, 0, 1};    ///< the vertex normal
+};
+/// Throws Error if `vertex` is not a vertex of the mesh.
+VertexNormalExplanation explainVertexNormal(const Mesh& mesh, std::uint32_t vertex,
+                                            NormalWeighting weighting = NormalWeighting::Area,
+                                            bool weldByPosition = true);
 
 /// The unit normal of triangle (a, b, c) wound CCW, or (0, 0, 0) if its area is zero.
 Vec3 faceNormal(const Vec3& a, const Vec3& b, const Vec3& c);
