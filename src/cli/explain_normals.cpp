@@ -139,7 +139,7 @@ int runExplainNormals(const std::vector<std::string>& args) {
         << mesh.positions.size() << " vertices, " << mesh.triangleCount() << " triangles), at " << vec(mesh.positions[v], 3)
         << "\n";
     if (weld) {
-        out << "welded by position: " << e.welded.size() << " vertex" << (e.welded.size() == 1 ? "" : "es") << " share the sum:";
+        out << "welded by position: " << e.welded.size() << " vertex" << (e.welded.size() == 1 ? " has" : "es share") << " the sum:";
         for (auto w : e.welded) out << " " << w;
         out << "\n";
     } else {

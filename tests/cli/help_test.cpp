@@ -67,7 +67,7 @@ TEST(Help, EveryCommandHasHelpWithExamples) {
         EXPECT_NE(r.out.find("example"), std::string::npos) << c;
         EXPECT_EQ(runCli({"help", c}).out, r.out) << "prism help " << c;
     }
-    for (const std::string sub : {"ray", "curve"}) {
+    for (const std::string sub : {"ray", "curve", "line", "clip", "triangle", "shade", "texture", "normals"}) {
         const CliResult r = runCli({"explain", sub, "--help"});
         EXPECT_EQ(r.status, 0) << sub;
         EXPECT_EQ(r.out.rfind("usage: prism explain " + sub, 0), 0u) << r.out;
@@ -90,7 +90,8 @@ TEST(Help, EveryAcceptedFlagIsDocumented) {
     // The flags the parsers accept, read from their source, against what --help says.
     const std::vector<std::pair<std::string, std::vector<std::string>>> sources = {
         {"render.cpp", {"render"}}, {"info.cpp", {"info"}}, {"diff.cpp", {"diff"}}, {"explain.cpp", {"explain"}},
-        {"explain_ray.cpp", {"explain", "ray"}}, {"explain_curve.cpp", {"explain", "curve"}}};
+        {"explain_ray.cpp", {"explain", "ray"}}, {"explain_curve.cpp", {"explain", "curve"}},
+        {"explain_texture.cpp", {"explain", "texture"}}, {"explain_normals.cpp", {"explain", "normals"}}};
     for (const auto& [file, command] : sources) {
         const std::set<std::string> flags = flagsInSource(file);
         EXPECT_GT(flags.size(), 1u) << file;
@@ -110,6 +111,8 @@ TEST(Help, ManPageListsEveryCommandAndRenderFlag) {
     for (const auto& c : kCommands) EXPECT_NE(man.find(".SS \"prism " + c + "\""), std::string::npos) << c;
     EXPECT_NE(man.find(".SS \"prism explain ray\""), std::string::npos);
     EXPECT_NE(man.find(".SS \"prism explain curve\""), std::string::npos);
+    EXPECT_NE(man.find(".SS \"prism explain texture\""), std::string::npos);
+    EXPECT_NE(man.find(".SS \"prism explain normals\""), std::string::npos);
     const std::set<std::string> renderFlags = flagsInSource("render.cpp");
     EXPECT_GT(renderFlags.size(), 30u);
     for (const auto& f : renderFlags) EXPECT_NE(man.find(roffFlag(f)), std::string::npos) << f;
