@@ -195,7 +195,8 @@ TEST(Help, EveryExampleRuns) {
 
     std::vector<std::string> texts = {runCli({"--help"}).out};
     for (const auto& c : kCommands) texts.push_back(runCli({c, "--help"}).out);
-    for (const std::string sub : {"ray", "curve"}) texts.push_back(runCli({"explain", sub, "--help"}).out);
+    for (const std::string sub : {"ray", "curve", "line", "clip", "triangle", "shade", "texture", "normals"})
+        texts.push_back(runCli({"explain", sub, "--help"}).out);
     std::vector<std::string> examples;
     for (const auto& text : texts) {
         std::istringstream in(text);
