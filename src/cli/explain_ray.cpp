@@ -131,7 +131,7 @@ int runExplainRay(const std::vector<std::string>& args) {
             std::printf("sphere:     centre %s, radius %s\n", fmt(e.center).c_str(), fmt(e.radius).c_str());
             std::printf("quadratic:  a t^2 + b t + c = 0 with a = d.d = %s, b = 2 d.(o - c) = %s, c = |o - c|^2 - r^2 = %s\n",
                         fmt(e.a).c_str(), fmt(e.b).c_str(), fmt(e.c).c_str());
-            std::printf("discriminant b^2 - 4ac = %s%s\n", fmt(e.discriminant).c_str(), e.originInside ? " (origin inside: c < 0)" : "");
+            std::printf("discriminant b^2 - 4ac, computed as 4 (a r^2 - |(o - c) x d|^2) = %s%s\n", fmt(e.discriminant).c_str(), e.originInside ? " (origin inside: c < 0)" : "");
             if (e.realRoots)
                 std::printf("roots:      q = -(b + sign(b) sqrt(disc)) / 2; t0 = %s, t1 = %s\n", fmt(e.t0).c_str(), fmt(e.t1).c_str());
             printVerdict(e);

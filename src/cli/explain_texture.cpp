@@ -284,7 +284,8 @@ int explainLookup(const Texture& tex, const std::string& what, const Sampler& s,
     } else {
         out << "   lambda_base = " << num(e.lambdaBase) << " (given)\n";
     }
-    out << "   lambda = clamp(lambda_base + bias " << num(s.lodBias) << ", minLod, maxLod) = " << num(e.lambda) << "\n";
+    out << "   lambda = clamp(lambda_base + bias " << num(s.lodBias) << ", minLod " << num(s.minLod) << ", maxLod "
+        << num(s.maxLod) << ") = " << num(e.lambda) << "\n";
     if (e.magnified)
         out << "   lambda <= 0: magnification, level 0 with the mag filter " << filterName(e.filter) << "\n";
     else {
