@@ -1,7 +1,9 @@
 // Image writers and readers (PNG through stb, PPM and PFM by hand), all atomic.
 #include "prism/image/image_io.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -109,15 +111,114 @@ void writeImage(const std::string& path, const Image8& image) {
     writeFileAtomic(path, bytes);
 }
 
-void writePfm(const std::string& path, int width, int height, const std::vector<float>& values) {
-    if (lowerExtension(path) != ".pfm") throw Error(path + ": depth and distance images are written as .pfm");
-    if (values.size() != std::size_t(width) * std::size_t(height)) throw Error(path + ": PFM size mismatch");
-    // Scale -1 means little-endian; rows run bottom to top.
-    std::string bytes = "Pf\n" + std::to_string(width) + " " + std::to_string(height) + "\n-1.0\n";
+namespace {
+/// The bytes of a PFM with `channels` = 1 ("Pf") or 3 ("PF"). Scale -1 means little-endian
+/// (prism's targets are); rows run bottom to top.
+std::string pfmBytes(const std::string& path, int width, int height, int channels, const std::vector<float>& values) {
+    if (lowerExtension(path) != ".pfm") throw Error(path + ": PFM images are written as .pfm");
+    if (values.size() != std::size_t(width) * std::size_t(height) * std::size_t(channels))
+        throw Error(path + ": PFM size mismatch");
+    std::string bytes = std::string(channels == 3 ? "PF" : "Pf") + "\n" + std::to_string(width) + " " +
+                        std::to_string(height) + "\n-1.0\n";
     const std::size_t header = bytes.size();
     bytes.resize(header + values.size() * sizeof(float));
     std::memcpy(bytes.data() + header, values.data(), values.size() * sizeof(float));
-    writeFileAtomic(path, bytes);
+    return bytes;
+}
+}  // namespace
+
+void writePfm(const std::string& path, int width, int height, const std::vector<float>& values) {
+    writeFileAtomic(path, pfmBytes(path, width, height, 1, values));
+}
+
+void writePfm3(const std::string& path, int width, int height, const std::vector<float>& values) {
+    writeFileAtomic(path, pfmBytes(path, width, height, 3, values));
+}
+
+Rgba8 idFalseColor(std::int32_t id) {
+    // The "lowbias32" integer finalizer: one id step changes about half the bits.
+    std::uint32_t x = std::uint32_t(id);
+    x ^= x >> 16;
+    x *= 0x7feb352dU;
+    x ^= x >> 15;
+    x *= 0x846ca68bU;
+    x ^= x >> 16;
+    auto ch = [&](int i) { return std::uint8_t(48 + ((x >> (8 * i)) & 0xffu) * 192u / 255u); };
+    return packRgba8(ch(0), ch(1), ch(2));
+}
+
+namespace {
+/// An 8-bit image of a framebuffer plane in file order (row 0 at the top), pixel by pixel.
+template <typename F>
+Image8 planeImage(const Framebuffer& fb, F&& colorOf) {
+    Image8 img{fb.width, fb.height, std::vector<Rgba8>(std::size_t(fb.width) * std::size_t(fb.height))};
+    for (int y = 0; y < fb.height; ++y)
+        for (int x = 0; x < fb.width; ++x)
+            img.pixels[std::size_t(fb.height - 1 - y) * std::size_t(fb.width) + std::size_t(x)] = colorOf(fb.index(x, y));
+    return img;
+}
+
+/// Checks an AOV file's extension and that the plane was rendered; true for PFM, false for PNG.
+bool aovIsPfm(const std::string& path, bool present, const char* what, const char* setting) {
+    const std::string ext = lowerExtension(path);
+    if (ext != ".pfm" && ext != ".png")
+        throw Error(path + ": the " + std::string(what) + " AOV is written as .pfm or .png, not '" + ext + "'");
+    if (!present)
+        throw Error(path + ": no " + std::string(what) + " AOV was rendered (set RenderSettings::" + setting + ")");
+    return ext == ".pfm";
+}
+
+std::uint8_t unit8(float v) { return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
+}  // namespace
+
+void writeNormalAov(const std::string& path, const Framebuffer& fb) {
+    if (aovIsPfm(path, !fb.normal.empty(), "normal", "wantNormal")) {
+        std::vector<float> v(fb.normal.size() * 3);
+        for (std::size_t i = 0; i < fb.normal.size(); ++i)
+            v[3 * i] = fb.normal[i].x, v[3 * i + 1] = fb.normal[i].y, v[3 * i + 2] = fb.normal[i].z;
+        writePfm3(path, fb.width, fb.height, v);
+        return;
+    }
+    writeImage(path, planeImage(fb, [&](std::size_t i) {
+                   const Vec3& n = fb.normal[i];
+                   if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f) return packRgba8(0, 0, 0);
+                   return packRgba8(unit8(0.5f + 0.5f * n.x), unit8(0.5f + 0.5f * n.y), unit8(0.5f + 0.5f * n.z));
+               }));
+}
+
+void writeUvAov(const std::string& path, const Framebuffer& fb) {
+    if (aovIsPfm(path, !fb.uv.empty(), "uv", "wantUv")) {
+        std::vector<float> v(fb.uv.size() * 3);
+        for (std::size_t i = 0; i < fb.uv.size(); ++i) v[3 * i] = fb.uv[i].x, v[3 * i + 1] = fb.uv[i].y, v[3 * i + 2] = 0;
+        writePfm3(path, fb.width, fb.height, v);
+        return;
+    }
+    writeImage(path, planeImage(fb, [&](std::size_t i) {
+                   const Vec2& t = fb.uv[i];
+                   if (!std::isfinite(t.x) || !std::isfinite(t.y)) return packRgba8(0, 0, 0);
+                   return packRgba8(unit8(t.x - std::floor(t.x)), unit8(t.y - std::floor(t.y)), 0);
+               }));
+}
+
+void writeTriangleIdAov(const std::string& path, const Framebuffer& fb) {
+    if (aovIsPfm(path, !fb.triangleId.empty(), "triangle id", "wantTriangleId")) {
+        std::vector<float> v(fb.triangleId.size());
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            const std::int32_t id = fb.triangleId[i];
+            if (id >= Framebuffer::kAovMaxExactId)
+                throw Error(path + ": triangle id " + std::to_string(id) + " is over 2^24 = 16777216, beyond which a "
+                            "float does not hold every integer; write the id AOV as .png or draw fewer triangles");
+            v[i] = float(id);
+        }
+        writePfm(path, fb.width, fb.height, v);
+        return;
+    }
+    writeImage(path, planeImage(fb, [&](std::size_t i) {
+                   const std::int32_t id = fb.triangleId[i];
+                   if (id == Framebuffer::kAovNoPrimitive) return packRgba8(0, 0, 0);
+                   if (id == Framebuffer::kAovLine) return packRgba8(255, 255, 255);
+                   return idFalseColor(id);
+               }));
 }
 
 namespace {
@@ -151,21 +252,32 @@ Image8 readImage(const std::string& path, int maxSize) {
     return img;
 }
 
-std::vector<float> readPfm(const std::string& path, int& width, int& height) {
+namespace {
+std::vector<float> readPfmChannels(const std::string& path, int& width, int& height, int channels) {
     const std::string bytes = readWholeFile(path);
     std::istringstream in(bytes);
     std::string magic;
     double scaleValue = 0;
     in >> magic >> width >> height >> scaleValue;
-    if (magic != "Pf" || !in || width <= 0 || height <= 0 || scaleValue >= 0)
-        throw Error(path + ": not a one-channel little-endian PFM file");
+    if (magic != (channels == 3 ? "PF" : "Pf") || !in || width <= 0 || height <= 0 || scaleValue >= 0)
+        throw Error(path + (channels == 3 ? ": not a three-channel little-endian PFM file"
+                                          : ": not a one-channel little-endian PFM file"));
     in.get();
     const std::size_t header = std::size_t(in.tellg());
-    const std::size_t count = std::size_t(width) * std::size_t(height);
+    const std::size_t count = std::size_t(width) * std::size_t(height) * std::size_t(channels);
     if (bytes.size() - header != count * sizeof(float)) throw Error(path + ": PFM data is truncated");
     std::vector<float> values(count);
     std::memcpy(values.data(), bytes.data() + header, count * sizeof(float));
     return values;
+}
+}  // namespace
+
+std::vector<float> readPfm(const std::string& path, int& width, int& height) {
+    return readPfmChannels(path, width, height, 1);
+}
+
+std::vector<float> readPfm3(const std::string& path, int& width, int& height) {
+    return readPfmChannels(path, width, height, 3);
 }
 
 }  // namespace prism

@@ -103,6 +103,7 @@ void drawLineInTile(const LineSetup& l, TileTarget& tile) {
                 if (l.depthWrite) {
                     tile.depth[k] = z;
                     if (tile.distance) tile.distance[k] = d;
+                    if (tile.aov.any()) storeAov(tile, k, lineAov());
                 }
                 tile.color[k] = c;
                 ++tile.samplesPassed;
@@ -189,6 +190,7 @@ void drawAntialiasedRun(const SetupChunk& chunk, const std::uint32_t* entries, s
                 if (writeDepth) {
                     tile.depth[k] = z;
                     if (tile.distance) tile.distance[k] = sc.distance[i];
+                    if (tile.aov.any()) storeAov(tile, k, lineAov());
                 }
                 ++tile.samplesPassed;
             }

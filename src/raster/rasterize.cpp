@@ -269,9 +269,9 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
     const int bx0 = tile.x0 + ((x0 - tile.x0) & ~(kBlockSize - 1));
     const int by0 = tile.y0 + ((y0 - tile.y0) & ~(kBlockSize - 1));
 #ifdef PRISM_RASTER_AVX2
-    // No distance AOV, no coverage hook: 8 pixels of a block row at a time (the same bytes).
+    // No AOV, no coverage hook: 8 pixels of a block row at a time (the same bytes).
     const VaryingLayout& L = chunk.draw->layout;
-    if (tile.simd && !tile.coverage && !tile.distance && (!ctx.gouraudOnly || L.color >= 0)) {
+    if (tile.simd && !tile.coverage && !tile.distance && !tile.aov.any() && (!ctx.gouraudOnly || L.color >= 0)) {
         RowConstants kc;
         for (int k = 0; k < 3; ++k) {
             kc.stepX[k] = ctx.stepX[k];
@@ -359,6 +359,7 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
                     tile.depth[k] = z;
                     tile.color[k] = rgba;
                     if (tile.distance) tile.distance[k] = dist;
+                    if (tile.aov.any()) storeAov(tile, k, triangleAov(chunk, t, ec));
                     ++tile.samplesPassed;
                 }
             }
@@ -448,12 +449,14 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                     std::int64_t ec[3];
                     for (int k = 0; k < 3; ++k) ec[k] = Single ? es[0][k] : e[k] + centreOff[k];
                     shadePixel(ctx, t, ec, px, py, rgba, dist);
+                    const AovSample aov = tile.aov.any() ? triangleAov(chunk, t, ec) : AovSample{};
                     for (int s = 0; s < S; ++s) {
                         if (!(pass & (1u << s))) continue;
                         const std::size_t k = base + std::size_t(s);
                         tile.depth[k] = zs[s];
                         tile.color[k] = rgba;
                         if (tile.distance) tile.distance[k] = dist;
+                        if (tile.aov.any()) storeAov(tile, k, aov);
                         ++tile.samplesPassed;
                     }
                 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "prism/raster/pipeline.h"
+#include "prism/scene/primitive_ids.h"
 #include "prism/scene/tessellate.h"
 #include "prism/util/error.h"
 #include "tile.h"
@@ -33,6 +34,9 @@ void addStats(RasterStats& sum, const RasterStats& s) {
 struct TileScratch {
     std::vector<Rgba8> color;
     std::vector<float> depth, distance;
+    std::vector<Vec3> normal;
+    std::vector<Vec2> uv;
+    std::vector<std::int32_t> id;
     std::vector<std::uint32_t> coverage;
     LineScratch lines;
 };
@@ -48,6 +52,36 @@ void checkSettings(const RenderSettings& settings) {
         throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
                     std::to_string(kMaxFramebufferSize));
     samplePattern(settings.samples);  // throws for unsupported counts
+}
+
+/// Sizes the AOV planes of `fb` that `settings` asks for (the tiles clear them) and drops the
+/// others.
+void prepareAovPlanes(Framebuffer& fb, const RenderSettings& settings, std::size_t n) {
+    if (settings.wantNormal) fb.normal.resize(n);
+    else fb.normal.clear();
+    if (settings.wantUv) fb.uv.resize(n);
+    else fb.uv.clear();
+    if (settings.wantTriangleId) fb.triangleId.resize(n);
+    else fb.triangleId.clear();
+}
+
+/// The framebuffer's AOV planes at `origin` (a tile's first pixel); null for those it lacks.
+AovPlanes aovPlanesOf(Framebuffer& fb, std::size_t origin) {
+    AovPlanes a;
+    if (!fb.normal.empty()) a.normal = fb.normal.data() + origin;
+    if (!fb.uv.empty()) a.uv = fb.uv.data() + origin;
+    if (!fb.triangleId.empty()) a.id = fb.triangleId.data() + origin;
+    return a;
+}
+void clearAov(const AovPlanes& a, std::size_t at, std::size_t n) {
+    if (a.normal) std::fill_n(a.normal + at, n, Vec3(0, 0, 0));
+    if (a.uv) std::fill_n(a.uv + at, n, Framebuffer::kAovNoUv);
+    if (a.id) std::fill_n(a.id + at, n, Framebuffer::kAovNoPrimitive);
+}
+void copyAov(const AovPlanes& from, std::size_t i, const AovPlanes& to, std::size_t o) {
+    if (from.normal) to.normal[o] = from.normal[i];
+    if (from.uv) to.uv[o] = from.uv[i];
+    if (from.id) to.id[o] = from.id[i];
 }
 
 /// The whole pipeline into `fb`. `fbCleared`: fb already holds the background, depth 1 and
@@ -74,6 +108,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         fb.depth.resize(n);
         if (settings.wantDistance) fb.distance.resize(n);
         else fb.distance.clear();
+        prepareAovPlanes(fb, settings, n);
     }
     if (debug.countCoverage) result.coverage.assign(std::size_t(W) * std::size_t(H) * std::size_t(S), 0);
 
@@ -86,12 +121,28 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // Stage 1 per draw: resolve state, transform and light the vertices.
     // Analytic spheres and planes are tessellated here; the ray caster keeps them exact.
     const std::vector<MeshInstance> analytic = tessellateAnalytic(scene);
+    // The triangle id AOV's numbering (primitive_ids.h): tessellateAnalytic makes one instance
+    // per sphere, then one per plane with a usable normal.
+    const PrimitiveIds ids = primitiveIds(scene);
+    if (settings.wantTriangleId && ids.count > kMaxPrimitiveIds)
+        throw Error("the scene has " + std::to_string(ids.count) + " primitives, more than the triangle id AOV's " +
+                    std::to_string(kMaxPrimitiveIds));
+    std::vector<std::int64_t> analyticIds;
+    for (std::size_t i = 0; i < scene.spheres.size(); ++i) analyticIds.push_back(ids.firstSphere + std::int64_t(i));
+    for (std::size_t j = 0; j < scene.planes.size(); ++j)
+        if (length(scene.planes[j].normal) > 0) analyticIds.push_back(ids.firstPlane + std::int64_t(j));
+    PRISM_CHECK(analyticIds.size() == analytic.size());
     std::vector<DrawContext> draws;
     draws.reserve(scene.meshes.size() + analytic.size());
     for (const auto* list : {&scene.meshes, &analytic})
-        for (const MeshInstance& inst : *list)
-            if (inst.mesh && inst.mesh->triangleCount() > 0)
-                draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance));
+        for (std::size_t i = 0; i < list->size(); ++i) {
+            const MeshInstance& inst = (*list)[i];
+            if (!inst.mesh || inst.mesh->triangleCount() == 0) continue;
+            draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance));
+            const bool isMesh = list == &scene.meshes;
+            draws.back().idBase = isMesh ? ids.firstOfMesh[i] : analyticIds[i];
+            draws.back().idPerTriangle = isMesh;
+        }
     std::vector<VertexBuffer> vertices(draws.size());
     for (std::size_t d = 0; d < draws.size(); ++d) vertices[d] = runVertexStage(draws[d], pool);
 
@@ -190,12 +241,14 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             tile.color = fb.color.data() + origin;
             tile.depth = fb.depth.data() + origin;
             tile.distance = settings.wantDistance ? fb.distance.data() + origin : nullptr;
+            tile.aov = aovPlanesOf(fb, origin);
             if (!fbCleared)
                 for (int y = tile.y0; y < tile.y1; ++y) {
                     const std::size_t row = fb.index(tile.x0, y), n = std::size_t(tile.x1 - tile.x0);
                     std::fill_n(fb.color.data() + row, n, clear);
                     std::fill_n(fb.depth.data() + row, n, 1.0f);
                     if (tile.distance) std::fill_n(fb.distance.data() + row, n, std::numeric_limits<float>::infinity());
+                    clearAov(tile.aov, row - origin, n);
                 }
         } else {
             sc.color.assign(tileSamples, clear);
@@ -204,6 +257,12 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             tile.color = sc.color.data();
             tile.depth = sc.depth.data();
             tile.distance = settings.wantDistance ? sc.distance.data() : nullptr;
+            if (settings.wantNormal) sc.normal.assign(tileSamples, Vec3(0, 0, 0));
+            if (settings.wantUv) sc.uv.assign(tileSamples, Framebuffer::kAovNoUv);
+            if (settings.wantTriangleId) sc.id.assign(tileSamples, Framebuffer::kAovNoPrimitive);
+            tile.aov.normal = settings.wantNormal ? sc.normal.data() : nullptr;
+            tile.aov.uv = settings.wantUv ? sc.uv.data() : nullptr;
+            tile.aov.id = settings.wantTriangleId ? sc.id.data() : nullptr;
         }
 
         // The tile's bin: every chunk's list for this tile, in submission order.
@@ -229,7 +288,9 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                             sc.coverage[tile.index(x, y) + std::size_t(s)];
         if (direct) return;
 
-        // Resolve: average the samples (box filter); depth and distance of the nearest sample.
+        // Resolve: average the samples (box filter); depth, distance and the other AOVs of the
+        // nearest sample (the first of equally near ones).
+        const AovPlanes fbAov = aovPlanesOf(fb, 0);
         for (int y = tile.y0; y < tile.y1; ++y)
             for (int x = tile.x0; x < tile.x1; ++x) {
                 const std::size_t base = tile.index(x, y), out = fb.index(x, y);
@@ -237,6 +298,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                     fb.color[out] = sc.color[base];
                     fb.depth[out] = sc.depth[base];
                     if (tile.distance) fb.distance[out] = sc.distance[base];
+                    copyAov(tile.aov, base, fbAov, out);
                     continue;
                 }
                 unsigned sum[4] = {0, 0, 0, 0};
@@ -251,6 +313,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                                           std::uint8_t((sum[2] + half) / unsigned(S)), std::uint8_t((sum[3] + half) / unsigned(S)));
                 fb.depth[out] = sc.depth[base + std::size_t(nearest)];
                 if (tile.distance) fb.distance[out] = sc.distance[base + std::size_t(nearest)];
+                copyAov(tile.aov, base + std::size_t(nearest), fbAov, out);
             }
     });
     for (std::uint64_t p : tilePassed) result.stats.samplesPassed += p;
@@ -268,6 +331,9 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     // would clear it again).
     Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
     if (settings.wantDistance) fb.enableDistance();
+    if (settings.wantNormal) fb.enableNormal();
+    if (settings.wantUv) fb.enableUv();
+    if (settings.wantTriangleId) fb.enableTriangleId();
     RasterResult r = renderInto(scene, settings, pool, debug, fb, true);
     r.framebuffer = std::move(fb);
     return r;

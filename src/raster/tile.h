@@ -16,6 +16,15 @@ struct LineScratch {
     std::vector<Vec3> color;
 };
 
+/// The normal, uv and id AOV planes of a tile (same indexing as its colour); each null unless
+/// that AOV is wanted (aov.cpp writes them).
+struct AovPlanes {
+    Vec3* normal = nullptr;
+    Vec2* uv = nullptr;
+    std::int32_t* id = nullptr;
+    bool any() const { return normal || uv || id; }
+};
+
 /// The samples of one screen tile, owned by exactly one thread while it draws the tile's bin.
 /// Sample s of pixel (x, y) is at index ((y - y0) * stride + (x - x0)) * samples + s. With one
 /// sample the pointers go straight into the framebuffer (stride = its width); with several they
@@ -28,6 +37,7 @@ struct TileTarget {
     Rgba8* color = nullptr;
     float* depth = nullptr;
     float* distance = nullptr;           ///< null unless the distance AOV is wanted
+    AovPlanes aov;                       ///< normal, uv, id: null unless wanted
     std::uint32_t* coverage = nullptr;   ///< non-null: count coverage instead of shading
     std::uint64_t samplesPassed = 0;
     LineScratch* lineScratch = nullptr;  ///< null: drawLinesInTile uses its own
@@ -46,6 +56,25 @@ inline Rgba8 quantizeRgba8(const Vec3& c) {
         return std::uint32_t(double(x) + 0.5);
     };
     return q(c.x) | (q(c.y) << 8) | (q(c.z) << 16) | (255u << 24);
+}
+
+/// The AOV values of one visible point (aov.cpp).
+struct AovSample {
+    Vec3 normal;
+    Vec2 uv;
+    std::int32_t id = 0;
+};
+
+/// The AOVs of triangle `tri` at the sample whose edge values are e: perspective-correct normal
+/// (renormalized, flipped for a back face under two-sided lighting) and uv, and its id.
+AovSample triangleAov(const SetupChunk& chunk, const TriangleSetup& tri, const std::int64_t e[3]);
+/// The AOVs a line leaves where it writes depth: no normal, no uv, id Framebuffer::kAovLine.
+AovSample lineAov();
+/// Stores `a` into the planes of `tile` that are wanted, at sample index k.
+inline void storeAov(const TileTarget& tile, std::size_t k, const AovSample& a) {
+    if (tile.aov.normal) tile.aov.normal[k] = a.normal;
+    if (tile.aov.uv) tile.aov.uv[k] = a.uv;
+    if (tile.aov.id) tile.aov.id[k] = a.id;
 }
 
 /// Rasterizes one set-up triangle of `chunk` inside the tile: block reject/accept, coverage,

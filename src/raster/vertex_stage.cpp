@@ -89,7 +89,7 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     if (d.shade == ShadeMode::Gouraud || (d.shade == ShadeMode::Phong && d.hasColors) ||
         (d.shade == ShadeMode::Flat && d.textured))
         L.color = take(3);
-    if (d.shade == ShadeMode::Phong) L.normal = take(3);
+    if (d.shade == ShadeMode::Phong || settings.wantNormal) L.normal = take(3);
     if (d.shade == ShadeMode::Phong || wantDistance) L.position = take(3);
     if (d.hasUvs) L.uv = take(2);
     PRISM_CHECK(L.count <= kMaxVaryings);

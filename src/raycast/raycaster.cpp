@@ -6,11 +6,14 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
+#include "prism/scene/primitive_ids.h"
 #include "prism/shading/illumination.h"
 #include "prism/shading/texcoords.h"
 #include "prism/shading/texenv.h"
+#include "prism/util/error.h"
 #include "prism/util/parallel.h"
 
 namespace prism {
@@ -187,6 +190,26 @@ struct Tracer {
     }
 };
 
+/// The normal, uv and id AOVs of a primary hit (framebuffer.h, primitive_ids.h): the shading
+/// normal as shade() lights it, the hit's texture coordinates, the primitive's id.
+void aovOfHit(const SceneAccel& accel, const PrimitiveIds& ids, const Ray& ray, const Hit& hit, Vec3& normal,
+              Vec2& uv, std::int32_t& id) {
+    const SurfacePoint sp = accel.surface(ray, hit);
+    const Scene& scene = accel.scene();
+    normal = sp.shadingNormal;
+    if (scene.lightModel.twoSided && dot(sp.geometricNormal, ray.dir) > 0.0f) normal = -normal;
+    uv = sp.uv;
+    switch (hit.kind) {
+    case HitKind::Triangle:
+        if (scene.meshes[hit.instance].mesh->uvs.empty()) uv = Framebuffer::kAovNoUv;
+        id = std::int32_t(ids.firstOfMesh[hit.instance] + std::int64_t(hit.prim));
+        break;
+    case HitKind::Sphere: id = std::int32_t(ids.firstSphere + std::int64_t(hit.prim)); break;
+    case HitKind::Plane: id = std::int32_t(ids.firstPlane + std::int64_t(hit.prim)); break;
+    case HitKind::None: id = Framebuffer::kAovNoPrimitive; break;
+    }
+}
+
 float sceneScaleOf(const SceneAccel& accel) {
     const Scene& s = accel.scene();
     float scale = maxAbs(s.camera.eye);
@@ -274,6 +297,14 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
     const int width = std::max(settings.width, 1), height = std::max(settings.height, 1);
     Framebuffer fb(width, height, toRgba8(scene.background));
     if (settings.wantDistance) fb.enableDistance();
+    if (settings.wantNormal) fb.enableNormal();
+    if (settings.wantUv) fb.enableUv();
+    if (settings.wantTriangleId) fb.enableTriangleId();
+    const bool wantAov = settings.wantNormal || settings.wantUv || settings.wantTriangleId;
+    const PrimitiveIds ids = primitiveIds(scene);
+    if (settings.wantTriangleId && ids.count > kMaxPrimitiveIds)
+        throw Error("the scene has " + std::to_string(ids.count) + " primitives, more than the triangle id AOV's " +
+                    std::to_string(kMaxPrimitiveIds));
     const RayCamera camera(scene.camera, width, height);
     const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel)};
     const int samples = std::clamp(settings.samples, 1, kMaxSamples);
@@ -289,6 +320,9 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
                 Vec3 sum(0.0f);
                 float bestT = std::numeric_limits<float>::infinity();
                 float depth = 1.0f, dist = std::numeric_limits<float>::infinity();
+                Vec3 normal(0, 0, 0);
+                Vec2 uv = Framebuffer::kAovNoUv;
+                std::int32_t id = Framebuffer::kAovNoPrimitive;
                 for (int k = 0; k < samples; ++k) {
                     const Vec2 s = samplePosition(x, y, k, samples);
                     Ray ray = camera.ray(float(x) + s.x, float(y) + s.y);
@@ -306,6 +340,7 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
                         const SurfacePoint sp = accel.surface(primary, hit);
                         depth = camera.windowDepth(sp.point);
                         dist = camera.distance(primary, hit.t);
+                        if (wantAov) aovOfHit(accel, ids, primary, hit, normal, uv, id);
                     }
                 }
                 const std::size_t i = fb.index(x, y);
@@ -313,6 +348,9 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
                 if (bestT < std::numeric_limits<float>::infinity()) {
                     fb.depth[i] = depth;
                     if (settings.wantDistance) fb.distance[i] = dist;
+                    if (settings.wantNormal) fb.normal[i] = normal;
+                    if (settings.wantUv) fb.uv[i] = uv;
+                    if (settings.wantTriangleId) fb.triangleId[i] = id;
                 }
             }
     });

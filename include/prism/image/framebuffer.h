@@ -1,5 +1,9 @@
 // prism/image/framebuffer.h -- what a renderer produces: colour, depth and optional AOVs.
 //
+// The AOVs (arbitrary output values) are extra planes of the visible surface, each empty unless
+// RenderSettings asks for it (wantDistance, wantNormal, wantUv, wantTriangleId). They describe
+// the surface whose depth is in `depth`: with multisampling, the nearest sample's (as depth).
+//
 // Rows are stored bottom to top, as OpenGL's window coordinates (row y = window y), so pixel
 // (x, y) covers [x, x+1) x [y, y+1) and its centre is (x + 0.5, y + 0.5). The image writers
 // flip to the top-to-bottom order of PNG/PPM files; PFM is bottom to top by definition.
@@ -32,12 +36,39 @@ struct Framebuffer {
     /// Eye-to-point distance (orthographic: from the pixel's point on the eye plane); +inf where
     /// nothing was drawn. Empty unless the renderer was asked for it.
     std::vector<float> distance;
+    /// The shading normal of the visible point: world space, unit length, the normal Phong
+    /// shading lights the pixel with (interpolated vertex normals renormalized, or the face normal
+    /// of a mesh without normals; exact for analytic spheres and planes in the ray caster), in
+    /// every shading mode. With two-sided lighting a back face's normal is flipped towards the
+    /// viewer, as it is lit; one-sided, it is the front normal as it is. (0, 0, 0) where nothing
+    /// was drawn and on lines. Empty unless asked for.
+    std::vector<Vec3> normal;
+    /// The texture coordinates of the visible point, interpolated perspective-correctly (the
+    /// mesh's own; spheres and planes: their built-in mapping). NaN where nothing was drawn, on
+    /// lines and on meshes without texture coordinates. Empty unless asked for.
+    std::vector<Vec2> uv;
+    /// Which primitive is visible: see kAovNoPrimitive, kAovLine and primitiveIds()
+    /// (prism/scene/primitive_ids.h) for the numbering. Empty unless asked for.
+    std::vector<std::int32_t> triangleId;
 
     Framebuffer() = default;
     Framebuffer(int w, int h, Rgba8 clearColor);
     std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width) + std::size_t(x); }
     Rgba8 pixel(int x, int y) const { return color[index(x, y)]; }
     void enableDistance() { distance.assign(color.size(), std::numeric_limits<float>::infinity()); }
+    void enableNormal() { normal.assign(color.size(), Vec3(0, 0, 0)); }
+    void enableUv() { uv.assign(color.size(), kAovNoUv); }
+    void enableTriangleId() { triangleId.assign(color.size(), kAovNoPrimitive); }
+
+    /// The uv AOV's value where there are no texture coordinates.
+    static inline const Vec2 kAovNoUv{std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::quiet_NaN()};
+    /// The id AOV's value where nothing was drawn.
+    static constexpr std::int32_t kAovNoPrimitive = -1;
+    /// The id AOV's value where a line (polyline, curve, wireframe edge) wrote depth.
+    static constexpr std::int32_t kAovLine = -2;
+    /// Ids below 2^24 are exact as floats (a PFM file's values); writeTriangleIdAov refuses a
+    /// PFM holding a larger one.
+    static constexpr std::int32_t kAovMaxExactId = 1 << 24;
 };
 
 }  // namespace prism

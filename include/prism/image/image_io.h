@@ -24,6 +24,26 @@ void writeImage(const std::string& path, const Image8& image);
 /// Writes a one-channel PFM ("Pf", little-endian, rows bottom to top as the format says).
 /// `values` are width * height floats, bottom row first (a Framebuffer's order).
 void writePfm(const std::string& path, int width, int height, const std::vector<float>& values);
+/// Writes a three-channel PFM ("PF", little-endian, rows bottom to top): `values` are
+/// width * height RGB triples, bottom row first.
+void writePfm3(const std::string& path, int width, int height, const std::vector<float>& values);
+
+// The AOV files (Framebuffer::normal, uv, triangleId), by extension; each throws prism::Error if
+// the framebuffer lacks the plane. All rows bottom to top in PFM, top to bottom in PNG.
+/// .pfm: three channels, the normal (0, 0, 0 where nothing was drawn). .png: 8-bit
+/// 0.5 + 0.5 n per channel for viewing, black where nothing was drawn or n = 0.
+void writeNormalAov(const std::string& path, const Framebuffer& fb);
+/// .pfm: three channels (u, v, 0), NaN in u and v where there are none. .png: (fract(u),
+/// fract(v), 0) in 8 bits (so repeating coordinates show their tiling), black where none.
+void writeUvAov(const std::string& path, const Framebuffer& fb);
+/// .pfm: one channel, the id as a float (exact: ids of 2^24 and more are refused with an error,
+/// a float cannot hold them all); -1 where nothing was drawn, -2 on lines. .png: a false colour
+/// per id (idFalseColor), black where nothing was drawn, white on lines.
+void writeTriangleIdAov(const std::string& path, const Framebuffer& fb);
+/// The id AOV's PNG colour: a hash of the id, so neighbouring ids differ visibly; every channel
+/// is at least 48, so no id is black (the background) or white (lines).
+Rgba8 idFalseColor(std::int32_t id);
+
 /// The largest width or height readImage accepts by default: a texture is decoded to RGBA8 and
 /// its mip chain is built in float (16 bytes a texel), so 8192 x 8192 costs about 1.3 GiB.
 inline constexpr int kDefaultMaxImageSize = 8192;
@@ -32,6 +52,8 @@ inline constexpr int kDefaultMaxImageSize = 8192;
 Image8 readImage(const std::string& path, int maxSize = kDefaultMaxImageSize);
 /// Reads a one-channel PFM, bottom row first.
 std::vector<float> readPfm(const std::string& path, int& width, int& height);
+/// Reads a three-channel little-endian PFM ("PF"): width * height triples, bottom row first.
+std::vector<float> readPfm3(const std::string& path, int& width, int& height);
 
 /// Writes `bytes` to `path` atomically (temporary file beside it, then rename).
 void writeFileAtomic(const std::string& path, const std::string& bytes);

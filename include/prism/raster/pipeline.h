@@ -36,7 +36,7 @@ namespace prism::raster {
 /// Where each attribute lives in a vertex's varying array (-1: not carried in this draw).
 struct VaryingLayout {
     int color = -1;     ///< 3 floats: Gouraud lit colour, or the vertex colour in Phong mode
-    int normal = -1;    ///< 3 floats: world-space normal (Phong)
+    int normal = -1;    ///< 3 floats: world-space normal (Phong, normal AOV)
     int position = -1;  ///< 3 floats: world-space position (Phong, distance AOV)
     int uv = -1;        ///< 2 floats: texture coordinates
     int count = 0;
@@ -71,6 +71,10 @@ struct DrawContext {
     /// The guard-band factors of the framebuffer (guardBand(width, height)), for the per-vertex
     /// clip codes the vertex stage computes.
     float guardBandX = 1, guardBandY = 1;
+    /// The triangle id AOV of this draw's triangle t: idBase + t, or idBase for every triangle
+    /// of a tessellated sphere or plane (prism/scene/primitive_ids.h). Set by the renderer.
+    std::int64_t idBase = 0;
+    bool idPerTriangle = true;
 };
 
 /// Builds the DrawContext of one instance. Throws prism::Error on a bad material index.

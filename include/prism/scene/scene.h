@@ -118,6 +118,11 @@ struct RenderSettings {
     int samples = 1;   ///< multisampling (raster) or stratified samples per pixel (ray caster)
     int threads = 0;   ///< 0: all hardware threads
     bool wantDistance = false;
+    /// AOVs (Framebuffer::normal, uv, triangleId), each empty unless asked for here. What they
+    /// hold is defined in framebuffer.h; both renderers give the same values for the same point.
+    bool wantNormal = false;
+    bool wantUv = false;
+    bool wantTriangleId = false;
     bool shadows = false;  ///< ray caster: a shadow ray towards each light
     int bounces = 0;       ///< ray caster: Whitted reflection/refraction depth (0: none)
     /// Use SIMD kernels where the CPU has them (the rasterizer's AVX2 row kernel, one sample per

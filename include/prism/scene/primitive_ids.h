@@ -1,0 +1,34 @@
+// prism/scene/primitive_ids.h -- the numbering of a scene's primitives that the triangle id AOV
+// (Framebuffer::triangleId) reports, the same in both renderers.
+//
+// Ids count the scene's surfaces in the order the Scene holds them:
+//   mesh triangles:  firstOfMesh[i] + t for triangle t of Scene::meshes[i] (the meshes' triangle
+//                    counts summed in order; an instance without a mesh counts 0), i.e. a global
+//                    index into the scene's triangle list;
+//   spheres:         firstSphere + i for Scene::spheres[i], one id for the whole sphere (the
+//                    rasterizer's tessellated triangles all carry it);
+//   planes:          firstPlane + j for Scene::planes[j], one id per plane.
+// Nothing drawn is Framebuffer::kAovNoPrimitive (-1); lines (polylines, curves, wireframe edges)
+// are Framebuffer::kAovLine (-2) where they write depth.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "prism/scene/scene.h"
+
+namespace prism {
+
+struct PrimitiveIds {
+    std::vector<std::int64_t> firstOfMesh;  ///< one per Scene::meshes entry
+    std::int64_t firstSphere = 0, firstPlane = 0;
+    std::int64_t count = 0;  ///< ids in use: 0 .. count - 1
+};
+
+PrimitiveIds primitiveIds(const Scene& scene);
+
+/// The largest id count the id AOV holds (its storage is int32).
+constexpr std::int64_t kMaxPrimitiveIds = std::int64_t(1) << 31;
+/// (A PFM id file holds ids below Framebuffer::kAovMaxExactId = 2^24 exactly; see image_io.h.)
+
+}  // namespace prism

@@ -1,0 +1,21 @@
+#include "prism/scene/primitive_ids.h"
+
+namespace prism {
+
+PrimitiveIds primitiveIds(const Scene& scene) {
+    PrimitiveIds ids;
+    std::int64_t next = 0;
+    ids.firstOfMesh.reserve(scene.meshes.size());
+    for (const MeshInstance& inst : scene.meshes) {
+        ids.firstOfMesh.push_back(next);
+        if (inst.mesh) next += std::int64_t(inst.mesh->triangleCount());
+    }
+    ids.firstSphere = next;
+    next += std::int64_t(scene.spheres.size());
+    ids.firstPlane = next;
+    next += std::int64_t(scene.planes.size());
+    ids.count = next;
+    return ids;
+}
+
+}  // namespace prism
