@@ -212,7 +212,8 @@ std::string join(const std::vector<std::string>& words) {
 /// Flags that name an output or input file (complete file names after them).
 bool takesFile(const std::string& flag) {
     return flag == "-o" || flag == "--output" || flag == "--out" || flag == "--depth-out" ||
-           flag == "--distance-out" || flag.find("texture") != std::string::npos;
+           flag == "--distance-out" || flag == "--normal-out" || flag == "--uv-out" || flag == "--id-out" ||
+           flag.find("texture") != std::string::npos;
 }
 
 std::string bashCompletion() {

@@ -24,6 +24,7 @@
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
+#include "prism/scene/primitive_ids.h"
 #include "prism/scene/scene_file.h"
 #include "prism/scene/tessellate.h"
 #include "prism/scene/texturing.h"
@@ -88,6 +89,15 @@ output:
   -o, --output FILE         .png or .ppm (default prism.png)
   --depth-out FILE.pfm      window depth in [0, 1] (1 where nothing is drawn), rows bottom to top
   --distance-out FILE.pfm   distance from the eye to the visible point (+inf where nothing is drawn)
+  --normal-out FILE         the visible point's shading normal (world space, unit; flipped towards the
+                            viewer on back faces with --two-sided): .pfm 3 floats (0,0,0 where nothing
+                            is drawn) or .png 0.5 + 0.5 n (black where nothing is drawn)
+  --uv-out FILE             its texture coordinates, perspective-correct: .pfm (u, v, 0) (NaN where
+                            there are none) or .png (fract u, fract v, 0) (black where none)
+  --id-out FILE             which primitive is visible: .pfm one float per pixel, the global triangle
+                            index (meshes in scene order, then one id per sphere, then per plane; -1
+                            nothing, -2 a line; ids of 2^24 and more are refused) or .png a false
+                            colour per id (black nothing, white lines)
   --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
   --frames N --stats        render N times after one warm-up and print the frame times
@@ -104,6 +114,8 @@ examples:
   prism render bunny.ply --fit --light 1,1,1,0 --light-color 1,0.9,0.8 --shade phong \
       --mat-specular 0.5,0.5,0.5 --shininess 40 -o bunny.png
   prism render bunny.ply --fit --texture uvtest --uv sphere --filter mipmap -o bunny-uv.png
+  prism render scenes/demo.json --normal-out normals.png --id-out ids.png --uv-out uv.pfm
+  prism render bunny.ply --fit --orbit 8 -o turn.png --normal-out turn-n.pfm   (turn-n_0000.pfm ...)
 )HELP";
 
 Vec3 rgb(ArgReader& r) {
@@ -116,6 +128,7 @@ struct Options {
     std::optional<std::string> input;
     std::string output = "prism.png";
     std::optional<std::string> depthOut, distanceOut;
+    std::optional<std::string> normalOut, uvOut, idOut;  ///< the AOV files (.pfm or .png)
     std::optional<Vec3> eye, target, up;
     std::optional<float> fovy, nearPlane, farPlane, ortho;
     bool fit = false;
@@ -322,6 +335,9 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--threads") o.settings.threads = r.intValue(1, 256);
         else if (f == "--depth-out") o.depthOut = r.value();
         else if (f == "--distance-out") o.distanceOut = r.value();
+        else if (f == "--normal-out") o.normalOut = r.value();
+        else if (f == "--uv-out") o.uvOut = r.value();
+        else if (f == "--id-out") o.idOut = r.value();
         else if (f == "--frames") o.frames = r.intValue(1, 100000);
         else if (f == "--orbit") o.orbit = r.intValue(1, 100000);
         else if (f == "--gamma") o.gamma = true;
@@ -622,6 +638,28 @@ void checkOutputPath(const std::string& path, std::initializer_list<const char*>
         throw Error(path + ": exists and is not a regular file; prism replaces only regular files");
 }
 
+bool isPfm(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    return ext == ".pfm";
+}
+
+/// Two outputs naming the same file would overwrite each other: refused before any work.
+void refuseSharedOutputs(const Options& o) {
+    std::vector<std::pair<const char*, std::string>> outs{{"--output", o.output}};
+    if (o.depthOut) outs.emplace_back("--depth-out", *o.depthOut);
+    if (o.distanceOut) outs.emplace_back("--distance-out", *o.distanceOut);
+    if (o.normalOut) outs.emplace_back("--normal-out", *o.normalOut);
+    if (o.uvOut) outs.emplace_back("--uv-out", *o.uvOut);
+    if (o.idOut) outs.emplace_back("--id-out", *o.idOut);
+    for (std::size_t i = 0; i < outs.size(); ++i)
+        for (std::size_t j = i + 1; j < outs.size(); ++j)
+            if (std::filesystem::path(outs[i].second).lexically_normal() ==
+                std::filesystem::path(outs[j].second).lexically_normal())
+                throw UsageError(std::string(outs[i].first) + " and " + outs[j].first + " both write '" +
+                                 outs[i].second + "'");
+}
+
 /// "out.png" -> "out_0007.png" for frame 7 of an orbit.
 std::string numbered(const std::string& path, int frame) {
     const std::filesystem::path p(path);
@@ -689,9 +727,16 @@ int runRender(const std::vector<std::string>& args) {
     refuseOverwritingInput(o, o.output);
     if (o.depthOut) refuseOverwritingInput(o, *o.depthOut);
     if (o.distanceOut) refuseOverwritingInput(o, *o.distanceOut);
+    if (o.normalOut) refuseOverwritingInput(o, *o.normalOut);
+    if (o.uvOut) refuseOverwritingInput(o, *o.uvOut);
+    if (o.idOut) refuseOverwritingInput(o, *o.idOut);
     checkOutputPath(o.output, {".png", ".ppm"}, "--output");
     if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm"}, "--depth-out");
     if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm"}, "--distance-out");
+    if (o.normalOut) checkOutputPath(*o.normalOut, {".pfm", ".png"}, "--normal-out");
+    if (o.uvOut) checkOutputPath(*o.uvOut, {".pfm", ".png"}, "--uv-out");
+    if (o.idOut) checkOutputPath(*o.idOut, {".pfm", ".png"}, "--id-out");
+    refuseSharedOutputs(o);
     SceneFile file = buildScene(o);
     checkPixels(file.settings, o.maxPixels);
     if (file.settings.bounces > o.limits.maxDepth)
@@ -704,6 +749,16 @@ int runRender(const std::vector<std::string>& args) {
     Scene& scene = file.scene;
     RenderSettings settings = file.settings;
     settings.wantDistance = o.distanceOut.has_value();
+    settings.wantNormal = o.normalOut.has_value();
+    settings.wantUv = o.uvOut.has_value();
+    settings.wantTriangleId = o.idOut.has_value();
+    if (o.idOut && isPfm(*o.idOut)) {
+        // Refused before rendering: a float holds every id below 2^24 only.
+        const std::int64_t ids = primitiveIds(scene).count;
+        if (ids > Framebuffer::kAovMaxExactId)
+            throw Error(*o.idOut + ": the scene has " + std::to_string(ids) + " primitives, over the 2^24 = 16777216 " +
+                        "ids a PFM's floats hold exactly; write --id-out as .png");
+    }
     // PRISM_SIMD=0 forces the scalar kernels (the SIMD ones give the same bytes; for comparisons).
     if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") settings.simd = false;
     ThreadPool pool(settings.threads);
@@ -724,6 +779,9 @@ int runRender(const std::vector<std::string>& args) {
         writeImage(name(o.output), o.gamma ? encodeSrgb(img) : img);
         if (o.depthOut) writePfm(name(*o.depthOut), fb.width, fb.height, fb.depth);
         if (o.distanceOut) writePfm(name(*o.distanceOut), fb.width, fb.height, fb.distance);
+        if (o.normalOut) writeNormalAov(name(*o.normalOut), fb);
+        if (o.uvOut) writeUvAov(name(*o.uvOut), fb);
+        if (o.idOut) writeTriangleIdAov(name(*o.idOut), fb);
         if (!o.quiet && !o.stats)
             std::fprintf(stderr, "%sprism: wrote %s (%d x %d)\n", ::isatty(2) ? "\r\033[K" : "", name(o.output).c_str(),
                          fb.width, fb.height);
