@@ -49,6 +49,7 @@
 #include "prism/math/transform.h"
 #include "prism/math/vec.h"
 #include "prism/scene/import.h"
+#include "prism/scene/primitive_ids.h"
 #include "prism/scene/scene.h"
 #include "prism/scene/scene_file.h"
 #include "prism/shading/light.h"
@@ -146,6 +147,20 @@ public:
     /// eye plane); +inf where nothing was drawn. Throws std::out_of_range outside, or without
     /// the distance AOV.
     float distance(int x, int y) const;
+    /// Whether the normal, uv and triangle id AOVs were rendered (RenderSettings::wantNormal,
+    /// wantUv, wantTriangleId). What each holds: prism/image/framebuffer.h.
+    bool hasNormal() const { return !fb_.normal.empty(); }
+    bool hasUv() const { return !fb_.uv.empty(); }
+    bool hasTriangleId() const { return !fb_.triangleId.empty(); }
+    /// The visible point's shading normal, world space, unit; (0, 0, 0) where nothing was drawn.
+    /// Throws std::out_of_range outside, or without the normal AOV.
+    Vec3 normal(int x, int y) const;
+    /// Its texture coordinates (perspective-correct); NaN where there are none.
+    /// Throws std::out_of_range outside, or without the uv AOV.
+    Vec2 uv(int x, int y) const;
+    /// The visible primitive's id (prism/scene/primitive_ids.h): -1 nothing, -2 a line.
+    /// Throws std::out_of_range outside, or without the triangle id AOV.
+    std::int32_t triangleId(int x, int y) const;
 
     /// Writes the colour as PNG or PPM, chosen by the extension, atomically. Throws prism::Error.
     void save(const std::string& path) const;
@@ -153,6 +168,12 @@ public:
     void saveDepth(const std::string& path) const;
     /// Writes the distance AOV as PFM. Throws prism::Error if it was not rendered.
     void saveDistance(const std::string& path) const;
+    /// Write the normal, uv and triangle id AOVs as .pfm (the values) or .png (for viewing), as
+    /// writeNormalAov, writeUvAov and writeTriangleIdAov (image_io.h) describe. Throw
+    /// prism::Error if the AOV was not rendered or the extension is neither.
+    void saveNormal(const std::string& path) const;
+    void saveUv(const std::string& path) const;
+    void saveTriangleId(const std::string& path) const;
 
     /// The renderer's own output, rows bottom to top (OpenGL's order).
     const Framebuffer& framebuffer() const { return fb_; }

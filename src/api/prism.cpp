@@ -182,6 +182,25 @@ float Image::distance(int x, int y) const {
     return fb_.distance[i];
 }
 
+Vec3 Image::normal(int x, int y) const {
+    const std::size_t i = fbIndex(x, y);
+    if (fb_.normal.empty()) throw std::out_of_range("prism::Image: no normal AOV (set RenderSettings::wantNormal)");
+    return fb_.normal[i];
+}
+
+Vec2 Image::uv(int x, int y) const {
+    const std::size_t i = fbIndex(x, y);
+    if (fb_.uv.empty()) throw std::out_of_range("prism::Image: no uv AOV (set RenderSettings::wantUv)");
+    return fb_.uv[i];
+}
+
+std::int32_t Image::triangleId(int x, int y) const {
+    const std::size_t i = fbIndex(x, y);
+    if (fb_.triangleId.empty())
+        throw std::out_of_range("prism::Image: no triangle id AOV (set RenderSettings::wantTriangleId)");
+    return fb_.triangleId[i];
+}
+
 void Image::save(const std::string& path) const {
     if (empty()) throw Error(path + ": the image is empty");
     writeImage(path, toImage(fb_));
@@ -196,6 +215,10 @@ void Image::saveDistance(const std::string& path) const {
     if (fb_.distance.empty()) throw Error(path + ": no distance AOV was rendered (set RenderSettings::wantDistance)");
     writePfm(path, fb_.width, fb_.height, fb_.distance);
 }
+
+void Image::saveNormal(const std::string& path) const { writeNormalAov(path, fb_); }
+void Image::saveUv(const std::string& path) const { writeUvAov(path, fb_); }
+void Image::saveTriangleId(const std::string& path) const { writeTriangleIdAov(path, fb_); }
 
 // ---- rendering ---------------------------------------------------------------------------------
 
