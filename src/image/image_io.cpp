@@ -143,8 +143,11 @@ Rgba8 idFalseColor(std::int32_t id) {
     x ^= x >> 15;
     x *= 0x846ca68bU;
     x ^= x >> 16;
-    auto ch = [&](int i) { return std::uint8_t(48 + ((x >> (8 * i)) & 0xffu) * 192u / 255u); };
-    return packRgba8(ch(0), ch(1), ch(2));
+    auto hashed = [&](int i) { return std::uint8_t(48 + ((x >> (8 * i)) & 0xffu) * 192u / 255u); };
+    // Green steps by 97 of 192 levels per id, so consecutive ids (neighbouring triangles of a
+    // mesh, mostly) always differ by at least 95 in it; red and blue come from the hash.
+    const auto green = std::uint8_t(48 + (std::uint64_t(std::uint32_t(id)) * 97u) % 192u);
+    return packRgba8(hashed(0), green, hashed(1));
 }
 
 namespace {

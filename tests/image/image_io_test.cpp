@@ -2,6 +2,8 @@
 // atomic.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -134,4 +136,113 @@ TEST(ImageIo, ReadErrorsNameTheFile) {
             EXPECT_NE(std::string(e.what()).find(name + 1), std::string::npos) << e.what();
         }
     }
+}
+
+// ---- AOV files ----------------------------------------------------------------------------------
+
+namespace {
+/// A 4 x 2 framebuffer with every AOV plane: pixel (x, y) has normal ~(x, y, 1), uv (x / 2, y
+/// - 0.25), id x + 4 y; pixel (3, 1) is background.
+Framebuffer aovPattern() {
+    Framebuffer fb(4, 2, packRgba8(0, 0, 0));
+    fb.enableNormal();
+    fb.enableUv();
+    fb.enableTriangleId();
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 4; ++x) {
+            if (x == 3 && y == 1) continue;
+            fb.normal[fb.index(x, y)] = normalize(Vec3(float(x), float(y), 1));
+            fb.uv[fb.index(x, y)] = {float(x) * 0.5f, float(y) - 0.25f};
+            fb.triangleId[fb.index(x, y)] = x + 4 * y;
+        }
+    return fb;
+}
+}  // namespace
+
+TEST(AovFiles, ThreeChannelPfmRoundTripsBottomRowFirst) {
+    const std::string dir = prism::test::scratchDir("aov-pfm3");
+    const Framebuffer fb = aovPattern();
+    writeNormalAov(dir + "/n.pfm", fb);
+    EXPECT_EQ(slurp(dir + "/n.pfm").substr(0, 3), "PF\n");
+    int w = 0, h = 0;
+    const std::vector<float> n = readPfm3(dir + "/n.pfm", w, h);
+    ASSERT_EQ(w, 4);
+    ASSERT_EQ(h, 2);
+    for (std::size_t i = 0; i < fb.normal.size(); ++i) {
+        EXPECT_EQ(n[3 * i], fb.normal[i].x);
+        EXPECT_EQ(n[3 * i + 1], fb.normal[i].y);
+        EXPECT_EQ(n[3 * i + 2], fb.normal[i].z);
+    }
+    writeUvAov(dir + "/uv.pfm", fb);
+    const std::vector<float> uv = readPfm3(dir + "/uv.pfm", w, h);
+    EXPECT_EQ(uv[3 * fb.index(2, 1)], 1.0f);
+    EXPECT_EQ(uv[3 * fb.index(2, 1) + 1], 0.75f);
+    EXPECT_EQ(uv[3 * fb.index(2, 1) + 2], 0.0f);
+    EXPECT_TRUE(std::isnan(uv[3 * fb.index(3, 1)]));  // background
+    writeTriangleIdAov(dir + "/id.pfm", fb);
+    const std::vector<float> id = readPfm(dir + "/id.pfm", w, h);
+    EXPECT_EQ(id[fb.index(1, 1)], 5.0f);
+    EXPECT_EQ(id[fb.index(3, 1)], -1.0f);
+    // The one-channel reader refuses three channels and the other way round.
+    EXPECT_THROW(readPfm(dir + "/n.pfm", w, h), Error);
+    EXPECT_THROW(readPfm3(dir + "/id.pfm", w, h), Error);
+}
+
+TEST(AovFiles, PngEncodingsForViewing) {
+    const std::string dir = prism::test::scratchDir("aov-png");
+    Framebuffer fb = aovPattern();
+    fb.triangleId[fb.index(2, 0)] = Framebuffer::kAovLine;
+    writeNormalAov(dir + "/n.png", fb);
+    writeUvAov(dir + "/uv.png", fb);
+    writeTriangleIdAov(dir + "/id.png", fb);
+    const Image8 n = readImage(dir + "/n.png"), uv = readImage(dir + "/uv.png"), id = readImage(dir + "/id.png");
+    // Row 0 of the file is the top: framebuffer row 1.
+    auto px = [](const Image8& img, int x, int yUp) { return img.pixels[std::size_t(1 - yUp) * 4 + std::size_t(x)]; };
+    const Vec3 n10 = normalize(Vec3(1, 0, 1));
+    EXPECT_EQ(px(n, 1, 0), packRgba8(std::uint8_t(std::lround((0.5f + 0.5f * n10.x) * 255)), 128,
+                                     std::uint8_t(std::lround((0.5f + 0.5f * n10.z) * 255))));
+    EXPECT_EQ(px(n, 3, 1), packRgba8(0, 0, 0));  // background: black
+    // uv (1.5, 0.75) at (3, 1)? background; (3, 0) has uv (1.5, -0.25): fract -> (0.5, 0.75).
+    EXPECT_EQ(px(uv, 3, 0), packRgba8(128, 191, 0));
+    EXPECT_EQ(px(uv, 3, 1), packRgba8(0, 0, 0));
+    EXPECT_EQ(px(id, 3, 1), packRgba8(0, 0, 0));
+    EXPECT_EQ(px(id, 2, 0), packRgba8(255, 255, 255));
+    EXPECT_EQ(px(id, 1, 0), idFalseColor(1));
+    // Neighbouring ids differ visibly, and none is black or white.
+    for (std::int32_t i = 0; i < 1000; ++i) {
+        const Rgba8 a = idFalseColor(i), b = idFalseColor(i + 1);
+        int diff = 0;
+        for (int c = 0; c < 3; ++c) diff += std::abs(int(channel(a, c)) - int(channel(b, c)));
+        EXPECT_GE(diff, 95) << i;
+        for (int c = 0; c < 3; ++c) EXPECT_TRUE(channel(a, c) >= 48 && channel(a, c) <= 240);
+    }
+}
+
+TEST(AovFiles, ErrorsNameTheFileAndTheProblem) {
+    const std::string dir = prism::test::scratchDir("aov-errors");
+    Framebuffer fb = aovPattern();
+    auto message = [](auto&& f) {
+        try {
+            f();
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message([&] { writeNormalAov(dir + "/n.jpg", fb); }).find(".pfm or .png"), std::string::npos);
+    Framebuffer plain(2, 2, 0);
+    EXPECT_NE(message([&] { writeUvAov(dir + "/uv.pfm", plain); }).find("wantUv"), std::string::npos);
+    EXPECT_NE(message([&] { writeTriangleIdAov(dir + "/id.png", plain); }).find("wantTriangleId"), std::string::npos);
+    // Ids from 2^24 on are not exact in a float: refused in PFM, fine in PNG.
+    fb.triangleId[0] = Framebuffer::kAovMaxExactId;
+    EXPECT_NE(message([&] { writeTriangleIdAov(dir + "/big.pfm", fb); }).find("2^24"), std::string::npos);
+    EXPECT_FALSE(fs::exists(dir + "/big.pfm"));
+    writeTriangleIdAov(dir + "/big.png", fb);
+    EXPECT_TRUE(fs::exists(dir + "/big.png"));
+    fb.triangleId[0] = Framebuffer::kAovMaxExactId - 1;
+    writeTriangleIdAov(dir + "/edge.pfm", fb);
+    int w = 0, h = 0;
+    EXPECT_EQ(readPfm(dir + "/edge.pfm", w, h)[0], 16777215.0f);
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }

@@ -40,8 +40,9 @@ void writeUvAov(const std::string& path, const Framebuffer& fb);
 /// a float cannot hold them all); -1 where nothing was drawn, -2 on lines. .png: a false colour
 /// per id (idFalseColor), black where nothing was drawn, white on lines.
 void writeTriangleIdAov(const std::string& path, const Framebuffer& fb);
-/// The id AOV's PNG colour: a hash of the id, so neighbouring ids differ visibly; every channel
-/// is at least 48, so no id is black (the background) or white (lines).
+/// The id AOV's PNG colour: red and blue from a hash of the id, green stepping by 97 of 192
+/// levels per id, so consecutive ids always differ visibly; every channel is in [48, 240], so
+/// no id is black (the background) or white (lines).
 Rgba8 idFalseColor(std::int32_t id);
 
 /// The largest width or height readImage accepts by default: a texture is decoded to RGBA8 and
