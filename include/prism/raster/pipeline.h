@@ -11,7 +11,8 @@
 //   TriangleSetup --binning.cpp--> TileBins     (per chunk, per 64x64 tile command lists)
 //   TileBins --rasterize.cpp--> samples          (block reject/accept, depth, fragments)
 //   Fragment --fragment.cpp--> colour           (flat / Gouraud / Phong with blinnPhong)
-//   lines.cpp: Bresenham lines; msaa.cpp: sample patterns and the resolve.
+//   lines.cpp: Bresenham lines; msaa.cpp: sample patterns and the resolve; aov.cpp: the
+//   normal, uv and triangle id AOVs of a visible sample.
 //
 // Everything here is in namespace prism::raster and is public so tests can drive each stage on
 // its own; library users call prism::renderRaster (renderer.h).
