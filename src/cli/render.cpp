@@ -100,6 +100,7 @@ output:
                             colour per id (black nothing, white lines)
   --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
+                            (and the --depth-out, ... --id-out files numbered likewise)
   --frames N --stats        render N times after one warm-up and print the frame times
   -q, --quiet               print nothing but errors (warnings included)
 limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.md):
@@ -114,8 +115,8 @@ examples:
   prism render bunny.ply --fit --light 1,1,1,0 --light-color 1,0.9,0.8 --shade phong \
       --mat-specular 0.5,0.5,0.5 --shininess 40 -o bunny.png
   prism render bunny.ply --fit --texture uvtest --uv sphere --filter mipmap -o bunny-uv.png
-  prism render scenes/demo.json --normal-out normals.png --id-out ids.png --uv-out uv.pfm
-  prism render bunny.ply --fit --orbit 8 -o turn.png --normal-out turn-n.pfm   (turn-n_0000.pfm ...)
+  prism render scene.json --normal-out normals.png --id-out ids.png --uv-out uv.pfm
+  prism render bunny.ply --fit --orbit 8 -o turn.png --normal-out turn-n.pfm
 )HELP";
 
 Vec3 rgb(ArgReader& r) {
