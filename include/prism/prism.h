@@ -116,7 +116,8 @@ void frameCamera(Scene& scene, const Vec3& direction = {0, 0, 1});
 // ---- images ------------------------------------------------------------------------------------
 
 /// A rendered picture in memory: 8-bit RGBA pixels with row 0 at the top (as image files and
-/// most windowing APIs), the depth buffer and, if asked for, the distance AOV, in the same order.
+/// most windowing APIs), the depth buffer and, if asked for, the distance, normal, uv and
+/// triangle id AOVs, in the same order.
 class Image {
 public:
     struct Pixel {
