@@ -5,12 +5,14 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 
 #include "prism/geometry/primitives.h"
 #include "prism/raster/renderer.h"
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/primitive_ids.h"
+#include "prism/scene/scene_file.h"
 #include "support/raster_reference.h"
 
 namespace prism {
@@ -288,6 +290,24 @@ TEST(Aov, RasterAndRayCasterAgreeOnAMesh) {
         EXPECT_NEAR(a.uv[i].y, b.uv[i].y, 1e-3f) << i;
     }
     EXPECT_GT(covered, 8000);
+    EXPECT_LT(double(differ), 0.001 * covered) << differ << " of " << covered;
+}
+
+TEST(Aov, RasterAndRayCasterAgreeOnARealModel) {
+    // scenes/wuson.json (assimp-testmodels' Wuson.ply, 3732 triangles), one sample per pixel and
+    // no culling (the ray caster culls nothing; the model is not closed everywhere).
+    const std::string model = "/usr/share/assimp/models/PLY/Wuson.ply";
+    if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not installed";
+    const SceneFile file = loadSceneFile(std::string(PRISM_SOURCE_DIR) + "/scenes/wuson.json");
+    RenderSettings rs = aovSettings(400, 300);
+    const Framebuffer a = render(file.scene, rs, Kind::Raster), b = render(file.scene, rs, Kind::Raycast);
+    int covered = 0, differ = 0;
+    for (std::size_t i = 0; i < a.triangleId.size(); ++i) {
+        if (a.triangleId[i] < 0 && b.triangleId[i] < 0) continue;
+        ++covered;
+        differ += a.triangleId[i] != b.triangleId[i];
+    }
+    EXPECT_GT(covered, 20000);
     EXPECT_LT(double(differ), 0.001 * covered) << differ << " of " << covered;
 }
 
