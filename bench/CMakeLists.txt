@@ -11,6 +11,7 @@ find_package(embree 3 CONFIG REQUIRED)
 add_library(prism_bench_support STATIC
   ${PROJECT_SOURCE_DIR}/tests/support/osmesa_reference.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/raycast_embree.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/raycast_models.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/texture_gl.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support/bench_meshes.cpp)
 target_include_directories(prism_bench_support PUBLIC
