@@ -92,9 +92,20 @@ void BM_PrimaryRaysVsEmbree(benchmark::State& state) {
     const Bvh bvh = Bvh::build(f.corners, pool);
     const EmbreeMesh embree(f.mesh.positions, f.mesh.indices, threads);
     const std::size_t n = f.rays.size();
-    double ours = 0, e1 = 0, e8 = 0;
+    double ours = 0, ours8 = 0, e1 = 0, e8 = 0;
     std::size_t hits = 0;
     for (auto _ : state) {
+        ours8 += overRays(pool, n, [&](std::size_t b, std::size_t e) {
+            std::size_t h = 0;
+            Ray r[8];
+            BvhHit hit[8];
+            for (std::size_t i = b; i < e; i += 8) {
+                const int m = int(std::min<std::size_t>(8, e - i));
+                for (int k = 0; k < m; ++k) r[k] = f.rays[i + std::size_t(k)];
+                h += std::size_t(__builtin_popcount(bvh.intersect8(r, hit, m)));
+            }
+            benchmark::DoNotOptimize(h);
+        });
         ours += overRays(pool, n, [&](std::size_t b, std::size_t e) {
             std::size_t h = 0;
             for (std::size_t i = b; i < e; ++i) {
@@ -131,7 +142,10 @@ void BM_PrimaryRaysVsEmbree(benchmark::State& state) {
     state.counters["embree1_Mrays"] = rays / e1 / 1e6;
     state.counters["embree8_Mrays"] = rays / e8 / 1e6;
     state.counters["vs_intersect1"] = e1 / ours;  // goal >= 1.0
-    state.counters["vs_intersect8"] = e8 / ours;  // goal >= 0.8
+    state.counters["vs_intersect8"] = e8 / ours;
+    state.counters["prism8_Mrays"] = rays / ours8 / 1e6;
+    state.counters["packets_vs_intersect1"] = e1 / ours8;  // goal >= 1.0
+    state.counters["packets_vs_intersect8"] = e8 / ours8;  // goal >= 0.8
 }
 BENCHMARK(BM_PrimaryRaysVsEmbree)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
@@ -205,6 +219,24 @@ void BM_SmallTrace(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_SmallTrace)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// The same rays in packets of 8 (rows of 8 pixels) through Bvh::intersect8.
+void BM_SmallTrace8(benchmark::State& state) {
+    const Fixture& f = smallFixture();
+    ThreadPool pool(1);
+    const Bvh bvh = Bvh::build(f.corners, pool);
+    for (auto _ : state) {
+        std::size_t h = 0;
+        Ray r[8];
+        BvhHit hit[8];
+        for (std::size_t i = 0; i < f.rays.size(); i += 8) {
+            for (int k = 0; k < 8; ++k) r[k] = f.rays[i + std::size_t(k)];
+            h += std::size_t(__builtin_popcount(bvh.intersect8(r, hit, 8)));
+        }
+        benchmark::DoNotOptimize(h);
+    }
+}
+BENCHMARK(BM_SmallTrace8)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_SmallTraceEmbree(benchmark::State& state) {
     const Fixture& f = smallFixture();

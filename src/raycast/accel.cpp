@@ -57,6 +57,27 @@ bool SceneAccel::intersect(Ray& ray, Hit& hit) const {
         hit = {bh.t, bh.u, bh.v, HitKind::Triangle, inst, bh.prim - firstTriangle_[inst]};
         found = true;
     }
+    return intersectAnalytic(ray, hit, found);
+}
+
+unsigned SceneAccel::intersect8(Ray* rays, Hit* hits, int count) const {
+    count = std::clamp(count, 0, 8);
+    BvhHit bh[8];
+    const unsigned triangles = bvh_.intersect8(rays, bh, count);
+    unsigned mask = 0;
+    for (int i = 0; i < count; ++i) {
+        if (!validRay(rays[i])) continue;
+        const bool tri = triangles & (1u << i);
+        if (tri) {
+            const std::uint32_t inst = instanceOf_[bh[i].prim];
+            hits[i] = {bh[i].t, bh[i].u, bh[i].v, HitKind::Triangle, inst, bh[i].prim - firstTriangle_[inst]};
+        }
+        if (intersectAnalytic(rays[i], hits[i], tri)) mask |= 1u << i;
+    }
+    return mask;
+}
+
+bool SceneAccel::intersectAnalytic(Ray& ray, Hit& hit, bool found) const {
     for (std::size_t i = 0; i < scene_.spheres.size(); ++i) {
         const Sphere& s = scene_.spheres[i];
         if (const auto h = intersectSphere(ray, s.center, s.radius)) {

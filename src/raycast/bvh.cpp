@@ -318,6 +318,12 @@ struct Collapser {
     }
 };
 
+/// The limit boxes are culled against once a hit at tMax is known: a little beyond it (2^-16
+/// relative), so a box holding a triangle at exactly tMax is still opened although its entry
+/// distance and the triangle's t are rounded differently. Ties between triangles then never
+/// depend on the order the boxes are visited in (what keeps intersect8 = intersect).
+inline float cullLimit(float tMax) { return tMax + std::abs(tMax) * 0x1p-16f; }
+
 /// 1 + 2 gamma(3): widens a slab's far t so rounding never rejects a box the ray touches.
 constexpr float kWiden = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
 
@@ -624,7 +630,8 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
     const Node* nodes = nodes_.data();
     const Packet* packets = packets_.data();
     const PacketRay pr(wr);
-    std::uint32_t hitSlot = ~0u;
+    int hitSlot = -1;  // 4 packet + lane of the closest hit so far
+    float tCull = ray.tMax;
     StackEntry stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
@@ -633,7 +640,7 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
         // Down: through interior nodes, nearest child first, the others pushed far to near.
         while (!(current & kLeafBit)) {
             const Node& n = nodes[current];
-            int mask = wb.hit(n, ray.tMin, ray.tMax, tNear);
+            int mask = wb.hit(n, ray.tMin, tCull, tNear);
             if (mask == 0) goto pop;
             int i = __builtin_ctz(unsigned(mask));
             mask &= mask - 1;
@@ -686,15 +693,18 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
             alignas(16) float t[4], u[4], v[4];
             for (std::uint32_t j = 0; 4 * j < count; ++j) {
                 int mask = pr.hit(packets[first + j], laneMask(count, j), ray.tMin, ray.tMax, t, u, v);
-                // In lane order, as the scalar loop would: the nearest, ties to the later lane.
+                // The nearest; an equal t goes to the later slot (leaf order, then lane), so the
+                // result does not depend on the order the leaves were visited in (intersect8).
                 while (mask) {
                     const int i = __builtin_ctz(unsigned(mask));
                     mask &= mask - 1;
-                    if (t[i] <= ray.tMax) {
+                    const int slot = int(4 * (first + j)) + i;
+                    if (t[i] < ray.tMax || (t[i] == ray.tMax && slot > hitSlot)) {
                         ray.tMax = hit.t = t[i];
                         hit.u = u[i];
                         hit.v = v[i];
-                        hitSlot = 4 * (first + j) + std::uint32_t(i);
+                        hitSlot = slot;
+                        tCull = cullLimit(ray.tMax);
                     }
                 }
             }
@@ -703,12 +713,12 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
         // Pop the next node that is still nearer than the closest hit.
         for (;;) {
             if (sp == 0) {
-                if (hitSlot == ~0u) return false;
-                hit.prim = primIds_[hitSlot];
+                if (hitSlot < 0) return false;
+                hit.prim = primIds_[std::size_t(hitSlot)];
                 return true;
             }
             const StackEntry e = stack[--sp];
-            if (e.t <= ray.tMax) {
+            if (e.t <= tCull) {
                 current = e.ref;
                 break;
             }
@@ -745,6 +755,190 @@ PRISM_BVH_CLONES bool Bvh::occluded(const Ray& ray) const {
         }
         if (sp == 0) return false;
         current = stack[--sp];
+    }
+}
+
+// ---- packets of 8 rays -------------------------------------------------------------------------
+
+// The 8-lane helpers below take and return 32-byte vectors; they are inlined into their callers,
+// so the ABI note GCC gives for such functions without AVX does not apply (GCC reports it at the
+// end of the file, so it is silenced to the end).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace {
+
+/// Eight lanes (GCC/Clang vector extensions): one AVX register in the AVX2 clone, two SSE ones in
+/// the baseline. The operations are IEEE single precision either way, so the bits are the same.
+typedef float F8 __attribute__((vector_size(32)));
+typedef std::int32_t I8 __attribute__((vector_size(32)));
+typedef double D8 __attribute__((vector_size(64)));
+
+constexpr std::int32_t kAbs = 0x7fffffff;  ///< the bits of |x|
+inline F8 splat(float x) { return F8{x, x, x, x, x, x, x, x}; }
+inline F8 vmin(F8 a, F8 b) { return a < b ? a : b; }
+inline F8 vmax(F8 a, F8 b) { return a > b ? a : b; }
+/// Bit k set when lane k of a comparison result is true.
+inline unsigned bits(I8 m) {
+    I8 w = m & I8{1, 2, 4, 8, 16, 32, 64, 128};
+    w |= __builtin_shufflevector(w, w, 4, 5, 6, 7, 0, 1, 2, 3);
+    w |= __builtin_shufflevector(w, w, 2, 3, 0, 1, 6, 7, 4, 5);
+    w |= __builtin_shufflevector(w, w, 1, 0, 3, 2, 5, 4, 7, 6);
+    return unsigned(w[0]);
+}
+inline float hmin(F8 v) {
+    v = vmin(v, __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+    v = vmin(v, __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+    v = vmin(v, __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6));
+    return v[0];
+}
+
+/// A far child on the packet's stack: its entry distance per ray (+inf for rays that miss it).
+struct PacketEntry {
+    F8 tNear;
+    std::uint32_t ref;
+};
+
+}  // namespace
+
+PRISM_BVH_CLONES unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count) const {
+    count = std::clamp(count, 0, 8);
+    if (nodes_.empty() || count == 0) return 0;
+    // The per-ray constants, lane i = ray i (unused lanes repeat ray 0 and are masked out). One
+    // traversal needs one near row per axis and one shear axis for all rays.
+    F8 ox, oy, oz, ix, iy, iz, tMin, tMax, okx, oky, okz, sx, sy, sz;
+    const BoxRay first(rays[0]);
+    const WatertightRay firstW(rays[0]);
+    bool coherent = true;
+    for (int i = 0; i < 8 && coherent; ++i) {
+        const Ray& r = rays[i < count ? i : 0];
+        const BoxRay b(r);
+        const WatertightRay w(r);
+        coherent = validRay(r) && b.nearRow[0] == first.nearRow[0] && b.nearRow[1] == first.nearRow[1] &&
+                   b.nearRow[2] == first.nearRow[2] && w.kx == firstW.kx && w.ky == firstW.ky && w.kz == firstW.kz;
+        ox[i] = b.o.x, oy[i] = b.o.y, oz[i] = b.o.z;
+        ix[i] = b.inv.x, iy[i] = b.inv.y, iz[i] = b.inv.z;
+        tMin[i] = r.tMin, tMax[i] = r.tMax;
+        okx[i] = w.origin[w.kx], oky[i] = w.origin[w.ky], okz[i] = w.origin[w.kz];
+        sx[i] = w.sx, sy[i] = w.sy, sz[i] = w.sz;
+    }
+    if (!coherent) {
+        unsigned mask = 0;
+        for (int i = 0; i < count; ++i)
+            if (intersect(rays[i], hits[i])) mask |= 1u << i;
+        return mask;
+    }
+    const unsigned lanes = (1u << count) - 1;
+    const int nr0 = first.nearRow[0], nr1 = first.nearRow[1], nr2 = first.nearRow[2];
+    const int fr0 = first.farRow[0], fr1 = first.farRow[1], fr2 = first.farRow[2];
+    const int kx = firstW.kx, ky = firstW.ky, kz = firstW.kz;
+    const F8 widen = splat(kWiden), inf = splat(kInf), zero = splat(0.0f);
+    F8 hitU = zero, hitV = zero, tCull = tMax;
+    I8 hitSlot = I8{-1, -1, -1, -1, -1, -1, -1, -1};
+    PacketEntry stack[kStackSize];
+    int sp = 0;
+    std::uint32_t current = 0;
+    for (;;) {
+        while (!(current & kLeafBit)) {
+            const Node& n = nodes_[current];
+            // Each child's box against the 8 rays: the same operations as WideBoxRay per lane.
+            F8 near[4];
+            float key[4];
+            unsigned hitChildren = 0;
+            for (int c = 0; c < 4; ++c) {
+                if (n.child[c] == kEmpty) continue;
+                const F8 nx = (splat(n.bounds[nr0][c]) - ox) * ix;
+                const F8 ny = (splat(n.bounds[nr1][c]) - oy) * iy;
+                const F8 nz = (splat(n.bounds[nr2][c]) - oz) * iz;
+                const F8 fx = (splat(n.bounds[fr0][c]) - ox) * ix;
+                const F8 fy = (splat(n.bounds[fr1][c]) - oy) * iy;
+                const F8 fz = (splat(n.bounds[fr2][c]) - oz) * iz;
+                const F8 tn = vmax(vmax(nx, ny), vmax(nz, tMin));
+                const F8 tf = vmin(vmin(fx, fy), fz) * widen;
+                const I8 in = tn <= vmin(tf, tCull);
+                if (!(bits(in) & lanes)) continue;
+                near[c] = in ? tn : inf;
+                key[c] = hmin(near[c]);
+                hitChildren |= 1u << c;
+            }
+            if (hitChildren == 0) goto pop;
+            // Nearest (by the packet's smallest entry distance) next, the others pushed far to near.
+            int order[4], m = 0;
+            for (unsigned h = hitChildren; h; h &= h - 1) {
+                const int c = __builtin_ctz(h);
+                int j = m++;
+                while (j > 0 && key[order[j - 1]] < key[c]) {
+                    order[j] = order[j - 1];
+                    --j;
+                }
+                order[j] = c;
+            }
+            for (int j = 0; j + 1 < m; ++j) stack[sp++] = {near[order[j]], n.child[order[j]]};
+            current = n.child[order[m - 1]];
+        }
+        {
+            // Leaf: each triangle against the 8 rays (the watertight kernel, per lane as in PacketRay).
+            const std::uint32_t firstPacket = (current & ~kLeafBit) >> kCountBits, triCount = current & kCountMask;
+            for (std::uint32_t j = 0; j < triCount; ++j) {
+                const Packet& p = packets_[firstPacket + j / 4];
+                const std::uint32_t lane = j % 4;
+                const F8 az0 = splat(p.corner[kz][lane]) - okz;
+                const F8 bz0 = splat(p.corner[3 + kz][lane]) - okz;
+                const F8 cz0 = splat(p.corner[6 + kz][lane]) - okz;
+                const F8 ax = (splat(p.corner[kx][lane]) - okx) - sx * az0;
+                const F8 ay = (splat(p.corner[ky][lane]) - oky) - sy * az0;
+                const F8 bx = (splat(p.corner[3 + kx][lane]) - okx) - sx * bz0;
+                const F8 by = (splat(p.corner[3 + ky][lane]) - oky) - sy * bz0;
+                const F8 cx = (splat(p.corner[6 + kx][lane]) - okx) - sx * cz0;
+                const F8 cy = (splat(p.corner[6 + ky][lane]) - oky) - sy * cz0;
+                F8 u = cx * by - cy * bx;
+                F8 v = ax * cy - ay * cx;
+                F8 w = bx * ay - by * ax;
+                const unsigned zeros = bits((u == zero) | (v == zero) | (w == zero)) & lanes;
+                if (zeros) [[unlikely]] {
+                    for (int i = 0; i < 8; ++i)
+                        if (zeros & (1u << i)) {
+                            u[i] = float(double(cx[i]) * double(by[i]) - double(cy[i]) * double(bx[i]));
+                            v[i] = float(double(ax[i]) * double(cy[i]) - double(ay[i]) * double(cx[i]));
+                            w[i] = float(double(bx[i]) * double(ay[i]) - double(by[i]) * double(ax[i]));
+                        }
+                }
+                const I8 allPos = (u >= zero) & (v >= zero) & (w >= zero);
+                const I8 allNeg = (u <= zero) & (v <= zero) & (w <= zero);
+                const F8 det = (u + v) + w;
+                const F8 tScaled = (u * (sz * az0) + v * (sz * bz0)) + w * (sz * cz0);
+                const F8 inv = splat(1.0f) / det;
+                const F8 t = tScaled * inv;
+                const int slot = int(4 * (firstPacket + j / 4) + lane);
+                const I8 slotV = I8{slot, slot, slot, slot, slot, slot, slot, slot};
+                const I8 ok = (allPos | allNeg) & (det != zero) & (t >= tMin) & (t <= tMax) &
+                              ((t < tMax) | (slotV > hitSlot));
+                if (!(bits(ok) & lanes)) continue;
+                tMax = ok ? t : tMax;
+                hitU = ok ? v * inv : hitU;
+                hitV = ok ? w * inv : hitV;
+                hitSlot = ok ? slotV : hitSlot;
+                const F8 absT = (F8)((I8)t & I8{kAbs, kAbs, kAbs, kAbs, kAbs, kAbs, kAbs, kAbs});
+                tCull = ok ? t + absT * splat(0x1p-16f) : tCull;  // cullLimit(t), per lane
+            }
+        }
+    pop:
+        for (;;) {
+            if (sp == 0) {
+                unsigned mask = 0;
+                for (int i = 0; i < count; ++i) {
+                    if (hitSlot[i] < 0) continue;
+                    rays[i].tMax = tMax[i];
+                    hits[i] = {tMax[i], hitU[i], hitV[i], primIds_[std::size_t(hitSlot[i])]};
+                    mask |= 1u << i;
+                }
+                return mask;
+            }
+            const PacketEntry& e = stack[--sp];
+            if (bits(e.tNear <= tCull) & lanes) {
+                current = e.ref;
+                break;
+            }
+        }
     }
 }
 

@@ -284,6 +284,27 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
         if (settings.progress) ++settings.progress->done;
         const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
         const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+        // One sample per pixel: the tile's primary rays are cast first, in packets of 4 x 2
+        // pixels (SceneAccel::intersect8 gives the hits intersect() gives one ray at a time).
+        std::array<Hit, kTile * kTile> tileHit;
+        std::array<bool, kTile * kTile> tileFound{};
+        if (samples == 1)
+            for (int by = y0; by < y1; by += 2)
+                for (int bx = x0; bx < x1; bx += 4) {
+                    Ray rays[8];
+                    Hit hits[8];
+                    int slot[8], n = 0;
+                    for (int y = by; y < std::min(by + 2, y1); ++y)
+                        for (int x = bx; x < std::min(bx + 4, x1); ++x) {
+                            rays[n] = camera.ray(float(x) + 0.5f, float(y) + 0.5f);
+                            slot[n++] = (y - y0) * kTile + (x - x0);
+                        }
+                    const unsigned found = accel.intersect8(rays, hits, n);
+                    for (int i = 0; i < n; ++i) {
+                        tileFound[std::size_t(slot[i])] = found & (1u << i);
+                        tileHit[std::size_t(slot[i])] = hits[i];
+                    }
+                }
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 Vec3 sum(0.0f);
@@ -294,7 +315,10 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
                     Ray ray = camera.ray(float(x) + s.x, float(y) + s.y);
                     const Ray primary = ray;
                     Hit hit;
-                    if (!accel.intersect(ray, hit)) {
+                    const std::size_t inTile = std::size_t((y - y0) * kTile + (x - x0));
+                    const bool found = samples == 1 ? tileFound[inTile] : accel.intersect(ray, hit);
+                    if (samples == 1) hit = tileHit[inTile];
+                    if (!found) {
                         sum += scene.background;
                         continue;
                     }

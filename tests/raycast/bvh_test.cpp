@@ -263,3 +263,84 @@ TEST(Bvh, OriginOnTheSurfaceWithOffsetDoesNotSelfIntersect) {
     }
     (void)bvh;
 }
+
+namespace {
+/// intersect8 on `rays` in packets of `packet` (the last one may be shorter) against intersect
+/// on each ray: the same hit bits, the same triangle, the same shortened ray. Returns the number
+/// of hits.
+int expectPacketsMatch(const Bvh& bvh, const std::vector<Ray>& rays, int packet) {
+    int hitCount = 0;
+    for (std::size_t b = 0; b < rays.size(); b += std::size_t(packet)) {
+        const int n = int(std::min<std::size_t>(std::size_t(packet), rays.size() - b));
+        Ray many[8];
+        BvhHit manyHits[8];
+        for (int i = 0; i < n; ++i) many[i] = rays[b + std::size_t(i)];
+        const unsigned mask = bvh.intersect8(many, manyHits, n);
+        EXPECT_EQ(mask >> n, 0u);
+        for (int i = 0; i < n; ++i) {
+            Ray one = rays[b + std::size_t(i)];
+            BvhHit h;
+            const bool hit = bvh.intersect(one, h);
+            EXPECT_EQ(hit, bool(mask & (1u << i))) << "ray " << b + std::size_t(i);
+            EXPECT_EQ(std::memcmp(&one, &many[i], sizeof(Ray)), 0) << "ray " << b + std::size_t(i);
+            if (!hit || !(mask & (1u << i))) continue;
+            ++hitCount;
+            EXPECT_EQ(h.prim, manyHits[i].prim) << "ray " << b + std::size_t(i);
+            EXPECT_EQ(std::memcmp(&h, &manyHits[i], sizeof(BvhHit)), 0) << "ray " << b + std::size_t(i);
+        }
+    }
+    return hitCount;
+}
+}  // namespace
+
+TEST(Bvh, PacketsGiveTheSameHitsAsSingleRays) {
+    ThreadPool pool(2);
+    std::mt19937 rng(77);
+    std::uniform_real_distribution<float> u(-1, 1);
+    // Triangle soups: coherent packets (one origin, directions within a small cone; bounded and
+    // unbounded), and incoherent ones (random rays: cast one by one), of 1 to 8 rays.
+    for (int scene = 0; scene < 4; ++scene) {
+        const std::vector<Vec3> c = randomSoup(rng, 500 + scene * 900, 10.0f, scene % 2 ? 0.3f : 2.0f);
+        const Bvh bvh = Bvh::build(c, pool);
+        std::vector<Ray> coherent, random;
+        for (int p = 0; p < 300; ++p) {
+            const Vec3 o = Vec3(u(rng), u(rng), u(rng)) * 15.0f;
+            const Vec3 d = Vec3(u(rng), u(rng), u(rng)) * 3.0f - o * 0.1f;
+            for (int i = 0; i < 8; ++i) {
+                Ray r;
+                r.origin = o;
+                r.dir = d + Vec3(u(rng), u(rng), u(rng)) * 0.02f;
+                if (p % 3 == 0) r.tMax = 4.0f + 4.0f * std::abs(u(rng));
+                coherent.push_back(r);
+                random.push_back(randomRay(rng, 10.0f));
+            }
+        }
+        int hits = 0;
+        for (int packet : {8, 5, 1}) hits += expectPacketsMatch(bvh, coherent, packet);
+        EXPECT_GT(hits, 50) << "scene " << scene;
+        expectPacketsMatch(bvh, random, 8);
+    }
+    // A closed sphere: camera rays in 4 x 2 pixel blocks, and rays aimed exactly at its vertices
+    // (each is a tie between the triangles around the vertex: the same one must win).
+    const Mesh m = prism::test::closedSphere(200, 100, 0.05f);
+    const Bvh bvh = Bvh::build(prism::test::corners(m), pool);
+    std::vector<Ray> camera, vertices;
+    const Vec3 eye(0.3f, 0.4f, 3.2f);
+    for (int by = 0; by < 120; by += 2)
+        for (int bx = 0; bx < 160; bx += 4)
+            for (int y = by; y < by + 2; ++y)
+                for (int x = bx; x < bx + 4; ++x) {
+                    Ray r;
+                    r.origin = eye;
+                    r.dir = Vec3((float(x) + 0.5f) / 80.0f - 1.0f, 1.0f - (float(y) + 0.5f) / 60.0f, -2.5f);
+                    camera.push_back(r);
+                }
+    for (const Vec3& p : m.positions) {
+        Ray r;
+        r.origin = eye;
+        r.dir = p - eye;
+        vertices.push_back(r);
+    }
+    EXPECT_GT(expectPacketsMatch(bvh, camera, 8), 5000);
+    EXPECT_GT(expectPacketsMatch(bvh, vertices, 8), 5000);
+}

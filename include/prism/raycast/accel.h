@@ -41,6 +41,9 @@ public:
 
     /// Nearest hit among triangles, spheres and planes in [ray.tMin, ray.tMax]; shortens the ray.
     bool intersect(Ray& ray, Hit& hit) const;
+    /// intersect() on `count` (1 to 8) rays, the triangles in one BVH packet traversal
+    /// (Bvh::intersect8): a bit per ray that hit; rays and hits as intersect() leaves them.
+    unsigned intersect8(Ray* rays, Hit* hits, int count) const;
     /// Whether anything lies on the ray within [tMin, tMax].
     bool occluded(const Ray& ray) const;
     /// Position, normals, uv and material of a hit returned by intersect() for `ray`.
@@ -53,6 +56,8 @@ public:
 
 private:
     const Material& materialFor(std::uint32_t instance, std::uint32_t tri) const;
+    /// The spheres and planes after the triangles: `found` says whether `hit` holds a triangle.
+    bool intersectAnalytic(Ray& ray, Hit& hit, bool found) const;
 
     const Scene& scene_;
     Bvh bvh_;

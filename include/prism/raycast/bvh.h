@@ -49,6 +49,13 @@ public:
     /// `hit`. Watertight (Woop et al.): a ray through a shared edge or vertex of a closed mesh
     /// always hits one of the triangles there. Invalid rays (validRay) never hit.
     bool intersect(Ray& ray, BvhHit& hit) const;
+    /// The closest hits of `count` (1 to 8) rays in one traversal: a packet of coherent rays
+    /// (primary rays of neighbouring pixels) visits the nodes together and tests each box and
+    /// triangle for all of them at once. Returns a bit per ray that hit; those rays and hits are
+    /// set as intersect() sets them, with the same bits (same operations per ray; an equal t goes
+    /// to the same triangle in either order). Rays whose directions differ in the sign of a
+    /// component or in the dominant axis are cast one by one.
+    unsigned intersect8(Ray* rays, BvhHit* hits, int count) const;
     /// Any hit with t in [ray.tMin, ray.tMax] (shadow rays): returns at the first one found.
     bool occluded(const Ray& ray) const;
 
