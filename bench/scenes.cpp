@@ -6,8 +6,9 @@
 // stages), as a GL context keeps its framebuffer between frames, against
 // OsmesaRenderer::draw (glClear + glDrawElements + glFinish); medians over N frames after
 // warm-up. Ray caster: primary rays (one per pixel centre, prism's RayCamera) through prism's
-// Bvh::intersect vs Embree's rtcIntersect1 and rtcIntersect8 (4x2 pixel packets), the same
-// rays, the same threads; and the BVH build (prism's Bvh::build vs rtcCommitScene).
+// Bvh::intersect vs Embree's rtcIntersect1, and 4x2 pixel packets through Bvh::intersect8 vs
+// rtcIntersect8, the same rays, the same threads; and the BVH build (prism's Bvh::build vs
+// rtcCommitScene).
 //
 // Mesa reads LP_NUM_THREADS once per process, so the parent runs one child process of itself
 // per thread count (1: LP_NUM_THREADS=0, everything on the calling thread; 2: LP_NUM_THREADS=2,
@@ -465,6 +466,23 @@ private:
                 hitsPrism[std::size_t(t)] = n;
             });
         });
+        // The same rays in 4 x 2 pixel packets (Bvh::intersect8), as the Embree packets below.
+        const double prism8Ms = timeMedian(1, frames, [&] {
+            forTiles([&](int, int x0, int y0, int) {
+                Ray rays[8];
+                BvhHit hits[8];
+                for (int y = y0; y < std::min(y0 + 16, H); y += 2)
+                    for (int x = x0; x < std::min(x0 + 16, W); x += 4) {
+                        int n = 0;
+                        for (int dy = 0; dy < 2; ++dy)
+                            for (int dx = 0; dx < 4; ++dx)
+                                if (x + dx < W && y + dy < H)
+                                    rays[n++] = cam.ray(float(x + dx) + 0.5f, float(y + dy) + 0.5f);
+                        const unsigned hit = bvh.intersect8(rays, hits, n);
+                        depth[std::size_t(y) * std::size_t(W) + std::size_t(x)] = hit & 1u ? hits[0].t : 0.0f;
+                    }
+            });
+        });
         const double refMs = timeMedian(1, frames, [&] {
             forTiles([&](int t, int x0, int y0, int) {
                 std::uint64_t n = 0;
@@ -509,11 +527,11 @@ private:
         emit(r);
         Row p = base;
         p.what = "raycast-8";
-        p.prismMs = prismMs;
+        p.prismMs = prism8Ms;
         p.refMs = ref8Ms;
-        p.prismMrays = r.prismMrays;
+        p.prismMrays = pixels / (prism8Ms * 1e3);
         p.refMrays = pixels / (ref8Ms * 1e3);
-        p.note = "prism single rays vs rtcIntersect8 4x2 packets";
+        p.note = "4x2 packets: Bvh::intersect8 vs rtcIntersect8";
         emit(p);
         Row b = base;
         b.what = "bvh-build";
@@ -525,8 +543,8 @@ private:
         b.memRatio = double(mb + buildRise) / double(mb + bvhBytes);
         b.note = "BVH " + std::to_string(bvhBytes / 1024) + " KiB";
         emit(b);
-        std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raycast: prism %.1f Mrays/s, embree %.1f (x8 %.1f); build %.1f vs %.1f ms\n",
-                     threads, name.c_str(), W, H, r.prismMrays, r.refMrays, p.refMrays, prismBuild, b.refMs);
+        std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raycast: prism %.1f Mrays/s (x8 %.1f), embree %.1f (x8 %.1f); build %.1f vs %.1f ms\n",
+                     threads, name.c_str(), W, H, r.prismMrays, p.prismMrays, r.refMrays, p.refMrays, prismBuild, b.refMs);
     }
 
     const Options& options_;

@@ -760,37 +760,28 @@ PRISM_BVH_CLONES bool Bvh::occluded(const Ray& ray) const {
 
 // ---- packets of 8 rays -------------------------------------------------------------------------
 
-// The 8-lane helpers below take and return 32-byte vectors; they are inlined into their callers,
-// so the ABI note GCC gives for such functions without AVX does not apply (GCC reports it at the
-// end of the file, so it is silenced to the end).
+// The 8-lane code takes and returns 32-byte vectors in inline functions only; GCC's note on their
+// ABI without AVX does not apply (it reports it at the end of the file: silenced to the end).
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace {
 
-/// Eight lanes (GCC/Clang vector extensions): one AVX register in the AVX2 clone, two SSE ones in
-/// the baseline. The operations are IEEE single precision either way, so the bits are the same.
+/// Eight lanes (GCC/Clang vector extensions).
 typedef float F8 __attribute__((vector_size(32)));
 typedef std::int32_t I8 __attribute__((vector_size(32)));
-typedef double D8 __attribute__((vector_size(64)));
-
 constexpr std::int32_t kAbs = 0x7fffffff;  ///< the bits of |x|
-inline F8 splat(float x) { return F8{x, x, x, x, x, x, x, x}; }
-inline F8 vmin(F8 a, F8 b) { return a < b ? a : b; }
-inline F8 vmax(F8 a, F8 b) { return a > b ? a : b; }
-/// Bit k set when lane k of a comparison result is true.
-inline unsigned bits(I8 m) {
-    I8 w = m & I8{1, 2, 4, 8, 16, 32, 64, 128};
-    w |= __builtin_shufflevector(w, w, 4, 5, 6, 7, 0, 1, 2, 3);
-    w |= __builtin_shufflevector(w, w, 2, 3, 0, 1, 6, 7, 4, 5);
-    w |= __builtin_shufflevector(w, w, 1, 0, 3, 2, 5, 4, 7, 6);
-    return unsigned(w[0]);
-}
-inline float hmin(F8 v) {
-    v = vmin(v, __builtin_shufflevector(v, v, 4, 5, 6, 7, 0, 1, 2, 3));
-    v = vmin(v, __builtin_shufflevector(v, v, 2, 3, 0, 1, 6, 7, 4, 5));
-    v = vmin(v, __builtin_shufflevector(v, v, 1, 0, 3, 2, 5, 4, 7, 6));
-    return v[0];
-}
+
+/// A packet's rays, lane i = ray i: what the traversal loads into vectors (and turns into the
+/// per-ray constants of BoxRay and WatertightRay, with the same operations, 8 lanes at a time).
+struct PacketIn {
+    alignas(32) float o[3][8], d[3][8], tMin[8], tMax[8];
+    int nearRow[3], farRow[3], kx, ky, kz;  // the same for every ray of the packet
+    int count;
+};
+struct PacketOut {
+    alignas(32) float t[8], u[8], v[8];
+    alignas(32) std::int32_t slot[8];
+};
 
 /// A far child on the packet's stack: its entry distance per ray (+inf for rays that miss it).
 struct PacketEntry {
@@ -798,28 +789,61 @@ struct PacketEntry {
     std::uint32_t ref;
 };
 
+namespace base {
+#if defined(__SSE2__)
+inline unsigned bits2(I8 m) {
+    __m128 lo, hi;
+    __builtin_memcpy(&lo, &m, 16);
+    __builtin_memcpy(&hi, reinterpret_cast<const char*>(&m) + 16, 16);
+    return unsigned(_mm_movemask_ps(lo) | (_mm_movemask_ps(hi) << 4));
+}
+#define PRISM_PACKET_BITS(m) bits2(m)
+#else
+inline unsigned bitsScalar(I8 m) {
+    unsigned b = 0;
+    for (int i = 0; i < 8; ++i) b |= unsigned(m[i] != 0) << i;
+    return b;
+}
+#define PRISM_PACKET_BITS(m) bitsScalar(m)
+#endif
+#include "raycast/bvh_packet.inc"
+#undef PRISM_PACKET_BITS
+}  // namespace base
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define PRISM_PACKET_AVX2 1
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2 {
+#define PRISM_PACKET_BITS(m) unsigned(_mm256_movemask_ps(reinterpret_cast<__m256>(m)))
+#include "raycast/bvh_packet.inc"
+#undef PRISM_PACKET_BITS
+}  // namespace avx2
+#pragma GCC pop_options
+#endif
+
 }  // namespace
 
-PRISM_BVH_CLONES unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count) const {
+unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count) const {
     count = std::clamp(count, 0, 8);
     if (nodes_.empty() || count == 0) return 0;
-    // The per-ray constants, lane i = ray i (unused lanes repeat ray 0 and are masked out). One
-    // traversal needs one near row per axis and one shear axis for all rays.
-    F8 ox, oy, oz, ix, iy, iz, tMin, tMax, okx, oky, okz, sx, sy, sz;
-    const BoxRay first(rays[0]);
-    const WatertightRay firstW(rays[0]);
+    // Lane i = ray i (unused lanes repeat ray 0 and are masked out). One traversal needs the
+    // same direction signs (BoxRay's near rows) and the same dominant axis (WatertightRay's kz)
+    // for all rays; otherwise (or with an invalid ray) the rays are cast one by one.
+    PacketIn in;
+    unsigned signs = 0;
+    int kz = 0;
     bool coherent = true;
     for (int i = 0; i < 8 && coherent; ++i) {
         const Ray& r = rays[i < count ? i : 0];
-        const BoxRay b(r);
-        const WatertightRay w(r);
-        coherent = validRay(r) && b.nearRow[0] == first.nearRow[0] && b.nearRow[1] == first.nearRow[1] &&
-                   b.nearRow[2] == first.nearRow[2] && w.kx == firstW.kx && w.ky == firstW.ky && w.kz == firstW.kz;
-        ox[i] = b.o.x, oy[i] = b.o.y, oz[i] = b.o.z;
-        ix[i] = b.inv.x, iy[i] = b.inv.y, iz[i] = b.inv.z;
-        tMin[i] = r.tMin, tMax[i] = r.tMax;
-        okx[i] = w.origin[w.kx], oky[i] = w.origin[w.ky], okz[i] = w.origin[w.kz];
-        sx[i] = w.sx, sy[i] = w.sy, sz[i] = w.sz;
+        const float ax = std::abs(r.dir.x), ay = std::abs(r.dir.y), az = std::abs(r.dir.z);
+        const int k = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);  // as WatertightRay
+        const unsigned s = unsigned(std::signbit(r.dir.x)) | unsigned(std::signbit(r.dir.y)) << 1 |
+                           unsigned(std::signbit(r.dir.z)) << 2;
+        if (i == 0) signs = s, kz = k;
+        coherent = validRay(r) && s == signs && k == kz;
+        for (int a = 0; a < 3; ++a) in.o[a][i] = r.origin[a], in.d[a][i] = r.dir[a];
+        in.tMin[i] = r.tMin, in.tMax[i] = r.tMax;
     }
     if (!coherent) {
         unsigned mask = 0;
@@ -827,119 +851,33 @@ PRISM_BVH_CLONES unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count) co
             if (intersect(rays[i], hits[i])) mask |= 1u << i;
         return mask;
     }
-    const unsigned lanes = (1u << count) - 1;
-    const int nr0 = first.nearRow[0], nr1 = first.nearRow[1], nr2 = first.nearRow[2];
-    const int fr0 = first.farRow[0], fr1 = first.farRow[1], fr2 = first.farRow[2];
-    const int kx = firstW.kx, ky = firstW.ky, kz = firstW.kz;
-    const F8 widen = splat(kWiden), inf = splat(kInf), zero = splat(0.0f);
-    F8 hitU = zero, hitV = zero, tCull = tMax;
-    I8 hitSlot = I8{-1, -1, -1, -1, -1, -1, -1, -1};
-    PacketEntry stack[kStackSize];
-    int sp = 0;
-    std::uint32_t current = 0;
-    for (;;) {
-        while (!(current & kLeafBit)) {
-            const Node& n = nodes_[current];
-            // Each child's box against the 8 rays: the same operations as WideBoxRay per lane.
-            F8 near[4];
-            float key[4];
-            unsigned hitChildren = 0;
-            for (int c = 0; c < 4; ++c) {
-                if (n.child[c] == kEmpty) continue;
-                const F8 nx = (splat(n.bounds[nr0][c]) - ox) * ix;
-                const F8 ny = (splat(n.bounds[nr1][c]) - oy) * iy;
-                const F8 nz = (splat(n.bounds[nr2][c]) - oz) * iz;
-                const F8 fx = (splat(n.bounds[fr0][c]) - ox) * ix;
-                const F8 fy = (splat(n.bounds[fr1][c]) - oy) * iy;
-                const F8 fz = (splat(n.bounds[fr2][c]) - oz) * iz;
-                const F8 tn = vmax(vmax(nx, ny), vmax(nz, tMin));
-                const F8 tf = vmin(vmin(fx, fy), fz) * widen;
-                const I8 in = tn <= vmin(tf, tCull);
-                if (!(bits(in) & lanes)) continue;
-                near[c] = in ? tn : inf;
-                key[c] = hmin(near[c]);
-                hitChildren |= 1u << c;
-            }
-            if (hitChildren == 0) goto pop;
-            // Nearest (by the packet's smallest entry distance) next, the others pushed far to near.
-            int order[4], m = 0;
-            for (unsigned h = hitChildren; h; h &= h - 1) {
-                const int c = __builtin_ctz(h);
-                int j = m++;
-                while (j > 0 && key[order[j - 1]] < key[c]) {
-                    order[j] = order[j - 1];
-                    --j;
-                }
-                order[j] = c;
-            }
-            for (int j = 0; j + 1 < m; ++j) stack[sp++] = {near[order[j]], n.child[order[j]]};
-            current = n.child[order[m - 1]];
-        }
-        {
-            // Leaf: each triangle against the 8 rays (the watertight kernel, per lane as in PacketRay).
-            const std::uint32_t firstPacket = (current & ~kLeafBit) >> kCountBits, triCount = current & kCountMask;
-            for (std::uint32_t j = 0; j < triCount; ++j) {
-                const Packet& p = packets_[firstPacket + j / 4];
-                const std::uint32_t lane = j % 4;
-                const F8 az0 = splat(p.corner[kz][lane]) - okz;
-                const F8 bz0 = splat(p.corner[3 + kz][lane]) - okz;
-                const F8 cz0 = splat(p.corner[6 + kz][lane]) - okz;
-                const F8 ax = (splat(p.corner[kx][lane]) - okx) - sx * az0;
-                const F8 ay = (splat(p.corner[ky][lane]) - oky) - sy * az0;
-                const F8 bx = (splat(p.corner[3 + kx][lane]) - okx) - sx * bz0;
-                const F8 by = (splat(p.corner[3 + ky][lane]) - oky) - sy * bz0;
-                const F8 cx = (splat(p.corner[6 + kx][lane]) - okx) - sx * cz0;
-                const F8 cy = (splat(p.corner[6 + ky][lane]) - oky) - sy * cz0;
-                F8 u = cx * by - cy * bx;
-                F8 v = ax * cy - ay * cx;
-                F8 w = bx * ay - by * ax;
-                const unsigned zeros = bits((u == zero) | (v == zero) | (w == zero)) & lanes;
-                if (zeros) [[unlikely]] {
-                    for (int i = 0; i < 8; ++i)
-                        if (zeros & (1u << i)) {
-                            u[i] = float(double(cx[i]) * double(by[i]) - double(cy[i]) * double(bx[i]));
-                            v[i] = float(double(ax[i]) * double(cy[i]) - double(ay[i]) * double(cx[i]));
-                            w[i] = float(double(bx[i]) * double(ay[i]) - double(by[i]) * double(ax[i]));
-                        }
-                }
-                const I8 allPos = (u >= zero) & (v >= zero) & (w >= zero);
-                const I8 allNeg = (u <= zero) & (v <= zero) & (w <= zero);
-                const F8 det = (u + v) + w;
-                const F8 tScaled = (u * (sz * az0) + v * (sz * bz0)) + w * (sz * cz0);
-                const F8 inv = splat(1.0f) / det;
-                const F8 t = tScaled * inv;
-                const int slot = int(4 * (firstPacket + j / 4) + lane);
-                const I8 slotV = I8{slot, slot, slot, slot, slot, slot, slot, slot};
-                const I8 ok = (allPos | allNeg) & (det != zero) & (t >= tMin) & (t <= tMax) &
-                              ((t < tMax) | (slotV > hitSlot));
-                if (!(bits(ok) & lanes)) continue;
-                tMax = ok ? t : tMax;
-                hitU = ok ? v * inv : hitU;
-                hitV = ok ? w * inv : hitV;
-                hitSlot = ok ? slotV : hitSlot;
-                const F8 absT = (F8)((I8)t & I8{kAbs, kAbs, kAbs, kAbs, kAbs, kAbs, kAbs, kAbs});
-                tCull = ok ? t + absT * splat(0x1p-16f) : tCull;  // cullLimit(t), per lane
-            }
-        }
-    pop:
-        for (;;) {
-            if (sp == 0) {
-                unsigned mask = 0;
-                for (int i = 0; i < count; ++i) {
-                    if (hitSlot[i] < 0) continue;
-                    rays[i].tMax = tMax[i];
-                    hits[i] = {tMax[i], hitU[i], hitV[i], primIds_[std::size_t(hitSlot[i])]};
-                    mask |= 1u << i;
-                }
-                return mask;
-            }
-            const PacketEntry& e = stack[--sp];
-            if (bits(e.tNear <= tCull) & lanes) {
-                current = e.ref;
-                break;
-            }
-        }
+    // BoxRay's rows: a negative direction (or -0, which it replaces by -1e-18) enters at the upper bound.
+    for (int a = 0; a < 3; ++a) {
+        const int neg = int(signs >> a & 1u);
+        in.nearRow[a] = 2 * a + neg;
+        in.farRow[a] = 2 * a + 1 - neg;
     }
+    in.kz = kz;
+    in.kx = (kz + 1) % 3;
+    in.ky = (in.kx + 1) % 3;
+    if (signs >> kz & 1u) std::swap(in.kx, in.ky);  // as WatertightRay: keep the winding
+    in.count = count;
+    PacketOut out;
+#if defined(PRISM_PACKET_AVX2)
+    static const bool haveAvx2 = __builtin_cpu_supports("avx2");
+    if (haveAvx2)
+        avx2::traverse8(nodes_.data(), packets_.data(), in, out);
+    else
+#endif
+        base::traverse8(nodes_.data(), packets_.data(), in, out);
+    unsigned mask = 0;
+    for (int i = 0; i < count; ++i) {
+        if (out.slot[i] < 0) continue;
+        rays[i].tMax = out.t[i];
+        hits[i] = {out.t[i], out.u[i], out.v[i], primIds_[std::size_t(out.slot[i])]};
+        mask |= 1u << i;
+    }
+    return mask;
 }
 
 BvhStats Bvh::stats(const BvhBuildOptions& opt) const {
