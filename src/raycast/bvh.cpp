@@ -824,7 +824,7 @@ namespace avx2 {
 
 }  // namespace
 
-unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count) const {
+unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count, bool useAvx2) const {
     count = std::clamp(count, 0, 8);
     if (nodes_.empty() || count == 0) return 0;
     // Lane i = ray i (unused lanes repeat ray 0 and are masked out). One traversal needs the
@@ -863,9 +863,12 @@ unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count) const {
     if (signs >> kz & 1u) std::swap(in.kx, in.ky);  // as WatertightRay: keep the winding
     in.count = count;
     PacketOut out;
+#if !defined(PRISM_PACKET_AVX2)
+    (void)useAvx2;
+#endif
 #if defined(PRISM_PACKET_AVX2)
     static const bool haveAvx2 = __builtin_cpu_supports("avx2");
-    if (haveAvx2)
+    if (haveAvx2 && useAvx2)
         avx2::traverse8(nodes_.data(), packets_.data(), in, out);
     else
 #endif

@@ -268,14 +268,14 @@ namespace {
 /// intersect8 on `rays` in packets of `packet` (the last one may be shorter) against intersect
 /// on each ray: the same hit bits, the same triangle, the same shortened ray. Returns the number
 /// of hits.
-int expectPacketsMatch(const Bvh& bvh, const std::vector<Ray>& rays, int packet) {
+int expectPacketsMatch(const Bvh& bvh, const std::vector<Ray>& rays, int packet, bool avx2 = true) {
     int hitCount = 0;
     for (std::size_t b = 0; b < rays.size(); b += std::size_t(packet)) {
         const int n = int(std::min<std::size_t>(std::size_t(packet), rays.size() - b));
         Ray many[8];
         BvhHit manyHits[8];
         for (int i = 0; i < n; ++i) many[i] = rays[b + std::size_t(i)];
-        const unsigned mask = bvh.intersect8(many, manyHits, n);
+        const unsigned mask = bvh.intersect8(many, manyHits, n, avx2);
         EXPECT_EQ(mask >> n, 0u);
         for (int i = 0; i < n; ++i) {
             Ray one = rays[b + std::size_t(i)];
@@ -317,6 +317,7 @@ TEST(Bvh, PacketsGiveTheSameHitsAsSingleRays) {
         }
         int hits = 0;
         for (int packet : {8, 5, 1}) hits += expectPacketsMatch(bvh, coherent, packet);
+        expectPacketsMatch(bvh, coherent, 8, false);  // the baseline (SSE) code on an AVX2 CPU
         EXPECT_GT(hits, 50) << "scene " << scene;
         expectPacketsMatch(bvh, random, 8);
     }
@@ -343,4 +344,6 @@ TEST(Bvh, PacketsGiveTheSameHitsAsSingleRays) {
     }
     EXPECT_GT(expectPacketsMatch(bvh, camera, 8), 5000);
     EXPECT_GT(expectPacketsMatch(bvh, vertices, 8), 5000);
+    EXPECT_GT(expectPacketsMatch(bvh, camera, 8, false), 5000);
+    EXPECT_GT(expectPacketsMatch(bvh, vertices, 8, false), 5000);
 }

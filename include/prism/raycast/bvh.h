@@ -55,7 +55,8 @@ public:
     /// set as intersect() sets them, with the same bits (same operations per ray; an equal t goes
     /// to the same triangle in either order). Rays whose directions differ in the sign of a
     /// component or in the dominant axis are cast one by one.
-    unsigned intersect8(Ray* rays, BvhHit* hits, int count) const;
+    /// `useAvx2` false runs the baseline (SSE) code even on a CPU with AVX2 (tests compare them).
+    unsigned intersect8(Ray* rays, BvhHit* hits, int count, bool useAvx2 = true) const;
     /// Any hit with t in [ray.tMin, ray.tMax] (shadow rays): returns at the first one found.
     bool occluded(const Ray& ray) const;
 
