@@ -91,14 +91,22 @@ struct Binner {
     int bin(F4 c2, int k) const { return std::clamp(int((c2[k] - lo[k]) * scale[k]), 0, n - 1); }
 };
 
+typedef std::int32_t I4 __attribute__((vector_size(16)));
+
 void binRange(const PrimRef* refs, std::size_t count, const Binner& b, Bins& out) {
+    // The three axes' bin indices at once: Binner::bin's operations per lane (a truncating
+    // conversion, then the clamp), so the bins are the same.
+    const F4 lo = toF4(b.lo), scale = toF4(b.scale);
+    const I4 zero{0, 0, 0, 0}, last = (b.n - 1) + I4{};
     for (std::size_t i = 0; i < count; ++i) {
         const PrimRef& r = refs[i];
-        const F4 c2 = r.centroid2();
+        I4 bin = __builtin_convertvector((r.centroid2() - lo) * scale, I4);
+        bin = bin < zero ? zero : bin;
+        bin = bin > last ? last : bin;
         for (int k = 0; k < 3; ++k) {
-            Bin& bin = out.axis[k][std::size_t(b.bin(c2, k))];
-            bin.box.extend(r.lo, r.hi);
-            ++bin.count;
+            Bin& target = out.axis[k][std::size_t(bin[k])];
+            target.box.extend(r.lo, r.hi);
+            ++target.count;
         }
     }
 }
