@@ -365,6 +365,12 @@ private:
         if (options_.noReference) {
             std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raster: prism %.2f ms\n", options_.childThreads,
                          name.c_str(), res.w, res.h, prismMs);
+            if (name == "fill" && plan_.phongFill) {
+                rs.shade = ShadeMode::Phong;
+                const double phongMs = timeMedian(warmup, frames, [&] { raster::renderRasterInto(scene, rs, pool_, mine); });
+                std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raster-phong: prism %.2f ms\n", options_.childThreads,
+                             name.c_str(), res.w, res.h, phongMs);
+            }
             return;
         }
         // llvmpipe

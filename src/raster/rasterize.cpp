@@ -11,6 +11,8 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define PRISM_RASTER_AVX2 1
 #include <immintrin.h>
+
+#include "lanes8.h"
 #endif
 
 namespace prism::raster {
@@ -18,6 +20,16 @@ namespace prism::raster {
 namespace {
 
 #ifdef PRISM_RASTER_AVX2
+/// What the 8-lane Phong rows need beyond RowConstants: the varyings of the three vertices and
+/// the untextured material, as shadePixel and shadeFragment read them.
+struct PhongConstants {
+    const float* var[3];          ///< each vertex's varyings (layout of the draw)
+    int position, normal, color;  ///< their offsets; color -1 without vertex colours
+    bool flipNormal;              ///< a back face under two-sided lighting
+    const DrawContext* draw;
+    SurfaceColors material;
+};
+
 /// The per-triangle constants of the 8-pixel row kernel (one sample per pixel, at its centre).
 struct RowConstants {
     std::int64_t stepX[3];  ///< edge steps for one pixel to the right
@@ -25,6 +37,7 @@ struct RowConstants {
     float xRef, dzdx;
     const float* color[3];  ///< the colour varyings of the three vertices (Gouraud)
     Rgba8 flatColor;
+    const PhongConstants* phong;  ///< RowShade::Phong only
 };
 
 /// Whether this CPU runs the AVX2 kernels (checked once per frame, cheap).
@@ -54,14 +67,23 @@ __attribute__((target("avx2"))) inline __m256i quantize8(__m256 v) {
     return _mm256_set_m128i(hi, lo);
 }
 
+/// The 8 lanes of interp3: q0 a + q1 b + q2 c for component `offset` of the three vertices.
+__attribute__((target("avx2"))) inline Float8 interpLanes(const __m256 q[3], const float* const var[3], int offset) {
+    return Float8(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(q[0], _mm256_set1_ps(var[0][offset])),
+                                              _mm256_mul_ps(q[1], _mm256_set1_ps(var[1][offset]))),
+                                _mm256_mul_ps(q[2], _mm256_set1_ps(var[2][offset]))));
+}
+
 /// Up to 8 pixels of one block row, one sample each at the pixel centre: coverage from the int64
-/// edge functions, the early depth test, and (Shade = Gouraud or flat) the colour, stored for
-/// passing pixels. `ec` holds the edge values at the centre of pixel (px0, py), zRow the depth
+/// edge functions, the early depth test, and (Shade = Gouraud, flat or Phong) the colour, stored
+/// for passing pixels. Phong interpolates position, normal (renormalized) and vertex colour as
+/// shadePixel does and lights the 8 pixels with blinnPhongOf<Float8>, the template of
+/// blinnPhong. `ec` holds the edge values at the centre of pixel (px0, py), zRow the depth
 /// row term of drawTriangle1; n <= 8 pixels. Returns the mask of pixels that passed; with
 /// Shade = Other the caller shades and stores them (zs receives the depths). Every lane computes
 /// what drawTriangle1's scalar loop and shadePixel compute, operation for operation, so the bytes
 /// are the same.
-enum class RowShade { Gouraud, Flat, Other };
+enum class RowShade { Gouraud, Flat, Phong, Other };
 template <RowShade Shade>
 __attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, const std::int64_t ec[3], int px0,
                                                         float zRow, int n, bool full, Rgba8* color, float* depth,
@@ -104,7 +126,7 @@ __attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, c
     if constexpr (Shade == RowShade::Flat) {
         rgba = _mm256_set1_epi32(int(k.flatColor));
     } else {
-        // Barycentrics, perspective weights, the colour: barycentrics + perspectiveWeights + interp3.
+        // Barycentrics, perspective weights: barycentrics + perspectiveWeights.
         __m256 q[3];
         for (int j = 0; j < 3; ++j)
             q[j] = _mm256_mul_ps(_mm256_mul_ps(edgeToFloat(elo[j], ehi[j]), _mm256_set1_ps(k.invArea2)),
@@ -112,6 +134,30 @@ __attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, c
         const __m256 inv = _mm256_div_ps(one, _mm256_add_ps(_mm256_add_ps(q[0], q[1]), q[2]));
         for (auto& qj : q) qj = _mm256_mul_ps(qj, inv);
         __m256i packed = _mm256_set1_epi32(int(255u << 24));
+        if constexpr (Shade == RowShade::Phong) {
+            // shadePixel's varyings, then shadeFragment's Phong branch, 8 lanes at once.
+            const PhongConstants& pc = *k.phong;
+            using V3 = TVec3<Float8>;
+            const V3 position{interpLanes(q, pc.var, pc.position), interpLanes(q, pc.var, pc.position + 1),
+                              interpLanes(q, pc.var, pc.position + 2)};
+            V3 n{interpLanes(q, pc.var, pc.normal), interpLanes(q, pc.var, pc.normal + 1),
+                 interpLanes(q, pc.var, pc.normal + 2)};
+            const Float8 len = laneSqrt(dot(n, n));
+            n = detail::select3(len > Float8(0.0f), n / len, V3(Float8(0.0f)));
+            if (pc.flipNormal) n = -n;
+            BasicSurfaceColors<Float8> sc{V3(pc.material.ambient), V3(pc.material.diffuse), V3(pc.material.specular),
+                                          V3(pc.material.emission), pc.material.shininess};
+            if (pc.color >= 0)
+                sc.ambient = sc.diffuse = V3{interpLanes(q, pc.var, pc.color), interpLanes(q, pc.var, pc.color + 1),
+                                             interpLanes(q, pc.var, pc.color + 2)};
+            const V3 lit = blinnPhongOf<Float8>(position, n, pc.draw->eye, sc, pc.draw->lights, *pc.draw->lightModel);
+            const Float8 ch[3] = {lit.x, lit.y, lit.z};
+            for (int c = 0; c < 3; ++c) packed = _mm256_or_si256(packed, _mm256_slli_epi32(quantize8(ch[c].v), 8 * c));
+            rgba = packed;
+            _mm256_maskstore_ps(depth, store, z);
+            _mm256_maskstore_epi32(reinterpret_cast<int*>(color), store, rgba);
+            return pass;
+        }
         for (int c = 0; c < 3; ++c) {
             const __m256 v = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(q[0], _mm256_set1_ps(k.color[0][c])),
                                                          _mm256_mul_ps(q[1], _mm256_set1_ps(k.color[1][c]))),
@@ -282,7 +328,23 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
         kc.xRef = t.xRef;
         kc.dzdx = t.dzdx;
         kc.flatColor = t.flatColor;
-        const RowShade mode = ctx.flat ? RowShade::Flat : ctx.gouraudOnly ? RowShade::Gouraud : RowShade::Other;
+        kc.phong = nullptr;
+        RowShade mode = ctx.flat ? RowShade::Flat : ctx.gouraudOnly ? RowShade::Gouraud : RowShade::Other;
+        // Untextured Phong: lit 8 pixels at a time.
+        PhongConstants pc;
+        const DrawContext& draw = *chunk.draw;
+        if (mode == RowShade::Other && draw.shade == ShadeMode::Phong && ctx.material->texture < 0 &&
+            L.position >= 0 && L.normal >= 0 && (!draw.hasColors || L.color >= 0)) {
+            for (int k = 0; k < 3; ++k) pc.var[k] = ctx.var + k * L.count;
+            pc.position = L.position;
+            pc.normal = L.normal;
+            pc.color = draw.hasColors ? L.color : -1;
+            pc.flipNormal = t.backFacing && draw.twoSided;
+            pc.draw = &draw;
+            pc.material = SurfaceColors::of(*ctx.material);
+            kc.phong = &pc;
+            mode = RowShade::Phong;
+        }
         for (int by = by0; by < y1; by += kBlockSize) {
             const int ry0 = std::max(by, y0), ry1 = std::min(by + kBlockSize, y1);
             for (int bx = bx0; bx < x1; bx += kBlockSize) {
@@ -306,6 +368,9 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
                             break;
                         case RowShade::Flat:
                             rowAvx2<RowShade::Flat>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                            break;
+                        case RowShade::Phong:
+                            rowAvx2<RowShade::Phong>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
                             break;
                         default: {
                             const unsigned pass = rowAvx2<RowShade::Other>(kc, ec, rx0, zRow, n, full, color, depth,

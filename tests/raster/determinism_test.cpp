@@ -1,6 +1,8 @@
 // The image is the same, byte for byte, at any thread count.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "prism/raster/renderer.h"
 #include "support/raster_reference.h"
 
@@ -127,6 +129,72 @@ TEST(Determinism, SimdAndScalarKernelsGiveTheSameBytes) {
                 ASSERT_EQ(simd.color, scalar.color) << "mode " << int(mode) << " cull " << int(cull);
                 ASSERT_EQ(simd.depth, scalar.depth) << "mode " << int(mode) << " cull " << int(cull);
             }
+}
+
+}  // namespace
+}  // namespace prism
+
+namespace prism {
+namespace {
+
+// Per-pixel Phong runs 8 pixels at a time through blinnPhongOf<Float8> in the SIMD kernel: the
+// same bytes as the scalar loop with vertex colours (ambient and diffuse per pixel), two-sided
+// lighting (back faces lit with the flipped normal), a spot light, a light close to the surface
+// and shininess 0, at 1 and 2 threads.
+TEST(Determinism, SimdAndScalarPhongGiveTheSameBytes) {
+    Scene s = busyScene();
+    s.polylines.clear();
+    Light spot;
+    spot.position = {0.2f, 0.5f, 2.5f, 1};
+    spot.spotDirection = {-0.1f, -0.2f, -1};
+    spot.spotCutoff = 25;
+    spot.spotExponent = 4;
+    spot.specular = {0.4f, 0.9f, 0.4f};
+    Light close;
+    close.position = {0.9f, 0.1f, 1.9f, 1};
+    close.linearAttenuation = 0.5f;
+    s.lights.push_back(spot);
+    s.lights.push_back(close);
+    s.lightModel.twoSided = true;
+    s.materials[1].shininess = 0;
+    s.materials[1].specular = {0.2f, 0.2f, 0.2f};
+    // An open, vertex-coloured sheet seen from both sides, crossing the spheres.
+    auto sheet = std::make_shared<Mesh>();
+    const int n = 24;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            const float x = -1.5f + 3.0f * float(i) / n, y = -1.2f + 2.4f * float(j) / n;
+            sheet->positions.push_back({x, y, 0.6f * std::sin(2.0f * x) * std::cos(1.5f * y)});
+            sheet->normals.push_back(normalize(Vec3(-1.2f * std::cos(2.0f * x) * std::cos(1.5f * y),
+                                                    0.9f * std::sin(2.0f * x) * std::sin(1.5f * y), 1.0f)));
+            sheet->colors.push_back({float(i) / n, float(j) / n, 0.5f});
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + std::uint32_t(n) + 1, d = c + 1;
+            sheet->indices.insert(sheet->indices.end(), {a, b, d, a, d, c});
+        }
+    MeshInstance inst = test::instanceOf(sheet);
+    inst.model = rotate(50.0f, Vec3(1, 0.3f, 0)) * translate(Vec3(0, 0, 0.8f));
+    s.meshes.push_back(inst);
+    for (int threads : {1, 2}) {
+        RenderSettings rs;
+        rs.width = 211;
+        rs.height = 149;
+        rs.shade = ShadeMode::Phong;
+        rs.cull = CullMode::None;
+        ThreadPool pool(threads);
+        rs.simd = false;
+        const Framebuffer scalar = renderRaster(s, rs, pool);
+        rs.simd = true;
+        const Framebuffer simd = renderRaster(s, rs, pool);
+        ASSERT_EQ(simd.color, scalar.color) << threads << " threads";
+        ASSERT_EQ(simd.depth, scalar.depth) << threads << " threads";
+        // The sheet's back is visible and lit: some pixel differs from the background.
+        int lit = 0;
+        for (std::size_t i = 0; i < simd.color.size(); ++i) lit += simd.depth[i] < 1.0f;
+        ASSERT_GT(lit, 5000);
+    }
 }
 
 }  // namespace
