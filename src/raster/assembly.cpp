@@ -30,10 +30,16 @@ namespace {
 /// Appends one screen triangle (after clipping) to the chunk.
 void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex& w1, const WindowVertex& w2,
                   bool backFacing, std::uint32_t triangle, Rgba8 flatColor, int nv, int width, int height,
-                  const std::array<double, 3>& depthPlane) {
+                  LazyDepthPlane& depthPlane) {
     std::array<int, 3> order;
-    std::optional<TriangleSetup> s = setupTriangle(w0, w1, w2, backFacing, width, height, &order, &depthPlane);
-    if (!s) return;
+    bool noSample = false;
+    std::optional<TriangleSetup> s = setupTriangle(w0, w1, w2, backFacing, width, height, &order, &depthPlane,
+                                                   chunk.draw->samples == 1 ? &noSample : nullptr);
+    if (!s) {
+        // Set up, but it covers no pixel centre: nothing to store, bin or draw.
+        if (noSample) ++chunk.stats.trianglesSetUp;
+        return;
+    }
     s->triangle = triangle;
     s->flatColor = flatColor;
     const std::size_t offset = chunk.varyings.size();
@@ -96,7 +102,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         }
         const bool back = orientation < 0.0;
         const bool useBack = back && draw.twoSided;
-        const Material& material = *draw.triangleMaterial[t];
+        const Material& material = draw.materialOf(t);
 
         // Gather the varyings of each vertex.
         const Vec3 fn = (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(draw, t) : Vec3(0, 0, 1);
@@ -178,7 +184,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         }
 
         // One depth plane for the triangle and every piece clipping cuts from it.
-        const std::array<double, 3> depthPlane = windowDepthPlane(p0, p1, p2, orientation, width, height);
+        // (Computed by setup on first use, for the triangles it keeps.)
+        LazyDepthPlane depthPlane(p0, p1, p2, orientation, width, height);
         // Clip only against the planes some vertex is outside of (near, far, guard band).
         // (The vertex stage computed each vertex's guard-band outcode once.)
         const unsigned planes = ((c0 | c1 | c2) >> VertexBuffer::kGuardBandShift) & kPlanes;

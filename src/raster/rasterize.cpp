@@ -288,7 +288,7 @@ inline void shadePixel(const ShadeContext& c, const TriangleSetup& t, const std:
 ShadeContext shadeContextOf(const SetupChunk& chunk, const TriangleSetup& t, const TileTarget& tile) {
     ShadeContext c;
     c.draw = chunk.draw;
-    c.material = chunk.draw->triangleMaterial[t.triangle];
+    c.material = &chunk.draw->materialOf(t.triangle);
     c.var = chunk.varyings.data() + t.varyingOffset;
     for (int k = 0; k < 3; ++k) {
         c.stepX[k] = std::int64_t(t.a[std::size_t(k)]) << kSubpixelBits;
@@ -345,49 +345,57 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             kc.phong = &pc;
             mode = RowShade::Phong;
         }
+        // One row of up to 8 pixels [rx0, rx1) at py; `full`: the triangle covers all of them.
+        auto row = [&](int rx0, int rx1, int py, bool full) {
+            const std::int64_t X = (std::int64_t(rx0) << kSubpixelBits) + kSubpixelHalf;
+            const std::int64_t Y = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
+            const std::int64_t ec[3] = {a0 * X + b0 * Y + t.c[0], a1 * X + b1 * Y + t.c[1], a2 * X + b2 * Y + t.c[2]};
+            const float zRow = t.zRef + t.dzdy * (float(py) + 0.5f - t.yRef);
+            const std::size_t base = tile.index(rx0, py);
+            Rgba8* color = tile.color + base;
+            float* depth = tile.depth + base;
+            float zs[8];
+            const int n = rx1 - rx0;
+            switch (mode) {
+                case RowShade::Gouraud:
+                    rowAvx2<RowShade::Gouraud>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    break;
+                case RowShade::Flat:
+                    rowAvx2<RowShade::Flat>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    break;
+                case RowShade::Phong:
+                    rowAvx2<RowShade::Phong>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    break;
+                default: {
+                    const unsigned pass =
+                        rowAvx2<RowShade::Other>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    // Per-pixel shading (Phong, textures) for the pixels that passed.
+                    for (unsigned m = pass; m; m &= m - 1) {
+                        const int i = std::countr_zero(m);
+                        const std::int64_t ei[3] = {ec[0] + std::int64_t(i) * sx0, ec[1] + std::int64_t(i) * sx1,
+                                                    ec[2] + std::int64_t(i) * sx2};
+                        float dist;
+                        shadePixel(ctx, t, ei, rx0 + i, py, color[i], dist);
+                        depth[i] = zs[i];
+                    }
+                    break;
+                }
+            }
+        };
+        // A small triangle (bounds at most 8 pixels wide and tall, most of a fine mesh): one row
+        // call per pixel row of its bounds, no block tests. Every pixel's values depend only on
+        // its own position, so the bytes are those of the block walk below.
+        if (x1 - x0 <= kBlockSize && y1 - y0 <= kBlockSize) {
+            for (int py = y0; py < y1; ++py) row(x0, x1, py, false);
+            return;
+        }
         for (int by = by0; by < y1; by += kBlockSize) {
             const int ry0 = std::max(by, y0), ry1 = std::min(by + kBlockSize, y1);
             for (int bx = bx0; bx < x1; bx += kBlockSize) {
                 const int rx0 = std::max(bx, x0), rx1 = std::min(bx + kBlockSize, x1);
                 if (!rectMayOverlap(t, rx0, ry0, rx1, ry1)) continue;
                 const bool full = rectFullyInside(t, rx0, ry0, rx1, ry1);
-                const std::int64_t X = (std::int64_t(rx0) << kSubpixelBits) + kSubpixelHalf;
-                for (int py = ry0; py < ry1; ++py) {
-                    const std::int64_t Y = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
-                    const std::int64_t ec[3] = {a0 * X + b0 * Y + t.c[0], a1 * X + b1 * Y + t.c[1],
-                                                a2 * X + b2 * Y + t.c[2]};
-                    const float zRow = t.zRef + t.dzdy * (float(py) + 0.5f - t.yRef);
-                    const std::size_t base = tile.index(rx0, py);
-                    Rgba8* color = tile.color + base;
-                    float* depth = tile.depth + base;
-                    float zs[8];
-                    const int n = rx1 - rx0;
-                    switch (mode) {
-                        case RowShade::Gouraud:
-                            rowAvx2<RowShade::Gouraud>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
-                            break;
-                        case RowShade::Flat:
-                            rowAvx2<RowShade::Flat>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
-                            break;
-                        case RowShade::Phong:
-                            rowAvx2<RowShade::Phong>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
-                            break;
-                        default: {
-                            const unsigned pass = rowAvx2<RowShade::Other>(kc, ec, rx0, zRow, n, full, color, depth,
-                                                                           zs, tile.samplesPassed);
-                            // Per-pixel shading (Phong, textures) for the pixels that passed.
-                            for (unsigned m = pass; m; m &= m - 1) {
-                                const int i = std::countr_zero(m);
-                                const std::int64_t ei[3] = {ec[0] + std::int64_t(i) * sx0, ec[1] + std::int64_t(i) * sx1,
-                                                            ec[2] + std::int64_t(i) * sx2};
-                                float dist;
-                                shadePixel(ctx, t, ei, rx0 + i, py, color[i], dist);
-                                depth[i] = zs[i];
-                            }
-                            break;
-                        }
-                    }
-                }
+                for (int py = ry0; py < ry1; ++py) row(rx0, rx1, py, full);
             }
         }
         return;

@@ -91,7 +91,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     for (const auto* list : {&scene.meshes, &analytic})
         for (const MeshInstance& inst : *list)
             if (inst.mesh && inst.mesh->triangleCount() > 0)
-                draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance));
+                draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance, &pool));
     std::vector<VertexBuffer> vertices(draws.size());
     for (std::size_t d = 0; d < draws.size(); ++d) vertices[d] = runVertexStage(draws[d], pool);
 

@@ -30,9 +30,17 @@ std::array<double, 3> windowDepthPlane(const Vec4& p0, const Vec4& p1, const Vec
     return {a / width, b / height, (c - a - b + 1.0) / 2.0};
 }
 
+const std::array<double, 3>& LazyDepthPlane::get() {
+    if (!ready_) {
+        plane_ = windowDepthPlane(*p_[0], *p_[1], *p_[2], det_, width_, height_);
+        ready_ = true;
+    }
+    return plane_;
+}
+
 std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                            bool backFacing, int width, int height, std::array<int, 3>* order,
-                                           const std::array<double, 3>* depthPlane) {
+                                           LazyDepthPlane* depthPlane, bool* noCentreSample) {
     const WindowVertex* in[3] = {&v0, &v1, &v2};
     std::int64_t X[3], Y[3];
     for (int k = 0; k < 3; ++k) {
@@ -72,6 +80,28 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
         t.b[std::size_t(k)] = std::int32_t(X[j] - X[i]);
         t.c[std::size_t(k)] = X[i] * Y[j] - Y[i] * X[j] - (isTopLeftEdge(X[i], Y[i], X[j], Y[j]) ? 0 : 1);
     }
+    if (noCentreSample) {
+        // Pixel centres X = 256 px + 128 with minXf <= X <= maxXf (a centre outside the snapped
+        // bounds is outside the triangle): px from ceil((minXf - 128) / 256) to
+        // floor((maxXf - 128) / 256), by arithmetic shifts; the same in y.
+        const int sx0 = std::max(t.minX, int(-((kSubpixelHalf - minXf) >> kSubpixelBits)));
+        const int sx1 = std::min(t.maxX, int((maxXf - kSubpixelHalf) >> kSubpixelBits));
+        const int sy0 = std::max(t.minY, int(-((kSubpixelHalf - minYf) >> kSubpixelBits)));
+        const int sy1 = std::min(t.maxY, int((maxYf - kSubpixelHalf) >> kSubpixelBits));
+        bool empty = sx0 > sx1 || sy0 > sy1;
+        if (!empty && sx0 == sx1 && sy0 == sy1) {
+            // Exactly one candidate centre: the rasterizer's own test, E_k >= 0 for all k.
+            const std::int64_t SX = (std::int64_t(sx0) << kSubpixelBits) + kSubpixelHalf;
+            const std::int64_t SY = (std::int64_t(sy0) << kSubpixelBits) + kSubpixelHalf;
+            for (int k = 0; k < 3; ++k)
+                empty = empty || std::int64_t(t.a[std::size_t(k)]) * SX + std::int64_t(t.b[std::size_t(k)]) * SY +
+                                         t.c[std::size_t(k)] < 0;
+        }
+        if (empty) {
+            *noCentreSample = true;
+            return std::nullopt;
+        }
+    }
     t.invArea2 = float(1.0 / double(area2));
     for (int k = 0; k < 3; ++k) {
         t.z[std::size_t(k)] = in[idx[std::size_t(k)]]->z;
@@ -82,7 +112,7 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     // uses its snapped positions instead.
     if (depthPlane) {
         // Evaluated relative to the bounds' corner, so the float sum stays small.
-        const std::array<double, 3>& p = *depthPlane;
+        const std::array<double, 3>& p = depthPlane->get();
         t.xRef = float(t.minX);
         t.yRef = float(t.minY);
         t.zRef = float(p[0] * t.xRef + p[1] * t.yRef + p[2]);

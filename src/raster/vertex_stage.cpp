@@ -18,7 +18,7 @@ constexpr int kVertexBlock = 4096;
 }  // namespace
 
 DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, const RenderSettings& settings,
-                            const Mat4& viewProjection, bool wantDistance) {
+                            const Mat4& viewProjection, bool wantDistance, ThreadPool* pool) {
     DrawContext d;
     const Mesh& mesh = *instance.mesh;
     d.mesh = &mesh;
@@ -28,6 +28,7 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     d.hasNormals = !mesh.normals.empty();
     d.hasColors = !mesh.colors.empty();
     d.hasUvs = !mesh.uvs.empty();
+    d.samples = settings.samples;
     if (d.hasNormals && mesh.normals.size() != mesh.positions.size())
         throw Error("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
                     std::to_string(mesh.positions.size()) + " positions");
@@ -37,15 +38,31 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     if (d.hasUvs && mesh.uvs.size() != mesh.positions.size())
         throw Error("mesh has " + std::to_string(mesh.uvs.size()) + " texture coordinates for " +
                     std::to_string(mesh.positions.size()) + " positions");
-    for (std::uint32_t i : mesh.indices)
-        if (i >= mesh.positions.size())
-            throw Error("mesh index " + std::to_string(i) + " out of range (" + std::to_string(mesh.positions.size()) +
+    // Every index names a vertex: blocks of indices checked in parallel, the first bad one reported.
+    const std::size_t ni = mesh.indices.size(), nvert = mesh.positions.size();
+    constexpr std::size_t kIndexBlock = std::size_t(1) << 16;
+    const int indexBlocks = int((ni + kIndexBlock - 1) / kIndexBlock);
+    std::vector<std::size_t> firstBad(std::size_t(indexBlocks), ni);
+    auto checkBlock = [&](int b, int) {
+        const std::size_t begin = std::size_t(b) * kIndexBlock, end = std::min(ni, begin + kIndexBlock);
+        for (std::size_t k = begin; k < end; ++k)
+            if (mesh.indices[k] >= nvert) {
+                firstBad[std::size_t(b)] = k;
+                return;
+            }
+    };
+    if (pool && indexBlocks > 1) pool->parallelFor(indexBlocks, checkBlock);
+    else for (int b = 0; b < indexBlocks; ++b) checkBlock(b, 0);
+    for (std::size_t k : firstBad)
+        if (k < ni)
+            throw Error("mesh index " + std::to_string(mesh.indices[k]) + " out of range (" + std::to_string(nvert) +
                         " vertices)");
 
-    // Materials: the mesh's own (via materialIds) when it has any, else the instance's.
+    // Materials: the mesh's own (via materialIds) when it has any, else the instance's. A
+    // per-triangle array only when they differ.
     const std::size_t nt = mesh.triangleCount();
-    d.triangleMaterial.resize(nt);
     if (!mesh.materials.empty()) {
+        d.triangleMaterial.resize(nt);
         for (std::size_t t = 0; t < nt; ++t) {
             const int id = mesh.materialIds.empty() ? 0 : mesh.materialIds[t];
             if (id < 0 || std::size_t(id) >= mesh.materials.size())
@@ -53,14 +70,17 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
                             std::to_string(mesh.materials.size()));
             d.triangleMaterial[t] = &mesh.materials[std::size_t(id)];
         }
+        d.material = nt ? d.triangleMaterial.front() : &mesh.materials.front();
+        d.uniformMaterial = std::all_of(d.triangleMaterial.begin(), d.triangleMaterial.end(),
+                                        [&](const Material* m) { return m == d.material; });
+        if (d.uniformMaterial) d.triangleMaterial = {};
     } else {
         if (instance.material < 0 || std::size_t(instance.material) >= scene.materials.size())
             throw Error("mesh instance uses material " + std::to_string(instance.material) + " but the scene has " +
                         std::to_string(scene.materials.size()));
-        std::fill(d.triangleMaterial.begin(), d.triangleMaterial.end(), &scene.materials[std::size_t(instance.material)]);
+        d.material = &scene.materials[std::size_t(instance.material)];
+        d.uniformMaterial = true;
     }
-    d.uniformMaterial = std::all_of(d.triangleMaterial.begin(), d.triangleMaterial.end(),
-                                    [&](const Material* m) { return m == d.triangleMaterial.front(); });
 
     d.shade = instance.shade.value_or(settings.shade);
     d.cull = settings.cull;
@@ -72,7 +92,10 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     d.lights = scene.lights;
     d.lightModel = &scene.lightModel;
     d.textures = scene.textures;
-    for (const Material* m : d.triangleMaterial) {
+    const std::span<const Material* const> used =
+        !d.triangleMaterial.empty() ? std::span<const Material* const>(d.triangleMaterial)
+                                    : std::span<const Material* const>(&d.material, nt ? 1 : 0);
+    for (const Material* m : used) {
         if (m->texture < 0) continue;
         if (std::size_t(m->texture) >= scene.textures.size())
             throw Error("a material uses texture " + std::to_string(m->texture) + " but the scene has " +
@@ -153,7 +176,7 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
         const std::size_t begin = std::size_t(block) * kVertexBlock, end = std::min(n, begin + kVertexBlock);
         for (std::size_t k = begin; k < end; ++k) {
             const std::size_t vi = vb.perCorner ? mesh.indices[k] : k;
-            const Material& mat = vb.perCorner ? *draw.triangleMaterial[k / 3] : *draw.triangleMaterial.front();
+            const Material& mat = vb.perCorner ? draw.materialOf(k / 3) : *draw.material;
             const Vec3 nrm = draw.hasNormals ? vb.worldNormal[vi] : faceNormal(draw, k / 3);
             const SurfaceColors sc = surfaceColors(mat, draw.hasColors ? &mesh.colors[vi] : nullptr);
             vb.litFront[k] = blinnPhong(vb.worldPosition[vi], nrm, draw.eye, sc, draw.lights, *draw.lightModel);

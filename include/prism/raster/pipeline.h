@@ -48,9 +48,14 @@ struct DrawContext {
     Mat4 model;
     Mat3 normalMatrix;
     Mat4 modelViewProjection;
-    /// Per triangle material, resolved (mesh materials via materialIds, else the scene's).
+    /// Per triangle material, resolved (mesh materials via materialIds), only when the
+    /// triangles do not all share one; empty otherwise (materialOf gives `material`).
     std::vector<const Material*> triangleMaterial;
+    const Material* material = nullptr;  ///< the first triangle's material (every one's if uniform)
     bool uniformMaterial = true;  ///< all triangles share one material
+    const Material& materialOf(std::size_t triangle) const {
+        return triangleMaterial.empty() ? *material : *triangleMaterial[triangle];
+    }
     bool hasNormals = false, hasColors = false, hasUvs = false;
     ShadeMode shade = ShadeMode::Gouraud;
     CullMode cull = CullMode::Back;
@@ -71,11 +76,16 @@ struct DrawContext {
     /// The guard-band factors of the framebuffer (guardBand(width, height)), for the per-vertex
     /// clip codes the vertex stage computes.
     float guardBandX = 1, guardBandY = 1;
+    /// Samples per pixel (RenderSettings::samples): with 1, setup drops triangles that cover no
+    /// pixel centre before they are stored and binned.
+    int samples = 1;
 };
 
-/// Builds the DrawContext of one instance. Throws prism::Error on a bad material index.
+/// Builds the DrawContext of one instance. Throws prism::Error on a bad material index or an
+/// index beyond the vertices (the first one, in index order). With a pool, the index check runs
+/// in parallel blocks.
 DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, const RenderSettings& settings,
-                            const Mat4& viewProjection, bool wantDistance);
+                            const Mat4& viewProjection, bool wantDistance, ThreadPool* pool = nullptr);
 
 /// The material colours of a point whose mesh may carry a vertex colour (which replaces ambient
 /// and diffuse, as glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)).
@@ -205,16 +215,37 @@ struct TriangleSetup {
     Rgba8 flatColor = 0;
 };
 
+/// The window depth plane of a triangle (windowDepthPlane, below), computed from its clip
+/// coordinates on first use: setup asks for it only for the triangles it keeps, and the fan
+/// pieces of a clipped triangle share one. The vertices must outlive it.
+class LazyDepthPlane {
+public:
+    LazyDepthPlane(const Vec4& p0, const Vec4& p1, const Vec4& p2, double det, int width, int height)
+        : p_{&p0, &p1, &p2}, det_(det), width_(width), height_(height) {}
+    const std::array<double, 3>& get();
+
+private:
+    const Vec4* p_[3];
+    double det_;
+    int width_, height_;
+    bool ready_ = false;
+    std::array<double, 3> plane_{};
+};
+
 /// Snaps to kSubpixelBits fixed point and builds the edge functions. Returns nothing for a
 /// triangle with zero snapped area, with a snapped winding that contradicts `backFacing` (a
 /// sliver flipped by snapping) or with no pixel inside the viewport. Vertices are reordered to
 /// counter-clockwise; `order` receives the permutation (order[k] = input index of vertex k).
-/// `depthPlane`, when given, is the window depth plane z = p[0] x + p[1] y + p[2] of the
+/// `depthPlane`, when given, gives the window depth plane z = p[0] x + p[1] y + p[2] of the
 /// unclipped triangle (windowDepthPlane); otherwise the plane comes from the three vertices.
+/// `noCentreSample`, when given (one sample per pixel, at its centre), also rejects a triangle
+/// that provably covers no pixel centre: none lies inside its snapped bounds, or the only one
+/// that does fails an edge function. It is set to true for that reason only (the triangle was set
+/// up; it would draw nothing).
 std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                            bool backFacing, int width, int height,
                                            std::array<int, 3>* order = nullptr,
-                                           const std::array<double, 3>* depthPlane = nullptr);
+                                           LazyDepthPlane* depthPlane = nullptr, bool* noCentreSample = nullptr);
 
 /// The window-space depth plane z_w = p[0] x_w + p[1] y_w + p[2] of a triangle, from its clip
 /// coordinates: solving z = a x + b y + c w at the three vertices gives z_ndc = a x_ndc + b y_ndc
