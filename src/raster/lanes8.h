@@ -3,13 +3,15 @@
 // scalar blinnPhong. Built on GCC vector extensions, not intrinsics: the operators are plain
 // inline functions that compile to AVX instructions once inlined into the AVX2 row kernel
 // (target("avx2")), and to nothing anywhere else (nothing outside that kernel calls them).
-// Every operation is one IEEE operation per lane, as the float code does it; sqrt and pow go
-// lane by lane through the same std::sqrt / std::pow as the float code.
+// Every operation is one IEEE operation per lane, as the float code does it; pow goes lane by
+// lane through the same std::pow as the float code.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+
+#include <xmmintrin.h>
 
 #include "prism/shading/illumination.h"
 
@@ -21,6 +23,7 @@ namespace prism::raster {
 
 using V8f = float __attribute__((vector_size(32)));
 using V8i = std::int32_t __attribute__((vector_size(32)));
+using V4f = float __attribute__((vector_size(16)));
 
 /// A lane mask: all bits set (true) or clear, per lane.
 struct Mask8 {
@@ -60,10 +63,12 @@ PRISM_LANE_INLINE Float8 laneSelect(Mask8 m, Float8 a, Float8 b) {
     std::memcpy(&out.v, &r, sizeof r);
     return out;
 }
+/// sqrt per lane, as two SSE sqrtps (baseline x86-64, so callable from this default-target
+/// code; VEX-encoded once inlined into AVX2 code): IEEE sqrt, the bits of the float code's sqrtss.
 PRISM_LANE_INLINE Float8 laneSqrt(Float8 a) {
-    Float8 r;
-    for (int i = 0; i < 8; ++i) r.v[i] = std::sqrt(a.v[i]);
-    return r;
+    const V4f lo = __builtin_shufflevector(a.v, a.v, 0, 1, 2, 3), hi = __builtin_shufflevector(a.v, a.v, 4, 5, 6, 7);
+    const V4f rl = _mm_sqrt_ps(lo), rh = _mm_sqrt_ps(hi);
+    return Float8(__builtin_shufflevector(rl, rh, 0, 1, 2, 3, 4, 5, 6, 7));
 }
 /// std::pow(x, y) on the active lanes (0 elsewhere): the float code's powf, lane by lane.
 PRISM_LANE_INLINE Float8 lanePow(Float8 x, float y, Mask8 active) {

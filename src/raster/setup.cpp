@@ -104,7 +104,6 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     }
     t.invArea2 = float(1.0 / double(area2));
     for (int k = 0; k < 3; ++k) {
-        t.z[std::size_t(k)] = in[idx[std::size_t(k)]]->z;
         t.invW[std::size_t(k)] = in[idx[std::size_t(k)]]->invW;
     }
     // The depth plane through the three unsnapped vertices (double: the gradients come from

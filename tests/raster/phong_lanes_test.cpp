@@ -8,6 +8,7 @@
 #include <cstring>
 #include <random>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include "raster/lanes8.h"
 #include "raster/tile.h"
 
@@ -99,3 +100,4 @@ TEST(PhongLanes, EightLanesGiveTheScalarBits) {
 
 }  // namespace
 }  // namespace prism::raster
+#endif

@@ -203,7 +203,6 @@ struct TriangleSetup {
     std::array<std::int32_t, 3> a, b;
     int minX = 0, minY = 0, maxX = -1, maxY = -1;  ///< inclusive pixel bounds, inside the viewport
     float invArea2 = 0;                            ///< 1 / (twice the area in fixed-point units^2)
-    std::array<float, 3> z;                        ///< window depth of each vertex
     /// The depth plane z(x, y) = zRef + dzdx (x - xRef) + dzdy (y - yRef) in pixels, from the
     /// unsnapped window positions (snapping moves vertices by up to 1/512 px, which would tilt
     /// the plane of a guard-band-sized triangle by more than a depth buffer's resolution).
