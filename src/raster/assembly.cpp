@@ -9,14 +9,15 @@
 
 namespace prism::raster {
 
-double homogeneousOrientation(const Vec4& a, const Vec4& b, const Vec4& c) {
+namespace {
+// The bodies of homogeneousOrientation and survivesCulling, inlined into the triangle loop.
+[[gnu::always_inline]] inline double orientationOf(const Vec4& a, const Vec4& b, const Vec4& c) {
     // det [a.x a.y a.w; b.x b.y b.w; c.x c.y c.w]: dividing each row by its w > 0 gives the NDC
     // area determinant, so for visible pieces the sign is the window-space winding.
     const double ax = a.x, ay = a.y, aw = a.w, bx = b.x, by = b.y, bw = b.w, cx = c.x, cy = c.y, cw = c.w;
     return ax * (by * cw - bw * cy) - ay * (bx * cw - bw * cx) + aw * (bx * cy - by * cx);
 }
-
-bool survivesCulling(double orientation, CullMode mode) {
+[[gnu::always_inline]] inline bool survives(double orientation, CullMode mode) {
     if (orientation == 0.0) return false;  // edge-on: no area
     switch (mode) {
         case CullMode::Back: return orientation > 0.0;
@@ -24,6 +25,11 @@ bool survivesCulling(double orientation, CullMode mode) {
         default: return true;
     }
 }
+}  // namespace
+
+double homogeneousOrientation(const Vec4& a, const Vec4& b, const Vec4& c) { return orientationOf(a, b, c); }
+
+bool survivesCulling(double orientation, CullMode mode) { return survives(orientation, mode); }
 
 namespace {
 
@@ -95,8 +101,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         }
         // Face culling on the window-space winding (computed before the divide, so it is
         // right for triangles crossing the near plane too).
-        const double orientation = homogeneousOrientation(p0, p1, p2);
-        if (!survivesCulling(orientation, draw.cull)) {
+        const double orientation = orientationOf(p0, p1, p2);
+        if (!survives(orientation, draw.cull)) {
             ++chunk.stats.trianglesCulled;
             continue;
         }
