@@ -210,6 +210,12 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         for (int k = 1; k + 1 < poly.count; ++k)
             emitTriangle(chunk, w[0], w[k], w[k + 1], back, std::uint32_t(t), flatColor, nv, width, height, depthPlane);
     }
+    // The storage was reserved for every triangle of the chunk; on a fine mesh a third or less
+    // survive, so keep only what they use until the tiles are drawn (a copy of the kept records).
+    chunk.triangles.shrink_to_fit();
+    chunk.varyings.shrink_to_fit();
+    chunk.order.shrink_to_fit();
+    chunk.lines.shrink_to_fit();
 }
 
 }  // namespace prism::raster
