@@ -33,10 +33,12 @@ bool survivesCulling(double orientation, CullMode mode) { return survives(orient
 
 namespace {
 
-/// Appends one screen triangle (after clipping) to the chunk.
+/// Sets up one screen triangle (after clipping) and, if setup keeps it, appends it to the chunk
+/// with its varyings: fill(out, k) writes the nv varyings of input vertex k (0..2) to out.
+template <typename Fill>
 void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex& w1, const WindowVertex& w2,
                   bool backFacing, std::uint32_t triangle, Rgba8 flatColor, int nv, int width, int height,
-                  LazyDepthPlane& depthPlane) {
+                  LazyDepthPlane& depthPlane, Fill&& fill) {
     std::array<int, 3> order;
     bool noSample = false;
     std::optional<TriangleSetup> s = setupTriangle(w0, w1, w2, backFacing, width, height, &order, &depthPlane,
@@ -52,9 +54,7 @@ void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex&
     s->varyingOffset = std::uint32_t(offset);
     chunk.varyings.resize(offset + 3 * std::size_t(nv));
     float* out = chunk.varyings.data() + offset;
-    const WindowVertex* w[3] = {&w0, &w1, &w2};
-    for (int k = 0; k < 3; ++k, out += nv)
-        std::copy_n(w[order[std::size_t(k)]]->v.data(), nv, out);
+    for (int k = 0; k < 3; ++k, out += nv) fill(out, order[std::size_t(k)]);
     chunk.order.push_back(std::uint32_t(chunk.triangles.size()));
     chunk.triangles.push_back(*s);
     ++chunk.stats.trianglesSetUp;
@@ -110,13 +110,17 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         const bool useBack = back && draw.twoSided;
         const Material& material = draw.materialOf(t);
 
-        // Gather the varyings of each vertex.
+        // The varyings of corner k (0..2), written to v: gathered into the chunk after setup
+        // keeps an unclipped triangle, into the ClipTriangle for clipping and wireframe.
         const Vec3 fn = (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(draw, t) : Vec3(0, 0, 1);
-        for (int k = 0; k < 3; ++k) {
-            float* v = tri.v[std::size_t(k)].v.data();
-            if (L.color >= 0 && draw.shade != ShadeMode::Flat) {
+        Vec3 flatLit;
+        auto gather = [&](float* v, int k) {
+            if (L.color >= 0) {
                 Vec3 c;
-                if (draw.shade == ShadeMode::Gouraud) {
+                if (draw.shade == ShadeMode::Flat) {
+                    // Textured flat faces carry the face colour to the fragments, which texture it.
+                    c = flatLit;
+                } else if (draw.shade == ShadeMode::Gouraud) {
                     const std::size_t li = vb.perCorner ? 3 * t + std::size_t(k) : vi[k];
                     c = useBack ? vb.litBack[li] : vb.litFront[li];
                 } else {
@@ -136,12 +140,11 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
                 const Vec2& uv = mesh.uvs[vi[k]];
                 v[L.uv] = uv.x, v[L.uv + 1] = uv.y;
             }
-        }
+        };
 
         // Flat shading: one lighting evaluation per face, face normal at the centroid (vertex
         // colours, when present, averaged).
         Rgba8 flatColor = 0;
-        Vec3 flatLit;
         if (draw.shade == ShadeMode::Flat) {
             const Vec3 centroid =
                 (vb.worldPosition[vi[0]] + vb.worldPosition[vi[1]] + vb.worldPosition[vi[2]]) * (1.0f / 3.0f);
@@ -150,17 +153,12 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &avg : nullptr);
             flatLit = blinnPhong(centroid, useBack ? -fn : fn, draw.eye, sc, draw.lights, *draw.lightModel);
             flatColor = toRgba8(flatLit);
-            // Textured flat faces carry the face colour to the fragments, which texture it.
-            if (L.color >= 0)
-                for (int k = 0; k < 3; ++k) {
-                    float* v = tri.v[std::size_t(k)].v.data();
-                    v[L.color] = flatLit.x, v[L.color + 1] = flatLit.y, v[L.color + 2] = flatLit.z;
-                }
         }
 
         if (draw.wireframe) {
             // glPolygonMode(GL_LINE): the triangle's three edges as depth-tested lines, coloured
             // with the face colour (flat) or the vertex colours (Gouraud; Phong lights the ends).
+            for (int k = 0; k < 3; ++k) gather(tri.v[std::size_t(k)].v.data(), k);
             Vec3 col[3];
             for (int k = 0; k < 3; ++k) {
                 const Vec3& p = vb.worldPosition[vi[k]];
@@ -196,19 +194,24 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         // (The vertex stage computed each vertex's guard-band outcode once.)
         const unsigned planes = ((c0 | c1 | c2) >> VertexBuffer::kGuardBandShift) & kPlanes;
         if (!planes) {
-            emitTriangle(chunk, toWindow(tri.v[0], viewportMatrix, nv), toWindow(tri.v[1], viewportMatrix, nv),
-                         toWindow(tri.v[2], viewportMatrix, nv), back, std::uint32_t(t), flatColor, nv, width, height,
-                         depthPlane);
+            // Window positions only; the varyings go straight into the chunk if setup keeps it.
+            emitTriangle(chunk, toWindow(tri.v[0], viewportMatrix, 0), toWindow(tri.v[1], viewportMatrix, 0),
+                         toWindow(tri.v[2], viewportMatrix, 0), back, std::uint32_t(t), flatColor, nv, width, height,
+                         depthPlane, gather);
             continue;
         }
         ++chunk.stats.trianglesClipped;
+        for (int k = 0; k < 3; ++k) gather(tri.v[std::size_t(k)].v.data(), k);
         const ClipPolygon poly = clipTriangle(tri, nv, planes, gb.x, gb.y);
         if (poly.count < 3) continue;
         // The clipped polygon is convex: a fan from its first vertex.
         WindowVertex w[kMaxClipVertices];
         for (int k = 0; k < poly.count; ++k) w[k] = toWindow(poly.v[std::size_t(k)], viewportMatrix, nv);
-        for (int k = 1; k + 1 < poly.count; ++k)
-            emitTriangle(chunk, w[0], w[k], w[k + 1], back, std::uint32_t(t), flatColor, nv, width, height, depthPlane);
+        for (int k = 1; k + 1 < poly.count; ++k) {
+            const WindowVertex* piece[3] = {&w[0], &w[k], &w[k + 1]};
+            emitTriangle(chunk, w[0], w[k], w[k + 1], back, std::uint32_t(t), flatColor, nv, width, height, depthPlane,
+                         [&](float* out, int j) { std::copy_n(piece[j]->v.data(), nv, out); });
+        }
     }
     // The storage was reserved for every triangle of the chunk; on a fine mesh a third or less
     // survive, so keep only what they use until the tiles are drawn (a copy of the kept records).
