@@ -69,6 +69,24 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     t.maxX = int(std::min<std::int64_t>(width - 1, floorDiv(maxXf - 1, kSubpixelBits)));
     t.maxY = int(std::min<std::int64_t>(height - 1, floorDiv(maxYf - 1, kSubpixelBits)));
     if (t.minX > t.maxX || t.minY > t.maxY) return std::nullopt;
+    // One sample per pixel: the pixel centres X = 256 px + 128 with minXf <= X <= maxXf (a
+    // centre outside the snapped bounds is outside the triangle), px from
+    // ceil((minXf - 128) / 256) to floor((maxXf - 128) / 256) by arithmetic shifts; the same in y.
+    // None: nothing to draw. At most kMaxCandidates: each tested against the edges below.
+    constexpr int kMaxCandidates = 4;
+    bool fewCandidates = false;
+    int sx0 = 0, sx1 = -1, sy0 = 0, sy1 = -1;
+    if (noCentreSample) {
+        sx0 = std::max(t.minX, int(-((kSubpixelHalf - minXf) >> kSubpixelBits)));
+        sx1 = std::min(t.maxX, int((maxXf - kSubpixelHalf) >> kSubpixelBits));
+        sy0 = std::max(t.minY, int(-((kSubpixelHalf - minYf) >> kSubpixelBits)));
+        sy1 = std::min(t.maxY, int((maxYf - kSubpixelHalf) >> kSubpixelBits));
+        if (sx0 > sx1 || sy0 > sy1) {
+            *noCentreSample = true;
+            return std::nullopt;
+        }
+        fewCandidates = std::int64_t(sx1 - sx0 + 1) * std::int64_t(sy1 - sy0 + 1) <= kMaxCandidates;
+    }
 
     // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k):
     //   E_k(X, Y) = (Yi - Yj) X + (Xj - Xi) Y + (Xi Yj - Yi Xj),  >= 0 on the inner side.
@@ -80,24 +98,20 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
         t.b[std::size_t(k)] = std::int32_t(X[j] - X[i]);
         t.c[std::size_t(k)] = X[i] * Y[j] - Y[i] * X[j] - (isTopLeftEdge(X[i], Y[i], X[j], Y[j]) ? 0 : 1);
     }
-    if (noCentreSample) {
-        // Pixel centres X = 256 px + 128 with minXf <= X <= maxXf (a centre outside the snapped
-        // bounds is outside the triangle): px from ceil((minXf - 128) / 256) to
-        // floor((maxXf - 128) / 256), by arithmetic shifts; the same in y.
-        const int sx0 = std::max(t.minX, int(-((kSubpixelHalf - minXf) >> kSubpixelBits)));
-        const int sx1 = std::min(t.maxX, int((maxXf - kSubpixelHalf) >> kSubpixelBits));
-        const int sy0 = std::max(t.minY, int(-((kSubpixelHalf - minYf) >> kSubpixelBits)));
-        const int sy1 = std::min(t.maxY, int((maxYf - kSubpixelHalf) >> kSubpixelBits));
-        bool empty = sx0 > sx1 || sy0 > sy1;
-        if (!empty && sx0 == sx1 && sy0 == sy1) {
-            // Exactly one candidate centre: the rasterizer's own test, E_k >= 0 for all k.
-            const std::int64_t SX = (std::int64_t(sx0) << kSubpixelBits) + kSubpixelHalf;
-            const std::int64_t SY = (std::int64_t(sy0) << kSubpixelBits) + kSubpixelHalf;
-            for (int k = 0; k < 3; ++k)
-                empty = empty || std::int64_t(t.a[std::size_t(k)]) * SX + std::int64_t(t.b[std::size_t(k)]) * SY +
-                                         t.c[std::size_t(k)] < 0;
-        }
-        if (empty) {
+    if (fewCandidates) {
+        // A few candidate centres: the rasterizer's own test, E_k >= 0 for all k, at each.
+        bool any = false;
+        for (int py = sy0; py <= sy1 && !any; ++py)
+            for (int px = sx0; px <= sx1 && !any; ++px) {
+                const std::int64_t SX = (std::int64_t(px) << kSubpixelBits) + kSubpixelHalf;
+                const std::int64_t SY = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
+                bool inside = true;
+                for (int k = 0; k < 3; ++k)
+                    inside = inside && std::int64_t(t.a[std::size_t(k)]) * SX + std::int64_t(t.b[std::size_t(k)]) * SY +
+                                               t.c[std::size_t(k)] >= 0;
+                any = inside;
+            }
+        if (!any) {
             *noCentreSample = true;
             return std::nullopt;
         }

@@ -238,9 +238,9 @@ private:
 /// `depthPlane`, when given, gives the window depth plane z = p[0] x + p[1] y + p[2] of the
 /// unclipped triangle (windowDepthPlane); otherwise the plane comes from the three vertices.
 /// `noCentreSample`, when given (one sample per pixel, at its centre), also rejects a triangle
-/// that provably covers no pixel centre: none lies inside its snapped bounds, or the only one
-/// that does fails an edge function. It is set to true for that reason only (the triangle was set
-/// up; it would draw nothing).
+/// that provably covers no pixel centre: none lies inside its snapped bounds, or each of the few
+/// (at most 4) that do fails an edge function. It is set to true for that reason only (the
+/// triangle was set up; it would draw nothing).
 std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                            bool backFacing, int width, int height,
                                            std::array<int, 3>* order = nullptr,
