@@ -195,8 +195,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         const unsigned planes = ((c0 | c1 | c2) >> VertexBuffer::kGuardBandShift) & kPlanes;
         if (!planes) {
             // Window positions only; the varyings go straight into the chunk if setup keeps it.
-            emitTriangle(chunk, toWindow(tri.v[0], viewportMatrix, 0), toWindow(tri.v[1], viewportMatrix, 0),
-                         toWindow(tri.v[2], viewportMatrix, 0), back, std::uint32_t(t), flatColor, nv, width, height,
+            emitTriangle(chunk, toWindowPosition(p0, viewportMatrix), toWindowPosition(p1, viewportMatrix),
+                         toWindowPosition(p2, viewportMatrix), back, std::uint32_t(t), flatColor, nv, width, height,
                          depthPlane, gather);
             continue;
         }

@@ -100,17 +100,20 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     }
     if (fewCandidates) {
         // A few candidate centres: the rasterizer's own test, E_k >= 0 for all k, at each.
+        // Edge values at the first candidate, then stepped by whole pixels (exact integers).
+        const std::int64_t SX = (std::int64_t(sx0) << kSubpixelBits) + kSubpixelHalf;
+        const std::int64_t SY = (std::int64_t(sy0) << kSubpixelBits) + kSubpixelHalf;
+        std::int64_t rowE[3];
+        for (std::size_t k = 0; k < 3; ++k) rowE[k] = std::int64_t(t.a[k]) * SX + std::int64_t(t.b[k]) * SY + t.c[k];
         bool any = false;
-        for (int py = sy0; py <= sy1 && !any; ++py)
+        for (int py = sy0; py <= sy1 && !any; ++py) {
+            std::int64_t e[3] = {rowE[0], rowE[1], rowE[2]};
             for (int px = sx0; px <= sx1 && !any; ++px) {
-                const std::int64_t SX = (std::int64_t(px) << kSubpixelBits) + kSubpixelHalf;
-                const std::int64_t SY = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
-                bool inside = true;
-                for (int k = 0; k < 3; ++k)
-                    inside = inside && std::int64_t(t.a[std::size_t(k)]) * SX + std::int64_t(t.b[std::size_t(k)]) * SY +
-                                               t.c[std::size_t(k)] >= 0;
-                any = inside;
+                any = (e[0] | e[1] | e[2]) >= 0;
+                for (std::size_t k = 0; k < 3; ++k) e[k] += std::int64_t(t.a[k]) << kSubpixelBits;
             }
+            for (std::size_t k = 0; k < 3; ++k) rowE[k] += std::int64_t(t.b[k]) << kSubpixelBits;
+        }
         if (!any) {
             *noCentreSample = true;
             return std::nullopt;

@@ -17,6 +17,7 @@
 // its own; library users call prism::renderRaster (renderer.h).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -191,6 +192,21 @@ struct WindowVertex {
 
 /// Perspective divide then the viewport transform `viewportMatrix` (prism::viewport).
 WindowVertex toWindow(const ClipVertex& c, const Mat4& viewportMatrix, int varyingCount);
+
+/// toWindow without varyings (assembly's unclipped triangles carry theirs separately); inline,
+/// the body toWindow uses.
+inline WindowVertex toWindowPosition(const Vec4& clip, const Mat4& viewportMatrix) {
+    // NDC = clip.xyz / clip.w; window = viewport * (NDC, 1) (x, y in pixels, z in [0, 1]).
+    const float invW = 1.0f / clip.w;
+    const Vec3 ndc = clip.xyz() * invW;
+    const Vec3 win = transformPoint(viewportMatrix, ndc);
+    WindowVertex w;
+    w.x = win.x;
+    w.y = win.y;
+    w.z = std::clamp(win.z, 0.0f, 1.0f);  // glDepthRange clamps; clipping leaves only rounding
+    w.invW = invW;
+    return w;
+}
 
 // ---- stage 5: triangle setup ----------------------------------------------------------------
 
