@@ -138,7 +138,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         for (std::size_t i = 0; i < list->size(); ++i) {
             const MeshInstance& inst = (*list)[i];
             if (!inst.mesh || inst.mesh->triangleCount() == 0) continue;
-            draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance));
+            draws.push_back(makeDrawContext(scene, inst, settings, viewProjection, settings.wantDistance, &pool));
             const bool isMesh = list == &scene.meshes;
             draws.back().idBase = isMesh ? ids.firstOfMesh[i] : analyticIds[i];
             draws.back().idPerTriangle = isMesh;

@@ -30,9 +30,17 @@ std::array<double, 3> windowDepthPlane(const Vec4& p0, const Vec4& p1, const Vec
     return {a / width, b / height, (c - a - b + 1.0) / 2.0};
 }
 
+const std::array<double, 3>& LazyDepthPlane::get() {
+    if (!ready_) {
+        plane_ = windowDepthPlane(*p_[0], *p_[1], *p_[2], det_, width_, height_);
+        ready_ = true;
+    }
+    return plane_;
+}
+
 std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                            bool backFacing, int width, int height, std::array<int, 3>* order,
-                                           const std::array<double, 3>* depthPlane) {
+                                           LazyDepthPlane* depthPlane, bool* noCentreSample) {
     const WindowVertex* in[3] = {&v0, &v1, &v2};
     std::int64_t X[3], Y[3];
     for (int k = 0; k < 3; ++k) {
@@ -61,6 +69,24 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     t.maxX = int(std::min<std::int64_t>(width - 1, floorDiv(maxXf - 1, kSubpixelBits)));
     t.maxY = int(std::min<std::int64_t>(height - 1, floorDiv(maxYf - 1, kSubpixelBits)));
     if (t.minX > t.maxX || t.minY > t.maxY) return std::nullopt;
+    // One sample per pixel: the pixel centres X = 256 px + 128 with minXf <= X <= maxXf (a
+    // centre outside the snapped bounds is outside the triangle), px from
+    // ceil((minXf - 128) / 256) to floor((maxXf - 128) / 256) by arithmetic shifts; the same in y.
+    // None: nothing to draw. At most kMaxCandidates: each tested against the edges below.
+    constexpr int kMaxCandidates = 4;
+    bool fewCandidates = false;
+    int sx0 = 0, sx1 = -1, sy0 = 0, sy1 = -1;
+    if (noCentreSample) {
+        sx0 = std::max(t.minX, int(-((kSubpixelHalf - minXf) >> kSubpixelBits)));
+        sx1 = std::min(t.maxX, int((maxXf - kSubpixelHalf) >> kSubpixelBits));
+        sy0 = std::max(t.minY, int(-((kSubpixelHalf - minYf) >> kSubpixelBits)));
+        sy1 = std::min(t.maxY, int((maxYf - kSubpixelHalf) >> kSubpixelBits));
+        if (sx0 > sx1 || sy0 > sy1) {
+            *noCentreSample = true;
+            return std::nullopt;
+        }
+        fewCandidates = std::int64_t(sx1 - sx0 + 1) * std::int64_t(sy1 - sy0 + 1) <= kMaxCandidates;
+    }
 
     // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k):
     //   E_k(X, Y) = (Yi - Yj) X + (Xj - Xi) Y + (Xi Yj - Yi Xj),  >= 0 on the inner side.
@@ -72,9 +98,29 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
         t.b[std::size_t(k)] = std::int32_t(X[j] - X[i]);
         t.c[std::size_t(k)] = X[i] * Y[j] - Y[i] * X[j] - (isTopLeftEdge(X[i], Y[i], X[j], Y[j]) ? 0 : 1);
     }
+    if (fewCandidates) {
+        // A few candidate centres: the rasterizer's own test, E_k >= 0 for all k, at each.
+        // Edge values at the first candidate, then stepped by whole pixels (exact integers).
+        const std::int64_t SX = (std::int64_t(sx0) << kSubpixelBits) + kSubpixelHalf;
+        const std::int64_t SY = (std::int64_t(sy0) << kSubpixelBits) + kSubpixelHalf;
+        std::int64_t rowE[3];
+        for (std::size_t k = 0; k < 3; ++k) rowE[k] = std::int64_t(t.a[k]) * SX + std::int64_t(t.b[k]) * SY + t.c[k];
+        bool any = false;
+        for (int py = sy0; py <= sy1 && !any; ++py) {
+            std::int64_t e[3] = {rowE[0], rowE[1], rowE[2]};
+            for (int px = sx0; px <= sx1 && !any; ++px) {
+                any = (e[0] | e[1] | e[2]) >= 0;
+                for (std::size_t k = 0; k < 3; ++k) e[k] += std::int64_t(t.a[k]) << kSubpixelBits;
+            }
+            for (std::size_t k = 0; k < 3; ++k) rowE[k] += std::int64_t(t.b[k]) << kSubpixelBits;
+        }
+        if (!any) {
+            *noCentreSample = true;
+            return std::nullopt;
+        }
+    }
     t.invArea2 = float(1.0 / double(area2));
     for (int k = 0; k < 3; ++k) {
-        t.z[std::size_t(k)] = in[idx[std::size_t(k)]]->z;
         t.invW[std::size_t(k)] = in[idx[std::size_t(k)]]->invW;
     }
     // The depth plane through the three unsnapped vertices (double: the gradients come from
@@ -82,7 +128,7 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     // uses its snapped positions instead.
     if (depthPlane) {
         // Evaluated relative to the bounds' corner, so the float sum stays small.
-        const std::array<double, 3>& p = *depthPlane;
+        const std::array<double, 3>& p = depthPlane->get();
         t.xRef = float(t.minX);
         t.yRef = float(t.minY);
         t.zRef = float(p[0] * t.xRef + p[1] * t.yRef + p[2]);

@@ -18,6 +18,7 @@
 // its own; library users call prism::renderRaster (renderer.h).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -49,9 +50,14 @@ struct DrawContext {
     Mat4 model;
     Mat3 normalMatrix;
     Mat4 modelViewProjection;
-    /// Per triangle material, resolved (mesh materials via materialIds, else the scene's).
+    /// Per triangle material, resolved (mesh materials via materialIds), only when the
+    /// triangles do not all share one; empty otherwise (materialOf gives `material`).
     std::vector<const Material*> triangleMaterial;
+    const Material* material = nullptr;  ///< the first triangle's material (every one's if uniform)
     bool uniformMaterial = true;  ///< all triangles share one material
+    const Material& materialOf(std::size_t triangle) const {
+        return triangleMaterial.empty() ? *material : *triangleMaterial[triangle];
+    }
     bool hasNormals = false, hasColors = false, hasUvs = false;
     ShadeMode shade = ShadeMode::Gouraud;
     CullMode cull = CullMode::Back;
@@ -76,11 +82,16 @@ struct DrawContext {
     /// of a tessellated sphere or plane (prism/scene/primitive_ids.h). Set by the renderer.
     std::int64_t idBase = 0;
     bool idPerTriangle = true;
+    /// Samples per pixel (RenderSettings::samples): with 1, setup drops triangles that cover no
+    /// pixel centre before they are stored and binned.
+    int samples = 1;
 };
 
-/// Builds the DrawContext of one instance. Throws prism::Error on a bad material index.
+/// Builds the DrawContext of one instance. Throws prism::Error on a bad material index or an
+/// index beyond the vertices (the first one, in index order). With a pool, the index check runs
+/// in parallel blocks.
 DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, const RenderSettings& settings,
-                            const Mat4& viewProjection, bool wantDistance);
+                            const Mat4& viewProjection, bool wantDistance, ThreadPool* pool = nullptr);
 
 /// The material colours of a point whose mesh may carry a vertex colour (which replaces ambient
 /// and diffuse, as glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)).
@@ -187,6 +198,21 @@ struct WindowVertex {
 /// Perspective divide then the viewport transform `viewportMatrix` (prism::viewport).
 WindowVertex toWindow(const ClipVertex& c, const Mat4& viewportMatrix, int varyingCount);
 
+/// toWindow without varyings (assembly's unclipped triangles carry theirs separately); inline,
+/// the body toWindow uses.
+inline WindowVertex toWindowPosition(const Vec4& clip, const Mat4& viewportMatrix) {
+    // NDC = clip.xyz / clip.w; window = viewport * (NDC, 1) (x, y in pixels, z in [0, 1]).
+    const float invW = 1.0f / clip.w;
+    const Vec3 ndc = clip.xyz() * invW;
+    const Vec3 win = transformPoint(viewportMatrix, ndc);
+    WindowVertex w;
+    w.x = win.x;
+    w.y = win.y;
+    w.z = std::clamp(win.z, 0.0f, 1.0f);  // glDepthRange clamps; clipping leaves only rounding
+    w.invW = invW;
+    return w;
+}
+
 // ---- stage 5: triangle setup ----------------------------------------------------------------
 
 /// A screen triangle ready to rasterize. Edge function i (opposite vertex i) at fixed-point
@@ -198,7 +224,6 @@ struct TriangleSetup {
     std::array<std::int32_t, 3> a, b;
     int minX = 0, minY = 0, maxX = -1, maxY = -1;  ///< inclusive pixel bounds, inside the viewport
     float invArea2 = 0;                            ///< 1 / (twice the area in fixed-point units^2)
-    std::array<float, 3> z;                        ///< window depth of each vertex
     /// The depth plane z(x, y) = zRef + dzdx (x - xRef) + dzdy (y - yRef) in pixels, from the
     /// unsnapped window positions (snapping moves vertices by up to 1/512 px, which would tilt
     /// the plane of a guard-band-sized triangle by more than a depth buffer's resolution).
@@ -210,16 +235,37 @@ struct TriangleSetup {
     Rgba8 flatColor = 0;
 };
 
+/// The window depth plane of a triangle (windowDepthPlane, below), computed from its clip
+/// coordinates on first use: setup asks for it only for the triangles it keeps, and the fan
+/// pieces of a clipped triangle share one. The vertices must outlive it.
+class LazyDepthPlane {
+public:
+    LazyDepthPlane(const Vec4& p0, const Vec4& p1, const Vec4& p2, double det, int width, int height)
+        : p_{&p0, &p1, &p2}, det_(det), width_(width), height_(height) {}
+    const std::array<double, 3>& get();
+
+private:
+    const Vec4* p_[3];
+    double det_;
+    int width_, height_;
+    bool ready_ = false;
+    std::array<double, 3> plane_{};
+};
+
 /// Snaps to kSubpixelBits fixed point and builds the edge functions. Returns nothing for a
 /// triangle with zero snapped area, with a snapped winding that contradicts `backFacing` (a
 /// sliver flipped by snapping) or with no pixel inside the viewport. Vertices are reordered to
 /// counter-clockwise; `order` receives the permutation (order[k] = input index of vertex k).
-/// `depthPlane`, when given, is the window depth plane z = p[0] x + p[1] y + p[2] of the
+/// `depthPlane`, when given, gives the window depth plane z = p[0] x + p[1] y + p[2] of the
 /// unclipped triangle (windowDepthPlane); otherwise the plane comes from the three vertices.
+/// `noCentreSample`, when given (one sample per pixel, at its centre), also rejects a triangle
+/// that provably covers no pixel centre: none lies inside its snapped bounds, or each of the few
+/// (at most 4) that do fails an edge function. It is set to true for that reason only (the
+/// triangle was set up; it would draw nothing).
 std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                            bool backFacing, int width, int height,
                                            std::array<int, 3>* order = nullptr,
-                                           const std::array<double, 3>* depthPlane = nullptr);
+                                           LazyDepthPlane* depthPlane = nullptr, bool* noCentreSample = nullptr);
 
 /// The window-space depth plane z_w = p[0] x_w + p[1] y_w + p[2] of a triangle, from its clip
 /// coordinates: solving z = a x + b y + c w at the three vertices gives z_ndc = a x_ndc + b y_ndc
