@@ -130,24 +130,26 @@ std::string readWholeFile(const std::string& path) {
 }
 }  // namespace
 
-Image8 readImage(const std::string& path, int maxSize) {
-    const std::string bytes = readWholeFile(path);
-    if (bytes.empty()) throw Error(path + ": the file is empty");
+Image8 readImage(const std::string& path, int maxSize) { return decodeImage(readWholeFile(path), path, maxSize); }
+
+Image8 decodeImage(std::string_view bytes, const std::string& name, int maxSize) {
+    if (bytes.empty()) throw Error(name + ": the image is empty (0 bytes)");
     if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
-        throw Error(path + ": the file is too large to be an image (" + std::to_string(bytes.size()) + " bytes)");
+        throw Error(name + ": too large to be an image (" + std::to_string(bytes.size()) + " bytes)");
+    const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     int w = 0, h = 0, n = 0;
     // The header first: a bogus or huge size is refused before anything is allocated.
-    if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n))
-        throw Error(path + ": cannot decode the image: " + stbi_failure_reason());
-    if (w <= 0 || h <= 0) throw Error(path + ": the image is " + std::to_string(w) + " x " + std::to_string(h) + " pixels");
+    if (!stbi_info_from_memory(data, int(bytes.size()), &w, &h, &n))
+        throw Error(name + ": cannot decode the image: " + stbi_failure_reason());
+    if (w <= 0 || h <= 0) throw Error(name + ": the image is " + std::to_string(w) + " x " + std::to_string(h) + " pixels");
     if (w > maxSize || h > maxSize)
-        throw Error(path + ": the image is " + std::to_string(w) + " x " + std::to_string(h) +
+        throw Error(name + ": the image is " + std::to_string(w) + " x " + std::to_string(h) +
                     " pixels, over the limit of " + std::to_string(maxSize) + " per side");
-    stbi_uc* data = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n, 4);
-    if (!data) throw Error(path + ": cannot decode the image: " + stbi_failure_reason());
+    stbi_uc* pixels = stbi_load_from_memory(data, int(bytes.size()), &w, &h, &n, 4);
+    if (!pixels) throw Error(name + ": cannot decode the image: " + stbi_failure_reason());
     Image8 img{w, h, std::vector<Rgba8>(std::size_t(w) * std::size_t(h))};
-    std::memcpy(img.pixels.data(), data, img.pixels.size() * 4);
-    stbi_image_free(data);
+    std::memcpy(img.pixels.data(), pixels, img.pixels.size() * 4);
+    stbi_image_free(pixels);
     return img;
 }
 

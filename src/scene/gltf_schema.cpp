@@ -59,6 +59,10 @@ public:
             case Kind::TextureInfo:
                 expect(j, Kind::Object, at);
                 fields(j, at, {{"index", Kind::Uint}, {"texCoord", Kind::Uint}, {"scale", Kind::Number}, {"strength", Kind::Number}});
+                if (auto e = j.find("extensions"); e != j.end() && e->contains("KHR_texture_transform"))
+                    fields((*e)["KHR_texture_transform"], at + ".extensions.KHR_texture_transform",
+                           {{"offset", Kind::Numbers}, {"rotation", Kind::Number}, {"scale", Kind::Numbers},
+                            {"texCoord", Kind::Uint}});
                 break;
         }
     }
@@ -183,6 +187,103 @@ void checkGltfSchema(const std::string& path, std::string_view jsonText) {
     c.arrayOf(root, "animations", [&](const json& a, const std::string& at) {
         c.fields(a, at, {{"channels", Kind::Array}, {"samplers", Kind::Array}});
     });
+}
+
+namespace {
+
+/// The value of 0..63 of a base64 character, or -1.
+int base64Value(char c) {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    if (c == '+') return 62;
+    if (c == '/') return 63;
+    return -1;
+}
+
+/// The media types tinygltf's data: URI decoder accepts (any other stops it with a vaguer message).
+bool tinygltfDecodesDataUri(std::string_view type) {
+    for (const char* t : {"application/octet-stream", "image/jpeg", "image/png", "image/bmp", "image/gif", "text/plain",
+                          "application/gltf-buffer"})
+        if (type == t) return true;
+    return false;
+}
+
+}  // namespace
+
+std::vector<GltfImageSource> checkGltfImages(const std::string& path, std::string_view jsonText) {
+    const json root = json::parse(jsonText.begin(), jsonText.end(), nullptr, /*allow_exceptions=*/false);
+    std::vector<GltfImageSource> out;
+    if (!root.is_object() || !root.contains("images") || !root["images"].is_array()) return out;
+    const Checker c(path);
+    // An index into a top-level array, or null (a missing array or a bad index: that is reported where the
+    // index is).
+    auto element = [&](const char* array, const json& index) -> const json* {
+        if (!index.is_number_unsigned() || !root.contains(array) || !root[array].is_array()) return nullptr;
+        const json& a = root[array];
+        return index.get<std::uint64_t>() < a.size() ? &a[std::size_t(index.get<std::uint64_t>())] : nullptr;
+    };
+    const json& images = root["images"];
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        const std::string at = "images[" + std::to_string(i) + "]";
+        const json& img = images[i];
+        GltfImageSource src;
+        if (!img.is_object()) {
+            out.push_back(src);
+            continue;  // the schema check reports it
+        }
+        if (auto m = img.find("mimeType"); m != img.end() && m->is_string()) src.mimeType = m->get<std::string>();
+        if (auto bv = img.find("bufferView"); bv != img.end()) {
+            src.embedded = true;
+            src.where = at + ".bufferView";
+            if (!bv->is_number_unsigned()) c.bad(src.where, "expected a non-negative integer");
+            const json* view = element("bufferViews", *bv);
+            if (!view || !view->is_object())
+                c.bad(src.where, "bufferView " + bv->dump() + " does not exist");
+            const std::string va = "bufferViews[" + bv->dump() + "]";
+            const json* buffer = view->contains("buffer") ? element("buffers", (*view)["buffer"]) : nullptr;
+            if (!buffer || !buffer->is_object()) c.bad(va + ".buffer", "the image's buffer does not exist");
+            auto number = [](const json& o, const char* key) -> std::uint64_t {
+                const auto it = o.find(key);
+                return it != o.end() && it->is_number_unsigned() ? it->get<std::uint64_t>() : 0;
+            };
+            const std::uint64_t offset = number(*view, "byteOffset"), length = number(*view, "byteLength");
+            const std::uint64_t size = number(*buffer, "byteLength");
+            if (length == 0) c.bad(src.where, "the image's " + va + " is empty (byteLength 0)");
+            if (offset > size || length > size - offset)
+                c.bad(src.where, "the image's " + va + " (byteOffset " + std::to_string(offset) + " + byteLength " +
+                                     std::to_string(length) + ") runs past the end of its buffer (" + std::to_string(size) +
+                                     " bytes)");
+        } else if (auto u = img.find("uri"); u != img.end() && u->is_string() && u->get<std::string>().rfind("data:", 0) == 0) {
+            src.embedded = true;
+            src.where = at + ".uri";
+            const std::string& uri = u->get_ref<const std::string&>();
+            const std::size_t comma = uri.find(',');
+            if (comma == std::string::npos) c.bad(src.where, "a data: URI without ',' before its data");
+            const std::string_view header(uri.data() + 5, comma - 5);  // after "data:"
+            const std::size_t semi = header.find(';');
+            if (semi == std::string_view::npos || header.substr(semi) != ";base64")
+                c.bad(src.where, "only base64 data: URIs are supported (\"data:image/png;base64,...\")");
+            const std::string type(header.substr(0, semi));
+            if (!tinygltfDecodesDataUri(type))
+                c.bad(src.where, "data: URI of type '" + type + "': embedded images must be image/png or image/jpeg");
+            if (type != "application/octet-stream" || src.mimeType.empty()) src.mimeType = type;
+            // The base64 text: complete groups of 4 characters, '=' padding only at the end.
+            const std::string_view data(uri.data() + comma + 1, uri.size() - comma - 1);
+            std::size_t end = data.size();
+            for (int pad = 0; pad < 2 && end > 0 && data[end - 1] == '='; ++pad) --end;
+            if (end == 0) c.bad(src.where, "the data: URI holds no bytes (a zero-size image)");
+            for (std::size_t k = 0; k < end; ++k)
+                if (base64Value(data[k]) < 0)
+                    c.bad(src.where, "character " + quote(data.substr(k, 1)) + " at offset " + std::to_string(k) +
+                                         " of the base64 data is not base64");
+            if (data.size() % 4 != 0)
+                c.bad(src.where, "the base64 data is truncated (" + std::to_string(data.size()) +
+                                     " characters, not a multiple of 4)");
+        }
+        out.push_back(src);
+    }
+    return out;
 }
 
 }  // namespace prism::import_detail

@@ -4,6 +4,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace prism::import_detail {
 
@@ -13,6 +14,22 @@ namespace prism::import_detail {
 /// without this a broken file loads as a partial (often empty) mesh. Throws prism::Error:
 /// "file: meshes[0].primitives: expected an array, got object".
 void checkGltfSchema(const std::string& path, std::string_view jsonText);
+
+/// Where one glTF image's bytes come from, as its JSON says.
+struct GltfImageSource {
+    bool embedded = false;  ///< a data: URI or a bufferView (not an external file)
+    std::string mimeType;   ///< the data: URI's type or the "mimeType" property ("" if neither)
+    std::string where;      ///< the JSON path of the bytes: "images[0].uri", "images[0].bufferView"
+};
+
+/// Checks the embedded images of the glTF JSON before tinygltf reads them (tinygltf does not
+/// check that an image's bufferView lies inside its buffer, and gives vague messages for bad
+/// data: URIs): every bufferView image's view exists, is not empty and fits in its buffer's
+/// declared byteLength; every data: URI is base64 of a type tinygltf decodes, non-empty and
+/// well-formed (complete groups of four, '=' only as padding). Returns one entry per image
+/// (none if the JSON does not parse: tinygltf reports that). Throws prism::Error:
+/// "file: images[0].uri: the base64 data is truncated (...)".
+std::vector<GltfImageSource> checkGltfImages(const std::string& path, std::string_view jsonText);
 
 /// The JSON chunk of a GLB container (empty if there is none).
 std::string_view glbJsonChunk(std::string_view bytes);

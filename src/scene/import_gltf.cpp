@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "scene/gltf_schema.h"
@@ -17,6 +18,7 @@
 #ifdef PRISM_HAVE_TINYGLTF
 #include <tiny_gltf.h>
 
+#include "prism/image/image_io.h"
 #include "prism/math/transform.h"
 #endif
 
@@ -35,8 +37,13 @@ namespace {
 
 using namespace import_detail;
 
-/// Images are not decoded here (the texture stage reads image files itself): accept any.
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+/// tinygltf's image callback: keeps the bytes of embedded images (data: URIs, bufferViews) for
+/// decoding once the whole file is known (only images a material uses are decoded, with
+/// prism's checks and messages); external image files are left to the texture stage, which
+/// reads them if a material uses them.
+bool keepEmbeddedBytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                       const unsigned char* bytes, int size, void*) {
+    if (image->uri.empty() && bytes && size > 0) image->image.assign(bytes, bytes + size);
     return true;
 }
 
@@ -163,6 +170,182 @@ Material toMaterial(const tinygltf::Material& g) {
     return m;
 }
 
+std::string indexed(const char* array, int i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
+
+/// glTF's sampler enums (the OpenGL values) as prism's sampler parameters.
+Wrap wrapOf(int gl, const Reader& rd, const std::string& where) {
+    switch (gl) {
+        case TINYGLTF_TEXTURE_WRAP_REPEAT: return Wrap::Repeat;
+        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::ClampToEdge;
+        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::MirroredRepeat;
+        default:
+            rd.failAt(where, std::to_string(gl) + " is not a wrap mode (10497 REPEAT, 33071 CLAMP_TO_EDGE, 33648 MIRRORED_REPEAT)");
+    }
+}
+Filter filterOf(int gl, bool magnification, const Reader& rd, const std::string& where) {
+    switch (gl) {
+        case TINYGLTF_TEXTURE_FILTER_NEAREST: return Filter::Nearest;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR: return Filter::Linear;
+        default: break;
+    }
+    if (!magnification) switch (gl) {
+            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST: return Filter::NearestMipmapNearest;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST: return Filter::LinearMipmapNearest;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR: return Filter::NearestMipmapLinear;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR: return Filter::LinearMipmapLinear;
+            default: break;
+        }
+    rd.failAt(where, std::to_string(gl) + (magnification ? " is not a magnification filter (9728 NEAREST, 9729 LINEAR)"
+                                                         : " is not a minification filter (9728 NEAREST, 9729 LINEAR, "
+                                                           "9984..9987 NEAREST/LINEAR_MIPMAP_NEAREST/LINEAR)"));
+}
+
+/// How a material's base colour texture reads the mesh: which TEXCOORD_n set, and the
+/// KHR_texture_transform affine map (u, v) -> (a u + b v + c, d u + e v + f) in glTF's
+/// coordinates (t = 0 at the top), applied before t is flipped.
+struct UvRule {
+    bool textured = false;
+    int set = 0;
+    float a = 1, b = 0, c = 0, d = 0, e = 1, f = 0;
+    Vec2 apply(Vec2 uv) const { return {a * uv.x + b * uv.y + c, d * uv.x + e * uv.y + f}; }
+};
+
+/// Resolves each material's base colour texture: its image (an external file, or an embedded
+/// image decoded here), its sampler, its texture coordinate set and transform.
+class MaterialTextures {
+public:
+    MaterialTextures(const std::string& path, const tinygltf::Model& model, const std::vector<GltfImageSource>& sources,
+                     const Reader& rd, const ImportOptions& options)
+        : path_(path), model_(model), sources_(sources), rd_(rd), options_(options),
+          decoded_(model.images.size()) {}
+
+    /// Fills textureFiles[k], textureInfo[k] and the UV rule of material `k`.
+    UvRule resolve(int k, std::string& file, MeshTexture& info) {
+        const tinygltf::Material& g = model_.materials[std::size_t(k)];
+        const std::string mat = indexed("materials", k);
+        const std::string at = mat + ".pbrMetallicRoughness.baseColorTexture";
+        warnIgnored(g, mat);
+        const tinygltf::TextureInfo& ti = g.pbrMetallicRoughness.baseColorTexture;
+        UvRule rule;
+        if (ti.index < 0) return rule;
+        if (std::size_t(ti.index) >= model_.textures.size())
+            rd_.failAt(at + ".index", "texture " + std::to_string(ti.index) + " does not exist (" +
+                                          std::to_string(model_.textures.size()) + " textures)");
+        const tinygltf::Texture& tex = model_.textures[std::size_t(ti.index)];
+        const std::string tat = indexed("textures", ti.index);
+        if (tex.source < 0) {
+            std::string exts;
+            for (const auto& [name, value] : tex.extensions) exts += (exts.empty() ? " (" : ", ") + name;
+            warn(options_, path_, tat + ": no image in a format prism reads" + (exts.empty() ? "" : exts + " not supported)") +
+                                      "; " + mat + " is drawn untextured");
+            return rule;
+        }
+        if (std::size_t(tex.source) >= model_.images.size())
+            rd_.failAt(tat + ".source", "image " + std::to_string(tex.source) + " does not exist (" +
+                                            std::to_string(model_.images.size()) + " images)");
+        // The sampler: glTF's values, or for none glTF's default (repeat; filters left to prism).
+        info.wrapS = info.wrapT = Wrap::Repeat;
+        if (tex.sampler >= 0) {
+            if (std::size_t(tex.sampler) >= model_.samplers.size())
+                rd_.failAt(tat + ".sampler", "sampler " + std::to_string(tex.sampler) + " does not exist (" +
+                                                 std::to_string(model_.samplers.size()) + " samplers)");
+            const tinygltf::Sampler& s = model_.samplers[std::size_t(tex.sampler)];
+            const std::string sat = indexed("samplers", tex.sampler);
+            info.wrapS = wrapOf(s.wrapS, rd_, sat + ".wrapS");
+            info.wrapT = wrapOf(s.wrapT, rd_, sat + ".wrapT");
+            if (s.magFilter >= 0) info.magFilter = filterOf(s.magFilter, true, rd_, sat + ".magFilter");
+            if (s.minFilter >= 0) info.minFilter = filterOf(s.minFilter, false, rd_, sat + ".minFilter");
+        }
+        // The image.
+        const tinygltf::Image& img = model_.images[std::size_t(tex.source)];
+        const GltfImageSource src = std::size_t(tex.source) < sources_.size() ? sources_[std::size_t(tex.source)] : GltfImageSource{};
+        const std::string iat = indexed("images", tex.source);
+        if (src.embedded || img.uri.empty()) {
+            info.image = embeddedImage(tex.source, src);
+            file = path_ + "#" + iat;
+        } else {
+            file = img.uri[0] == '/' ? img.uri : folderOf(path_) + img.uri;
+        }
+        // The coordinates.
+        rule.textured = true;
+        rule.set = ti.texCoord;
+        const auto ext = ti.extensions.find("KHR_texture_transform");
+        if (ext != ti.extensions.end()) transform(ext->second, at + ".extensions.KHR_texture_transform", rule);
+        return rule;
+    }
+
+private:
+    /// Decodes embedded image `i` once, with the limits and checks of image files.
+    std::shared_ptr<const Image8> embeddedImage(int i, const GltfImageSource& src) {
+        auto& slot = decoded_[std::size_t(i)];
+        if (slot) return slot;
+        const std::string iat = indexed("images", i);
+        const std::string& mime = src.mimeType.empty() ? model_.images[std::size_t(i)].mimeType : src.mimeType;
+        if (!mime.empty() && mime != "image/png" && mime != "image/jpeg" && mime != "application/octet-stream")
+            rd_.failAt(iat, "images of type '" + mime + "' are not supported (image/png, image/jpeg)");
+        const std::vector<unsigned char>& bytes = model_.images[std::size_t(i)].image;
+        if (bytes.empty()) rd_.failAt(iat, "the embedded image holds no bytes");
+        const std::string_view view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+        slot = std::make_shared<const Image8>(decodeImage(view, path_ + ": " + iat));
+        return slot;
+    }
+
+    /// KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * uv, and a texCoord override.
+    void transform(const tinygltf::Value& v, const std::string& at, UvRule& rule) const {
+        auto pair = [&](const char* key, Vec2 fallback) {
+            if (!v.Has(key)) return fallback;
+            const tinygltf::Value& a = v.Get(key);
+            if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber())
+                rd_.failAt(at + "." + key, "expected an array of 2 numbers");
+            const Vec2 p{float(a.Get(0).GetNumberAsDouble()), float(a.Get(1).GetNumberAsDouble())};
+            if (!std::isfinite(p.x) || !std::isfinite(p.y)) rd_.failAt(at + "." + key, "expected finite numbers");
+            return p;
+        };
+        const Vec2 offset = pair("offset", {0, 0}), scl = pair("scale", {1, 1});
+        float rotation = 0;
+        if (v.Has("rotation")) {
+            rotation = float(v.Get("rotation").GetNumberAsDouble());
+            if (!std::isfinite(rotation)) rd_.failAt(at + ".rotation", "expected a finite number");
+        }
+        if (v.Has("texCoord")) rule.set = v.Get("texCoord").GetNumberAsInt();
+        const float cr = std::cos(rotation), sr = std::sin(rotation);
+        // The extension's matrices: R = [cos sin; -sin cos], so u' = cos sx u + sin sy v + ox.
+        rule.a = cr * scl.x;
+        rule.b = sr * scl.y;
+        rule.c = offset.x;
+        rule.d = -sr * scl.x;
+        rule.e = cr * scl.y;
+        rule.f = offset.y;
+    }
+
+    /// What of a material prism's Blinn-Phong mapping does not use, said once per material.
+    void warnIgnored(const tinygltf::Material& g, const std::string& mat) const {
+        std::string list;
+        auto add = [&](const std::string& what) { list += (list.empty() ? "" : ", ") + what; };
+        if (g.normalTexture.index >= 0) add("normalTexture");
+        if (g.occlusionTexture.index >= 0) add("occlusionTexture");
+        if (g.emissiveTexture.index >= 0) add("emissiveTexture");
+        if (g.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0) add("metallicRoughnessTexture");
+        for (const auto& [name, value] : g.extensions) add(name);
+        for (const auto& [name, value] : g.pbrMetallicRoughness.baseColorTexture.extensions)
+            if (name != "KHR_texture_transform") add("baseColorTexture." + name);
+        const auto& f = g.pbrMetallicRoughness.baseColorFactor;
+        if (g.alphaMode != "OPAQUE" && !g.alphaMode.empty()) add("alphaMode " + g.alphaMode + " (drawn opaque)");
+        else if (f.size() == 4 && f[3] < 1) add("baseColorFactor alpha " + std::to_string(f[3]) + " (drawn opaque)");
+        if (list.empty()) return;
+        const std::string name = g.name.empty() ? "" : " ('" + g.name + "')";
+        warn(options_, path_, mat + name + ": " + list + " ignored (prism maps only baseColorFactor x baseColorTexture, " +
+                                  "metallicFactor, roughnessFactor and emissiveFactor)");
+    }
+
+    const std::string& path_;
+    const tinygltf::Model& model_;
+    const std::vector<GltfImageSource>& sources_;
+    const Reader& rd_;
+    const ImportOptions& options_;
+    std::vector<std::shared_ptr<const Image8>> decoded_;
+};
+
 /// The camera and the KHR_lights_punctual light a node holds, if any, placed by its world matrix.
 void collectCameraAndLight(const tinygltf::Model& model, const tinygltf::Node& node, const Mat4& world,
                            const std::string& where, const Reader& rd, ImportedScene& out) {
@@ -215,13 +398,16 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     // prism's messages; then tinygltf parses the bytes.
     const std::string bytes = readWholeFile(path, options);
     tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(skipImage, nullptr);
+    loader.SetImageLoader(keepEmbeddedBytes, nullptr);
     tinygltf::Model model;
     std::string err, warnText;
     const std::string base = folderOf(path);
     const bool binary = lowerExtension(path) == ".glb" || bytes.compare(0, 4, "glTF") == 0;
     const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
     if (bytes.size() > std::numeric_limits<unsigned>::max()) fail(path, "glTF files over 4 GiB are not supported");
+    const std::string_view jsonText = binary ? glbJsonChunk(bytes) : std::string_view(bytes);
+    // Embedded images are checked before tinygltf reads them (it trusts their bufferViews).
+    const std::vector<GltfImageSource> imageSources = checkGltfImages(path, jsonText);
     bool ok = false;
     try {
         ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warnText, data, unsigned(bytes.size()), base)
@@ -235,23 +421,17 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     }
     if (!warnText.empty()) warn(options, path, "tinygltf: " + warnText);
     // tinygltf skips properties of the wrong type silently: check the schema's types.
-    checkGltfSchema(path, binary ? glbJsonChunk(bytes) : std::string_view(bytes));
+    checkGltfSchema(path, jsonText);
 
     Reader rd(path, model);
     Mesh mesh;
-    for (const tinygltf::Material& g : model.materials) {
-        mesh.materials.push_back(toMaterial(g));
-        std::string tex;
-        const int ti = g.pbrMetallicRoughness.baseColorTexture.index;
-        if (ti >= 0 && std::size_t(ti) < model.textures.size()) {
-            const int src = model.textures[std::size_t(ti)].source;
-            if (src >= 0 && std::size_t(src) < model.images.size()) {
-                const std::string& uri = model.images[std::size_t(src)].uri;
-                if (!uri.empty() && uri.rfind("data:", 0) != 0) tex = uri[0] == '/' ? uri : base + uri;
-                else warn(options, path, "material '" + g.name + "': embedded base colour texture not extracted");
-            }
-        }
-        mesh.textureFiles.push_back(tex);
+    std::vector<UvRule> uvRules;
+    MaterialTextures textures(path, model, imageSources, rd, options);
+    for (std::size_t k = 0; k < model.materials.size(); ++k) {
+        mesh.materials.push_back(toMaterial(model.materials[k]));
+        mesh.textureFiles.emplace_back();
+        mesh.textureInfo.emplace_back();
+        uvRules.push_back(textures.resolve(int(k), mesh.textureFiles.back(), mesh.textureInfo.back()));
     }
     int defaultMaterial = -1;
     bool anyNormals = false, anyUvs = false, anyColors = false;
@@ -279,7 +459,15 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
             return v;
         };
         const auto nrm = optional("NORMAL", 3);
-        const auto uv = optional("TEXCOORD_0", 2);
+        // The texture coordinates: the set the material's base colour texture names (TEXCOORD_0
+        // for an untextured material, for prism's own textures).
+        const bool hasMaterial = prim.material >= 0 && std::size_t(prim.material) < uvRules.size();
+        const UvRule rule = hasMaterial ? uvRules[std::size_t(prim.material)] : UvRule{};
+        const std::string uvName = "TEXCOORD_" + std::to_string(rule.set);
+        if (rule.textured && !prim.attributes.count(uvName))
+            warn(options, path, where + ": no " + uvName + ", which the base colour texture of materials[" +
+                                    std::to_string(prim.material) + "] reads; its texture coordinates are (0, 0)");
+        const auto uv = optional(uvName.c_str(), 2);
         const auto col = optional("COLOR_0", 3);
 
         const std::size_t first = mesh.positions.size();
@@ -296,7 +484,11 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
             }
             mesh.normals.push_back(n);
             Vec2 t{0, 0};
-            if (uv) t = {Reader::component(*uv, i, 0), 1.0f - Reader::component(*uv, i, 1)};  // glTF t = 0 is the top
+            if (uv) {
+                t = rule.apply({Reader::component(*uv, i, 0), Reader::component(*uv, i, 1)});
+                if (!std::isfinite(t.x) || !std::isfinite(t.y)) rd.failAt(where + ".attributes." + uvName, "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+                t.y = 1.0f - t.y;  // glTF's t = 0 is the top row
+            }
             mesh.uvs.push_back(t);
             Vec3 c{1, 1, 1};
             if (col) c = {Reader::component(*col, i, 0), Reader::component(*col, i, 1), Reader::component(*col, i, 2)};
@@ -333,6 +525,7 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
                 defaultMaterial = int(mesh.materials.size());
                 mesh.materials.push_back(Material{});
                 mesh.textureFiles.push_back("");
+                mesh.textureInfo.emplace_back();
             }
             mat = defaultMaterial;
         }
@@ -394,6 +587,7 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     if (model.materials.empty() && defaultMaterial >= 0) {
         mesh.materials.clear();
         mesh.textureFiles.clear();
+        mesh.textureInfo.clear();
         mesh.materialIds.clear();
     }
     if (mesh.indices.empty()) warn(options, path, "no triangles in the default scene");

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "prism/geometry/primitives.h"
@@ -147,7 +148,19 @@ void applyUvMapping(Scene& scene, UvMapping mapping) {
 void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpace space,
                       std::vector<std::string>* warnings) {
     std::set<std::string> missing;
-    std::map<std::string, int> byFile;
+    // One Texture per image (a file, or an embedded image by address), one TextureMap per image
+    // and sampler: a file mapped with two glTF samplers shares its mip chain.
+    std::map<std::string, std::shared_ptr<const Texture>> images;
+    std::map<const Image8*, std::shared_ptr<const Texture>> embedded;
+    struct MapKey {
+        const Texture* texture;
+        Wrap s, t;
+        Filter mag, min;
+        bool operator<(const MapKey& o) const {
+            return std::tie(texture, s, t, mag, min) < std::tie(o.texture, o.s, o.t, o.mag, o.min);
+        }
+    };
+    std::map<MapKey, int> maps;
     std::map<const Mesh*, std::shared_ptr<Mesh>> copies;
     for (MeshInstance& inst : scene.meshes) {
         if (!inst.mesh || inst.mesh->textureFiles.empty()) continue;
@@ -159,23 +172,42 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
         for (std::size_t k = 0; k < m.materials.size() && k < m.textureFiles.size(); ++k) {
             const std::string& file = m.textureFiles[k];
             if (file.empty() || m.materials[k].texture >= 0) continue;
-            std::error_code ec;
-            if (!std::filesystem::exists(file, ec)) {
-                if (missing.insert(file).second && warnings)
-                    warnings->push_back(file + ": texture file not found; its material is drawn untextured");
-                continue;
+            const MeshTexture info = k < m.textureInfo.size() ? m.textureInfo[k] : MeshTexture{};
+            std::shared_ptr<const Texture> texture;
+            if (info.image) {
+                auto it = embedded.find(info.image.get());
+                if (it == embedded.end()) {
+                    Texture t = Texture::fromImage(*info.image, space);
+                    t.name = file;
+                    it = embedded.emplace(info.image.get(), std::make_shared<const Texture>(std::move(t))).first;
+                }
+                texture = it->second;
+            } else {
+                std::error_code ec;
+                if (!std::filesystem::exists(file, ec)) {
+                    if (missing.insert(file).second && warnings)
+                        warnings->push_back(file + ": texture file not found; its material is drawn untextured");
+                    continue;
+                }
+                auto it = images.find(file);
+                if (it == images.end()) {
+                    TextureSource src;
+                    src.file = file;
+                    src.space = space;
+                    it = images.emplace(file, std::make_shared<const Texture>(makeTexture(src))).first;
+                }
+                texture = it->second;
             }
-            auto it = byFile.find(file);
-            if (it == byFile.end()) {
-                TextureSource src;
-                src.file = file;
-                src.space = space;
+            const Sampler s = info.applyTo(sampler);
+            const MapKey key{texture.get(), s.wrapS, s.wrapT, s.magFilter, s.minFilter};
+            auto it = maps.find(key);
+            if (it == maps.end()) {
                 TextureMap map;
-                map.texture = std::make_shared<const Texture>(makeTexture(src));
-                map.sampler = sampler;
+                map.texture = texture;
+                map.sampler = s;
                 map.env = env;
                 scene.textures.push_back(std::move(map));
-                it = byFile.emplace(file, int(scene.textures.size()) - 1).first;
+                it = maps.emplace(key, int(scene.textures.size()) - 1).first;
             }
             m.materials[k].texture = it->second;
         }

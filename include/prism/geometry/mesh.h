@@ -2,13 +2,35 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "prism/math/ray.h"
 #include "prism/shading/light.h"
+#include "prism/shading/texture.h"
 
 namespace prism {
+
+/// What a mesh file says about one material's texture besides its file name (glTF's samplers and
+/// embedded images). Unset sampler fields leave the caller's choice (loadMeshTextures' sampler).
+struct MeshTexture {
+    std::optional<Wrap> wrapS, wrapT;
+    std::optional<Filter> magFilter, minFilter;
+    /// An image stored inside the mesh file (a glTF data: URI or bufferView), decoded; null
+    /// when the texture is the file textureFiles[k] names.
+    std::shared_ptr<const Image8> image;
+
+    /// `base` with the fields this texture sets.
+    Sampler applyTo(Sampler base) const {
+        if (wrapS) base.wrapS = *wrapS;
+        if (wrapT) base.wrapT = *wrapT;
+        if (magFilter) base.magFilter = *magFilter;
+        if (minFilter) base.minFilter = *minFilter;
+        return base;
+    }
+};
 
 /// Triangles as indices into per-vertex arrays. `normals`, `uvs` and `colors` are either empty
 /// or as long as `positions`. Triangles wind counter-clockwise when seen from the front, as in
@@ -21,7 +43,12 @@ struct Mesh {
     std::vector<std::uint32_t> indices;      ///< 3 per triangle
     std::vector<std::int32_t> materialIds;   ///< per triangle, into `materials`; empty = all 0
     std::vector<Material> materials;         ///< materials the file defined (OBJ's MTL), may be empty
-    std::vector<std::string> textureFiles;   ///< per material: the map_Kd file, resolved, or ""
+    /// Per material: the texture's image file, resolved (OBJ map_Kd, a glTF image's uri), or "".
+    /// An image embedded in the file is named "file#images[i]" (for messages and `prism info`)
+    /// and its pixels are in textureInfo[k].image.
+    std::vector<std::string> textureFiles;
+    /// Per material (glTF) or empty (OBJ): the sampler parameters and embedded images.
+    std::vector<MeshTexture> textureInfo;
 
     std::size_t triangleCount() const { return indices.size() / 3; }
     Aabb bounds() const;

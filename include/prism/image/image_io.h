@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "prism/image/framebuffer.h"
@@ -30,6 +31,9 @@ inline constexpr int kDefaultMaxImageSize = 8192;
 /// Reads a PNG (or anything stb_image reads) as 8-bit RGBA. Throws prism::Error, also when
 /// the header announces a width or height over maxSize (checked before decoding).
 Image8 readImage(const std::string& path, int maxSize = kDefaultMaxImageSize);
+/// The same for an encoded image already in memory (a PNG or JPEG embedded in a glTF file), with
+/// the same checks and limits; `name` starts every error message ("model.glb: images[0]").
+Image8 decodeImage(std::string_view bytes, const std::string& name, int maxSize = kDefaultMaxImageSize);
 /// Reads a one-channel PFM, bottom row first.
 std::vector<float> readPfm(const std::string& path, int& width, int& height);
 

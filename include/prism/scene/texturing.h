@@ -64,12 +64,14 @@ void applyUvMapping(Mesh& mesh, UvMapping mapping);
 
 // ---- whole scenes ----------------------------------------------------------------------------
 
-/// Loads each mesh's own textures (Mesh::textureFiles, an OBJ's map_Kd) into scene.textures
-/// with `sampler`, `env` and `space`, once per file, and points the meshes' materials at them
-/// (copying meshes that are shared with another instance only once). Materials that already
-/// have a texture keep it. A texture file that does not exist (common in models found in the
-/// wild) leaves its material untextured and adds a line to `warnings`; a file that exists but
-/// cannot be decoded throws Error naming the file.
+/// Loads each mesh's own textures (Mesh::textureFiles: an OBJ's map_Kd, a glTF material's base
+/// colour image, embedded or not) into scene.textures with `sampler` (overlaid with the file's
+/// own sampler parameters, Mesh::textureInfo), `env` and `space`: one Texture per image, one
+/// TextureMap per image and sampler. Points the meshes' materials at them (copying meshes that
+/// are shared with another instance only once). Materials that already have a texture keep it.
+/// A texture file that does not exist (common in models found in the wild) leaves its material
+/// untextured and adds a line to `warnings`; a file that exists but cannot be decoded throws
+/// Error naming the file. (Embedded images were decoded and checked by the importer.)
 void loadMeshTextures(Scene& scene, const Sampler& sampler = {}, TexEnv env = TexEnv::Modulate,
                       ColorSpace space = ColorSpace::Linear, std::vector<std::string>* warnings = nullptr);
 
