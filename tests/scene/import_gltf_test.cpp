@@ -12,6 +12,7 @@
 using namespace prism;
 using prism::test::assimpModel;
 using prism::test::TempDir;
+using prism::test::base64;
 
 namespace {
 
@@ -23,24 +24,6 @@ std::string errorOf(F&& f) {
         return e.what();
     }
     return "";
-}
-
-std::string base64(const std::string& bytes) {
-    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    std::size_t i = 0;
-    for (; i + 2 < bytes.size(); i += 3) {
-        const unsigned v = unsigned((unsigned char)bytes[i]) << 16 | unsigned((unsigned char)bytes[i + 1]) << 8 | (unsigned char)bytes[i + 2];
-        out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
-    }
-    if (i + 1 == bytes.size()) {
-        const unsigned v = unsigned((unsigned char)bytes[i]) << 16;
-        out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
-    } else if (i + 2 == bytes.size()) {
-        const unsigned v = unsigned((unsigned char)bytes[i]) << 16 | unsigned((unsigned char)bytes[i + 1]) << 8;
-        out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
-    }
-    return out;
 }
 
 std::string floats(std::initializer_list<float> fs) {

@@ -24,6 +24,9 @@ private:
 /// The whole file, bytes as they are.
 std::string readBytes(const std::string& path);
 
+/// `bytes` in base64 (RFC 4648, with '=' padding), for data: URIs in generated glTF files.
+std::string base64(std::string_view bytes);
+
 /// The path of a file in Debian's assimp-testmodels.
 std::string assimpModel(const std::string& relative);
 
