@@ -92,6 +92,30 @@ TEST(BadInput, AssimpGltfMalformed) {
     }
 }
 
+// Embedded images gone bad, made from assimp's BoxTextured: the data: URI's base64 cut short,
+// its PNG signature broken, and the GLB image's bufferView reaching past the BIN chunk.
+TEST(BadInput, GltfEmbeddedImages) {
+    TempDir d;
+    const std::string text = readBytes(assimpModel("glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf"));
+    const std::string marker = "data:image/png;base64,";
+    const std::size_t at = text.find(marker);
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t end = text.find('"', at);
+    std::string cut = text;
+    cut.erase(end - 5, 5);  // 5 characters short: not a whole number of base64 groups
+    expectRefused(d.write("cut.gltf", cut), "cut.gltf: images[0].uri: the base64 data is truncated");
+    std::string sig = text;
+    sig.replace(at + marker.size(), 4, "AAAA");  // the PNG signature's first three bytes zeroed
+    expectRefused(d.write("sig.gltf", sig), "sig.gltf: images[0]: cannot decode the image");
+
+    std::string glb = readBytes(assimpModel("glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"));
+    const std::string view = R"("byteOffset":840,"byteLength":2433})";
+    const std::size_t v = glb.find(view);
+    ASSERT_NE(v, std::string::npos);
+    glb.replace(v, view.size(), R"("byteOffset":840,"byteLength":9433})");  // same length: the chunk stays valid
+    expectRefused(d.write("past.glb", glb), "past.glb: images[0].bufferView: the image's bufferViews[3]");
+}
+
 TEST(BadInput, Utf16Obj) {
     const Outcome r = expectRefused(assimpModel("OBJ/box_UTF16BE.obj"), "box_UTF16BE.obj:1:");
     EXPECT_NE(r.err.find("UTF-16"), std::string::npos) << r.err;

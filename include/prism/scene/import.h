@@ -84,9 +84,13 @@ Mesh loadStl(const std::string& path, const ImportOptions& options = {});
 /// glTF 2.0 (.gltf with its buffers, or .glb) via tinygltf: the default scene's node hierarchy
 /// flattened with each node's world transform (normals with its inverse transpose, winding kept
 /// for mirrored nodes); triangle primitives (TRIANGLES, STRIP, FAN) with or without indices;
-/// NORMAL, TEXCOORD_0 (t flipped), COLOR_0; one Material per glTF material, mapped as
-/// diffuse = baseColorFactor.rgb, ambient = 0.2 * diffuse... (see docs/architecture/importers.md),
-/// textureFiles = the base colour texture's image file (external images only).
+/// NORMAL, COLOR_0 and the TEXCOORD_n set the material's base colour texture names (TEXCOORD_0
+/// otherwise), with its KHR_texture_transform applied, t flipped; one Material per glTF material,
+/// mapped as diffuse = baseColorFactor.rgb, ambient = 0.2 * diffuse... (docs/SCENE-FORMAT.md,
+/// "glTF files"). The base colour texture goes to textureFiles (an external image's file) and
+/// textureInfo (its sampler's wrap and filter modes; an embedded image -- data: URI or GLB
+/// bufferView -- decoded, with readImage's limits). Bad images and samplers are errors naming the
+/// JSON path ("images[0].uri: ..."); material parts prism does not map are warnings.
 Mesh loadGltf(const std::string& path, const ImportOptions& options = {});
 
 }  // namespace prism
