@@ -10,6 +10,7 @@
 
 #include "prism/image/image_io.h"
 #include "prism/scene/import.h"
+#include "prism/scene/scene_file.h"
 #include "prism/scene/texturing.h"
 #include "prism/util/error.h"
 #include "support/cli_run.h"
@@ -201,6 +202,23 @@ TEST(GltfTexture, SamplerReachesTheMaterial) {
     EXPECT_EQ(scene.meshes[0].mesh->materials[0].texture, 0);
     // The texture holds the image with t = 0 at the bottom: file row 1 (blue, white) is row 0.
     EXPECT_EQ(scene.textures[0].texture->level(0).at(0, 0) | 0xff000000u, kTexels[1][0] | 0xff000000u);
+}
+
+// A glTF mesh in a scene file brings its sampler and embedded image along, as on the command line.
+TEST(GltfTexture, SceneFileMeshKeepsTheFileSampler) {
+    TempDir dir;
+    QuadFile q;
+    q.store = Store::BufferView;
+    q.sampler = R"({"wrapS": 33648, "wrapT": 10497, "magFilter": 9728, "minFilter": 9729})";
+    (void)q.write(dir, "quad.glb");
+    const SceneFile f = loadSceneFile(dir.write("s.json", R"({"objects": [{"type": "mesh", "file": "quad.glb"}]})"));
+    ASSERT_EQ(f.scene.textures.size(), 1u);
+    const Sampler& s = f.scene.textures[0].sampler;
+    EXPECT_EQ(s.wrapS, Wrap::MirroredRepeat);
+    EXPECT_EQ(s.wrapT, Wrap::Repeat);
+    EXPECT_EQ(s.magFilter, Filter::Nearest);
+    EXPECT_EQ(s.minFilter, Filter::Linear);
+    EXPECT_EQ(f.scene.textures[0].texture->width(), 2);
 }
 
 TEST(GltfTexture, NoSamplerMeansRepeatAndPrismsFilters) {
