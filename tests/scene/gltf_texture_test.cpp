@@ -68,6 +68,7 @@ struct QuadFile {
     std::string textureInfoExtra;  ///< more members of baseColorTexture (texCoord, extensions)
     std::string attributesExtra;   ///< more primitive attributes
     std::string materialExtra;     ///< more members of materials[0]
+    std::string pbr = R"("metallicFactor": 0)";  ///< materials[0].pbrMetallicRoughness's other members
     std::optional<std::size_t> imageViewLength;  ///< the image's bufferView byteLength, if not the image's size
 
     /// Geometry: positions, TEXCOORD_0, TEXCOORD_1 (all zero), ushort indices.
@@ -93,7 +94,7 @@ struct QuadFile {
           "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1)" + attributesExtra +
                R"(}, "indices": 3, "material": 0}]}],
           "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0)" + textureInfoExtra +
-               R"(}, "metallicFactor": 0})" + materialExtra + R"(}],
+               R"(}, )" + pbr + "}" + materialExtra + R"(}],
           "textures": [)" + texture + R"(],
           "samplers": [)" + (sampler.empty() ? std::string("{}") : sampler) + R"(],
           "images": [)" + img + R"(],
@@ -300,6 +301,28 @@ TEST(GltfTexture, FilterAndCommandLineOverride) {
     expectWrapped(near, 33071, 33071);
     const Image8 rep = renderReplace(file, 48, {"--filter", "nearest", "--wrap", "repeat"});
     expectWrapped(rep, 10497, 10497);
+}
+
+// baseColorFactor x texture: the factor is the Blinn-Phong diffuse (and, with metallicFactor 1,
+// the specular; ambient is 0.2 x diffuse), the texel modulates the lit colour, so with no
+// emission the pixel scales with the factor channel by channel.
+TEST(GltfTexture, BaseColorFactorTimesTexture) {
+    TempDir dir;
+    QuadFile q;
+    q.pbr = R"("baseColorFactor": [0.4, 0.4, 0.4, 1], "metallicFactor": 1)";
+    const Image8 a = renderReplace(q.write(dir, "a.gltf"), 48, {"--tex-env", "modulate"});
+    q.pbr = R"("baseColorFactor": [0.2, 0.1, 0.4, 1], "metallicFactor": 1)";
+    const Image8 b = renderReplace(q.write(dir, "b.gltf"), 48, {"--tex-env", "modulate"});
+    // Pixel (40, 40) shows the white texel, pixel (8, 8) the red one (CLAMP_TO_EDGE, NEAREST).
+    const Rgba8 wa = a.pixels[40 * 48 + 40], wb = b.pixels[40 * 48 + 40];
+    ASSERT_GT(channel(wa, 0), 100);
+    EXPECT_NEAR(channel(wb, 0), channel(wa, 0) * 0.5, 1.0);
+    EXPECT_NEAR(channel(wb, 1), channel(wa, 1) * 0.25, 1.0);
+    EXPECT_NEAR(channel(wb, 2), channel(wa, 2), 1.0);
+    const Rgba8 ra = a.pixels[8 * 48 + 8];
+    EXPECT_GT(channel(ra, 0), 100);
+    EXPECT_EQ(channel(ra, 1), 0);
+    EXPECT_EQ(channel(ra, 2), 0);
 }
 
 TEST(GltfTexture, TexCoordSetAndTransform) {
