@@ -91,14 +91,22 @@ struct Binner {
     int bin(F4 c2, int k) const { return std::clamp(int((c2[k] - lo[k]) * scale[k]), 0, n - 1); }
 };
 
+typedef std::int32_t I4 __attribute__((vector_size(16)));
+
 void binRange(const PrimRef* refs, std::size_t count, const Binner& b, Bins& out) {
+    // The three axes' bin indices at once: Binner::bin's operations per lane (a truncating
+    // conversion, then the clamp), so the bins are the same.
+    const F4 lo = toF4(b.lo), scale = toF4(b.scale);
+    const I4 zero{0, 0, 0, 0}, last = (b.n - 1) + I4{};
     for (std::size_t i = 0; i < count; ++i) {
         const PrimRef& r = refs[i];
-        const F4 c2 = r.centroid2();
+        I4 bin = __builtin_convertvector((r.centroid2() - lo) * scale, I4);
+        bin = bin < zero ? zero : bin;
+        bin = bin > last ? last : bin;
         for (int k = 0; k < 3; ++k) {
-            Bin& bin = out.axis[k][std::size_t(b.bin(c2, k))];
-            bin.box.extend(r.lo, r.hi);
-            ++bin.count;
+            Bin& target = out.axis[k][std::size_t(bin[k])];
+            target.box.extend(r.lo, r.hi);
+            ++target.count;
         }
     }
 }
@@ -317,6 +325,12 @@ struct Collapser {
         return self;
     }
 };
+
+/// The limit boxes are culled against once a hit at tMax is known: a little beyond it (2^-16
+/// relative), so a box holding a triangle at exactly tMax is still opened although its entry
+/// distance and the triangle's t are rounded differently. Ties between triangles then never
+/// depend on the order the boxes are visited in (what keeps intersect8 = intersect).
+inline float cullLimit(float tMax) { return tMax + std::abs(tMax) * 0x1p-16f; }
 
 /// 1 + 2 gamma(3): widens a slab's far t so rounding never rejects a box the ray touches.
 constexpr float kWiden = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
@@ -624,7 +638,8 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
     const Node* nodes = nodes_.data();
     const Packet* packets = packets_.data();
     const PacketRay pr(wr);
-    std::uint32_t hitSlot = ~0u;
+    int hitSlot = -1;  // 4 packet + lane of the closest hit so far
+    float tCull = ray.tMax;
     StackEntry stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
@@ -633,7 +648,7 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
         // Down: through interior nodes, nearest child first, the others pushed far to near.
         while (!(current & kLeafBit)) {
             const Node& n = nodes[current];
-            int mask = wb.hit(n, ray.tMin, ray.tMax, tNear);
+            int mask = wb.hit(n, ray.tMin, tCull, tNear);
             if (mask == 0) goto pop;
             int i = __builtin_ctz(unsigned(mask));
             mask &= mask - 1;
@@ -686,15 +701,18 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
             alignas(16) float t[4], u[4], v[4];
             for (std::uint32_t j = 0; 4 * j < count; ++j) {
                 int mask = pr.hit(packets[first + j], laneMask(count, j), ray.tMin, ray.tMax, t, u, v);
-                // In lane order, as the scalar loop would: the nearest, ties to the later lane.
+                // The nearest; an equal t goes to the later slot (leaf order, then lane), so the
+                // result does not depend on the order the leaves were visited in (intersect8).
                 while (mask) {
                     const int i = __builtin_ctz(unsigned(mask));
                     mask &= mask - 1;
-                    if (t[i] <= ray.tMax) {
+                    const int slot = int(4 * (first + j)) + i;
+                    if (t[i] < ray.tMax || (t[i] == ray.tMax && slot > hitSlot)) {
                         ray.tMax = hit.t = t[i];
                         hit.u = u[i];
                         hit.v = v[i];
-                        hitSlot = 4 * (first + j) + std::uint32_t(i);
+                        hitSlot = slot;
+                        tCull = cullLimit(ray.tMax);
                     }
                 }
             }
@@ -703,12 +721,12 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
         // Pop the next node that is still nearer than the closest hit.
         for (;;) {
             if (sp == 0) {
-                if (hitSlot == ~0u) return false;
-                hit.prim = primIds_[hitSlot];
+                if (hitSlot < 0) return false;
+                hit.prim = primIds_[std::size_t(hitSlot)];
                 return true;
             }
             const StackEntry e = stack[--sp];
-            if (e.t <= ray.tMax) {
+            if (e.t <= tCull) {
                 current = e.ref;
                 break;
             }
@@ -746,6 +764,131 @@ PRISM_BVH_CLONES bool Bvh::occluded(const Ray& ray) const {
         if (sp == 0) return false;
         current = stack[--sp];
     }
+}
+
+// ---- packets of 8 rays -------------------------------------------------------------------------
+
+// The 8-lane code takes and returns 32-byte vectors in inline functions only; GCC's note on their
+// ABI without AVX does not apply (it reports it at the end of the file: silenced to the end).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace {
+
+/// Eight lanes (GCC/Clang vector extensions).
+typedef float F8 __attribute__((vector_size(32)));
+typedef std::int32_t I8 __attribute__((vector_size(32)));
+constexpr std::int32_t kAbs = 0x7fffffff;  ///< the bits of |x|
+
+/// A packet's rays, lane i = ray i: what the traversal loads into vectors (and turns into the
+/// per-ray constants of BoxRay and WatertightRay, with the same operations, 8 lanes at a time).
+struct PacketIn {
+    alignas(32) float o[3][8], d[3][8], tMin[8], tMax[8];
+    int nearRow[3], farRow[3], kx, ky, kz;  // the same for every ray of the packet
+    int count;
+};
+struct PacketOut {
+    alignas(32) float t[8], u[8], v[8];
+    alignas(32) std::int32_t slot[8];
+};
+
+/// A far child on the packet's stack: its entry distance per ray (+inf for rays that miss it).
+struct PacketEntry {
+    F8 tNear;
+    std::uint32_t ref;
+};
+
+namespace base {
+#if defined(__SSE2__)
+inline unsigned bits2(I8 m) {
+    __m128 lo, hi;
+    __builtin_memcpy(&lo, &m, 16);
+    __builtin_memcpy(&hi, reinterpret_cast<const char*>(&m) + 16, 16);
+    return unsigned(_mm_movemask_ps(lo) | (_mm_movemask_ps(hi) << 4));
+}
+#define PRISM_PACKET_BITS(m) bits2(m)
+#else
+inline unsigned bitsScalar(I8 m) {
+    unsigned b = 0;
+    for (int i = 0; i < 8; ++i) b |= unsigned(m[i] != 0) << i;
+    return b;
+}
+#define PRISM_PACKET_BITS(m) bitsScalar(m)
+#endif
+#include "raycast/bvh_packet.inc"
+#undef PRISM_PACKET_BITS
+}  // namespace base
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define PRISM_PACKET_AVX2 1
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2 {
+#define PRISM_PACKET_BITS(m) unsigned(_mm256_movemask_ps(reinterpret_cast<__m256>(m)))
+#include "raycast/bvh_packet.inc"
+#undef PRISM_PACKET_BITS
+}  // namespace avx2
+#pragma GCC pop_options
+#endif
+
+}  // namespace
+
+unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count, bool useAvx2) const {
+    count = std::clamp(count, 0, 8);
+    if (nodes_.empty() || count == 0) return 0;
+    // Lane i = ray i (unused lanes repeat ray 0 and are masked out). One traversal needs the
+    // same direction signs (BoxRay's near rows) and the same dominant axis (WatertightRay's kz)
+    // for all rays; otherwise (or with an invalid ray) the rays are cast one by one.
+    PacketIn in;
+    unsigned signs = 0;
+    int kz = 0;
+    bool coherent = true;
+    for (int i = 0; i < 8 && coherent; ++i) {
+        const Ray& r = rays[i < count ? i : 0];
+        const float ax = std::abs(r.dir.x), ay = std::abs(r.dir.y), az = std::abs(r.dir.z);
+        const int k = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);  // as WatertightRay
+        const unsigned s = unsigned(std::signbit(r.dir.x)) | unsigned(std::signbit(r.dir.y)) << 1 |
+                           unsigned(std::signbit(r.dir.z)) << 2;
+        if (i == 0) signs = s, kz = k;
+        coherent = validRay(r) && s == signs && k == kz;
+        for (int a = 0; a < 3; ++a) in.o[a][i] = r.origin[a], in.d[a][i] = r.dir[a];
+        in.tMin[i] = r.tMin, in.tMax[i] = r.tMax;
+    }
+    if (!coherent) {
+        unsigned mask = 0;
+        for (int i = 0; i < count; ++i)
+            if (intersect(rays[i], hits[i])) mask |= 1u << i;
+        return mask;
+    }
+    // BoxRay's rows: a negative direction (or -0, which it replaces by -1e-18) enters at the upper bound.
+    for (int a = 0; a < 3; ++a) {
+        const int neg = int(signs >> a & 1u);
+        in.nearRow[a] = 2 * a + neg;
+        in.farRow[a] = 2 * a + 1 - neg;
+    }
+    in.kz = kz;
+    in.kx = (kz + 1) % 3;
+    in.ky = (in.kx + 1) % 3;
+    if (signs >> kz & 1u) std::swap(in.kx, in.ky);  // as WatertightRay: keep the winding
+    in.count = count;
+    PacketOut out;
+#if !defined(PRISM_PACKET_AVX2)
+    (void)useAvx2;
+#endif
+#if defined(PRISM_PACKET_AVX2)
+    static const bool haveAvx2 = __builtin_cpu_supports("avx2");
+    if (haveAvx2 && useAvx2)
+        avx2::traverse8(nodes_.data(), packets_.data(), in, out);
+    else
+#endif
+        base::traverse8(nodes_.data(), packets_.data(), in, out);
+    unsigned mask = 0;
+    for (int i = 0; i < count; ++i) {
+        if (out.slot[i] < 0) continue;
+        rays[i].tMax = out.t[i];
+        hits[i] = {out.t[i], out.u[i], out.v[i], primIds_[std::size_t(out.slot[i])]};
+        mask |= 1u << i;
+    }
+    return mask;
 }
 
 BvhStats Bvh::stats(const BvhBuildOptions& opt) const {
