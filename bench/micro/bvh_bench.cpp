@@ -238,6 +238,32 @@ void BM_SmallTrace8(benchmark::State& state) {
 }
 BENCHMARK(BM_SmallTrace8)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+/// Shadow rays from the primary hits of the small case towards a light (Bvh::occluded).
+void BM_SmallShadow(benchmark::State& state) {
+    const Fixture& f = smallFixture();
+    ThreadPool pool(1);
+    const Bvh bvh = Bvh::build(f.corners, pool);
+    std::vector<Ray> shadow;
+    for (const Ray& r0 : f.rays) {
+        Ray r = r0;
+        BvhHit h;
+        if (!bvh.intersect(r, h)) continue;
+        Ray s;
+        const Vec3 p = r.at(h.t);
+        s.origin = p + normalize(p) * 1e-4f;
+        s.dir = Vec3(2, 3, -1) - s.origin;
+        s.tMax = 1.0f;
+        shadow.push_back(s);
+    }
+    for (auto _ : state) {
+        std::size_t h = 0;
+        for (const Ray& s : shadow) h += bvh.occluded(s);
+        benchmark::DoNotOptimize(h);
+    }
+    state.counters["rays"] = double(shadow.size());
+}
+BENCHMARK(BM_SmallShadow)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 void BM_SmallTraceEmbree(benchmark::State& state) {
     const Fixture& f = smallFixture();
     const EmbreeMesh embree(f.mesh.positions, f.mesh.indices, 1);

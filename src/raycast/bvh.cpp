@@ -355,33 +355,44 @@ struct BoxRay {
 
 #if defined(__SSE2__)
 /// The slab test of a wide node's four children at once (SSE, the x86-64 baseline): a bit per
-/// child whose box the ray enters within [tMin, tMax], and the entry distances.
+/// child whose box the ray enters within [tMin, tMax], and the entry distances. Everything that
+/// depends on the ray alone is held here, in registers for the whole traversal: the broadcast
+/// origin, reciprocal direction and tMin, and the byte offsets of the near and far rows (no
+/// per-node index arithmetic or reloads of BoxRay's rows).
 struct WideBoxRay {
-    __m128 ox, oy, oz, ix, iy, iz;
-    const BoxRay& r;
-    explicit WideBoxRay(const BoxRay& br)
+    __m128 ox, oy, oz, ix, iy, iz, tMin;
+    std::ptrdiff_t nx, ny, nz, fx, fy, fz;
+    WideBoxRay(const BoxRay& br, float tMinRay)
         : ox(_mm_set1_ps(br.o.x)), oy(_mm_set1_ps(br.o.y)), oz(_mm_set1_ps(br.o.z)), ix(_mm_set1_ps(br.inv.x)),
-          iy(_mm_set1_ps(br.inv.y)), iz(_mm_set1_ps(br.inv.z)), r(br) {}
+          iy(_mm_set1_ps(br.inv.y)), iz(_mm_set1_ps(br.inv.z)), tMin(_mm_set1_ps(tMinRay)),
+          nx(16 * br.nearRow[0]), ny(16 * br.nearRow[1]), nz(16 * br.nearRow[2]), fx(16 * br.farRow[0]),
+          fy(16 * br.farRow[1]), fz(16 * br.farRow[2]) {}
 
-    int hit(const Bvh::Node& n, float tMin, float tMax, float* tNear) const {
-        const __m128 nx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[0]]), ox), ix);
-        const __m128 ny = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[1]]), oy), iy);
-        const __m128 nz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.nearRow[2]]), oz), iz);
-        const __m128 fx = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[0]]), ox), ix);
-        const __m128 fy = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[1]]), oy), iy);
-        const __m128 fz = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.bounds[r.farRow[2]]), oz), iz);
-        const __m128 tn = _mm_max_ps(_mm_max_ps(nx, ny), _mm_max_ps(nz, _mm_set1_ps(tMin)));
-        const __m128 tf = _mm_mul_ps(_mm_min_ps(_mm_min_ps(fx, fy), fz), _mm_set1_ps(kWiden));
-        _mm_storeu_ps(tNear, tn);
-        return _mm_movemask_ps(_mm_cmple_ps(tn, _mm_min_ps(tf, _mm_set1_ps(tMax))));
+    static __m128 row(const Bvh::Node& n, std::ptrdiff_t offset) {
+        return _mm_load_ps(reinterpret_cast<const float*>(reinterpret_cast<const char*>(n.bounds) + offset));
     }
+    /// tMax4: the cull limit broadcast (the caller updates it on a hit).
+    int hit(const Bvh::Node& n, __m128 tMax4, float* tNear) const {
+        const __m128 tnx = _mm_mul_ps(_mm_sub_ps(row(n, nx), ox), ix);
+        const __m128 tny = _mm_mul_ps(_mm_sub_ps(row(n, ny), oy), iy);
+        const __m128 tnz = _mm_mul_ps(_mm_sub_ps(row(n, nz), oz), iz);
+        const __m128 tfx = _mm_mul_ps(_mm_sub_ps(row(n, fx), ox), ix);
+        const __m128 tfy = _mm_mul_ps(_mm_sub_ps(row(n, fy), oy), iy);
+        const __m128 tfz = _mm_mul_ps(_mm_sub_ps(row(n, fz), oz), iz);
+        const __m128 tn = _mm_max_ps(_mm_max_ps(tnx, tny), _mm_max_ps(tnz, tMin));
+        const __m128 tf = _mm_mul_ps(_mm_min_ps(_mm_min_ps(tfx, tfy), tfz), _mm_set1_ps(kWiden));
+        _mm_store_ps(tNear, tn);
+        return _mm_movemask_ps(_mm_cmple_ps(tn, _mm_min_ps(tf, tMax4)));
+    }
+    static __m128 limit(float t) { return _mm_set1_ps(t); }
 };
 #else
 /// The same test one child at a time, with the same operations (no SSE on this target).
 struct WideBoxRay {
     const BoxRay& r;
-    explicit WideBoxRay(const BoxRay& br) : r(br) {}
-    int hit(const Bvh::Node& n, float tMin, float tMax, float* tNear) const {
+    float tMin;
+    WideBoxRay(const BoxRay& br, float tMinRay) : r(br), tMin(tMinRay) {}
+    int hit(const Bvh::Node& n, float tMax, float* tNear) const {
         int mask = 0;
         for (int i = 0; i < 4; ++i) {
             const float nx = (n.bounds[r.nearRow[0]][i] - r.o.x) * r.inv.x;
@@ -397,6 +408,7 @@ struct WideBoxRay {
         }
         return mask;
     }
+    static float limit(float t) { return t; }
 };
 #endif
 
@@ -634,12 +646,13 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
     if (nodes_.empty() || !validRay(ray)) return false;
     const BoxRay br(ray);
     const WatertightRay wr(ray);
-    const WideBoxRay wb(br);
+    const WideBoxRay wb(br, ray.tMin);
     const Node* nodes = nodes_.data();
     const Packet* packets = packets_.data();
     const PacketRay pr(wr);
     int hitSlot = -1;  // 4 packet + lane of the closest hit so far
     float tCull = ray.tMax;
+    auto tCull4 = WideBoxRay::limit(tCull);
     StackEntry stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
@@ -648,7 +661,7 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
         // Down: through interior nodes, nearest child first, the others pushed far to near.
         while (!(current & kLeafBit)) {
             const Node& n = nodes[current];
-            int mask = wb.hit(n, ray.tMin, tCull, tNear);
+            int mask = wb.hit(n, tCull4, tNear);
             if (mask == 0) goto pop;
             int i = __builtin_ctz(unsigned(mask));
             mask &= mask - 1;
@@ -713,6 +726,7 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
                         hit.v = v[i];
                         hitSlot = slot;
                         tCull = cullLimit(ray.tMax);
+                        tCull4 = WideBoxRay::limit(tCull);
                     }
                 }
             }
@@ -738,29 +752,42 @@ PRISM_BVH_CLONES bool Bvh::occluded(const Ray& ray) const {
     if (nodes_.empty() || !validRay(ray)) return false;
     const BoxRay br(ray);
     const WatertightRay wr(ray);
-    const WideBoxRay wb(br);
+    const WideBoxRay wb(br, ray.tMin);
+    const auto tMax4 = WideBoxRay::limit(ray.tMax);
     const Node* nodes = nodes_.data();
     const Packet* packets = packets_.data();
     const PacketRay pr(wr);
-    // Any hit ends the search, so there is nothing to order: children are pushed as found.
+    // Any hit ends the search, so the order only matters for finding one early: the nearest hit
+    // child is entered next (an occluder near the ray's origin is found without visiting the
+    // far ones), the others are pushed unsorted. No hit shortens the ray, so every pushed child
+    // is still within [tMin, tMax] when popped.
     std::uint32_t stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
     alignas(16) float tNear[4];
     alignas(16) float t[4], u[4], v[4];
     for (;;) {
-        if (!(current & kLeafBit)) {
+        while (!(current & kLeafBit)) {
             const Node& n = nodes[current];
-            int mask = wb.hit(n, ray.tMin, ray.tMax, tNear);
+            unsigned mask = unsigned(wb.hit(n, tMax4, tNear));
+            if (mask == 0) goto pop;
+            int nearest = __builtin_ctz(mask);
+            mask &= mask - 1;
             while (mask) {
-                stack[sp++] = n.child[__builtin_ctz(unsigned(mask))];
+                const int i = __builtin_ctz(mask);
                 mask &= mask - 1;
+                const bool nearer = tNear[i] < tNear[nearest];
+                stack[sp++] = n.child[nearer ? nearest : i];
+                nearest = nearer ? i : nearest;
             }
-        } else {
+            current = n.child[nearest];
+        }
+        {
             const std::uint32_t first = (current & ~kLeafBit) >> kCountBits, count = current & kCountMask;
             for (std::uint32_t j = 0; 4 * j < count; ++j)
                 if (pr.hit(packets[first + j], laneMask(count, j), ray.tMin, ray.tMax, t, u, v)) return true;
         }
+    pop:
         if (sp == 0) return false;
         current = stack[--sp];
     }
