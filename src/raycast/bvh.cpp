@@ -545,36 +545,61 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
         refs.erase(std::remove_if(refs.begin(), refs.end(), [](const PrimRef& r) { return r.id == ~0u; }), refs.end());
     if (refs.empty()) return bvh;
 
-    // Phase 1: the top of the tree, breadth first.
+    // Phase 1: the top of the tree, breadth first, one level at a time. A level of one node
+    // bins in parallel chunks; a level of several splits its nodes in parallel, one task each
+    // (each node's own partition is the serial one, so the refs' order, and the tree, are the
+    // same as when the nodes are split one after another). Node indices are given in queue
+    // order after each level: the layout does not depend on which task finished first.
     std::vector<Node2> bin(2);  // the root and the padding node
-    std::vector<Task> top{{0, std::uint32_t(refs.size()), 0, 0, rootBox.aabb(), rootCbox.aabb()}};
-    std::vector<Task> subtrees;
+    std::vector<Task> level{{0, std::uint32_t(refs.size()), 0, 0, rootBox.aabb(), rootCbox.aabb()}};
+    std::vector<Task> subtrees, next;
+    std::vector<Split> splits;
     std::vector<Bins> chunkBins;
-    for (std::size_t q = 0; q < top.size(); ++q) {
-        const Task t = top[q];
-        if (t.size() <= kSubtreeGrain) {
-            subtrees.push_back(t);
-            continue;
+    while (!level.empty()) {
+        splits.assign(level.size(), Split{});
+        if (level.size() == 1) {
+            const Task& t = level[0];
+            if (t.size() > kSubtreeGrain) {
+                const Binner binner(t.cbox, opt.bins);
+                const int chunks = int((t.size() + kBinChunk - 1) / kBinChunk);
+                chunkBins.assign(std::size_t(chunks), Bins{});
+                pool.parallelFor(chunks, [&](int c, int) {
+                    const std::uint32_t b = t.begin + std::uint32_t(c) * kBinChunk;
+                    const std::uint32_t e = std::min(t.end, b + kBinChunk);
+                    binRange(refs.data() + b, e - b, binner, chunkBins[std::size_t(c)]);
+                });
+                for (int c = 1; c < chunks; ++c) mergeBins(chunkBins[0], chunkBins[std::size_t(c)], opt.bins);
+                splits[0] = chooseAndPartition(refs.data(), t, chunkBins[0], binner, opt);
+            }
+        } else {
+            chunkBins.assign(level.size(), Bins{});
+            pool.parallelFor(int(level.size()), [&](int i, int) {
+                const Task& t = level[std::size_t(i)];
+                if (t.size() <= kSubtreeGrain) return;
+                const Binner binner(t.cbox, opt.bins);
+                binRange(refs.data() + t.begin, t.size(), binner, chunkBins[std::size_t(i)]);
+                splits[std::size_t(i)] = chooseAndPartition(refs.data(), t, chunkBins[std::size_t(i)], binner, opt);
+            });
         }
-        const Binner binner(t.cbox, opt.bins);
-        const int chunks = int((t.size() + kBinChunk - 1) / kBinChunk);
-        chunkBins.assign(std::size_t(chunks), Bins{});
-        pool.parallelFor(chunks, [&](int c, int) {
-            const std::uint32_t b = t.begin + std::uint32_t(c) * kBinChunk;
-            const std::uint32_t e = std::min(t.end, b + kBinChunk);
-            binRange(refs.data() + b, e - b, binner, chunkBins[std::size_t(c)]);
-        });
-        for (int c = 1; c < chunks; ++c) mergeBins(chunkBins[0], chunkBins[std::size_t(c)], opt.bins);
-        const Split s = chooseAndPartition(refs.data(), t, chunkBins[0], binner, opt);
-        if (s.leaf) {
-            bin[t.node] = makeLeaf(t);
-            continue;
+        next.clear();
+        for (std::size_t q = 0; q < level.size(); ++q) {
+            const Task& t = level[q];
+            const Split& s = splits[q];
+            if (t.size() <= kSubtreeGrain) {
+                subtrees.push_back(t);
+                continue;
+            }
+            if (s.leaf) {
+                bin[t.node] = makeLeaf(t);
+                continue;
+            }
+            const auto child = std::uint32_t(bin.size());
+            bin.resize(bin.size() + 2);
+            bin[t.node] = makeInterior(t.box, child);
+            next.push_back({t.begin, s.mid, child, t.depth + 1, s.leftBox, s.leftCbox});
+            next.push_back({s.mid, t.end, child + 1, t.depth + 1, s.rightBox, s.rightCbox});
         }
-        const auto child = std::uint32_t(bin.size());
-        bin.resize(bin.size() + 2);
-        bin[t.node] = makeInterior(t.box, child);
-        top.push_back({t.begin, s.mid, child, t.depth + 1, s.leftBox, s.leftCbox});
-        top.push_back({s.mid, t.end, child + 1, t.depth + 1, s.rightBox, s.rightCbox});
+        level.swap(next);
     }
 
     // Phase 2: the subtrees, in parallel, appended in task order.
