@@ -2,8 +2,9 @@
 // front to back with SIMD box tests.
 //
 // Build, in three phases:
-//  1. Top: nodes with more than kSubtreeGrain triangles are split one after another in
-//     breadth-first order; their binning pass runs over fixed-size chunks in parallel.
+//  1. Top: nodes with more than kSubtreeGrain triangles are split level by level: the root's
+//     binning pass runs over fixed-size chunks in parallel, the nodes of a deeper level are
+//     split in parallel, one task each (node indices are given in queue order afterwards).
 //  2. Subtrees: every remaining node is a task; tasks run in parallel, each building its own
 //     node array, and the arrays are appended in task order.
 //  3. Collapse: the binary tree becomes a 4-wide one (each wide node opens its largest interior
