@@ -7,6 +7,7 @@ option(PRISM_WERROR "Treat compiler warnings as errors" OFF)
 option(PRISM_BUILD_TESTS "Build the test suite (needs GoogleTest, GLM, OSMesa, Embree)" ON)
 option(PRISM_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, OSMesa, Embree)" OFF)
 option(PRISM_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+option(PRISM_SIMD "Compile the SIMD kernels (AVX2 rasterizer rows, SSE2 texel decode, SSE BVH tests); OFF builds scalar code only, with the same output bytes" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -28,6 +29,9 @@ endif()
 set(PRISM_WARNINGS -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 if(PRISM_WERROR)
   list(APPEND PRISM_WARNINGS -Werror)
+endif()
+if(NOT PRISM_SIMD)
+  add_compile_definitions(PRISM_NO_SIMD=1)
 endif()
 if(PRISM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -77,6 +81,11 @@ if(TARGET TinyGLTF::TinyGLTF)
   target_compile_definitions(prism_lib PRIVATE PRISM_HAVE_TINYGLTF=1)
 endif()
 add_library(prism::prism ALIAS prism_lib)
+if(PRISM_SANITIZE)
+  # An instrumented library needs the sanitizer runtimes in whatever links it: the flags travel
+  # with the target (and its installed export, and the pkg-config file below).
+  target_link_options(prism_lib INTERFACE -fsanitize=address,undefined)
+endif()
 
 # ---- the command-line tool -----------------------------------------------------------------
 file(GLOB PRISM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
@@ -156,6 +165,10 @@ endif()
 # Relocatable: the prefix is found from where the .pc file is (pkg-config's ${pcfiledir}).
 file(RELATIVE_PATH PRISM_PC_PREFIX_REL "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 string(REGEX REPLACE "/$" "" PRISM_PC_PREFIX_REL "${PRISM_PC_PREFIX_REL}")
+set(PRISM_PC_LINK_FLAGS "")
+if(PRISM_SANITIZE)
+  set(PRISM_PC_LINK_FLAGS " -fsanitize=address,undefined")
+endif()
 configure_file(prism.pc.in ${CMAKE_CURRENT_BINARY_DIR}/prism.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prism.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
@@ -172,7 +185,7 @@ if(PRISM_BUILD_TESTS)
             -DPRISM_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/test-scratch/install
             -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.cmake)
-  set_tests_properties(install.consumer PROPERTIES TIMEOUT 180)
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 180 ${PRISM_TEST_ENVIRONMENT})
 endif()
 
 if(PRISM_BUILD_FUZZ)

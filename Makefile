@@ -1,13 +1,15 @@
 # prism -- the two set-up commands are `make demo` and `make test`; both install what is
 # missing first and are safe to run again.
 #
-# `make test` (what CI runs, .ci/run): the release build and its whole test suite (build/),
-# then `make valgrind` (memcheck on the demo render at a small size, --error-exitcode=1).
-# Not yet in `make test` (too slow for CI's budget on 2 cores, and the OSMesa reference tests
-# do not pass under clang's ASan yet; docs/RELIABILITY.md):
-#   `make sanitize`: the suite built with clang under AddressSanitizer + UndefinedBehaviorSanitizer
-#      (build-sanitize/), plus a short libFuzzer run of every parser (CTest label "fuzz");
-#   `make fuzz`: the long fuzzing run.
+# `make test` (what CI runs, .ci/run) is three steps, about 11 minutes from a clean clone on 2
+# cores without ccache (docs/RELIABILITY.md has the measurement):
+#   1. `make unit`: the release build (gcc -O3, -Werror) and its whole test suite (build/);
+#   2. `make valgrind`: memcheck on the demo render at a small size (--error-exitcode=1);
+#   3. `make sanitize`: the same suite again, built with clang under AddressSanitizer +
+#      UndefinedBehaviorSanitizer (build-sanitize/), leak checking on (only Mesa's and LLVM's
+#      own leaks suppressed: tests/sanitizer/lsan.supp), with a short libFuzzer run of every
+#      parser (CTest label "fuzz").
+# Not in `make test`: `make fuzz` (the long fuzzing run) and `make bench`.
 BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
@@ -20,7 +22,7 @@ demo: build
 	./$(BUILD)/prism render -o prism.png
 	@echo "prism: wrote prism.png"
 
-test: unit valgrind
+test: unit valgrind sanitize
 
 unit: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

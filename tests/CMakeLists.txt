@@ -29,6 +29,15 @@ target_compile_definitions(prism_test_support PUBLIC
   PRISM_CLI_PATH="$<TARGET_FILE:prism>"
   PRISM_ASSIMP_MODELS="/usr/share/assimp/models")
 
+# Under the sanitizers, leaks inside Mesa/LLVM (the OSMesa reference) are suppressed, nothing
+# else (tests/sanitizer/lsan.supp); every test gets it, so a bare `ctest` in the sanitizer
+# build runs as `make sanitize` does.
+set(PRISM_TEST_ENVIRONMENT)
+if(PRISM_SANITIZE)
+  set(PRISM_TEST_ENVIRONMENT ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/lsan.supp:print_suppressions=0")
+endif()
+set(PRISM_TEST_ENVIRONMENT ${PRISM_TEST_ENVIRONMENT} PARENT_SCOPE)  # install.consumer's too
+
 # One test program per folder: tests/<folder>/*_test.cpp -> test_<folder>.
 file(GLOB test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS test_dirs)
@@ -37,10 +46,53 @@ foreach(dir IN LISTS test_dirs)
     if(test_sources)
       add_executable(test_${dir} ${test_sources})
       target_compile_options(test_${dir} PRIVATE ${PRISM_WARNINGS})
+      # The test programs' own code is compiled with less optimization than the library (a
+      # quarter to a third less compile time for the test files, mostly gtest's templates; the
+      # run time is the library's): -O1 in the release build, -O0 under the sanitizers.
+      if(PRISM_SANITIZE)
+        target_compile_options(test_${dir} PRIVATE -O0)
+      elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
+        target_compile_options(test_${dir} PRIVATE -O1)
+      endif()
       target_link_libraries(test_${dir} PRIVATE prism_test_support GTest::gtest_main)
       add_dependencies(test_${dir} prism)
       gtest_discover_tests(test_${dir} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
-                           PROPERTIES TIMEOUT 600)
+                           PROPERTIES TIMEOUT 600 ${PRISM_TEST_ENVIRONMENT})
     endif()
   endif()
 endforeach()
+
+# The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel,
+# the texture sampler's SSE2 texel decode and the BVH's SSE box and triangle tests. Those three
+# files are compiled again without SIMD and linked before libprism.a, so the library's SIMD
+# objects are never pulled in; the CLI's own objects are prism's. tests/reliability compares its
+# output bytes with prism's (docs/RELIABILITY.md, "Golden images and determinism").
+add_executable(prism_scalar $<TARGET_OBJECTS:prism>
+  ${PROJECT_SOURCE_DIR}/src/raster/rasterize.cpp
+  ${PROJECT_SOURCE_DIR}/src/shading/texture_sample.cpp
+  ${PROJECT_SOURCE_DIR}/src/raycast/bvh.cpp)
+target_compile_definitions(prism_scalar PRIVATE PRISM_NO_SIMD=1)
+target_include_directories(prism_scalar PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(prism_scalar PRIVATE ${PRISM_WARNINGS})
+target_link_libraries(prism_scalar PRIVATE prism_lib nlohmann_json::nlohmann_json)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(prism_scalar PRIVATE CLI11::CLI11)
+endif()
+if(TARGET test_reliability)
+  target_compile_definitions(test_reliability PRIVATE PRISM_CLI_SCALAR_PATH="$<TARGET_FILE:prism_scalar>")
+  add_dependencies(test_reliability prism_scalar)
+endif()
+
+# Under the sanitizers: the suppressions hide Mesa's leaks and nothing of prism's
+# (tests/sanitizer/leak_check.cpp says how).
+if(PRISM_SANITIZE AND OSMESA_FOUND)
+  add_executable(sanitizer_leak_check ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/leak_check.cpp)
+  target_link_libraries(sanitizer_leak_check PRIVATE prism_test_support)
+  add_test(NAME sanitizer.mesa_leaks_suppressed COMMAND sanitizer_leak_check)
+  add_test(NAME sanitizer.prism_leak_reported COMMAND sanitizer_leak_check leak)
+  set_tests_properties(sanitizer.mesa_leaks_suppressed sanitizer.prism_leak_reported PROPERTIES
+    TIMEOUT 120 ${PRISM_TEST_ENVIRONMENT})
+  # The report must name the function that leaked (and the program checks it was reported).
+  set_tests_properties(sanitizer.prism_leak_reported PROPERTIES
+    PASS_REGULAR_EXPRESSION "LeakSanitizer: detected memory leaks.*in prism::test::leakPrismMesh.*leak check: leaks reported")
+endif()

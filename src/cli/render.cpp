@@ -97,6 +97,8 @@ limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.
   --max-triangles N         triangles in the scene at most N (default 20000000)
   --max-depth N             groups and includes nest at most N levels, and --bounces is at
                             most N (default 64, at most 1000)
+  --max-texture-size N      texture images at most N texels wide and high, checked from the
+                            file's header before decoding (default 8192, at most 65536)
 
 examples:
   prism render -o demo.png
@@ -189,11 +191,12 @@ void applyTextureFlags(const Options& o, Scene& scene, std::vector<std::string>&
         if (isProceduralTextureName(*o.texture)) src.procedural = *o.texture;
         else src.file = *o.texture;
         src.space = space;
+        src.maxSize = o.limits.maxTextureSize;
         TextureMap map;
         map.texture = std::make_shared<const Texture>(makeTexture(src));
         textureEveryMaterial(scene, map);
     } else {
-        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings);
+        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings, o.limits.maxTextureSize);
     }
     for (TextureMap& map : scene.textures) {
         Sampler& s = map.sampler;
@@ -330,6 +333,7 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--max-pixels") o.maxPixels = countValue(r);
         else if (f == "--max-triangles") o.limits.maxTriangles = countValue(r);
         else if (f == "--max-depth") o.limits.maxDepth = r.intValue(1, kMaxSceneDepth);
+        else if (f == "--max-texture-size") o.limits.maxTextureSize = r.intValue(1, kMaxTextureSize);
         else throw UsageError("unknown option '" + f + "' (see 'prism render --help')");
     }
     if (o.settings.bounces > o.limits.maxDepth)

@@ -2,6 +2,7 @@
 #include "prism/image/image_io.h"
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -135,14 +136,29 @@ Image8 readImage(const std::string& path, int maxSize) {
     if (bytes.empty()) throw Error(path + ": the file is empty");
     if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
         throw Error(path + ": the file is too large to be an image (" + std::to_string(bytes.size()) + " bytes)");
+    auto overLimit = [&](std::uint64_t width, std::uint64_t height) {
+        throw Error(path + ": the image is " + std::to_string(width) + " x " + std::to_string(height) +
+                    " pixels, over the limit of " + std::to_string(maxSize) +
+                    " per side (the texture size limit; prism render --max-texture-size raises it)");
+    };
     int w = 0, h = 0, n = 0;
-    // The header first: a bogus or huge size is refused before anything is allocated.
+    // The header first: a bogus or huge size is refused before anything is allocated. A PNG's
+    // size is read here from its IHDR chunk, because stb_image rejects a header over 2^30 bytes
+    // of pixels only as an "unknown image type".
+    static constexpr unsigned char kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() >= 24 && std::memcmp(bytes.data(), kPngSignature, 8) == 0 && bytes.compare(12, 4, "IHDR") == 0) {
+        auto be32 = [&](std::size_t at) {
+            std::uint64_t v = 0;
+            for (std::size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+            return v;
+        };
+        const std::uint64_t pw = be32(16), ph = be32(20);
+        if (pw > std::uint64_t(maxSize) || ph > std::uint64_t(maxSize)) overLimit(pw, ph);
+    }
     if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n))
         throw Error(path + ": cannot decode the image: " + stbi_failure_reason());
     if (w <= 0 || h <= 0) throw Error(path + ": the image is " + std::to_string(w) + " x " + std::to_string(h) + " pixels");
-    if (w > maxSize || h > maxSize)
-        throw Error(path + ": the image is " + std::to_string(w) + " x " + std::to_string(h) +
-                    " pixels, over the limit of " + std::to_string(maxSize) + " per side");
+    if (w > maxSize || h > maxSize) overLimit(std::uint64_t(w), std::uint64_t(h));
     stbi_uc* data = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n, 4);
     if (!data) throw Error(path + ": cannot decode the image: " + stbi_failure_reason());
     Image8 img{w, h, std::vector<Rgba8>(std::size_t(w) * std::size_t(h))};

@@ -8,7 +8,7 @@
 #include "prism/raster/pipeline.h"
 #include "tile.h"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(PRISM_NO_SIMD)
 #define PRISM_RASTER_AVX2 1
 #include <immintrin.h>
 #endif

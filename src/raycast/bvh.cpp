@@ -17,7 +17,7 @@
 #include <cmath>
 #include <limits>
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 #include <immintrin.h>
 #endif
 
@@ -339,7 +339,7 @@ struct BoxRay {
     }
 };
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 /// The slab test of a wide node's four children at once (SSE, the x86-64 baseline): a bit per
 /// child whose box the ray enters within [tMin, tMax], and the entry distances.
 struct WideBoxRay {
@@ -392,7 +392,7 @@ struct WideBoxRay {
 /// kernel ran; an edge function that rounds to 0 is redone in double, as there.
 struct PacketRay {
     const WatertightRay& r;
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
     __m128 okx, oky, okz, sx, sy, sz;
     explicit PacketRay(const WatertightRay& wr)
         : r(wr), okx(_mm_set1_ps(wr.origin[wr.kx])), oky(_mm_set1_ps(wr.origin[wr.ky])), okz(_mm_set1_ps(wr.origin[wr.kz])),

@@ -234,12 +234,13 @@ E namedValue(const Node& n, F fromName, const char* names) {
 
 /// A material's "texture": the image (a file or a procedural pattern) and its parameters, added
 /// to scene.textures; returns its index.
-int textureOf(const Node& n, Scene& scene, const std::string& file) {
+int textureOf(const Node& n, Scene& scene, const std::string& file, int maxTextureSize) {
     n.requireObject("a texture, e.g. {\"file\": \"wood.png\"} or {\"procedural\": \"checker\"}");
     n.allowKeys({"file", "procedural", "size", "cells", "colors", "wrap", "wrap_s", "wrap_t", "border", "filter",
                  "min_filter", "mag_filter", "anisotropy", "env", "env_color", "srgb"});
     if (n.has("file") == n.has("procedural")) n.fail("a texture needs exactly one of \"file\" and \"procedural\"");
     TextureSource src;
+    src.maxSize = maxTextureSize;
     if (n.has("file")) {
         src.file = resolvePath(file, n["file"].string());
         if (n.has("size") || n.has("cells") || n.has("colors"))
@@ -285,12 +286,12 @@ int textureOf(const Node& n, Scene& scene, const std::string& file) {
 }
 
 // ---- materials and lights --------------------------------------------------------------------
-Material materialOf(const Node& n, Scene& scene) {
+Material materialOf(const Node& n, Scene& scene, int maxTextureSize) {
     n.requireObject("a material");
     n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior",
                  "texture"});
     Material m;
-    if (n.has("texture")) m.texture = textureOf(n["texture"], scene, n.file);
+    if (n.has("texture")) m.texture = textureOf(n["texture"], scene, n.file, maxTextureSize);
     if (n.has("ambient")) m.ambient = n["ambient"].color();
     if (n.has("diffuse")) m.diffuse = n["diffuse"].color();
     if (n.has("specular")) m.specular = n["specular"].color();
@@ -400,7 +401,7 @@ int materialRef(const Node& n, Loader& L) {
         }
         return it->second;
     }
-    L.out.scene.materials.push_back(materialOf(n, L.out.scene));
+    L.out.scene.materials.push_back(materialOf(n, L.out.scene, L.limits.maxTextureSize));
     return int(L.out.scene.materials.size()) - 1;
 }
 
@@ -773,6 +774,8 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
     L.limits = limits;
     if (L.limits.maxDepth < 1 || L.limits.maxDepth > kMaxSceneDepth)
         throw Error(path + ": SceneLimits::maxDepth must be in [1, " + std::to_string(kMaxSceneDepth) + "]");
+    if (L.limits.maxTextureSize < 1 || L.limits.maxTextureSize > kMaxTextureSize)
+        throw Error(path + ": SceneLimits::maxTextureSize must be in [1, " + std::to_string(kMaxTextureSize) + "]");
     L.fileStack.push_back(path);
     const Node root{j, "", path};
     root.requireObject("a scene");
@@ -794,14 +797,14 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
         const Node mats = root["materials"];
         mats.requireObject("materials by name, e.g. {\"red\": {\"diffuse\": [1, 0, 0]}}");
         for (auto it = mats.j.begin(); it != mats.j.end(); ++it) {
-            scene.materials.push_back(materialOf(mats[it.key()], scene));
+            scene.materials.push_back(materialOf(mats[it.key()], scene, L.limits.maxTextureSize));
             L.materialIndex[it.key()] = int(scene.materials.size()) - 1;
         }
     }
     if (root.has("objects")) readObjects(root["objects"], Mat4d(), L, path);
     // The mesh files' own textures (OBJ map_Kd) for materials that have none.
     try {
-        loadMeshTextures(scene, {}, TexEnv::Modulate, ColorSpace::Linear, &L.out.warnings);
+        loadMeshTextures(scene, {}, TexEnv::Modulate, ColorSpace::Linear, &L.out.warnings, L.limits.maxTextureSize);
     } catch (const Error& e) {
         throw Error(path + ": " + e.what());
     }

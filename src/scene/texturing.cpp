@@ -61,7 +61,7 @@ Texture makeTexture(const TextureSource& src) {
     if (!src.file.empty()) {
         std::error_code ec;
         if (!std::filesystem::exists(src.file, ec)) throw Error(src.file + ": no such texture file");
-        Texture t = Texture::load(src.file, src.space);  // names the file on any failure
+        Texture t = Texture::load(src.file, src.space, src.maxSize);  // names the file on any failure
         if (t.width() <= 0 || t.height() <= 0) throw Error(src.file + ": the texture image has zero size");
         return t;
     }
@@ -145,7 +145,7 @@ void applyUvMapping(Scene& scene, UvMapping mapping) {
 }
 
 void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpace space,
-                      std::vector<std::string>* warnings) {
+                      std::vector<std::string>* warnings, int maxTextureSize) {
     std::set<std::string> missing;
     std::map<std::string, int> byFile;
     std::map<const Mesh*, std::shared_ptr<Mesh>> copies;
@@ -170,6 +170,7 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
                 TextureSource src;
                 src.file = file;
                 src.space = space;
+                src.maxSize = maxTextureSize;
                 TextureMap map;
                 map.texture = std::make_shared<const Texture>(makeTexture(src));
                 map.sampler = sampler;

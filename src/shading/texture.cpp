@@ -168,8 +168,8 @@ Texture Texture::fromImage(const Image8& image, ColorSpace space) {
     return fromTexels(image.width, image.height, std::move(texels), space);
 }
 
-Texture Texture::load(const std::string& path, ColorSpace space) {
-    Texture t = fromImage(readImage(path), space);
+Texture Texture::load(const std::string& path, ColorSpace space, int maxSize) {
+    Texture t = fromImage(readImage(path, maxSize), space);
     t.name = path;
     return t;
 }

@@ -9,7 +9,7 @@
 
 #include "prism/shading/texture.h"
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 #include <emmintrin.h>
 #endif
 
@@ -74,7 +74,7 @@ inline bool isBorder(int i) { return i < 0; }
 inline Vec4 fetch(const Texture& tex, const TextureLevel& level, const Sampler& s, int i, int j) {
     if (isBorder(i) || isBorder(j)) return s.borderColor;
     const Rgba8 c = level.at(i, j);
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
     if (tex.colorSpace() == ColorSpace::Linear) {
         const __m128i zero = _mm_setzero_si128();
         const __m128i wide = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(int(c)), zero), zero);

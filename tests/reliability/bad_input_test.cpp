@@ -21,6 +21,15 @@ namespace fs = std::filesystem;
 
 const std::string kSentinel = "an existing output that a failed render must not touch\n";
 
+/// Bad inputs (files or command lines) handed to prism so far in this test; each test reports
+/// its count as the gtest property "bad_inputs" (docs/RELIABILITY.md, "Counts":
+/// test_reliability --gtest_filter='BadInput.*' --gtest_output=xml:bad.xml).
+int gBadInputs = 0;
+void recordBadInputs() {
+    ::testing::Test::RecordProperty("bad_inputs", gBadInputs);
+    gBadInputs = 0;
+}
+
 /// Runs `prism render input` with an existing -o file and a --depth-out that does not exist,
 /// and checks the failure was clean. Returns the run for further checks.
 Outcome expectRefused(const std::string& input, const std::string& mustName, const std::vector<std::string>& extra = {}) {
@@ -29,6 +38,7 @@ Outcome expectRefused(const std::string& input, const std::string& mustName, con
     std::vector<std::string> args{"render", input, "-o", existing, "--depth-out", out.path() + "/new.pfm",
                                   "--width", "32", "--height", "24", "--threads", "2"};
     args.insert(args.end(), extra.begin(), extra.end());
+    ++gBadInputs;
     const Outcome r = runPrism(args);
     const std::string what = "input " + input + "\nstderr: " + r.err;
     EXPECT_FALSE(r.timedOut) << what;
@@ -78,6 +88,7 @@ TEST(BadInput, AssimpInvalidFolder) {
         expectRefused(f, baseName(f));
         expectInfoRefused(f);
     }
+    recordBadInputs();
 }
 
 TEST(BadInput, AssimpGltfMalformed) {
@@ -90,11 +101,13 @@ TEST(BadInput, AssimpGltfMalformed) {
         expectRefused(f, baseName(f));
         expectInfoRefused(f);
     }
+    recordBadInputs();
 }
 
 TEST(BadInput, Utf16Obj) {
     const Outcome r = expectRefused(assimpModel("OBJ/box_UTF16BE.obj"), "box_UTF16BE.obj:1:");
     EXPECT_NE(r.err.find("UTF-16"), std::string::npos) << r.err;
+    recordBadInputs();
 }
 
 TEST(BadInput, EmptyFiles) {
@@ -104,6 +117,7 @@ TEST(BadInput, EmptyFiles) {
         expectRefused(f, name);
         expectInfoRefused(f);
     }
+    recordBadInputs();
 }
 
 TEST(BadInput, MissingFilesAndFolders) {
@@ -113,6 +127,7 @@ TEST(BadInput, MissingFilesAndFolders) {
     fs::create_directory(d.path() + "/folder.ply");
     expectRefused(d.path() + "/folder.ply", "folder.ply");
     expectRefused(d.write("model.xyz", "v 0 0 0\n"), "model.xyz");
+    recordBadInputs();
 }
 
 // ---- truncated copies of valid models, through the whole CLI ----------------------------------
@@ -139,6 +154,7 @@ TEST(BadInput, TruncatedCopiesEndToEnd) {
             const std::string png = out.path() + "/out.png";
             const Outcome r = runPrism({"render", copy, "-o", png, "--width", "32", "--height", "24", "--threads", "2"});
             ++tried;
+            ++gBadInputs;
             EXPECT_FALSE(r.timedOut) << copy;
             EXPECT_FALSE(hasSanitizerReport(r.err)) << copy << "\n" << r.err;
             if (r.status == 0) {
@@ -153,6 +169,7 @@ TEST(BadInput, TruncatedCopiesEndToEnd) {
     }
     RecordProperty("truncated_copies", tried);
     RecordProperty("refused", failed);
+    recordBadInputs();
 }
 
 // ---- crafted files ---------------------------------------------------------------------------
@@ -237,6 +254,7 @@ TEST(BadInput, CraftedFiles) {
         expectRefused(f, c.place);
         expectInfoRefused(f);
     }
+    recordBadInputs();
 }
 
 TEST(BadInput, SceneThatIncludesItself) {
@@ -249,6 +267,7 @@ TEST(BadInput, SceneThatIncludesItself) {
     const std::string a = d.write("a.json", R"({"objects": [{"type": "group", "children": [{"type": "include", "file": "b.json"}]}]})");
     const Outcome r2 = expectRefused(a, "/objects/0/file");
     EXPECT_NE(r2.err.find("includes itself"), std::string::npos) << r2.err;
+    recordBadInputs();
 }
 
 TEST(BadInput, BadTextures) {
@@ -266,6 +285,7 @@ TEST(BadInput, BadTextures) {
         const std::string obj = d.write("m_" + name + ".obj", "mtllib m_" + name + ".mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
                                                                 "vt 0 0\nvt 1 0\nvt 0 1\nusemtl t\nf 1/1 2/2 3/3\n");
         TempDir out;
+        ++gBadInputs;
         const Outcome r = runPrism({"render", obj, "-o", out.path() + "/out.png", "--width", "16", "--height", "16"});
         EXPECT_FALSE(r.timedOut);
         EXPECT_LT(r.status, 128) << r.err;
@@ -275,6 +295,7 @@ TEST(BadInput, BadTextures) {
             EXPECT_TRUE(folderContents(out.path()).empty());
         }
     }
+    recordBadInputs();
 }
 
 TEST(BadInput, BadCommandLines) {
@@ -285,11 +306,13 @@ TEST(BadInput, BadCommandLines) {
              {"render", "--frobnicate"}, {"render", "--eye", "1,2"}, {"render", "--samples", "1000"}}) {
         std::vector<std::string> a = args;
         a.insert(a.end(), {"-o", out.path() + "/out.png"});
+        ++gBadInputs;
         const Outcome r = runPrism(a);
         EXPECT_EQ(r.status, 2) << a[1] << "\n" << r.err;
         EXPECT_FALSE(hasSanitizerReport(r.err));
     }
     EXPECT_TRUE(folderContents(out.path()).empty());
+    recordBadInputs();
 }
 
 }  // namespace

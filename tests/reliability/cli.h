@@ -35,10 +35,11 @@ inline std::string slurpFile(const std::string& path) {
     return ss.str();
 }
 
-/// Runs PRISM_CLI_PATH with args, killing it after `seconds`. A non-zero fileSizeLimit caps
+/// Runs the program `exe` with args, killing it after `seconds`. A non-zero fileSizeLimit caps
 /// every file the process writes at that many bytes (RLIMIT_FSIZE, with SIGXFSZ ignored, so a
 /// write past it fails with EFBIG): a full disk, without needing to mount one.
-inline Outcome runPrism(const std::vector<std::string>& args, double seconds = 120, rlim_t fileSizeLimit = 0) {
+inline Outcome runProgram(const std::string& program, const std::vector<std::string>& args, double seconds = 120,
+                          rlim_t fileSizeLimit = 0) {
     TempDir io;
     const std::string outPath = io.path() + "/stdout", errPath = io.path() + "/stderr";
     const pid_t pid = ::fork();
@@ -54,7 +55,7 @@ inline Outcome runPrism(const std::vector<std::string>& args, double seconds = 1
             ::setrlimit(RLIMIT_FSIZE, &lim);
         }
         std::vector<std::string> copy = args;
-        std::string exe = PRISM_CLI_PATH;
+        std::string exe = program;
         std::vector<char*> argv{exe.data()};
         for (auto& a : copy) argv.push_back(a.data());
         argv.push_back(nullptr);
@@ -79,6 +80,11 @@ inline Outcome runPrism(const std::vector<std::string>& args, double seconds = 1
     r.out = slurpFile(outPath);
     r.err = slurpFile(errPath);
     return r;
+}
+
+/// Runs PRISM_CLI_PATH (the prism tool) as runProgram does.
+inline Outcome runPrism(const std::vector<std::string>& args, double seconds = 120, rlim_t fileSizeLimit = 0) {
+    return runProgram(PRISM_CLI_PATH, args, seconds, fileSizeLimit);
 }
 
 /// What a folder holds: name -> bytes.

@@ -8,10 +8,12 @@
 // <build>/test-scratch/golden/ for a look.
 //
 // Determinism: the same scenes give the same output bytes (colour PNG and depth PFM) at 1, 2,
-// 3 and 8 threads.
+// 3 and 8 threads, and with every SIMD path compiled out (prism_scalar, built with
+// PRISM_NO_SIMD: no AVX2 rasterizer rows, no SSE2 texel decode, no SSE BVH tests).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -117,6 +119,48 @@ TEST_P(Determinism, SameBytesAtAnyThreadCount) {
             EXPECT_TRUE(a == firstPng) << threads << " threads: the colour image differs from 1 thread";
             EXPECT_TRUE(b == firstPfm) << threads << " threads: the depth image differs from 1 thread";
         }
+    }
+}
+
+TEST_P(Determinism, SameBytesWithTheSimdPathsCompiledOut) {
+    const std::string renderer = GetParam();
+    const std::string scratch = scratchDir("determinism-scalar-" + renderer);
+    std::vector<Case> cases = scenes();
+    // A mesh with a file texture, sampled bilinearly and trilinearly (the SSE2 texel decode is
+    // for linear textures; the demo's procedural ones are linear too) and anisotropically.
+    TempDir d;
+    Image8 img{37, 23, {}};
+    for (int j = 0; j < img.height; ++j)
+        for (int i = 0; i < img.width; ++i)
+            img.pixels.push_back(packRgba8(std::uint8_t(i * 7), std::uint8_t(j * 11), std::uint8_t((i * j) & 255), 255));
+    writeImage(d.path() + "/tex.png", img);
+    for (const char* filter : {"linear", "mipmap"}) {
+        const std::string scene = d.write(
+            std::string("textured-") + filter + ".json",
+            std::string(R"({"camera": {"eye": [0, 1.2, 3], "target": [0, 0, 0]},
+                            "materials": {"t": {"texture": {"file": "tex.png", "wrap": "repeat", "anisotropy": 4,
+                                                            "filter": ")") + filter + R"("}}},
+                            "objects": [{"type": "sphere", "material": "t", "uv": "sphere"},
+                                        {"type": "plane", "material": "t", "size": 20, "repeat": 12,
+                                         "transform": {"translate": [0, -1, 0]}}]})");
+        cases.push_back({std::string("textured-") + filter, scene});
+    }
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name + " / " + renderer);
+        std::string bytes[2][2];
+        for (int k = 0; k < 2; ++k) {
+            const std::string png = scratch + "/" + c.name + (k ? "-scalar" : "") + ".png";
+            const std::string pfm = scratch + "/" + c.name + (k ? "-scalar" : "") + ".pfm";
+            std::vector<std::string> args = renderArgs(c, renderer, png, 3);
+            args.insert(args.end(), {"--depth-out", pfm});
+            const Outcome r = runProgram(k ? PRISM_CLI_SCALAR_PATH : PRISM_CLI_PATH, args, 300);
+            ASSERT_EQ(r.status, 0) << r.err;
+            bytes[k][0] = readBytes(png);
+            bytes[k][1] = readBytes(pfm);
+            ASSERT_GT(bytes[k][0].size(), 100u);
+        }
+        EXPECT_TRUE(bytes[0][0] == bytes[1][0]) << "the colour image differs with the SIMD paths compiled out";
+        EXPECT_TRUE(bytes[0][1] == bytes[1][1]) << "the depth image differs with the SIMD paths compiled out";
     }
 }
 

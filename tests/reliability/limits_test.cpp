@@ -2,10 +2,12 @@
 // with a warning count). docs/RELIABILITY.md lists the limits and their defaults.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 
 #include "prism/image/image_io.h"
 #include "prism/scene/scene_file.h"
+#include "prism/shading/texture.h"
 #include "prism/util/error.h"
 #include "reliability/cli.h"
 #include "support/geometry_files.h"
@@ -134,6 +136,84 @@ TEST(Limits, TextureSizeIsCheckedBeforeDecoding) {
             EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
         }
     }
+}
+
+/// A PNG signature and IHDR chunk announcing width x height RGBA pixels, with no data behind it.
+std::string pngHeader(std::uint32_t width, std::uint32_t height) {
+    std::string png("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16);
+    for (std::uint32_t v : {width, height})
+        for (int shift = 24; shift >= 0; shift -= 8) png += char((v >> shift) & 255);
+    png += std::string("\x08\x06\0\0\0", 5);
+    return png + std::string("\0\0\0\0", 4);  // CRC (stb does not check it)
+}
+
+TEST(Limits, TextureSizeFlag) {
+    TempDir d, out;
+    const std::string png = out.path() + "/o.png";
+    // 100000 x 100000 RGBA would be 40 GB decoded: refused from the header, under the default
+    // limit and under the highest one the flag accepts, by every way a texture is named.
+    const std::string huge = d.write("huge.png", pngHeader(100000, 100000));
+    d.write("huge.mtl", "newmtl m\nKd 1 1 1\nmap_Kd huge.png\n");
+    const std::string obj =
+        d.write("quad.obj", "mtllib huge.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\n");
+    const std::string scene = d.write(
+        "scene.json", R"({"materials": {"t": {"texture": {"file": "huge.png"}}}, "objects": [{"type": "cube", "material": "t"}]})");
+    const std::vector<std::vector<std::string>> ways = {
+        {"render", "--texture", huge}, {"render", obj}, {"render", scene}};
+    for (const auto& way : ways) {
+        for (const char* limit : {"", "65536"}) {
+            std::vector<std::string> args = way;
+            if (*limit) args.insert(args.end(), {"--max-texture-size", limit});
+            args.insert(args.end(), {"--width", "16", "--height", "16", "-o", png});
+            SCOPED_TRACE(args.back() + " " + way.back() + " " + limit);
+            const Outcome r = runPrism(args);
+            EXPECT_EQ(r.status, 1) << r.err;
+            EXPECT_NE(r.err.find("huge.png"), std::string::npos) << "names the file: " << r.err;
+            EXPECT_NE(r.err.find("100000 x 100000"), std::string::npos) << r.err;
+            EXPECT_NE(r.err.find("--max-texture-size"), std::string::npos) << "names the flag: " << r.err;
+            EXPECT_FALSE(hasSanitizerReport(r.err)) << r.err;
+            EXPECT_TRUE(folderContents(out.path()).empty());
+        }
+    }
+    // A real 64 x 32 texture: over a limit of 63 (the larger side counts), accepted at 64, by
+    // the --texture flag and through a scene file's material.
+    Image8 img{64, 32, std::vector<Rgba8>(64 * 32, 0xff336699u)};
+    const std::string real = d.path() + "/real.png";
+    writeImage(real, img);
+    const std::string realScene = d.write(
+        "real.json", R"({"materials": {"t": {"texture": {"file": "real.png"}}}, "objects": [{"type": "cube", "material": "t"}]})");
+    for (const std::vector<std::string>& way : {std::vector<std::string>{"render", "--texture", real},
+                                                 std::vector<std::string>{"render", realScene}}) {
+        std::vector<std::string> low = way, ok = way;
+        low.insert(low.end(), {"--max-texture-size", "63", "--width", "16", "--height", "16", "-o", png});
+        expectLimit(low, "--max-texture-size", out);
+        ok.insert(ok.end(), {"--max-texture-size", "64", "--width", "16", "--height", "16", "--quiet", "-o", png});
+        const Outcome r = runPrism(ok);
+        EXPECT_EQ(r.status, 0) << r.err;
+        EXPECT_TRUE(fs::exists(png));
+        fs::remove(png);
+    }
+    // The flag's own range.
+    for (const char* v : {"0", "-1", "65537", "x"}) {
+        const Outcome r = runPrism({"render", "--max-texture-size", v, "-o", png});
+        EXPECT_EQ(r.status, 2) << v << ": " << r.err;
+    }
+}
+
+TEST(Limits, TextureSizeInTheLibrary) {
+    TempDir d;
+    Image8 img{40, 8, std::vector<Rgba8>(40 * 8, 0xffffffffu)};
+    writeImage(d.path() + "/t.png", img);
+    const std::string text = R"({"materials": {"t": {"texture": {"file": "t.png"}}}, "objects": [{"type": "cube", "material": "t"}]})";
+    SceneLimits l;
+    l.maxTextureSize = 39;
+    EXPECT_THROW((void)parseSceneFile(text, d.path() + "/s.json", l), Error);
+    l.maxTextureSize = 40;
+    EXPECT_EQ(parseSceneFile(text, d.path() + "/s.json", l).scene.textures.size(), 1u);
+    l.maxTextureSize = 0;
+    EXPECT_THROW((void)parseSceneFile("{}", "s.json", l), Error);
+    EXPECT_THROW((void)Texture::load(d.path() + "/t.png", ColorSpace::Linear, 39), Error);
+    EXPECT_EQ(Texture::load(d.path() + "/t.png", ColorSpace::Linear, 40).width(), 40);
 }
 
 TEST(Limits, SceneLimitsInTheLibrary) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "prism/image/image_io.h"
 #include "prism/scene/scene.h"
 
 namespace prism {
@@ -37,7 +38,13 @@ struct SceneLimits {
     std::size_t maxTriangles = 20'000'000;
     /// Nesting of groups and includes (each counts one level). At most kMaxSceneDepth.
     int maxDepth = 64;
+    /// Width and height of every texture image, each at most this (read from the image's header
+    /// before it is decoded). At most kMaxTextureSize.
+    int maxTextureSize = kDefaultMaxImageSize;
 };
+/// The highest maxTextureSize accepted (`prism render --max-texture-size`): 65536^2 RGBA8
+/// texels would be 16 GiB before the mip chain.
+inline constexpr int kMaxTextureSize = 65536;
 /// The highest maxDepth accepted: each level costs stack in the recursive reader.
 inline constexpr int kMaxSceneDepth = 1000;
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "prism/image/image_io.h"
 #include "prism/scene/scene.h"
 
 namespace prism {
@@ -23,6 +24,9 @@ struct TextureSource {
     /// checker: the two cell colours; grid: line and background colours (uvtest ignores them).
     std::optional<Vec4> color0, color1;
     ColorSpace space = ColorSpace::Linear;  ///< files only: sRGB decoding (procedural are linear)
+    /// files only: the largest width or height accepted, read from the image header before
+    /// anything is decoded (`prism render --max-texture-size`).
+    int maxSize = kDefaultMaxImageSize;
 };
 
 /// The texture a source describes. Throws Error naming the file for a missing, empty,
@@ -70,8 +74,10 @@ void applyUvMapping(Mesh& mesh, UvMapping mapping);
 /// have a texture keep it. A texture file that does not exist (common in models found in the
 /// wild) leaves its material untextured and adds a line to `warnings`; a file that exists but
 /// cannot be decoded throws Error naming the file.
+/// A texture wider or taller than maxTextureSize throws Error naming the file.
 void loadMeshTextures(Scene& scene, const Sampler& sampler = {}, TexEnv env = TexEnv::Modulate,
-                      ColorSpace space = ColorSpace::Linear, std::vector<std::string>* warnings = nullptr);
+                      ColorSpace space = ColorSpace::Linear, std::vector<std::string>* warnings = nullptr,
+                      int maxTextureSize = kDefaultMaxImageSize);
 
 /// Adds `map` to scene.textures and gives it to every material: the scene's and the meshes'
 /// own (the --texture flag).

@@ -47,8 +47,10 @@ public:
     /// Level 0 from an image in file order (row 0 = top); the rows are flipped so t = 0 is the
     /// image's bottom row.
     static Texture fromImage(const Image8& image, ColorSpace space = ColorSpace::Linear);
-    /// Reads a PNG or JPEG (anything stb_image reads) through readImage. Throws Error.
-    static Texture load(const std::string& path, ColorSpace space = ColorSpace::Linear);
+    /// Reads a PNG or JPEG (anything stb_image reads) through readImage. Throws Error, also for
+    /// an image wider or taller than maxSize (read from the header, before decoding).
+    static Texture load(const std::string& path, ColorSpace space = ColorSpace::Linear,
+                        int maxSize = kDefaultMaxImageSize);
 
     bool empty() const { return levels_.empty(); }
     int width() const { return levels_.empty() ? 0 : levels_[0].width; }
