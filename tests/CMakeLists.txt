@@ -46,13 +46,12 @@ foreach(dir IN LISTS test_dirs)
     if(test_sources)
       add_executable(test_${dir} ${test_sources})
       target_compile_options(test_${dir} PRIVATE ${PRISM_WARNINGS})
-      # The test programs' own code is compiled with less optimization than the library (a
-      # quarter to a third less compile time for the test files, mostly gtest's templates; the
-      # run time is the library's): -O1 in the release build, -O0 under the sanitizers.
+      # Under the sanitizers the test programs' own code is not optimized (about a third less
+      # compile time for the test files, mostly gtest's templates; the run time is the
+      # library's, still -O1). (The release build keeps -O3: at -O1 GCC 12 gives false
+      # -Wmaybe-uninitialized warnings on the tests' aggregates.)
       if(PRISM_SANITIZE)
         target_compile_options(test_${dir} PRIVATE -O0)
-      elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
-        target_compile_options(test_${dir} PRIVATE -O1)
       endif()
       target_link_libraries(test_${dir} PRIVATE prism_test_support GTest::gtest_main)
       add_dependencies(test_${dir} prism)
