@@ -46,10 +46,14 @@ sanitize-build: deps
 	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=OFF $(CMAKE_FLAGS) >/dev/null
 	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 
-# The whole suite under ASan + UBSan, and the fuzz smoke runs.
+# The whole suite under ASan + UBSan, and the fuzz smoke runs. LeakSanitizer's suppressions
+# (Mesa and LLVM only) come from CMake with every test. One test is left out: the million-triangle
+# Embree comparison, a benchmark at scale (minutes under ASan); the same BVH build and traversal
+# are held to Embree and to brute force by the smaller raycast tests, which do run.
+SANITIZE_SKIP ?= ^raycast\.Embree\.SameHitsAndSpeedOnMillionTriangles$$
 sanitize: sanitize-build
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-	    ctest --output-on-failure -j $(JOBS)
+	    ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
 
 valgrind: build
 	@scripts/valgrind-demo.sh $(BUILD)/prism
