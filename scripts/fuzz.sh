@@ -5,7 +5,9 @@
 # total, and exits 1 if any target found something; findings are in
 # BUILD_DIR/fuzz/findings/<target>-crash-* (or leak-, timeout-, oom-), logs in BUILD_DIR/fuzz/logs.
 # CPU seconds are what the fuzzer process got (user + system): at nice 19 on a busy machine
-# they can be far fewer than the wall seconds.
+# they can be far fewer than the wall seconds. libFuzzer's -timeout (FUZZ_TIMEOUT, default 30 s
+# per input) counts wall seconds, so on a machine that starves the nice-19 process raise it:
+# an input that needs 0.5 s of CPU was reported as a 34-second "timeout" there.
 set -uo pipefail
 build=${1:-build-sanitize}
 seconds=${2:-600}
@@ -23,7 +25,7 @@ for t in "${targets[@]}"; do
   start=$(date +%s)
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 /usr/bin/time -f 'cpu %U %S' -o "$log.time" \
       nice -n 19 "$build/tests/fuzz/fuzz_$t" \
-      -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
+      -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-30}" -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
       -artifact_prefix="$build/fuzz/findings/$t-" "$corpus" "$build/fuzz/seeds/$t" >"$log" 2>&1
   rc=$?
   wall=$(($(date +%s) - start))
