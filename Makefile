@@ -1,8 +1,9 @@
 # prism -- the two set-up commands are `make demo` and `make test`; both install what is
 # missing first and are safe to run again.
 #
-# `make test` (what CI runs, .ci/run) is three steps, about 11 minutes from a clean clone on 2
-# cores without ccache (docs/RELIABILITY.md has the measurement):
+# `make test` (what CI runs, .ci/run) is three steps; from a clean clone without ccache they
+# take about 1600 CPU-seconds, about 13 minutes on 2 idle cores (docs/RELIABILITY.md has the
+# measurement):
 #   1. `make unit`: the release build (gcc -O3, -Werror) and its whole test suite (build/);
 #   2. `make valgrind`: memcheck on the demo render at a small size (--error-exitcode=1);
 #   3. `make sanitize`: the same suite again, built with clang under AddressSanitizer +
