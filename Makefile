@@ -1,13 +1,16 @@
 # prism -- the two set-up commands are `make demo` and `make test`; both install what is
 # missing first and are safe to run again.
 #
-# `make test` (what CI runs, .ci/run): the release build and its whole test suite (build/),
-# then `make valgrind` (memcheck on the demo render at a small size, --error-exitcode=1).
-# Not yet in `make test` (too slow for CI's budget on 2 cores, and the OSMesa reference tests
-# do not pass under clang's ASan yet; docs/RELIABILITY.md):
-#   `make sanitize`: the suite built with clang under AddressSanitizer + UndefinedBehaviorSanitizer
-#      (build-sanitize/), plus a short libFuzzer run of every parser (CTest label "fuzz");
-#   `make fuzz`: the long fuzzing run.
+# `make test` (what CI runs, .ci/run) is three steps; from a clean clone without ccache they
+# take about 1600 CPU-seconds, about 13 minutes on 2 idle cores (docs/RELIABILITY.md has the
+# measurement):
+#   1. `make unit`: the release build (gcc -O3, -Werror) and its whole test suite (build/);
+#   2. `make valgrind`: memcheck on the demo render at a small size (--error-exitcode=1);
+#   3. `make sanitize`: the same suite again, built with clang under AddressSanitizer +
+#      UndefinedBehaviorSanitizer (build-sanitize/), leak checking on (only Mesa's and LLVM's
+#      own leaks suppressed: tests/sanitizer/lsan.supp), with a short libFuzzer run of every
+#      parser (CTest label "fuzz").
+# Not in `make test`: `make fuzz` (the long fuzzing run) and `make bench`.
 BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
@@ -20,7 +23,7 @@ demo: build
 	./$(BUILD)/prism render -o prism.png
 	@echo "prism: wrote prism.png"
 
-test: unit valgrind
+test: unit valgrind sanitize
 
 unit: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -44,10 +47,14 @@ sanitize-build: deps
 	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=OFF $(CMAKE_FLAGS) >/dev/null
 	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 
-# The whole suite under ASan + UBSan, and the fuzz smoke runs.
+# The whole suite under ASan + UBSan, and the fuzz smoke runs. LeakSanitizer's suppressions
+# (Mesa and LLVM only) come from CMake with every test. One test is left out: the million-triangle
+# Embree comparison, a benchmark at scale (minutes under ASan); the same BVH build and traversal
+# are held to Embree and to brute force by the smaller raycast tests, which do run.
+SANITIZE_SKIP ?= ^raycast\.Embree\.SameHitsAndSpeedOnMillionTriangles$$
 sanitize: sanitize-build
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-	    ctest --output-on-failure -j $(JOBS)
+	    ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
 
 valgrind: build
 	@scripts/valgrind-demo.sh $(BUILD)/prism

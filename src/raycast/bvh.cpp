@@ -18,7 +18,7 @@
 #include <cmath>
 #include <limits>
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 #include <immintrin.h>
 #endif
 
@@ -354,7 +354,7 @@ struct BoxRay {
     }
 };
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 /// The slab test of a wide node's four children at once (SSE, the x86-64 baseline): a bit per
 /// child whose box the ray enters within [tMin, tMax], and the entry distances. Everything that
 /// depends on the ray alone is held here, in registers for the whole traversal: the broadcast
@@ -419,7 +419,7 @@ struct WideBoxRay {
 /// kernel ran; an edge function that rounds to 0 is redone in double, as there.
 struct PacketRay {
     const WatertightRay& r;
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
     __m128 okx, oky, okz, sx, sy, sz;
     explicit PacketRay(const WatertightRay& wr)
         : r(wr), okx(_mm_set1_ps(wr.origin[wr.kx])), oky(_mm_set1_ps(wr.origin[wr.ky])), okz(_mm_set1_ps(wr.origin[wr.kz])),
@@ -666,7 +666,7 @@ Aabb Bvh::bounds() const { return nodes_.empty() ? Aabb{} : bounds_; }
 // x86-64: an AVX2 clone besides the baseline (SSE2) one, chosen at load time by the CPU (the
 // 3-operand VEX forms save register copies). Both run the same operations (no FMA contraction in
 // ISO C++ mode), so the hits are the same bits.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PRISM_NO_SIMD)
 #define PRISM_BVH_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define PRISM_BVH_CLONES
@@ -855,7 +855,7 @@ struct PacketEntry {
 };
 
 namespace base {
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 inline unsigned bits2(I8 m) {
     __m128 lo, hi;
     __builtin_memcpy(&lo, &m, 16);
@@ -875,7 +875,7 @@ inline unsigned bitsScalar(I8 m) {
 #undef PRISM_PACKET_BITS
 }  // namespace base
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(PRISM_NO_SIMD)
 #define PRISM_PACKET_AVX2 1
 #pragma GCC push_options
 #pragma GCC target("avx2")

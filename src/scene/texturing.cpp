@@ -62,7 +62,7 @@ Texture makeTexture(const TextureSource& src) {
     if (!src.file.empty()) {
         std::error_code ec;
         if (!std::filesystem::exists(src.file, ec)) throw Error(src.file + ": no such texture file");
-        Texture t = Texture::load(src.file, src.space);  // names the file on any failure
+        Texture t = Texture::load(src.file, src.space, src.maxSize);  // names the file on any failure
         if (t.width() <= 0 || t.height() <= 0) throw Error(src.file + ": the texture image has zero size");
         return t;
     }
@@ -146,7 +146,7 @@ void applyUvMapping(Scene& scene, UvMapping mapping) {
 }
 
 void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpace space,
-                      std::vector<std::string>* warnings) {
+                      std::vector<std::string>* warnings, int maxTextureSize) {
     std::set<std::string> missing;
     // One Texture per image (a file, or an embedded image by address), one TextureMap per image
     // and sampler: a file mapped with two glTF samplers shares its mip chain.
@@ -175,6 +175,11 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
             const MeshTexture info = k < m.textureInfo.size() ? m.textureInfo[k] : MeshTexture{};
             std::shared_ptr<const Texture> texture;
             if (info.image) {
+                if (info.image->width > maxTextureSize || info.image->height > maxTextureSize)
+                    throw Error(file + ": the image is " + std::to_string(info.image->width) + " x " +
+                                std::to_string(info.image->height) + " pixels, over the limit of " +
+                                std::to_string(maxTextureSize) +
+                                " per side (the texture size limit; prism render --max-texture-size raises it)");
                 auto it = embedded.find(info.image.get());
                 if (it == embedded.end()) {
                     Texture t = Texture::fromImage(*info.image, space);
@@ -194,6 +199,7 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
                     TextureSource src;
                     src.file = file;
                     src.space = space;
+                    src.maxSize = maxTextureSize;
                     it = images.emplace(file, std::make_shared<const Texture>(makeTexture(src))).first;
                 }
                 texture = it->second;
