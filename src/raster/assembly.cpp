@@ -4,6 +4,7 @@
 // setup (setup.cpp) for the triangles that survive.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "prism/raster/pipeline.h"
 
@@ -30,6 +31,8 @@ namespace {
 double homogeneousOrientation(const Vec4& a, const Vec4& b, const Vec4& c) { return orientationOf(a, b, c); }
 
 bool survivesCulling(double orientation, CullMode mode) { return survives(orientation, mode); }
+
+bool simdAssemblyAvailable() { return __builtin_cpu_supports("avx2"); }
 
 namespace {
 
@@ -60,6 +63,117 @@ void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex&
     ++chunk.stats.trianglesSetUp;
 }
 
+
+// ---- the vector pre-pass -------------------------------------------------------------------
+// Four triangles in lanes, through the scalar path's own reject tests with the same operations
+// in the same order (IEEE per lane; no FMA in either: the lanes are built for AVX2 alone), so a
+// lane rejects exactly when the scalar path would, and counts it as the scalar path does.
+
+// 32-byte vectors by value outside AVX code change the ABI; these never leave the AVX2 function.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+using V4f = float __attribute__((vector_size(16)));
+using V4i = std::int32_t __attribute__((vector_size(16)));
+using V4d = double __attribute__((vector_size(32)));
+using V4l = std::int64_t __attribute__((vector_size(32)));
+
+struct PrefilterFrame {
+    const Mat4& viewport;
+    int width, height;
+    CullMode cull;
+    bool oneSample;  ///< the no-centre-sample reject applies
+};
+
+/// Triangles idx[0..12) (4 x 3 indices): returns a bit per lane that needs the scalar path
+/// (kept, clipped, non-finite); counts the others in chunk.stats as the scalar path would.
+__attribute__((target("avx2"))) unsigned prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
+                                                   const std::uint32_t* idx, const PrefilterFrame& f) {
+    V4f x[3], y[3], z[3], w[3];
+    V4i code[3];
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 4; ++i) {
+            const std::uint32_t j = idx[3 * i + k];
+            x[k][i] = vb.cx[j], y[k][i] = vb.cy[j], z[k][i] = vb.cz[j], w[k][i] = vb.cw[j];
+            code[k][i] = vb.clipCodes[j];
+        }
+    // Finite: the scalar path's sum, in its order; not finite when its exponent is all ones.
+    V4f sum = x[0] + y[0] + z[0] + w[0] + x[1] + y[1] + z[1] + w[1] + x[2] + y[2] + z[2] + w[2];
+    V4i sumBits;
+    std::memcpy(&sumBits, &sum, sizeof sumBits);
+    const V4i finite = (sumBits & 0x7f800000) != 0x7f800000;
+    constexpr int kPlanes = (1 << VertexBuffer::kGuardBandShift) - 1;
+    const V4i outside = finite & ((code[0] & code[1] & code[2] & kPlanes) != 0);
+    const V4i clipped = (((code[0] | code[1] | code[2]) >> VertexBuffer::kGuardBandShift) & kPlanes) != 0;
+
+    // orientationOf, in double.
+    const V4d ax = __builtin_convertvector(x[0], V4d), ay = __builtin_convertvector(y[0], V4d);
+    const V4d aw = __builtin_convertvector(w[0], V4d), bx = __builtin_convertvector(x[1], V4d);
+    const V4d by = __builtin_convertvector(y[1], V4d), bw = __builtin_convertvector(w[1], V4d);
+    const V4d cx = __builtin_convertvector(x[2], V4d), cy = __builtin_convertvector(y[2], V4d);
+    const V4d cw = __builtin_convertvector(w[2], V4d);
+    const V4d orientation = ax * (by * cw - bw * cy) - ay * (bx * cw - bw * cx) + aw * (bx * cy - by * cx);
+    const V4d zero = {0, 0, 0, 0};
+    V4l keepL = orientation != zero;
+    if (f.cull == CullMode::Back) keepL &= orientation > zero;
+    if (f.cull == CullMode::Front) keepL &= orientation < zero;
+    const V4i survives = __builtin_convertvector(keepL, V4i);
+    const V4i back = __builtin_convertvector(V4l(orientation < zero), V4i);
+    const V4i culled = finite & ~outside & ~survives;
+
+    // toWindowPosition's x and y, then setup's snap (round half away from zero, exact in int32
+    // inside the guard band), area, facing, bounds and candidate centres.
+    const Mat4& m = f.viewport;
+    V4i X[3], Y[3];
+    V4l notANumber = {0, 0, 0, 0};  // a vertex at the eye (0/0): left to the scalar path
+    for (int k = 0; k < 3; ++k) {
+        const V4f invW = 1.0f / w[k];
+        const V4f nx = x[k] * invW, ny = y[k] * invW, nz = z[k] * invW;
+        const V4f wx = m.c[0].x * nx + m.c[1].x * ny + m.c[2].x * nz + m.c[3].x;
+        const V4f wy = m.c[0].y * nx + m.c[1].y * ny + m.c[2].y * nz + m.c[3].y;
+        const V4d dx = __builtin_convertvector(wx, V4d) * double(kSubpixelOne);
+        const V4d dy = __builtin_convertvector(wy, V4d) * double(kSubpixelOne);
+        notANumber |= (dx != dx) | (dy != dy);
+        const V4d half = {0.5, 0.5, 0.5, 0.5};
+        X[k] = __builtin_convertvector(dx < zero ? dx - half : dx + half, V4i);
+        Y[k] = __builtin_convertvector(dy < zero ? dy - half : dy + half, V4i);
+    }
+    const V4d area2 = __builtin_convertvector(X[1] - X[0], V4d) * __builtin_convertvector(Y[2] - Y[0], V4d) -
+                      __builtin_convertvector(Y[1] - Y[0], V4d) * __builtin_convertvector(X[2] - X[0], V4d);
+    const V4i areaZero = __builtin_convertvector(V4l(area2 == zero), V4i);
+    const V4i flipped = __builtin_convertvector(V4l(area2 < zero), V4i) != back;
+    auto vmin = [](V4i a, V4i b) { return a < b ? a : b; };
+    auto vmax = [](V4i a, V4i b) { return a > b ? a : b; };
+    const V4i minXf = vmin(vmin(X[0], X[1]), X[2]), maxXf = vmax(vmax(X[0], X[1]), X[2]);
+    const V4i minYf = vmin(vmin(Y[0], Y[1]), Y[2]), maxYf = vmax(vmax(Y[0], Y[1]), Y[2]);
+    const V4i zeroI = {0, 0, 0, 0};
+    const V4i wm1 = {f.width - 1, f.width - 1, f.width - 1, f.width - 1};
+    const V4i hm1 = {f.height - 1, f.height - 1, f.height - 1, f.height - 1};
+    const V4i minX = vmax(zeroI, minXf >> kSubpixelBits), minY = vmax(zeroI, minYf >> kSubpixelBits);
+    const V4i maxX = vmin(wm1, (maxXf - 1) >> kSubpixelBits), maxY = vmin(hm1, (maxYf - 1) >> kSubpixelBits);
+    const V4i offViewport = (minX > maxX) | (minY > maxY);
+    const int h = int(kSubpixelHalf);
+    const V4i sx0 = vmax(minX, -((h - minXf) >> kSubpixelBits)), sx1 = vmin(maxX, (maxXf - h) >> kSubpixelBits);
+    const V4i sy0 = vmax(minY, -((h - minYf) >> kSubpixelBits)), sy1 = vmin(maxY, (maxYf - h) >> kSubpixelBits);
+    const V4i noCentre = f.oneSample ? (sx0 > sx1) | (sy0 > sy1) : zeroI;
+
+    // The unclipped survivors setup drops: without a count (zero or flipped area, off the
+    // viewport) or counted as set up (no pixel centre).
+    const V4i flat = finite & ~outside & survives & ~clipped & ~__builtin_convertvector(notANumber, V4i);
+    const V4i dropped = flat & (areaZero | flipped | offViewport);
+    const V4i noSample = flat & ~dropped & noCentre;
+    unsigned scalar = 0;
+    for (int i = 0; i < 4; ++i) {
+        chunk.stats.trianglesOutside += outside[i] != 0;
+        chunk.stats.trianglesCulled += culled[i] != 0;
+        chunk.stats.trianglesSetUp += noSample[i] != 0;
+        const bool rejected = outside[i] | culled[i] | dropped[i] | noSample[i];
+        chunk.stats.trianglesIn += rejected;
+        scalar |= unsigned(!rejected) << i;
+    }
+    return scalar;
+}
+#pragma GCC diagnostic pop
+
 }  // namespace
 
 void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const Mat4& viewportMatrix, int width,
@@ -77,7 +191,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     chunk.order.reserve(draw.wireframe ? 3 * n : n);
     if (draw.wireframe) chunk.lines.reserve(3 * n);
 
-    for (std::size_t t = begin; t < end; ++t) {
+    // One triangle through the scalar path.
+    auto one = [&](std::size_t t) {
         ++chunk.stats.trianglesIn;
         const std::uint32_t vi[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]};
         ClipTriangle tri;
@@ -90,21 +205,21 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         // A vertex that is not a number (NaN or infinite input) invalidates the triangle.
         if (!std::isfinite(p0.x + p0.y + p0.z + p0.w + p1.x + p1.y + p1.z + p1.w + p2.x + p2.y + p2.z + p2.w)) {
             ++chunk.stats.trianglesOutside;
-            continue;
+            return;
         }
         // Trivial reject: all three vertices outside the same plane of the view volume.
         const unsigned c0 = vb.clipCodes[vi[0]], c1 = vb.clipCodes[vi[1]], c2 = vb.clipCodes[vi[2]];
         constexpr unsigned kPlanes = (1u << VertexBuffer::kGuardBandShift) - 1;
         if (c0 & c1 & c2 & kPlanes) {
             ++chunk.stats.trianglesOutside;
-            continue;
+            return;
         }
         // Face culling on the window-space winding (computed before the divide, so it is
         // right for triangles crossing the near plane too).
         const double orientation = orientationOf(p0, p1, p2);
         if (!survives(orientation, draw.cull)) {
             ++chunk.stats.trianglesCulled;
-            continue;
+            return;
         }
         const bool back = orientation < 0.0;
         const bool useBack = back && draw.twoSided;
@@ -184,7 +299,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
                 chunk.lines.push_back(*l);
                 ++chunk.stats.linesSetUp;
             }
-            continue;
+            return;
         }
 
         // One depth plane for the triangle and every piece clipping cuts from it.
@@ -198,12 +313,12 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             emitTriangle(chunk, toWindowPosition(p0, viewportMatrix), toWindowPosition(p1, viewportMatrix),
                          toWindowPosition(p2, viewportMatrix), back, std::uint32_t(t), flatColor, nv, width, height,
                          depthPlane, gather);
-            continue;
+            return;
         }
         ++chunk.stats.trianglesClipped;
         for (int k = 0; k < 3; ++k) gather(tri.v[std::size_t(k)].v.data(), k);
         const ClipPolygon poly = clipTriangle(tri, nv, planes, gb.x, gb.y);
-        if (poly.count < 3) continue;
+        if (poly.count < 3) return;
         // The clipped polygon is convex: a fan from its first vertex.
         WindowVertex w[kMaxClipVertices];
         for (int k = 0; k < poly.count; ++k) w[k] = toWindow(poly.v[std::size_t(k)], viewportMatrix, nv);
@@ -212,7 +327,18 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             emitTriangle(chunk, w[0], w[k], w[k + 1], back, std::uint32_t(t), flatColor, nv, width, height, depthPlane,
                          [&](float* out, int j) { std::copy_n(piece[j]->v.data(), nv, out); });
         }
+    };
+
+    std::size_t t = begin;
+    if (draw.simdAssembly && !draw.wireframe) {
+        const PrefilterFrame frame{viewportMatrix, width, height, draw.cull, draw.samples == 1};
+        for (; t + 8 <= end; t += 8) {
+            unsigned scalar = prefilter4(chunk, vb, &mesh.indices[3 * t], frame) |
+                              prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame) << 4;
+            for (; scalar; scalar &= scalar - 1) one(t + std::size_t(__builtin_ctz(scalar)));
+        }
     }
+    for (; t < end; ++t) one(t);
     // The storage was reserved for every triangle of the chunk; on a fine mesh a third or less
     // survive, so keep only what they use until the tiles are drawn (a copy of the kept records).
     chunk.triangles.shrink_to_fit();

@@ -29,6 +29,7 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     d.hasColors = !mesh.colors.empty();
     d.hasUvs = !mesh.uvs.empty();
     d.samples = settings.samples;
+    d.simdAssembly = settings.simd && simdAssemblyAvailable();
     if (d.hasNormals && mesh.normals.size() != mesh.positions.size())
         throw Error("mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
                     std::to_string(mesh.positions.size()) + " positions");

@@ -199,3 +199,65 @@ TEST(Determinism, SimdAndScalarPhongGiveTheSameBytes) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+// Assembly's vector pre-pass (RenderSettings::simd) rejects triangles 4 at a time with the scalar
+// path's own tests: the same bytes and the same counts as the scalar path, on fine meshes whose
+// triangles are mostly tiny (no pixel centre, or a zero snapped area), culled, outside the view
+// or crossing the near plane, with every cull mode and 1 and 4 samples.
+TEST(Determinism, SimdAndScalarAssemblyGiveTheSameBytesAndCounts) {
+    Scene s = busyScene();
+    s.polylines.clear();
+    s.camera.near = 1.2f;  // clips the nearest spheres
+    auto fine = test::uvSphere(160, 240);
+    for (int i = 0; i < 4; ++i) {
+        MeshInstance inst = test::instanceOf(fine);
+        // One sphere far away (sub-pixel triangles), one partly outside the view, one behind
+        // the camera, one through the near plane.
+        const Vec3 at[4] = {{0.3f, 0.2f, -30.0f}, {2.6f, 0.5f, 0.0f}, {0.4f, 0.9f, 6.0f}, {0.4f, 0.7f, 2.4f}};
+        inst.model = translate(at[i]) * scale(Vec3(0.9f));
+        inst.material = i % 2;
+        s.meshes.push_back(inst);
+    }
+    for (int samples : {1, 4})
+        for (CullMode cull : {CullMode::Back, CullMode::Front, CullMode::None})
+            for (ShadeMode mode : {ShadeMode::Flat, ShadeMode::Gouraud}) {
+                RenderSettings rs;
+                rs.width = 173;
+                rs.height = 131;
+                rs.samples = samples;
+                rs.cull = cull;
+                rs.shade = mode;
+                ThreadPool pool(2);
+                rs.simd = false;
+                const raster::RasterResult scalar = raster::renderRasterDetailed(s, rs, pool);
+                rs.simd = true;
+                const raster::RasterResult simd = raster::renderRasterDetailed(s, rs, pool);
+                const std::string where =
+                    "samples " + std::to_string(samples) + " cull " + std::to_string(int(cull));
+                ASSERT_EQ(simd.framebuffer.color, scalar.framebuffer.color) << where;
+                ASSERT_EQ(simd.framebuffer.depth, scalar.framebuffer.depth) << where;
+                const raster::RasterStats &a = simd.stats, &b = scalar.stats;
+                EXPECT_EQ(a.trianglesIn, b.trianglesIn) << where;
+                EXPECT_EQ(a.trianglesCulled, b.trianglesCulled) << where;
+                EXPECT_EQ(a.trianglesOutside, b.trianglesOutside) << where;
+                EXPECT_EQ(a.trianglesClipped, b.trianglesClipped) << where;
+                EXPECT_EQ(a.trianglesSetUp, b.trianglesSetUp) << where;
+                EXPECT_EQ(a.samplesPassed, b.samplesPassed) << where;
+                // The scene reaches every reject: outside, culled, clipped, and far fewer
+                // triangles set up than submitted.
+                EXPECT_GT(b.trianglesOutside, 10000u) << where;
+                if (cull != CullMode::Back) {
+                    EXPECT_GT(b.trianglesClipped, 50u) << where;  // the near plane cuts back faces
+                }
+                if (cull != CullMode::None) {
+                    EXPECT_GT(b.trianglesCulled, 30000u) << where;
+                }
+                EXPECT_LT(b.trianglesSetUp * 2, b.trianglesIn) << where;
+            }
+}
+
+}  // namespace
+}  // namespace prism
