@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <immintrin.h>
+
 #include "prism/raster/pipeline.h"
 
 namespace prism::raster {
@@ -32,7 +34,7 @@ double homogeneousOrientation(const Vec4& a, const Vec4& b, const Vec4& c) { ret
 
 bool survivesCulling(double orientation, CullMode mode) { return survives(orientation, mode); }
 
-bool simdAssemblyAvailable() { return __builtin_cpu_supports("avx2"); }
+bool simdAssemblyAvailable() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"); }
 
 namespace {
 
@@ -77,6 +79,9 @@ using V4i = std::int32_t __attribute__((vector_size(16)));
 using V4d = double __attribute__((vector_size(32)));
 using V4l = std::int64_t __attribute__((vector_size(32)));
 
+[[gnu::always_inline]] inline V4i vmin(V4i a, V4i b) { return a < b ? a : b; }
+[[gnu::always_inline]] inline V4i vmax(V4i a, V4i b) { return a > b ? a : b; }
+
 struct PrefilterFrame {
     const Mat4& viewport;
     int width, height;
@@ -86,21 +91,24 @@ struct PrefilterFrame {
 
 /// Triangles idx[0..12) (4 x 3 indices): returns a bit per lane that needs the scalar path
 /// (kept, clipped, non-finite); counts the others in chunk.stats as the scalar path would.
-__attribute__((target("avx2"))) unsigned prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
-                                                   const std::uint32_t* idx, const PrefilterFrame& f) {
+__attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
+                                                          const std::uint32_t* idx, const PrefilterFrame& f) {
     V4f x[3], y[3], z[3], w[3];
     V4i code[3];
-    for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 4; ++i) {
-            const std::uint32_t j = idx[3 * i + k];
-            x[k][i] = vb.cx[j], y[k][i] = vb.cy[j], z[k][i] = vb.cz[j], w[k][i] = vb.cw[j];
-            code[k][i] = vb.clipCodes[j];
-        }
+    const __m128i stride = _mm_setr_epi32(0, 3, 6, 9);
+    for (int k = 0; k < 3; ++k) {
+        const __m128i j = _mm_i32gather_epi32(reinterpret_cast<const int*>(idx), _mm_add_epi32(stride, _mm_set1_epi32(k)), 4);
+        x[k] = _mm_i32gather_ps(vb.cx.data(), j, 4);
+        y[k] = _mm_i32gather_ps(vb.cy.data(), j, 4);
+        z[k] = _mm_i32gather_ps(vb.cz.data(), j, 4);
+        w[k] = _mm_i32gather_ps(vb.cw.data(), j, 4);
+        const V4i jj = V4i(j);
+        code[k] = V4i{vb.clipCodes[std::uint32_t(jj[0])], vb.clipCodes[std::uint32_t(jj[1])],
+                      vb.clipCodes[std::uint32_t(jj[2])], vb.clipCodes[std::uint32_t(jj[3])]};
+    }
     // Finite: the scalar path's sum, in its order; not finite when its exponent is all ones.
-    V4f sum = x[0] + y[0] + z[0] + w[0] + x[1] + y[1] + z[1] + w[1] + x[2] + y[2] + z[2] + w[2];
-    V4i sumBits;
-    std::memcpy(&sumBits, &sum, sizeof sumBits);
-    const V4i finite = (sumBits & 0x7f800000) != 0x7f800000;
+    const V4f sum = x[0] + y[0] + z[0] + w[0] + x[1] + y[1] + z[1] + w[1] + x[2] + y[2] + z[2] + w[2];
+    const V4i finite = (V4i(sum) & 0x7f800000) != 0x7f800000;
     constexpr int kPlanes = (1 << VertexBuffer::kGuardBandShift) - 1;
     const V4i outside = finite & ((code[0] & code[1] & code[2] & kPlanes) != 0);
     const V4i clipped = (((code[0] | code[1] | code[2]) >> VertexBuffer::kGuardBandShift) & kPlanes) != 0;
@@ -119,12 +127,23 @@ __attribute__((target("avx2"))) unsigned prefilter4(SetupChunk& chunk, const Ver
     const V4i survives = __builtin_convertvector(keepL, V4i);
     const V4i back = __builtin_convertvector(V4l(orientation < zero), V4i);
     const V4i culled = finite & ~outside & ~survives;
+    const V4i candidate = finite & ~outside & survives & ~clipped;
+    // The scalar path: non-finite input, and survivors it clips.
+    const unsigned scalar = unsigned(_mm_movemask_ps(__m128(~finite | (finite & ~outside & survives & clipped))));
+    const V4i rejected0 = outside | culled;
+    chunk.stats.trianglesOutside += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(outside)))));
+    chunk.stats.trianglesCulled += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(culled)))));
+    if (!_mm_movemask_ps(__m128(candidate))) {
+        chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected0)))));
+        return scalar;
+    }
 
     // toWindowPosition's x and y, then setup's snap (round half away from zero, exact in int32
     // inside the guard band), area, facing, bounds and candidate centres.
     const Mat4& m = f.viewport;
     V4i X[3], Y[3];
     V4l notANumber = {0, 0, 0, 0};  // a vertex at the eye (0/0): left to the scalar path
+    const V4d half = {0.5, 0.5, 0.5, 0.5};
     for (int k = 0; k < 3; ++k) {
         const V4f invW = 1.0f / w[k];
         const V4f nx = x[k] * invW, ny = y[k] * invW, nz = z[k] * invW;
@@ -133,44 +152,69 @@ __attribute__((target("avx2"))) unsigned prefilter4(SetupChunk& chunk, const Ver
         const V4d dx = __builtin_convertvector(wx, V4d) * double(kSubpixelOne);
         const V4d dy = __builtin_convertvector(wy, V4d) * double(kSubpixelOne);
         notANumber |= (dx != dx) | (dy != dy);
-        const V4d half = {0.5, 0.5, 0.5, 0.5};
         X[k] = __builtin_convertvector(dx < zero ? dx - half : dx + half, V4i);
         Y[k] = __builtin_convertvector(dy < zero ? dy - half : dy + half, V4i);
     }
     const V4d area2 = __builtin_convertvector(X[1] - X[0], V4d) * __builtin_convertvector(Y[2] - Y[0], V4d) -
                       __builtin_convertvector(Y[1] - Y[0], V4d) * __builtin_convertvector(X[2] - X[0], V4d);
+    const V4i negative = __builtin_convertvector(V4l(area2 < zero), V4i);
     const V4i areaZero = __builtin_convertvector(V4l(area2 == zero), V4i);
-    const V4i flipped = __builtin_convertvector(V4l(area2 < zero), V4i) != back;
-    auto vmin = [](V4i a, V4i b) { return a < b ? a : b; };
-    auto vmax = [](V4i a, V4i b) { return a > b ? a : b; };
+    const V4i flipped = negative != back;
     const V4i minXf = vmin(vmin(X[0], X[1]), X[2]), maxXf = vmax(vmax(X[0], X[1]), X[2]);
     const V4i minYf = vmin(vmin(Y[0], Y[1]), Y[2]), maxYf = vmax(vmax(Y[0], Y[1]), Y[2]);
     const V4i zeroI = {0, 0, 0, 0};
-    const V4i wm1 = {f.width - 1, f.width - 1, f.width - 1, f.width - 1};
-    const V4i hm1 = {f.height - 1, f.height - 1, f.height - 1, f.height - 1};
+    const V4i wm1 = zeroI + (f.width - 1), hm1 = zeroI + (f.height - 1);
     const V4i minX = vmax(zeroI, minXf >> kSubpixelBits), minY = vmax(zeroI, minYf >> kSubpixelBits);
     const V4i maxX = vmin(wm1, (maxXf - 1) >> kSubpixelBits), maxY = vmin(hm1, (maxYf - 1) >> kSubpixelBits);
     const V4i offViewport = (minX > maxX) | (minY > maxY);
     const int h = int(kSubpixelHalf);
     const V4i sx0 = vmax(minX, -((h - minXf) >> kSubpixelBits)), sx1 = vmin(maxX, (maxXf - h) >> kSubpixelBits);
     const V4i sy0 = vmax(minY, -((h - minYf) >> kSubpixelBits)), sy1 = vmin(maxY, (maxYf - h) >> kSubpixelBits);
-    const V4i noCentre = f.oneSample ? (sx0 > sx1) | (sy0 > sy1) : zeroI;
-
-    // The unclipped survivors setup drops: without a count (zero or flipped area, off the
-    // viewport) or counted as set up (no pixel centre).
-    const V4i flat = finite & ~outside & survives & ~clipped & ~__builtin_convertvector(notANumber, V4i);
-    const V4i dropped = flat & (areaZero | flipped | offViewport);
-    const V4i noSample = flat & ~dropped & noCentre;
-    unsigned scalar = 0;
-    for (int i = 0; i < 4; ++i) {
-        chunk.stats.trianglesOutside += outside[i] != 0;
-        chunk.stats.trianglesCulled += culled[i] != 0;
-        chunk.stats.trianglesSetUp += noSample[i] != 0;
-        const bool rejected = outside[i] | culled[i] | dropped[i] | noSample[i];
-        chunk.stats.trianglesIn += rejected;
-        scalar |= unsigned(!rejected) << i;
+    const V4i nx = sx1 - sx0, ny = sy1 - sy0;  // candidate columns and rows, minus one
+    const V4i noRange = (nx < 0) | (ny < 0);
+    // At most 4 candidates ((nx + 1) (ny + 1) <= 4): the scalar path tests each exactly.
+    const V4i few = ~noRange & (((nx <= 3) & (ny == 0)) | ((nx == 0) & (ny <= 3)) | ((nx == 1) & (ny == 1)));
+    // The edge functions of the counter-clockwise order (vertices 1 and 2 swapped when the
+    // snapped area is negative), at the first candidate centre, in double (every value an
+    // integer below 2^48: exact).
+    const V4i X1 = negative ? X[2] : X[1], X2 = negative ? X[1] : X[2];
+    const V4i Y1 = negative ? Y[2] : Y[1], Y2 = negative ? Y[1] : Y[2];
+    const V4i PX[3] = {X[0], X1, X2}, PY[3] = {Y[0], Y1, Y2};
+    const V4d SX = __builtin_convertvector((sx0 << kSubpixelBits) + h, V4d);
+    const V4d SY = __builtin_convertvector((sy0 << kSubpixelBits) + h, V4d);
+    V4l inside = {0, 0, 0, 0};
+    {
+        V4d e[3], A[3], B[3];
+        for (int k = 0; k < 3; ++k) {
+            const int i = (k + 1) % 3, j = (k + 2) % 3;
+            const V4i a = PY[i] - PY[j], b = PX[j] - PX[i];
+            const V4i topLeft = (a > 0) | ((a == 0) & (b < 0));
+            const V4d c = __builtin_convertvector(PX[i], V4d) * __builtin_convertvector(PY[j], V4d) -
+                          __builtin_convertvector(PY[i], V4d) * __builtin_convertvector(PX[j], V4d) +
+                          __builtin_convertvector(topLeft ? zeroI : zeroI - 1, V4d);
+            A[k] = __builtin_convertvector(a, V4d);
+            B[k] = __builtin_convertvector(b, V4d);
+            e[k] = A[k] * SX + B[k] * SY + c;
+            A[k] *= double(kSubpixelOne);
+            B[k] *= double(kSubpixelOne);
+        }
+        // The candidates (dx, dy) of every shape of at most 4 cells, each if inside the range.
+        constexpr int kOffsets[8][2] = {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {0, 1}, {1, 1}, {0, 2}, {0, 3}};
+        const V4l nxl = __builtin_convertvector(nx, V4l), nyl = __builtin_convertvector(ny, V4l);
+        for (const auto& o : kOffsets) {
+            V4l in = (nxl >= o[0]) & (nyl >= o[1]);
+            for (int k = 0; k < 3; ++k) in &= (e[k] + A[k] * double(o[0]) + B[k] * double(o[1])) >= zero;
+            inside |= in;
+        }
     }
-    return scalar;
+    const V4i flat = candidate & ~__builtin_convertvector(notANumber, V4i);
+    const V4i dropped = flat & (areaZero | flipped | offViewport);
+    const V4i noSample =
+        f.oneSample ? flat & ~dropped & (noRange | (few & ~__builtin_convertvector(inside, V4i))) : zeroI;
+    const V4i rejected = rejected0 | dropped | noSample;
+    chunk.stats.trianglesSetUp += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(noSample)))));
+    chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected)))));
+    return scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~rejected)));
 }
 #pragma GCC diagnostic pop
 
