@@ -198,13 +198,25 @@ __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, co
             A[k] *= double(kSubpixelOne);
             B[k] *= double(kSubpixelOne);
         }
-        // The candidates (dx, dy) of every shape of at most 4 cells, each if inside the range.
-        constexpr int kOffsets[8][2] = {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {0, 1}, {1, 1}, {0, 2}, {0, 3}};
+        // The candidates (dx, dy) of every shape of at most 4 cells, each if inside the range:
+        // the edge values stepped by whole pixels, as setup steps them (exact integers).
         const V4l nxl = __builtin_convertvector(nx, V4l), nyl = __builtin_convertvector(ny, V4l);
-        for (const auto& o : kOffsets) {
-            V4l in = (nxl >= o[0]) & (nyl >= o[1]);
-            for (int k = 0; k < 3; ++k) in &= (e[k] + A[k] * double(o[0]) + B[k] * double(o[1])) >= zero;
-            inside |= in;
+        auto test = [&](const V4d (&v)[3], V4l valid) {
+            inside |= valid & (v[0] >= zero) & (v[1] >= zero) & (v[2] >= zero);
+        };
+        V4d row[3] = {e[0], e[1], e[2]}, p[3];
+        test(row, nxl >= 0);
+        for (int dx = 1; dx <= 3; ++dx) {
+            for (int k = 0; k < 3; ++k) p[k] = (dx == 1 ? row[k] : p[k]) + A[k];
+            test(p, nxl >= dx);
+        }
+        for (int k = 0; k < 3; ++k) row[k] += B[k];
+        test(row, nyl >= 1);
+        for (int k = 0; k < 3; ++k) p[k] = row[k] + A[k];
+        test(p, (nxl >= 1) & (nyl >= 1));
+        for (int dy = 2; dy <= 3; ++dy) {
+            for (int k = 0; k < 3; ++k) row[k] += B[k];
+            test(row, nyl >= dy);
         }
     }
     const V4i flat = candidate & ~__builtin_convertvector(notANumber, V4i);
