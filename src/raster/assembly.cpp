@@ -92,8 +92,7 @@ struct PrefilterFrame {
 /// Triangles idx[0..12) (4 x 3 indices): returns a bit per lane that needs the scalar path
 /// (kept, clipped, non-finite); counts the others in chunk.stats as the scalar path would.
 __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
-                                                          const std::uint32_t* idx, const PrefilterFrame& f,
-                                                          unsigned& setupRejects) {
+                                                          const std::uint32_t* idx, const PrefilterFrame& f) {
     V4f x[3], y[3], z[3], w[3];
     V4i code[3];
     const __m128i stride = _mm_setr_epi32(0, 3, 6, 9);
@@ -226,7 +225,6 @@ __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, co
         f.oneSample ? flat & ~dropped & (noRange | (few & ~__builtin_convertvector(inside, V4i))) : zeroI;
     const V4i rejected = rejected0 | dropped | noSample;
     chunk.stats.trianglesSetUp += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(noSample)))));
-    setupRejects += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(dropped | noSample)))));
     chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected)))));
     return scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~rejected)));
 }
@@ -389,17 +387,10 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
 
     std::size_t t = begin;
     if (draw.simdAssembly && !draw.wireframe) {
-        // The pre-pass pays (~130 instructions a triangle) where setup would drop many of the
-        // triangles it keeps from culling (~400 each in the scalar path): fine meshes. If the
-        // first kProbe triangles of the chunk show few such drops, the rest go scalar. Either
-        // way the decisions are the scalar path's, so the bytes do not depend on it.
-        constexpr std::size_t kProbe = 256;
         const PrefilterFrame frame{viewportMatrix, width, height, draw.cull, draw.samples == 1};
-        unsigned setupRejects = 0;
         for (; t + 8 <= end; t += 8) {
-            if (t - begin == kProbe && setupRejects * 4 < kProbe) break;
-            unsigned scalar = prefilter4(chunk, vb, &mesh.indices[3 * t], frame, setupRejects) |
-                              prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame, setupRejects) << 4;
+            unsigned scalar = prefilter4(chunk, vb, &mesh.indices[3 * t], frame) |
+                              prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame) << 4;
             for (; scalar; scalar &= scalar - 1) one(t + std::size_t(__builtin_ctz(scalar)));
         }
     }
