@@ -4,6 +4,9 @@
 // setup (setup.cpp) for the triangles that survive.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#include <immintrin.h>
 
 #include "prism/raster/pipeline.h"
 
@@ -30,6 +33,8 @@ namespace {
 double homogeneousOrientation(const Vec4& a, const Vec4& b, const Vec4& c) { return orientationOf(a, b, c); }
 
 bool survivesCulling(double orientation, CullMode mode) { return survives(orientation, mode); }
+
+bool simdAssemblyAvailable() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"); }
 
 namespace {
 
@@ -60,6 +65,171 @@ void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex&
     ++chunk.stats.trianglesSetUp;
 }
 
+
+// ---- the vector pre-pass -------------------------------------------------------------------
+// Four triangles in lanes, through the scalar path's own reject tests with the same operations
+// in the same order (IEEE per lane; no FMA in either: the lanes are built for AVX2 alone), so a
+// lane rejects exactly when the scalar path would, and counts it as the scalar path does.
+
+// 32-byte vectors by value outside AVX code change the ABI; these never leave the AVX2 function.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+using V4f = float __attribute__((vector_size(16)));
+using V4i = std::int32_t __attribute__((vector_size(16)));
+using V4d = double __attribute__((vector_size(32)));
+using V4l = std::int64_t __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline V4i vmin(V4i a, V4i b) { return a < b ? a : b; }
+[[gnu::always_inline]] inline V4i vmax(V4i a, V4i b) { return a > b ? a : b; }
+
+struct PrefilterFrame {
+    const Mat4& viewport;
+    int width, height;
+    CullMode cull;
+    bool oneSample;  ///< the no-centre-sample reject applies
+};
+
+/// Triangles idx[0..12) (4 x 3 indices): returns a bit per lane that needs the scalar path
+/// (kept, clipped, non-finite); counts the others in chunk.stats as the scalar path would.
+__attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
+                                                          const std::uint32_t* idx, const PrefilterFrame& f) {
+    V4f x[3], y[3], z[3], w[3];
+    V4i code[3];
+    const __m128i stride = _mm_setr_epi32(0, 3, 6, 9);
+    for (int k = 0; k < 3; ++k) {
+        const __m128i j = _mm_i32gather_epi32(reinterpret_cast<const int*>(idx), _mm_add_epi32(stride, _mm_set1_epi32(k)), 4);
+        x[k] = _mm_i32gather_ps(vb.cx.data(), j, 4);
+        y[k] = _mm_i32gather_ps(vb.cy.data(), j, 4);
+        z[k] = _mm_i32gather_ps(vb.cz.data(), j, 4);
+        w[k] = _mm_i32gather_ps(vb.cw.data(), j, 4);
+        const V4i jj = V4i(j);
+        code[k] = V4i{vb.clipCodes[std::uint32_t(jj[0])], vb.clipCodes[std::uint32_t(jj[1])],
+                      vb.clipCodes[std::uint32_t(jj[2])], vb.clipCodes[std::uint32_t(jj[3])]};
+    }
+    // Finite: the scalar path's sum, in its order; not finite when its exponent is all ones.
+    const V4f sum = x[0] + y[0] + z[0] + w[0] + x[1] + y[1] + z[1] + w[1] + x[2] + y[2] + z[2] + w[2];
+    const V4i finite = (V4i(sum) & 0x7f800000) != 0x7f800000;
+    constexpr int kPlanes = (1 << VertexBuffer::kGuardBandShift) - 1;
+    const V4i outside = finite & ((code[0] & code[1] & code[2] & kPlanes) != 0);
+    const V4i clipped = (((code[0] | code[1] | code[2]) >> VertexBuffer::kGuardBandShift) & kPlanes) != 0;
+
+    // orientationOf, in double.
+    const V4d ax = __builtin_convertvector(x[0], V4d), ay = __builtin_convertvector(y[0], V4d);
+    const V4d aw = __builtin_convertvector(w[0], V4d), bx = __builtin_convertvector(x[1], V4d);
+    const V4d by = __builtin_convertvector(y[1], V4d), bw = __builtin_convertvector(w[1], V4d);
+    const V4d cx = __builtin_convertvector(x[2], V4d), cy = __builtin_convertvector(y[2], V4d);
+    const V4d cw = __builtin_convertvector(w[2], V4d);
+    const V4d orientation = ax * (by * cw - bw * cy) - ay * (bx * cw - bw * cx) + aw * (bx * cy - by * cx);
+    const V4d zero = {0, 0, 0, 0};
+    V4l keepL = orientation != zero;
+    if (f.cull == CullMode::Back) keepL &= orientation > zero;
+    if (f.cull == CullMode::Front) keepL &= orientation < zero;
+    const V4i survives = __builtin_convertvector(keepL, V4i);
+    const V4i back = __builtin_convertvector(V4l(orientation < zero), V4i);
+    const V4i culled = finite & ~outside & ~survives;
+    const V4i candidate = finite & ~outside & survives & ~clipped;
+    // The scalar path: non-finite input, and survivors it clips.
+    const unsigned scalar = unsigned(_mm_movemask_ps(__m128(~finite | (finite & ~outside & survives & clipped))));
+    const V4i rejected0 = outside | culled;
+    chunk.stats.trianglesOutside += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(outside)))));
+    chunk.stats.trianglesCulled += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(culled)))));
+    if (!_mm_movemask_ps(__m128(candidate))) {
+        chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected0)))));
+        return scalar;
+    }
+
+    // toWindowPosition's x and y, then setup's snap (round half away from zero, exact in int32
+    // inside the guard band), area, facing, bounds and candidate centres.
+    const Mat4& m = f.viewport;
+    V4i X[3], Y[3];
+    V4l notANumber = {0, 0, 0, 0};  // a vertex at the eye (0/0): left to the scalar path
+    const V4d half = {0.5, 0.5, 0.5, 0.5};
+    for (int k = 0; k < 3; ++k) {
+        const V4f invW = 1.0f / w[k];
+        const V4f nx = x[k] * invW, ny = y[k] * invW, nz = z[k] * invW;
+        const V4f wx = m.c[0].x * nx + m.c[1].x * ny + m.c[2].x * nz + m.c[3].x;
+        const V4f wy = m.c[0].y * nx + m.c[1].y * ny + m.c[2].y * nz + m.c[3].y;
+        const V4d dx = __builtin_convertvector(wx, V4d) * double(kSubpixelOne);
+        const V4d dy = __builtin_convertvector(wy, V4d) * double(kSubpixelOne);
+        notANumber |= (dx != dx) | (dy != dy);
+        X[k] = __builtin_convertvector(dx < zero ? dx - half : dx + half, V4i);
+        Y[k] = __builtin_convertvector(dy < zero ? dy - half : dy + half, V4i);
+    }
+    const V4d area2 = __builtin_convertvector(X[1] - X[0], V4d) * __builtin_convertvector(Y[2] - Y[0], V4d) -
+                      __builtin_convertvector(Y[1] - Y[0], V4d) * __builtin_convertvector(X[2] - X[0], V4d);
+    const V4i negative = __builtin_convertvector(V4l(area2 < zero), V4i);
+    const V4i areaZero = __builtin_convertvector(V4l(area2 == zero), V4i);
+    const V4i flipped = negative != back;
+    const V4i minXf = vmin(vmin(X[0], X[1]), X[2]), maxXf = vmax(vmax(X[0], X[1]), X[2]);
+    const V4i minYf = vmin(vmin(Y[0], Y[1]), Y[2]), maxYf = vmax(vmax(Y[0], Y[1]), Y[2]);
+    const V4i zeroI = {0, 0, 0, 0};
+    const V4i wm1 = zeroI + (f.width - 1), hm1 = zeroI + (f.height - 1);
+    const V4i minX = vmax(zeroI, minXf >> kSubpixelBits), minY = vmax(zeroI, minYf >> kSubpixelBits);
+    const V4i maxX = vmin(wm1, (maxXf - 1) >> kSubpixelBits), maxY = vmin(hm1, (maxYf - 1) >> kSubpixelBits);
+    const V4i offViewport = (minX > maxX) | (minY > maxY);
+    const int h = int(kSubpixelHalf);
+    const V4i sx0 = vmax(minX, -((h - minXf) >> kSubpixelBits)), sx1 = vmin(maxX, (maxXf - h) >> kSubpixelBits);
+    const V4i sy0 = vmax(minY, -((h - minYf) >> kSubpixelBits)), sy1 = vmin(maxY, (maxYf - h) >> kSubpixelBits);
+    const V4i nx = sx1 - sx0, ny = sy1 - sy0;  // candidate columns and rows, minus one
+    const V4i noRange = (nx < 0) | (ny < 0);
+    // At most 4 candidates ((nx + 1) (ny + 1) <= 4): the scalar path tests each exactly.
+    const V4i few = ~noRange & (((nx <= 3) & (ny == 0)) | ((nx == 0) & (ny <= 3)) | ((nx == 1) & (ny == 1)));
+    // The edge functions of the counter-clockwise order (vertices 1 and 2 swapped when the
+    // snapped area is negative), at the first candidate centre, in double (every value an
+    // integer below 2^48: exact).
+    const V4i X1 = negative ? X[2] : X[1], X2 = negative ? X[1] : X[2];
+    const V4i Y1 = negative ? Y[2] : Y[1], Y2 = negative ? Y[1] : Y[2];
+    const V4i PX[3] = {X[0], X1, X2}, PY[3] = {Y[0], Y1, Y2};
+    const V4d SX = __builtin_convertvector((sx0 << kSubpixelBits) + h, V4d);
+    const V4d SY = __builtin_convertvector((sy0 << kSubpixelBits) + h, V4d);
+    V4l inside = {0, 0, 0, 0};
+    {
+        V4d e[3], A[3], B[3];
+        for (int k = 0; k < 3; ++k) {
+            const int i = (k + 1) % 3, j = (k + 2) % 3;
+            const V4i a = PY[i] - PY[j], b = PX[j] - PX[i];
+            const V4i topLeft = (a > 0) | ((a == 0) & (b < 0));
+            const V4d c = __builtin_convertvector(PX[i], V4d) * __builtin_convertvector(PY[j], V4d) -
+                          __builtin_convertvector(PY[i], V4d) * __builtin_convertvector(PX[j], V4d) +
+                          __builtin_convertvector(topLeft ? zeroI : zeroI - 1, V4d);
+            A[k] = __builtin_convertvector(a, V4d);
+            B[k] = __builtin_convertvector(b, V4d);
+            e[k] = A[k] * SX + B[k] * SY + c;
+            A[k] *= double(kSubpixelOne);
+            B[k] *= double(kSubpixelOne);
+        }
+        // The candidates (dx, dy) of every shape of at most 4 cells, each if inside the range:
+        // the edge values stepped by whole pixels, as setup steps them (exact integers).
+        const V4l nxl = __builtin_convertvector(nx, V4l), nyl = __builtin_convertvector(ny, V4l);
+        auto test = [&](const V4d (&v)[3], V4l valid) {
+            inside |= valid & (v[0] >= zero) & (v[1] >= zero) & (v[2] >= zero);
+        };
+        V4d row[3] = {e[0], e[1], e[2]}, p[3];
+        test(row, nxl >= 0);
+        for (int dx = 1; dx <= 3; ++dx) {
+            for (int k = 0; k < 3; ++k) p[k] = (dx == 1 ? row[k] : p[k]) + A[k];
+            test(p, nxl >= dx);
+        }
+        for (int k = 0; k < 3; ++k) row[k] += B[k];
+        test(row, nyl >= 1);
+        for (int k = 0; k < 3; ++k) p[k] = row[k] + A[k];
+        test(p, (nxl >= 1) & (nyl >= 1));
+        for (int dy = 2; dy <= 3; ++dy) {
+            for (int k = 0; k < 3; ++k) row[k] += B[k];
+            test(row, nyl >= dy);
+        }
+    }
+    const V4i flat = candidate & ~__builtin_convertvector(notANumber, V4i);
+    const V4i dropped = flat & (areaZero | flipped | offViewport);
+    const V4i noSample =
+        f.oneSample ? flat & ~dropped & (noRange | (few & ~__builtin_convertvector(inside, V4i))) : zeroI;
+    const V4i rejected = rejected0 | dropped | noSample;
+    chunk.stats.trianglesSetUp += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(noSample)))));
+    chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected)))));
+    return scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~rejected)));
+}
+#pragma GCC diagnostic pop
+
 }  // namespace
 
 void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const Mat4& viewportMatrix, int width,
@@ -77,7 +247,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     chunk.order.reserve(draw.wireframe ? 3 * n : n);
     if (draw.wireframe) chunk.lines.reserve(3 * n);
 
-    for (std::size_t t = begin; t < end; ++t) {
+    // One triangle through the scalar path.
+    auto one = [&](std::size_t t) {
         ++chunk.stats.trianglesIn;
         const std::uint32_t vi[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]};
         ClipTriangle tri;
@@ -90,21 +261,21 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         // A vertex that is not a number (NaN or infinite input) invalidates the triangle.
         if (!std::isfinite(p0.x + p0.y + p0.z + p0.w + p1.x + p1.y + p1.z + p1.w + p2.x + p2.y + p2.z + p2.w)) {
             ++chunk.stats.trianglesOutside;
-            continue;
+            return;
         }
         // Trivial reject: all three vertices outside the same plane of the view volume.
         const unsigned c0 = vb.clipCodes[vi[0]], c1 = vb.clipCodes[vi[1]], c2 = vb.clipCodes[vi[2]];
         constexpr unsigned kPlanes = (1u << VertexBuffer::kGuardBandShift) - 1;
         if (c0 & c1 & c2 & kPlanes) {
             ++chunk.stats.trianglesOutside;
-            continue;
+            return;
         }
         // Face culling on the window-space winding (computed before the divide, so it is
         // right for triangles crossing the near plane too).
         const double orientation = orientationOf(p0, p1, p2);
         if (!survives(orientation, draw.cull)) {
             ++chunk.stats.trianglesCulled;
-            continue;
+            return;
         }
         const bool back = orientation < 0.0;
         const bool useBack = back && draw.twoSided;
@@ -184,7 +355,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
                 chunk.lines.push_back(*l);
                 ++chunk.stats.linesSetUp;
             }
-            continue;
+            return;
         }
 
         // One depth plane for the triangle and every piece clipping cuts from it.
@@ -198,12 +369,12 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             emitTriangle(chunk, toWindowPosition(p0, viewportMatrix), toWindowPosition(p1, viewportMatrix),
                          toWindowPosition(p2, viewportMatrix), back, std::uint32_t(t), flatColor, nv, width, height,
                          depthPlane, gather);
-            continue;
+            return;
         }
         ++chunk.stats.trianglesClipped;
         for (int k = 0; k < 3; ++k) gather(tri.v[std::size_t(k)].v.data(), k);
         const ClipPolygon poly = clipTriangle(tri, nv, planes, gb.x, gb.y);
-        if (poly.count < 3) continue;
+        if (poly.count < 3) return;
         // The clipped polygon is convex: a fan from its first vertex.
         WindowVertex w[kMaxClipVertices];
         for (int k = 0; k < poly.count; ++k) w[k] = toWindow(poly.v[std::size_t(k)], viewportMatrix, nv);
@@ -212,7 +383,18 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             emitTriangle(chunk, w[0], w[k], w[k + 1], back, std::uint32_t(t), flatColor, nv, width, height, depthPlane,
                          [&](float* out, int j) { std::copy_n(piece[j]->v.data(), nv, out); });
         }
+    };
+
+    std::size_t t = begin;
+    if (draw.simdAssembly && !draw.wireframe) {
+        const PrefilterFrame frame{viewportMatrix, width, height, draw.cull, draw.samples == 1};
+        for (; t + 8 <= end; t += 8) {
+            unsigned scalar = prefilter4(chunk, vb, &mesh.indices[3 * t], frame) |
+                              prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame) << 4;
+            for (; scalar; scalar &= scalar - 1) one(t + std::size_t(__builtin_ctz(scalar)));
+        }
     }
+    for (; t < end; ++t) one(t);
     // The storage was reserved for every triangle of the chunk; on a fine mesh a third or less
     // survive, so keep only what they use until the tiles are drawn (a copy of the kept records).
     chunk.triangles.shrink_to_fit();
