@@ -61,13 +61,15 @@ foreach(dir IN LISTS test_dirs)
   endif()
 endforeach()
 
-# The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel,
-# the texture sampler's SSE2 texel decode and the BVH's SSE box and triangle tests. Those three
+# The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel and
+# assembly pre-pass, the texture sampler's SSE2 texel decode and the BVH's SSE box and triangle
+# tests, 8-ray packets and AVX2 clones. Those four
 # files are compiled again without SIMD and linked before libprism.a, so the library's SIMD
 # objects are never pulled in; the CLI's own objects are prism's. tests/reliability compares its
 # output bytes with prism's (docs/RELIABILITY.md, "Golden images and determinism").
 add_executable(prism_scalar $<TARGET_OBJECTS:prism>
   ${PROJECT_SOURCE_DIR}/src/raster/rasterize.cpp
+  ${PROJECT_SOURCE_DIR}/src/raster/assembly.cpp
   ${PROJECT_SOURCE_DIR}/src/shading/texture_sample.cpp
   ${PROJECT_SOURCE_DIR}/src/raycast/bvh.cpp)
 target_compile_definitions(prism_scalar PRIVATE PRISM_NO_SIMD=1)

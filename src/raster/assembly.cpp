@@ -34,7 +34,11 @@ double homogeneousOrientation(const Vec4& a, const Vec4& b, const Vec4& c) { ret
 
 bool survivesCulling(double orientation, CullMode mode) { return survives(orientation, mode); }
 
+#if defined(PRISM_NO_SIMD)
+bool simdAssemblyAvailable() { return false; }
+#else
 bool simdAssemblyAvailable() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"); }
+#endif
 
 namespace {
 
@@ -89,6 +93,7 @@ struct PrefilterFrame {
     bool oneSample;  ///< the no-centre-sample reject applies
 };
 
+#if !defined(PRISM_NO_SIMD)
 /// Triangles idx[0..12) (4 x 3 indices): returns a bit per lane that needs the scalar path
 /// (kept, clipped, non-finite); counts the others in chunk.stats as the scalar path would.
 __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
@@ -228,6 +233,7 @@ __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, co
     chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected)))));
     return scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~rejected)));
 }
+#endif  // !PRISM_NO_SIMD
 #pragma GCC diagnostic pop
 
 }  // namespace
@@ -386,6 +392,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     };
 
     std::size_t t = begin;
+#if !defined(PRISM_NO_SIMD)
     if (draw.simdAssembly && !draw.wireframe) {
         const PrefilterFrame frame{viewportMatrix, width, height, draw.cull, draw.samples == 1};
         for (; t + 8 <= end; t += 8) {
@@ -394,6 +401,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             for (; scalar; scalar &= scalar - 1) one(t + std::size_t(__builtin_ctz(scalar)));
         }
     }
+#endif
     for (; t < end; ++t) one(t);
     // The storage was reserved for every triangle of the chunk; on a fine mesh a third or less
     // survive, so keep only what they use until the tiles are drawn (a copy of the kept records).
