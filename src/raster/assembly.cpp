@@ -206,7 +206,7 @@ __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, co
         // The candidates (dx, dy) of every shape of at most 4 cells, each if inside the range:
         // the edge values stepped by whole pixels, as setup steps them (exact integers).
         const V4l nxl = __builtin_convertvector(nx, V4l), nyl = __builtin_convertvector(ny, V4l);
-        auto test = [&](const V4d (&v)[3], V4l valid) {
+        auto test = [&](const V4d (&v)[3], const V4l& valid) {
             inside |= valid & (v[0] >= zero) & (v[1] >= zero) & (v[2] >= zero);
         };
         V4d row[3] = {e[0], e[1], e[2]}, p[3];

@@ -34,7 +34,7 @@ struct Float8 {
     V8f v;
     Float8() : v{0, 0, 0, 0, 0, 0, 0, 0} {}
     Float8(float s) : v{s, s, s, s, s, s, s, s} {}  // NOLINT: broadcast, as float converts to F in the template
-    explicit Float8(V8f x) : v(x) {}
+    [[gnu::always_inline]] explicit Float8(const V8f& x) : v(x) {}
 };
 
 #define PRISM_LANE_INLINE [[gnu::always_inline]] inline
