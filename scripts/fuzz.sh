@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A long libFuzzer run of every parser, one after the other at nice 19, with persistent corpora.
+# A long libFuzzer run of every parser, one after the other at nice 19 (FUZZ_NICE), with persistent corpora.
 #   scripts/fuzz.sh BUILD_DIR SECONDS_PER_TARGET [TARGET...]
 # Prints one line per target (wall and CPU seconds, executions, corpus size, findings) and a
 # total, and exits 1 if any target found something; findings are in
@@ -24,7 +24,7 @@ for t in "${targets[@]}"; do
   before=$(ls "$build/fuzz/findings" | grep -c "^$t-" || true)
   start=$(date +%s)
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 /usr/bin/time -f 'cpu %U %S' -o "$log.time" \
-      nice -n 19 "$build/tests/fuzz/fuzz_$t" \
+      nice -n "${FUZZ_NICE:-19}" "$build/tests/fuzz/fuzz_$t" \
       -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-30}" -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
       -artifact_prefix="$build/fuzz/findings/$t-" "$corpus" "$build/fuzz/seeds/$t" >"$log" 2>&1
   rc=$?

@@ -428,19 +428,20 @@ struct PacketRay {
     /// The lanes of `valid` that hit with t in [tMin, tMax]; their t, u, v in the arrays.
     int hit(const Bvh::Packet& p, int valid, float tMin, float tMax, float* tOut, float* uOut, float* vOut) const {
         // Coordinate k of the three corners: rows k, 3 + k, 6 + k, i.e. one base per axis and
-        // fixed displacements (3 address adds per packet, not 9 offsets to keep or reload).
-        const float* px = p.corner[0] + 4 * r.kx;
-        const float* py = p.corner[0] + 4 * r.ky;
-        const float* pz = p.corner[0] + 4 * r.kz;
+        // fixed displacements (the compiler folds rows 3 + k and 6 + k into constant offsets from
+        // row k: 3 address adds per packet, not 9 offsets to keep or reload).
+        const float *px = p.corner[r.kx], *px1 = p.corner[3 + r.kx], *px2 = p.corner[6 + r.kx];
+        const float *py = p.corner[r.ky], *py1 = p.corner[3 + r.ky], *py2 = p.corner[6 + r.ky];
+        const float *pz = p.corner[r.kz], *pz1 = p.corner[3 + r.kz], *pz2 = p.corner[6 + r.kz];
         const __m128 az0 = _mm_sub_ps(_mm_load_ps(pz), okz);
-        const __m128 bz0 = _mm_sub_ps(_mm_load_ps(pz + 12), okz);
-        const __m128 cz0 = _mm_sub_ps(_mm_load_ps(pz + 24), okz);
+        const __m128 bz0 = _mm_sub_ps(_mm_load_ps(pz1), okz);
+        const __m128 cz0 = _mm_sub_ps(_mm_load_ps(pz2), okz);
         const __m128 ax = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(px), okx), _mm_mul_ps(sx, az0));
         const __m128 ay = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(py), oky), _mm_mul_ps(sy, az0));
-        const __m128 bx = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(px + 12), okx), _mm_mul_ps(sx, bz0));
-        const __m128 by = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(py + 12), oky), _mm_mul_ps(sy, bz0));
-        const __m128 cx = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(px + 24), okx), _mm_mul_ps(sx, cz0));
-        const __m128 cy = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(py + 24), oky), _mm_mul_ps(sy, cz0));
+        const __m128 bx = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(px1), okx), _mm_mul_ps(sx, bz0));
+        const __m128 by = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(py1), oky), _mm_mul_ps(sy, bz0));
+        const __m128 cx = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(px2), okx), _mm_mul_ps(sx, cz0));
+        const __m128 cy = _mm_sub_ps(_mm_sub_ps(_mm_load_ps(py2), oky), _mm_mul_ps(sy, cz0));
         __m128 u = _mm_sub_ps(_mm_mul_ps(cx, by), _mm_mul_ps(cy, bx));
         __m128 v = _mm_sub_ps(_mm_mul_ps(ax, cy), _mm_mul_ps(ay, cx));
         __m128 w = _mm_sub_ps(_mm_mul_ps(bx, ay), _mm_mul_ps(by, ax));
