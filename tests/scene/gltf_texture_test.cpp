@@ -17,27 +17,13 @@
 #include "support/geometry_files.h"
 
 using namespace prism;
+using prism::test::errorOf;
+using prism::test::floatBytes;
 using prism::test::assimpModel;
 using prism::test::base64;
 using prism::test::TempDir;
 
 namespace {
-
-template <typename F>
-std::string errorOf(F&& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
-std::string floatBytes(std::initializer_list<float> fs) {
-    std::string s;
-    for (float f : fs) s.append(reinterpret_cast<const char*>(&f), 4);
-    return s;
-}
 
 /// The 2x2 test image in file order (row 0 at the top): red, green / blue, white.
 const Rgba8 kTexels[2][2] = {{packRgba8(255, 0, 0), packRgba8(0, 255, 0)}, {packRgba8(0, 0, 255), packRgba8(255, 255, 255)}};

@@ -10,33 +10,19 @@
 #include "support/geometry_files.h"
 
 using namespace prism;
+using prism::test::errorOf;
+using prism::test::floatBytes;
 using prism::test::assimpModel;
 using prism::test::TempDir;
 using prism::test::base64;
 
 namespace {
 
-template <typename F>
-std::string errorOf(F&& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
-std::string floats(std::initializer_list<float> fs) {
-    std::string s;
-    for (float f : fs) s.append(reinterpret_cast<const char*>(&f), 4);
-    return s;
-}
-
 /// A glTF with one triangle (positions, TEXCOORD_0, ushort indices) under one node.
 /// `node` is the node's JSON body; `indices` the three indices.
 std::string crafted(const std::string& node, std::uint16_t i0 = 0, std::uint16_t i1 = 1, std::uint16_t i2 = 2,
                     float x1 = 1) {
-    std::string buf = floats({0, 0, 0, x1, 0, 0, 0, 1, 0}) + floats({0, 0, 1, 0, 0, 0.25f});
+    std::string buf = floatBytes({0, 0, 0, x1, 0, 0, 0, 1, 0}) + floatBytes({0, 0, 1, 0, 0, 0.25f});
     for (std::uint16_t i : {i0, i1, i2}) buf.append(reinterpret_cast<const char*>(&i), 2);
     buf.append(2, '\0');
     return R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{)" + node +

@@ -12,22 +12,14 @@
 #include "support/geometry_files.h"
 
 using namespace prism;
+using prism::test::errorOf;
+using prism::test::floatBytes;
 using prism::test::assimpModel;
 using prism::test::TempDir;
 
 namespace {
 
 /// The message of the prism::Error that f throws, or "" if it throws nothing.
-template <typename F>
-std::string errorOf(F&& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
 #define EXPECT_IMPORT_ERROR(expr, ...)                                                   \
     do {                                                                                 \
         const std::string msg_ = errorOf([&] { (void)(expr); });                          \

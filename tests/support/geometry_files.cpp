@@ -33,6 +33,12 @@ std::string readBytes(const std::string& path) {
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+std::string floatBytes(std::initializer_list<float> fs) {
+    std::string s;
+    for (float f : fs) s.append(reinterpret_cast<const char*>(&f), 4);
+    return s;
+}
+
 std::string base64(std::string_view bytes) {
     static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;

@@ -1,8 +1,11 @@
 // tests/support/geometry_files.h -- temporary folders and files for the importer tests.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 #include <string_view>
+
+#include "prism/util/error.h"
 
 namespace prism::test {
 
@@ -26,6 +29,20 @@ std::string readBytes(const std::string& path);
 
 /// `bytes` in base64 (RFC 4648, with '=' padding), for data: URIs in generated glTF files.
 std::string base64(std::string_view bytes);
+
+/// The little-endian bytes of `fs` (float32 each), for buffers of generated glTF files.
+std::string floatBytes(std::initializer_list<float> fs);
+
+/// The message of the prism::Error that f() throws, or "" if it throws none.
+template <typename F>
+std::string errorOf(F&& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
 
 /// The path of a file in Debian's assimp-testmodels.
 std::string assimpModel(const std::string& relative);
