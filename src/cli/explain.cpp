@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/explain_format.h"
 #include "prism/math/chain.h"
 #include "prism/scene/transform_expr.h"
 
@@ -49,18 +50,6 @@ examples:
   prism explain --point 0,0,-200 --json
 )HELP";
 
-std::string num(double v) {
-    char buf[64];
-    if (v == 0) v = 0;  // print -0 as 0
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-template <typename V>
-std::string vec(const V& v, int n) {
-    std::string s = "(";
-    for (int i = 0; i < n; ++i) s += (i ? ", " : "") + num(v[i]);
-    return s + ")";
-}
 void printMatrix(std::ostream& out, const Mat4d& m, const char* indent = "    ") {
     for (int r = 0; r < 4; ++r) {
         out << indent << "[";

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/explain_format.h"
 #include "prism/geometry/normals.h"
 #include "prism/geometry/primitives.h"
 #include "prism/scene/import.h"
@@ -42,18 +43,6 @@ examples:
   prism explain normals --mesh sphere --vertex 40 --json
 )HELP";
 
-std::string num(double v) {
-    char buf[64];
-    if (v == 0) v = 0;
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-template <typename V>
-std::string vec(const V& v, int n) {
-    std::string s = "(";
-    for (int i = 0; i < n; ++i) s += (i ? ", " : "") + num(v[i]);
-    return s + ")";
-}
 template <typename V>
 nlohmann::json jvec(const V& v, int n) {
     nlohmann::json a = nlohmann::json::array();

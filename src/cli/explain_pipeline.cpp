@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/explain_format.h"
 #include "prism/geometry/normals.h"
 #include "prism/raster/limits.h"
 #include "prism/raster/pipeline.h"
@@ -17,18 +18,6 @@ namespace prism::cli {
 
 namespace {
 
-std::string num(double v) {
-    char buf[64];
-    if (v == 0) v = 0;
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-template <typename V>
-std::string vec(const V& v, int n) {
-    std::string s = "(";
-    for (int i = 0; i < n; ++i) s += (i ? ", " : "") + num(v[i]);
-    return s + ")";
-}
 TVec2<int> intPair(ArgReader& r) {
     const auto v = r.floatList(2);
     if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || std::abs(v[0]) > 1e6 || std::abs(v[1]) > 1e6)

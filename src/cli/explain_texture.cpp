@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/explain_format.h"
 #include "prism/shading/texcoords.h"
 #include "prism/shading/texture_explain.h"
 
@@ -72,19 +73,6 @@ examples:
   prism explain texture --map cylinder --point 0,0.5,1 --height 2 --json
 )HELP";
 
-std::string num(double v) {
-    char buf[64];
-    if (v == 0) v = 0;
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-template <typename V>
-std::string vec(const V& v, int n) {
-    std::string s = "(";
-    for (int i = 0; i < n; ++i) s += (i ? ", " : "") + num(v[i]);
-    return s + ")";
-}
 std::string bytes(const Vec4& c) {
     auto b = [](float x) { return std::to_string(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f)); };
     return "[" + b(c.x) + " " + b(c.y) + " " + b(c.z) + " " + b(c.w) + "]";
