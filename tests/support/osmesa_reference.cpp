@@ -1,4 +1,5 @@
-// The OpenGL reference renderer: a prism Scene drawn through OSMesa with fixed-function GL.
+// The OpenGL reference renderer: a prism Scene drawn through OSMesa with fixed-function GL (and,
+// for Phong when asked, a GLSL per-pixel Blinn-Phong program over the same GL state).
 #include "support/osmesa_reference.h"
 
 #include "prism/util/error.h"
@@ -192,6 +193,163 @@ GLuint uploadBuffer(GLenum target, const void* data, std::size_t bytes) {
     return b;
 }
 
+// ---- the GLSL per-pixel Blinn-Phong program (OsmesaOptions::glslPhong) --------------------
+//
+// What prism's Phong computes per fragment (prism::blinnPhongOf, then the texture applied to the
+// clamped lit colour as applyTextureToLitColor does), written in GLSL 1.20 against the same
+// fixed-function state the Gouraud path sets: gl_LightSource[i], gl_FrontMaterial,
+// gl_LightModel, gl_TextureEnvColor[0]. Lighting runs in eye space (GL's light positions and
+// spot directions are stored there; the eye is the origin), prism's in world space: the view is
+// rigid, so the two agree up to float rounding. The normal is normalized per vertex, interpolated
+// and renormalized per fragment, the position interpolated, both perspective-correct, as prism's.
+// The light loop is unrolled at prepare() from the scene's lights (positional or directional,
+// spot or not, spot exponent 0): the same program a hand-written shader for that scene would be,
+// with no per-fragment branches on light kinds.
+
+/// Which program a draw range needs: vertex colours (ambient = diffuse = the colour, as
+/// GL_COLOR_MATERIAL(GL_AMBIENT_AND_DIFFUSE)), a texture, and its environment.
+struct PhongVariant {
+    bool colorMaterial = false;
+    bool textured = false;
+    TexEnv env = TexEnv::Modulate;
+    int key() const { return (colorMaterial ? 1 : 0) | (textured ? 2 : 0) | (textured ? int(env) << 2 : 0); }
+};
+
+const char* const kPhongVertexShader = R"(#version 120
+varying vec3 prismEyePosition;
+varying vec3 prismEyeNormal;
+void main() {
+    vec4 pe = gl_ModelViewMatrix * gl_Vertex;
+    prismEyePosition = pe.xyz / pe.w;
+    prismEyeNormal = normalize(gl_NormalMatrix * gl_Normal);
+    gl_FrontColor = gl_Color;
+    gl_BackColor = gl_Color;
+    gl_TexCoord[0] = gl_MultiTexCoord0;
+    gl_Position = ftransform();
+}
+)";
+
+std::string phongFragmentShader(const std::vector<Light>& lights, bool twoSided, const PhongVariant& v) {
+    std::string s = "#version 120\n"
+                    "varying vec3 prismEyePosition;\n"
+                    "varying vec3 prismEyeNormal;\n"
+                    "uniform sampler2D prismTexture;\n"
+                    "void main() {\n"
+                    "    vec3 p = prismEyePosition;\n"
+                    "    vec3 n = normalize(prismEyeNormal);\n";
+    if (twoSided) s += "    if (!gl_FrontFacing) n = -n;\n";
+    if (v.colorMaterial)
+        s += "    vec3 ka = gl_Color.rgb;\n"
+             "    vec3 kd = gl_Color.rgb;\n";
+    else
+        s += "    vec3 ka = gl_FrontMaterial.ambient.rgb;\n"
+             "    vec3 kd = gl_FrontMaterial.diffuse.rgb;\n";
+    s += "    vec3 ks = gl_FrontMaterial.specular.rgb;\n"
+         "    float shininess = gl_FrontMaterial.shininess;\n"
+         "    vec3 c = gl_FrontMaterial.emission.rgb + ka * gl_LightModel.ambient.rgb;\n"
+         "    float eyeDist = length(p);\n"
+         "    vec3 v = eyeDist > 0.0 ? -p / eyeDist : vec3(0.0, 0.0, 1.0);\n";
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const Light& L = lights[i];
+        const std::string ls = "gl_LightSource[" + std::to_string(i) + "]";
+        s += "    {\n";
+        if (L.positional()) {
+            s += "        vec3 toLight = " + ls + ".position.xyz / " + ls + ".position.w - p;\n"
+                 "        float d = length(toLight);\n"
+                 "        vec3 l = d > 0.0 ? toLight / d : vec3(0.0);\n"
+                 "        float att = 1.0 / (" + ls + ".constantAttenuation + " + ls + ".linearAttenuation * d + " +
+                 ls + ".quadraticAttenuation * d * d);\n";
+        } else {
+            s += "        vec3 l = normalize(" + ls + ".position.xyz);\n"
+                 "        float att = 1.0;\n";
+        }
+        if (L.spotCutoff != 180.0f) {
+            // pow(x, 0) is undefined in GLSL for x = 0; C's (and prism's) is 1.
+            const std::string spot = L.spotExponent == 0.0f ? "1.0" : "pow(max(cosAngle, 0.0), " + ls + ".spotExponent)";
+            s += "        float cosAngle = dot(-l, normalize(" + ls + ".spotDirection));\n"
+                 "        att *= cosAngle < " + ls + ".spotCosCutoff ? 0.0 : " + spot + ";\n";
+        }
+        s += "        vec3 term = ka * " + ls + ".ambient.rgb;\n"
+             "        float nl = dot(n, l);\n"
+             "        if (nl > 0.0) {\n"
+             "            term += kd * " + ls + ".diffuse.rgb * nl;\n"
+             "            vec3 hsum = l + v;\n"
+             "            float hlen = length(hsum);\n"
+             "            if (hlen > 0.0) {\n"
+             "                float nh = max(dot(n, hsum / hlen), 0.0);\n"
+             "                float spec = shininess == 0.0 ? 1.0 : pow(nh, shininess);\n"
+             "                term += ks * " + ls + ".specular.rgb * spec;\n"
+             "            }\n"
+             "        }\n"
+             "        c += term * att;\n"
+             "    }\n";
+    }
+    s += "    vec3 cf = clamp(c, 0.0, 1.0);\n";
+    if (!v.textured) {
+        s += "    gl_FragColor = vec4(cf, 1.0);\n";
+    } else {
+        // The texture environment on the lit colour (texEnvCombine with Af = 1).
+        s += "    vec4 t = texture2D(prismTexture, gl_TexCoord[0].st);\n";
+        switch (v.env) {
+            case TexEnv::Modulate: s += "    gl_FragColor = vec4(cf * t.rgb, t.a);\n"; break;
+            case TexEnv::Replace: s += "    gl_FragColor = t;\n"; break;
+            case TexEnv::Decal: s += "    gl_FragColor = vec4(mix(cf, t.rgb, t.a), 1.0);\n"; break;
+            case TexEnv::Blend:
+                s += "    gl_FragColor = vec4(cf * (vec3(1.0) - t.rgb) + gl_TextureEnvColor[0].rgb * t.rgb, t.a);\n";
+                break;
+            case TexEnv::Add: s += "    gl_FragColor = vec4(min(cf + t.rgb, vec3(1.0)), t.a);\n"; break;
+        }
+    }
+    s += "}\n";
+    return s;
+}
+
+GLuint compileShader(GLenum type, const std::string& source) {
+    const GLuint sh = glCreateShader(type);
+    const char* text = source.c_str();
+    glShaderSource(sh, 1, &text, nullptr);
+    glCompileShader(sh);
+    GLint ok = 0;
+    glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = "";
+        glGetShaderInfoLog(sh, sizeof log, nullptr, log);
+        glDeleteShader(sh);
+        throw Error(std::string("OSMesa reference: GLSL compile error: ") + log + "\n" + source);
+    }
+    return sh;
+}
+
+GLuint linkPhongProgram(const std::vector<Light>& lights, bool twoSided, const PhongVariant& v) {
+    const GLuint vs = compileShader(GL_VERTEX_SHADER, kPhongVertexShader);
+    GLuint fs = 0;
+    try {
+        fs = compileShader(GL_FRAGMENT_SHADER, phongFragmentShader(lights, twoSided, v));
+    } catch (...) {
+        glDeleteShader(vs);
+        throw;
+    }
+    const GLuint prog = glCreateProgram();
+    glAttachShader(prog, vs);
+    glAttachShader(prog, fs);
+    glLinkProgram(prog);
+    glDeleteShader(vs);  // flagged; freed with the program
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(prog, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = "";
+        glGetProgramInfoLog(prog, sizeof log, nullptr, log);
+        glDeleteProgram(prog);
+        throw Error(std::string("OSMesa reference: GLSL link error: ") + log);
+    }
+    glUseProgram(prog);
+    const GLint unit = glGetUniformLocation(prog, "prismTexture");
+    if (unit >= 0) glUniform1i(unit, 0);
+    glUseProgram(0);
+    return prog;
+}
+
 struct ContextInfo {
     std::string renderer;
     bool ok = false;
@@ -220,6 +378,7 @@ struct OsmesaRenderer::Impl {
     std::vector<int> instanceMaterial;
     std::vector<const Mesh*> instanceMesh;
     std::vector<GLuint> textures;  // one GL texture object per Scene::textures entry (0: none)
+    std::map<int, GLuint> phongPrograms;  // PhongVariant::key -> program (glslPhong only)
 
     void makeCurrent(int w, int h) {
         if (current && w == width && h == height) {
@@ -244,10 +403,29 @@ struct OsmesaRenderer::Impl {
         for (GLuint t : textures)
             if (t) glDeleteTextures(1, &t);
         textures.clear();
+        for (const auto& [key, prog] : phongPrograms) glDeleteProgram(prog);
+        phongPrograms.clear();
         instances.clear();
         instanceMaterial.clear();
         instanceMesh.clear();
         releaseMultisample();
+    }
+
+    const Material& rangeMaterial(std::size_t instance, const DrawRange& r) const {
+        return r.materialId < 0 ? scene.materials[std::size_t(instanceMaterial[instance])]
+                                : instanceMesh[instance]->materials[std::size_t(r.materialId)];
+    }
+    /// The texture object of a material, 0 when it has none.
+    GLuint textureOf(const Material& mat) const {
+        return mat.texture >= 0 && std::size_t(mat.texture) < textures.size() ? textures[std::size_t(mat.texture)] : 0;
+    }
+    PhongVariant phongVariant(const GpuMesh& g, std::size_t instance, const DrawRange& r) const {
+        const Material& mat = rangeMaterial(instance, r);
+        PhongVariant v;
+        v.colorMaterial = g.colors != 0;
+        v.textured = textureOf(mat) != 0;
+        if (v.textured) v.env = scene.textures[std::size_t(mat.texture)].env;
+        return v;
     }
 
     void releaseMultisample() {
@@ -307,8 +485,8 @@ std::size_t OsmesaRenderer::triangleCount() const {
 void OsmesaRenderer::prepare(const Scene& scene, const RenderSettings& settings) {
     Impl& m = *impl_;
     if (settings.width <= 0 || settings.height <= 0) throw Error("OSMesa reference: empty image size");
-    if (settings.shade == ShadeMode::Phong)
-        throw Error("OSMesa reference: Phong shading has no fixed-function GL twin");
+    if (settings.shade == ShadeMode::Phong && !m.options.glslPhong)
+        throw Error("OSMesa reference: Phong shading has no fixed-function GL twin (OsmesaOptions::glslPhong)");
     m.makeCurrent(settings.width, settings.height);
     m.releaseScene();
 
@@ -359,6 +537,17 @@ void OsmesaRenderer::prepare(const Scene& scene, const RenderSettings& settings)
     for (const TextureMap& map : scene.textures)
         m.textures.push_back(map.texture ? uploadTextureGL(*map.texture, map.sampler) : 0);
     glBindTexture(GL_TEXTURE_2D, 0);
+    if (settings.shade == ShadeMode::Phong) {
+        // One program per variant the draw ranges need, compiled here, not in draw().
+        for (std::size_t k = 0; k < m.instances.size(); ++k) {
+            const GpuMesh& g = m.gpuMeshes[std::size_t(m.instances[k].first)];
+            for (const DrawRange& r : g.ranges) {
+                const PhongVariant v = m.phongVariant(g, k, r);
+                if (!m.phongPrograms.count(v.key()))
+                    m.phongPrograms[v.key()] = linkPhongProgram(m.scene.lights, m.scene.lightModel.twoSided, v);
+            }
+        }
+    }
 
     if (settings.samples > 1) m.setupMultisample(settings.samples);
     checkGl("uploading the scene");
@@ -419,6 +608,7 @@ void OsmesaRenderer::draw() {
 
     glEnableClientState(GL_VERTEX_ARRAY);
     glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    const bool phong = s.shade == ShadeMode::Phong;  // GLSL per-pixel (prepare checked glslPhong)
     for (std::size_t k = 0; k < m.instances.size(); ++k) {
         const GpuMesh& g = m.gpuMeshes[std::size_t(m.instances[k].first)];
         const Mat4 modelView = view * m.instances[k].second;
@@ -451,18 +641,17 @@ void OsmesaRenderer::draw() {
         }
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.indices);
 
-        const Mesh& mesh = *m.instanceMesh[k];
         for (const DrawRange& r : g.ranges) {
             // Colour material off while the material is set, so glMaterial is not overridden.
             glDisable(GL_COLOR_MATERIAL);
-            const Material& mat = r.materialId < 0 ? scene.materials[std::size_t(m.instanceMaterial[k])]
-                                                   : mesh.materials[std::size_t(r.materialId)];
+            const Material& mat = m.rangeMaterial(k, r);
             setMaterial(mat, m.options.shininessZeroWorkaround);
-            if (g.colors) glEnable(GL_COLOR_MATERIAL);
+            if (g.colors && !phong) glEnable(GL_COLOR_MATERIAL);  // the program reads gl_Color itself
+            if (phong) glUseProgram(m.phongPrograms.at(m.phongVariant(g, k, r).key()));
             // Texturing after lighting: GL_TEXTURE_ENV_MODE on the lit (single) colour.
-            if (mat.texture >= 0 && std::size_t(mat.texture) < m.textures.size() && m.textures[std::size_t(mat.texture)]) {
+            if (const GLuint tex = m.textureOf(mat)) {
                 const TextureMap& map = scene.textures[std::size_t(mat.texture)];
-                glBindTexture(GL_TEXTURE_2D, m.textures[std::size_t(mat.texture)]);
+                glBindTexture(GL_TEXTURE_2D, tex);
                 setTexEnvGL(map.env, map.envColor);
                 glEnable(GL_TEXTURE_2D);
             } else {
@@ -472,6 +661,7 @@ void OsmesaRenderer::draw() {
                            reinterpret_cast<const void*>(std::uintptr_t(r.first) * sizeof(GLuint)));
         }
     }
+    glUseProgram(0);
     glDisable(GL_COLOR_MATERIAL);
     glDisable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, 0);

@@ -19,7 +19,9 @@
 //    GL_COLOR_MATERIAL(GL_AMBIENT_AND_DIFFUSE).
 //  - Normals: the mesh's, or each triangle's face normal (vertices unshared) when it has none.
 //  - Gouraud = GL_SMOOTH. Flat = GL_FLAT; see OsmesaOptions::flatFaceNormals. Phong has no
-//    fixed-function twin and is refused.
+//    fixed-function twin: it is refused, unless OsmesaOptions::glslPhong, which draws it with a
+//    GLSL 1.20 program computing prism's per-pixel Blinn-Phong (prism::blinnPhongOf, texture
+//    after lighting) from the same gl_LightSource / gl_FrontMaterial / gl_LightModel state.
 //  - Back-face culling per settings.cull (counter-clockwise front faces); wireframe through
 //    glPolygonMode(GL_LINE); settings.samples > 1 renders into a multisampled framebuffer object
 //    and resolves it with glBlitFramebuffer.
@@ -52,6 +54,12 @@ struct OsmesaOptions {
     /// as (n.l)^(n.l) instead of the spec's 1 (see setMaterial in the .cpp). When true (the
     /// default) shininess 0 is sent as 1e-30, which Mesa evaluates by the spec.
     bool shininessZeroWorkaround = true;
+    /// Draw ShadeMode::Phong with a GLSL per-pixel Blinn-Phong program (per light: distance
+    /// attenuation, spot cone and exponent, local viewer, the half vector; two-sided lighting
+    /// flips the normal on back faces; vertex colours as ambient and diffuse; a texture applied
+    /// to the clamped lit colour in its environment, sampled with texture2D, so llvmpipe's own
+    /// derivatives and mip selection). Off: Phong is refused, as fixed-function GL has no twin.
+    bool glslPhong = false;
 };
 
 /// True when the tests were built with OSMesa (PRISM_HAVE_OSMESA) and a context can be created.
@@ -71,8 +79,9 @@ public:
     OsmesaRenderer& operator=(const OsmesaRenderer&) = delete;
 
     /// Uploads the scene's meshes (vertex and index buffers) and records the camera, lights and
-    /// settings. Throws prism::Error for what fixed-function GL cannot draw (Phong, more lights
-    /// than GL_MAX_LIGHTS, shininess outside [0, 128]).
+    /// settings (and compiles the Phong programs). Throws prism::Error for what it cannot draw
+    /// (Phong without options.glslPhong, more lights than GL_MAX_LIGHTS, shininess outside
+    /// [0, 128]).
     void prepare(const Scene& scene, const RenderSettings& settings);
     /// Clears and draws the prepared scene, then glFinish: the part the benchmark times.
     void draw();
