@@ -32,7 +32,7 @@ def style(threads):
 
 def triangles_plot(rows, out):
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    sel = [r for r in rows if r["width"] == 1920 and r["height"] == 1080 and r["scene"] != "fill"]
+    sel = [r for r in rows if r["width"] == 1920 and r["height"] == 1080 and not r["scene"].startswith("fill")]
     for threads in sorted({r["threads"] for r in sel}):
         pts = sorted((r["triangles"], r["prism_ms"], r["ref_ms"]) for r in sel if r["threads"] == threads)
         if not pts:

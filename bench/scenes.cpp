@@ -2,7 +2,10 @@
 //
 // Rasterizer: prism::renderRaster vs Mesa's llvmpipe through OSMesa (tests/support/
 // osmesa_reference.h: fixed-function Gouraud, one attenuated point light, the same camera and
-// mesh). Timed: prism's renderRaster into a kept framebuffer (each tile cleared, then all
+// mesh). The fill-bound scenes (`fill`: one screen-filling quad of 2 triangles; `fill-tex`: the
+// same quad with a 1024^2 mipmapped RGBA texture repeating 4 x 4 times, trilinear, GL_MODULATE)
+// also time per-pixel Phong, against llvmpipe running a GLSL per-pixel Blinn-Phong program
+// that computes what prism's Phong computes (OsmesaOptions::glslPhong). Timed: prism's renderRaster into a kept framebuffer (each tile cleared, then all
 // stages), as a GL context keeps its framebuffer between frames, against
 // OsmesaRenderer::draw (glClear + glDrawElements + glFinish); medians over N frames after
 // warm-up. Ray caster: primary rays (one per pixel centre, prism's RayCamera) through prism's
@@ -23,6 +26,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -39,6 +43,7 @@
 #include "prism/raster/renderer.h"
 #include "prism/raycast/bvh.h"
 #include "prism/raycast/raycaster.h"
+#include "prism/shading/texture.h"
 #include "prism/util/parallel.h"
 #include "support/bench_meshes.h"
 #include "support/osmesa_reference.h"
@@ -79,7 +84,7 @@ std::vector<std::string> splitList(const std::string& s) {
                  "prism_bench_scenes: %s\n"
                  "usage: prism_bench_scenes [--quick | --full] [--frames N] [--csv FILE]\n"
                  "                          [--only raster|raycast] [--scenes a,b] [--threads 1,2]\n"
-                 "scenes: wuson bunny engine sphere100k sphere1M sphere4M fill\n",
+                 "scenes: wuson bunny engine sphere100k sphere1M sphere4M fill fill-tex\n",
                  why);
     std::exit(2);
 }
@@ -205,6 +210,8 @@ Row parseCsvLine(const std::string& line) {
 
 // ---- the scenes ------------------------------------------------------------------------------
 
+Mesh texturedFlatQuad();
+
 struct SceneSpec {
     std::string name;
     std::function<std::optional<Mesh>(std::string*)> load;
@@ -224,7 +231,55 @@ std::vector<SceneSpec> catalogue() {
         {"sphere1M", [](std::string*) { return std::optional<Mesh>(bench::bumpySphere(1'000'000)); }},
         {"sphere4M", [](std::string*) { return std::optional<Mesh>(bench::bumpySphere(4'000'000)); }},
         {"fill", [](std::string*) { return std::optional<Mesh>(bench::flatQuad(1)); }},
+        {"fill-tex", [](std::string*) { return std::optional<Mesh>(texturedFlatQuad()); }},
     };
+}
+
+bool fillBound(const std::string& scene) { return scene == "fill" || scene == "fill-tex"; }
+
+/// The texture of `fill-tex`: 1024 x 1024 RGBA, a 32 x 32 checker of two colours with per-texel
+/// hash noise on top (so every mip level differs from a plain box-filtered checker), alpha 1;
+/// prism's own mip chain (11 levels), which the reference uploads as it is.
+std::shared_ptr<const Texture> fillTexture() {
+    static const std::shared_ptr<const Texture> tex = [] {
+        constexpr int n = 1024, cell = n / 32;
+        std::vector<Rgba8> t(std::size_t(n) * n);
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                std::uint32_t h = std::uint32_t(i) * 73856093u ^ std::uint32_t(j) * 19349663u;
+                h = (h ^ (h >> 13)) * 0x5bd1e995u;
+                const std::uint32_t noise = (h >> 24) & 0x3fu;
+                const bool odd = ((i / cell) + (j / cell)) % 2 != 0;
+                const std::uint32_t r = (odd ? 190u : 50u) + noise, g = (odd ? 170u : 100u) + noise / 2,
+                                    b = (odd ? 70u : 170u) + noise / 3;
+                t[std::size_t(j) * n + std::size_t(i)] = r | g << 8 | b << 16 | 255u << 24;
+            }
+        auto out = std::make_shared<Texture>(Texture::fromTexels(n, n, std::move(t)));
+        out->name = "fill-tex noisy checker";
+        return std::shared_ptr<const Texture>(std::move(out));
+    }();
+    return tex;
+}
+
+/// The `fill` quad with uv = 4 (x + 1) / 2, 4 (y + 1) / 2: the texture repeats 4 x 4 times over
+/// the quad, about 4096 texels across 1920 pixels, so trilinear filtering blends levels 1 and 2.
+Mesh texturedFlatQuad() {
+    Mesh m = bench::flatQuad(1);
+    for (const Vec3& p : m.positions) m.uvs.push_back({2.0f * (p.x + 1.0f), 2.0f * (p.y + 1.0f)});
+    return m;
+}
+
+/// The scene a raster row draws.
+Scene rasterScene(const std::string& name, std::shared_ptr<const Mesh> mesh) {
+    if (name == "fill") return bench::fillScene(1);
+    if (name != "fill-tex") return bench::benchScene(std::move(mesh));
+    Scene s = bench::fillScene(1);
+    s.meshes[0].mesh = std::move(mesh);
+    TextureMap map;
+    map.texture = fillTexture();  // default sampler: GL_REPEAT, GL_LINEAR_MIPMAP_LINEAR; GL_MODULATE
+    s.textures = {map};
+    s.materials[0].texture = 0;
+    return s;
 }
 
 struct Resolution {
@@ -245,13 +300,13 @@ Plan makePlan(const Options& o) {
     std::vector<Resolution> resolutions;
     switch (o.mode) {
         case Mode::Quick:
-            meshes = {"wuson", "bunny", "sphere100k", "sphere1M", "fill"};
+            meshes = {"wuson", "bunny", "sphere100k", "sphere1M", "fill", "fill-tex"};
             p.frames = 5;
             for (const auto& m : meshes) p.raster.push_back({m, k1080});
             p.raycast = {{"wuson", k1080}, {"sphere1M", k1080}};
             break;
         case Mode::Default:
-            meshes = {"wuson", "bunny", "engine", "sphere100k", "sphere1M", "sphere4M", "fill"};
+            meshes = {"wuson", "bunny", "engine", "sphere100k", "sphere1M", "sphere4M", "fill", "fill-tex"};
             p.frames = 7;
             for (const auto& m : meshes) p.raster.push_back({m, k1080});
             for (const auto& m : {"sphere100k", "sphere1M", "fill"}) {
@@ -261,7 +316,7 @@ Plan makePlan(const Options& o) {
             p.raycast = {{"wuson", k1080}, {"sphere1M", k1080}};
             break;
         case Mode::Full:
-            meshes = {"wuson", "bunny", "engine", "sphere100k", "sphere1M", "sphere4M", "fill"};
+            meshes = {"wuson", "bunny", "engine", "sphere100k", "sphere1M", "sphere4M", "fill", "fill-tex"};
             p.frames = 9;
             for (const auto& m : meshes)
                 for (Resolution r : {k720, k1080, k2160}) p.raster.push_back({m, r});
@@ -345,7 +400,7 @@ private:
             return;
         }
         base.triangles = m->triangleCount();
-        const Scene scene = name == "fill" ? bench::fillScene(1) : bench::benchScene(m);
+        const Scene scene = rasterScene(name, m);
         const int frames = plan_.frames, warmup = 2;
         const std::size_t fbBytes = std::size_t(res.w) * std::size_t(res.h) * (sizeof(Rgba8) + sizeof(float));
 
@@ -366,7 +421,7 @@ private:
         if (options_.noReference) {
             std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raster: prism %.2f ms\n", options_.childThreads,
                          name.c_str(), res.w, res.h, prismMs);
-            if (name == "fill" && plan_.phongFill) {
+            if (fillBound(name) && plan_.phongFill) {
                 rs.shade = ShadeMode::Phong;
                 const double phongMs = timeMedian(warmup, frames, [&] { raster::renderRasterInto(scene, rs, pool_, mine); });
                 std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raster-phong: prism %.2f ms\n", options_.childThreads,
@@ -378,6 +433,7 @@ private:
         if (!osmesa_) {
             test::OsmesaOptions oo;
             oo.readDepth = false;
+            oo.glslPhong = true;  // Phong rows: llvmpipe's GLSL per-pixel twin
             osmesa_ = std::make_unique<test::OsmesaRenderer>(oo);
         }
         osmesa_->prepare(scene, rs);
@@ -394,20 +450,25 @@ private:
         r.diffPct = diffPercent(mine, ref);
         emit(r);
 
+        std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raster: prism %.2f ms, llvmpipe %.2f ms\n",
+                     options_.childThreads, name.c_str(), res.w, res.h, prismMs, refMs);
+
         // Per-pixel Phong (the fill-bound goal): fixed-function GL has no per-pixel lighting,
-        // so the reference column is llvmpipe's Gouraud of the same scene (a lower bound on what
-        // a GLSL per-pixel shader would cost it).
-        if (name == "fill" && plan_.phongFill) {
+        // so the reference is llvmpipe running a GLSL program of the same per-pixel Blinn-Phong
+        // (and the same texture after lighting), prepared (compiled) before timing.
+        if (fillBound(name) && plan_.phongFill) {
             rs.shade = ShadeMode::Phong;
             Row p = base;
             p.what = "raster-phong";
             p.prismMs = timeMedian(warmup, frames, [&] { raster::renderRasterInto(scene, rs, pool_, mine); });
-            p.refMs = refMs;
-            p.note = "ref = llvmpipe Gouraud (no fixed-function per-pixel twin)";
+            osmesa_->prepare(scene, rs);
+            p.refMs = timeMedian(warmup, frames, [&] { osmesa_->draw(); });
+            p.diffPct = diffPercent(mine, osmesa_->readBack());
+            p.note = "ref = llvmpipe GLSL per-pixel Blinn-Phong";
             emit(p);
+            std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raster-phong: prism %.2f ms, llvmpipe GLSL %.2f ms\n",
+                         options_.childThreads, name.c_str(), res.w, res.h, p.prismMs, p.refMs);
         }
-        std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raster: prism %.2f ms, llvmpipe %.2f ms\n",
-                     options_.childThreads, name.c_str(), res.w, res.h, prismMs, refMs);
     }
 
     void raycast(const std::string& name, Resolution res) {
