@@ -1,6 +1,7 @@
 // tests/support/osmesa_reference.h -- the OpenGL reference: draws a prism Scene with Mesa's
 // OSMesa and legacy fixed-function GL (glLightfv, glMaterialfv, glShadeModel, a local viewer),
-// so prism's images can be held to what OpenGL itself draws.
+// or, for Phong when asked, a GLSL per-pixel Blinn-Phong program over that same state, so
+// prism's images can be held to what OpenGL itself draws.
 //
 // Used by the differential tests (tests/reference/) and by the scene benchmark, which times
 // draw() against prism's rasterizer. Everything GL stays in the .cpp; this header needs no GL.
