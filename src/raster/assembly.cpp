@@ -50,22 +50,76 @@ void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex&
                   LazyDepthPlane& depthPlane, Fill&& fill) {
     std::array<int, 3> order;
     bool noSample = false;
-    std::optional<TriangleSetup> s = setupTriangle(w0, w1, w2, backFacing, width, height, &order, &depthPlane,
-                                                   chunk.draw->samples == 1 ? &noSample : nullptr);
-    if (!s) {
+    // Set up in place, at the end of the chunk's records (taken back if setup drops it).
+    TriangleSetup& s = chunk.triangles.emplace_back();
+    if (!setupTriangleInPlace(s, w0, w1, w2, backFacing, width, height, &order, &depthPlane,
+                              chunk.draw->samples == 1 ? &noSample : nullptr)) {
+        chunk.triangles.pop_back();
         // Set up, but it covers no pixel centre: nothing to store, bin or draw.
         if (noSample) ++chunk.stats.trianglesSetUp;
         return;
     }
-    s->triangle = triangle;
-    s->flatColor = flatColor;
+    s.triangle = triangle;
+    s.flatColor = flatColor;
     const std::size_t offset = chunk.varyings.size();
-    s->varyingOffset = std::uint32_t(offset);
+    s.varyingOffset = std::uint32_t(offset);
     chunk.varyings.resize(offset + 3 * std::size_t(nv));
     float* out = chunk.varyings.data() + offset;
     for (int k = 0; k < 3; ++k, out += nv) fill(out, order[std::size_t(k)]);
-    chunk.order.push_back(std::uint32_t(chunk.triangles.size()));
-    chunk.triangles.push_back(*s);
+    chunk.order.push_back(std::uint32_t(chunk.triangles.size() - 1));
+    ++chunk.stats.trianglesSetUp;
+}
+
+/// What the vector pre-pass knows of 8 triangles (lane l = triangle t + l) when it keeps one:
+/// everything setupTriangle would compute from the window positions, so emitKept only builds
+/// the record and gathers the varyings.
+struct KeptLanes {
+    std::int32_t X[3][8], Y[3][8];  ///< snapped vertices, counter-clockwise (setup's order)
+    std::int32_t minX[8], minY[8], maxX[8], maxY[8];  ///< pixel bounds, clamped to the viewport
+    std::int32_t swapped[8];        ///< -1: setup's order swaps input vertices 1 and 2
+    float invW[3][8];               ///< 1 / w of input vertex k
+    double orientation[8];          ///< homogeneousOrientation (the depth plane's determinant)
+    double area2[8];                ///< |snapped area2| (an integer below 2^46: exact)
+};
+
+/// The record setupTriangle builds for a triangle the pre-pass kept (lane l of `k`), built from
+/// the lanes' snapped vertices and bounds with setupTriangle's own operations, and its varyings.
+template <typename Fill>
+void emitKept(SetupChunk& chunk, const KeptLanes& k, int l, const Vec4& p0, const Vec4& p1, const Vec4& p2,
+              bool backFacing, std::uint32_t triangle, Rgba8 flatColor, int nv, int width, int height,
+              Fill&& fill) {
+    TriangleSetup& t = chunk.triangles.emplace_back();
+    const std::int64_t X[3] = {k.X[0][l], k.X[1][l], k.X[2][l]};
+    const std::int64_t Y[3] = {k.Y[0][l], k.Y[1][l], k.Y[2][l]};
+    for (int e = 0; e < 3; ++e) {
+        const int i = (e + 1) % 3, j = (e + 2) % 3;
+        t.a[std::size_t(e)] = std::int32_t(Y[i] - Y[j]);
+        t.b[std::size_t(e)] = std::int32_t(X[j] - X[i]);
+        t.c[std::size_t(e)] = X[i] * Y[j] - Y[i] * X[j] - (isTopLeftEdge(X[i], Y[i], X[j], Y[j]) ? 0 : 1);
+    }
+    t.minX = k.minX[l];
+    t.minY = k.minY[l];
+    t.maxX = k.maxX[l];
+    t.maxY = k.maxY[l];
+    t.invArea2 = float(1.0 / k.area2[l]);
+    const bool swapped = k.swapped[l] != 0;
+    const int order[3] = {0, swapped ? 2 : 1, swapped ? 1 : 2};
+    for (int e = 0; e < 3; ++e) t.invW[std::size_t(e)] = k.invW[order[e]][l];
+    const std::array<double, 3> p = windowDepthPlane(p0, p1, p2, k.orientation[l], width, height);
+    t.xRef = float(t.minX);
+    t.yRef = float(t.minY);
+    t.zRef = float(p[0] * t.xRef + p[1] * t.yRef + p[2]);
+    t.dzdx = float(p[0]);
+    t.dzdy = float(p[1]);
+    t.backFacing = backFacing;
+    t.triangle = triangle;
+    t.flatColor = flatColor;
+    const std::size_t offset = chunk.varyings.size();
+    t.varyingOffset = std::uint32_t(offset);
+    chunk.varyings.resize(offset + 3 * std::size_t(nv));
+    float* out = chunk.varyings.data() + offset;
+    for (int e = 0; e < 3; ++e, out += nv) fill(out, order[e]);
+    chunk.order.push_back(std::uint32_t(chunk.triangles.size() - 1));
     ++chunk.stats.trianglesSetUp;
 }
 
@@ -93,11 +147,18 @@ struct PrefilterFrame {
     bool oneSample;  ///< the no-centre-sample reject applies
 };
 
+/// The lanes of one pre-pass call (a bit per lane): the ones the scalar path decides (clipped,
+/// non-finite, a vertex at the eye), and the unclipped ones it keeps (set up by emitKept).
+struct LaneMasks {
+    unsigned scalar = 0, kept = 0;
+};
+
 #if !defined(PRISM_NO_SIMD)
-/// Triangles idx[0..12) (4 x 3 indices): returns a bit per lane that needs the scalar path
-/// (kept, clipped, non-finite); counts the others in chunk.stats as the scalar path would.
-__attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
-                                                          const std::uint32_t* idx, const PrefilterFrame& f) {
+/// Triangles idx[0..12) (4 x 3 indices), lanes base..base+3 of `out`: counts the rejected ones
+/// in chunk.stats as the scalar path would; for the kept ones, stores setup's values in `out`.
+__attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
+                                                           const std::uint32_t* idx, const PrefilterFrame& f,
+                                                           KeptLanes& out, int base) {
     V4f x[3], y[3], z[3], w[3];
     V4i code[3];
     const __m128i stride = _mm_setr_epi32(0, 3, 6, 9);
@@ -140,17 +201,19 @@ __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, co
     chunk.stats.trianglesCulled += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(culled)))));
     if (!_mm_movemask_ps(__m128(candidate))) {
         chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected0)))));
-        return scalar;
+        return {scalar, 0};
     }
 
     // toWindowPosition's x and y, then setup's snap (round half away from zero, exact in int32
     // inside the guard band), area, facing, bounds and candidate centres.
     const Mat4& m = f.viewport;
     V4i X[3], Y[3];
+    V4f invWs[3];
     V4l notANumber = {0, 0, 0, 0};  // a vertex at the eye (0/0): left to the scalar path
     const V4d half = {0.5, 0.5, 0.5, 0.5};
     for (int k = 0; k < 3; ++k) {
         const V4f invW = 1.0f / w[k];
+        invWs[k] = invW;
         const V4f nx = x[k] * invW, ny = y[k] * invW, nz = z[k] * invW;
         const V4f wx = m.c[0].x * nx + m.c[1].x * ny + m.c[2].x * nz + m.c[3].x;
         const V4f wy = m.c[0].y * nx + m.c[1].y * ny + m.c[2].y * nz + m.c[3].y;
@@ -231,7 +294,25 @@ __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, co
     const V4i rejected = rejected0 | dropped | noSample;
     chunk.stats.trianglesSetUp += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(noSample)))));
     chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected)))));
-    return scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~rejected)));
+    const unsigned kept = unsigned(_mm_movemask_ps(__m128(flat & ~rejected)));
+    if (kept) {
+        // Setup's values for emitKept (every lane; only the kept ones are read).
+        auto store = [&](std::int32_t* to, const V4i& v) { std::memcpy(to + base, &v, sizeof v); };
+        for (int k = 0; k < 3; ++k) {
+            store(out.X[k], PX[k]);
+            store(out.Y[k], PY[k]);
+            std::memcpy(out.invW[k] + base, &invWs[k], sizeof invWs[k]);
+        }
+        store(out.minX, minX);
+        store(out.minY, minY);
+        store(out.maxX, maxX);
+        store(out.maxY, maxY);
+        store(out.swapped, negative);
+        const V4d absArea2 = area2 < zero ? -area2 : area2;
+        std::memcpy(out.orientation + base, &orientation, sizeof orientation);
+        std::memcpy(out.area2 + base, &absArea2, sizeof absArea2);
+    }
+    return {scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~flat))), kept};
 }
 #endif  // !PRISM_NO_SIMD
 #pragma GCC diagnostic pop
@@ -253,8 +334,9 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     chunk.order.reserve(draw.wireframe ? 3 * n : n);
     if (draw.wireframe) chunk.lines.reserve(3 * n);
 
-    // One triangle through the scalar path.
-    auto one = [&](std::size_t t) {
+    // One triangle through the scalar path, or (lanes, l) one the pre-pass kept: its lane l
+    // holds what the reject tests and setup would compute.
+    auto one = [&](std::size_t t, const KeptLanes* lanes, int l) {
         ++chunk.stats.trianglesIn;
         const std::uint32_t vi[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]};
         ClipTriangle tri;
@@ -263,25 +345,31 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         const Vec4& p0 = tri.v[0].position;
         const Vec4& p1 = tri.v[1].position;
         const Vec4& p2 = tri.v[2].position;
-
-        // A vertex that is not a number (NaN or infinite input) invalidates the triangle.
-        if (!std::isfinite(p0.x + p0.y + p0.z + p0.w + p1.x + p1.y + p1.z + p1.w + p2.x + p2.y + p2.z + p2.w)) {
-            ++chunk.stats.trianglesOutside;
-            return;
-        }
-        // Trivial reject: all three vertices outside the same plane of the view volume.
-        const unsigned c0 = vb.clipCodes[vi[0]], c1 = vb.clipCodes[vi[1]], c2 = vb.clipCodes[vi[2]];
+        double orientation;
+        unsigned c0 = 0, c1 = 0, c2 = 0;
         constexpr unsigned kPlanes = (1u << VertexBuffer::kGuardBandShift) - 1;
-        if (c0 & c1 & c2 & kPlanes) {
-            ++chunk.stats.trianglesOutside;
-            return;
-        }
-        // Face culling on the window-space winding (computed before the divide, so it is
-        // right for triangles crossing the near plane too).
-        const double orientation = orientationOf(p0, p1, p2);
-        if (!survives(orientation, draw.cull)) {
-            ++chunk.stats.trianglesCulled;
-            return;
+        if (lanes) {
+            // Finite, inside, not culled and not clipped: the lanes' tests.
+            orientation = lanes->orientation[l];
+        } else {
+            // A vertex that is not a number (NaN or infinite input) invalidates the triangle.
+            if (!std::isfinite(p0.x + p0.y + p0.z + p0.w + p1.x + p1.y + p1.z + p1.w + p2.x + p2.y + p2.z + p2.w)) {
+                ++chunk.stats.trianglesOutside;
+                return;
+            }
+            // Trivial reject: all three vertices outside the same plane of the view volume.
+            c0 = vb.clipCodes[vi[0]], c1 = vb.clipCodes[vi[1]], c2 = vb.clipCodes[vi[2]];
+            if (c0 & c1 & c2 & kPlanes) {
+                ++chunk.stats.trianglesOutside;
+                return;
+            }
+            // Face culling on the window-space winding (computed before the divide, so it is
+            // right for triangles crossing the near plane too).
+            orientation = orientationOf(p0, p1, p2);
+            if (!survives(orientation, draw.cull)) {
+                ++chunk.stats.trianglesCulled;
+                return;
+            }
         }
         const bool back = orientation < 0.0;
         const bool useBack = back && draw.twoSided;
@@ -332,6 +420,10 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             flatColor = toRgba8(flatLit);
         }
 
+        if (lanes) {
+            emitKept(chunk, *lanes, l, p0, p1, p2, back, std::uint32_t(t), flatColor, nv, width, height, gather);
+            return;
+        }
         if (draw.wireframe) {
             // glPolygonMode(GL_LINE): the triangle's three edges as depth-tested lines, coloured
             // with the face colour (flat) or the vertex colours (Gouraud; Phong lights the ends).
@@ -395,14 +487,20 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
 #if !defined(PRISM_NO_SIMD)
     if (draw.simdAssembly && !draw.wireframe) {
         const PrefilterFrame frame{viewportMatrix, width, height, draw.cull, draw.samples == 1};
+        KeptLanes lanes;
         for (; t + 8 <= end; t += 8) {
-            unsigned scalar = prefilter4(chunk, vb, &mesh.indices[3 * t], frame) |
-                              prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame) << 4;
-            for (; scalar; scalar &= scalar - 1) one(t + std::size_t(__builtin_ctz(scalar)));
+            const LaneMasks lo = prefilter4(chunk, vb, &mesh.indices[3 * t], frame, lanes, 0);
+            const LaneMasks hi = prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame, lanes, 4);
+            const unsigned kept = lo.kept | hi.kept << 4;
+            // In triangle order, as the scalar path stores them.
+            for (unsigned todo = lo.scalar | hi.scalar << 4 | kept; todo; todo &= todo - 1) {
+                const int l = __builtin_ctz(todo);
+                one(t + std::size_t(l), (kept >> l) & 1 ? &lanes : nullptr, l);
+            }
         }
     }
 #endif
-    for (; t < end; ++t) one(t);
+    for (; t < end; ++t) one(t, nullptr, 0);
     // The storage was reserved for every triangle of the chunk; on a fine mesh a third or less
     // survive, so keep only what they use until the tiles are drawn (a copy of the kept records).
     chunk.triangles.shrink_to_fit();

@@ -41,6 +41,15 @@ const std::array<double, 3>& LazyDepthPlane::get() {
 std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
                                            bool backFacing, int width, int height, std::array<int, 3>* order,
                                            LazyDepthPlane* depthPlane, bool* noCentreSample) {
+    TriangleSetup t;
+    if (!setupTriangleInPlace(t, v0, v1, v2, backFacing, width, height, order, depthPlane, noCentreSample))
+        return std::nullopt;
+    return t;
+}
+
+bool setupTriangleInPlace(TriangleSetup& t, const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2,
+                          bool backFacing, int width, int height, std::array<int, 3>* order,
+                          LazyDepthPlane* depthPlane, bool* noCentreSample) {
     const WindowVertex* in[3] = {&v0, &v1, &v2};
     std::int64_t X[3], Y[3];
     for (int k = 0; k < 3; ++k) {
@@ -49,9 +58,9 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     }
     // Twice the signed area of the snapped triangle (> 0: counter-clockwise, y up).
     std::int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
-    if (area2 == 0) return std::nullopt;
+    if (area2 == 0) return false;
     // A sliver that snapping turned over: its neighbours cover its pixels already.
-    if ((area2 < 0) != backFacing) return std::nullopt;
+    if ((area2 < 0) != backFacing) return false;
     std::array<int, 3> idx{0, 1, 2};
     if (area2 < 0) {
         std::swap(idx[1], idx[2]);
@@ -61,14 +70,13 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     }
 
     // Pixel bounds (conservative for any sample position), clamped to the viewport.
-    TriangleSetup t;
     const std::int64_t minXf = std::min({X[0], X[1], X[2]}), maxXf = std::max({X[0], X[1], X[2]});
     const std::int64_t minYf = std::min({Y[0], Y[1], Y[2]}), maxYf = std::max({Y[0], Y[1], Y[2]});
     t.minX = int(std::max<std::int64_t>(0, floorDiv(minXf, kSubpixelBits)));
     t.minY = int(std::max<std::int64_t>(0, floorDiv(minYf, kSubpixelBits)));
     t.maxX = int(std::min<std::int64_t>(width - 1, floorDiv(maxXf - 1, kSubpixelBits)));
     t.maxY = int(std::min<std::int64_t>(height - 1, floorDiv(maxYf - 1, kSubpixelBits)));
-    if (t.minX > t.maxX || t.minY > t.maxY) return std::nullopt;
+    if (t.minX > t.maxX || t.minY > t.maxY) return false;
     // One sample per pixel: the pixel centres X = 256 px + 128 with minXf <= X <= maxXf (a
     // centre outside the snapped bounds is outside the triangle), px from
     // ceil((minXf - 128) / 256) to floor((maxXf - 128) / 256) by arithmetic shifts; the same in y.
@@ -83,7 +91,7 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
         sy1 = std::min(t.maxY, int((maxYf - kSubpixelHalf) >> kSubpixelBits));
         if (sx0 > sx1 || sy0 > sy1) {
             *noCentreSample = true;
-            return std::nullopt;
+            return false;
         }
         fewCandidates = std::int64_t(sx1 - sx0 + 1) * std::int64_t(sy1 - sy0 + 1) <= kMaxCandidates;
     }
@@ -116,7 +124,7 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
         }
         if (!any) {
             *noCentreSample = true;
-            return std::nullopt;
+            return false;
         }
     }
     t.invArea2 = float(1.0 / double(area2));
@@ -155,7 +163,7 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
     }
     t.backFacing = backFacing;
     if (order) *order = idx;
-    return t;
+    return true;
 }
 
 std::optional<LineSetup> setupLine(const Vec4& a, const Vec4& b, const Vec3& colorA, const Vec3& colorB,

@@ -270,6 +270,14 @@ std::optional<TriangleSetup> setupTriangle(const WindowVertex& v0, const WindowV
                                            std::array<int, 3>* order = nullptr,
                                            LazyDepthPlane* depthPlane = nullptr, bool* noCentreSample = nullptr);
 
+/// setupTriangle writing into `out`, for assembly to build its records in place: true when it
+/// keeps the triangle, with every field but triangle, varyingOffset and flatColor (left as they
+/// are) set as setupTriangle sets them; false (out's contents unspecified) when it drops it.
+bool setupTriangleInPlace(TriangleSetup& out, const WindowVertex& v0, const WindowVertex& v1,
+                          const WindowVertex& v2, bool backFacing, int width, int height,
+                          std::array<int, 3>* order = nullptr, LazyDepthPlane* depthPlane = nullptr,
+                          bool* noCentreSample = nullptr);
+
 /// The window-space depth plane z_w = p[0] x_w + p[1] y_w + p[2] of a triangle, from its clip
 /// coordinates: solving z = a x + b y + c w at the three vertices gives z_ndc = a x_ndc + b y_ndc
 /// + c, which holds for every piece clipping cuts from it. Computed in double from the original
