@@ -70,55 +70,39 @@ void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex&
     ++chunk.stats.trianglesSetUp;
 }
 
-/// What the vector pre-pass knows of 8 triangles (lane l = triangle t + l) when it keeps one:
-/// everything setupTriangle would compute from the window positions, so emitKept only builds
-/// the record and gathers the varyings.
+/// What the vector pre-pass computed for 8 triangles (lane l = triangle t + l), kept for the
+/// ones it keeps: setupTriangle's values, by its operations (see prefilter4), so emitKept only
+/// builds the record and gathers the varyings.
 struct KeptLanes {
-    std::int32_t X[3][8], Y[3][8];  ///< snapped vertices, counter-clockwise (setup's order)
+    double c[3][8];                   ///< edge constants with the fill-rule bias (exact integers)
+    std::int32_t a[3][8], b[3][8];    ///< edge coefficients
     std::int32_t minX[8], minY[8], maxX[8], maxY[8];  ///< pixel bounds, clamped to the viewport
-    std::int32_t swapped[8];        ///< -1: setup's order swaps input vertices 1 and 2
-    float invW[3][8];               ///< 1 / w of input vertex k
-    double orientation[8];          ///< homogeneousOrientation (the depth plane's determinant)
-    double area2[8];                ///< |snapped area2| (an integer below 2^46: exact)
+    std::int32_t swapped[8];          ///< -1: setup's order swaps input vertices 1 and 2
+    std::int32_t back[8];             ///< -1: clockwise (homogeneousOrientation < 0)
+    float invArea2[8], zRef[8], dzdx[8], dzdy[8];
+    float invW[3][8];                 ///< in setup's order
 };
 
-/// The record setupTriangle builds for a triangle the pre-pass kept (lane l of `k`), built from
-/// the lanes' snapped vertices and bounds with setupTriangle's own operations, and its varyings.
+/// The record setupTriangle builds for a triangle the pre-pass kept (lane l of `k`), and its
+/// varyings: fill(out, j) writes the nv varyings of input vertex j.
 template <typename Fill>
-void emitKept(SetupChunk& chunk, const KeptLanes& k, int l, const Vec4& p0, const Vec4& p1, const Vec4& p2,
-              bool backFacing, std::uint32_t triangle, Rgba8 flatColor, int nv, int width, int height,
+void emitKept(SetupChunk& chunk, const KeptLanes& k, int l, std::uint32_t triangle, Rgba8 flatColor, int nv,
               Fill&& fill) {
-    TriangleSetup& t = chunk.triangles.emplace_back();
-    const std::int64_t X[3] = {k.X[0][l], k.X[1][l], k.X[2][l]};
-    const std::int64_t Y[3] = {k.Y[0][l], k.Y[1][l], k.Y[2][l]};
-    for (int e = 0; e < 3; ++e) {
-        const int i = (e + 1) % 3, j = (e + 2) % 3;
-        t.a[std::size_t(e)] = std::int32_t(Y[i] - Y[j]);
-        t.b[std::size_t(e)] = std::int32_t(X[j] - X[i]);
-        t.c[std::size_t(e)] = X[i] * Y[j] - Y[i] * X[j] - (isTopLeftEdge(X[i], Y[i], X[j], Y[j]) ? 0 : 1);
-    }
-    t.minX = k.minX[l];
-    t.minY = k.minY[l];
-    t.maxX = k.maxX[l];
-    t.maxY = k.maxY[l];
-    t.invArea2 = float(1.0 / k.area2[l]);
-    const bool swapped = k.swapped[l] != 0;
-    const int order[3] = {0, swapped ? 2 : 1, swapped ? 1 : 2};
-    for (int e = 0; e < 3; ++e) t.invW[std::size_t(e)] = k.invW[order[e]][l];
-    const std::array<double, 3> p = windowDepthPlane(p0, p1, p2, k.orientation[l], width, height);
-    t.xRef = float(t.minX);
-    t.yRef = float(t.minY);
-    t.zRef = float(p[0] * t.xRef + p[1] * t.yRef + p[2]);
-    t.dzdx = float(p[0]);
-    t.dzdy = float(p[1]);
-    t.backFacing = backFacing;
-    t.triangle = triangle;
-    t.flatColor = flatColor;
     const std::size_t offset = chunk.varyings.size();
-    t.varyingOffset = std::uint32_t(offset);
+    // Every field, in place (no zeroing first).
+    chunk.triangles.emplace_back(
+        std::array<std::int64_t, 3>{std::int64_t(k.c[0][l]), std::int64_t(k.c[1][l]), std::int64_t(k.c[2][l])},
+        std::array<std::int32_t, 3>{k.a[0][l], k.a[1][l], k.a[2][l]},
+        std::array<std::int32_t, 3>{k.b[0][l], k.b[1][l], k.b[2][l]}, k.minX[l], k.minY[l], k.maxX[l], k.maxY[l],
+        k.invArea2[l], float(k.minX[l]), float(k.minY[l]), k.zRef[l], k.dzdx[l], k.dzdy[l],
+        std::array<float, 3>{k.invW[0][l], k.invW[1][l], k.invW[2][l]}, std::uint32_t(offset), triangle,
+        k.back[l] != 0, flatColor);
+    const bool swapped = k.swapped[l] != 0;
     chunk.varyings.resize(offset + 3 * std::size_t(nv));
     float* out = chunk.varyings.data() + offset;
-    for (int e = 0; e < 3; ++e, out += nv) fill(out, order[e]);
+    fill(out, 0);
+    fill(out + nv, swapped ? 2 : 1);
+    fill(out + 2 * nv, swapped ? 1 : 2);
     chunk.order.push_back(std::uint32_t(chunk.triangles.size() - 1));
     ++chunk.stats.trianglesSetUp;
 }
@@ -208,7 +192,7 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
     // inside the guard band), area, facing, bounds and candidate centres.
     const Mat4& m = f.viewport;
     V4i X[3], Y[3];
-    V4f invWs[3];
+    V4f invWs[3];  // toWindowPosition's 1 / w
     V4l notANumber = {0, 0, 0, 0};  // a vertex at the eye (0/0): left to the scalar path
     const V4d half = {0.5, 0.5, 0.5, 0.5};
     for (int k = 0; k < 3; ++k) {
@@ -251,6 +235,8 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
     const V4d SX = __builtin_convertvector((sx0 << kSubpixelBits) + h, V4d);
     const V4d SY = __builtin_convertvector((sy0 << kSubpixelBits) + h, V4d);
     V4l inside = {0, 0, 0, 0};
+    V4i edgeA[3], edgeB[3];  // setup's a, b and c
+    V4d edgeC[3];
     {
         V4d e[3], A[3], B[3];
         for (int k = 0; k < 3; ++k) {
@@ -260,6 +246,9 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
             const V4d c = __builtin_convertvector(PX[i], V4d) * __builtin_convertvector(PY[j], V4d) -
                           __builtin_convertvector(PY[i], V4d) * __builtin_convertvector(PX[j], V4d) +
                           __builtin_convertvector(topLeft ? zeroI : zeroI - 1, V4d);
+            edgeA[k] = a;
+            edgeB[k] = b;
+            edgeC[k] = c;
             A[k] = __builtin_convertvector(a, V4d);
             B[k] = __builtin_convertvector(b, V4d);
             e[k] = A[k] * SX + B[k] * SY + c;
@@ -296,21 +285,42 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
     chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected)))));
     const unsigned kept = unsigned(_mm_movemask_ps(__m128(flat & ~rejected)));
     if (kept) {
-        // Setup's values for emitKept (every lane; only the kept ones are read).
+        // Setup's values for emitKept (every lane; only the kept ones are read), by setup's
+        // operations: 1 / area2 and the depth plane (windowDepthPlane, then its value at the
+        // bounds' corner) in double, each lane rounded as the scalar code rounds.
         auto store = [&](std::int32_t* to, const V4i& v) { std::memcpy(to + base, &v, sizeof v); };
+        auto storeF = [&](float* to, const V4d& v) {
+            const V4f f4 = __builtin_convertvector(v, V4f);
+            std::memcpy(to + base, &f4, sizeof f4);
+        };
+        const V4f invW1 = negative ? invWs[2] : invWs[1], invW2 = negative ? invWs[1] : invWs[2];
+        const V4f invWo[3] = {invWs[0], invW1, invW2};
         for (int k = 0; k < 3; ++k) {
-            store(out.X[k], PX[k]);
-            store(out.Y[k], PY[k]);
-            std::memcpy(out.invW[k] + base, &invWs[k], sizeof invWs[k]);
+            store(out.a[k], edgeA[k]);
+            store(out.b[k], edgeB[k]);
+            std::memcpy(out.c[k] + base, &edgeC[k], sizeof edgeC[k]);
+            std::memcpy(out.invW[k] + base, &invWo[k], sizeof invWo[k]);
         }
         store(out.minX, minX);
         store(out.minY, minY);
         store(out.maxX, maxX);
         store(out.maxY, maxY);
         store(out.swapped, negative);
-        const V4d absArea2 = area2 < zero ? -area2 : area2;
-        std::memcpy(out.orientation + base, &orientation, sizeof orientation);
-        std::memcpy(out.area2 + base, &absArea2, sizeof absArea2);
+        store(out.back, back);
+        const V4d one = {1, 1, 1, 1};
+        storeF(out.invArea2, one / (area2 < zero ? -area2 : area2));
+        const V4d az = __builtin_convertvector(z[0], V4d), bz = __builtin_convertvector(z[1], V4d);
+        const V4d cz = __builtin_convertvector(z[2], V4d);
+        const V4d& det = orientation;
+        const V4d pa = (az * (by * cw - bw * cy) - ay * (bz * cw - bw * cz) + aw * (bz * cy - by * cz)) / det;
+        const V4d pb = (ax * (bz * cw - bw * cz) - az * (bx * cw - bw * cx) + aw * (bx * cz - bz * cx)) / det;
+        const V4d pc = (ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx)) / det;
+        const V4d p0 = pa / double(f.width), p1 = pb / double(f.height), p2 = (pc - pa - pb + one) / 2.0;
+        const V4d xRef = __builtin_convertvector(__builtin_convertvector(minX, V4f), V4d);
+        const V4d yRef = __builtin_convertvector(__builtin_convertvector(minY, V4f), V4d);
+        storeF(out.zRef, p0 * xRef + p1 * yRef + p2);
+        storeF(out.dzdx, p0);
+        storeF(out.dzdy, p1);
     }
     return {scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~flat))), kept};
 }
@@ -334,9 +344,63 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     chunk.order.reserve(draw.wireframe ? 3 * n : n);
     if (draw.wireframe) chunk.lines.reserve(3 * n);
 
-    // One triangle through the scalar path, or (lanes, l) one the pre-pass kept: its lane l
-    // holds what the reject tests and setup would compute.
-    auto one = [&](std::size_t t, const KeptLanes* lanes, int l) {
+    // The shading inputs of triangle t (corners vi): facing for two-sided lighting, material,
+    // face normal (flat shading, meshes without normals), flat shading's lit face colour.
+    struct FaceShading {
+        bool useBack;
+        const Material* material;
+        Vec3 fn, flatLit;
+        Rgba8 flatColor = 0;
+    };
+    auto faceShading = [&](std::size_t t, const std::uint32_t* vi, bool back) {
+        FaceShading f{back && draw.twoSided, &draw.materialOf(t),
+                      (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(draw, t) : Vec3(0, 0, 1), {}};
+        // Flat shading: one lighting evaluation per face, face normal at the centroid (vertex
+        // colours, when present, averaged).
+        if (draw.shade == ShadeMode::Flat) {
+            const Vec3 centroid =
+                (vb.worldPosition[vi[0]] + vb.worldPosition[vi[1]] + vb.worldPosition[vi[2]]) * (1.0f / 3.0f);
+            Vec3 avg;
+            if (draw.hasColors) avg = (mesh.colors[vi[0]] + mesh.colors[vi[1]] + mesh.colors[vi[2]]) * (1.0f / 3.0f);
+            const SurfaceColors sc = surfaceColors(*f.material, draw.hasColors ? &avg : nullptr);
+            f.flatLit = blinnPhong(centroid, f.useBack ? -f.fn : f.fn, draw.eye, sc, draw.lights, *draw.lightModel);
+            f.flatColor = toRgba8(f.flatLit);
+        }
+        return f;
+    };
+    // The varyings of corner k (0..2) of triangle t, written to v: gathered into the chunk after
+    // setup keeps an unclipped triangle, into the ClipTriangle for clipping and wireframe.
+    auto gatherCorner = [&](float* v, std::size_t t, const std::uint32_t* vi, int k, const FaceShading& f) {
+        if (L.color >= 0) {
+            Vec3 c;
+            if (draw.shade == ShadeMode::Flat) {
+                // Textured flat faces carry the face colour to the fragments, which texture it.
+                c = f.flatLit;
+            } else if (draw.shade == ShadeMode::Gouraud) {
+                const std::size_t li = vb.perCorner ? 3 * t + std::size_t(k) : vi[k];
+                c = f.useBack ? vb.litBack[li] : vb.litFront[li];
+            } else {
+                c = mesh.colors[vi[k]];
+            }
+            v[L.color] = c.x, v[L.color + 1] = c.y, v[L.color + 2] = c.z;
+        }
+        if (L.normal >= 0) {
+            const Vec3 n = draw.hasNormals ? vb.worldNormal[vi[k]] : f.fn;
+            v[L.normal] = n.x, v[L.normal + 1] = n.y, v[L.normal + 2] = n.z;
+        }
+        if (L.position >= 0) {
+            const Vec3& p = vb.worldPosition[vi[k]];
+            v[L.position] = p.x, v[L.position + 1] = p.y, v[L.position + 2] = p.z;
+        }
+        if (L.uv >= 0) {
+            const Vec2& uv = mesh.uvs[vi[k]];
+            v[L.uv] = uv.x, v[L.uv + 1] = uv.y;
+        }
+    };
+
+
+    // One triangle through the scalar path.
+    auto one = [&](std::size_t t) {
         ++chunk.stats.trianglesIn;
         const std::uint32_t vi[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]};
         ClipTriangle tri;
@@ -345,85 +409,35 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         const Vec4& p0 = tri.v[0].position;
         const Vec4& p1 = tri.v[1].position;
         const Vec4& p2 = tri.v[2].position;
-        double orientation;
-        unsigned c0 = 0, c1 = 0, c2 = 0;
-        constexpr unsigned kPlanes = (1u << VertexBuffer::kGuardBandShift) - 1;
-        if (lanes) {
-            // Finite, inside, not culled and not clipped: the lanes' tests.
-            orientation = lanes->orientation[l];
-        } else {
-            // A vertex that is not a number (NaN or infinite input) invalidates the triangle.
-            if (!std::isfinite(p0.x + p0.y + p0.z + p0.w + p1.x + p1.y + p1.z + p1.w + p2.x + p2.y + p2.z + p2.w)) {
-                ++chunk.stats.trianglesOutside;
-                return;
-            }
-            // Trivial reject: all three vertices outside the same plane of the view volume.
-            c0 = vb.clipCodes[vi[0]], c1 = vb.clipCodes[vi[1]], c2 = vb.clipCodes[vi[2]];
-            if (c0 & c1 & c2 & kPlanes) {
-                ++chunk.stats.trianglesOutside;
-                return;
-            }
-            // Face culling on the window-space winding (computed before the divide, so it is
-            // right for triangles crossing the near plane too).
-            orientation = orientationOf(p0, p1, p2);
-            if (!survives(orientation, draw.cull)) {
-                ++chunk.stats.trianglesCulled;
-                return;
-            }
-        }
-        const bool back = orientation < 0.0;
-        const bool useBack = back && draw.twoSided;
-        const Material& material = draw.materialOf(t);
 
-        // The varyings of corner k (0..2), written to v: gathered into the chunk after setup
-        // keeps an unclipped triangle, into the ClipTriangle for clipping and wireframe.
-        const Vec3 fn = (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(draw, t) : Vec3(0, 0, 1);
-        Vec3 flatLit;
-        auto gather = [&](float* v, int k) {
-            if (L.color >= 0) {
-                Vec3 c;
-                if (draw.shade == ShadeMode::Flat) {
-                    // Textured flat faces carry the face colour to the fragments, which texture it.
-                    c = flatLit;
-                } else if (draw.shade == ShadeMode::Gouraud) {
-                    const std::size_t li = vb.perCorner ? 3 * t + std::size_t(k) : vi[k];
-                    c = useBack ? vb.litBack[li] : vb.litFront[li];
-                } else {
-                    c = mesh.colors[vi[k]];
-                }
-                v[L.color] = c.x, v[L.color + 1] = c.y, v[L.color + 2] = c.z;
-            }
-            if (L.normal >= 0) {
-                const Vec3 n = draw.hasNormals ? vb.worldNormal[vi[k]] : fn;
-                v[L.normal] = n.x, v[L.normal + 1] = n.y, v[L.normal + 2] = n.z;
-            }
-            if (L.position >= 0) {
-                const Vec3& p = vb.worldPosition[vi[k]];
-                v[L.position] = p.x, v[L.position + 1] = p.y, v[L.position + 2] = p.z;
-            }
-            if (L.uv >= 0) {
-                const Vec2& uv = mesh.uvs[vi[k]];
-                v[L.uv] = uv.x, v[L.uv + 1] = uv.y;
-            }
-        };
-
-        // Flat shading: one lighting evaluation per face, face normal at the centroid (vertex
-        // colours, when present, averaged).
-        Rgba8 flatColor = 0;
-        if (draw.shade == ShadeMode::Flat) {
-            const Vec3 centroid =
-                (vb.worldPosition[vi[0]] + vb.worldPosition[vi[1]] + vb.worldPosition[vi[2]]) * (1.0f / 3.0f);
-            Vec3 avg;
-            if (draw.hasColors) avg = (mesh.colors[vi[0]] + mesh.colors[vi[1]] + mesh.colors[vi[2]]) * (1.0f / 3.0f);
-            const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &avg : nullptr);
-            flatLit = blinnPhong(centroid, useBack ? -fn : fn, draw.eye, sc, draw.lights, *draw.lightModel);
-            flatColor = toRgba8(flatLit);
-        }
-
-        if (lanes) {
-            emitKept(chunk, *lanes, l, p0, p1, p2, back, std::uint32_t(t), flatColor, nv, width, height, gather);
+        // A vertex that is not a number (NaN or infinite input) invalidates the triangle.
+        if (!std::isfinite(p0.x + p0.y + p0.z + p0.w + p1.x + p1.y + p1.z + p1.w + p2.x + p2.y + p2.z + p2.w)) {
+            ++chunk.stats.trianglesOutside;
             return;
         }
+        // Trivial reject: all three vertices outside the same plane of the view volume.
+        const unsigned c0 = vb.clipCodes[vi[0]], c1 = vb.clipCodes[vi[1]], c2 = vb.clipCodes[vi[2]];
+        constexpr unsigned kPlanes = (1u << VertexBuffer::kGuardBandShift) - 1;
+        if (c0 & c1 & c2 & kPlanes) {
+            ++chunk.stats.trianglesOutside;
+            return;
+        }
+        // Face culling on the window-space winding (computed before the divide, so it is
+        // right for triangles crossing the near plane too).
+        const double orientation = orientationOf(p0, p1, p2);
+        if (!survives(orientation, draw.cull)) {
+            ++chunk.stats.trianglesCulled;
+            return;
+        }
+        const bool back = orientation < 0.0;
+        const FaceShading f = faceShading(t, vi, back);
+        const bool useBack = f.useBack;
+        const Material& material = *f.material;
+        const Vec3& fn = f.fn;
+        const Vec3& flatLit = f.flatLit;
+        const Rgba8 flatColor = f.flatColor;
+        auto gather = [&](float* v, int k) { gatherCorner(v, t, vi, k, f); };
+
         if (draw.wireframe) {
             // glPolygonMode(GL_LINE): the triangle's three edges as depth-tested lines, coloured
             // with the face colour (flat) or the vertex colours (Gouraud; Phong lights the ends).
@@ -487,20 +501,30 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
 #if !defined(PRISM_NO_SIMD)
     if (draw.simdAssembly && !draw.wireframe) {
         const PrefilterFrame frame{viewportMatrix, width, height, draw.cull, draw.samples == 1};
+        // One triangle the pre-pass kept (finite, inside, not culled, not clipped), set up in
+        // lane l.
+        auto kept = [&](std::size_t tk, const KeptLanes& lanes, int l) {
+            ++chunk.stats.trianglesIn;
+            const std::uint32_t vi[3] = {mesh.indices[3 * tk], mesh.indices[3 * tk + 1], mesh.indices[3 * tk + 2]};
+            const FaceShading f = faceShading(tk, vi, lanes.back[l] != 0);
+            emitKept(chunk, lanes, l, std::uint32_t(tk), f.flatColor, nv,
+                     [&](float* v, int k) { gatherCorner(v, tk, vi, k, f); });
+        };
         KeptLanes lanes;
         for (; t + 8 <= end; t += 8) {
             const LaneMasks lo = prefilter4(chunk, vb, &mesh.indices[3 * t], frame, lanes, 0);
             const LaneMasks hi = prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame, lanes, 4);
-            const unsigned kept = lo.kept | hi.kept << 4;
+            const unsigned keptMask = lo.kept | hi.kept << 4;
             // In triangle order, as the scalar path stores them.
-            for (unsigned todo = lo.scalar | hi.scalar << 4 | kept; todo; todo &= todo - 1) {
+            for (unsigned todo = lo.scalar | hi.scalar << 4 | keptMask; todo; todo &= todo - 1) {
                 const int l = __builtin_ctz(todo);
-                one(t + std::size_t(l), (kept >> l) & 1 ? &lanes : nullptr, l);
+                if ((keptMask >> l) & 1) kept(t + std::size_t(l), lanes, l);
+                else one(t + std::size_t(l));
             }
         }
     }
 #endif
-    for (; t < end; ++t) one(t, nullptr, 0);
+    for (; t < end; ++t) one(t);
     // The storage was reserved for every triangle of the chunk; on a fine mesh a third or less
     // survive, so keep only what they use until the tiles are drawn (a copy of the kept records).
     chunk.triangles.shrink_to_fit();
