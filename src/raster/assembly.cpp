@@ -89,14 +89,16 @@ template <typename Fill>
 void emitKept(SetupChunk& chunk, const KeptLanes& k, int l, std::uint32_t triangle, Rgba8 flatColor, int nv,
               Fill&& fill) {
     const std::size_t offset = chunk.varyings.size();
-    // Every field, in place (no zeroing first).
-    chunk.triangles.emplace_back(
-        std::array<std::int64_t, 3>{std::int64_t(k.c[0][l]), std::int64_t(k.c[1][l]), std::int64_t(k.c[2][l])},
-        std::array<std::int32_t, 3>{k.a[0][l], k.a[1][l], k.a[2][l]},
-        std::array<std::int32_t, 3>{k.b[0][l], k.b[1][l], k.b[2][l]}, k.minX[l], k.minY[l], k.maxX[l], k.maxY[l],
-        k.invArea2[l], float(k.minX[l]), float(k.minY[l]), k.zRef[l], k.dzdx[l], k.dzdy[l],
-        std::array<float, 3>{k.invW[0][l], k.invW[1][l], k.invW[2][l]}, std::uint32_t(offset), triangle,
-        k.back[l] != 0, flatColor);
+    // Every field at once (no zeroing first).
+    chunk.triangles.push_back(TriangleSetup{
+        {std::int64_t(k.c[0][l]), std::int64_t(k.c[1][l]), std::int64_t(k.c[2][l])},
+        {k.a[0][l], k.a[1][l], k.a[2][l]},
+        {k.b[0][l], k.b[1][l], k.b[2][l]},
+        k.minX[l], k.minY[l], k.maxX[l], k.maxY[l],
+        k.invArea2[l],
+        float(k.minX[l]), float(k.minY[l]), k.zRef[l], k.dzdx[l], k.dzdy[l],
+        {k.invW[0][l], k.invW[1][l], k.invW[2][l]},
+        std::uint32_t(offset), triangle, k.back[l] != 0, flatColor});
     const bool swapped = k.swapped[l] != 0;
     chunk.varyings.resize(offset + 3 * std::size_t(nv));
     float* out = chunk.varyings.data() + offset;
@@ -232,58 +234,56 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
     const V4i X1 = negative ? X[2] : X[1], X2 = negative ? X[1] : X[2];
     const V4i Y1 = negative ? Y[2] : Y[1], Y2 = negative ? Y[1] : Y[2];
     const V4i PX[3] = {X[0], X1, X2}, PY[3] = {Y[0], Y1, Y2};
-    const V4d SX = __builtin_convertvector((sx0 << kSubpixelBits) + h, V4d);
-    const V4d SY = __builtin_convertvector((sy0 << kSubpixelBits) + h, V4d);
-    V4l inside = {0, 0, 0, 0};
-    V4i edgeA[3], edgeB[3];  // setup's a, b and c
-    V4d edgeC[3];
+    // The edge functions relative to their first vertex i, E_k = a_k (X - X_i) + b_k (Y - Y_i)
+    // + bias (c_k = -(a_k X_i + b_k Y_i)): at the candidates of a triangle whose snapped bounds
+    // are below 2^14 (64 px) across, every term is below 2^14 (2^14 + 3 px), so E_k is exact in
+    // int32 (|E| < 2^30). Lanes with a few candidates but larger bounds go to the scalar path.
+    using V4u = std::uint32_t __attribute__((vector_size(16)));  // wrapping products
+    const V4i large = ((maxXf - minXf) >= (1 << 14)) | ((maxYf - minYf) >= (1 << 14));
+    const V4i SX = (sx0 << kSubpixelBits) + h, SY = (sy0 << kSubpixelBits) + h;
+    V4i inside = zeroI;
+    V4i edgeA[3], edgeB[3], bias[3];  // setup's a, b, and its fill-rule bias of c
     {
-        V4d e[3], A[3], B[3];
+        V4i e[3], A[3], B[3];
         for (int k = 0; k < 3; ++k) {
             const int i = (k + 1) % 3, j = (k + 2) % 3;
             const V4i a = PY[i] - PY[j], b = PX[j] - PX[i];
             const V4i topLeft = (a > 0) | ((a == 0) & (b < 0));
-            const V4d c = __builtin_convertvector(PX[i], V4d) * __builtin_convertvector(PY[j], V4d) -
-                          __builtin_convertvector(PY[i], V4d) * __builtin_convertvector(PX[j], V4d) +
-                          __builtin_convertvector(topLeft ? zeroI : zeroI - 1, V4d);
             edgeA[k] = a;
             edgeB[k] = b;
-            edgeC[k] = c;
-            A[k] = __builtin_convertvector(a, V4d);
-            B[k] = __builtin_convertvector(b, V4d);
-            e[k] = A[k] * SX + B[k] * SY + c;
-            A[k] *= double(kSubpixelOne);
-            B[k] *= double(kSubpixelOne);
+            bias[k] = topLeft ? zeroI : zeroI - 1;
+            e[k] = V4i(V4u(a) * V4u(SX - PX[i]) + V4u(b) * V4u(SY - PY[i]) + V4u(bias[k]));
+            A[k] = a << kSubpixelBits;
+            B[k] = b << kSubpixelBits;
         }
         // The candidates (dx, dy) of every shape of at most 4 cells, each if inside the range:
         // the edge values stepped by whole pixels, as setup steps them (exact integers).
-        const V4l nxl = __builtin_convertvector(nx, V4l), nyl = __builtin_convertvector(ny, V4l);
-        auto test = [&](const V4d (&v)[3], const V4l& valid) {
-            inside |= valid & (v[0] >= zero) & (v[1] >= zero) & (v[2] >= zero);
-        };
-        V4d row[3] = {e[0], e[1], e[2]}, p[3];
-        test(row, nxl >= 0);
+        auto step = [](const V4i& v, const V4i& d) { return V4i(V4u(v) + V4u(d)); };
+        auto test = [&](const V4i (&v)[3], const V4i& valid) { inside |= valid & ((v[0] | v[1] | v[2]) >= 0); };
+        V4i row[3] = {e[0], e[1], e[2]}, p[3];
+        test(row, nx >= 0);
         for (int dx = 1; dx <= 3; ++dx) {
-            for (int k = 0; k < 3; ++k) p[k] = (dx == 1 ? row[k] : p[k]) + A[k];
-            test(p, nxl >= dx);
+            for (int k = 0; k < 3; ++k) p[k] = step(dx == 1 ? row[k] : p[k], A[k]);
+            test(p, nx >= dx);
         }
-        for (int k = 0; k < 3; ++k) row[k] += B[k];
-        test(row, nyl >= 1);
-        for (int k = 0; k < 3; ++k) p[k] = row[k] + A[k];
-        test(p, (nxl >= 1) & (nyl >= 1));
+        for (int k = 0; k < 3; ++k) row[k] = step(row[k], B[k]);
+        test(row, ny >= 1);
+        for (int k = 0; k < 3; ++k) p[k] = step(row[k], A[k]);
+        test(p, (nx >= 1) & (ny >= 1));
         for (int dy = 2; dy <= 3; ++dy) {
-            for (int k = 0; k < 3; ++k) row[k] += B[k];
-            test(row, nyl >= dy);
+            for (int k = 0; k < 3; ++k) row[k] = step(row[k], B[k]);
+            test(row, ny >= dy);
         }
     }
     const V4i flat = candidate & ~__builtin_convertvector(notANumber, V4i);
     const V4i dropped = flat & (areaZero | flipped | offViewport);
-    const V4i noSample =
-        f.oneSample ? flat & ~dropped & (noRange | (few & ~__builtin_convertvector(inside, V4i))) : zeroI;
+    // One sample: a few candidates and large bounds, left to the scalar path.
+    const V4i undecided = f.oneSample ? flat & ~dropped & ~noRange & few & large : zeroI;
+    const V4i noSample = f.oneSample ? flat & ~dropped & (noRange | (few & ~large & ~inside)) : zeroI;
     const V4i rejected = rejected0 | dropped | noSample;
     chunk.stats.trianglesSetUp += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(noSample)))));
     chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected)))));
-    const unsigned kept = unsigned(_mm_movemask_ps(__m128(flat & ~rejected)));
+    const unsigned kept = unsigned(_mm_movemask_ps(__m128(flat & ~rejected & ~undecided)));
     if (kept) {
         // Setup's values for emitKept (every lane; only the kept ones are read), by setup's
         // operations: 1 / area2 and the depth plane (windowDepthPlane, then its value at the
@@ -296,9 +296,14 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
         const V4f invW1 = negative ? invWs[2] : invWs[1], invW2 = negative ? invWs[1] : invWs[2];
         const V4f invWo[3] = {invWs[0], invW1, invW2};
         for (int k = 0; k < 3; ++k) {
+            // c = X_i Y_j - Y_i X_j + bias, in double (exact: below 2^46).
+            const int i = (k + 1) % 3, j = (k + 2) % 3;
+            const V4d c = __builtin_convertvector(PX[i], V4d) * __builtin_convertvector(PY[j], V4d) -
+                          __builtin_convertvector(PY[i], V4d) * __builtin_convertvector(PX[j], V4d) +
+                          __builtin_convertvector(bias[k], V4d);
             store(out.a[k], edgeA[k]);
             store(out.b[k], edgeB[k]);
-            std::memcpy(out.c[k] + base, &edgeC[k], sizeof edgeC[k]);
+            std::memcpy(out.c[k] + base, &c, sizeof c);
             std::memcpy(out.invW[k] + base, &invWo[k], sizeof invWo[k]);
         }
         store(out.minX, minX);
@@ -322,7 +327,7 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
         storeF(out.dzdx, p0);
         storeF(out.dzdy, p1);
     }
-    return {scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~flat))), kept};
+    return {scalar | unsigned(_mm_movemask_ps(__m128((candidate & ~flat) | undecided))), kept};
 }
 #endif  // !PRISM_NO_SIMD
 #pragma GCC diagnostic pop
@@ -369,32 +374,34 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         return f;
     };
     // The varyings of corner k (0..2) of triangle t, written to v: gathered into the chunk after
-    // setup keeps an unclipped triangle, into the ClipTriangle for clipping and wireframe.
-    auto gatherCorner = [&](float* v, std::size_t t, const std::uint32_t* vi, int k, const FaceShading& f) {
-        if (L.color >= 0) {
+    // setup keeps an unclipped triangle, into the ClipTriangle for clipping and wireframe. (The
+    // draw's modes by value: the stores through v cannot change them, so they are not reloaded.)
+    auto gatherCorner = [&, lay = L, shade = draw.shade, perCorner = vb.perCorner, hasNormals = draw.hasNormals](
+                            float* v, std::size_t t, const std::uint32_t* vi, int k, const FaceShading& f) {
+        if (lay.color >= 0) {
             Vec3 c;
-            if (draw.shade == ShadeMode::Flat) {
+            if (shade == ShadeMode::Flat) {
                 // Textured flat faces carry the face colour to the fragments, which texture it.
                 c = f.flatLit;
-            } else if (draw.shade == ShadeMode::Gouraud) {
-                const std::size_t li = vb.perCorner ? 3 * t + std::size_t(k) : vi[k];
+            } else if (shade == ShadeMode::Gouraud) {
+                const std::size_t li = perCorner ? 3 * t + std::size_t(k) : vi[k];
                 c = f.useBack ? vb.litBack[li] : vb.litFront[li];
             } else {
                 c = mesh.colors[vi[k]];
             }
-            v[L.color] = c.x, v[L.color + 1] = c.y, v[L.color + 2] = c.z;
+            v[lay.color] = c.x, v[lay.color + 1] = c.y, v[lay.color + 2] = c.z;
         }
-        if (L.normal >= 0) {
-            const Vec3 n = draw.hasNormals ? vb.worldNormal[vi[k]] : f.fn;
-            v[L.normal] = n.x, v[L.normal + 1] = n.y, v[L.normal + 2] = n.z;
+        if (lay.normal >= 0) {
+            const Vec3 n = hasNormals ? vb.worldNormal[vi[k]] : f.fn;
+            v[lay.normal] = n.x, v[lay.normal + 1] = n.y, v[lay.normal + 2] = n.z;
         }
-        if (L.position >= 0) {
+        if (lay.position >= 0) {
             const Vec3& p = vb.worldPosition[vi[k]];
-            v[L.position] = p.x, v[L.position + 1] = p.y, v[L.position + 2] = p.z;
+            v[lay.position] = p.x, v[lay.position + 1] = p.y, v[lay.position + 2] = p.z;
         }
-        if (L.uv >= 0) {
+        if (lay.uv >= 0) {
             const Vec2& uv = mesh.uvs[vi[k]];
-            v[L.uv] = uv.x, v[L.uv + 1] = uv.y;
+            v[lay.uv] = uv.x, v[lay.uv + 1] = uv.y;
         }
     };
 

@@ -100,6 +100,16 @@ std::shared_ptr<Mesh> pixelMesh() {
     for (int i = 0; i < 150; ++i) around(-200.0f - 3000.0f * u(rng), u(rng) * kHeight, 1.0f + 30.0f * u(rng));
     for (int i = 0; i < 150; ++i) around(u(rng) * kWidth, kHeight + 100.0f + 3000.0f * u(rng), 1.0f + 30.0f * u(rng));
     for (int i = 0; i < 60; ++i) around(u(rng) * kWidth, u(rng) * kHeight, 20000.0f + 20000.0f * u(rng));
+    for (int i = 0; i < 200; ++i) {
+        // Large triangles (bounds of 60 to 200 px) of which only a tip reaches into a corner of
+        // the viewport, over a few pixel centres.
+        const float ox = i % 2 ? float(kWidth) : 0.0f, sx = i % 2 ? -1.0f : 1.0f;  // sx, sy: inwards
+        const float oy = i % 4 < 2 ? 0.0f : float(kHeight), sy = i % 4 < 2 ? 1.0f : -1.0f;
+        const float far = 60.0f + 140.0f * u(rng);
+        tris.push_back({Vec2(ox + sx * 2.5f * u(rng), oy + sy * 2.5f * u(rng)),
+                        Vec2(ox - sx * far, oy + sy * (0.5f + 2.0f * u(rng))),
+                        Vec2(ox - sx * (0.5f + far * u(rng)), oy - sy * far)});
+    }
     std::shuffle(tris.begin(), tris.end(), rng);
     for (const auto& t : tris) {
         const bool flip = u(rng) < 0.5f;
@@ -170,7 +180,8 @@ TEST(AssemblyLanes, KeptTrianglesGiveTheScalarPathsRecords) {
     ThreadPool pool(1);
     std::uint64_t backRecords = 0, records = 0;
     for (const Case& c : cases) {
-        const MeshInstance inst{c.mesh, Mat4()};
+        MeshInstance inst;
+        inst.mesh = c.mesh;
         const std::size_t n = c.mesh->triangleCount();
         for (int samples : {1, 4})
             for (CullMode cull : {CullMode::Back, CullMode::Front, CullMode::None})
