@@ -112,8 +112,10 @@ void emitKept(SetupChunk& chunk, const KeptLanes& k, int l, std::uint32_t triang
 
 // ---- the vector pre-pass -------------------------------------------------------------------
 // Four triangles in lanes, through the scalar path's own reject tests with the same operations
-// in the same order (IEEE per lane; no FMA in either: the lanes are built for AVX2 alone), so a
-// lane rejects exactly when the scalar path would, and counts it as the scalar path does.
+// in the same order (IEEE per lane; no FMA in either: the lanes are built for AVX2 alone) or
+// exact integer ones, so a lane rejects exactly when the scalar path would, and counts it as
+// the scalar path does. For the unclipped triangles it keeps it also computes setup's values
+// (KeptLanes), so they are not set up a second time.
 
 // 32-byte vectors by value outside AVX code change the ABI; these never leave the AVX2 function.
 #pragma GCC diagnostic push
@@ -238,8 +240,9 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
     // + bias (c_k = -(a_k X_i + b_k Y_i)): at the candidates of a triangle whose snapped bounds
     // are below 2^14 (64 px) across, every term is below 2^14 (2^14 + 3 px), so E_k is exact in
     // int32 (|E| < 2^30). Lanes with a few candidates but larger bounds go to the scalar path.
-    using V4u = std::uint32_t __attribute__((vector_size(16)));  // wrapping products
-    const V4i large = ((maxXf - minXf) >= (1 << 14)) | ((maxYf - minYf) >= (1 << 14));
+    using V4u = std::uint32_t __attribute__((vector_size(16)));  // wrapping arithmetic
+    auto sub = [](const V4i& p, const V4i& q) { return V4i(V4u(p) - V4u(q)); };
+    const V4i large = (sub(maxXf, minXf) >= (1 << 14)) | (sub(maxYf, minYf) >= (1 << 14));
     const V4i SX = (sx0 << kSubpixelBits) + h, SY = (sy0 << kSubpixelBits) + h;
     V4i inside = zeroI;
     V4i edgeA[3], edgeB[3], bias[3];  // setup's a, b, and its fill-rule bias of c
@@ -252,7 +255,7 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
             edgeA[k] = a;
             edgeB[k] = b;
             bias[k] = topLeft ? zeroI : zeroI - 1;
-            e[k] = V4i(V4u(a) * V4u(SX - PX[i]) + V4u(b) * V4u(SY - PY[i]) + V4u(bias[k]));
+            e[k] = V4i(V4u(a) * V4u(sub(SX, PX[i])) + V4u(b) * V4u(sub(SY, PY[i])) + V4u(bias[k]));
             A[k] = a << kSubpixelBits;
             B[k] = b << kSubpixelBits;
         }

@@ -85,8 +85,9 @@ struct DrawContext {
     /// Samples per pixel (RenderSettings::samples): with 1, setup drops triangles that cover no
     /// pixel centre before they are stored and binned.
     int samples = 1;
-    /// RenderSettings::simd on a CPU with AVX2: assembly rejects triangles 4 at a time in vector
-    /// lanes before the scalar path (the same decisions, so the same bytes; see assembleChunk).
+    /// RenderSettings::simd on a CPU with AVX2: assembly rejects and sets up triangles 4 at a
+    /// time in vector lanes before the scalar path (the same decisions and records, so the
+    /// same bytes; see assembleChunk).
     bool simdAssembly = false;
 };
 
@@ -407,11 +408,13 @@ struct SetupChunk {
 /// Stages 2 to 5 for triangles [begin, end) of the chunk's draw: fetch, trivially reject, cull,
 /// gather varyings, light flat faces, clip, divide + viewport and set up (or, in wireframe mode,
 /// set up the three edges as lines). Appends to chunk.triangles / lines / order / varyings.
-/// With draw.simdAssembly, the triangles go 8 at a time through a vector pre-pass (4 lanes of
-/// double, the same operations in the same order as the scalar code): the ones it proves
-/// outside, culled, of zero or flipped snapped area, off the viewport or covering no pixel
-/// centre are counted and dropped there; the rest (kept, clipped, non-finite) take the scalar
-/// path, which decides for them as without the pre-pass.
+/// With draw.simdAssembly, the triangles go 8 at a time through a vector pre-pass (4 lanes,
+/// the same operations in the same order as the scalar code, or exact integer ones): the ones
+/// it proves outside, culled, of zero or flipped snapped area, off the viewport or covering no
+/// pixel centre are counted and dropped there; the unclipped ones it keeps are set up from the
+/// lanes' values (the same records as setupTriangle's); the rest (clipped, non-finite, a
+/// vertex at the eye, a few candidate centres in large bounds) take the scalar path, which
+/// decides for them as without the pre-pass.
 void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const Mat4& viewportMatrix,
                    int width, int height);
 
