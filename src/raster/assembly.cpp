@@ -50,30 +50,72 @@ void emitTriangle(SetupChunk& chunk, const WindowVertex& w0, const WindowVertex&
                   LazyDepthPlane& depthPlane, Fill&& fill) {
     std::array<int, 3> order;
     bool noSample = false;
-    std::optional<TriangleSetup> s = setupTriangle(w0, w1, w2, backFacing, width, height, &order, &depthPlane,
-                                                   chunk.draw->samples == 1 ? &noSample : nullptr);
-    if (!s) {
+    // Set up in place, at the end of the chunk's records (taken back if setup drops it).
+    TriangleSetup& s = chunk.triangles.emplace_back();
+    if (!setupTriangleInPlace(s, w0, w1, w2, backFacing, width, height, &order, &depthPlane,
+                              chunk.draw->samples == 1 ? &noSample : nullptr)) {
+        chunk.triangles.pop_back();
         // Set up, but it covers no pixel centre: nothing to store, bin or draw.
         if (noSample) ++chunk.stats.trianglesSetUp;
         return;
     }
-    s->triangle = triangle;
-    s->flatColor = flatColor;
+    s.triangle = triangle;
+    s.flatColor = flatColor;
     const std::size_t offset = chunk.varyings.size();
-    s->varyingOffset = std::uint32_t(offset);
+    s.varyingOffset = std::uint32_t(offset);
     chunk.varyings.resize(offset + 3 * std::size_t(nv));
     float* out = chunk.varyings.data() + offset;
     for (int k = 0; k < 3; ++k, out += nv) fill(out, order[std::size_t(k)]);
-    chunk.order.push_back(std::uint32_t(chunk.triangles.size()));
-    chunk.triangles.push_back(*s);
+    chunk.order.push_back(std::uint32_t(chunk.triangles.size() - 1));
+    ++chunk.stats.trianglesSetUp;
+}
+
+/// What the vector pre-pass computed for 8 triangles (lane l = triangle t + l), kept for the
+/// ones it keeps: setupTriangle's values, by its operations (see prefilter4), so emitKept only
+/// builds the record and gathers the varyings.
+struct KeptLanes {
+    double c[3][8];                   ///< edge constants with the fill-rule bias (exact integers)
+    std::int32_t a[3][8], b[3][8];    ///< edge coefficients
+    std::int32_t minX[8], minY[8], maxX[8], maxY[8];  ///< pixel bounds, clamped to the viewport
+    std::int32_t swapped[8];          ///< -1: setup's order swaps input vertices 1 and 2
+    std::int32_t back[8];             ///< -1: clockwise (homogeneousOrientation < 0)
+    float invArea2[8], zRef[8], dzdx[8], dzdy[8];
+    float invW[3][8];                 ///< in setup's order
+};
+
+/// The record setupTriangle builds for a triangle the pre-pass kept (lane l of `k`), and its
+/// varyings: fill(out, j) writes the nv varyings of input vertex j.
+template <typename Fill>
+void emitKept(SetupChunk& chunk, const KeptLanes& k, int l, std::uint32_t triangle, Rgba8 flatColor, int nv,
+              Fill&& fill) {
+    const std::size_t offset = chunk.varyings.size();
+    // Every field at once (no zeroing first).
+    chunk.triangles.push_back(TriangleSetup{
+        {std::int64_t(k.c[0][l]), std::int64_t(k.c[1][l]), std::int64_t(k.c[2][l])},
+        {k.a[0][l], k.a[1][l], k.a[2][l]},
+        {k.b[0][l], k.b[1][l], k.b[2][l]},
+        k.minX[l], k.minY[l], k.maxX[l], k.maxY[l],
+        k.invArea2[l],
+        float(k.minX[l]), float(k.minY[l]), k.zRef[l], k.dzdx[l], k.dzdy[l],
+        {k.invW[0][l], k.invW[1][l], k.invW[2][l]},
+        std::uint32_t(offset), triangle, k.back[l] != 0, flatColor});
+    const bool swapped = k.swapped[l] != 0;
+    chunk.varyings.resize(offset + 3 * std::size_t(nv));
+    float* out = chunk.varyings.data() + offset;
+    fill(out, 0);
+    fill(out + nv, swapped ? 2 : 1);
+    fill(out + 2 * nv, swapped ? 1 : 2);
+    chunk.order.push_back(std::uint32_t(chunk.triangles.size() - 1));
     ++chunk.stats.trianglesSetUp;
 }
 
 
 // ---- the vector pre-pass -------------------------------------------------------------------
 // Four triangles in lanes, through the scalar path's own reject tests with the same operations
-// in the same order (IEEE per lane; no FMA in either: the lanes are built for AVX2 alone), so a
-// lane rejects exactly when the scalar path would, and counts it as the scalar path does.
+// in the same order (IEEE per lane; no FMA in either: the lanes are built for AVX2 alone) or
+// exact integer ones, so a lane rejects exactly when the scalar path would, and counts it as
+// the scalar path does. For the unclipped triangles it keeps it also computes setup's values
+// (KeptLanes), so they are not set up a second time.
 
 // 32-byte vectors by value outside AVX code change the ABI; these never leave the AVX2 function.
 #pragma GCC diagnostic push
@@ -93,11 +135,18 @@ struct PrefilterFrame {
     bool oneSample;  ///< the no-centre-sample reject applies
 };
 
+/// The lanes of one pre-pass call (a bit per lane): the ones the scalar path decides (clipped,
+/// non-finite, a vertex at the eye), and the unclipped ones it keeps (set up by emitKept).
+struct LaneMasks {
+    unsigned scalar = 0, kept = 0;
+};
+
 #if !defined(PRISM_NO_SIMD)
-/// Triangles idx[0..12) (4 x 3 indices): returns a bit per lane that needs the scalar path
-/// (kept, clipped, non-finite); counts the others in chunk.stats as the scalar path would.
-__attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
-                                                          const std::uint32_t* idx, const PrefilterFrame& f) {
+/// Triangles idx[0..12) (4 x 3 indices), lanes base..base+3 of `out`: counts the rejected ones
+/// in chunk.stats as the scalar path would; for the kept ones, stores setup's values in `out`.
+__attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, const VertexBuffer& vb,
+                                                           const std::uint32_t* idx, const PrefilterFrame& f,
+                                                           KeptLanes& out, int base) {
     V4f x[3], y[3], z[3], w[3];
     V4i code[3];
     const __m128i stride = _mm_setr_epi32(0, 3, 6, 9);
@@ -140,17 +189,19 @@ __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, co
     chunk.stats.trianglesCulled += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(culled)))));
     if (!_mm_movemask_ps(__m128(candidate))) {
         chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected0)))));
-        return scalar;
+        return {scalar, 0};
     }
 
     // toWindowPosition's x and y, then setup's snap (round half away from zero, exact in int32
     // inside the guard band), area, facing, bounds and candidate centres.
     const Mat4& m = f.viewport;
     V4i X[3], Y[3];
+    V4f invWs[3];  // toWindowPosition's 1 / w
     V4l notANumber = {0, 0, 0, 0};  // a vertex at the eye (0/0): left to the scalar path
     const V4d half = {0.5, 0.5, 0.5, 0.5};
     for (int k = 0; k < 3; ++k) {
         const V4f invW = 1.0f / w[k];
+        invWs[k] = invW;
         const V4f nx = x[k] * invW, ny = y[k] * invW, nz = z[k] * invW;
         const V4f wx = m.c[0].x * nx + m.c[1].x * ny + m.c[2].x * nz + m.c[3].x;
         const V4f wy = m.c[0].y * nx + m.c[1].y * ny + m.c[2].y * nz + m.c[3].y;
@@ -185,53 +236,101 @@ __attribute__((target("avx2,popcnt"))) unsigned prefilter4(SetupChunk& chunk, co
     const V4i X1 = negative ? X[2] : X[1], X2 = negative ? X[1] : X[2];
     const V4i Y1 = negative ? Y[2] : Y[1], Y2 = negative ? Y[1] : Y[2];
     const V4i PX[3] = {X[0], X1, X2}, PY[3] = {Y[0], Y1, Y2};
-    const V4d SX = __builtin_convertvector((sx0 << kSubpixelBits) + h, V4d);
-    const V4d SY = __builtin_convertvector((sy0 << kSubpixelBits) + h, V4d);
-    V4l inside = {0, 0, 0, 0};
+    // The edge functions relative to their first vertex i, E_k = a_k (X - X_i) + b_k (Y - Y_i)
+    // + bias (c_k = -(a_k X_i + b_k Y_i)): at the candidates of a triangle whose snapped bounds
+    // are below 2^14 (64 px) across, every term is below 2^14 (2^14 + 3 px), so E_k is exact in
+    // int32 (|E| < 2^30). Lanes with a few candidates but larger bounds go to the scalar path.
+    using V4u = std::uint32_t __attribute__((vector_size(16)));  // wrapping arithmetic
+    auto sub = [](const V4i& p, const V4i& q) { return V4i(V4u(p) - V4u(q)); };
+    const V4i large = (sub(maxXf, minXf) >= (1 << 14)) | (sub(maxYf, minYf) >= (1 << 14));
+    const V4i SX = (sx0 << kSubpixelBits) + h, SY = (sy0 << kSubpixelBits) + h;
+    V4i inside = zeroI;
+    V4i edgeA[3], edgeB[3], bias[3];  // setup's a, b, and its fill-rule bias of c
     {
-        V4d e[3], A[3], B[3];
+        V4i e[3], A[3], B[3];
         for (int k = 0; k < 3; ++k) {
             const int i = (k + 1) % 3, j = (k + 2) % 3;
             const V4i a = PY[i] - PY[j], b = PX[j] - PX[i];
             const V4i topLeft = (a > 0) | ((a == 0) & (b < 0));
-            const V4d c = __builtin_convertvector(PX[i], V4d) * __builtin_convertvector(PY[j], V4d) -
-                          __builtin_convertvector(PY[i], V4d) * __builtin_convertvector(PX[j], V4d) +
-                          __builtin_convertvector(topLeft ? zeroI : zeroI - 1, V4d);
-            A[k] = __builtin_convertvector(a, V4d);
-            B[k] = __builtin_convertvector(b, V4d);
-            e[k] = A[k] * SX + B[k] * SY + c;
-            A[k] *= double(kSubpixelOne);
-            B[k] *= double(kSubpixelOne);
+            edgeA[k] = a;
+            edgeB[k] = b;
+            bias[k] = topLeft ? zeroI : zeroI - 1;
+            e[k] = V4i(V4u(a) * V4u(sub(SX, PX[i])) + V4u(b) * V4u(sub(SY, PY[i])) + V4u(bias[k]));
+            A[k] = a << kSubpixelBits;
+            B[k] = b << kSubpixelBits;
         }
         // The candidates (dx, dy) of every shape of at most 4 cells, each if inside the range:
         // the edge values stepped by whole pixels, as setup steps them (exact integers).
-        const V4l nxl = __builtin_convertvector(nx, V4l), nyl = __builtin_convertvector(ny, V4l);
-        auto test = [&](const V4d (&v)[3], const V4l& valid) {
-            inside |= valid & (v[0] >= zero) & (v[1] >= zero) & (v[2] >= zero);
-        };
-        V4d row[3] = {e[0], e[1], e[2]}, p[3];
-        test(row, nxl >= 0);
+        auto step = [](const V4i& v, const V4i& d) { return V4i(V4u(v) + V4u(d)); };
+        auto test = [&](const V4i (&v)[3], const V4i& valid) { inside |= valid & ((v[0] | v[1] | v[2]) >= 0); };
+        V4i row[3] = {e[0], e[1], e[2]}, p[3];
+        test(row, nx >= 0);
         for (int dx = 1; dx <= 3; ++dx) {
-            for (int k = 0; k < 3; ++k) p[k] = (dx == 1 ? row[k] : p[k]) + A[k];
-            test(p, nxl >= dx);
+            for (int k = 0; k < 3; ++k) p[k] = step(dx == 1 ? row[k] : p[k], A[k]);
+            test(p, nx >= dx);
         }
-        for (int k = 0; k < 3; ++k) row[k] += B[k];
-        test(row, nyl >= 1);
-        for (int k = 0; k < 3; ++k) p[k] = row[k] + A[k];
-        test(p, (nxl >= 1) & (nyl >= 1));
+        for (int k = 0; k < 3; ++k) row[k] = step(row[k], B[k]);
+        test(row, ny >= 1);
+        for (int k = 0; k < 3; ++k) p[k] = step(row[k], A[k]);
+        test(p, (nx >= 1) & (ny >= 1));
         for (int dy = 2; dy <= 3; ++dy) {
-            for (int k = 0; k < 3; ++k) row[k] += B[k];
-            test(row, nyl >= dy);
+            for (int k = 0; k < 3; ++k) row[k] = step(row[k], B[k]);
+            test(row, ny >= dy);
         }
     }
     const V4i flat = candidate & ~__builtin_convertvector(notANumber, V4i);
     const V4i dropped = flat & (areaZero | flipped | offViewport);
-    const V4i noSample =
-        f.oneSample ? flat & ~dropped & (noRange | (few & ~__builtin_convertvector(inside, V4i))) : zeroI;
+    // One sample: a few candidates and large bounds, left to the scalar path.
+    const V4i undecided = f.oneSample ? flat & ~dropped & ~noRange & few & large : zeroI;
+    const V4i noSample = f.oneSample ? flat & ~dropped & (noRange | (few & ~large & ~inside)) : zeroI;
     const V4i rejected = rejected0 | dropped | noSample;
     chunk.stats.trianglesSetUp += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(noSample)))));
     chunk.stats.trianglesIn += unsigned(__builtin_popcount(unsigned(_mm_movemask_ps(__m128(rejected)))));
-    return scalar | unsigned(_mm_movemask_ps(__m128(candidate & ~rejected)));
+    const unsigned kept = unsigned(_mm_movemask_ps(__m128(flat & ~rejected & ~undecided)));
+    if (kept) {
+        // Setup's values for emitKept (every lane; only the kept ones are read), by setup's
+        // operations: 1 / area2 and the depth plane (windowDepthPlane, then its value at the
+        // bounds' corner) in double, each lane rounded as the scalar code rounds.
+        auto store = [&](std::int32_t* to, const V4i& v) { std::memcpy(to + base, &v, sizeof v); };
+        auto storeF = [&](float* to, const V4d& v) {
+            const V4f f4 = __builtin_convertvector(v, V4f);
+            std::memcpy(to + base, &f4, sizeof f4);
+        };
+        const V4f invW1 = negative ? invWs[2] : invWs[1], invW2 = negative ? invWs[1] : invWs[2];
+        const V4f invWo[3] = {invWs[0], invW1, invW2};
+        for (int k = 0; k < 3; ++k) {
+            // c = X_i Y_j - Y_i X_j + bias, in double (exact: below 2^46).
+            const int i = (k + 1) % 3, j = (k + 2) % 3;
+            const V4d c = __builtin_convertvector(PX[i], V4d) * __builtin_convertvector(PY[j], V4d) -
+                          __builtin_convertvector(PY[i], V4d) * __builtin_convertvector(PX[j], V4d) +
+                          __builtin_convertvector(bias[k], V4d);
+            store(out.a[k], edgeA[k]);
+            store(out.b[k], edgeB[k]);
+            std::memcpy(out.c[k] + base, &c, sizeof c);
+            std::memcpy(out.invW[k] + base, &invWo[k], sizeof invWo[k]);
+        }
+        store(out.minX, minX);
+        store(out.minY, minY);
+        store(out.maxX, maxX);
+        store(out.maxY, maxY);
+        store(out.swapped, negative);
+        store(out.back, back);
+        const V4d one = {1, 1, 1, 1};
+        storeF(out.invArea2, one / (area2 < zero ? -area2 : area2));
+        const V4d az = __builtin_convertvector(z[0], V4d), bz = __builtin_convertvector(z[1], V4d);
+        const V4d cz = __builtin_convertvector(z[2], V4d);
+        const V4d& det = orientation;
+        const V4d pa = (az * (by * cw - bw * cy) - ay * (bz * cw - bw * cz) + aw * (bz * cy - by * cz)) / det;
+        const V4d pb = (ax * (bz * cw - bw * cz) - az * (bx * cw - bw * cx) + aw * (bx * cz - bz * cx)) / det;
+        const V4d pc = (ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx)) / det;
+        const V4d p0 = pa / double(f.width), p1 = pb / double(f.height), p2 = (pc - pa - pb + one) / 2.0;
+        const V4d xRef = __builtin_convertvector(__builtin_convertvector(minX, V4f), V4d);
+        const V4d yRef = __builtin_convertvector(__builtin_convertvector(minY, V4f), V4d);
+        storeF(out.zRef, p0 * xRef + p1 * yRef + p2);
+        storeF(out.dzdx, p0);
+        storeF(out.dzdy, p1);
+    }
+    return {scalar | unsigned(_mm_movemask_ps(__m128((candidate & ~flat) | undecided))), kept};
 }
 #endif  // !PRISM_NO_SIMD
 #pragma GCC diagnostic pop
@@ -252,6 +351,63 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     chunk.varyings.reserve(n * 3 * std::size_t(nv));
     chunk.order.reserve(draw.wireframe ? 3 * n : n);
     if (draw.wireframe) chunk.lines.reserve(3 * n);
+
+    // The shading inputs of triangle t (corners vi): facing for two-sided lighting, material,
+    // face normal (flat shading, meshes without normals), flat shading's lit face colour.
+    struct FaceShading {
+        bool useBack;
+        const Material* material;
+        Vec3 fn, flatLit;
+        Rgba8 flatColor = 0;
+    };
+    auto faceShading = [&](std::size_t t, const std::uint32_t* vi, bool back) {
+        FaceShading f{back && draw.twoSided, &draw.materialOf(t),
+                      (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(draw, t) : Vec3(0, 0, 1), {}};
+        // Flat shading: one lighting evaluation per face, face normal at the centroid (vertex
+        // colours, when present, averaged).
+        if (draw.shade == ShadeMode::Flat) {
+            const Vec3 centroid =
+                (vb.worldPosition[vi[0]] + vb.worldPosition[vi[1]] + vb.worldPosition[vi[2]]) * (1.0f / 3.0f);
+            Vec3 avg;
+            if (draw.hasColors) avg = (mesh.colors[vi[0]] + mesh.colors[vi[1]] + mesh.colors[vi[2]]) * (1.0f / 3.0f);
+            const SurfaceColors sc = surfaceColors(*f.material, draw.hasColors ? &avg : nullptr);
+            f.flatLit = blinnPhong(centroid, f.useBack ? -f.fn : f.fn, draw.eye, sc, draw.lights, *draw.lightModel);
+            f.flatColor = toRgba8(f.flatLit);
+        }
+        return f;
+    };
+    // The varyings of corner k (0..2) of triangle t, written to v: gathered into the chunk after
+    // setup keeps an unclipped triangle, into the ClipTriangle for clipping and wireframe. (The
+    // draw's modes by value: the stores through v cannot change them, so they are not reloaded.)
+    auto gatherCorner = [&, lay = L, shade = draw.shade, perCorner = vb.perCorner, hasNormals = draw.hasNormals](
+                            float* v, std::size_t t, const std::uint32_t* vi, int k, const FaceShading& f) {
+        if (lay.color >= 0) {
+            Vec3 c;
+            if (shade == ShadeMode::Flat) {
+                // Textured flat faces carry the face colour to the fragments, which texture it.
+                c = f.flatLit;
+            } else if (shade == ShadeMode::Gouraud) {
+                const std::size_t li = perCorner ? 3 * t + std::size_t(k) : vi[k];
+                c = f.useBack ? vb.litBack[li] : vb.litFront[li];
+            } else {
+                c = mesh.colors[vi[k]];
+            }
+            v[lay.color] = c.x, v[lay.color + 1] = c.y, v[lay.color + 2] = c.z;
+        }
+        if (lay.normal >= 0) {
+            const Vec3 n = hasNormals ? vb.worldNormal[vi[k]] : f.fn;
+            v[lay.normal] = n.x, v[lay.normal + 1] = n.y, v[lay.normal + 2] = n.z;
+        }
+        if (lay.position >= 0) {
+            const Vec3& p = vb.worldPosition[vi[k]];
+            v[lay.position] = p.x, v[lay.position + 1] = p.y, v[lay.position + 2] = p.z;
+        }
+        if (lay.uv >= 0) {
+            const Vec2& uv = mesh.uvs[vi[k]];
+            v[lay.uv] = uv.x, v[lay.uv + 1] = uv.y;
+        }
+    };
+
 
     // One triangle through the scalar path.
     auto one = [&](std::size_t t) {
@@ -284,53 +440,13 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             return;
         }
         const bool back = orientation < 0.0;
-        const bool useBack = back && draw.twoSided;
-        const Material& material = draw.materialOf(t);
-
-        // The varyings of corner k (0..2), written to v: gathered into the chunk after setup
-        // keeps an unclipped triangle, into the ClipTriangle for clipping and wireframe.
-        const Vec3 fn = (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(draw, t) : Vec3(0, 0, 1);
-        Vec3 flatLit;
-        auto gather = [&](float* v, int k) {
-            if (L.color >= 0) {
-                Vec3 c;
-                if (draw.shade == ShadeMode::Flat) {
-                    // Textured flat faces carry the face colour to the fragments, which texture it.
-                    c = flatLit;
-                } else if (draw.shade == ShadeMode::Gouraud) {
-                    const std::size_t li = vb.perCorner ? 3 * t + std::size_t(k) : vi[k];
-                    c = useBack ? vb.litBack[li] : vb.litFront[li];
-                } else {
-                    c = mesh.colors[vi[k]];
-                }
-                v[L.color] = c.x, v[L.color + 1] = c.y, v[L.color + 2] = c.z;
-            }
-            if (L.normal >= 0) {
-                const Vec3 n = draw.hasNormals ? vb.worldNormal[vi[k]] : fn;
-                v[L.normal] = n.x, v[L.normal + 1] = n.y, v[L.normal + 2] = n.z;
-            }
-            if (L.position >= 0) {
-                const Vec3& p = vb.worldPosition[vi[k]];
-                v[L.position] = p.x, v[L.position + 1] = p.y, v[L.position + 2] = p.z;
-            }
-            if (L.uv >= 0) {
-                const Vec2& uv = mesh.uvs[vi[k]];
-                v[L.uv] = uv.x, v[L.uv + 1] = uv.y;
-            }
-        };
-
-        // Flat shading: one lighting evaluation per face, face normal at the centroid (vertex
-        // colours, when present, averaged).
-        Rgba8 flatColor = 0;
-        if (draw.shade == ShadeMode::Flat) {
-            const Vec3 centroid =
-                (vb.worldPosition[vi[0]] + vb.worldPosition[vi[1]] + vb.worldPosition[vi[2]]) * (1.0f / 3.0f);
-            Vec3 avg;
-            if (draw.hasColors) avg = (mesh.colors[vi[0]] + mesh.colors[vi[1]] + mesh.colors[vi[2]]) * (1.0f / 3.0f);
-            const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &avg : nullptr);
-            flatLit = blinnPhong(centroid, useBack ? -fn : fn, draw.eye, sc, draw.lights, *draw.lightModel);
-            flatColor = toRgba8(flatLit);
-        }
+        const FaceShading f = faceShading(t, vi, back);
+        const bool useBack = f.useBack;
+        const Material& material = *f.material;
+        const Vec3& fn = f.fn;
+        const Vec3& flatLit = f.flatLit;
+        const Rgba8 flatColor = f.flatColor;
+        auto gather = [&](float* v, int k) { gatherCorner(v, t, vi, k, f); };
 
         if (draw.wireframe) {
             // glPolygonMode(GL_LINE): the triangle's three edges as depth-tested lines, coloured
@@ -395,10 +511,26 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
 #if !defined(PRISM_NO_SIMD)
     if (draw.simdAssembly && !draw.wireframe) {
         const PrefilterFrame frame{viewportMatrix, width, height, draw.cull, draw.samples == 1};
+        // One triangle the pre-pass kept (finite, inside, not culled, not clipped), set up in
+        // lane l.
+        auto kept = [&](std::size_t tk, const KeptLanes& lanes, int l) {
+            ++chunk.stats.trianglesIn;
+            const std::uint32_t vi[3] = {mesh.indices[3 * tk], mesh.indices[3 * tk + 1], mesh.indices[3 * tk + 2]};
+            const FaceShading f = faceShading(tk, vi, lanes.back[l] != 0);
+            emitKept(chunk, lanes, l, std::uint32_t(tk), f.flatColor, nv,
+                     [&](float* v, int k) { gatherCorner(v, tk, vi, k, f); });
+        };
+        KeptLanes lanes;
         for (; t + 8 <= end; t += 8) {
-            unsigned scalar = prefilter4(chunk, vb, &mesh.indices[3 * t], frame) |
-                              prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame) << 4;
-            for (; scalar; scalar &= scalar - 1) one(t + std::size_t(__builtin_ctz(scalar)));
+            const LaneMasks lo = prefilter4(chunk, vb, &mesh.indices[3 * t], frame, lanes, 0);
+            const LaneMasks hi = prefilter4(chunk, vb, &mesh.indices[3 * (t + 4)], frame, lanes, 4);
+            const unsigned keptMask = lo.kept | hi.kept << 4;
+            // In triangle order, as the scalar path stores them.
+            for (unsigned todo = lo.scalar | hi.scalar << 4 | keptMask; todo; todo &= todo - 1) {
+                const int l = __builtin_ctz(todo);
+                if ((keptMask >> l) & 1) kept(t + std::size_t(l), lanes, l);
+                else one(t + std::size_t(l));
+            }
         }
     }
 #endif
