@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <memory>
+#include <span>
 #include <string>
 
 #include "prism/raster/pipeline.h"
@@ -30,14 +32,39 @@ void addStats(RasterStats& sum, const RasterStats& s) {
     sum.samplesPassed += s.samplesPassed;
 }
 
-/// A tile's sample storage, reused by one thread from tile to tile.
-struct TileScratch {
+/// The set-up primitives (triangles and lines) after which a batch of chunks is closed and
+/// drawn; see renderInto. About 16 MB of set-up triangles, varyings and bin entries, which
+/// bounds the frame's storage on big meshes while giving each tile pass thousands of
+/// primitives.
+constexpr std::size_t kBatchPrimitives = std::size_t(1) << 16;
+/// Chunks assembled and binned together (in parallel) before the batch's size is checked.
+constexpr std::size_t kBatchGroupChunks = 16;
+
+/// The samples of one tile while it is drawn (several samples per pixel, or coverage counts).
+struct TileSamples {
     std::vector<Rgba8> color;
     std::vector<float> depth, distance;
     std::vector<Vec3> normal;
     std::vector<Vec2> uv;
     std::vector<std::int32_t> id;
     std::vector<std::uint32_t> coverage;
+
+    /// n samples of background, depth 1, distance +inf, empty AOVs and zero coverage, for the
+    /// planes `settings` asks for.
+    void clear(std::size_t n, const RenderSettings& settings, Rgba8 background, bool countCoverage) {
+        color.assign(n, background);
+        depth.assign(n, 1.0f);
+        if (settings.wantDistance) distance.assign(n, std::numeric_limits<float>::infinity());
+        if (settings.wantNormal) normal.assign(n, Vec3(0, 0, 0));
+        if (settings.wantUv) uv.assign(n, Framebuffer::kAovNoUv);
+        if (settings.wantTriangleId) id.assign(n, Framebuffer::kAovNoPrimitive);
+        if (countCoverage) coverage.assign(n, 0);
+    }
+};
+
+/// A thread's scratch, reused from tile to tile.
+struct TileScratch {
+    TileSamples samples;
     LineScratch lines;
 };
 
@@ -82,6 +109,38 @@ void copyAov(const AovPlanes& from, std::size_t i, const AovPlanes& to, std::siz
     if (from.normal) to.normal[o] = from.normal[i];
     if (from.uv) to.uv[o] = from.uv[i];
     if (from.id) to.id[o] = from.id[i];
+}
+
+/// Resolves the samples `sm` of `tile` into the framebuffer: the average of the samples (box
+/// filter); depth, distance and the other AOVs of the nearest sample (the first of equally near
+/// ones).
+void resolveTile(const TileSamples& sm, const TileTarget& tile, Framebuffer& fb) {
+    const int S = tile.samples;
+    const AovPlanes fbAov = aovPlanesOf(fb, 0);
+    for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const std::size_t base = tile.index(x, y), out = fb.index(x, y);
+            if (S == 1) {
+                fb.color[out] = sm.color[base];
+                fb.depth[out] = sm.depth[base];
+                if (tile.distance) fb.distance[out] = sm.distance[base];
+                copyAov(tile.aov, base, fbAov, out);
+                continue;
+            }
+            unsigned sum[4] = {0, 0, 0, 0};
+            int nearest = 0;
+            for (int s = 0; s < S; ++s) {
+                const Rgba8 c = sm.color[base + std::size_t(s)];
+                for (int ch = 0; ch < 4; ++ch) sum[ch] += channel(c, ch);
+                if (sm.depth[base + std::size_t(s)] < sm.depth[base + std::size_t(nearest)]) nearest = s;
+            }
+            const unsigned half = unsigned(S) / 2;
+            fb.color[out] = packRgba8(std::uint8_t((sum[0] + half) / unsigned(S)), std::uint8_t((sum[1] + half) / unsigned(S)),
+                                      std::uint8_t((sum[2] + half) / unsigned(S)), std::uint8_t((sum[3] + half) / unsigned(S)));
+            fb.depth[out] = sm.depth[base + std::size_t(nearest)];
+            if (tile.distance) fb.distance[out] = sm.distance[base + std::size_t(nearest)];
+            copyAov(tile.aov, base + std::size_t(nearest), fbAov, out);
+        }
 }
 
 /// The whole pipeline into `fb`. `fbCleared`: fb already holds the background, depth 1 and
@@ -144,24 +203,23 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             draws.back().idPerTriangle = isMesh;
         }
     std::vector<VertexBuffer> vertices(draws.size());
-    for (std::size_t d = 0; d < draws.size(); ++d) vertices[d] = runVertexStage(draws[d], pool);
-
     const Clock::time_point t2 = Clock::now();
-    // Stages 2-5 + binning, per fixed-size chunk of triangles.
-    struct Range { std::size_t begin, end; };
-    std::vector<SetupChunk> chunks;
-    std::vector<Range> ranges;
+
+    // Stages 2-5 + binning run per fixed-size chunk of triangles. The frame is drawn in batches
+    // of consecutive chunks, so that the set-up storage stays bounded (as llvmpipe flushes its
+    // scene to the rasterizer when its bins fill): chunks are assembled and binned `group` at a
+    // time, a batch is closed once its chunks hold `budget` set-up primitives, then every tile
+    // draws that batch's lists on top of the earlier ones. Budget and group are fixed, never
+    // derived from the thread count, and each tile still draws every chunk's list in submission
+    // order, so the bytes do not depend on them.
+    struct ChunkRange {
+        std::size_t draw, begin, end;
+    };
+    std::vector<ChunkRange> ranges;
     for (std::size_t d = 0; d < draws.size(); ++d) {
         const std::size_t nt = draws[d].mesh->triangleCount();
-        for (std::size_t b = 0; b < nt; b += kChunkTriangles) {
-            SetupChunk c;
-            c.draw = &draws[d];
-            c.vertices = &vertices[d];
-            chunks.push_back(std::move(c));
-            ranges.push_back({b, std::min(nt, b + kChunkTriangles)});
-        }
+        for (std::size_t b = 0; b < nt; b += kChunkTriangles) ranges.push_back({d, b, std::min(nt, b + kChunkTriangles)});
     }
-    const std::size_t meshChunks = chunks.size();
     // Polylines, then curves (flattened now, with this frame's projection, and expanded into
     // their overlays): one more chunk of lines after the meshes, drawn last, as submitted.
     std::vector<Stroke> strokes;
@@ -175,8 +233,9 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     }
     for (const SceneCurve& curve : scene.curves)
         for (Stroke& st : curveStrokes(curve, viewProjection, W, H, scene.background)) strokes.push_back(std::move(st));
-    if (!strokes.empty()) {
-        SetupChunk c;
+    SetupChunk lineChunk;
+    const bool hasLines = !strokes.empty();
+    if (hasLines) {
         DrawContext eyeOnly;
         eyeOnly.eye = scene.camera.eye;
         eyeOnly.orthographic = scene.camera.orthographic();
@@ -186,9 +245,9 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                 setupLine(viewProjection * Vec4(a, 1.0f), viewProjection * Vec4(b, 1.0f), st.color, st.color,
                           eyeDistance(eyeOnly, a), eyeDistance(eyeOnly, b), st.width, viewportMatrix, W, H, style);
             if (!l) return;
-            c.order.push_back(std::uint32_t(c.lines.size()) | kLineBit);
-            c.lines.push_back(*l);
-            ++c.stats.linesSetUp;
+            lineChunk.order.push_back(std::uint32_t(lineChunk.lines.size()) | kLineBit);
+            lineChunk.lines.push_back(*l);
+            ++lineChunk.stats.linesSetUp;
         };
         for (std::size_t si = 0; si < strokes.size(); ++si) {
             const Stroke& st = strokes[si];
@@ -199,126 +258,161 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             else
                 for (std::size_t i = 0; i + 1 < st.points.size(); ++i) add(st, st.points[i], st.points[i + 1], style);
         }
-        chunks.push_back(std::move(c));
     }
-    pool.parallelFor(int(chunks.size()), [&](int i, int) {
-        SetupChunk& c = chunks[std::size_t(i)];
-        if (std::size_t(i) < meshChunks) assembleChunk(c, ranges[std::size_t(i)].begin, ranges[std::size_t(i)].end,
-                                                       viewportMatrix, W, H);
-        binChunk(c, grid);
-    });
-    for (const SetupChunk& c : chunks) addStats(result.stats, c.stats);
-    const Clock::time_point t3 = Clock::now();
+    strokes.clear();
+    const std::size_t budget = debug.batchPrimitives > 0 ? debug.batchPrimitives : kBatchPrimitives;
+    const std::size_t group = std::clamp<std::size_t>(budget / kChunkTriangles, 1, kBatchGroupChunks);
+    double vertexMs = ms(t1, t2), setupMs = ms(t2, Clock::now()), rasterMs = 0;
 
-    // Rasterize the tiles in parallel; each tile is drawn by one thread into its own scratch
-    // samples, then resolved into the framebuffer, which no other tile touches.
-    std::vector<TileScratch> scratch(std::size_t(pool.size()));
-    std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
+    // Tile state. With one sample the tiles draw straight into the framebuffer (which the first
+    // batch clears unless it is cleared already). Otherwise a tile draws into scratch samples,
+    // resolved into the framebuffer after the last batch: the thread's own scratch when the
+    // last batch is the first to touch the tile, else samples kept for that tile from the first
+    // batch that touches it until its resolve.
+    const bool direct = S == 1 && !debug.countCoverage;
     const std::size_t tileSamples = std::size_t(kTileSize) * kTileSize * std::size_t(S);
-    if (settings.progress) settings.progress->total += grid.count();
+    std::vector<TileScratch> scratch(std::size_t(pool.size()));
+    std::vector<std::unique_ptr<TileSamples>> kept(direct ? 0 : std::size_t(grid.count()));
+    std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
+    if (settings.progress) settings.progress->total += (long long)(ranges.size() + (hasLines ? 1 : 0)) + grid.count();
     const bool simd = settings.simd && simdKernelsAvailable();
-    pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
-        if (settings.progress) ++settings.progress->done;
-        TileScratch& sc = scratch[std::size_t(thread)];
-        TileTarget tile;
-        tile.x0 = (tileIndex % grid.tilesX) * kTileSize;
-        tile.y0 = (tileIndex / grid.tilesX) * kTileSize;
-        tile.x1 = std::min(tile.x0 + kTileSize, W);
-        tile.y1 = std::min(tile.y0 + kTileSize, H);
-        tile.samples = S;
-        tile.pattern = pattern;
-        tile.lineScratch = &sc.lines;
-        tile.simd = simd;
-        if (debug.countCoverage) {
-            sc.coverage.assign(tileSamples, 0);
-            tile.coverage = sc.coverage.data();
-        }
-        // One sample: draw straight into the (cleared) framebuffer; the coverage hook uses scratch.
-        const bool direct = S == 1 && !debug.countCoverage;
-        if (direct) {
-            const std::size_t origin = fb.index(tile.x0, tile.y0);
-            tile.stride = W;
-            tile.color = fb.color.data() + origin;
-            tile.depth = fb.depth.data() + origin;
-            tile.distance = settings.wantDistance ? fb.distance.data() + origin : nullptr;
-            tile.aov = aovPlanesOf(fb, origin);
-            if (!fbCleared)
-                for (int y = tile.y0; y < tile.y1; ++y) {
-                    const std::size_t row = fb.index(tile.x0, y), n = std::size_t(tile.x1 - tile.x0);
-                    std::fill_n(fb.color.data() + row, n, clear);
-                    std::fill_n(fb.depth.data() + row, n, 1.0f);
-                    if (tile.distance) std::fill_n(fb.distance.data() + row, n, std::numeric_limits<float>::infinity());
-                    clearAov(tile.aov, row - origin, n);
+    auto drawBatch = [&](std::span<const SetupChunk> batch, bool firstBatch, bool lastBatch) {
+        pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
+            const std::size_t t = std::size_t(tileIndex);
+            if (lastBatch && settings.progress) ++settings.progress->done;
+            bool any = false;
+            for (const SetupChunk& c : batch)
+                if (c.bins.start[t] != c.bins.start[t + 1]) {
+                    any = true;
+                    break;
                 }
-        } else {
-            sc.color.assign(tileSamples, clear);
-            sc.depth.assign(tileSamples, 1.0f);
-            if (settings.wantDistance) sc.distance.assign(tileSamples, std::numeric_limits<float>::infinity());
-            tile.color = sc.color.data();
-            tile.depth = sc.depth.data();
-            tile.distance = settings.wantDistance ? sc.distance.data() : nullptr;
-            if (settings.wantNormal) sc.normal.assign(tileSamples, Vec3(0, 0, 0));
-            if (settings.wantUv) sc.uv.assign(tileSamples, Framebuffer::kAovNoUv);
-            if (settings.wantTriangleId) sc.id.assign(tileSamples, Framebuffer::kAovNoPrimitive);
-            tile.aov.normal = settings.wantNormal ? sc.normal.data() : nullptr;
-            tile.aov.uv = settings.wantUv ? sc.uv.data() : nullptr;
-            tile.aov.id = settings.wantTriangleId ? sc.id.data() : nullptr;
-        }
+            const bool clearDirect = direct && firstBatch && !fbCleared;
+            if (!any && !clearDirect && !(lastBatch && !direct)) return;
+            TileScratch& sc = scratch[std::size_t(thread)];
+            TileTarget tile;
+            tile.x0 = (tileIndex % grid.tilesX) * kTileSize;
+            tile.y0 = (tileIndex / grid.tilesX) * kTileSize;
+            tile.x1 = std::min(tile.x0 + kTileSize, W);
+            tile.y1 = std::min(tile.y0 + kTileSize, H);
+            tile.samples = S;
+            tile.pattern = pattern;
+            tile.lineScratch = &sc.lines;
+            tile.simd = simd;
+            TileSamples* sm = nullptr;
+            if (direct) {
+                const std::size_t origin = fb.index(tile.x0, tile.y0);
+                tile.stride = W;
+                tile.color = fb.color.data() + origin;
+                tile.depth = fb.depth.data() + origin;
+                tile.distance = settings.wantDistance ? fb.distance.data() + origin : nullptr;
+                tile.aov = aovPlanesOf(fb, origin);
+                if (clearDirect)
+                    for (int y = tile.y0; y < tile.y1; ++y) {
+                        const std::size_t row = fb.index(tile.x0, y), n = std::size_t(tile.x1 - tile.x0);
+                        std::fill_n(fb.color.data() + row, n, clear);
+                        std::fill_n(fb.depth.data() + row, n, 1.0f);
+                        if (tile.distance) std::fill_n(fb.distance.data() + row, n, std::numeric_limits<float>::infinity());
+                        clearAov(tile.aov, row - origin, n);
+                    }
+            } else {
+                sm = kept[t].get();
+                if (!sm) {
+                    if (lastBatch) {
+                        sm = &sc.samples;
+                    } else {
+                        kept[t] = std::make_unique<TileSamples>();
+                        sm = kept[t].get();
+                    }
+                    sm->clear(tileSamples, settings, clear, debug.countCoverage);
+                }
+                tile.color = sm->color.data();
+                tile.depth = sm->depth.data();
+                tile.distance = settings.wantDistance ? sm->distance.data() : nullptr;
+                tile.aov.normal = settings.wantNormal ? sm->normal.data() : nullptr;
+                tile.aov.uv = settings.wantUv ? sm->uv.data() : nullptr;
+                tile.aov.id = settings.wantTriangleId ? sm->id.data() : nullptr;
+                if (debug.countCoverage) tile.coverage = sm->coverage.data();
+            }
 
-        // The tile's bin: every chunk's list for this tile, in submission order.
-        for (const SetupChunk& c : chunks) {
-            const std::uint32_t b = c.bins.start[std::size_t(tileIndex)], e = c.bins.start[std::size_t(tileIndex) + 1];
-            for (std::uint32_t k = b; k < e;) {
-                const std::uint32_t entry = c.bins.entries[k];
-                if (entry & kLineBit) {
-                    k = drawLinesInTile(c, k, e, tile);  // a line, or a run of one anti-aliased stroke
-                } else {
-                    drawTriangleInTile(c, c.triangles[entry], tile);
-                    ++k;
+            // The tile's bin in this batch: every chunk's list for this tile, in submission order.
+            for (const SetupChunk& c : batch) {
+                const std::uint32_t b = c.bins.start[t], e = c.bins.start[t + 1];
+                for (std::uint32_t k = b; k < e;) {
+                    const std::uint32_t entry = c.bins.entries[k];
+                    if (entry & kLineBit) {
+                        k = drawLinesInTile(c, k, e, tile);  // a line, or a run of one anti-aliased stroke
+                    } else {
+                        drawTriangleInTile(c, c.triangles[entry], tile);
+                        ++k;
+                    }
                 }
             }
-        }
-        tilePassed[std::size_t(tileIndex)] = tile.samplesPassed;
+            tilePassed[t] += tile.samplesPassed;
+            if (direct || !lastBatch) return;
 
-        if (debug.countCoverage)
-            for (int y = tile.y0; y < tile.y1; ++y)
-                for (int x = tile.x0; x < tile.x1; ++x)
-                    for (int s = 0; s < S; ++s)
-                        result.coverage[fb.index(x, y) * std::size_t(S) + std::size_t(s)] =
-                            sc.coverage[tile.index(x, y) + std::size_t(s)];
-        if (direct) return;
+            if (debug.countCoverage)
+                for (int y = tile.y0; y < tile.y1; ++y)
+                    for (int x = tile.x0; x < tile.x1; ++x)
+                        for (int s = 0; s < S; ++s)
+                            result.coverage[fb.index(x, y) * std::size_t(S) + std::size_t(s)] =
+                                sm->coverage[tile.index(x, y) + std::size_t(s)];
+            resolveTile(*sm, tile, fb);
+            kept[t].reset();
+        });
+    };
 
-        // Resolve: average the samples (box filter); depth, distance and the other AOVs of the
-        // nearest sample (the first of equally near ones).
-        const AovPlanes fbAov = aovPlanesOf(fb, 0);
-        for (int y = tile.y0; y < tile.y1; ++y)
-            for (int x = tile.x0; x < tile.x1; ++x) {
-                const std::size_t base = tile.index(x, y), out = fb.index(x, y);
-                if (S == 1) {
-                    fb.color[out] = sc.color[base];
-                    fb.depth[out] = sc.depth[base];
-                    if (tile.distance) fb.distance[out] = sc.distance[base];
-                    copyAov(tile.aov, base, fbAov, out);
-                    continue;
+    // The batches: assemble and bin a group of chunks at a time (a draw's vertex stage runs when
+    // its first chunk comes up, and its vertex buffer, which only assembly reads, is freed after
+    // its last), until the batch reaches the budget or the chunks run out; then draw it. The
+    // chunks' storage is reused by the next batch. The line chunk goes last, with the last group.
+    std::vector<SetupChunk> slots;
+    std::size_t next = 0;
+    bool first = true, last = false;
+    while (!last) {
+        std::size_t used = 0, held = 0;
+        for (;;) {
+            const Clock::time_point a = Clock::now();
+            const std::size_t end = std::min(ranges.size(), next + group);
+            last = end == ranges.size();
+            for (std::size_t k = next; k < end; ++k)
+                if (ranges[k].begin == 0) vertices[ranges[k].draw] = runVertexStage(draws[ranges[k].draw], pool);
+            const Clock::time_point b = Clock::now();
+            const std::size_t meshCount = end - next, count = meshCount + (last && hasLines ? 1 : 0);
+            if (slots.size() < used + count) slots.resize(used + count);
+            for (std::size_t i = 0; i < count; ++i) slots[used + i].reset();
+            if (count > meshCount) std::swap(slots[used + meshCount], lineChunk);
+            pool.parallelFor(int(count), [&](int i, int) {
+                SetupChunk& c = slots[used + std::size_t(i)];
+                if (std::size_t(i) < meshCount) {
+                    const ChunkRange& r = ranges[next + std::size_t(i)];
+                    c.draw = &draws[r.draw];
+                    c.vertices = &vertices[r.draw];
+                    assembleChunk(c, r.begin, r.end, viewportMatrix, W, H);
                 }
-                unsigned sum[4] = {0, 0, 0, 0};
-                int nearest = 0;
-                for (int s = 0; s < S; ++s) {
-                    const Rgba8 c = sc.color[base + std::size_t(s)];
-                    for (int ch = 0; ch < 4; ++ch) sum[ch] += channel(c, ch);
-                    if (sc.depth[base + std::size_t(s)] < sc.depth[base + std::size_t(nearest)]) nearest = s;
-                }
-                const unsigned half = unsigned(S) / 2;
-                fb.color[out] = packRgba8(std::uint8_t((sum[0] + half) / unsigned(S)), std::uint8_t((sum[1] + half) / unsigned(S)),
-                                          std::uint8_t((sum[2] + half) / unsigned(S)), std::uint8_t((sum[3] + half) / unsigned(S)));
-                fb.depth[out] = sc.depth[base + std::size_t(nearest)];
-                if (tile.distance) fb.distance[out] = sc.distance[base + std::size_t(nearest)];
-                copyAov(tile.aov, base + std::size_t(nearest), fbAov, out);
+                binChunk(c, grid);
+                if (settings.progress) ++settings.progress->done;
+            });
+            for (std::size_t k = next; k < end; ++k)
+                if (ranges[k].end == draws[ranges[k].draw].mesh->triangleCount()) vertices[ranges[k].draw] = VertexBuffer();
+            for (std::size_t i = used; i < used + count; ++i) {
+                addStats(result.stats, slots[i].stats);
+                held += slots[i].primitives();
             }
-    });
+            used += count;
+            next = end;
+            vertexMs += ms(a, b);
+            setupMs += ms(b, Clock::now());
+            if (last || held >= budget) break;
+        }
+        result.peakBatchPrimitives = std::max(result.peakBatchPrimitives, held);
+        ++result.batches;
+        const Clock::time_point a = Clock::now();
+        drawBatch(std::span<const SetupChunk>(slots.data(), used), first, last);
+        rasterMs += ms(a, Clock::now());
+        first = false;
+    }
     for (std::uint64_t p : tilePassed) result.stats.samplesPassed += p;
-    const Clock::time_point t4 = Clock::now();
-    result.times = {ms(t1, t2), ms(t2, t3), ms(t3, t4), ms(t0, t4)};
+    result.times = {vertexMs, setupMs, rasterMs, ms(t0, Clock::now())};
     return result;
 }
 

@@ -394,6 +394,21 @@ struct SetupChunk {
     std::vector<std::uint32_t> order;  ///< submission order: indices with kLineBit for lines
     TileBins bins;
     RasterStats stats;  ///< this chunk's share, summed in chunk order
+    /// Empties the chunk for another range, keeping its storage (the renderer reuses chunks
+    /// from batch to batch).
+    void reset() {
+        draw = nullptr;
+        vertices = nullptr;
+        triangles.clear();
+        varyings.clear();
+        lines.clear();
+        order.clear();
+        bins.start.clear();
+        bins.entries.clear();
+        stats = {};
+    }
+    /// Its set-up primitives: triangles and line segments.
+    std::size_t primitives() const { return triangles.size() + lines.size(); }
 };
 
 /// Stages 2 to 5 for triangles [begin, end) of the chunk's draw: fetch, trivially reject, cull,

@@ -39,6 +39,10 @@ struct RasterDebug {
     /// Instead of depth testing and shading, count how many primitives cover each sample (no
     /// depth test): RasterResult::coverage gets width * height * samples counts.
     bool countCoverage = false;
+    /// The set-up primitive budget of a batch; 0: the renderer's own (kBatchPrimitives in
+    /// renderer.cpp). The frame is assembled, binned and drawn in batches of chunks, each closed
+    /// once it holds this many set-up triangles and lines; any budget gives the same bytes.
+    std::size_t batchPrimitives = 0;
 };
 
 /// Wall-clock time of each phase of one render, in milliseconds (not deterministic).
@@ -56,6 +60,8 @@ struct RasterResult {
     int samples = 1;
     RasterStats stats;
     StageTimes times;
+    int batches = 0;                       ///< how many batches the frame was drawn in
+    std::size_t peakBatchPrimitives = 0;   ///< the most set-up triangles and lines held at once
 };
 
 /// renderRaster into an existing framebuffer, reusing its storage (no allocation when the size
