@@ -33,12 +33,15 @@ void addStats(RasterStats& sum, const RasterStats& s) {
 }
 
 /// The set-up primitives (triangles and lines) after which a batch of chunks is closed and
-/// drawn; see renderInto. About 16 MB of set-up triangles, varyings and bin entries, which
-/// bounds the frame's storage on big meshes while giving each tile pass thousands of
-/// primitives.
-constexpr std::size_t kBatchPrimitives = std::size_t(1) << 16;
-/// Chunks assembled and binned together (in parallel) before the batch's size is checked.
-constexpr std::size_t kBatchGroupChunks = 16;
+/// drawn; see renderInto. About 3 MB of set-up triangles, varyings and bin entries: on sphere1M
+/// at 1080p the peak resident memory falls from 96.8 MiB (one batch) to 72.8 MiB (86.7 MiB with
+/// 65536, 68.1 MiB with 4096) at the same instruction count (863 M per frame), and a batch
+/// still spans several groups of chunks and dozens of tiles.
+constexpr std::size_t kBatchPrimitives = std::size_t(1) << 14;
+/// The most chunks assembled and binned together (in parallel) before the batch's size is
+/// checked; fewer for a budget under kBatchGroupChunks chunks (budget / kChunkTriangles), so a
+/// batch overshoots its budget by at most about one budget's worth.
+constexpr std::size_t kBatchGroupChunks = 8;
 
 /// The samples of one tile while it is drawn (several samples per pixel, or coverage counts).
 struct TileSamples {

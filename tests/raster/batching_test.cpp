@@ -80,8 +80,10 @@ TEST(Batching, ManyBatchesGiveTheBytesAndStatsOfOne) {
             rs.cull = CullMode::None;  // the near plane cuts faces of both sides
             rs.wantDistance = rs.wantNormal = rs.wantUv = rs.wantTriangleId = true;
             ThreadPool one(1);
-            const raster::RasterResult whole = raster::renderRasterDetailed(s, rs, one);
-            ASSERT_EQ(whole.batches, 1);  // a small scene: one batch, as before batching
+            raster::RasterDebug oneBatch;
+            oneBatch.batchPrimitives = std::size_t(1) << 30;
+            const raster::RasterResult whole = raster::renderRasterDetailed(s, rs, one, oneBatch);
+            ASSERT_EQ(whole.batches, 1);
             if (!wire) {
                 ASSERT_GT(whole.stats.trianglesClipped, 0u);
             }
@@ -97,8 +99,30 @@ TEST(Batching, ManyBatchesGiveTheBytesAndStatsOfOne) {
                 EXPECT_LT(split.peakBatchPrimitives, whole.peakBatchPrimitives);
                 expectSameImage(split.framebuffer, whole.framebuffer);
                 expectSameStats(split.stats, whole.stats);
+                // The renderer's own budget (several batches in wireframe: three lines a triangle).
+                const raster::RasterResult own = raster::renderRasterDetailed(s, rs, pool);
+                if (wire) {
+                    EXPECT_GT(own.batches, 1);
+                }
+                expectSameImage(own.framebuffer, whole.framebuffer);
+                expectSameStats(own.stats, whole.stats);
             }
         }
+}
+
+TEST(Batching, SmallScenesAreOneBatch) {
+    Scene s = batchScene();
+    RenderSettings rs;
+    rs.width = 320;
+    rs.height = 240;
+    ThreadPool pool(2);
+    const raster::RasterResult r = raster::renderRasterDetailed(s, rs, pool);
+    EXPECT_EQ(r.batches, 1);
+    EXPECT_GT(r.stats.trianglesSetUp, 2000u);
+    // All of them held at once (setup also counts the triangles it drops for covering no pixel
+    // centre).
+    EXPECT_GT(r.peakBatchPrimitives, 2000u);
+    EXPECT_LE(r.peakBatchPrimitives, r.stats.trianglesSetUp + r.stats.linesSetUp);
 }
 
 TEST(Batching, CoverageCountsAreTheSameInBatches) {
@@ -147,19 +171,19 @@ TEST(Batching, SetUpStorageStaysWithinTheBudget) {
 }
 
 TEST(Batching, ReusedFramebufferIsClearedByTheFirstBatchOnly) {
-    // More set-up lines than the default budget (a wireframe grid of 2 x 200 x 100 triangles),
+    // More set-up lines than the default budget (a wireframe grid of 2 x 120 x 80 triangles, ten chunks),
     // drawn into a framebuffer holding another image: the first batch clears each tile, later
     // ones draw on top.
     std::vector<Vec3> corners;
-    const int nx = 200, ny = 100;
+    const int nx = 120, ny = 80;
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
-            const float x0 = 2.0f + 1.2f * float(i), y0 = 2.0f + 1.2f * float(j), x1 = x0 + 1.2f, y1 = y0 + 1.2f;
+            const float x0 = 2.0f + float(i), y0 = 2.0f + float(j), x1 = x0 + 1.0f, y1 = y0 + 1.0f;
             for (const Vec3& p : {Vec3(x0, y0, 0), Vec3(x1, y0, 0), Vec3(x1, y1, 0), Vec3(x0, y0, 0), Vec3(x1, y1, 0),
                                   Vec3(x0, y1, 0)})
                 corners.push_back(p);
         }
-    const int W = 250, H = 130;
+    const int W = 130, H = 90;
     Scene s;
     s.camera = test::screenCamera(W, H);
     s.meshes.push_back(test::instanceOf(test::meshOfTriangles(corners)));
