@@ -1,6 +1,7 @@
 // The pipeline driver: runs the stages in order over the scene, in parallel where each work
 // item owns its output (vertex blocks, triangle chunks, screen tiles), so the image does not
-// depend on the number of threads.
+// depend on the number of threads. Big scenes are drawn in batches of chunks, which bounds the
+// set-up storage (renderInto).
 #include "prism/raster/renderer.h"
 
 #include <algorithm>
