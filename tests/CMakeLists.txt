@@ -70,6 +70,7 @@ endforeach()
 add_executable(prism_scalar $<TARGET_OBJECTS:prism>
   ${PROJECT_SOURCE_DIR}/src/raster/rasterize.cpp
   ${PROJECT_SOURCE_DIR}/src/raster/assembly.cpp
+  ${PROJECT_SOURCE_DIR}/src/raster/vertex_stage.cpp
   ${PROJECT_SOURCE_DIR}/src/shading/texture_sample.cpp
   ${PROJECT_SOURCE_DIR}/src/raycast/bvh.cpp)
 target_compile_definitions(prism_scalar PRIVATE PRISM_NO_SIMD=1)

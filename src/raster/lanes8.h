@@ -1,8 +1,9 @@
 // src/raster/lanes8.h -- private to the rasterizer: an 8-lane float for blinnPhongOf
-// (prism/shading/illumination.h), so the row kernel lights 8 pixels with the same code as the
-// scalar blinnPhong. Built on GCC vector extensions, not intrinsics: the operators are plain
-// inline functions that compile to AVX instructions once inlined into the AVX2 row kernel
-// (target("avx2")), and to nothing anywhere else (nothing outside that kernel calls them).
+// (prism/shading/illumination.h), so the row kernel lights 8 pixels and the vertex stage 8
+// vertices with the same code as the scalar blinnPhong. Built on GCC vector extensions, not
+// intrinsics: the operators are plain inline functions that compile to AVX instructions once
+// inlined into an AVX2 kernel (target("avx2"): the row kernel, the vertex stage's 8-lane loop),
+// and to nothing anywhere else (nothing outside those kernels calls them).
 // Every operation is one IEEE operation per lane, as the float code does it; pow goes lane by
 // lane through the same std::pow as the float code.
 #pragma once
@@ -77,6 +78,41 @@ PRISM_LANE_INLINE Float8 lanePow(Float8 x, float y, Mask8 active) {
         if (active.m[i]) r.v[i] = std::pow(x.v[i], y);
     return r;
 }
+/// 8 consecutive floats into lanes 0..7, and back.
+PRISM_LANE_INLINE Float8 loadLanes(const float* p) {
+    Float8 r;
+    std::memcpy(&r.v, p, sizeof r.v);
+    return r;
+}
+PRISM_LANE_INLINE void storeLanes(float* p, Float8 a) { std::memcpy(p, &a.v, sizeof a.v); }
+/// 8 consecutive xyz triples (structure of arrays to arrays of structures and back): p[k] goes to
+/// lane k of x, y, z. Pure data movement (shuffles), no arithmetic.
+PRISM_LANE_INLINE TVec3<Float8> loadXyz8(const float* p) {
+    V8f a, b, c;  // a = x0 y0 z0 x1 y1 z1 x2 y2, b = z2 x3 y3 z3 x4 y4 z4 x5, c = y5 z5 x6 y6 z6 x7 y7 z7
+    std::memcpy(&a, p, sizeof a);
+    std::memcpy(&b, p + 8, sizeof b);
+    std::memcpy(&c, p + 16, sizeof c);
+    const V8f x = __builtin_shufflevector(a, b, 0, 3, 6, 9, 12, 15, 0, 0);
+    const V8f y = __builtin_shufflevector(a, b, 1, 4, 7, 10, 13, 0, 0, 0);
+    const V8f z = __builtin_shufflevector(a, b, 2, 5, 8, 11, 14, 0, 0, 0);
+    return {Float8(__builtin_shufflevector(x, c, 0, 1, 2, 3, 4, 5, 10, 13)),
+            Float8(__builtin_shufflevector(y, c, 0, 1, 2, 3, 4, 8, 11, 14)),
+            Float8(__builtin_shufflevector(z, c, 0, 1, 2, 3, 4, 9, 12, 15))};
+}
+PRISM_LANE_INLINE void storeXyz8(float* p, const TVec3<Float8>& v) {
+    const V8f x = v.x.v, y = v.y.v, z = v.z.v;
+    const V8f a = __builtin_shufflevector(__builtin_shufflevector(x, y, 0, 8, 0, 1, 9, 0, 2, 10), z,
+                                          0, 1, 8, 3, 4, 9, 6, 7);
+    const V8f b = __builtin_shufflevector(__builtin_shufflevector(x, y, 0, 3, 11, 0, 4, 12, 0, 5), z,
+                                          10, 1, 2, 11, 4, 5, 12, 7);
+    const V8f c = __builtin_shufflevector(__builtin_shufflevector(x, y, 13, 0, 6, 14, 0, 7, 15, 0), z,
+                                          0, 13, 2, 3, 14, 5, 6, 15);
+    std::memcpy(p, &a, sizeof a);
+    std::memcpy(p + 8, &b, sizeof b);
+    std::memcpy(p + 16, &c, sizeof c);
+}
+/// Per lane: `bit` where the mask is set, 0 elsewhere (building bit sets such as clip codes).
+PRISM_LANE_INLINE V8i laneBit(Mask8 m, std::int32_t bit) { return m.m & bit; }
 #undef PRISM_LANE_INLINE
 
 }  // namespace prism::raster

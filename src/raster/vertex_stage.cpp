@@ -5,10 +5,17 @@
 // rotation and a translation), which preserves dot products and distances, so every term of
 // the lighting equation is the same in both spaces.
 #include <algorithm>
+#include <cstring>
 #include <string>
 
 #include "prism/raster/pipeline.h"
 #include "prism/util/error.h"
+
+// The 8-lane path (AVX2, chosen at run time) unless every SIMD path is compiled out.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(PRISM_NO_SIMD)
+#define PRISM_VERTEX_AVX2 1
+#include "lanes8.h"
+#endif
 
 namespace prism::raster {
 
@@ -130,54 +137,175 @@ Vec3 faceNormal(const DrawContext& draw, std::size_t t) {
     return len > 0.0f ? n / len : Vec3(0, 0, 1);
 }
 
+namespace {
+
+/// What one run of the stage computes and keeps, decided once per draw.
+struct VertexPlan {
+    bool keepPosition = false;  ///< vb.worldPosition is stored (read after the stage)
+    bool keepNormal = false;    ///< vb.worldNormal is stored (read after the stage)
+    bool lightVertices = false; ///< Gouraud lit per vertex, in the same pass as the transform
+};
+
+/// The whole stage for vertex i, scalar: clip position and codes, world position and normal,
+/// and (plan.lightVertices) the lit colours.
+inline void vertexScalar(const DrawContext& draw, const VertexPlan& plan, VertexBuffer& vb, std::size_t i) {
+    const Mesh& mesh = *draw.mesh;
+    const Vec3& p = mesh.positions[i];
+    const Vec4 c = draw.modelViewProjection * Vec4(p, 1.0f);
+    vb.cx[i] = c.x;
+    vb.cy[i] = c.y;
+    vb.cz[i] = c.z;
+    vb.cw[i] = c.w;
+    vb.clipCodes[i] = std::uint16_t(outcode(c) | (guardBandOutcode(c, draw.guardBandX, draw.guardBandY)
+                                                   << VertexBuffer::kGuardBandShift));
+    const Vec3 wp = transformPoint(draw.model, p);
+    if (plan.keepPosition) vb.worldPosition[i] = wp;
+    Vec3 wn;
+    if (draw.hasNormals) {
+        const Vec3 n = draw.normalMatrix * mesh.normals[i];
+        const float len = length(n);
+        wn = len > 0.0f ? n / len : Vec3(0, 0, 0);
+        if (plan.keepNormal) vb.worldNormal[i] = wn;
+    }
+    if (plan.lightVertices) {
+        const SurfaceColors sc = surfaceColors(*draw.material, draw.hasColors ? &mesh.colors[i] : nullptr);
+        vb.litFront[i] = blinnPhong(wp, wn, draw.eye, sc, draw.lights, *draw.lightModel);
+        if (draw.twoSided) vb.litBack[i] = blinnPhong(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel);
+    }
+}
+
+#ifdef PRISM_VERTEX_AVX2
+/// vertexScalar for vertices [begin, end) (a multiple of 8 apart), 8 at a time in AVX2 lanes:
+/// every lane runs vertexScalar's operations in its order (the products and sums of Mat4 * Vec4
+/// and Mat3 * Vec3 left to right, sqrtps for sqrtss, the divides, the clip-code comparisons,
+/// blinnPhongOf<Float8> for blinnPhong), so the bits are the same.
+__attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const VertexPlan& plan, VertexBuffer& vb,
+                                               std::size_t begin, std::size_t end) {
+    using V3 = TVec3<Float8>;
+    const Mesh& mesh = *draw.mesh;
+    const Mat4& m = draw.modelViewProjection;
+    const Mat4& w = draw.model;
+    const Mat3& nm = draw.normalMatrix;
+    const Float8 gx(draw.guardBandX), gy(draw.guardBandY), ngx(-draw.guardBandX), ngy(-draw.guardBandY);
+    constexpr int g = VertexBuffer::kGuardBandShift;
+    BasicSurfaceColors<Float8> sc;
+    if (plan.lightVertices) sc = BasicSurfaceColors<Float8>::of(*draw.material);
+    for (std::size_t i = begin; i < end; i += 8) {
+        const V3 p = loadXyz8(&mesh.positions[i].x);
+        // Clip coordinates: MVP (p, 1) = ((c0 x + c1 y) + c2 z) + c3, per row.
+        auto row4 = [&](int r) {
+            return ((Float8(m.c[0][r]) * p.x + Float8(m.c[1][r]) * p.y) + Float8(m.c[2][r]) * p.z) + Float8(m.c[3][r]);
+        };
+        const Float8 cx = row4(0), cy = row4(1), cz = row4(2), cw = row4(3);
+        storeLanes(&vb.cx[i], cx);
+        storeLanes(&vb.cy[i], cy);
+        storeLanes(&vb.cz[i], cz);
+        storeLanes(&vb.cw[i], cw);
+        // outcode (the side planes at 1) and guardBandOutcode (at gx, gy; near and far the same).
+        const Float8 ncw = -cw;
+        const V8i near = laneBit(cz < ncw, kClipNear), far = laneBit(cz > cw, kClipFar);
+        const V8i code = near | far | laneBit(cx < Float8(-1.0f) * cw, kClipLeft) |
+                         laneBit(cx > Float8(1.0f) * cw, kClipRight) | laneBit(cy < Float8(-1.0f) * cw, kClipBottom) |
+                         laneBit(cy > Float8(1.0f) * cw, kClipTop) |
+                         ((near | far | laneBit(cx < ngx * cw, kClipLeft) | laneBit(cx > gx * cw, kClipRight) |
+                           laneBit(cy < ngy * cw, kClipBottom) | laneBit(cy > gy * cw, kClipTop))
+                          << g);
+        using V8u16 = std::uint16_t __attribute__((vector_size(16)));
+        const V8u16 code16 = __builtin_convertvector(code, V8u16);
+        std::memcpy(&vb.clipCodes[i], &code16, sizeof code16);
+        // World position: M (p, 1).
+        auto row3 = [&](int r) {
+            return ((Float8(w.c[0][r]) * p.x + Float8(w.c[1][r]) * p.y) + Float8(w.c[2][r]) * p.z) + Float8(w.c[3][r]);
+        };
+        const V3 wp{row3(0), row3(1), row3(2)};
+        if (plan.keepPosition) storeXyz8(&vb.worldPosition[i].x, wp);
+        V3 wn;
+        if (draw.hasNormals) {
+            const V3 n0 = loadXyz8(&mesh.normals[i].x);
+            // N n = (c0 x + c1 y) + c2 z, per row.
+            auto rowN = [&](int r) {
+                return (Float8(nm.c[0][r]) * n0.x + Float8(nm.c[1][r]) * n0.y) + Float8(nm.c[2][r]) * n0.z;
+            };
+            const V3 n{rowN(0), rowN(1), rowN(2)};
+            const Float8 len = laneSqrt(dot(n, n));
+            wn = detail::select3(len > Float8(0.0f), n / len, V3(Float8(0.0f)));
+            if (plan.keepNormal) storeXyz8(&vb.worldNormal[i].x, wn);
+        }
+        if (plan.lightVertices) {
+            if (draw.hasColors) sc.ambient = sc.diffuse = loadXyz8(&mesh.colors[i].x);
+            storeXyz8(&vb.litFront[i].x, blinnPhongOf<Float8>(wp, wn, draw.eye, sc, draw.lights, *draw.lightModel));
+            if (draw.twoSided)
+                storeXyz8(&vb.litBack[i].x, blinnPhongOf<Float8>(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel));
+        }
+    }
+}
+#endif
+
+}  // namespace
+
 VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
     const Mesh& mesh = *draw.mesh;
     const std::size_t nv = mesh.positions.size();
+    const VaryingLayout& L = draw.layout;
     VertexBuffer vb;
+    // Gouraud lights per vertex when every vertex has one normal and one material; otherwise
+    // per triangle corner (mesh without normals -> face normals, or several materials).
+    const bool gouraud = draw.shade == ShadeMode::Gouraud;
+    vb.perCorner = gouraud && (!draw.hasNormals || !draw.uniformMaterial);
+    // After the stage, assembly reads world positions for the position varying (Phong, distance
+    // AOV), flat shading's face centroid and wireframe lines' eye distance, and world normals for
+    // the normal varying (Phong, normal AOV). Per-corner lighting needs both during the stage.
+    VertexPlan plan;
+    plan.keepPosition = L.position >= 0 || draw.shade == ShadeMode::Flat || draw.wireframe;
+    plan.keepNormal = draw.hasNormals && L.normal >= 0;
+    plan.lightVertices = gouraud && !vb.perCorner;
+    const bool positionsForCorners = vb.perCorner && !plan.keepPosition;
+    const bool normalsForCorners = vb.perCorner && draw.hasNormals && !plan.keepNormal;
+    plan.keepPosition = plan.keepPosition || vb.perCorner;
+    plan.keepNormal = plan.keepNormal || (vb.perCorner && draw.hasNormals);
+
     vb.cx.resize(nv);
     vb.cy.resize(nv);
     vb.cz.resize(nv);
     vb.cw.resize(nv);
-    vb.worldPosition.resize(nv);
     vb.clipCodes.resize(nv);
-    if (draw.hasNormals) vb.worldNormal.resize(nv);
+    if (plan.keepPosition) vb.worldPosition.resize(nv);
+    if (plan.keepNormal) vb.worldNormal.resize(nv);
+    if (plan.lightVertices) {
+        vb.litFront.resize(nv);
+        if (draw.twoSided) vb.litBack.resize(nv);
+    }
 
-    // Transform: clip = MVP p, world = M p, normal = normalize(N n).
-    const Mat4& mvp = draw.modelViewProjection;
+    // Transform (clip = MVP p, world = M p, normal = normalize(N n)) and, per vertex, light.
+#ifdef PRISM_VERTEX_AVX2
+    const bool lanes = draw.simdAssembly;
+#endif
     const int blocks = int((nv + kVertexBlock - 1) / kVertexBlock);
     pool.parallelFor(blocks, [&](int block, int) {
         const std::size_t begin = std::size_t(block) * kVertexBlock, end = std::min(nv, begin + kVertexBlock);
-        for (std::size_t i = begin; i < end; ++i) {
-            const Vec3& p = mesh.positions[i];
-            const Vec4 c = mvp * Vec4(p, 1.0f);
-            vb.cx[i] = c.x;
-            vb.cy[i] = c.y;
-            vb.cz[i] = c.z;
-            vb.cw[i] = c.w;
-            vb.clipCodes[i] = std::uint16_t(outcode(c) | (guardBandOutcode(c, draw.guardBandX, draw.guardBandY)
-                                                           << VertexBuffer::kGuardBandShift));
-            vb.worldPosition[i] = transformPoint(draw.model, p);
-            if (draw.hasNormals) {
-                const Vec3 n = draw.normalMatrix * mesh.normals[i];
-                const float len = length(n);
-                vb.worldNormal[i] = len > 0.0f ? n / len : Vec3(0, 0, 0);
-            }
+        std::size_t i = begin;
+#ifdef PRISM_VERTEX_AVX2
+        if (lanes) {
+            const std::size_t end8 = begin + (end - begin) / 8 * 8;
+            vertices8(draw, plan, vb, begin, end8);
+            i = end8;
         }
+#endif
+        for (; i < end; ++i) vertexScalar(draw, plan, vb, i);
     });
-    if (draw.shade != ShadeMode::Gouraud) return vb;
+    if (!vb.perCorner) return vb;
 
-    // Gouraud: light per vertex (or per triangle corner when a vertex has no single normal or
-    // material). Colours are clamped here, before interpolation, as in OpenGL.
-    vb.perCorner = !draw.hasNormals || !draw.uniformMaterial;
-    const std::size_t n = vb.perCorner ? 3 * mesh.triangleCount() : nv;
+    // Gouraud per triangle corner (3 t + k). Colours are clamped here, before interpolation, as
+    // in OpenGL.
+    const std::size_t n = 3 * mesh.triangleCount();
     vb.litFront.resize(n);
     if (draw.twoSided) vb.litBack.resize(n);
     const int lightBlocks = int((n + kVertexBlock - 1) / kVertexBlock);
     pool.parallelFor(lightBlocks, [&](int block, int) {
         const std::size_t begin = std::size_t(block) * kVertexBlock, end = std::min(n, begin + kVertexBlock);
         for (std::size_t k = begin; k < end; ++k) {
-            const std::size_t vi = vb.perCorner ? mesh.indices[k] : k;
-            const Material& mat = vb.perCorner ? draw.materialOf(k / 3) : *draw.material;
+            const std::size_t vi = mesh.indices[k];
+            const Material& mat = draw.materialOf(k / 3);
             const Vec3 nrm = draw.hasNormals ? vb.worldNormal[vi] : faceNormal(draw, k / 3);
             const SurfaceColors sc = surfaceColors(mat, draw.hasColors ? &mesh.colors[vi] : nullptr);
             vb.litFront[k] = blinnPhong(vb.worldPosition[vi], nrm, draw.eye, sc, draw.lights, *draw.lightModel);
@@ -185,6 +313,9 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
                 vb.litBack[k] = blinnPhong(vb.worldPosition[vi], -nrm, draw.eye, sc, draw.lights, *draw.lightModel);
         }
     });
+    // What only the corner lighting read goes now, before the tiles are drawn.
+    if (positionsForCorners) vb.worldPosition = {};
+    if (normalsForCorners) vb.worldNormal = {};
     return vb;
 }
 

@@ -106,11 +106,17 @@ inline SurfaceColors surfaceColors(const Material& m, const Vec3* vertexColor) {
 
 // ---- stage 1: vertices ------------------------------------------------------------------------
 
-/// Output of the vertex stage, structure of arrays.
+/// Output of the vertex stage, structure of arrays. It lives until the draw's tiles are drawn,
+/// so it holds only what assembly reads after the stage: a Gouraud draw without the normal or
+/// distance AOV keeps clip coordinates, clip codes and lit colours (30 bytes a vertex), no world
+/// position or normal.
 struct VertexBuffer {
     std::vector<float> cx, cy, cz, cw;     ///< clip coordinates
-    std::vector<Vec3> worldPosition;       ///< M * p
-    std::vector<Vec3> worldNormal;         ///< normalize(N * n); empty without mesh normals
+    /// M * p, only when read after the stage: the position varying (Phong, distance AOV), flat
+    /// shading (face centroids) and wireframe lines (eye distance); empty otherwise.
+    std::vector<Vec3> worldPosition;
+    /// normalize(N * n), only with mesh normals and the normal varying (Phong, normal AOV).
+    std::vector<Vec3> worldNormal;
     /// Gouraud: lit colours clamped to [0, 1], per vertex, or per triangle corner (3 t + k) when
     /// `perCorner` (mesh without normals -> face normals, or several materials in one mesh).
     std::vector<Vec3> litFront, litBack;   ///< litBack only with two-sided lighting
@@ -122,7 +128,11 @@ struct VertexBuffer {
     std::size_t size() const { return cx.size(); }
 };
 
-/// Transforms and (for Gouraud) lights every vertex of the draw's mesh, in parallel blocks.
+/// Transforms and (for Gouraud) lights every vertex of the draw's mesh, in parallel blocks. With
+/// draw.simdAssembly (RenderSettings::simd on an AVX2 CPU; never with PRISM_NO_SIMD) 8 vertices
+/// at a time in vector lanes, lit with blinnPhongOf<Float8>, per-vertex Gouraud included; the
+/// last n % 8 of a block, and per-corner lighting, go through the scalar code. Both give the same
+/// bits (the same operations in the same order).
 VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool);
 
 /// The unit world-space face normal of triangle t: the object-space normal of its
