@@ -37,14 +37,23 @@ struct Draw {
     }
 };
 
-/// Stage 1: transform + per-vertex lighting of a 1M-triangle mesh (~500k vertices).
+/// Stage 1: transform + per-vertex lighting of a 1M-triangle mesh (~500k vertices); threads, then
+/// 1 for the 8-lane path (RenderSettings::simd, where the CPU has AVX2) or 0 for the scalar one.
 void BM_VertexStage(benchmark::State& state) {
     Draw d(std::size_t(state.range(0)), ShadeMode::Gouraud);
+    d.draw.simdAssembly = d.draw.simdAssembly && state.range(2) != 0;
+    if (state.range(2) != 0 && !d.draw.simdAssembly) state.SkipWithError("no AVX2 on this CPU");
     ThreadPool pool(int(state.range(1)));
     for (auto _ : state) benchmark::DoNotOptimize(runVertexStage(d.draw, pool));
     state.SetItemsProcessed(state.iterations() * std::int64_t(d.draw.mesh->positions.size()));
 }
-BENCHMARK(BM_VertexStage)->Args({1'000'000, 1})->Args({1'000'000, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VertexStage)
+    ->ArgNames({"tris", "threads", "lanes"})
+    ->Args({1'000'000, 1, 0})
+    ->Args({1'000'000, 1, 1})
+    ->Args({1'000'000, 2, 0})
+    ->Args({1'000'000, 2, 1})
+    ->Unit(benchmark::kMillisecond);
 
 /// Stages 2-5 + binning of one chunk of triangles (assembly, culling, clipping, setup, bins).
 void BM_AssembleAndBin(benchmark::State& state) {

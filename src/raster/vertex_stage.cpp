@@ -183,9 +183,14 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
                                                std::size_t begin, std::size_t end) {
     using V3 = TVec3<Float8>;
     const Mesh& mesh = *draw.mesh;
-    const Mat4& m = draw.modelViewProjection;
-    const Mat4& w = draw.model;
-    const Mat3& nm = draw.normalMatrix;
+    // The matrix elements, broadcast once (the loop's products take them from memory).
+    Float8 m[4][4], w[4][3], nm[3][3];
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) {
+            m[c][r] = Float8(draw.modelViewProjection.c[c][r]);
+            if (r < 3) w[c][r] = Float8(draw.model.c[c][r]);
+            if (r < 3 && c < 3) nm[c][r] = Float8(draw.normalMatrix.c[c][r]);
+        }
     const Float8 gx(draw.guardBandX), gy(draw.guardBandY), ngx(-draw.guardBandX), ngy(-draw.guardBandY);
     constexpr int g = VertexBuffer::kGuardBandShift;
     BasicSurfaceColors<Float8> sc;
@@ -194,7 +199,7 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
         const V3 p = loadXyz8(&mesh.positions[i].x);
         // Clip coordinates: MVP (p, 1) = ((c0 x + c1 y) + c2 z) + c3, per row.
         auto row4 = [&](int r) {
-            return ((Float8(m.c[0][r]) * p.x + Float8(m.c[1][r]) * p.y) + Float8(m.c[2][r]) * p.z) + Float8(m.c[3][r]);
+            return ((m[0][r] * p.x + m[1][r] * p.y) + m[2][r] * p.z) + m[3][r];
         };
         const Float8 cx = row4(0), cy = row4(1), cz = row4(2), cw = row4(3);
         storeLanes(&vb.cx[i], cx);
@@ -215,7 +220,7 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
         std::memcpy(&vb.clipCodes[i], &code16, sizeof code16);
         // World position: M (p, 1).
         auto row3 = [&](int r) {
-            return ((Float8(w.c[0][r]) * p.x + Float8(w.c[1][r]) * p.y) + Float8(w.c[2][r]) * p.z) + Float8(w.c[3][r]);
+            return ((w[0][r] * p.x + w[1][r] * p.y) + w[2][r] * p.z) + w[3][r];
         };
         const V3 wp{row3(0), row3(1), row3(2)};
         if (plan.keepPosition) storeXyz8(&vb.worldPosition[i].x, wp);
@@ -224,7 +229,7 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
             const V3 n0 = loadXyz8(&mesh.normals[i].x);
             // N n = (c0 x + c1 y) + c2 z, per row.
             auto rowN = [&](int r) {
-                return (Float8(nm.c[0][r]) * n0.x + Float8(nm.c[1][r]) * n0.y) + Float8(nm.c[2][r]) * n0.z;
+                return (nm[0][r] * n0.x + nm[1][r] * n0.y) + nm[2][r] * n0.z;
             };
             const V3 n{rowN(0), rowN(1), rowN(2)};
             const Float8 len = laneSqrt(dot(n, n));

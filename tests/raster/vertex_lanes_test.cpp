@@ -18,13 +18,13 @@ namespace prism::raster {
 namespace {
 
 /// The bytes of a vector, for exact comparison (NaN included).
-template <typename T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+template <typename Array>
+bool sameBytes(const Array& a, const Array& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
 }
 
 /// The first index where two Vec3 arrays differ in their bits, or -1.
-long firstDifference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+long firstDifference(const VertexBuffer::Array<Vec3>& a, const VertexBuffer::Array<Vec3>& b) {
     for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
         if (std::memcmp(&a[i], &b[i], sizeof(Vec3)) != 0) return long(i);
     return a.size() == b.size() ? -1 : long(std::min(a.size(), b.size()));

@@ -23,6 +23,8 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "prism/raster/limits.h"
@@ -111,19 +113,43 @@ inline SurfaceColors surfaceColors(const Material& m, const Vec3* vertexColor) {
 /// distance AOV keeps clip coordinates, clip codes and lit colours (30 bytes a vertex), no world
 /// position or normal.
 struct VertexBuffer {
-    std::vector<float> cx, cy, cz, cw;     ///< clip coordinates
+    /// std::allocator, except that resize() leaves the new elements uninitialised (the types are
+    /// trivially copyable and the stage writes every element, in its parallel blocks: no serial
+    /// zero fill of ~15 MB on a 500k-vertex mesh before them).
+    template <typename T>
+    struct NoInitAllocator : std::allocator<T> {
+        template <typename U>
+        struct rebind {
+            using other = NoInitAllocator<U>;
+        };
+        NoInitAllocator() = default;
+        template <typename U>
+        NoInitAllocator(const NoInitAllocator<U>&) noexcept {}  // NOLINT: converting, as std::allocator's
+        template <typename U>
+        void construct(U*) noexcept {
+            static_assert(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>);
+        }
+        template <typename U, typename... A>
+        void construct(U* p, A&&... a) {
+            ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+        }
+    };
+    template <typename T>
+    using Array = std::vector<T, NoInitAllocator<T>>;
+
+    Array<float> cx, cy, cz, cw;           ///< clip coordinates
     /// M * p, only when read after the stage: the position varying (Phong, distance AOV), flat
     /// shading (face centroids) and wireframe lines (eye distance); empty otherwise.
-    std::vector<Vec3> worldPosition;
+    Array<Vec3> worldPosition;
     /// normalize(N * n), only with mesh normals and the normal varying (Phong, normal AOV).
-    std::vector<Vec3> worldNormal;
+    Array<Vec3> worldNormal;
     /// Gouraud: lit colours clamped to [0, 1], per vertex, or per triangle corner (3 t + k) when
     /// `perCorner` (mesh without normals -> face normals, or several materials in one mesh).
-    std::vector<Vec3> litFront, litBack;   ///< litBack only with two-sided lighting
+    Array<Vec3> litFront, litBack;         ///< litBack only with two-sided lighting
     bool perCorner = false;
     /// Per vertex: outcode() in bits 0-5, guardBandOutcode() at the draw's guard band in bits
     /// 6-11 (kGuardBandShift), so assembly tests each vertex once, not once per triangle.
-    std::vector<std::uint16_t> clipCodes;
+    Array<std::uint16_t> clipCodes;
     static constexpr int kGuardBandShift = 6;
     std::size_t size() const { return cx.size(); }
 };
