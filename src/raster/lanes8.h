@@ -34,7 +34,10 @@ struct Mask8 {
 struct Float8 {
     V8f v;
     Float8() : v{0, 0, 0, 0, 0, 0, 0, 0} {}
-    Float8(float s) : v{s, s, s, s, s, s, s, s} {}  // NOLINT: broadcast, as float converts to F in the template
+    // Broadcast, as float converts to F in the template. (A shuffle of lane 0, which GCC emits as
+    // one vbroadcastss in AVX2 code; the 8-element initialiser became 4 vinsertps + vperm2f128.)
+    [[gnu::always_inline]] Float8(float s)  // NOLINT: implicit, as float -> F
+        : v(__builtin_shufflevector(V4f{s, 0, 0, 0}, V4f{s, 0, 0, 0}, 0, 0, 0, 0, 0, 0, 0, 0)) {}
     [[gnu::always_inline]] explicit Float8(const V8f& x) : v(x) {}
 };
 
