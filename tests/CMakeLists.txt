@@ -61,9 +61,9 @@ foreach(dir IN LISTS test_dirs)
   endif()
 endforeach()
 
-# The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel and
-# assembly pre-pass, the texture sampler's SSE2 texel decode and the BVH's SSE box and triangle
-# tests, 8-ray packets and AVX2 clones. Those four
+# The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel,
+# assembly pre-pass and 8-lane vertex stage, the texture sampler's SSE2 texel decode and the BVH's
+# SSE box and triangle tests, 8-ray packets and AVX2 clones. Those five
 # files are compiled again without SIMD and linked before libprism.a, so the library's SIMD
 # objects are never pulled in; the CLI's own objects are prism's. tests/reliability compares its
 # output bytes with prism's (docs/RELIABILITY.md, "Golden images and determinism").
