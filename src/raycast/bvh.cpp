@@ -15,8 +15,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 #include <immintrin.h>
@@ -33,9 +35,27 @@ namespace {
 constexpr int kMaxBins = 64;
 constexpr std::uint32_t kSubtreeGrain = 8192;  ///< top-phase nodes are larger than this
 constexpr std::uint32_t kBinChunk = 32768;     ///< triangles per parallel binning chunk
+constexpr std::uint32_t kBigNode = 2 * kBinChunk;  ///< top-phase nodes binned and partitioned in parallel chunks
 constexpr int kMaxDepth = 48;                  ///< below this, splits fall back to the median
 constexpr int kStackSize = 256;                ///< traversal stack: <= 3 pushes per level, depth <= kMaxDepth + 32
 constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// Storage whose elements are left uninitialised (T trivially copyable): its pages are first
+/// touched by whoever fills them, on the pool's threads, and nothing is zeroed first.
+template <typename T> class RawArray {
+public:
+    explicit RawArray(std::size_t n)
+        : p_(static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(alignof(T))))) {}
+    T* data() { return p_.get(); }
+    T& operator[](std::size_t i) { return p_.get()[i]; }
+    void reset() { p_.reset(); }
+
+private:
+    struct Free {
+        void operator()(T* p) const { ::operator delete(p, std::align_val_t(alignof(T))); }
+    };
+    std::unique_ptr<T, Free> p_;
+};
 
 /// A binary node of the build: interior nodes (count 0) have their children at index and
 /// index + 1; leaves hold refs [index, index + count).
@@ -52,12 +72,22 @@ inline F4 min4(F4 a, F4 b) { return a < b ? a : b; }
 inline F4 max4(F4 a, F4 b) { return a > b ? a : b; }
 constexpr float kBig = std::numeric_limits<float>::infinity();
 
-/// A triangle's box (lanes x, y, z; lane 3 unused) and input index: what the builder sorts.
+/// A triangle's box and input index, what the builder sorts: 32 bytes, as Embree's PrimRef.
+/// Lanes x, y, z of lo and hi are the box; lane 3 of lo holds the index as the bits of a float
+/// (index + 2^23: a positive normal float, so the vector arithmetic on lane 3 never meets a
+/// denormal or a NaN), lane 3 of hi is 0. Only lanes 0-2 of any result are ever read.
+constexpr std::uint32_t kIdBias = 0x00800000u;
 struct alignas(16) PrimRef {
     F4 lo, hi;
-    std::uint32_t id;
+    std::uint32_t id() const { return std::bit_cast<std::uint32_t>(lo[3]) - kIdBias; }
     F4 centroid2() const { return lo + hi; }  // twice the box centre: saves a multiply
 };
+static_assert(sizeof(PrimRef) == 32);
+PrimRef makeRef(F4 lo, F4 hi, std::uint32_t id) {
+    lo[3] = std::bit_cast<float>(id + kIdBias);
+    hi[3] = 0.0f;
+    return {lo, hi};
+}
 
 /// A box in registers, empty by default.
 struct Box4 {
@@ -143,13 +173,18 @@ struct Split {
 /// builders count blocks: a leaf of 1 to 4 triangles costs the same.
 inline float blocks(std::uint32_t n) { return float((n + 3) / 4); }
 
-/// Chooses the cheapest binned SAH split of `task` (or a leaf) and partitions its refs.
-/// `bins` holds the task's bins (computed by the caller, serially or in parallel).
-Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, const Binner& binner,
-                         const BvhBuildOptions& opt) {
+/// What to do with a node: a leaf, a SAH split before bin `bin` on `axis`, or (no usable SAH
+/// split) a split at the median.
+struct Choice {
+    enum Kind { Leaf, Sah, Median } kind = Leaf;
+    int axis = -1, bin = 0;
+};
+
+/// Chooses the cheapest binned SAH split of `task` (or a leaf). `bins` holds the task's bins
+/// (computed by the caller, serially or in parallel).
+Choice chooseSplit(const Task& task, const Bins& bins, const Binner& binner, const BvhBuildOptions& opt) {
     const std::uint32_t n = task.size();
     const int nb = binner.n;
-    Split s;
     float bestCost = kInf;
     int bestAxis = -1, bestBin = 0;
     if (task.depth < kMaxDepth) {
@@ -186,48 +221,176 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
                                 ? opt.traversalCost + opt.intersectionCost * bestCost / area
                                 : kInf;
     const float leafCost = opt.intersectionCost * blocks(n);
-    if (n == 1 || (n <= std::uint32_t(opt.maxLeafSize) && leafCost <= splitCost)) return s;
+    Choice c;
+    if (n == 1 || (n <= std::uint32_t(opt.maxLeafSize) && leafCost <= splitCost)) return c;
+    c.kind = bestAxis >= 0 ? Choice::Sah : Choice::Median;
+    c.axis = bestAxis;
+    c.bin = bestBin;
+    return c;
+}
 
+/// Whether a ref goes left in a SAH split.
+struct GoesLeft {
+    const Binner& binner;
+    int axis, bin;
+    bool operator()(const PrimRef& r) const { return binner.bin(r.centroid2(), axis) < bin; }
+};
+
+/// The boxes and centroid boxes of a split's two halves.
+struct HalfBoxes {
+    Box4 box[2], cbox[2];
+    void add(int side, const PrimRef& r) {
+        box[side].extend(r.lo, r.hi);
+        cbox[side].extend(r.centroid2());
+    }
+    void merge(const HalfBoxes& o) {
+        for (int s = 0; s < 2; ++s) box[s].extend(o.box[s]), cbox[s].extend(o.cbox[s]);
+    }
+    void into(Split& s) const {
+        s.leftBox = box[0].aabb();
+        s.rightBox = box[1].aabb();
+        s.leftCbox = cbox[0].aabb();
+        s.rightCbox = cbox[1].aabb();
+    }
+};
+
+/// Partitions `task`'s refs as `c` says (not a leaf), on this thread.
+Split partitionSerial(PrimRef* refs, const Task& task, const Choice& c, const Binner& binner) {
     PrimRef* first = refs + task.begin;
     PrimRef* last = refs + task.end;
+    Split s;
     s.leaf = false;
-    if (bestAxis >= 0) {
-        PrimRef* mid = std::partition(first, last, [&](const PrimRef& r) { return binner.bin(r.centroid2(), bestAxis) < bestBin; });
+    if (c.kind == Choice::Sah) {
+        PrimRef* mid = std::partition(first, last, GoesLeft{binner, c.axis, c.bin});
         s.mid = std::uint32_t(mid - refs);
     } else {
         // No usable SAH split (identical centroids, or too deep): split at the median along
         // the longest centroid axis.
         const int axis = task.cbox.longestAxis();
-        s.mid = task.begin + n / 2;
+        s.mid = task.begin + task.size() / 2;
         std::nth_element(first, refs + s.mid, last, [&](const PrimRef& a, const PrimRef& b) {
             const float ca = a.centroid2()[axis], cb = b.centroid2()[axis];
-            return ca < cb || (ca == cb && a.id < b.id);
+            return ca < cb || (ca == cb && a.id() < b.id());
         });
     }
     // The halves' boxes and centroid boxes, in one pass.
-    Box4 box[2], cbox[2];
-    for (std::uint32_t i = task.begin; i < task.end; ++i) {
-        const int side = i < s.mid ? 0 : 1;
-        box[side].extend(refs[i].lo, refs[i].hi);
-        cbox[side].extend(refs[i].centroid2());
-    }
-    s.leftBox = box[0].aabb();
-    s.rightBox = box[1].aabb();
-    s.leftCbox = cbox[0].aabb();
-    s.rightCbox = cbox[1].aabb();
+    HalfBoxes hb;
+    for (std::uint32_t i = task.begin; i < task.end; ++i) hb.add(i < s.mid ? 0 : 1, refs[i]);
+    hb.into(s);
     return s;
 }
+
+/// A SAH split of a large node, partitioned by the pool in fixed chunks of kBinChunk refs, into
+/// exactly the order std::partition gives (so the tree does not depend on the node's size
+/// threshold or on the thread count). std::partition swaps, from both ends inwards, the i-th
+/// ref of the right side found in the left part [begin, mid) (counting up) with the i-th ref of
+/// the left side found in the right part [mid, end) (counting down). So: (1) count each
+/// chunk's left refs (and their boxes), which gives mid; (2) number the misplaced refs of
+/// both parts by chunk; (3) swap them pair by pair, in blocks of ranks, in parallel: no two
+/// blocks touch the same ref.
+struct ParallelPartition {
+    struct Chunk {
+        std::uint32_t begin, end;
+        std::uint32_t left = 0;                  // refs going left
+        std::uint32_t misRight = 0, misLeft = 0;  // right refs before mid, left refs from mid on
+        std::uint32_t rankRight = 0, rankLeft = 0;  // rank of the chunk's first of each (left refs: from the end)
+        HalfBoxes boxes;
+    };
+    const Task* task = nullptr;
+    GoesLeft goesLeft;
+    std::vector<Chunk> chunks;
+    std::uint32_t mid = 0, misplaced = 0;
+
+    ParallelPartition(const Task& t, const Binner& binner, const Choice& c) : task(&t), goesLeft{binner, c.axis, c.bin} {
+        for (std::uint32_t b = t.begin; b < t.end; b += kBinChunk) chunks.push_back({b, std::min(t.end, b + kBinChunk)});
+    }
+    /// Pass 1 over chunk `c`.
+    void count(const PrimRef* refs, std::size_t c) {
+        Chunk& ch = chunks[c];
+        for (std::uint32_t i = ch.begin; i < ch.end; ++i) {
+            const bool l = goesLeft(refs[i]);
+            ch.left += l;
+            ch.boxes.add(l ? 0 : 1, refs[i]);
+        }
+    }
+    /// After pass 1, on one thread: mid, each chunk's misplaced refs and their ranks.
+    void number(const PrimRef* refs) {
+        mid = task->begin;
+        for (const Chunk& ch : chunks) mid += ch.left;
+        for (Chunk& ch : chunks) {
+            if (ch.end <= mid) {
+                ch.misRight = (ch.end - ch.begin) - ch.left;
+            } else if (ch.begin >= mid) {
+                ch.misLeft = ch.left;
+            } else {
+                std::uint32_t leftBelow = 0;
+                for (std::uint32_t i = ch.begin; i < mid; ++i) leftBelow += goesLeft(refs[i]);
+                ch.misRight = (mid - ch.begin) - leftBelow;
+                ch.misLeft = ch.left - leftBelow;
+            }
+        }
+        std::uint32_t r = 0;
+        for (Chunk& ch : chunks) ch.rankRight = r, r += ch.misRight;
+        misplaced = r;
+        std::uint32_t l = 0;
+        for (std::size_t c = chunks.size(); c-- > 0;) chunks[c].rankLeft = l, l += chunks[c].misLeft;
+        PRISM_CHECK(l == r);
+        starts.resize(blocks());
+    }
+    std::uint32_t blocks() const { return (misplaced + kBinChunk - 1) / kBinChunk; }
+    /// Where block j's pairs start: the right ref of rank j kBinChunk before mid, and the left
+    /// ref of that rank from mid on. Found for every block before any swaps (a swap changes
+    /// which side the refs it moves are on).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> starts;
+    void locate(const PrimRef* refs, std::uint32_t j) {
+        const std::uint32_t r0 = j * kBinChunk;
+        std::size_t c = 0;
+        while (chunks[c].rankRight + chunks[c].misRight <= r0) ++c;
+        std::uint32_t lo = chunks[c].begin;
+        for (std::uint32_t skip = r0 - chunks[c].rankRight;; ++lo)
+            if (!goesLeft(refs[lo]) && skip-- == 0) break;
+        c = chunks.size() - 1;
+        while (chunks[c].rankLeft + chunks[c].misLeft <= r0) --c;
+        std::uint32_t hi = chunks[c].end - 1;
+        for (std::uint32_t skip = r0 - chunks[c].rankLeft;; --hi)
+            if (goesLeft(refs[hi]) && skip-- == 0) break;
+        starts[j] = {lo, hi};
+    }
+    /// Pass 2: swaps the pairs of ranks [j kBinChunk, (j + 1) kBinChunk).
+    void swapBlock(PrimRef* refs, std::uint32_t j) const {
+        const std::uint32_t r1 = std::min(misplaced, (j + 1) * kBinChunk);
+        auto [lo, hi] = starts[j];
+        for (std::uint32_t r = j * kBinChunk;;) {
+            std::swap(refs[lo], refs[hi]);
+            if (++r == r1) break;
+            do ++lo; while (goesLeft(refs[lo]));
+            do --hi; while (!goesLeft(refs[hi]));
+        }
+    }
+    Split result() const {
+        HalfBoxes hb;
+        for (const Chunk& ch : chunks) hb.merge(ch.boxes);
+        Split s;
+        s.leaf = false;
+        s.mid = mid;
+        hb.into(s);
+        return s;
+    }
+};
 
 Node2 makeLeaf(const Task& t) { return {t.box.lo, t.begin, t.box.hi, t.size()}; }
 Node2 makeInterior(const Aabb& box, std::uint32_t children) { return {box.lo, children, box.hi, 0}; }
 
-/// Phase 2: builds the subtree of `root` serially into `nodes` (nodes[0] is the root; children
-/// come in adjacent pairs from index 1).
-void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, std::vector<Node2>& nodes) {
-    nodes.clear();
-    nodes.push_back({});
-    std::vector<Task> stack{root};
-    stack.back().node = 0;
+/// The most nodes below the root of a subtree of n triangles (a leaf per triangle).
+inline std::uint32_t subtreeSlots(std::uint32_t n) { return 2 * n - 2; }
+
+/// Phase 2: builds the subtree of `root` serially: the root's node at nodes[root.node], the
+/// others in adjacent pairs from nodes[base] on (at most subtreeSlots(root.size()) of them).
+/// Returns how many of them it wrote.
+std::uint32_t buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, Node2* nodes, std::uint32_t base,
+                           std::vector<Task>& stack) {
+    stack.assign(1, root);
+    std::uint32_t next = base;
     Bins bins;
     while (!stack.empty()) {
         const Task t = stack.back();
@@ -236,18 +399,20 @@ void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, s
         const Binner binner(t.cbox, std::min(opt.bins, std::max(8, int(t.size() / 4))));
         resetBins(bins, binner.n);
         binRange(refs + t.begin, t.size(), binner, bins);
-        const Split s = chooseAndPartition(refs, t, bins, binner, opt);
-        if (s.leaf) {
+        const Choice c = chooseSplit(t, bins, binner, opt);
+        if (c.kind == Choice::Leaf) {
             nodes[t.node] = makeLeaf(t);
             continue;
         }
-        const auto child = std::uint32_t(nodes.size());
-        nodes.resize(nodes.size() + 2);
+        const Split s = partitionSerial(refs, t, c, binner);
+        const std::uint32_t child = next;
+        next += 2;
         nodes[t.node] = makeInterior(t.box, child);
         // Right first so the left subtree is laid out next to its parent (depth first).
         stack.push_back({s.mid, t.end, child + 1, t.depth + 1, s.rightBox, s.rightCbox});
         stack.push_back({t.begin, s.mid, child, t.depth + 1, s.leftBox, s.leftCbox});
     }
+    return next - base;
 }
 
 // ---- the 4-wide tree ---------------------------------------------------------------------------
@@ -289,7 +454,7 @@ std::uint32_t leafRef(const Node2& n, std::vector<LeafSpan>& leaves, std::uint32
 /// node's two children and, while it has fewer than 4, opens the interior child with the
 /// largest surface area (the one a ray is most likely to enter).
 struct Collapser {
-    const std::vector<Node2>& bin;
+    const Node2* bin;
     std::vector<Bvh::Node>& wide;
     std::vector<LeafSpan>& leaves;
     std::uint32_t packets = 0;
@@ -514,9 +679,11 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     Bvh bvh;
     const std::size_t triCount = corners.size() / 3;
     PRISM_CHECK(triCount < (std::size_t(1) << (31 - kCountBits)));  // leaf refs: 27 bits of index
+    if (triCount == 0) return bvh;
 
-    // Triangle references in parallel chunks; non-finite triangles are marked, then dropped.
-    std::vector<PrimRef> refs(triCount);
+    // Triangle references in parallel chunks (the chunks' threads touch the pages first; nothing
+    // is zeroed before); non-finite triangles are marked (lane 3 of lo all zero bits), then dropped.
+    RawArray<PrimRef> refs(triCount);
     const int refChunks = int((triCount + kBinChunk - 1) / kBinChunk);
     const auto chunkCount = static_cast<std::size_t>(refChunks);
     std::vector<Box4> chunkBox(chunkCount), chunkCbox(chunkCount);
@@ -528,12 +695,12 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
             const Vec3& p1 = corners[3 * i + 1];
             const Vec3& p2 = corners[3 * i + 2];
             if (!isFinite(p0) || !isFinite(p1) || !isFinite(p2)) {
-                refs[i].id = ~0u;
+                refs[i].lo = F4{0.0f, 0.0f, 0.0f, 0.0f};
                 chunkBad[std::size_t(c)] = 1;
                 continue;
             }
             PrimRef& r = refs[i];
-            r = {toF4(min(p0, min(p1, p2))), toF4(max(p0, max(p1, p2))), std::uint32_t(i)};
+            r = makeRef(toF4(min(p0, min(p1, p2))), toF4(max(p0, max(p1, p2))), std::uint32_t(i));
             chunkBox[std::size_t(c)].extend(r.lo, r.hi);
             chunkCbox[std::size_t(c)].extend(r.centroid2());
         }
@@ -543,45 +710,97 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
         rootBox.extend(chunkBox[std::size_t(c)]);
         rootCbox.extend(chunkCbox[std::size_t(c)]);
     }
-    if (std::find(chunkBad.begin(), chunkBad.end(), 1) != chunkBad.end())
-        refs.erase(std::remove_if(refs.begin(), refs.end(), [](const PrimRef& r) { return r.id == ~0u; }), refs.end());
-    if (refs.empty()) return bvh;
+    std::uint32_t n = std::uint32_t(triCount);
+    if (std::find(chunkBad.begin(), chunkBad.end(), 1) != chunkBad.end()) {
+        n = 0;
+        for (std::size_t i = 0; i < triCount; ++i)
+            if (std::bit_cast<std::uint32_t>(refs[i].lo[3]) != 0) refs[n++] = refs[i];
+    }
+    if (n == 0) return bvh;
 
-    // Phase 1: the top of the tree, breadth first, one level at a time. A level of one node
-    // bins in parallel chunks; a level of several splits its nodes in parallel, one task each
-    // (each node's own partition is the serial one, so the refs' order, and the tree, are the
-    // same as when the nodes are split one after another). Node indices are given in queue
-    // order after each level: the layout does not depend on which task finished first.
-    std::vector<Node2> bin(2);  // the root and the padding node
-    std::vector<Task> level{{0, std::uint32_t(refs.size()), 0, 0, rootBox.aabb(), rootCbox.aabb()}};
+    // Phase 1: the top of the tree, breadth first, one level at a time. A node of more than
+    // kBigNode refs is binned and partitioned by the pool in fixed chunks (the same bins and
+    // the same order of refs as on one thread); the others of more than kSubtreeGrain are split
+    // in parallel, one task each. Node indices are given in queue order after each level: the
+    // layout does not depend on which task finished first.
+    std::vector<Node2> top(2);  // the root and the padding node
+    std::vector<Task> level{{0, n, 0, 0, rootBox.aabb(), rootCbox.aabb()}};
     std::vector<Task> subtrees, next;
     std::vector<Split> splits;
+    struct BinItem {
+        std::uint32_t q, begin, end;
+    };
+    std::vector<BinItem> binItems;
     std::vector<Bins> chunkBins;
+    std::vector<std::size_t> medium;
+    std::vector<ParallelPartition> parts;
+    std::vector<std::size_t> partOf;
     while (!level.empty()) {
         splits.assign(level.size(), Split{});
-        if (level.size() == 1) {
-            const Task& t = level[0];
-            if (t.size() > kSubtreeGrain) {
-                const Binner binner(t.cbox, opt.bins);
-                const int chunks = int((t.size() + kBinChunk - 1) / kBinChunk);
-                chunkBins.assign(std::size_t(chunks), Bins{});
-                pool.parallelFor(chunks, [&](int c, int) {
-                    const std::uint32_t b = t.begin + std::uint32_t(c) * kBinChunk;
-                    const std::uint32_t e = std::min(t.end, b + kBinChunk);
-                    binRange(refs.data() + b, e - b, binner, chunkBins[std::size_t(c)]);
-                });
-                for (int c = 1; c < chunks; ++c) mergeBins(chunkBins[0], chunkBins[std::size_t(c)], opt.bins);
-                splits[0] = chooseAndPartition(refs.data(), t, chunkBins[0], binner, opt);
+        std::vector<Binner> binners;
+        binners.reserve(level.size());
+        binItems.clear();
+        medium.clear();
+        for (std::size_t q = 0; q < level.size(); ++q) {
+            const Task& t = level[q];
+            binners.emplace_back(t.cbox, opt.bins);
+            if (t.size() <= kSubtreeGrain) continue;
+            if (t.size() <= kBigNode) {
+                medium.push_back(q);
+                continue;
             }
-        } else {
-            chunkBins.assign(level.size(), Bins{});
-            pool.parallelFor(int(level.size()), [&](int i, int) {
-                const Task& t = level[std::size_t(i)];
-                if (t.size() <= kSubtreeGrain) return;
-                const Binner binner(t.cbox, opt.bins);
-                binRange(refs.data() + t.begin, t.size(), binner, chunkBins[std::size_t(i)]);
-                splits[std::size_t(i)] = chooseAndPartition(refs.data(), t, chunkBins[std::size_t(i)], binner, opt);
+            for (std::uint32_t b = t.begin; b < t.end; b += kBinChunk)
+                binItems.push_back({std::uint32_t(q), b, std::min(t.end, b + kBinChunk)});
+        }
+        // The medium nodes whole, and the big nodes' binning chunks.
+        chunkBins.assign(binItems.size(), Bins{});
+        pool.parallelFor(int(medium.size() + binItems.size()), [&](int w, int) {
+            if (std::size_t(w) < medium.size()) {
+                const std::size_t q = medium[std::size_t(w)];
+                const Task& t = level[q];
+                Bins bins;
+                binRange(refs.data() + t.begin, t.size(), binners[q], bins);
+                const Choice c = chooseSplit(t, bins, binners[q], opt);
+                if (c.kind != Choice::Leaf) splits[q] = partitionSerial(refs.data(), t, c, binners[q]);
+                return;
+            }
+            const std::size_t i = std::size_t(w) - medium.size();
+            const BinItem& it = binItems[i];
+            binRange(refs.data() + it.begin, it.end - it.begin, binners[it.q], chunkBins[i]);
+        });
+        // The big nodes' splits: bins merged in chunk order, then partitioned in parallel.
+        parts.clear();
+        partOf.clear();
+        for (std::size_t i = 0; i < binItems.size();) {
+            const std::size_t q = binItems[i].q;
+            const std::size_t first = i;
+            for (++i; i < binItems.size() && binItems[i].q == q; ++i) mergeBins(chunkBins[first], chunkBins[i], opt.bins);
+            const Choice c = chooseSplit(level[q], chunkBins[first], binners[q], opt);
+            if (c.kind == Choice::Median) splits[q] = partitionSerial(refs.data(), level[q], c, binners[q]);
+            if (c.kind == Choice::Sah) {
+                parts.emplace_back(level[q], binners[q], c);
+                partOf.push_back(q);
+            }
+        }
+        if (!parts.empty()) {
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> work;  // (part, chunk or block)
+            for (std::size_t p = 0; p < parts.size(); ++p)
+                for (std::size_t c = 0; c < parts[p].chunks.size(); ++c) work.emplace_back(std::uint32_t(p), std::uint32_t(c));
+            pool.parallelFor(int(work.size()), [&](int w, int) {
+                parts[work[std::size_t(w)].first].count(refs.data(), work[std::size_t(w)].second);
             });
+            work.clear();
+            for (std::size_t p = 0; p < parts.size(); ++p) {
+                parts[p].number(refs.data());
+                for (std::uint32_t j = 0; j < parts[p].blocks(); ++j) work.emplace_back(std::uint32_t(p), j);
+            }
+            pool.parallelFor(int(work.size()), [&](int w, int) {
+                parts[work[std::size_t(w)].first].locate(refs.data(), work[std::size_t(w)].second);
+            });
+            pool.parallelFor(int(work.size()), [&](int w, int) {
+                parts[work[std::size_t(w)].first].swapBlock(refs.data(), work[std::size_t(w)].second);
+            });
+            for (std::size_t p = 0; p < parts.size(); ++p) splits[partOf[p]] = parts[p].result();
         }
         next.clear();
         for (std::size_t q = 0; q < level.size(); ++q) {
@@ -592,42 +811,53 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
                 continue;
             }
             if (s.leaf) {
-                bin[t.node] = makeLeaf(t);
+                top[t.node] = makeLeaf(t);
                 continue;
             }
-            const auto child = std::uint32_t(bin.size());
-            bin.resize(bin.size() + 2);
-            bin[t.node] = makeInterior(t.box, child);
+            const auto child = std::uint32_t(top.size());
+            top.resize(top.size() + 2);
+            top[t.node] = makeInterior(t.box, child);
             next.push_back({t.begin, s.mid, child, t.depth + 1, s.leftBox, s.leftCbox});
             next.push_back({s.mid, t.end, child + 1, t.depth + 1, s.rightBox, s.rightCbox});
         }
         level.swap(next);
     }
 
-    // Phase 2: the subtrees, in parallel, appended in task order.
-    std::vector<std::vector<Node2>> local(subtrees.size());
-    pool.parallelFor(int(subtrees.size()), [&](int i, int) {
-        buildSubtree(refs.data(), subtrees[std::size_t(i)], opt, local[std::size_t(i)]);
-    });
+    // Phase 2: the subtrees, in parallel, each into its own range of the node array after the
+    // top's (of its most nodes: even, so sibling pairs stay in one cache line). Only the nodes
+    // written are touched: the rest of each range is never resident.
+    std::vector<std::uint32_t> base(subtrees.size()), used(subtrees.size());
+    std::size_t slots = top.size();
     for (std::size_t i = 0; i < subtrees.size(); ++i) {
-        const std::vector<Node2>& sub = local[i];
-        // Local node j >= 1 lands at offset + j - 1 (offset is even: pairs stay in one line).
-        const auto offset = std::uint32_t(bin.size());
-        auto remap = [&](Node2 n) {
-            if (n.count == 0) n.index = offset + n.index - 1;
-            return n;
-        };
-        bin[subtrees[i].node] = remap(sub[0]);
-        for (std::size_t j = 1; j < sub.size(); ++j) bin.push_back(remap(sub[j]));
+        base[i] = std::uint32_t(slots);
+        slots += subtreeSlots(subtrees[i].size());
     }
+    RawArray<Node2> bin(slots);
+    std::copy(top.begin(), top.end(), bin.data());
+    std::vector<std::vector<Task>> stacks(std::size_t(pool.size()));
+    pool.parallelFor(int(subtrees.size()), [&](int i, int thread) {
+        const std::size_t s = std::size_t(i);
+        used[s] = buildSubtree(refs.data(), subtrees[s], opt, bin.data(), base[s], stacks[std::size_t(thread)]);
+    });
+    std::size_t binCount = top.size();
+    for (std::uint32_t u : used) binCount += u;
+    std::vector<Node2>().swap(top);
+
+    // The input indices in ref order: all the packets need of the refs (8 times smaller).
+    RawArray<std::uint32_t> ids(n);
+    pool.parallelFor(int((n + kBinChunk - 1) / kBinChunk), [&](int c, int) {
+        const std::uint32_t b = std::uint32_t(c) * kBinChunk, e = std::min(n, b + kBinChunk);
+        for (std::uint32_t i = b; i < e; ++i) ids[i] = refs[i].id();
+    });
+    refs.reset();
 
     // Phase 3: the 4-wide tree, and the leaves' packets.
     bvh.bounds_ = rootBox.aabb();
-    bvh.triangleCount_ = refs.size();
-    bvh.nodes_.reserve(bin.size() / 3 + 1);
+    bvh.triangleCount_ = n;
+    bvh.nodes_.reserve(binCount / 3 + 1);
     std::vector<LeafSpan> leaves;
-    leaves.reserve(bin.size() / 2 + 1);
-    Collapser collapser{bin, bvh.nodes_, leaves};
+    leaves.reserve(binCount / 2 + 1);
+    Collapser collapser{bin.data(), bvh.nodes_, leaves};
     if (bin[0].count > 0) {
         bvh.nodes_.emplace_back();
         initEmpty(bvh.nodes_[0]);
@@ -636,10 +866,11 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     } else {
         collapser.collapse(0);
     }
+    bin.reset();
 
-    // Triangles in leaf order, four to a packet.
+    // Triangles in leaf order, four to a packet (every lane written below: nothing zeroed first).
     bvh.packets_.resize(collapser.packets);
-    bvh.primIds_.assign(std::size_t(collapser.packets) * 4, ~0u);
+    bvh.primIds_.resize(std::size_t(collapser.packets) * 4);
     constexpr int kLeafChunk = 8192;
     pool.parallelFor(int((leaves.size() + kLeafChunk - 1) / kLeafChunk), [&](int c, int) {
         const std::size_t b = std::size_t(c) * kLeafChunk, e = std::min(leaves.size(), b + kLeafChunk);
@@ -647,7 +878,7 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
             const LeafSpan& leaf = leaves[l];
             for (std::uint32_t j = 0; j < leaf.count; ++j) {
                 Packet& p = bvh.packets_[leaf.packet + j / 4];
-                const std::size_t lane = j % 4, id = refs[leaf.begin + j].id;
+                const std::size_t lane = j % 4, id = ids[leaf.begin + j];
                 for (int corner = 0; corner < 3; ++corner)
                     for (int k = 0; k < 3; ++k) p.corner[3 * corner + k][lane] = corners[3 * id + std::size_t(corner)][k];
                 bvh.primIds_[4 * std::size_t(leaf.packet) + j] = std::uint32_t(id);
@@ -656,6 +887,7 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
             for (std::uint32_t j = leaf.count; j % 4 != 0; ++j) {
                 Packet& p = bvh.packets_[leaf.packet + j / 4];
                 for (int r = 0; r < 9; ++r) p.corner[r][j % 4] = p.corner[r][0];
+                bvh.primIds_[4 * std::size_t(leaf.packet) + j] = ~0u;
             }
         }
     });

@@ -7,6 +7,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
 #include <vector>
 
@@ -15,6 +17,22 @@
 namespace prism {
 
 class ThreadPool;
+
+namespace detail {
+/// An allocator whose value-initialisation leaves trivial elements uninitialised (vector::resize
+/// does not zero what the builder writes anyway, and the pool's threads touch the pages first).
+template <typename T> struct DefaultInitAllocator : std::allocator<T> {
+    template <typename U> struct rebind {
+        using other = DefaultInitAllocator<U>;
+    };
+    DefaultInitAllocator() = default;
+    template <typename U> DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+    template <typename U> void construct(U* p) noexcept { ::new (static_cast<void*>(p)) U; }
+    template <typename U, typename... A> void construct(U* p, A&&... a) {
+        ::new (static_cast<void*>(p)) U(static_cast<A&&>(a)...);
+    }
+};
+}  // namespace detail
 
 /// The closest (or any) triangle a ray hit: t, the barycentric weights of p1 (u) and p2 (v),
 /// and the triangle's index in the input of Bvh::build.
@@ -88,8 +106,8 @@ public:
 
 private:
     std::vector<Node> nodes_;
-    std::vector<Packet> packets_;         ///< leaf order, each leaf starting a packet
-    std::vector<std::uint32_t> primIds_;  ///< 4 per packet: lane -> input triangle index
+    std::vector<Packet, detail::DefaultInitAllocator<Packet>> packets_;  ///< leaf order, each leaf starting a packet
+    std::vector<std::uint32_t, detail::DefaultInitAllocator<std::uint32_t>> primIds_;  ///< 4 per packet: lane -> input triangle index
     std::size_t triangleCount_ = 0;
     Aabb bounds_;
 };
