@@ -105,7 +105,7 @@ public:
     std::span<const Node> nodes() const { return nodes_; }
 
 private:
-    std::vector<Node> nodes_;
+    std::vector<Node, detail::DefaultInitAllocator<Node>> nodes_;
     std::vector<Packet, detail::DefaultInitAllocator<Packet>> packets_;  ///< leaf order, each leaf starting a packet
     std::vector<std::uint32_t, detail::DefaultInitAllocator<std::uint32_t>> primIds_;  ///< 4 per packet: lane -> input triangle index
     std::size_t triangleCount_ = 0;
