@@ -435,7 +435,12 @@ private:
         Bvh bvh;
         PeakMeter meter;
         meter.start();
-        const double prismBuild = timeMedian(0, 3, [&] { bvh = Bvh::build(corners, pool_); });
+        // The previous build's BVH is freed first (as before, inside the timing): the peak is
+        // then one build's, not a BVH plus the next build.
+        const double prismBuild = timeMedian(0, 3, [&] {
+            bvh = Bvh();
+            bvh = Bvh::build(corners, pool_);
+        });
         const std::size_t buildRise = meter.rise();
         std::vector<double> embreeBuilds;
         std::unique_ptr<test::EmbreeMesh> embree;

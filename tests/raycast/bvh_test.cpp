@@ -108,21 +108,118 @@ TEST(Bvh, MatchesBruteForceOnRandomScenes) {
     EXPECT_GT(hits, rays / 20);
 }
 
+namespace {
+/// A closed sphere's triangles in a shuffled order: the top splits then move many refs (a
+/// sorted mesh's halves are mostly in place already), in several blocks of the parallel
+/// partition.
+std::vector<Vec3> shuffledSphere(int slices, int stacks, unsigned seed) {
+    const std::vector<Vec3> c = prism::test::corners(prism::test::closedSphere(slices, stacks, 0.1f));
+    std::vector<std::size_t> order(c.size() / 3);
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::mt19937 rng(seed);
+    for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+    std::vector<Vec3> out;
+    for (std::size_t t : order) out.insert(out.end(), {c[3 * t], c[3 * t + 1], c[3 * t + 2]});
+    return out;
+}
+
+template <typename T> bool sameBytes(std::span<const T> a, std::span<const T> b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+}
+}  // namespace
+
 TEST(Bvh, IdenticalForAnyThreadCount) {
+    // Large enough for the parallel top phase (nodes over 65536 triangles partitioned in chunks,
+    // more than one block of swaps), a small mesh (subtrees of 512), one of a single subtree.
     std::mt19937 rng(99);
-    // Large enough for the parallel top phase (more than one binning chunk).
-    const std::vector<Vec3> c = prism::test::corners(prism::test::closedSphere(300, 150, 0.1f));
-    ASSERT_GT(c.size() / 3, 80000u);
-    std::vector<std::vector<Bvh::Node>> trees;
-    for (int threads : {1, 2, 3, 4}) {
-        ThreadPool pool(threads);
-        const Bvh bvh = Bvh::build(c, pool);
-        trees.emplace_back(bvh.nodes().begin(), bvh.nodes().end());
+    const std::vector<std::vector<Vec3>> meshes = {shuffledSphere(400, 200, 7),
+                                                   prism::test::corners(prism::test::closedSphere(48, 24, 0.1f)),
+                                                   randomSoup(rng, 300, 10.0f, 1.0f)};
+    ASSERT_GT(meshes[0].size() / 3, 150000u);
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+        ThreadPool one(1);
+        const Bvh ref = Bvh::build(meshes[m], one);
+        for (int threads : {2, 3, 4}) {
+            ThreadPool pool(threads);
+            const Bvh bvh = Bvh::build(meshes[m], pool);
+            EXPECT_TRUE(sameBytes(bvh.nodes(), ref.nodes())) << "mesh " << m << ", " << threads << " threads";
+            EXPECT_TRUE(sameBytes(bvh.packets(), ref.packets())) << "mesh " << m << ", " << threads << " threads";
+            EXPECT_TRUE(sameBytes(bvh.primIds(), ref.primIds())) << "mesh " << m << ", " << threads << " threads";
+        }
     }
-    for (std::size_t i = 1; i < trees.size(); ++i) {
-        ASSERT_EQ(trees[i].size(), trees[0].size());
-        EXPECT_EQ(std::memcmp(trees[i].data(), trees[0].data(), trees[0].size() * sizeof(Bvh::Node)), 0);
+}
+
+TEST(Bvh, EveryTriangleInOneLeafInsideNestedBoxes) {
+    // Shuffled (parallel partition with several swap blocks), with non-finite triangles left out.
+    std::vector<Vec3> c = shuffledSphere(400, 200, 11);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (std::size_t t = 5; t < c.size() / 3; t += 50000) c[3 * t + 1].y = nan;
+    ThreadPool pool(2);
+    const Bvh bvh = Bvh::build(c, pool);
+    const auto nodes = bvh.nodes();
+    const auto packets = bvh.packets();
+    const auto ids = bvh.primIds();
+    ASSERT_EQ(ids.size(), 4 * packets.size());
+    std::vector<int> seen(c.size() / 3, 0);
+    std::vector<int> packetSeen(packets.size(), 0);
+    std::size_t leafTriangles = 0;
+    auto box = [](const Bvh::Node& n, int i) {
+        return Aabb{{n.bounds[0][i], n.bounds[2][i], n.bounds[4][i]}, {n.bounds[1][i], n.bounds[3][i], n.bounds[5][i]}};
+    };
+    auto inside = [](const Aabb& inner, const Aabb& outer) {
+        return inner.lo.x >= outer.lo.x && inner.lo.y >= outer.lo.y && inner.lo.z >= outer.lo.z &&
+               inner.hi.x <= outer.hi.x && inner.hi.y <= outer.hi.y && inner.hi.z <= outer.hi.z;
+    };
+    // Depth first from the root: every child's box lies in its parent's slot box, every leaf's
+    // triangles (the packets' corners, bit for bit the input's) in the leaf's box.
+    struct Item {
+        std::uint32_t node;
+        Aabb box;
+    };
+    std::vector<Item> stack{{0, bvh.bounds()}};
+    std::size_t visited = 0;
+    while (!stack.empty()) {
+        const Item it = stack.back();
+        stack.pop_back();
+        ASSERT_LT(it.node, nodes.size());
+        ++visited;
+        const Bvh::Node& n = nodes[it.node];
+        for (int i = 0; i < 4; ++i) {
+            const std::uint32_t ref = n.child[i];
+            if (ref == Bvh::kEmpty) continue;
+            const Aabb b = box(n, i);
+            ASSERT_TRUE(inside(b, it.box)) << "node " << it.node << " child " << i;
+            if (!(ref & Bvh::kLeafBit)) {
+                stack.push_back({ref, b});
+                continue;
+            }
+            const std::uint32_t first = (ref & ~Bvh::kLeafBit) >> Bvh::kCountBits, count = ref & 15u;
+            leafTriangles += count;
+            for (std::uint32_t p = first; p < first + (count + 3) / 4; ++p) ++packetSeen.at(p);
+            for (std::uint32_t j = 0; j < 4 * ((count + 3) / 4); ++j) {
+                const std::uint32_t id = ids[4 * first + j];
+                if (j >= count) {
+                    EXPECT_EQ(id, ~0u);
+                    continue;
+                }
+                ASSERT_LT(id, seen.size());
+                ++seen[id];
+                const Bvh::Packet& pk = packets[first + j / 4];
+                for (int corner = 0; corner < 3; ++corner) {
+                    const Vec3 p(pk.corner[3 * corner][j % 4], pk.corner[3 * corner + 1][j % 4], pk.corner[3 * corner + 2][j % 4]);
+                    EXPECT_EQ(std::memcmp(&p, &c[3 * id + std::size_t(corner)], sizeof p), 0);
+                    EXPECT_TRUE(inside(Aabb{p, p}, b));
+                }
+            }
+        }
     }
+    EXPECT_EQ(visited, nodes.size());  // every node reached once
+    for (int p : packetSeen) ASSERT_EQ(p, 1);
+    for (std::size_t t = 0; t < seen.size(); ++t) {
+        const bool finite = !(t >= 5 && (t - 5) % 50000 == 0);
+        ASSERT_EQ(seen[t], finite ? 1 : 0) << "triangle " << t;
+    }
+    EXPECT_EQ(leafTriangles, bvh.triangleCount());
 }
 
 TEST(Bvh, StatsAreSane) {

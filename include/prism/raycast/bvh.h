@@ -103,6 +103,10 @@ public:
         float corner[9][4];
     };
     std::span<const Node> nodes() const { return nodes_; }
+    /// The leaves' packets and their lanes' input triangle indices (~0u for an unused lane), in
+    /// the order the leaf references give; for tests.
+    std::span<const Packet> packets() const { return packets_; }
+    std::span<const std::uint32_t> primIds() const { return primIds_; }
 
 private:
     std::vector<Node, detail::DefaultInitAllocator<Node>> nodes_;
