@@ -9,8 +9,13 @@
 // (bench/micro/*.cpp): build/bench/prism_bench_micro --benchmark_filter=Bvh
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "prism/geometry/mesh.h"
@@ -62,16 +67,31 @@ template <typename F> double overRays(ThreadPool& pool, std::size_t n, F&& body)
     return since(t0);
 }
 
+/// A field of /proc/self/status in bytes (Linux; 0 elsewhere).
+double statusBytes(const char* field) {
+    std::ifstream in("/proc/self/status");
+    const std::string key = std::string(field) + ":";
+    for (std::string line; std::getline(in, line);)
+        if (line.compare(0, key.size(), key) == 0) return 1024.0 * std::atof(line.c_str() + key.size());
+    return 0;
+}
+
 // ---- build -------------------------------------------------------------------------------------
 void BM_BuildVsEmbree(benchmark::State& state) {
     const Fixture& f = fixture();
     const int threads = int(state.range(0));
     ThreadPool pool(threads);
-    double ours = 0, theirs = 0;
+    double ours = 0, theirs = 0, peakRise = 0, bvhBytes = 0;
     for (auto _ : state) {
+        // The peak RSS rise of the build: freed heap memory returned first, the peak reset.
+        malloc_trim(0);
+        std::ofstream("/proc/self/clear_refs") << "5";
+        const double rssBefore = statusBytes("VmRSS");
         const auto t0 = std::chrono::steady_clock::now();
         const Bvh bvh = Bvh::build(f.corners, pool);
         ours += since(t0);
+        peakRise = std::max(peakRise, statusBytes("VmHWM") - rssBefore);
+        bvhBytes = double(bvh.stats().bytes);
         benchmark::DoNotOptimize(bvh.triangleCount());
         state.PauseTiming();
         theirs += EmbreeMesh(f.mesh.positions, f.mesh.indices, threads).buildSeconds();
@@ -81,6 +101,8 @@ void BM_BuildVsEmbree(benchmark::State& state) {
     state.counters["prism_ms"] = 1e3 * ours / n;
     state.counters["embree_ms"] = 1e3 * theirs / n;
     state.counters["time_ratio"] = ours / theirs;  // goal <= 1.5
+    state.counters["peak_rise_MiB"] = peakRise / (1024.0 * 1024.0);
+    state.counters["bvh_MiB"] = bvhBytes / (1024.0 * 1024.0);
 }
 BENCHMARK(BM_BuildVsEmbree)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
