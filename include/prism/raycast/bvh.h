@@ -59,8 +59,11 @@ class Bvh {
 public:
     Bvh() = default;
     /// Builds over triangles given as 3 corners each (corners.size() = 3 n). Triangles with a
-    /// non-finite corner are left out (no ray can hit them). Uses `pool` for the large top-level
-    /// splits and for the subtrees; the result is the same for any thread count.
+    /// non-finite corner are left out (no ray can hit them). Uses `pool` for every phase (the
+    /// top levels' binning and partitioning, the subtrees, the 4-wide collapse, the packets);
+    /// the result is the same, byte for byte, for any thread count. The largest temporaries
+    /// (32-byte sort keys, the binary tree) are freed before the result is allocated: the peak
+    /// is about the result's bytes plus 8 per triangle.
     static Bvh build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOptions& options = {});
 
     /// Closest hit with t in [ray.tMin, ray.tMax]; on a hit sets ray.tMax = hit.t and fills
