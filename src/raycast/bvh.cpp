@@ -2,24 +2,41 @@
 // front to back with SIMD box tests.
 //
 // Build, in three phases:
-//  1. Top: nodes with more than kSubtreeGrain triangles are split level by level: the root's
-//     binning pass runs over fixed-size chunks in parallel, the nodes of a deeper level are
-//     split in parallel, one task each (node indices are given in queue order afterwards).
-//  2. Subtrees: every remaining node is a task; tasks run in parallel, each building its own
-//     node array, and the arrays are appended in task order.
+//  1. Top: nodes with more than subtreeGrain(n) triangles (8192 for large meshes, 1/16 of a
+//     small one) are split level by level. A node of more than kBigNode refs is binned and
+//     partitioned by the pool in fixed chunks (ParallelPartition: the same order of refs as
+//     std::partition); the smaller ones are split one task each. Node indices are given in
+//     queue order after each level.
+//  2. Subtrees: every remaining node is a task; tasks run in parallel, each writing its nodes
+//     into its own range of one array.
 //  3. Collapse: the binary tree becomes a 4-wide one (each wide node opens its largest interior
-//     children until it has four), laid out depth first.
+//     children until it has four), laid out depth first; the parts below the top collapse in
+//     parallel and are then moved into place (ParallelCollapser). Then the leaves' packets.
 // Neither the chunking nor the task list depends on the thread count, and bin bounds are min/max
-// (exact in any order), so the tree is bit-identical for any number of threads.
+// (exact in any order), so the tree is bit-identical for any number of threads (and the same as
+// a serial build's).
+//
+// Memory: the refs are 32 bytes per triangle and are freed (keeping 4-byte indices) before the
+// wide nodes and packets are allocated; arrays that are completely written are not zeroed
+// first, and their pages are first touched by the threads that fill them.
 #include "prism/raycast/bvh.h"
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <memory>
+#include <new>
+#include <type_traits>
 
 #if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 #include <immintrin.h>
+#endif
+
+#if defined(__unix__)
+#include <sys/mman.h>
 #endif
 
 #include "prism/util/error.h"
@@ -31,11 +48,61 @@ namespace prism {
 namespace {
 
 constexpr int kMaxBins = 64;
-constexpr std::uint32_t kSubtreeGrain = 8192;  ///< top-phase nodes are larger than this
+/// Top-phase nodes are larger than subtreeGrain(n): 1/16 of the triangles, within
+/// [kMinGrain, kSubtreeGrain], so a small mesh still makes a few subtrees for the threads. Any
+/// grain of at least 4 kMaxBins gives the same tree: a node splits with the same bins in
+/// either phase (buildSubtree's min(bins, max(8, n / 4)) is `bins` for n >= 4 bins).
+constexpr std::uint32_t kSubtreeGrain = 8192, kMinGrain = 512;
+static_assert(kMinGrain >= 4 * kMaxBins);
+inline std::uint32_t subtreeGrain(std::uint32_t n) { return std::clamp(n / 16, kMinGrain, kSubtreeGrain); }
 constexpr std::uint32_t kBinChunk = 32768;     ///< triangles per parallel binning chunk
+constexpr std::uint32_t kBigNode = 2 * kBinChunk;  ///< top-phase nodes binned and partitioned in parallel chunks
 constexpr int kMaxDepth = 48;                  ///< below this, splits fall back to the median
 constexpr int kStackSize = 256;                ///< traversal stack: <= 3 pushes per level, depth <= kMaxDepth + 32
 constexpr float kInf = std::numeric_limits<float>::infinity();
+
+/// Storage whose elements are left uninitialised (T trivially copyable): its pages are first
+/// touched by whoever fills them, on the pool's threads, and nothing is zeroed first. Large
+/// arrays are mapped from the system directly (POSIX), so freeing one always returns its pages:
+/// with malloc, a freed block of up to 32 MiB may stay in the heap (glibc raises its mmap
+/// threshold after the first such free) and add to the peak of the next build.
+template <typename T> class RawArray {
+public:
+    explicit RawArray(std::size_t n) : bytes_(std::max<std::size_t>(1, n * sizeof(T))) {
+        static_assert(std::is_trivially_copyable_v<T> && alignof(T) <= 64);
+#if defined(__unix__)
+        if (bytes_ >= kMapBytes) {
+            void* m = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+            if (m == MAP_FAILED) throw std::bad_alloc();
+            p_ = static_cast<T*>(m);
+            return;
+        }
+#endif
+        p_ = static_cast<T*>(::operator new(bytes_, std::align_val_t(64)));
+    }
+    ~RawArray() { reset(); }
+    RawArray(const RawArray&) = delete;
+    RawArray& operator=(const RawArray&) = delete;
+    T* data() { return p_; }
+    T& operator[](std::size_t i) { return p_[i]; }
+    void reset() {
+        if (!p_) return;
+#if defined(__unix__)
+        if (bytes_ >= kMapBytes) {
+            munmap(p_, bytes_);
+            p_ = nullptr;
+            return;
+        }
+#endif
+        ::operator delete(p_, std::align_val_t(64));
+        p_ = nullptr;
+    }
+
+private:
+    static constexpr std::size_t kMapBytes = std::size_t(1) << 20;
+    std::size_t bytes_;
+    T* p_ = nullptr;
+};
 
 /// A binary node of the build: interior nodes (count 0) have their children at index and
 /// index + 1; leaves hold refs [index, index + count).
@@ -52,12 +119,22 @@ inline F4 min4(F4 a, F4 b) { return a < b ? a : b; }
 inline F4 max4(F4 a, F4 b) { return a > b ? a : b; }
 constexpr float kBig = std::numeric_limits<float>::infinity();
 
-/// A triangle's box (lanes x, y, z; lane 3 unused) and input index: what the builder sorts.
+/// A triangle's box and input index, what the builder sorts: 32 bytes, as Embree's PrimRef.
+/// Lanes x, y, z of lo and hi are the box; lane 3 of lo holds the index as the bits of a float
+/// (index + 2^23: a positive normal float, so the vector arithmetic on lane 3 never meets a
+/// denormal or a NaN), lane 3 of hi is 0. Only lanes 0-2 of any result are ever read.
+constexpr std::uint32_t kIdBias = 0x00800000u;
 struct alignas(16) PrimRef {
     F4 lo, hi;
-    std::uint32_t id;
+    std::uint32_t id() const { return std::bit_cast<std::uint32_t>(lo[3]) - kIdBias; }
     F4 centroid2() const { return lo + hi; }  // twice the box centre: saves a multiply
 };
+static_assert(sizeof(PrimRef) == 32);
+PrimRef makeRef(F4 lo, F4 hi, std::uint32_t id) {
+    lo[3] = std::bit_cast<float>(id + kIdBias);
+    hi[3] = 0.0f;
+    return {lo, hi};
+}
 
 /// A box in registers, empty by default.
 struct Box4 {
@@ -143,13 +220,18 @@ struct Split {
 /// builders count blocks: a leaf of 1 to 4 triangles costs the same.
 inline float blocks(std::uint32_t n) { return float((n + 3) / 4); }
 
-/// Chooses the cheapest binned SAH split of `task` (or a leaf) and partitions its refs.
-/// `bins` holds the task's bins (computed by the caller, serially or in parallel).
-Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, const Binner& binner,
-                         const BvhBuildOptions& opt) {
+/// What to do with a node: a leaf, a SAH split before bin `bin` on `axis`, or (no usable SAH
+/// split) a split at the median.
+struct Choice {
+    enum Kind { Leaf, Sah, Median } kind = Leaf;
+    int axis = -1, bin = 0;
+};
+
+/// Chooses the cheapest binned SAH split of `task` (or a leaf). `bins` holds the task's bins
+/// (computed by the caller, serially or in parallel).
+Choice chooseSplit(const Task& task, const Bins& bins, const Binner& binner, const BvhBuildOptions& opt) {
     const std::uint32_t n = task.size();
     const int nb = binner.n;
-    Split s;
     float bestCost = kInf;
     int bestAxis = -1, bestBin = 0;
     if (task.depth < kMaxDepth) {
@@ -186,48 +268,176 @@ Split chooseAndPartition(PrimRef* refs, const Task& task, const Bins& bins, cons
                                 ? opt.traversalCost + opt.intersectionCost * bestCost / area
                                 : kInf;
     const float leafCost = opt.intersectionCost * blocks(n);
-    if (n == 1 || (n <= std::uint32_t(opt.maxLeafSize) && leafCost <= splitCost)) return s;
+    Choice c;
+    if (n == 1 || (n <= std::uint32_t(opt.maxLeafSize) && leafCost <= splitCost)) return c;
+    c.kind = bestAxis >= 0 ? Choice::Sah : Choice::Median;
+    c.axis = bestAxis;
+    c.bin = bestBin;
+    return c;
+}
 
+/// Whether a ref goes left in a SAH split.
+struct GoesLeft {
+    const Binner& binner;
+    int axis, bin;
+    bool operator()(const PrimRef& r) const { return binner.bin(r.centroid2(), axis) < bin; }
+};
+
+/// The boxes and centroid boxes of a split's two halves.
+struct HalfBoxes {
+    Box4 box[2], cbox[2];
+    void add(int side, const PrimRef& r) {
+        box[side].extend(r.lo, r.hi);
+        cbox[side].extend(r.centroid2());
+    }
+    void merge(const HalfBoxes& o) {
+        for (int s = 0; s < 2; ++s) box[s].extend(o.box[s]), cbox[s].extend(o.cbox[s]);
+    }
+    void into(Split& s) const {
+        s.leftBox = box[0].aabb();
+        s.rightBox = box[1].aabb();
+        s.leftCbox = cbox[0].aabb();
+        s.rightCbox = cbox[1].aabb();
+    }
+};
+
+/// Partitions `task`'s refs as `c` says (not a leaf), on this thread.
+Split partitionSerial(PrimRef* refs, const Task& task, const Choice& c, const Binner& binner) {
     PrimRef* first = refs + task.begin;
     PrimRef* last = refs + task.end;
+    Split s;
     s.leaf = false;
-    if (bestAxis >= 0) {
-        PrimRef* mid = std::partition(first, last, [&](const PrimRef& r) { return binner.bin(r.centroid2(), bestAxis) < bestBin; });
+    if (c.kind == Choice::Sah) {
+        PrimRef* mid = std::partition(first, last, GoesLeft{binner, c.axis, c.bin});
         s.mid = std::uint32_t(mid - refs);
     } else {
         // No usable SAH split (identical centroids, or too deep): split at the median along
         // the longest centroid axis.
         const int axis = task.cbox.longestAxis();
-        s.mid = task.begin + n / 2;
+        s.mid = task.begin + task.size() / 2;
         std::nth_element(first, refs + s.mid, last, [&](const PrimRef& a, const PrimRef& b) {
             const float ca = a.centroid2()[axis], cb = b.centroid2()[axis];
-            return ca < cb || (ca == cb && a.id < b.id);
+            return ca < cb || (ca == cb && a.id() < b.id());
         });
     }
     // The halves' boxes and centroid boxes, in one pass.
-    Box4 box[2], cbox[2];
-    for (std::uint32_t i = task.begin; i < task.end; ++i) {
-        const int side = i < s.mid ? 0 : 1;
-        box[side].extend(refs[i].lo, refs[i].hi);
-        cbox[side].extend(refs[i].centroid2());
-    }
-    s.leftBox = box[0].aabb();
-    s.rightBox = box[1].aabb();
-    s.leftCbox = cbox[0].aabb();
-    s.rightCbox = cbox[1].aabb();
+    HalfBoxes hb;
+    for (std::uint32_t i = task.begin; i < task.end; ++i) hb.add(i < s.mid ? 0 : 1, refs[i]);
+    hb.into(s);
     return s;
 }
+
+/// A SAH split of a large node, partitioned by the pool in fixed chunks of kBinChunk refs, into
+/// exactly the order std::partition gives (so the tree does not depend on the node's size
+/// threshold or on the thread count). std::partition swaps, from both ends inwards, the i-th
+/// ref of the right side found in the left part [begin, mid) (counting up) with the i-th ref of
+/// the left side found in the right part [mid, end) (counting down). So: (1) count each
+/// chunk's left refs (and their boxes), which gives mid; (2) number the misplaced refs of
+/// both parts by chunk; (3) swap them pair by pair, in blocks of ranks, in parallel: no two
+/// blocks touch the same ref.
+struct ParallelPartition {
+    struct Chunk {
+        std::uint32_t begin, end;
+        std::uint32_t left = 0;                  // refs going left
+        std::uint32_t misRight = 0, misLeft = 0;  // right refs before mid, left refs from mid on
+        std::uint32_t rankRight = 0, rankLeft = 0;  // rank of the chunk's first of each (left refs: from the end)
+        HalfBoxes boxes;
+    };
+    const Task* task = nullptr;
+    GoesLeft goesLeft;
+    std::vector<Chunk> chunks;
+    std::uint32_t mid = 0, misplaced = 0;
+
+    ParallelPartition(const Task& t, const Binner& binner, const Choice& c) : task(&t), goesLeft{binner, c.axis, c.bin} {
+        for (std::uint32_t b = t.begin; b < t.end; b += kBinChunk) chunks.push_back({b, std::min(t.end, b + kBinChunk)});
+    }
+    /// Pass 1 over chunk `c`.
+    void count(const PrimRef* refs, std::size_t c) {
+        Chunk& ch = chunks[c];
+        for (std::uint32_t i = ch.begin; i < ch.end; ++i) {
+            const bool l = goesLeft(refs[i]);
+            ch.left += l;
+            ch.boxes.add(l ? 0 : 1, refs[i]);
+        }
+    }
+    /// After pass 1, on one thread: mid, each chunk's misplaced refs and their ranks.
+    void number(const PrimRef* refs) {
+        mid = task->begin;
+        for (const Chunk& ch : chunks) mid += ch.left;
+        for (Chunk& ch : chunks) {
+            if (ch.end <= mid) {
+                ch.misRight = (ch.end - ch.begin) - ch.left;
+            } else if (ch.begin >= mid) {
+                ch.misLeft = ch.left;
+            } else {
+                std::uint32_t leftBelow = 0;
+                for (std::uint32_t i = ch.begin; i < mid; ++i) leftBelow += goesLeft(refs[i]);
+                ch.misRight = (mid - ch.begin) - leftBelow;
+                ch.misLeft = ch.left - leftBelow;
+            }
+        }
+        std::uint32_t r = 0;
+        for (Chunk& ch : chunks) ch.rankRight = r, r += ch.misRight;
+        misplaced = r;
+        std::uint32_t l = 0;
+        for (std::size_t c = chunks.size(); c-- > 0;) chunks[c].rankLeft = l, l += chunks[c].misLeft;
+        PRISM_CHECK(l == r);
+        starts.resize(blocks());
+    }
+    std::uint32_t blocks() const { return (misplaced + kBinChunk - 1) / kBinChunk; }
+    /// Where block j's pairs start: the right ref of rank j kBinChunk before mid, and the left
+    /// ref of that rank from mid on. Found for every block before any swaps (a swap changes
+    /// which side the refs it moves are on).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> starts;
+    void locate(const PrimRef* refs, std::uint32_t j) {
+        const std::uint32_t r0 = j * kBinChunk;
+        std::size_t c = 0;
+        while (chunks[c].rankRight + chunks[c].misRight <= r0) ++c;
+        std::uint32_t lo = chunks[c].begin;
+        for (std::uint32_t skip = r0 - chunks[c].rankRight;; ++lo)
+            if (!goesLeft(refs[lo]) && skip-- == 0) break;
+        c = chunks.size() - 1;
+        while (chunks[c].rankLeft + chunks[c].misLeft <= r0) --c;
+        std::uint32_t hi = chunks[c].end - 1;
+        for (std::uint32_t skip = r0 - chunks[c].rankLeft;; --hi)
+            if (goesLeft(refs[hi]) && skip-- == 0) break;
+        starts[j] = {lo, hi};
+    }
+    /// Pass 2: swaps the pairs of ranks [j kBinChunk, (j + 1) kBinChunk).
+    void swapBlock(PrimRef* refs, std::uint32_t j) const {
+        const std::uint32_t r1 = std::min(misplaced, (j + 1) * kBinChunk);
+        auto [lo, hi] = starts[j];
+        for (std::uint32_t r = j * kBinChunk;;) {
+            std::swap(refs[lo], refs[hi]);
+            if (++r == r1) break;
+            do ++lo; while (goesLeft(refs[lo]));
+            do --hi; while (!goesLeft(refs[hi]));
+        }
+    }
+    Split result() const {
+        HalfBoxes hb;
+        for (const Chunk& ch : chunks) hb.merge(ch.boxes);
+        Split s;
+        s.leaf = false;
+        s.mid = mid;
+        hb.into(s);
+        return s;
+    }
+};
 
 Node2 makeLeaf(const Task& t) { return {t.box.lo, t.begin, t.box.hi, t.size()}; }
 Node2 makeInterior(const Aabb& box, std::uint32_t children) { return {box.lo, children, box.hi, 0}; }
 
-/// Phase 2: builds the subtree of `root` serially into `nodes` (nodes[0] is the root; children
-/// come in adjacent pairs from index 1).
-void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, std::vector<Node2>& nodes) {
-    nodes.clear();
-    nodes.push_back({});
-    std::vector<Task> stack{root};
-    stack.back().node = 0;
+/// The most nodes below the root of a subtree of n triangles (a leaf per triangle).
+inline std::uint32_t subtreeSlots(std::uint32_t n) { return 2 * n - 2; }
+
+/// Phase 2: builds the subtree of `root` serially: the root's node at nodes[root.node], the
+/// others in adjacent pairs from nodes[base] on (at most subtreeSlots(root.size()) of them).
+/// Returns how many it wrote there.
+std::uint32_t buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, Node2* nodes, std::uint32_t base,
+                           std::vector<Task>& stack) {
+    stack.assign(1, root);
+    std::uint32_t next = base;
     Bins bins;
     while (!stack.empty()) {
         const Task t = stack.back();
@@ -236,18 +446,20 @@ void buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOptions& opt, s
         const Binner binner(t.cbox, std::min(opt.bins, std::max(8, int(t.size() / 4))));
         resetBins(bins, binner.n);
         binRange(refs + t.begin, t.size(), binner, bins);
-        const Split s = chooseAndPartition(refs, t, bins, binner, opt);
-        if (s.leaf) {
+        const Choice c = chooseSplit(t, bins, binner, opt);
+        if (c.kind == Choice::Leaf) {
             nodes[t.node] = makeLeaf(t);
             continue;
         }
-        const auto child = std::uint32_t(nodes.size());
-        nodes.resize(nodes.size() + 2);
+        const Split s = partitionSerial(refs, t, c, binner);
+        const std::uint32_t child = next;
+        next += 2;
         nodes[t.node] = makeInterior(t.box, child);
         // Right first so the left subtree is laid out next to its parent (depth first).
         stack.push_back({s.mid, t.end, child + 1, t.depth + 1, s.rightBox, s.rightCbox});
         stack.push_back({t.begin, s.mid, child, t.depth + 1, s.leftBox, s.leftCbox});
     }
+    return next - base;
 }
 
 // ---- the 4-wide tree ---------------------------------------------------------------------------
@@ -257,6 +469,7 @@ constexpr int kCountBits = Bvh::kCountBits;
 constexpr std::uint32_t kCountMask = (1u << kCountBits) - 1;
 
 void initEmpty(Bvh::Node& n) {
+    std::memset(&n, 0, sizeof n);  // the padding too: the node's bytes are all defined
     for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 4; ++i) {
             n.bounds[2 * k][i] = kInf;
@@ -285,35 +498,41 @@ std::uint32_t leafRef(const Node2& n, std::vector<LeafSpan>& leaves, std::uint32
     return ref;
 }
 
-/// Collapses the binary tree into 4-wide nodes, depth first: a wide node takes its binary
-/// node's two children and, while it has fewer than 4, opens the interior child with the
-/// largest surface area (the one a ray is most likely to enter).
-struct Collapser {
-    const std::vector<Node2>& bin;
-    std::vector<Bvh::Node>& wide;
+/// The children of the wide node over binary node b: b's two and, while it has fewer than 4,
+/// the interior child with the largest surface area (the one a ray is most likely to enter)
+/// opened. Returns how many.
+std::size_t openKids(const Node2* bin, std::uint32_t b, std::array<std::uint32_t, 4>& kids) {
+    auto area = [](const Node2& n) { return Aabb{n.lo, n.hi}.surfaceArea(); };
+    kids = {bin[b].index, bin[b].index + 1, 0, 0};
+    std::size_t n = 2;
+    while (n < 4) {
+        std::size_t best = 4;
+        float bestArea = -1.0f;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Node2& c = bin[kids[i]];
+            if (c.count == 0 && area(c) > bestArea) {
+                bestArea = area(c);
+                best = i;
+            }
+        }
+        if (best == 4) break;
+        const std::uint32_t opened = kids[best];
+        kids[best] = bin[opened].index;
+        kids[n++] = bin[opened].index + 1;
+    }
+    return n;
+}
+
+/// Collapses the binary tree below b into 4-wide nodes (openKids), laid out depth first.
+template <typename NodeVector> struct Collapser {
+    const Node2* bin;
+    NodeVector& wide;
     std::vector<LeafSpan>& leaves;
     std::uint32_t packets = 0;
 
-    static float area(const Node2& n) { return Aabb{n.lo, n.hi}.surfaceArea(); }
-
     std::uint32_t collapse(std::uint32_t b) {
-        std::array<std::uint32_t, 4> kids{bin[b].index, bin[b].index + 1, 0, 0};
-        std::size_t n = 2;
-        while (n < 4) {
-            std::size_t best = 4;
-            float bestArea = -1.0f;
-            for (std::size_t i = 0; i < n; ++i) {
-                const Node2& c = bin[kids[i]];
-                if (c.count == 0 && area(c) > bestArea) {
-                    bestArea = area(c);
-                    best = i;
-                }
-            }
-            if (best == 4) break;
-            const std::uint32_t opened = kids[best];
-            kids[best] = bin[opened].index;
-            kids[n++] = bin[opened].index + 1;
-        }
+        std::array<std::uint32_t, 4> kids;
+        const std::size_t n = openKids(bin, b, kids);
         const auto self = std::uint32_t(wide.size());
         wide.emplace_back();
         initEmpty(wide[self]);
@@ -324,6 +543,113 @@ struct Collapser {
             wide[self].child[i] = ref;  // after the recursion: `wide` may have moved
         }
         return self;
+    }
+};
+
+/// The same collapse, in parallel: the wide nodes over the top's binary nodes are few; below
+/// them, every interior child that lies in a phase-2 subtree (a "unit") is collapsed on its
+/// own, into its own arrays, by the pool. The top's nodes are then laid out by the same depth-
+/// first walk, each unit taking the node and packet ranges its serial collapse would have taken
+/// at that point, and the units are copied in with their references moved by those offsets:
+/// the same nodes and packets, bit for bit, as Collapser from the root.
+struct ParallelCollapser {
+    const Node2* bin;
+    std::uint32_t topCount;                    // binary nodes [0, topCount) are the top's...
+    const std::vector<std::uint32_t>& subtreeOf;  // ... but those that are subtree i's root (else ~0u)
+    const std::vector<std::uint32_t>& base;    // subtree i's other nodes: [base[i], base[i] + used[i])
+    const std::vector<std::uint32_t>& used;
+
+    struct Unit {
+        std::uint32_t root = 0, nodeOffset = 0, packetOffset = 0;
+        std::uint32_t scratch = 0, bound = 0;  // its range in the scratch array: at most `bound` nodes
+        std::uint32_t nodes = 0, packets = 0;
+        std::vector<LeafSpan> leaves;
+    };
+    std::vector<Unit> units;
+    std::uint32_t topNodes = 0, scratchSize = 0;
+    std::vector<LeafSpan> topLeaves;
+    std::uint32_t nodeCount = 0, packetCount = 0;
+    std::size_t nextUnit = 0;
+
+    bool inUnit(std::uint32_t b) const { return b >= topCount || subtreeOf[b] != ~0u; }
+    /// The subtree that binary node b (inUnit) lies in.
+    std::size_t subtree(std::uint32_t b) const {
+        if (b < topCount) return subtreeOf[b];
+        return std::size_t(std::upper_bound(base.begin(), base.end(), b) - base.begin()) - 1;
+    }
+    /// Finds the units below the top node b, in depth-first order, and their scratch ranges:
+    /// a unit has at most as many wide nodes as its subtree has interior binary nodes.
+    void plan(std::uint32_t b) {
+        std::array<std::uint32_t, 4> kids;
+        const std::size_t n = openKids(bin, b, kids);
+        ++topNodes;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (bin[kids[i]].count > 0) continue;
+            if (inUnit(kids[i])) {
+                Unit& unit = units.emplace_back();
+                unit.root = kids[i];
+                unit.scratch = scratchSize;
+                unit.bound = used[subtree(kids[i])] / 2 + 1;
+                scratchSize += unit.bound;
+            } else {
+                plan(kids[i]);
+            }
+        }
+    }
+    /// Wide nodes written in place into a range of an array.
+    struct Sink {
+        Bvh::Node* p;
+        std::uint32_t n = 0;
+        std::size_t size() const { return n; }
+        void emplace_back() { ++n; }
+        Bvh::Node& operator[](std::size_t i) { return p[i]; }
+    };
+    void collapseUnit(std::size_t u, Bvh::Node* scratch) {
+        Unit& unit = units[u];
+        Sink sink{scratch + unit.scratch};
+        Collapser<Sink> c{bin, sink, unit.leaves};
+        c.collapse(unit.root);
+        PRISM_CHECK(sink.n <= unit.bound);
+        unit.nodes = sink.n;
+        unit.packets = c.packets;
+    }
+    /// Lays out the top node b and the ranges of the units below it (after collapseUnit).
+    std::uint32_t place(std::uint32_t b, Bvh::Node* wide) {
+        std::array<std::uint32_t, 4> kids;
+        const std::size_t n = openKids(bin, b, kids);
+        const std::uint32_t self = nodeCount++;
+        initEmpty(wide[self]);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Node2& c = bin[kids[i]];
+            setChildBox(wide[self], int(i), c.lo, c.hi);
+            std::uint32_t ref;
+            if (c.count > 0) {
+                ref = leafRef(c, topLeaves, packetCount);
+            } else if (inUnit(kids[i])) {
+                Unit& unit = units[nextUnit++];
+                unit.nodeOffset = ref = nodeCount;
+                unit.packetOffset = packetCount;
+                nodeCount += unit.nodes;
+                packetCount += unit.packets;
+            } else {
+                ref = place(kids[i], wide);
+            }
+            wide[self].child[i] = ref;
+        }
+        return self;
+    }
+    /// Copies unit u's nodes to their place, its references moved; moves its leaves' packets.
+    void copyUnit(std::size_t u, const Bvh::Node* scratch, Bvh::Node* wide) {
+        Unit& unit = units[u];
+        for (std::uint32_t j = 0; j < unit.nodes; ++j) {
+            Bvh::Node& node = wide[unit.nodeOffset + j];
+            std::memcpy(&node, &scratch[unit.scratch + j], sizeof node);  // the padding too (initEmpty's zeros)
+            for (std::uint32_t& ref : node.child) {
+                if (ref == Bvh::kEmpty) continue;
+                ref += ref & kLeafBit ? unit.packetOffset << kCountBits : unit.nodeOffset;
+            }
+        }
+        for (LeafSpan& leaf : unit.leaves) leaf.packet += unit.packetOffset;
     }
 };
 
@@ -514,9 +840,11 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     Bvh bvh;
     const std::size_t triCount = corners.size() / 3;
     PRISM_CHECK(triCount < (std::size_t(1) << (31 - kCountBits)));  // leaf refs: 27 bits of index
+    if (triCount == 0) return bvh;
 
-    // Triangle references in parallel chunks; non-finite triangles are marked, then dropped.
-    std::vector<PrimRef> refs(triCount);
+    // Triangle references in parallel chunks (the chunks' threads touch the pages first; nothing
+    // is zeroed before); non-finite triangles are marked (lane 3 of lo all zero bits), then dropped.
+    RawArray<PrimRef> refs(triCount);
     const int refChunks = int((triCount + kBinChunk - 1) / kBinChunk);
     const auto chunkCount = static_cast<std::size_t>(refChunks);
     std::vector<Box4> chunkBox(chunkCount), chunkCbox(chunkCount);
@@ -528,12 +856,12 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
             const Vec3& p1 = corners[3 * i + 1];
             const Vec3& p2 = corners[3 * i + 2];
             if (!isFinite(p0) || !isFinite(p1) || !isFinite(p2)) {
-                refs[i].id = ~0u;
+                refs[i].lo = F4{0.0f, 0.0f, 0.0f, 0.0f};
                 chunkBad[std::size_t(c)] = 1;
                 continue;
             }
             PrimRef& r = refs[i];
-            r = {toF4(min(p0, min(p1, p2))), toF4(max(p0, max(p1, p2))), std::uint32_t(i)};
+            r = makeRef(toF4(min(p0, min(p1, p2))), toF4(max(p0, max(p1, p2))), std::uint32_t(i));
             chunkBox[std::size_t(c)].extend(r.lo, r.hi);
             chunkCbox[std::size_t(c)].extend(r.centroid2());
         }
@@ -543,111 +871,189 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
         rootBox.extend(chunkBox[std::size_t(c)]);
         rootCbox.extend(chunkCbox[std::size_t(c)]);
     }
-    if (std::find(chunkBad.begin(), chunkBad.end(), 1) != chunkBad.end())
-        refs.erase(std::remove_if(refs.begin(), refs.end(), [](const PrimRef& r) { return r.id == ~0u; }), refs.end());
-    if (refs.empty()) return bvh;
+    std::uint32_t n = std::uint32_t(triCount);
+    if (std::find(chunkBad.begin(), chunkBad.end(), 1) != chunkBad.end()) {
+        n = 0;
+        for (std::size_t i = 0; i < triCount; ++i)
+            if (std::bit_cast<std::uint32_t>(refs[i].lo[3]) != 0) refs[n++] = refs[i];
+    }
+    if (n == 0) return bvh;
 
-    // Phase 1: the top of the tree, breadth first, one level at a time. A level of one node
-    // bins in parallel chunks; a level of several splits its nodes in parallel, one task each
-    // (each node's own partition is the serial one, so the refs' order, and the tree, are the
-    // same as when the nodes are split one after another). Node indices are given in queue
-    // order after each level: the layout does not depend on which task finished first.
-    std::vector<Node2> bin(2);  // the root and the padding node
-    std::vector<Task> level{{0, std::uint32_t(refs.size()), 0, 0, rootBox.aabb(), rootCbox.aabb()}};
+    // Phase 1: the top of the tree, breadth first, one level at a time. A node of more than
+    // kBigNode refs is binned and partitioned by the pool in fixed chunks (the same bins and
+    // the same order of refs as on one thread); the others of more than the grain are split
+    // in parallel, one task each. Node indices are given in queue order after each level: the
+    // layout does not depend on which task finished first.
+    const std::uint32_t grain = subtreeGrain(n);
+    std::vector<Node2> top(2);  // the root and the padding node
+    std::vector<Task> level{{0, n, 0, 0, rootBox.aabb(), rootCbox.aabb()}};
     std::vector<Task> subtrees, next;
     std::vector<Split> splits;
+    struct BinItem {
+        std::uint32_t q, begin, end;
+    };
+    std::vector<BinItem> binItems;
     std::vector<Bins> chunkBins;
+    std::vector<std::size_t> medium;
+    std::vector<ParallelPartition> parts;
+    std::vector<std::size_t> partOf;
     while (!level.empty()) {
         splits.assign(level.size(), Split{});
-        if (level.size() == 1) {
-            const Task& t = level[0];
-            if (t.size() > kSubtreeGrain) {
-                const Binner binner(t.cbox, opt.bins);
-                const int chunks = int((t.size() + kBinChunk - 1) / kBinChunk);
-                chunkBins.assign(std::size_t(chunks), Bins{});
-                pool.parallelFor(chunks, [&](int c, int) {
-                    const std::uint32_t b = t.begin + std::uint32_t(c) * kBinChunk;
-                    const std::uint32_t e = std::min(t.end, b + kBinChunk);
-                    binRange(refs.data() + b, e - b, binner, chunkBins[std::size_t(c)]);
-                });
-                for (int c = 1; c < chunks; ++c) mergeBins(chunkBins[0], chunkBins[std::size_t(c)], opt.bins);
-                splits[0] = chooseAndPartition(refs.data(), t, chunkBins[0], binner, opt);
+        std::vector<Binner> binners;
+        binners.reserve(level.size());
+        binItems.clear();
+        medium.clear();
+        for (std::size_t q = 0; q < level.size(); ++q) {
+            const Task& t = level[q];
+            binners.emplace_back(t.cbox, opt.bins);
+            if (t.size() <= grain) continue;
+            if (t.size() <= kBigNode) {
+                medium.push_back(q);
+                continue;
             }
-        } else {
-            chunkBins.assign(level.size(), Bins{});
-            pool.parallelFor(int(level.size()), [&](int i, int) {
-                const Task& t = level[std::size_t(i)];
-                if (t.size() <= kSubtreeGrain) return;
-                const Binner binner(t.cbox, opt.bins);
-                binRange(refs.data() + t.begin, t.size(), binner, chunkBins[std::size_t(i)]);
-                splits[std::size_t(i)] = chooseAndPartition(refs.data(), t, chunkBins[std::size_t(i)], binner, opt);
+            for (std::uint32_t b = t.begin; b < t.end; b += kBinChunk)
+                binItems.push_back({std::uint32_t(q), b, std::min(t.end, b + kBinChunk)});
+        }
+        // The medium nodes whole, and the big nodes' binning chunks.
+        chunkBins.assign(binItems.size(), Bins{});
+        pool.parallelFor(int(medium.size() + binItems.size()), [&](int w, int) {
+            if (std::size_t(w) < medium.size()) {
+                const std::size_t q = medium[std::size_t(w)];
+                const Task& t = level[q];
+                Bins bins;
+                binRange(refs.data() + t.begin, t.size(), binners[q], bins);
+                const Choice c = chooseSplit(t, bins, binners[q], opt);
+                if (c.kind != Choice::Leaf) splits[q] = partitionSerial(refs.data(), t, c, binners[q]);
+                return;
+            }
+            const std::size_t i = std::size_t(w) - medium.size();
+            const BinItem& it = binItems[i];
+            binRange(refs.data() + it.begin, it.end - it.begin, binners[it.q], chunkBins[i]);
+        });
+        // The big nodes' splits: bins merged in chunk order, then partitioned in parallel.
+        parts.clear();
+        partOf.clear();
+        for (std::size_t i = 0; i < binItems.size();) {
+            const std::size_t q = binItems[i].q;
+            const std::size_t first = i;
+            for (++i; i < binItems.size() && binItems[i].q == q; ++i) mergeBins(chunkBins[first], chunkBins[i], opt.bins);
+            const Choice c = chooseSplit(level[q], chunkBins[first], binners[q], opt);
+            if (c.kind == Choice::Median) splits[q] = partitionSerial(refs.data(), level[q], c, binners[q]);
+            if (c.kind == Choice::Sah) {
+                parts.emplace_back(level[q], binners[q], c);
+                partOf.push_back(q);
+            }
+        }
+        if (!parts.empty()) {
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> work;  // (part, chunk or block)
+            for (std::size_t p = 0; p < parts.size(); ++p)
+                for (std::size_t c = 0; c < parts[p].chunks.size(); ++c) work.emplace_back(std::uint32_t(p), std::uint32_t(c));
+            pool.parallelFor(int(work.size()), [&](int w, int) {
+                parts[work[std::size_t(w)].first].count(refs.data(), work[std::size_t(w)].second);
             });
+            work.clear();
+            for (std::size_t p = 0; p < parts.size(); ++p) {
+                parts[p].number(refs.data());
+                for (std::uint32_t j = 0; j < parts[p].blocks(); ++j) work.emplace_back(std::uint32_t(p), j);
+            }
+            pool.parallelFor(int(work.size()), [&](int w, int) {
+                parts[work[std::size_t(w)].first].locate(refs.data(), work[std::size_t(w)].second);
+            });
+            pool.parallelFor(int(work.size()), [&](int w, int) {
+                parts[work[std::size_t(w)].first].swapBlock(refs.data(), work[std::size_t(w)].second);
+            });
+            for (std::size_t p = 0; p < parts.size(); ++p) splits[partOf[p]] = parts[p].result();
         }
         next.clear();
         for (std::size_t q = 0; q < level.size(); ++q) {
             const Task& t = level[q];
             const Split& s = splits[q];
-            if (t.size() <= kSubtreeGrain) {
+            if (t.size() <= grain) {
                 subtrees.push_back(t);
                 continue;
             }
             if (s.leaf) {
-                bin[t.node] = makeLeaf(t);
+                top[t.node] = makeLeaf(t);
                 continue;
             }
-            const auto child = std::uint32_t(bin.size());
-            bin.resize(bin.size() + 2);
-            bin[t.node] = makeInterior(t.box, child);
+            const auto child = std::uint32_t(top.size());
+            top.resize(top.size() + 2);
+            top[t.node] = makeInterior(t.box, child);
             next.push_back({t.begin, s.mid, child, t.depth + 1, s.leftBox, s.leftCbox});
             next.push_back({s.mid, t.end, child + 1, t.depth + 1, s.rightBox, s.rightCbox});
         }
         level.swap(next);
     }
 
-    // Phase 2: the subtrees, in parallel, appended in task order.
-    std::vector<std::vector<Node2>> local(subtrees.size());
-    pool.parallelFor(int(subtrees.size()), [&](int i, int) {
-        buildSubtree(refs.data(), subtrees[std::size_t(i)], opt, local[std::size_t(i)]);
-    });
+    // Phase 2: the subtrees, in parallel, each into its own range of the node array after the
+    // top's (of its most nodes: even, so sibling pairs stay in one cache line). Only the nodes
+    // written are touched: the rest of each range is never resident.
+    std::vector<std::uint32_t> base(subtrees.size()), used(subtrees.size());
+    std::size_t slots = top.size();
     for (std::size_t i = 0; i < subtrees.size(); ++i) {
-        const std::vector<Node2>& sub = local[i];
-        // Local node j >= 1 lands at offset + j - 1 (offset is even: pairs stay in one line).
-        const auto offset = std::uint32_t(bin.size());
-        auto remap = [&](Node2 n) {
-            if (n.count == 0) n.index = offset + n.index - 1;
-            return n;
-        };
-        bin[subtrees[i].node] = remap(sub[0]);
-        for (std::size_t j = 1; j < sub.size(); ++j) bin.push_back(remap(sub[j]));
+        base[i] = std::uint32_t(slots);
+        slots += subtreeSlots(subtrees[i].size());
     }
+    RawArray<Node2> bin(slots);
+    std::copy(top.begin(), top.end(), bin.data());
+    std::vector<std::vector<Task>> stacks(std::size_t(pool.size()));
+    pool.parallelFor(int(subtrees.size()), [&](int i, int thread) {
+        const std::size_t s = std::size_t(i);
+        used[s] = buildSubtree(refs.data(), subtrees[s], opt, bin.data(), base[s], stacks[std::size_t(thread)]);
+    });
+    const auto topCount = std::uint32_t(top.size());
+    std::vector<Node2>().swap(top);
+    std::vector<std::uint32_t> subtreeOf(topCount, ~0u);
+    for (std::size_t i = 0; i < subtrees.size(); ++i) subtreeOf[subtrees[i].node] = std::uint32_t(i);
 
-    // Phase 3: the 4-wide tree, and the leaves' packets.
+    // The input indices in ref order: all the packets need of the refs (8 times smaller).
+    RawArray<std::uint32_t> ids(n);
+    pool.parallelFor(int((n + kBinChunk - 1) / kBinChunk), [&](int c, int) {
+        const std::uint32_t b = std::uint32_t(c) * kBinChunk, e = std::min(n, b + kBinChunk);
+        for (std::uint32_t i = b; i < e; ++i) ids[i] = refs[i].id();
+    });
+    refs.reset();
+
+    // Phase 3: the 4-wide tree (the units below the top collapsed in parallel), and the leaves'
+    // packets.
     bvh.bounds_ = rootBox.aabb();
-    bvh.triangleCount_ = refs.size();
-    bvh.nodes_.reserve(bin.size() / 3 + 1);
-    std::vector<LeafSpan> leaves;
-    leaves.reserve(bin.size() / 2 + 1);
-    Collapser collapser{bin, bvh.nodes_, leaves};
+    bvh.triangleCount_ = n;
+    ParallelCollapser pc{bin.data(), topCount, subtreeOf, base, used};
     if (bin[0].count > 0) {
-        bvh.nodes_.emplace_back();
+        // A single leaf.
+        bvh.nodes_.resize(1);
         initEmpty(bvh.nodes_[0]);
         setChildBox(bvh.nodes_[0], 0, bin[0].lo, bin[0].hi);
-        bvh.nodes_[0].child[0] = leafRef(bin[0], leaves, collapser.packets);
+        bvh.nodes_[0].child[0] = leafRef(bin[0], pc.topLeaves, pc.packetCount);
+    } else if (pc.inUnit(0)) {
+        // The root is a subtree's (a small mesh): collapsed here, as one unit.
+        bvh.nodes_.reserve(used[0] / 2 + 1);
+        Collapser<decltype(bvh.nodes_)> c{bin.data(), bvh.nodes_, pc.topLeaves};
+        c.collapse(0);
+        pc.packetCount = c.packets;
     } else {
-        collapser.collapse(0);
+        // The units into one scratch array (freed whole: its pages go back to the system).
+        pc.plan(0);
+        RawArray<Node> scratch(pc.scratchSize);
+        pool.parallelFor(int(pc.units.size()), [&](int u, int) { pc.collapseUnit(std::size_t(u), scratch.data()); });
+        std::size_t total = pc.topNodes;
+        for (const auto& unit : pc.units) total += unit.nodes;
+        bvh.nodes_.resize(total);
+        pc.place(0, bvh.nodes_.data());
+        pool.parallelFor(int(pc.units.size()), [&](int u, int) { pc.copyUnit(std::size_t(u), scratch.data(), bvh.nodes_.data()); });
     }
+    bin.reset();
 
-    // Triangles in leaf order, four to a packet.
-    bvh.packets_.resize(collapser.packets);
-    bvh.primIds_.assign(std::size_t(collapser.packets) * 4, ~0u);
-    constexpr int kLeafChunk = 8192;
-    pool.parallelFor(int((leaves.size() + kLeafChunk - 1) / kLeafChunk), [&](int c, int) {
-        const std::size_t b = std::size_t(c) * kLeafChunk, e = std::min(leaves.size(), b + kLeafChunk);
-        for (std::size_t l = b; l < e; ++l) {
-            const LeafSpan& leaf = leaves[l];
+    // Triangles in leaf order, four to a packet (every lane written below: nothing zeroed first),
+    // one task per unit and one for the top's leaves.
+    bvh.packets_.resize(pc.packetCount);
+    bvh.primIds_.resize(std::size_t(pc.packetCount) * 4);
+    pool.parallelFor(int(pc.units.size() + 1), [&](int item, int) {
+        const std::vector<LeafSpan>& leaves = item == 0 ? pc.topLeaves : pc.units[std::size_t(item - 1)].leaves;
+        for (const LeafSpan& leaf : leaves) {
             for (std::uint32_t j = 0; j < leaf.count; ++j) {
                 Packet& p = bvh.packets_[leaf.packet + j / 4];
-                const std::size_t lane = j % 4, id = refs[leaf.begin + j].id;
+                const std::size_t lane = j % 4, id = ids[leaf.begin + j];
                 for (int corner = 0; corner < 3; ++corner)
                     for (int k = 0; k < 3; ++k) p.corner[3 * corner + k][lane] = corners[3 * id + std::size_t(corner)][k];
                 bvh.primIds_[4 * std::size_t(leaf.packet) + j] = std::uint32_t(id);
@@ -656,6 +1062,7 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
             for (std::uint32_t j = leaf.count; j % 4 != 0; ++j) {
                 Packet& p = bvh.packets_[leaf.packet + j / 4];
                 for (int r = 0; r < 9; ++r) p.corner[r][j % 4] = p.corner[r][0];
+                bvh.primIds_[4 * std::size_t(leaf.packet) + j] = ~0u;
             }
         }
     });

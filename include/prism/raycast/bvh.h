@@ -7,6 +7,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
 #include <vector>
 
@@ -15,6 +17,22 @@
 namespace prism {
 
 class ThreadPool;
+
+namespace detail {
+/// An allocator whose value-initialisation leaves trivial elements uninitialised (vector::resize
+/// does not zero what the builder writes anyway, and the pool's threads touch the pages first).
+template <typename T> struct DefaultInitAllocator : std::allocator<T> {
+    template <typename U> struct rebind {
+        using other = DefaultInitAllocator<U>;
+    };
+    DefaultInitAllocator() = default;
+    template <typename U> DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+    template <typename U> void construct(U* p) noexcept { ::new (static_cast<void*>(p)) U; }
+    template <typename U, typename... A> void construct(U* p, A&&... a) {
+        ::new (static_cast<void*>(p)) U(static_cast<A&&>(a)...);
+    }
+};
+}  // namespace detail
 
 /// The closest (or any) triangle a ray hit: t, the barycentric weights of p1 (u) and p2 (v),
 /// and the triangle's index in the input of Bvh::build.
@@ -41,8 +59,11 @@ class Bvh {
 public:
     Bvh() = default;
     /// Builds over triangles given as 3 corners each (corners.size() = 3 n). Triangles with a
-    /// non-finite corner are left out (no ray can hit them). Uses `pool` for the large top-level
-    /// splits and for the subtrees; the result is the same for any thread count.
+    /// non-finite corner are left out (no ray can hit them). Uses `pool` for every phase (the
+    /// top levels' binning and partitioning, the subtrees, the 4-wide collapse, the packets);
+    /// the result is the same, byte for byte, for any thread count. The largest temporaries
+    /// (32-byte sort keys, the binary tree) are freed before the result is allocated: the peak
+    /// is about the result's bytes plus 8 per triangle.
     static Bvh build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOptions& options = {});
 
     /// Closest hit with t in [ray.tMin, ray.tMax]; on a hit sets ray.tMax = hit.t and fills
@@ -85,11 +106,15 @@ public:
         float corner[9][4];
     };
     std::span<const Node> nodes() const { return nodes_; }
+    /// The leaves' packets and their lanes' input triangle indices (~0u for an unused lane), in
+    /// the order the leaf references give; for tests.
+    std::span<const Packet> packets() const { return packets_; }
+    std::span<const std::uint32_t> primIds() const { return primIds_; }
 
 private:
-    std::vector<Node> nodes_;
-    std::vector<Packet> packets_;         ///< leaf order, each leaf starting a packet
-    std::vector<std::uint32_t> primIds_;  ///< 4 per packet: lane -> input triangle index
+    std::vector<Node, detail::DefaultInitAllocator<Node>> nodes_;
+    std::vector<Packet, detail::DefaultInitAllocator<Packet>> packets_;  ///< leaf order, each leaf starting a packet
+    std::vector<std::uint32_t, detail::DefaultInitAllocator<std::uint32_t>> primIds_;  ///< 4 per packet: lane -> input triangle index
     std::size_t triangleCount_ = 0;
     Aabb bounds_;
 };
