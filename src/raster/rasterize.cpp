@@ -6,6 +6,7 @@
 #include <bit>
 
 #include "prism/raster/pipeline.h"
+#include "prism/shading/texture.h"
 #include "tile.h"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(PRISM_NO_SIMD)
@@ -30,6 +31,17 @@ struct PhongConstants {
     SurfaceColors material;
 };
 
+/// What the textured 8-lane rows need: the uv (and, without Phong, colour) varyings, the edge
+/// steps for the quad derivatives, the texture's lane sampler and environment (shadeFragment).
+struct TexConstants {
+    const float* var[3];  ///< each vertex's varyings
+    int uv, color;        ///< offsets; color: the Gouraud or flat colour (not read under Phong)
+    std::int64_t stepY[3];
+    const LaneSampler* sampler;
+    TexEnv env;
+    float envColor[3];
+};
+
 /// The per-triangle constants of the 8-pixel row kernel (one sample per pixel, at its centre).
 struct RowConstants {
     std::int64_t stepX[3];  ///< edge steps for one pixel to the right
@@ -37,7 +49,8 @@ struct RowConstants {
     float xRef, dzdx;
     const float* color[3];  ///< the colour varyings of the three vertices (Gouraud)
     Rgba8 flatColor;
-    const PhongConstants* phong;  ///< RowShade::Phong only
+    const PhongConstants* phong;  ///< RowShade::Phong and TexPhong only
+    const TexConstants* tex;      ///< RowShade::TexGouraud and TexPhong only
 };
 
 /// Whether this CPU runs the AVX2 kernels (checked once per frame, cheap).
@@ -67,11 +80,86 @@ __attribute__((target("avx2"))) inline __m256i quantize8(__m256 v) {
     return _mm256_set_m128i(hi, lo);
 }
 
+/// perspectiveWeights of 8 pixels from their edge values (barycentrics, / w, normalized).
+__attribute__((target("avx2"))) inline void weightsLanes(const RowConstants& k, const __m256i lo[3], const __m256i hi[3],
+                                                         __m256 q[3]) {
+    for (int j = 0; j < 3; ++j)
+        q[j] = _mm256_mul_ps(_mm256_mul_ps(edgeToFloat(lo[j], hi[j]), _mm256_set1_ps(k.invArea2)), _mm256_set1_ps(k.invW[j]));
+    const __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_add_ps(_mm256_add_ps(q[0], q[1]), q[2]));
+    for (int j = 0; j < 3; ++j) q[j] = _mm256_mul_ps(q[j], inv);
+}
+
 /// The 8 lanes of interp3: q0 a + q1 b + q2 c for component `offset` of the three vertices.
 __attribute__((target("avx2"))) inline Float8 interpLanes(const __m256 q[3], const float* const var[3], int offset) {
     return Float8(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(q[0], _mm256_set1_ps(var[0][offset])),
                                               _mm256_mul_ps(q[1], _mm256_set1_ps(var[1][offset]))),
                                 _mm256_mul_ps(q[2], _mm256_set1_ps(var[2][offset]))));
+}
+
+/// std::clamp(v, 0, 1) per lane (NaN stays NaN, as clamp01).
+__attribute__((target("avx2"))) inline __m256 clamp01Lanes(__m256 v) {
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+    const __m256 r = _mm256_blendv_ps(v, one, _mm256_cmp_ps(one, v, _CMP_LT_OQ));
+    return _mm256_blendv_ps(r, zero, _mm256_cmp_ps(v, zero, _CMP_LT_OQ));
+}
+
+/// shadeFragment's texturing of 8 lit pixels of row py from px0 (edge values lo/hi, weights q):
+/// uv and its quad derivatives as shadePixel and quadUvDerivatives compute them, the lane
+/// sampler's texels, then applyTextureToLitColor's environment on `lit`.
+__attribute__((target("avx2"))) inline void textureLanes(const RowConstants& k, const __m256i elo[3], const __m256i ehi[3],
+                                                         const __m256 q[3], int px0, int py, __m256 lit[3]) {
+    const TexConstants& tc = *k.tex;
+    alignas(32) float su[8], sv[8], dsdx[8], dtdx[8], dsdy[8], dtdy[8], texel[4][8];
+    _mm256_store_ps(su, interpLanes(q, tc.var, tc.uv).v);
+    _mm256_store_ps(sv, interpLanes(q, tc.var, tc.uv + 1).v);
+    // Quad pixels (0, 0), (0, 1), (1, kQuadRowY) of each lane's quad: lanes at odd x step one
+    // pixel left, and odd rows one up, to the quad's origin (all exact integers).
+    const std::int64_t dy = quadOriginY(py) - py;
+    const __m256i oddLo = (px0 & 1) ? _mm256_setr_epi64x(-1, 0, -1, 0) : _mm256_setr_epi64x(0, -1, 0, -1);
+    __m256i e00lo[3], e00hi[3], e01lo[3], e01hi[3], e10lo[3], e10hi[3];
+    for (int j = 0; j < 3; ++j) {
+        const __m256i sx = _mm256_set1_epi64x(k.stepX[j]), sy = _mm256_set1_epi64x(tc.stepY[j]);
+        const __m256i back = _mm256_set1_epi64x(dy * tc.stepY[j]);
+        e00lo[j] = _mm256_add_epi64(_mm256_sub_epi64(elo[j], _mm256_and_si256(oddLo, sx)), back);
+        e00hi[j] = _mm256_add_epi64(_mm256_sub_epi64(ehi[j], _mm256_and_si256(oddLo, sx)), back);
+        e01lo[j] = _mm256_add_epi64(e00lo[j], sy);
+        e01hi[j] = _mm256_add_epi64(e00hi[j], sy);
+        e10lo[j] = _mm256_add_epi64(kQuadRowY ? e01lo[j] : e00lo[j], sx);
+        e10hi[j] = _mm256_add_epi64(kQuadRowY ? e01hi[j] : e00hi[j], sx);
+    }
+    __m256 q00[3], q01[3], q10[3];
+    weightsLanes(k, e00lo, e00hi, q00);
+    weightsLanes(k, e01lo, e01hi, q01);
+    weightsLanes(k, e10lo, e10hi, q10);
+    for (int c = 0; c < 2; ++c) {
+        const __m256 uv00 = interpLanes(q00, tc.var, tc.uv + c).v, uv01 = interpLanes(q01, tc.var, tc.uv + c).v;
+        const __m256 uv10 = interpLanes(q10, tc.var, tc.uv + c).v;
+        _mm256_store_ps(c ? dtdx : dsdx, _mm256_sub_ps(uv10, kQuadRowY ? uv01 : uv00));
+        _mm256_store_ps(c ? dtdy : dsdy, _mm256_sub_ps(uv01, uv00));
+    }
+    tc.sampler->sample8(su, sv, dsdx, dtdx, dsdy, dtdy, texel, tc.env == TexEnv::Decal);
+    // texEnvCombine on (lit, 1), as applyTextureToLitColor.
+    const __m256 one = _mm256_set1_ps(1.0f);
+    for (int c = 0; c < 3; ++c) {
+        const __m256 cf = lit[c], ct = _mm256_load_ps(texel[c]);
+        switch (tc.env) {
+            case TexEnv::Modulate: lit[c] = _mm256_mul_ps(cf, ct); break;
+            case TexEnv::Replace: lit[c] = ct; break;
+            case TexEnv::Decal: {
+                const __m256 at = _mm256_load_ps(texel[3]);
+                lit[c] = _mm256_add_ps(_mm256_mul_ps(cf, _mm256_sub_ps(one, at)), _mm256_mul_ps(ct, at));
+                break;
+            }
+            case TexEnv::Blend:
+                lit[c] = _mm256_add_ps(_mm256_mul_ps(cf, _mm256_sub_ps(one, ct)), _mm256_mul_ps(_mm256_set1_ps(tc.envColor[c]), ct));
+                break;
+            case TexEnv::Add: {
+                const __m256 sum = _mm256_add_ps(cf, ct);
+                lit[c] = _mm256_blendv_ps(sum, one, _mm256_cmp_ps(one, sum, _CMP_LT_OQ));  // std::min(sum, 1)
+                break;
+            }
+        }
+    }
 }
 
 /// Up to 8 pixels of one block row, one sample each at the pixel centre: coverage from the int64
@@ -83,9 +171,9 @@ __attribute__((target("avx2"))) inline Float8 interpLanes(const __m256 q[3], con
 /// Shade = Other the caller shades and stores them (zs receives the depths). Every lane computes
 /// what drawTriangle1's scalar loop and shadePixel compute, operation for operation, so the bytes
 /// are the same.
-enum class RowShade { Gouraud, Flat, Phong, Other };
+enum class RowShade { Gouraud, Flat, Phong, TexGouraud, TexPhong, Other };
 template <RowShade Shade>
-__attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, const std::int64_t ec[3], int px0,
+__attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, const std::int64_t ec[3], int px0, int py,
                                                         float zRow, int n, bool full, Rgba8* color, float* depth,
                                                         float* zs, std::uint64_t& passed) {
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -128,13 +216,15 @@ __attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, c
     } else {
         // Barycentrics, perspective weights: barycentrics + perspectiveWeights.
         __m256 q[3];
-        for (int j = 0; j < 3; ++j)
-            q[j] = _mm256_mul_ps(_mm256_mul_ps(edgeToFloat(elo[j], ehi[j]), _mm256_set1_ps(k.invArea2)),
-                                 _mm256_set1_ps(k.invW[j]));
-        const __m256 inv = _mm256_div_ps(one, _mm256_add_ps(_mm256_add_ps(q[0], q[1]), q[2]));
-        for (auto& qj : q) qj = _mm256_mul_ps(qj, inv);
+        weightsLanes(k, elo, ehi, q);
         __m256i packed = _mm256_set1_epi32(int(255u << 24));
-        if constexpr (Shade == RowShade::Phong) {
+        constexpr bool textured = Shade == RowShade::TexGouraud || Shade == RowShade::TexPhong;
+        [[maybe_unused]] __m256 lit[3];
+        if constexpr (Shade == RowShade::TexGouraud) {
+            // shadeFragment's Gouraud and flat: the interpolated colour, clamped.
+            for (int c = 0; c < 3; ++c) lit[c] = clamp01Lanes(interpLanes(q, k.tex->var, k.tex->color + c).v);
+        }
+        if constexpr (Shade == RowShade::Phong || Shade == RowShade::TexPhong) {
             // shadePixel's varyings, then shadeFragment's Phong branch, 8 lanes at once.
             const PhongConstants& pc = *k.phong;
             using V3 = TVec3<Float8>;
@@ -150,9 +240,14 @@ __attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, c
             if (pc.color >= 0)
                 sc.ambient = sc.diffuse = V3{interpLanes(q, pc.var, pc.color), interpLanes(q, pc.var, pc.color + 1),
                                              interpLanes(q, pc.var, pc.color + 2)};
-            const V3 lit = blinnPhongOf<Float8>(position, n, pc.draw->eye, sc, pc.draw->lights, *pc.draw->lightModel);
-            const Float8 ch[3] = {lit.x, lit.y, lit.z};
-            for (int c = 0; c < 3; ++c) packed = _mm256_or_si256(packed, _mm256_slli_epi32(quantize8(ch[c].v), 8 * c));
+            const V3 lp = blinnPhongOf<Float8>(position, n, pc.draw->eye, sc, pc.draw->lights, *pc.draw->lightModel);
+            lit[0] = lp.x.v;
+            lit[1] = lp.y.v;
+            lit[2] = lp.z.v;
+        }
+        if constexpr (textured) textureLanes(k, elo, ehi, q, px0, py, lit);
+        if constexpr (textured || Shade == RowShade::Phong) {
+            for (int c = 0; c < 3; ++c) packed = _mm256_or_si256(packed, _mm256_slli_epi32(quantize8(lit[c]), 8 * c));
             rgba = packed;
             _mm256_maskstore_ps(depth, store, z);
             _mm256_maskstore_epi32(reinterpret_cast<int*>(color), store, rgba);
@@ -329,6 +424,7 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
         kc.dzdx = t.dzdx;
         kc.flatColor = t.flatColor;
         kc.phong = nullptr;
+        kc.tex = nullptr;
         RowShade mode = ctx.flat ? RowShade::Flat : ctx.gouraudOnly ? RowShade::Gouraud : RowShade::Other;
         // Untextured Phong: lit 8 pixels at a time.
         PhongConstants pc;
@@ -345,6 +441,42 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             kc.phong = &pc;
             mode = RowShade::Phong;
         }
+        // Textured pixels: 8 at a time when the lane sampler covers the texture and sampler
+        // (otherwise shadePixel below, pixel by pixel).
+        TexConstants tc;
+        LaneSampler sampler;
+        const bool phongInputs = L.position >= 0 && L.normal >= 0 && (!draw.hasColors || L.color >= 0);
+        if (mode == RowShade::Other && ctx.material->texture >= 0 && L.uv >= 0 &&
+            (draw.shade == ShadeMode::Phong ? phongInputs : L.color >= 0)) {
+            const TextureMap& map = draw.textures[std::size_t(ctx.material->texture)];
+            if (map.texture) sampler = LaneSampler(*map.texture, map.sampler);
+            if (sampler.supported()) {
+                for (int k = 0; k < 3; ++k) {
+                    tc.var[k] = ctx.var + k * L.count;
+                    tc.stepY[k] = ctx.stepY[k];
+                }
+                tc.uv = L.uv;
+                tc.color = L.color;
+                tc.sampler = &sampler;
+                tc.env = map.env;
+                tc.envColor[0] = map.envColor.x;
+                tc.envColor[1] = map.envColor.y;
+                tc.envColor[2] = map.envColor.z;
+                kc.tex = &tc;
+                mode = RowShade::TexGouraud;
+                if (draw.shade == ShadeMode::Phong) {
+                    for (int k = 0; k < 3; ++k) pc.var[k] = ctx.var + k * L.count;
+                    pc.position = L.position;
+                    pc.normal = L.normal;
+                    pc.color = draw.hasColors ? L.color : -1;
+                    pc.flipNormal = t.backFacing && draw.twoSided;
+                    pc.draw = &draw;
+                    pc.material = SurfaceColors::of(*ctx.material);
+                    kc.phong = &pc;
+                    mode = RowShade::TexPhong;
+                }
+            }
+        }
         // One row of up to 8 pixels [rx0, rx1) at py; `full`: the triangle covers all of them.
         auto row = [&](int rx0, int rx1, int py, bool full) {
             const std::int64_t X = (std::int64_t(rx0) << kSubpixelBits) + kSubpixelHalf;
@@ -358,17 +490,23 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             const int n = rx1 - rx0;
             switch (mode) {
                 case RowShade::Gouraud:
-                    rowAvx2<RowShade::Gouraud>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    rowAvx2<RowShade::Gouraud>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
                     break;
                 case RowShade::Flat:
-                    rowAvx2<RowShade::Flat>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    rowAvx2<RowShade::Flat>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
                     break;
                 case RowShade::Phong:
-                    rowAvx2<RowShade::Phong>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    rowAvx2<RowShade::Phong>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    break;
+                case RowShade::TexGouraud:
+                    rowAvx2<RowShade::TexGouraud>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    break;
+                case RowShade::TexPhong:
+                    rowAvx2<RowShade::TexPhong>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
                     break;
                 default: {
                     const unsigned pass =
-                        rowAvx2<RowShade::Other>(kc, ec, rx0, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                        rowAvx2<RowShade::Other>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
                     // Per-pixel shading (Phong, textures) for the pixels that passed.
                     for (unsigned m = pass; m; m &= m - 1) {
                         const int i = std::countr_zero(m);

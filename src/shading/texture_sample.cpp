@@ -213,3 +213,310 @@ Vec4 sample(const Texture& tex, const Sampler& s, Vec2 uv, Vec2 dx, Vec2 dy) {
 }
 
 }  // namespace prism
+
+// ---- 8 lanes at a time (LaneSampler) -------------------------------------------------------------
+//
+// Every lane does what sample() -> sampleAtLod() -> sampleLevel() does for its point, operation
+// for operation (IEEE float operations per lane, no FMA: the target does not enable it), so the
+// bits are the same. Integer steps (floor, wrap, texel index) are exact, so their vector form
+// only has to give the same integers.
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(PRISM_NO_SIMD)
+#define PRISM_TEXTURE_AVX2 1
+#include <immintrin.h>
+#endif
+
+namespace prism {
+
+LaneSampler::LaneSampler(const Texture& tex, const Sampler& s) : tex_(&tex), sampler_(&s) {
+#ifdef PRISM_TEXTURE_AVX2
+    const int n = tex.levelCount();
+    supported_ = __builtin_cpu_supports("avx2") && !tex.empty() && n <= kMaxLevels &&
+                 tex.colorSpace() == ColorSpace::Linear && !(s.maxAnisotropy > 1.0f) &&
+                 std::fabs(s.minLod) <= 1.0e6f && std::fabs(s.maxLod) <= 1.0e6f && std::isfinite(s.lodBias);
+    if (!supported_) return;
+    lastLevel_ = std::max(0, std::min(n - 1, s.maxLevel));
+    base_ = tex.level(0).texels.data();
+    for (int k = 0; k < n; ++k) {
+        const TextureLevel& l = tex.level(k);
+        offset_[k] = std::int64_t(reinterpret_cast<std::uintptr_t>(l.texels.data()) -
+                                  reinterpret_cast<std::uintptr_t>(base_));
+        width_[k] = l.width;
+        height_[k] = l.height;
+        fwidth_[k] = float(l.width);
+        fheight_[k] = float(l.height);
+    }
+#else
+    (void)tex;
+    (void)s;
+#endif
+}
+
+#ifdef PRISM_TEXTURE_AVX2
+namespace {
+
+#define PRISM_AVX2 __attribute__((target("avx2"))) inline
+
+/// The 4 channels of 8 texels, as floats.
+struct Texels8 {
+    __m256 c[4];
+};
+
+/// tame() per lane: NaN and below -1e9 -> -1e9, above 1e9 -> 1e9.
+PRISM_AVX2 __m256 tame8(__m256 u) {
+    const __m256 lo = _mm256_set1_ps(-1.0e9f), hi = _mm256_set1_ps(1.0e9f);
+    u = _mm256_blendv_ps(lo, u, _mm256_cmp_ps(u, lo, _CMP_GE_OQ));  // !(u >= lo) -> lo
+    return _mm256_blendv_ps(u, hi, _mm256_cmp_ps(u, hi, _CMP_GT_OQ));
+}
+
+/// ifloor() per lane: truncate, then one down where that rounded up.
+PRISM_AVX2 __m256i ifloor8(__m256 u) {
+    const __m256i i = _mm256_cvttps_epi32(u);
+    const __m256i up = _mm256_castps_si256(_mm256_cmp_ps(_mm256_cvtepi32_ps(i), u, _CMP_GT_OQ));
+    return _mm256_add_epi32(i, up);  // up is -1 where float(i) > u
+}
+
+/// The non-negative i mod size, lane by lane (integer division has no vector form).
+PRISM_AVX2 __m256i modLanes(__m256i i, __m256i size) {
+    alignas(32) std::int32_t a[8], b[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(a), i);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(b), size);
+    for (int k = 0; k < 8; ++k) {
+        const int r = a[k] % b[k];
+        a[k] = r < 0 ? r + b[k] : r;
+    }
+    return _mm256_load_si256(reinterpret_cast<const __m256i*>(a));
+}
+
+/// Whether every lane's size is a power of two.
+PRISM_AVX2 bool allPow2(__m256i size) {
+    const __m256i z = _mm256_and_si256(size, _mm256_sub_epi32(size, _mm256_set1_epi32(1)));
+    return _mm256_testz_si256(z, z);
+}
+
+/// wrapAxis() per lane.
+PRISM_AVX2 __m256i wrap8(Wrap mode, __m256i i, __m256i size) {
+    const __m256i one = _mm256_set1_epi32(1);
+    switch (mode) {
+        case Wrap::Repeat:
+            if (allPow2(size)) return _mm256_and_si256(i, _mm256_sub_epi32(size, one));
+            return modLanes(i, size);
+        case Wrap::ClampToEdge:
+            return _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), _mm256_sub_epi32(size, one));
+        case Wrap::ClampToBorder: {
+            const __m256i in = _mm256_andnot_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), i), _mm256_cmpgt_epi32(size, i));
+            return _mm256_or_si256(_mm256_and_si256(in, i), _mm256_andnot_si256(in, _mm256_set1_epi32(-1)));
+        }
+        case Wrap::MirroredRepeat: {
+            const __m256i period = _mm256_add_epi32(size, size);
+            __m256i m = allPow2(period) ? _mm256_and_si256(i, _mm256_sub_epi32(period, one)) : modLanes(i, period);
+            const __m256i a = _mm256_sub_epi32(m, size);
+            const __m256i neg = _mm256_cmpgt_epi32(_mm256_setzero_si256(), a);
+            const __m256i mirrored = _mm256_blendv_epi8(a, _mm256_sub_epi32(_mm256_setzero_si256(), _mm256_add_epi32(one, a)), neg);
+            return _mm256_sub_epi32(_mm256_sub_epi32(size, one), mirrored);
+        }
+    }
+    return _mm256_setzero_si256();
+}
+
+/// wrapPair() per lane: i0 = wrap(i), i1 = wrap(i + 1) (Repeat: i0 + 1, or 0 at the end).
+PRISM_AVX2 void wrapPair8(Wrap mode, __m256i i, __m256i size, __m256i& i0, __m256i& i1) {
+    i0 = wrap8(mode, i, size);
+    if (mode == Wrap::Repeat) {
+        const __m256i next = _mm256_add_epi32(i0, _mm256_set1_epi32(1));
+        i1 = _mm256_andnot_si256(_mm256_cmpeq_epi32(next, size), next);
+    } else {
+        i1 = wrap8(mode, _mm256_add_epi32(i, _mm256_set1_epi32(1)), size);
+    }
+}
+
+/// a + (b - a) * t per channel (mix()).
+PRISM_AVX2 Texels8 mix8(const Texels8& a, const Texels8& b, __m256 t, int channels) {
+    Texels8 r;
+    for (int c = 0; c < channels; ++c) r.c[c] = _mm256_add_ps(a.c[c], _mm256_mul_ps(_mm256_sub_ps(b.c[c], a.c[c]), t));
+    return r;
+}
+
+/// What one mip level of each lane needs: its texel rows (level offsets in bytes from level 0,
+/// as int64 for the two 4-lane gathers) and its size.
+struct Level8 {
+    __m256i offLo, offHi;  ///< byte offsets of the lanes' levels (lanes 0-3, 4-7)
+    __m256i w, h;
+    __m256 fw, fh;
+};
+
+PRISM_AVX2 Level8 level8(const std::int64_t* offset, const std::int32_t* width, const std::int32_t* height,
+                         const float* fwidth, const float* fheight, __m256i level) {
+    Level8 l;
+    l.offLo = _mm256_i32gather_epi64(reinterpret_cast<const long long*>(offset), _mm256_castsi256_si128(level), 8);
+    l.offHi = _mm256_i32gather_epi64(reinterpret_cast<const long long*>(offset), _mm256_extracti128_si256(level, 1), 8);
+    l.w = _mm256_i32gather_epi32(width, level, 4);
+    l.h = _mm256_i32gather_epi32(height, level, 4);
+    l.fw = _mm256_i32gather_ps(fwidth, level, 4);
+    l.fh = _mm256_i32gather_ps(fheight, level, 4);
+    return l;
+}
+
+/// fetch() per lane: texel (i, j) of the lane's level, value / 255 per channel, or the border
+/// colour where i or j is -1 (border = true: the sampler may produce it).
+PRISM_AVX2 Texels8 fetch8(const Rgba8* base, const Level8& l, __m256i i, __m256i j, const Sampler& s, bool border,
+                          int channels) {
+    __m256i outside = _mm256_setzero_si256();
+    if (border) {
+        outside = _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), i), _mm256_cmpgt_epi32(_mm256_setzero_si256(), j));
+        i = _mm256_andnot_si256(outside, i);
+        j = _mm256_andnot_si256(outside, j);
+    }
+    const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(j, l.w), i);
+    const __m256i lo = _mm256_add_epi64(l.offLo, _mm256_slli_epi64(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(index)), 2));
+    const __m256i hi = _mm256_add_epi64(l.offHi, _mm256_slli_epi64(_mm256_cvtepi32_epi64(_mm256_extracti128_si256(index, 1)), 2));
+    const int* b = reinterpret_cast<const int*>(base);
+    const __m256i texel = _mm256_set_m128i(_mm256_i64gather_epi32(b, hi, 1), _mm256_i64gather_epi32(b, lo, 1));
+    Texels8 r;
+    const __m256i byte = _mm256_set1_epi32(0xff);
+    const __m256 d = _mm256_set1_ps(255.0f);
+    for (int c = 0; c < channels; ++c)
+        r.c[c] = _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(texel, 8 * c), byte)), d);
+    if (border) {
+        const __m256 out = _mm256_castsi256_ps(outside);
+        const float bc[4] = {s.borderColor.x, s.borderColor.y, s.borderColor.z, s.borderColor.w};
+        for (int c = 0; c < channels; ++c) r.c[c] = _mm256_blendv_ps(r.c[c], _mm256_set1_ps(bc[c]), out);
+    }
+    return r;
+}
+
+/// sampleLevel() per lane at the lanes' levels; `linear` selects bilinear per lane.
+PRISM_AVX2 Texels8 sampleLevel8(const Rgba8* base, const Level8& l, __m256 s, __m256 t, __m256 linear,
+                                const Sampler& sm, int channels) {
+    const __m256 u = tame8(_mm256_mul_ps(s, l.fw)), v = tame8(_mm256_mul_ps(t, l.fh));
+    const bool border = sm.wrapS == Wrap::ClampToBorder || sm.wrapT == Wrap::ClampToBorder;
+    const int lin = _mm256_movemask_ps(linear);
+    Texels8 nearest{}, bilinear{};
+    if (lin != 0xff)
+        nearest = fetch8(base, l, wrap8(sm.wrapS, ifloor8(u), l.w), wrap8(sm.wrapT, ifloor8(v), l.h), sm, border, channels);
+    if (lin == 0) return nearest;
+    const __m256 half = _mm256_set1_ps(0.5f);
+    const __m256 uc = _mm256_sub_ps(u, half), vc = _mm256_sub_ps(v, half);
+    const __m256i iu = ifloor8(uc), iv = ifloor8(vc);
+    const __m256 alpha = _mm256_sub_ps(uc, _mm256_cvtepi32_ps(iu)), beta = _mm256_sub_ps(vc, _mm256_cvtepi32_ps(iv));
+    __m256i i0, i1, j0, j1;
+    wrapPair8(sm.wrapS, iu, l.w, i0, i1);
+    wrapPair8(sm.wrapT, iv, l.h, j0, j1);
+    const Texels8 bottom = mix8(fetch8(base, l, i0, j0, sm, border, channels), fetch8(base, l, i1, j0, sm, border, channels), alpha, channels);
+    const Texels8 top = mix8(fetch8(base, l, i0, j1, sm, border, channels), fetch8(base, l, i1, j1, sm, border, channels), alpha, channels);
+    bilinear = mix8(bottom, top, beta, channels);
+    if (lin == 0xff) return bilinear;
+    for (int c = 0; c < channels; ++c) bilinear.c[c] = _mm256_blendv_ps(nearest.c[c], bilinear.c[c], linear);
+    return bilinear;
+}
+
+#undef PRISM_AVX2
+
+}  // namespace
+
+__attribute__((target("avx2"))) void LaneSampler::sample8(const float* s8, const float* t8, const float* dsdx,
+                                                          const float* dtdx, const float* dsdy, const float* dtdy,
+                                                          float rgba[4][8], bool wantAlpha) const {
+    const Sampler& sm = *sampler_;
+    const int channels = wantAlpha ? 4 : 3;
+    // lodFromDerivatives: rho^2 on level 0, then log2 as the LodMode says, halved.
+    const __m256 w0 = _mm256_set1_ps(float(tex_->width())), h0 = _mm256_set1_ps(float(tex_->height()));
+    const __m256 ux = _mm256_mul_ps(_mm256_loadu_ps(dsdx), w0), vx = _mm256_mul_ps(_mm256_loadu_ps(dtdx), h0);
+    const __m256 uy = _mm256_mul_ps(_mm256_loadu_ps(dsdy), w0), vy = _mm256_mul_ps(_mm256_loadu_ps(dtdy), h0);
+    const __m256 a = _mm256_add_ps(_mm256_mul_ps(ux, ux), _mm256_mul_ps(vx, vx));
+    const __m256 b = _mm256_add_ps(_mm256_mul_ps(uy, uy), _mm256_mul_ps(vy, vy));
+    __m256 rho2 = _mm256_blendv_ps(a, b, _mm256_cmp_ps(a, b, _CMP_LT_OQ));  // std::max(a, b)
+    const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    const __m256 finite = _mm256_cmp_ps(_mm256_and_ps(rho2, absMask), _mm256_set1_ps(std::numeric_limits<float>::max()), _CMP_LE_OQ);
+    rho2 = _mm256_and_ps(rho2, finite);  // not finite -> 0
+    __m256 lambda;
+    if (sm.lodMode == LodMode::Exact) {
+        alignas(32) float r[8];
+        _mm256_store_ps(r, rho2);
+        for (float& x : r) x = 0.5f * std::log2(x);
+        lambda = _mm256_load_ps(r);
+    } else {
+        // fastLog2 of a normal x = m 2^E: float(E) + (2 f - 1) with f = m / 2 (frexp's fraction).
+        // 0 gives -infinity; a denormal goes through the scalar function.
+        const __m256i bits = _mm256_castps_si256(rho2);
+        const __m256i e = _mm256_sub_epi32(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(127));
+        const __m256 f = _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(bits, _mm256_set1_epi32(0x007fffff)), _mm256_set1_epi32(0x3f000000)));
+        __m256 l2 = _mm256_add_ps(_mm256_cvtepi32_ps(e), _mm256_sub_ps(_mm256_mul_ps(_mm256_set1_ps(2.0f), f), _mm256_set1_ps(1.0f)));
+        const __m256 zero = _mm256_setzero_ps();
+        l2 = _mm256_blendv_ps(l2, _mm256_set1_ps(-std::numeric_limits<float>::infinity()), _mm256_cmp_ps(rho2, zero, _CMP_EQ_OQ));
+        const __m256 tiny = _mm256_and_ps(_mm256_cmp_ps(rho2, zero, _CMP_GT_OQ),
+                                          _mm256_cmp_ps(rho2, _mm256_set1_ps(std::numeric_limits<float>::min()), _CMP_LT_OQ));
+        if (_mm256_movemask_ps(tiny)) {
+            alignas(32) float r[8], x[8];
+            _mm256_store_ps(r, l2);
+            _mm256_store_ps(x, rho2);
+            const int m = _mm256_movemask_ps(tiny);
+            for (int k = 0; k < 8; ++k)
+                if (m & (1 << k)) r[k] = fastLog2(x[k]);
+            l2 = _mm256_load_ps(r);
+        }
+        lambda = _mm256_mul_ps(_mm256_set1_ps(0.5f), l2);
+    }
+    // applyBiasAndClamp: + bias, NaN -> 0, std::clamp(lambda, minLod, maxLod).
+    lambda = _mm256_add_ps(lambda, _mm256_set1_ps(sm.lodBias));
+    lambda = _mm256_and_ps(lambda, _mm256_cmp_ps(lambda, lambda, _CMP_ORD_Q));
+    const __m256 minLod = _mm256_set1_ps(sm.minLod), maxLod = _mm256_set1_ps(sm.maxLod);
+    lambda = _mm256_blendv_ps(_mm256_blendv_ps(lambda, maxLod, _mm256_cmp_ps(maxLod, lambda, _CMP_LT_OQ)), minLod,
+                              _mm256_cmp_ps(lambda, minLod, _CMP_LT_OQ));
+
+    // sampleAtLod: the level(s) of each lane, nearest or bilinear within them.
+    const __m256 mag = _mm256_cmp_ps(lambda, _mm256_setzero_ps(), _CMP_LE_OQ);
+    const __m256 allTrue = _mm256_castsi256_ps(_mm256_set1_epi32(-1)), allFalse = _mm256_setzero_ps();
+    const __m256 magLinear = isLinearWithin(sm.magFilter) ? allTrue : allFalse;
+    __m256i levelA = _mm256_setzero_si256(), levelB = _mm256_setzero_si256();
+    __m256 frac = _mm256_setzero_ps(), two = allFalse, minLinear = allFalse;
+    const int q = lastLevel_;
+    switch (sm.minFilter) {
+        case Filter::Nearest: break;
+        case Filter::Linear: minLinear = allTrue; break;
+        case Filter::NearestMipmapNearest:
+        case Filter::LinearMipmapNearest: {
+            // d = 0 for lambda <= 1/2, else min(q, int(ceil(lambda + 1/2)) - 1).
+            const __m256i d = _mm256_min_epi32(
+                _mm256_set1_epi32(q),
+                _mm256_sub_epi32(_mm256_cvttps_epi32(_mm256_ceil_ps(_mm256_add_ps(lambda, _mm256_set1_ps(0.5f)))), _mm256_set1_epi32(1)));
+            const __m256 low = _mm256_cmp_ps(lambda, _mm256_set1_ps(0.5f), _CMP_LE_OQ);
+            levelA = _mm256_andnot_si256(_mm256_castps_si256(low), d);
+            if (sm.minFilter == Filter::LinearMipmapNearest) minLinear = allTrue;
+            break;
+        }
+        case Filter::NearestMipmapLinear:
+        case Filter::LinearMipmapLinear: {
+            // lambda >= q: level q alone; else d1 = floor(lambda), blended with d1 + 1 by the
+            // fraction unless it is 0.
+            const __m256 past = _mm256_cmp_ps(lambda, _mm256_set1_ps(float(q)), _CMP_GE_OQ);
+            const __m256i d1 = _mm256_cvttps_epi32(_mm256_floor_ps(lambda));
+            const __m256 f = _mm256_sub_ps(lambda, _mm256_cvtepi32_ps(d1));
+            levelA = _mm256_blendv_epi8(d1, _mm256_set1_epi32(q), _mm256_castps_si256(past));
+            two = _mm256_andnot_ps(past, _mm256_cmp_ps(f, _mm256_setzero_ps(), _CMP_NEQ_UQ));
+            frac = f;
+            if (sm.minFilter == Filter::LinearMipmapLinear) minLinear = allTrue;
+            break;
+        }
+    }
+    const __m256i magI = _mm256_castps_si256(mag);
+    levelA = _mm256_andnot_si256(magI, levelA);
+    two = _mm256_andnot_ps(mag, two);
+    levelB = _mm256_blendv_epi8(levelA, _mm256_add_epi32(levelA, _mm256_set1_epi32(1)), _mm256_castps_si256(two));
+    const __m256 linear = _mm256_blendv_ps(minLinear, magLinear, mag);
+
+    const __m256 s = _mm256_loadu_ps(s8), t = _mm256_loadu_ps(t8);
+    Texels8 r = sampleLevel8(base_, level8(offset_, width_, height_, fwidth_, fheight_, levelA), s, t, linear, sm, channels);
+    if (_mm256_movemask_ps(two)) {
+        const Texels8 rb = sampleLevel8(base_, level8(offset_, width_, height_, fwidth_, fheight_, levelB), s, t, linear, sm, channels);
+        const Texels8 m = mix8(r, rb, frac, channels);
+        for (int c = 0; c < channels; ++c) r.c[c] = _mm256_blendv_ps(r.c[c], m.c[c], two);
+    }
+    for (int c = 0; c < channels; ++c) _mm256_storeu_ps(rgba[c], r.c[c]);
+}
+#else
+void LaneSampler::sample8(const float*, const float*, const float*, const float*, const float*, const float*,
+                          float[4][8], bool) const {}
+#endif
+
+}  // namespace prism

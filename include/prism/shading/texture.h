@@ -12,6 +12,7 @@
 // from files (row 0 at the top) are flipped on load.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -172,6 +173,38 @@ Vec4 sampleLod(const Texture& tex, const Sampler& sampler, Vec2 uv, float lambda
 /// Nearest (linear = false) or bilinear (linear = true) filtering within one mip level, with the
 /// sampler's wrap modes and border colour. The building block of the above; public for tests.
 Vec4 sampleLevel(const Texture& tex, const Sampler& sampler, Vec2 uv, int level, bool linear);
+
+/// sample() for 8 points at once, in the 8 float lanes of an AVX2 CPU (the rasterizer's row
+/// kernel textures 8 pixels per call): lane i gets the bits of sample(tex, sampler, uv_i,
+/// dUVdx_i, dUVdy_i), each lane doing the scalar code's operations in its order (lambda, bias
+/// and clamp, mip level choice, wrap, nearest or bilinear per level, the trilinear blend; texel
+/// fetches as gathers). Covers every filter, wrap mode and LodMode of a linear-colour-space
+/// texture with isotropic filtering (maxAnisotropy <= 1); supported() is false for anything else
+/// (an sRGB or empty texture, anisotropy, LOD limits beyond +-1e6) and on a CPU or build without
+/// AVX2; then call sample(). Built once per texture and sampler (a few level tables), then
+/// read-only: any number of threads may call sample8 on one object.
+class LaneSampler {
+public:
+    static constexpr int kMaxLevels = 32;
+    LaneSampler() = default;
+    /// Keeps references to both: they must outlive this object.
+    LaneSampler(const Texture& tex, const Sampler& sampler);
+    bool supported() const { return supported_; }
+    /// rgba[c][i] = channel c of the sample at lane i; the alpha row rgba[3] only when
+    /// wantAlpha (otherwise left as is).
+    void sample8(const float s[8], const float t[8], const float dsdx[8], const float dtdx[8], const float dsdy[8],
+                 const float dtdy[8], float rgba[4][8], bool wantAlpha = true) const;
+
+private:
+    const Texture* tex_ = nullptr;
+    const Sampler* sampler_ = nullptr;
+    bool supported_ = false;
+    int lastLevel_ = 0;  ///< q of the specification: the last level minification uses
+    const Rgba8* base_ = nullptr;  ///< level 0's texels; offset_[k] is level k's, in bytes from it
+    std::int64_t offset_[kMaxLevels] = {};
+    std::int32_t width_[kMaxLevels] = {}, height_[kMaxLevels] = {};
+    float fwidth_[kMaxLevels] = {}, fheight_[kMaxLevels] = {};
+};
 
 /// GL_TEXTURE_ENV_MODE: how the texel combines with the fragment (see texenv.h).
 enum class TexEnv { Modulate, Replace, Decal, Blend, Add };
