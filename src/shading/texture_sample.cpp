@@ -255,7 +255,7 @@ LaneSampler::LaneSampler(const Texture& tex, const Sampler& s) : tex_(&tex), sam
 #ifdef PRISM_TEXTURE_AVX2
 namespace {
 
-#define PRISM_AVX2 __attribute__((target("avx2"))) inline
+#define PRISM_AVX2 __attribute__((target("avx2"), always_inline)) inline
 
 /// The 4 channels of 8 texels, as floats.
 struct Texels8 {
@@ -331,7 +331,8 @@ PRISM_AVX2 void wrapPair8(Wrap mode, __m256i i, __m256i size, __m256i& i0, __m25
 }
 
 /// a + (b - a) * t per channel (mix()).
-PRISM_AVX2 Texels8 mix8(const Texels8& a, const Texels8& b, __m256 t, int channels) {
+template <int channels>
+PRISM_AVX2 Texels8 mix8(const Texels8& a, const Texels8& b, __m256 t) {
     Texels8 r;
     for (int c = 0; c < channels; ++c) r.c[c] = _mm256_add_ps(a.c[c], _mm256_mul_ps(_mm256_sub_ps(b.c[c], a.c[c]), t));
     return r;
@@ -359,8 +360,8 @@ PRISM_AVX2 Level8 level8(const std::int64_t* offset, const std::int32_t* width, 
 
 /// fetch() per lane: texel (i, j) of the lane's level, value / 255 per channel, or the border
 /// colour where i or j is -1 (border = true: the sampler may produce it).
-PRISM_AVX2 Texels8 fetch8(const Rgba8* base, const Level8& l, __m256i i, __m256i j, const Sampler& s, bool border,
-                          int channels) {
+template <int channels>
+PRISM_AVX2 Texels8 fetch8(const Rgba8* base, const Level8& l, __m256i i, __m256i j, const Sampler& s, bool border) {
     __m256i outside = _mm256_setzero_si256();
     if (border) {
         outside = _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), i), _mm256_cmpgt_epi32(_mm256_setzero_si256(), j));
@@ -386,14 +387,15 @@ PRISM_AVX2 Texels8 fetch8(const Rgba8* base, const Level8& l, __m256i i, __m256i
 }
 
 /// sampleLevel() per lane at the lanes' levels; `linear` selects bilinear per lane.
+template <int channels>
 PRISM_AVX2 Texels8 sampleLevel8(const Rgba8* base, const Level8& l, __m256 s, __m256 t, __m256 linear,
-                                const Sampler& sm, int channels) {
+                                const Sampler& sm) {
     const __m256 u = tame8(_mm256_mul_ps(s, l.fw)), v = tame8(_mm256_mul_ps(t, l.fh));
     const bool border = sm.wrapS == Wrap::ClampToBorder || sm.wrapT == Wrap::ClampToBorder;
     const int lin = _mm256_movemask_ps(linear);
     Texels8 nearest{}, bilinear{};
     if (lin != 0xff)
-        nearest = fetch8(base, l, wrap8(sm.wrapS, ifloor8(u), l.w), wrap8(sm.wrapT, ifloor8(v), l.h), sm, border, channels);
+        nearest = fetch8<channels>(base, l, wrap8(sm.wrapS, ifloor8(u), l.w), wrap8(sm.wrapT, ifloor8(v), l.h), sm, border);
     if (lin == 0) return nearest;
     const __m256 half = _mm256_set1_ps(0.5f);
     const __m256 uc = _mm256_sub_ps(u, half), vc = _mm256_sub_ps(v, half);
@@ -402,12 +404,26 @@ PRISM_AVX2 Texels8 sampleLevel8(const Rgba8* base, const Level8& l, __m256 s, __
     __m256i i0, i1, j0, j1;
     wrapPair8(sm.wrapS, iu, l.w, i0, i1);
     wrapPair8(sm.wrapT, iv, l.h, j0, j1);
-    const Texels8 bottom = mix8(fetch8(base, l, i0, j0, sm, border, channels), fetch8(base, l, i1, j0, sm, border, channels), alpha, channels);
-    const Texels8 top = mix8(fetch8(base, l, i0, j1, sm, border, channels), fetch8(base, l, i1, j1, sm, border, channels), alpha, channels);
-    bilinear = mix8(bottom, top, beta, channels);
+    const Texels8 bottom = mix8<channels>(fetch8<channels>(base, l, i0, j0, sm, border), fetch8<channels>(base, l, i1, j0, sm, border), alpha);
+    const Texels8 top = mix8<channels>(fetch8<channels>(base, l, i0, j1, sm, border), fetch8<channels>(base, l, i1, j1, sm, border), alpha);
+    bilinear = mix8<channels>(bottom, top, beta);
     if (lin == 0xff) return bilinear;
     for (int c = 0; c < channels; ++c) bilinear.c[c] = _mm256_blendv_ps(nearest.c[c], bilinear.c[c], linear);
     return bilinear;
+}
+
+/// The lanes' level (and, where `two` and lb, the next level, blended by frac: sampleAtLod's
+/// last step), stored to rgba.
+template <int channels>
+__attribute__((target("avx2"))) void sampleLevels8(const Rgba8* base, const Level8& la, const Level8* lb, __m256 s,
+                                                   __m256 t, __m256 linear, __m256 two, __m256 frac, const Sampler& sm,
+                                                   float rgba[4][8]) {
+    Texels8 r = sampleLevel8<channels>(base, la, s, t, linear, sm);
+    if (lb) {
+        const Texels8 m = mix8<channels>(r, sampleLevel8<channels>(base, *lb, s, t, linear, sm), frac);
+        for (int c = 0; c < channels; ++c) r.c[c] = _mm256_blendv_ps(r.c[c], m.c[c], two);
+    }
+    for (int c = 0; c < channels; ++c) _mm256_storeu_ps(rgba[c], r.c[c]);
 }
 
 #undef PRISM_AVX2
@@ -418,7 +434,6 @@ __attribute__((target("avx2"))) void LaneSampler::sample8(const float* s8, const
                                                           const float* dtdx, const float* dsdy, const float* dtdy,
                                                           float rgba[4][8], bool wantAlpha) const {
     const Sampler& sm = *sampler_;
-    const int channels = wantAlpha ? 4 : 3;
     // lodFromDerivatives: rho^2 on level 0, then log2 as the LodMode says, halved.
     const __m256 w0 = _mm256_set1_ps(float(tex_->width())), h0 = _mm256_set1_ps(float(tex_->height()));
     const __m256 ux = _mm256_mul_ps(_mm256_loadu_ps(dsdx), w0), vx = _mm256_mul_ps(_mm256_loadu_ps(dtdx), h0);
@@ -506,13 +521,14 @@ __attribute__((target("avx2"))) void LaneSampler::sample8(const float* s8, const
     const __m256 linear = _mm256_blendv_ps(minLinear, magLinear, mag);
 
     const __m256 s = _mm256_loadu_ps(s8), t = _mm256_loadu_ps(t8);
-    Texels8 r = sampleLevel8(base_, level8(offset_, width_, height_, fwidth_, fheight_, levelA), s, t, linear, sm, channels);
-    if (_mm256_movemask_ps(two)) {
-        const Texels8 rb = sampleLevel8(base_, level8(offset_, width_, height_, fwidth_, fheight_, levelB), s, t, linear, sm, channels);
-        const Texels8 m = mix8(r, rb, frac, channels);
-        for (int c = 0; c < channels; ++c) r.c[c] = _mm256_blendv_ps(r.c[c], m.c[c], two);
-    }
-    for (int c = 0; c < channels; ++c) _mm256_storeu_ps(rgba[c], r.c[c]);
+    const Level8 la = level8(offset_, width_, height_, fwidth_, fheight_, levelA);
+    Level8 lb{};
+    const bool second = _mm256_movemask_ps(two) != 0;
+    if (second) lb = level8(offset_, width_, height_, fwidth_, fheight_, levelB);
+    if (wantAlpha)
+        sampleLevels8<4>(base_, la, second ? &lb : nullptr, s, t, linear, two, frac, sm, rgba);
+    else
+        sampleLevels8<3>(base_, la, second ? &lb : nullptr, s, t, linear, two, frac, sm, rgba);
 }
 #else
 void LaneSampler::sample8(const float*, const float*, const float*, const float*, const float*, const float*,
