@@ -358,35 +358,40 @@ PRISM_AVX2 Level8 level8(const std::int64_t* offset, const std::int32_t* width, 
     return l;
 }
 
-/// fetch() per lane: texel (i, j) of the lane's level, value / 255 per channel, or the border
-/// colour where i or j is -1 (border = true: the sampler may produce it).
-template <int channels>
-PRISM_AVX2 Texels8 fetch8(const Rgba8* base, const Level8& l, __m256i i, __m256i j, const Sampler& s, bool border) {
-    __m256i outside = _mm256_setzero_si256();
+/// The packed texels (i, j) of the lanes' levels, with the lanes where i or j is -1 (a border
+/// texel: border = true, the sampler may produce it; texel 0 is read there instead).
+struct Packed8 {
+    __m256i texel, outside;
+};
+
+PRISM_AVX2 Packed8 gather8(const Rgba8* base, const Level8& l, __m256i i, __m256i j, bool border) {
+    Packed8 p;
+    p.outside = _mm256_setzero_si256();
     if (border) {
-        outside = _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), i), _mm256_cmpgt_epi32(_mm256_setzero_si256(), j));
-        i = _mm256_andnot_si256(outside, i);
-        j = _mm256_andnot_si256(outside, j);
+        p.outside = _mm256_or_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), i), _mm256_cmpgt_epi32(_mm256_setzero_si256(), j));
+        i = _mm256_andnot_si256(p.outside, i);
+        j = _mm256_andnot_si256(p.outside, j);
     }
     const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(j, l.w), i);
     const __m256i lo = _mm256_add_epi64(l.offLo, _mm256_slli_epi64(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(index)), 2));
     const __m256i hi = _mm256_add_epi64(l.offHi, _mm256_slli_epi64(_mm256_cvtepi32_epi64(_mm256_extracti128_si256(index, 1)), 2));
     const int* b = reinterpret_cast<const int*>(base);
-    const __m256i texel = _mm256_set_m128i(_mm256_i64gather_epi32(b, hi, 1), _mm256_i64gather_epi32(b, lo, 1));
-    Texels8 r;
-    const __m256i byte = _mm256_set1_epi32(0xff);
-    const __m256 d = _mm256_set1_ps(255.0f);
-    for (int c = 0; c < channels; ++c)
-        r.c[c] = _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(texel, 8 * c), byte)), d);
-    if (border) {
-        const __m256 out = _mm256_castsi256_ps(outside);
-        const float bc[4] = {s.borderColor.x, s.borderColor.y, s.borderColor.z, s.borderColor.w};
-        for (int c = 0; c < channels; ++c) r.c[c] = _mm256_blendv_ps(r.c[c], _mm256_set1_ps(bc[c]), out);
-    }
-    return r;
+    p.texel = _mm256_set_m128i(_mm256_i64gather_epi32(b, hi, 1), _mm256_i64gather_epi32(b, lo, 1));
+    return p;
 }
 
-/// sampleLevel() per lane at the lanes' levels; `linear` selects bilinear per lane.
+/// fetch()'s channel c of gathered texels: value / 255, or the border colour's.
+PRISM_AVX2 __m256 channel8(const Packed8& p, int c, const Sampler& s, bool border) {
+    const __m256 v = _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(p.texel, 8 * c), _mm256_set1_epi32(0xff))),
+                                   _mm256_set1_ps(255.0f));
+    if (!border) return v;
+    const float bc[4] = {s.borderColor.x, s.borderColor.y, s.borderColor.z, s.borderColor.w};
+    return _mm256_blendv_ps(v, _mm256_set1_ps(bc[c]), _mm256_castsi256_ps(p.outside));
+}
+
+/// sampleLevel() per lane at the lanes' levels; `linear` selects bilinear per lane. The
+/// bilinear blend goes channel by channel (each channel's operations are those of mix() on
+/// Vec4, in its order), so only the four packed texels stay live.
 template <int channels>
 PRISM_AVX2 Texels8 sampleLevel8(const Rgba8* base, const Level8& l, __m256 s, __m256 t, __m256 linear,
                                 const Sampler& sm) {
@@ -394,8 +399,10 @@ PRISM_AVX2 Texels8 sampleLevel8(const Rgba8* base, const Level8& l, __m256 s, __
     const bool border = sm.wrapS == Wrap::ClampToBorder || sm.wrapT == Wrap::ClampToBorder;
     const int lin = _mm256_movemask_ps(linear);
     Texels8 nearest{}, bilinear{};
-    if (lin != 0xff)
-        nearest = fetch8<channels>(base, l, wrap8(sm.wrapS, ifloor8(u), l.w), wrap8(sm.wrapT, ifloor8(v), l.h), sm, border);
+    if (lin != 0xff) {
+        const Packed8 p = gather8(base, l, wrap8(sm.wrapS, ifloor8(u), l.w), wrap8(sm.wrapT, ifloor8(v), l.h), border);
+        for (int c = 0; c < channels; ++c) nearest.c[c] = channel8(p, c, sm, border);
+    }
     if (lin == 0) return nearest;
     const __m256 half = _mm256_set1_ps(0.5f);
     const __m256 uc = _mm256_sub_ps(u, half), vc = _mm256_sub_ps(v, half);
@@ -404,9 +411,16 @@ PRISM_AVX2 Texels8 sampleLevel8(const Rgba8* base, const Level8& l, __m256 s, __
     __m256i i0, i1, j0, j1;
     wrapPair8(sm.wrapS, iu, l.w, i0, i1);
     wrapPair8(sm.wrapT, iv, l.h, j0, j1);
-    const Texels8 bottom = mix8<channels>(fetch8<channels>(base, l, i0, j0, sm, border), fetch8<channels>(base, l, i1, j0, sm, border), alpha);
-    const Texels8 top = mix8<channels>(fetch8<channels>(base, l, i0, j1, sm, border), fetch8<channels>(base, l, i1, j1, sm, border), alpha);
-    bilinear = mix8<channels>(bottom, top, beta);
+    const Packed8 p00 = gather8(base, l, i0, j0, border), p10 = gather8(base, l, i1, j0, border);
+    const Packed8 p01 = gather8(base, l, i0, j1, border), p11 = gather8(base, l, i1, j1, border);
+    for (int c = 0; c < channels; ++c) {
+        // bottom = mix(t00, t10, alpha), top = mix(t01, t11, alpha), mix(bottom, top, beta).
+        const __m256 a = channel8(p00, c, sm, border), b = channel8(p10, c, sm, border);
+        const __m256 bottom = _mm256_add_ps(a, _mm256_mul_ps(_mm256_sub_ps(b, a), alpha));
+        const __m256 a1 = channel8(p01, c, sm, border), b1 = channel8(p11, c, sm, border);
+        const __m256 top = _mm256_add_ps(a1, _mm256_mul_ps(_mm256_sub_ps(b1, a1), alpha));
+        bilinear.c[c] = _mm256_add_ps(bottom, _mm256_mul_ps(_mm256_sub_ps(top, bottom), beta));
+    }
     if (lin == 0xff) return bilinear;
     for (int c = 0; c < channels; ++c) bilinear.c[c] = _mm256_blendv_ps(nearest.c[c], bilinear.c[c], linear);
     return bilinear;
