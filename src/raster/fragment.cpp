@@ -2,6 +2,9 @@
 //
 // Untextured flat shading never gets here (its one colour per face is computed in
 // assembly.cpp), nor does untextured Gouraud (rasterize.cpp stores the interpolated colour).
+// With the AVX2 row kernel (one sample per pixel, no AOV) untextured Phong and the textures
+// LaneSampler covers are shaded 8 pixels at a time in rasterize.cpp, with this function's
+// operations in its order (the same bytes); everything else comes here pixel by pixel.
 // The lit colour is Gouraud's interpolated vertex colour, flat's face colour, or Phong's
 // prism::blinnPhong with the interpolated, renormalized normal at the interpolated world
 // position. A texture is then applied to that lit colour, as fixed-function OpenGL does

@@ -163,10 +163,13 @@ __attribute__((target("avx2"))) inline void textureLanes(const RowConstants& k, 
 }
 
 /// Up to 8 pixels of one block row, one sample each at the pixel centre: coverage from the int64
-/// edge functions, the early depth test, and (Shade = Gouraud, flat or Phong) the colour, stored
-/// for passing pixels. Phong interpolates position, normal (renormalized) and vertex colour as
-/// shadePixel does and lights the 8 pixels with blinnPhongOf<Float8>, the template of
-/// blinnPhong. `ec` holds the edge values at the centre of pixel (px0, py), zRow the depth
+/// edge functions, the early depth test, and (Shade = Gouraud, flat, Phong, TexGouraud or
+/// TexPhong) the colour, stored for passing pixels. Phong interpolates position, normal
+/// (renormalized) and vertex colour as shadePixel does and lights the 8 pixels with
+/// blinnPhongOf<Float8>, the template of blinnPhong. TexGouraud (textured Gouraud and flat: the
+/// clamped interpolated colour) and TexPhong then texture the lit colour as shadeFragment does
+/// (textureLanes: uv, quad derivatives, LaneSampler, texture environment).
+/// `ec` holds the edge values at the centre of pixel (px0, py), zRow the depth
 /// row term of drawTriangle1; n <= 8 pixels. Returns the mask of pixels that passed; with
 /// Shade = Other the caller shades and stores them (zs receives the depths). Every lane computes
 /// what drawTriangle1's scalar loop and shadePixel compute, operation for operation, so the bytes
