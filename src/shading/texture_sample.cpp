@@ -344,11 +344,25 @@ struct Level8 {
     __m256i offLo, offHi;  ///< byte offsets of the lanes' levels (lanes 0-3, 4-7)
     __m256i w, h;
     __m256 fw, fh;
+    bool uniform;         ///< every lane at the same level, whose byte offset is `offset`
+    std::int64_t offset;
 };
 
 PRISM_AVX2 Level8 level8(const std::int64_t* offset, const std::int32_t* width, const std::int32_t* height,
                          const float* fwidth, const float* fheight, __m256i level) {
     Level8 l;
+    const int k = _mm256_cvtsi256_si32(level);
+    l.uniform = _mm256_movemask_epi8(_mm256_cmpeq_epi32(level, _mm256_set1_epi32(k))) == -1;
+    if (l.uniform) {
+        // All lanes at one level (the common case): its constants, and 32-bit texel indices.
+        l.offLo = l.offHi = _mm256_set1_epi64x(offset[k]);
+        l.w = _mm256_set1_epi32(width[k]);
+        l.h = _mm256_set1_epi32(height[k]);
+        l.fw = _mm256_set1_ps(fwidth[k]);
+        l.fh = _mm256_set1_ps(fheight[k]);
+        l.offset = offset[k];
+        return l;
+    }
     l.offLo = _mm256_i32gather_epi64(reinterpret_cast<const long long*>(offset), _mm256_castsi256_si128(level), 8);
     l.offHi = _mm256_i32gather_epi64(reinterpret_cast<const long long*>(offset), _mm256_extracti128_si256(level, 1), 8);
     l.w = _mm256_i32gather_epi32(width, level, 4);
@@ -373,6 +387,11 @@ PRISM_AVX2 Packed8 gather8(const Rgba8* base, const Level8& l, __m256i i, __m256
         j = _mm256_andnot_si256(p.outside, j);
     }
     const __m256i index = _mm256_add_epi32(_mm256_mullo_epi32(j, l.w), i);
+    if (l.uniform) {
+        const int* texels = reinterpret_cast<const int*>(reinterpret_cast<const char*>(base) + l.offset);
+        p.texel = _mm256_i32gather_epi32(texels, index, 4);
+        return p;
+    }
     const __m256i lo = _mm256_add_epi64(l.offLo, _mm256_slli_epi64(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(index)), 2));
     const __m256i hi = _mm256_add_epi64(l.offHi, _mm256_slli_epi64(_mm256_cvtepi32_epi64(_mm256_extracti128_si256(index, 1)), 2));
     const int* b = reinterpret_cast<const int*>(base);
