@@ -1,7 +1,8 @@
 // Micro-benchmark of the fill-bound textured case: one screen-filling textured quad at
-// 1920x1080 (a 1024 x 1024 random texture with its mip chain repeated 8 times across it, so
-// ~4 texels per pixel: trilinear minification between levels 2 and 3, repeat wrap, modulate), Gouraud and
-// per-pixel Phong, with the AVX2 row kernel (simd = 1) and the scalar per-pixel path (simd = 0).
+// 1920x1080 (bench::fillScene; a 1024 x 1024 random texture with its mip chain, repeated 8 times
+// across the quad, which overfills the view: ~3.3 texels per pixel, so trilinear minification
+// between levels 1 and 2; repeat wrap, modulate), Gouraud and per-pixel Phong, with the AVX2
+// row kernel (simd = 1) and the scalar per-pixel path (simd = 0).
 // One thread, the framebuffer kept between frames (renderRasterInto), as the scene benchmark.
 #include <benchmark/benchmark.h>
 
