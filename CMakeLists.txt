@@ -9,6 +9,12 @@ option(PRISM_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, OSMesa, 
 option(PRISM_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 option(PRISM_SIMD "Compile the SIMD kernels (AVX2 rasterizer rows, SSE2 texel decode, SSE BVH tests); OFF builds scalar code only, with the same output bytes" ON)
 
+# Build time (docs/RELIABILITY.md, "How long make test takes"): `make test` turns the unity build
+# on for its two clean builds; the precompiled test header and lld are on wherever they work.
+option(PRISM_UNITY_BUILD "Compile the library and each test program as a few large translation units (faster clean builds; an edit recompiles its whole batch)" OFF)
+option(PRISM_TEST_PCH "Precompile the headers every test program uses (GoogleTest and the standard library)" ON)
+option(PRISM_LLD "Link with lld when the compiler accepts -fuse-ld=lld" ON)
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -19,9 +25,21 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # ccache, when the machine has it, makes rebuilds of unchanged files free.
+# (Precompiled headers are cached too: ccache needs to be told that their time stamps and
+# __DATE__ do not matter.)
 find_program(PRISM_CCACHE ccache)
 if(PRISM_CCACHE)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${PRISM_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${PRISM_CCACHE})
+endif()
+
+# lld links the test programs (static libprism.a, gtest, Embree, OSMesa) several times faster
+# than GNU ld; the output is the same program.
+if(PRISM_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld PRISM_HAVE_LLD)
+  if(PRISM_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
 endif()
 
 # -Wmissing-field-initializers is off: GCC 12 warns on aggregates whose omitted members have
@@ -68,7 +86,8 @@ configure_file(cmake/demo_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/dem
 list(APPEND PRISM_LIB_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene.cpp)
 
 add_library(prism_lib STATIC ${PRISM_LIB_SOURCES})
-set_target_properties(prism_lib PROPERTIES OUTPUT_NAME prism POSITION_INDEPENDENT_CODE ON)
+set_target_properties(prism_lib PROPERTIES OUTPUT_NAME prism POSITION_INDEPENDENT_CODE ON
+  UNITY_BUILD ${PRISM_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 12)
 target_include_directories(prism_lib
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -15,6 +15,11 @@ BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# Both builds are Ninja builds (a build folder made earlier by another generator keeps it), the
+# library and the test programs compiled as unity builds, linked with lld: from a clean clone
+# that halves the build time (docs/RELIABILITY.md, "How long make test takes").
+generator = $(if $(wildcard $(1)/CMakeCache.txt),,-G Ninja)
+FAST_BUILD_FLAGS ?= -DPRISM_UNITY_BUILD=ON
 FUZZ_SECONDS ?= 600
 
 .PHONY: demo test unit build deps bench sanitize sanitize-build valgrind fuzz clean
@@ -32,7 +37,7 @@ deps:
 	@scripts/install-deps.sh
 
 build: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON $(FAST_BUILD_FLAGS) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # clang, -O1 -g1: the cheapest build that keeps ASan's reports readable (file:line) while the
@@ -42,9 +47,9 @@ build: deps
 # (ccache: paths relative to the checkout and the folder not hashed, so another clone of the
 # same sources reuses the objects despite -g.)
 sanitize-build: deps
-	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_BUILD) $(call generator,$(SANITIZE_BUILD)) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=OFF $(CMAKE_FLAGS) >/dev/null
+	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=OFF $(FAST_BUILD_FLAGS) $(CMAKE_FLAGS) >/dev/null
 	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 
 # The whole suite under ASan + UBSan, and the fuzz smoke runs. LeakSanitizer's suppressions
@@ -70,7 +75,7 @@ fuzz: sanitize-build
 BENCH_ARGS ?=
 bench:
 	@scripts/install-deps.sh --bench
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
+	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS) --target prism_bench_scenes prism_bench_micro
 	./$(BUILD)/bench/prism_bench_scenes $(BENCH_ARGS) --csv $(BUILD)/bench/scenes.csv
 	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv docs

@@ -5,7 +5,7 @@
 #   scripts/install-deps.sh --bench  also what the benchmarks need
 set -euo pipefail
 
-packages=(cmake make g++ pkg-config libgtest-dev libgmock-dev
+packages=(cmake make ninja-build lld g++ pkg-config libgtest-dev libgmock-dev
           libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
           libglm-dev libosmesa6-dev libembree-dev assimp-testmodels
           clang libclang-rt-14-dev valgrind)

@@ -38,20 +38,56 @@ if(PRISM_SANITIZE)
 endif()
 set(PRISM_TEST_ENVIRONMENT ${PRISM_TEST_ENVIRONMENT} PARENT_SCOPE)  # install.consumer's too
 
-# One test program per folder: tests/<folder>/*_test.cpp -> test_<folder>.
+# Compile options of every test program (the precompiled header below must be built with the
+# same ones). Under the sanitizers the test programs' own code is not optimized (about a third
+# less compile time for the test files, mostly gtest's templates; the run time is the library's,
+# still -O1). (The release build keeps -O3: at -O1 GCC 12 gives false -Wmaybe-uninitialized
+# warnings on the tests' aggregates.)
+set(PRISM_TEST_OPTIONS ${PRISM_WARNINGS})
+if(PRISM_SANITIZE)
+  list(APPEND PRISM_TEST_OPTIONS -O0)
+endif()
+
+# The headers that nearly every test file includes, precompiled once (an object library of one
+# empty file owns the header) and reused by every test program: GoogleTest and the heavy parts
+# of the standard library. Test files still include what they use; a build with
+# -DPRISM_TEST_PCH=OFF checks that.
+if(PRISM_TEST_PCH)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/pch_owner.cpp "// owns the test programs' precompiled header\n")
+  add_library(prism_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch_owner.cpp)
+  target_compile_options(prism_test_pch PRIVATE ${PRISM_TEST_OPTIONS})
+  target_link_libraries(prism_test_pch PRIVATE prism_test_support)
+  target_precompile_headers(prism_test_pch PRIVATE
+    <gtest/gtest.h> <algorithm> <cmath> <cstdint> <cstdio> <cstring> <filesystem> <fstream>
+    <functional> <map> <memory> <random> <regex> <set> <sstream> <string> <vector>)
+endif()
+
+# One test program per folder: tests/<folder>/*_test.cpp -> test_<folder>. In a unity build
+# (PRISM_UNITY_BUILD, what `make test` uses) a folder's files are compiled eight at a time, but
+# for the files below, whose file-local helpers have the same names as another file's in the
+# same folder (testDir, kSize, runJson, busyScene, kInf, makeRay, errorOf...): they are
+# compiled on their own. A new clash shows as a redefinition error in the unity build.
+set(PRISM_TEST_UNITY_SKIP
+  cli/render_test.cpp cli/render_aov_test.cpp cli/explain_texture_test.cpp
+  raster/determinism_test.cpp raycast/intersect_test.cpp scene/texture_scene_test.cpp)
+foreach(f IN LISTS PRISM_TEST_UNITY_SKIP)
+  set_source_files_properties(${f} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endforeach()
 file(GLOB test_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS test_dirs)
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} AND NOT dir STREQUAL "support" AND NOT dir STREQUAL "golden")
     file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
     if(test_sources)
       add_executable(test_${dir} ${test_sources})
-      target_compile_options(test_${dir} PRIVATE ${PRISM_WARNINGS})
-      # Under the sanitizers the test programs' own code is not optimized (about a third less
-      # compile time for the test files, mostly gtest's templates; the run time is the
-      # library's, still -O1). (The release build keeps -O3: at -O1 GCC 12 gives false
-      # -Wmaybe-uninitialized warnings on the tests' aggregates.)
-      if(PRISM_SANITIZE)
-        target_compile_options(test_${dir} PRIVATE -O0)
+      target_compile_options(test_${dir} PRIVATE ${PRISM_TEST_OPTIONS})
+      set_target_properties(test_${dir} PROPERTIES UNITY_BUILD ${PRISM_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
+      if(PRISM_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+        # In a unity file every test file is an included file, so GCC would take the fixtures
+        # in anonymous namespaces for types of a header (-Wsubobject-linkage).
+        target_compile_options(test_${dir} PRIVATE -Wno-subobject-linkage)
+      endif()
+      if(PRISM_TEST_PCH)
+        target_precompile_headers(test_${dir} REUSE_FROM prism_test_pch)
       endif()
       target_link_libraries(test_${dir} PRIVATE prism_test_support GTest::gtest_main)
       add_dependencies(test_${dir} prism)
