@@ -65,11 +65,14 @@ endif()
 # One test program per folder: tests/<folder>/*_test.cpp -> test_<folder>. In a unity build
 # (PRISM_UNITY_BUILD, what `make test` uses) a folder's files are compiled eight at a time, but
 # for the files below, whose file-local helpers have the same names as another file's in the
-# same folder (testDir, kSize, runJson, busyScene, kInf, makeRay, errorOf...): they are
-# compiled on their own. A new clash shows as a redefinition error in the unity build.
+# same folder (testDir, kSize, runJson, busyScene, kInf, makeRay, errorOf...), or that a
+# using-declaration of another file would change (scene_file_test's errorOf and
+# prism::test::errorOf): they are compiled on their own. A new clash shows as a redefinition
+# or ambiguity error in the unity build.
 set(PRISM_TEST_UNITY_SKIP
   cli/render_test.cpp cli/render_aov_test.cpp cli/explain_texture_test.cpp
-  raster/determinism_test.cpp raycast/intersect_test.cpp scene/texture_scene_test.cpp)
+  raster/determinism_test.cpp raycast/intersect_test.cpp
+  scene/scene_file_test.cpp scene/texture_scene_test.cpp)
 foreach(f IN LISTS PRISM_TEST_UNITY_SKIP)
   set_source_files_properties(${f} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endforeach()
