@@ -2,8 +2,8 @@
 # missing first and are safe to run again.
 #
 # `make test` (what CI runs, .ci/run) is three steps; from a clean clone without ccache they
-# take about 1600 CPU-seconds, about 13 minutes on 2 idle cores (docs/RELIABILITY.md has the
-# measurement):
+# took 1709 CPU-seconds, 14 min 47 s on 2 idle cores, before the unity build, the shared
+# precompiled test header, Ninja and lld (docs/RELIABILITY.md, "How long make test takes"):
 #   1. `make unit`: the release build (gcc -O3, -Werror) and its whole test suite (build/);
 #   2. `make valgrind`: memcheck on the demo render at a small size (--error-exitcode=1);
 #   3. `make sanitize`: the same suite again, built with clang under AddressSanitizer +

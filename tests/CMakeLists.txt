@@ -53,7 +53,7 @@ endif()
 # of the standard library. Test files still include what they use; a build with
 # -DPRISM_TEST_PCH=OFF checks that.
 if(PRISM_TEST_PCH)
-  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/pch_owner.cpp "// owns the test programs' precompiled header\n")
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/pch_owner.cpp CONTENT "// owns the test programs' precompiled header\n")
   add_library(prism_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/pch_owner.cpp)
   target_compile_options(prism_test_pch PRIVATE ${PRISM_TEST_OPTIONS})
   target_link_libraries(prism_test_pch PRIVATE prism_test_support)
