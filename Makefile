@@ -17,7 +17,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 # Both builds are Ninja builds (a build folder made earlier by another generator keeps it), the
 # library and the test programs compiled as unity builds, linked with lld: from a clean clone
-# that halves the build time (docs/RELIABILITY.md, "How long make test takes").
+# the two builds take about 45 % less CPU time (docs/RELIABILITY.md, "How long make test takes").
 generator = $(if $(wildcard $(1)/CMakeCache.txt),,-G Ninja)
 FAST_BUILD_FLAGS ?= -DPRISM_UNITY_BUILD=ON
 FUZZ_SECONDS ?= 600
