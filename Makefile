@@ -2,8 +2,8 @@
 # missing first and are safe to run again.
 #
 # `make test` (what CI runs, .ci/run) is three steps; from a clean clone without ccache they
-# take about 1600 CPU-seconds, about 13 minutes on 2 idle cores (docs/RELIABILITY.md has the
-# measurement):
+# took 1709 CPU-seconds, 14 min 47 s on 2 idle cores, before the unity build, the shared
+# precompiled test header, Ninja and lld (docs/RELIABILITY.md, "How long make test takes"):
 #   1. `make unit`: the release build (gcc -O3, -Werror) and its whole test suite (build/);
 #   2. `make valgrind`: memcheck on the demo render at a small size (--error-exitcode=1);
 #   3. `make sanitize`: the same suite again, built with clang under AddressSanitizer +
@@ -15,6 +15,11 @@ BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# Both builds are Ninja builds (a build folder made earlier by another generator keeps it), the
+# library and the test programs compiled as unity builds, linked with lld: from a clean clone
+# the two builds take about 45 % less CPU time (docs/RELIABILITY.md, "How long make test takes").
+generator = $(if $(wildcard $(1)/CMakeCache.txt),,-G Ninja)
+FAST_BUILD_FLAGS ?= -DPRISM_UNITY_BUILD=ON
 FUZZ_SECONDS ?= 600
 
 .PHONY: demo test unit build deps bench sanitize sanitize-build valgrind fuzz clean
@@ -32,7 +37,7 @@ deps:
 	@scripts/install-deps.sh
 
 build: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON $(FAST_BUILD_FLAGS) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # clang, -O1 -g1: the cheapest build that keeps ASan's reports readable (file:line) while the
@@ -42,9 +47,9 @@ build: deps
 # (ccache: paths relative to the checkout and the folder not hashed, so another clone of the
 # same sources reuses the objects despite -g.)
 sanitize-build: deps
-	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 CC=clang CXX=clang++ cmake -S . -B $(SANITIZE_BUILD) $(call generator,$(SANITIZE_BUILD)) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=OFF $(CMAKE_FLAGS) >/dev/null
+	    -DPRISM_SANITIZE=ON -DPRISM_BUILD_FUZZ=ON -DPRISM_WERROR=OFF $(FAST_BUILD_FLAGS) $(CMAKE_FLAGS) >/dev/null
 	@CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=1 cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 
 # The whole suite under ASan + UBSan, and the fuzz smoke runs. LeakSanitizer's suppressions
@@ -70,7 +75,7 @@ fuzz: sanitize-build
 BENCH_ARGS ?=
 bench:
 	@scripts/install-deps.sh --bench
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
+	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS) --target prism_bench_scenes prism_bench_micro
 	./$(BUILD)/bench/prism_bench_scenes $(BENCH_ARGS) --csv $(BUILD)/bench/scenes.csv
 	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv docs
