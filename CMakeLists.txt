@@ -88,9 +88,9 @@ list(APPEND PRISM_LIB_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene.c
 add_library(prism_lib STATIC ${PRISM_LIB_SOURCES})
 set_target_properties(prism_lib PROPERTIES OUTPUT_NAME prism POSITION_INDEPENDENT_CODE ON
   UNITY_BUILD ${PRISM_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 12)
-# The four files with SIMD paths stay objects of their own even in a unity build: prism_scalar
+# The five files with SIMD paths stay objects of their own even in a unity build: prism_scalar
 # (tests/CMakeLists.txt) links its PRISM_NO_SIMD copies of them in their place.
-set_source_files_properties(src/raster/rasterize.cpp src/raster/assembly.cpp
+set_source_files_properties(src/raster/rasterize.cpp src/raster/assembly.cpp src/raster/vertex_stage.cpp
   src/shading/texture_sample.cpp src/raycast/bvh.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(prism_lib
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

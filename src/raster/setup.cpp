@@ -15,7 +15,7 @@ inline std::int64_t snap(float v) {
     const double d = double(v) * double(kSubpixelOne);
     return std::int64_t(d < 0.0 ? d - 0.5 : d + 0.5);
 }
-inline std::int64_t floorDiv(std::int64_t v, int shift) { return v >> shift; }  // arithmetic: floor
+inline std::int64_t floorShift(std::int64_t v, int shift) { return v >> shift; }  // arithmetic: floor
 }  // namespace
 
 std::array<double, 3> windowDepthPlane(const Vec4& p0, const Vec4& p1, const Vec4& p2, double det, int width,
@@ -72,10 +72,10 @@ bool setupTriangleInPlace(TriangleSetup& t, const WindowVertex& v0, const Window
     // Pixel bounds (conservative for any sample position), clamped to the viewport.
     const std::int64_t minXf = std::min({X[0], X[1], X[2]}), maxXf = std::max({X[0], X[1], X[2]});
     const std::int64_t minYf = std::min({Y[0], Y[1], Y[2]}), maxYf = std::max({Y[0], Y[1], Y[2]});
-    t.minX = int(std::max<std::int64_t>(0, floorDiv(minXf, kSubpixelBits)));
-    t.minY = int(std::max<std::int64_t>(0, floorDiv(minYf, kSubpixelBits)));
-    t.maxX = int(std::min<std::int64_t>(width - 1, floorDiv(maxXf - 1, kSubpixelBits)));
-    t.maxY = int(std::min<std::int64_t>(height - 1, floorDiv(maxYf - 1, kSubpixelBits)));
+    t.minX = int(std::max<std::int64_t>(0, floorShift(minXf, kSubpixelBits)));
+    t.minY = int(std::max<std::int64_t>(0, floorShift(minYf, kSubpixelBits)));
+    t.maxX = int(std::min<std::int64_t>(width - 1, floorShift(maxXf - 1, kSubpixelBits)));
+    t.maxY = int(std::min<std::int64_t>(height - 1, floorShift(maxYf - 1, kSubpixelBits)));
     if (t.minX > t.maxX || t.minY > t.maxY) return false;
     // One sample per pixel: the pixel centres X = 256 px + 128 with minXf <= X <= maxXf (a
     // centre outside the snapped bounds is outside the triangle), px from
