@@ -44,6 +44,12 @@ set(PRISM_TEST_ENVIRONMENT ${PRISM_TEST_ENVIRONMENT} PARENT_SCOPE)  # install.co
 # still -O1). (The release build keeps -O3: at -O1 GCC 12 gives false -Wmaybe-uninitialized
 # warnings on the tests' aggregates.)
 set(PRISM_TEST_OPTIONS ${PRISM_WARNINGS})
+# GCC 12 at -O3 reports std::string concatenation in test code as out-of-bounds memcpy
+# (-Warray-bounds / -Wstringop-overflow false positives that depend on the length of the
+# checkout's path, so one clone builds and another does not): warnings, never errors, in tests.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND PRISM_TEST_OPTIONS -Wno-error=array-bounds -Wno-error=stringop-overflow -Wno-error=stringop-overread)
+endif()
 if(PRISM_SANITIZE)
   list(APPEND PRISM_TEST_OPTIONS -O0)
 endif()

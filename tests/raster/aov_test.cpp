@@ -298,7 +298,7 @@ TEST(Aov, RasterAndRayCasterAgreeOnARealModel) {
     // no culling (the ray caster culls nothing; the model is not closed everywhere).
     const std::string model = "/usr/share/assimp/models/PLY/Wuson.ply";
     if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not installed";
-    const SceneFile file = loadSceneFile(std::string(PRISM_SOURCE_DIR) + "/scenes/wuson.json");
+    const SceneFile file = loadSceneFile(PRISM_SOURCE_DIR "/scenes/wuson.json");
     RenderSettings rs = aovSettings(400, 300);
     const Framebuffer a = render(file.scene, rs, Kind::Raster), b = render(file.scene, rs, Kind::Raycast);
     int covered = 0, differ = 0;
