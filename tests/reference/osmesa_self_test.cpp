@@ -27,12 +27,6 @@ RenderSettings settings(int w, int h) {
     return s;
 }
 
-int maxChannelDistance(Rgba8 a, Rgba8 b) {
-    int d = 0;
-    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(channel(a, c)) - int(channel(b, c))));
-    return d;
-}
-
 /// A plane filling the view (orthographic), seen head-on by a directional light from the eye.
 Scene fullScreenQuad(const Material& mat, const Vec3& lightColor) {
     Scene s = sceneWith(makeGrid(4, 2));

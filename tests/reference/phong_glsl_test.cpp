@@ -43,12 +43,6 @@ RenderSettings settings(int w, int h, ShadeMode shade) {
     return s;
 }
 
-int maxChannelDistance(Rgba8 a, Rgba8 b) {
-    int d = 0;
-    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(channel(a, c)) - int(channel(b, c))));
-    return d;
-}
-
 Material shiny(const Vec3& diffuse, float shininess) {
     Material m;
     m.ambient = diffuse * 0.3f;

@@ -6,12 +6,21 @@
 // nothing about either renderer.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdlib>
 #include <string>
 
 #include "prism/image/framebuffer.h"
 
 namespace prism::test {
+
+/// The largest difference of two colours over R, G and B, in 8-bit levels.
+inline int maxChannelDistance(Rgba8 a, Rgba8 b) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(channel(a, c)) - int(channel(b, c))));
+    return d;
+}
 
 /// The figures of one comparison of framebuffer `a` against framebuffer `b`.
 struct ImageDiff {
