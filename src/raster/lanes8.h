@@ -115,7 +115,11 @@ PRISM_LANE_INLINE void storeXyz8(float* p, const TVec3<Float8>& v) {
     std::memcpy(p + 16, &c, sizeof c);
 }
 /// Per lane: `bit` where the mask is set, 0 elsewhere (building bit sets such as clip codes).
-PRISM_LANE_INLINE V8i laneBit(Mask8 m, std::int32_t bit) { return m.m & bit; }
+// (target avx2: clang refuses a raw 256-bit vector returned by a function compiled without AVX,
+// even an always-inline one; the callers are AVX2 kernels.)
+[[gnu::always_inline]] __attribute__((target("avx2"))) inline V8i laneBit(Mask8 m, std::int32_t bit) {
+    return m.m & bit;
+}
 #undef PRISM_LANE_INLINE
 
 }  // namespace prism::raster
