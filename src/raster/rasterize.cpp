@@ -103,6 +103,31 @@ __attribute__((target("avx2"))) inline __m256 clamp01Lanes(__m256 v) {
     return _mm256_blendv_ps(r, zero, _mm256_cmp_ps(v, zero, _CMP_LT_OQ));
 }
 
+/// texEnvCombine on (lit, 1), as applyTextureToLitColor, with the texels the lane sampler gave.
+__attribute__((target("avx2"))) inline void texEnvLanes(const TexConstants& tc, const float texel[4][8], __m256 lit[3]) {
+    const __m256 one = _mm256_set1_ps(1.0f);
+    for (int c = 0; c < 3; ++c) {
+        const __m256 cf = lit[c], ct = _mm256_load_ps(texel[c]);
+        switch (tc.env) {
+            case TexEnv::Modulate: lit[c] = _mm256_mul_ps(cf, ct); break;
+            case TexEnv::Replace: lit[c] = ct; break;
+            case TexEnv::Decal: {
+                const __m256 at = _mm256_load_ps(texel[3]);
+                lit[c] = _mm256_add_ps(_mm256_mul_ps(cf, _mm256_sub_ps(one, at)), _mm256_mul_ps(ct, at));
+                break;
+            }
+            case TexEnv::Blend:
+                lit[c] = _mm256_add_ps(_mm256_mul_ps(cf, _mm256_sub_ps(one, ct)), _mm256_mul_ps(_mm256_set1_ps(tc.envColor[c]), ct));
+                break;
+            case TexEnv::Add: {
+                const __m256 sum = _mm256_add_ps(cf, ct);
+                lit[c] = _mm256_blendv_ps(sum, one, _mm256_cmp_ps(one, sum, _CMP_LT_OQ));  // std::min(sum, 1)
+                break;
+            }
+        }
+    }
+}
+
 /// shadeFragment's texturing of 8 lit pixels of row py from px0 (edge values lo/hi, weights q):
 /// uv and its quad derivatives as shadePixel and quadUvDerivatives compute them, the lane
 /// sampler's texels, then applyTextureToLitColor's environment on `lit`.
@@ -110,8 +135,35 @@ __attribute__((target("avx2"))) inline void textureLanes(const RowConstants& k, 
                                                          const __m256 q[3], int px0, int py, __m256 lit[3]) {
     const TexConstants& tc = *k.tex;
     alignas(32) float su[8], sv[8], dsdx[8], dtdx[8], dsdy[8], dtdy[8], texel[4][8];
-    _mm256_store_ps(su, interpLanes(q, tc.var, tc.uv).v);
-    _mm256_store_ps(sv, interpLanes(q, tc.var, tc.uv + 1).v);
+    const __m256 uvOwn[2] = {interpLanes(q, tc.var, tc.uv).v, interpLanes(q, tc.var, tc.uv + 1).v};
+    _mm256_store_ps(su, uvOwn[0]);
+    _mm256_store_ps(sv, uvOwn[1]);
+    if ((px0 & 1) == 0) {
+        // The row starts at a quad's left column: lanes 2i and 2i + 1 are quad i's pixels of
+        // this row, so its other row (8 lanes: one weight evaluation) gives the rest. Each quad's
+        // difference is computed once (the scalar code's operands: the same edge values, the
+        // same operations) and broadcast to both of its lanes.
+        const int ownRow = py - quadOriginY(py);  // 0 or 1
+        __m256i olo[3], ohi[3];
+        for (int j = 0; j < 3; ++j) {
+            const __m256i d = _mm256_set1_epi64x(ownRow ? -tc.stepY[j] : tc.stepY[j]);
+            olo[j] = _mm256_add_epi64(elo[j], d);
+            ohi[j] = _mm256_add_epi64(ehi[j], d);
+        }
+        __m256 qo[3];
+        weightsLanes(k, olo, ohi, qo);
+        for (int c = 0; c < 2; ++c) {
+            const __m256 other = interpLanes(qo, tc.var, tc.uv + c).v;
+            const __m256 row0 = ownRow ? other : uvOwn[c], row1 = ownRow ? uvOwn[c] : other;
+            const __m256 xrow = kQuadRowY ? row1 : row0;
+            // d/dx: pixel (1, kQuadRowY) - (0, kQuadRowY); d/dy: (0, 1) - (0, 0).
+            _mm256_store_ps(c ? dtdx : dsdx, _mm256_sub_ps(_mm256_movehdup_ps(xrow), _mm256_moveldup_ps(xrow)));
+            _mm256_store_ps(c ? dtdy : dsdy, _mm256_sub_ps(_mm256_moveldup_ps(row1), _mm256_moveldup_ps(row0)));
+        }
+        tc.sampler->sample8(su, sv, dsdx, dtdx, dsdy, dtdy, texel, tc.env == TexEnv::Decal);
+        texEnvLanes(tc, texel, lit);
+        return;
+    }
     // Quad pixels (0, 0), (0, 1), (1, kQuadRowY) of each lane's quad: lanes at odd x step one
     // pixel left, and odd rows one up, to the quad's origin (all exact integers).
     const std::int64_t dy = quadOriginY(py) - py;
@@ -138,28 +190,7 @@ __attribute__((target("avx2"))) inline void textureLanes(const RowConstants& k, 
         _mm256_store_ps(c ? dtdy : dsdy, _mm256_sub_ps(uv01, uv00));
     }
     tc.sampler->sample8(su, sv, dsdx, dtdx, dsdy, dtdy, texel, tc.env == TexEnv::Decal);
-    // texEnvCombine on (lit, 1), as applyTextureToLitColor.
-    const __m256 one = _mm256_set1_ps(1.0f);
-    for (int c = 0; c < 3; ++c) {
-        const __m256 cf = lit[c], ct = _mm256_load_ps(texel[c]);
-        switch (tc.env) {
-            case TexEnv::Modulate: lit[c] = _mm256_mul_ps(cf, ct); break;
-            case TexEnv::Replace: lit[c] = ct; break;
-            case TexEnv::Decal: {
-                const __m256 at = _mm256_load_ps(texel[3]);
-                lit[c] = _mm256_add_ps(_mm256_mul_ps(cf, _mm256_sub_ps(one, at)), _mm256_mul_ps(ct, at));
-                break;
-            }
-            case TexEnv::Blend:
-                lit[c] = _mm256_add_ps(_mm256_mul_ps(cf, _mm256_sub_ps(one, ct)), _mm256_mul_ps(_mm256_set1_ps(tc.envColor[c]), ct));
-                break;
-            case TexEnv::Add: {
-                const __m256 sum = _mm256_add_ps(cf, ct);
-                lit[c] = _mm256_blendv_ps(sum, one, _mm256_cmp_ps(one, sum, _CMP_LT_OQ));  // std::min(sum, 1)
-                break;
-            }
-        }
-    }
+    texEnvLanes(tc, texel, lit);
 }
 
 /// Up to 8 pixels of one block row, one sample each at the pixel centre: coverage from the int64
