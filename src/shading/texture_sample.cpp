@@ -237,6 +237,8 @@ LaneSampler::LaneSampler(const Texture& tex, const Sampler& s) : tex_(&tex), sam
     if (!supported_) return;
     lastLevel_ = std::max(0, std::min(n - 1, s.maxLevel));
     base_ = tex.level(0).texels.data();
+    trilinearPow2_ = s.magFilter == Filter::Linear && s.minFilter == Filter::LinearMipmapLinear &&
+                     s.wrapS == Wrap::Repeat && s.wrapT == Wrap::Repeat;
     for (int k = 0; k < n; ++k) {
         const TextureLevel& l = tex.level(k);
         offset_[k] = std::int64_t(reinterpret_cast<std::uintptr_t>(l.texels.data()) -
@@ -245,6 +247,7 @@ LaneSampler::LaneSampler(const Texture& tex, const Sampler& s) : tex_(&tex), sam
         height_[k] = l.height;
         fwidth_[k] = float(l.width);
         fheight_[k] = float(l.height);
+        if ((l.width & (l.width - 1)) != 0 || (l.height & (l.height - 1)) != 0) trilinearPow2_ = false;
     }
 #else
     (void)tex;
@@ -445,6 +448,60 @@ PRISM_AVX2 Texels8 sampleLevel8(const Rgba8* base, const Level8& l, __m256 s, __
     return bilinear;
 }
 
+/// Channel c of packed texels / 255 (fetch()'s value).
+PRISM_AVX2 __m256 byteChannel(__m256i p, int c, __m256i byte, __m256 k255) {
+    return _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(p, 8 * c), byte)), k255);
+}
+
+/// sampleLevel8 for bilinear lanes all at one level of power-of-two size under GL_REPEAT on both
+/// axes (sampleLevel's operations; the wrap is a mask, wrapPair's i1 = i0 + 1 or 0 the masked
+/// i0 + 1): few live registers, no nearest or border lanes.
+template <int channels>
+PRISM_AVX2 Texels8 bilinearPow2(const Rgba8* base, std::int64_t offset, int w, int h, float fw, float fh, __m256 s,
+                                __m256 t) {
+    const __m256 half = _mm256_set1_ps(0.5f);
+    const __m256 uc = _mm256_sub_ps(tame8(_mm256_mul_ps(s, _mm256_set1_ps(fw))), half);
+    const __m256 vc = _mm256_sub_ps(tame8(_mm256_mul_ps(t, _mm256_set1_ps(fh))), half);
+    const __m256i iu = ifloor8(uc), iv = ifloor8(vc);
+    const __m256 alpha = _mm256_sub_ps(uc, _mm256_cvtepi32_ps(iu)), beta = _mm256_sub_ps(vc, _mm256_cvtepi32_ps(iv));
+    const __m256i one = _mm256_set1_epi32(1), mw = _mm256_set1_epi32(w - 1), mh = _mm256_set1_epi32(h - 1);
+    const __m256i i0 = _mm256_and_si256(iu, mw), i1 = _mm256_and_si256(_mm256_add_epi32(i0, one), mw);
+    const __m256i j0 = _mm256_and_si256(iv, mh), j1 = _mm256_and_si256(_mm256_add_epi32(j0, one), mh);
+    const __m256i r0 = _mm256_mullo_epi32(j0, _mm256_set1_epi32(w)), r1 = _mm256_mullo_epi32(j1, _mm256_set1_epi32(w));
+    const int* texels = reinterpret_cast<const int*>(reinterpret_cast<const char*>(base) + offset);
+    const __m256i p00 = _mm256_i32gather_epi32(texels, _mm256_add_epi32(r0, i0), 4);
+    const __m256i p10 = _mm256_i32gather_epi32(texels, _mm256_add_epi32(r0, i1), 4);
+    const __m256i p01 = _mm256_i32gather_epi32(texels, _mm256_add_epi32(r1, i0), 4);
+    const __m256i p11 = _mm256_i32gather_epi32(texels, _mm256_add_epi32(r1, i1), 4);
+    const __m256i byte = _mm256_set1_epi32(0xff);
+    const __m256 k255 = _mm256_set1_ps(255.0f);
+    Texels8 r;
+    for (int c = 0; c < channels; ++c) {
+        const __m256 a = byteChannel(p00, c, byte, k255), b = byteChannel(p10, c, byte, k255);
+        const __m256 bottom = _mm256_add_ps(a, _mm256_mul_ps(_mm256_sub_ps(b, a), alpha));
+        const __m256 a1 = byteChannel(p01, c, byte, k255), b1 = byteChannel(p11, c, byte, k255);
+        const __m256 top = _mm256_add_ps(a1, _mm256_mul_ps(_mm256_sub_ps(b1, a1), alpha));
+        r.c[c] = _mm256_add_ps(bottom, _mm256_mul_ps(_mm256_sub_ps(top, bottom), beta));
+    }
+    return r;
+}
+
+/// sampleLevels8 on trilinearPow2 lanes all at level k first: level k, blended with level k + 1
+/// by frac in the lanes of `two`.
+template <int channels>
+PRISM_AVX2 void trilinearPow2Levels(const Rgba8* base, const std::int64_t* offset, const std::int32_t* width,
+                                    const std::int32_t* height, const float* fwidth, const float* fheight, int k,
+                                    __m256 s, __m256 t, __m256 two, __m256 frac, float rgba[4][8]) {
+    Texels8 r = bilinearPow2<channels>(base, offset[k], width[k], height[k], fwidth[k], fheight[k], s, t);
+    if (_mm256_movemask_ps(two) != 0) {
+        const Texels8 b = bilinearPow2<channels>(base, offset[k + 1], width[k + 1], height[k + 1], fwidth[k + 1],
+                                                 fheight[k + 1], s, t);
+        for (int c = 0; c < channels; ++c)
+            r.c[c] = _mm256_blendv_ps(r.c[c], _mm256_add_ps(r.c[c], _mm256_mul_ps(_mm256_sub_ps(b.c[c], r.c[c]), frac)), two);
+    }
+    for (int c = 0; c < channels; ++c) _mm256_storeu_ps(rgba[c], r.c[c]);
+}
+
 /// The lanes' level (and, where `two` and lb, the next level, blended by frac: sampleAtLod's
 /// last step), stored to rgba.
 template <int channels>
@@ -554,6 +611,19 @@ __attribute__((target("avx2"))) void LaneSampler::sample8(const float* s8, const
     const __m256 linear = _mm256_blendv_ps(minLinear, magLinear, mag);
 
     const __m256 s = _mm256_loadu_ps(s8), t = _mm256_loadu_ps(t8);
+    if (trilinearPow2_) {
+        // Every lane bilinear; where all lanes start at one level k (the usual case), the lanes
+        // that blend all take level k + 1 (it exists: their lambda is below q). The other lanes
+        // sample it too, and keep their first value.
+        const int k = _mm256_cvtsi256_si32(levelA);
+        if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(levelA, _mm256_set1_epi32(k))) == -1) {
+            if (wantAlpha)
+                trilinearPow2Levels<4>(base_, offset_, width_, height_, fwidth_, fheight_, k, s, t, two, frac, rgba);
+            else
+                trilinearPow2Levels<3>(base_, offset_, width_, height_, fwidth_, fheight_, k, s, t, two, frac, rgba);
+            return;
+        }
+    }
     const Level8 la = level8(offset_, width_, height_, fwidth_, fheight_, levelA);
     Level8 lb{};
     const bool second = _mm256_movemask_ps(two) != 0;

@@ -99,6 +99,58 @@ TEST(TextureLanes, LaneSamplerGivesTheBitsOfSample) {
     EXPECT_EQ(checked, 3 * 2 * 6 * 4 * 3 * 2);
 }
 
+// Lanes that all start at one mip level (what a coherent row gives, and the random derivatives
+// above rarely do): the short path of GL_REPEAT, trilinear, power-of-two textures, with lanes at
+// exactly an integer lambda (no blend), magnified lanes among level-0 lanes, lanes past the last
+// level, and coordinates far outside [0, 1], against sample().
+TEST(TextureLanes, LaneSamplerLanesAtOneLevelGiveTheBitsOfSample) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> uvDist(-40.0f, 40.0f), unit(0.0f, 1.0f);
+    const Texture textures[] = {randomTexture(64, 32, 8), randomTexture(16, 16, 9), randomTexture(37, 16, 10)};
+    int checked = 0;
+    for (const Texture& tex : textures)
+        for (LodMode mode : {LodMode::Llvmpipe, LodMode::Exact})
+            for (bool alpha : {true, false}) {
+                Sampler s;  // GL_REPEAT, GL_LINEAR, GL_LINEAR_MIPMAP_LINEAR
+                s.lodMode = mode;
+                const LaneSampler lanes(tex, s);
+                if (!lanes.supported()) GTEST_SKIP() << "no AVX2";
+                const int q = tex.levelCount() - 1;
+                for (int level = 0; level <= q; ++level)
+                    for (int round = 0; round < 6; ++round) {
+                        alignas(32) float u[8], v[8], dsdx[8], dtdx[8], dsdy[8], dtdy[8], out[4][8];
+                        for (int i = 0; i < 8; ++i) {
+                            u[i] = uvDist(rng);
+                            v[i] = uvDist(rng);
+                            // lambda in [level, level + 1): 2^(level + f) texels a pixel; f = 0 in
+                            // lane 1 (no blend); lane 2 magnified at level 0; lane 3 past the
+                            // last level at level q.
+                            float f = i == 1 ? 0.0f : unit(rng);
+                            if (level == 0 && i == 2) f = -3.0f;
+                            if (level == q && i == 3) f = 4.0f;
+                            const float texels = std::exp2(float(level) + f);
+                            const bool alongX = (round + i) % 2 == 0;
+                            dsdx[i] = alongX ? texels / float(tex.width()) : 0.0f;
+                            dtdx[i] = alongX ? 0.0f : texels / float(tex.height()) * (round % 3 == 0 ? -1.0f : 1.0f);
+                            dsdy[i] = round % 2 ? 0.5f * dsdx[i] : 0.0f;
+                            dtdy[i] = 0.0f;
+                        }
+                        lanes.sample8(u, v, dsdx, dtdx, dsdy, dtdy, out, alpha);
+                        for (int i = 0; i < 8; ++i) {
+                            const Vec4 e = sample(tex, s, {u[i], v[i]}, {dsdx[i], dtdx[i]}, {dsdy[i], dtdy[i]});
+                            const float ev[4] = {e.x, e.y, e.z, e.w};
+                            for (int c = 0; c < (alpha ? 4 : 3); ++c)
+                                ASSERT_TRUE(sameBits(out[c][i], ev[c]))
+                                    << "texture " << tex.width() << "x" << tex.height() << " lod " << int(mode)
+                                    << " level " << level << " lane " << i << " channel " << c << ": " << out[c][i]
+                                    << " vs " << ev[c];
+                        }
+                        ++checked;
+                    }
+            }
+    EXPECT_GT(checked, 0);
+}
+
 TEST(TextureLanes, LaneSamplerRefusesWhatItDoesNotCover) {
     const Texture tex = randomTexture(16, 16, 4);
     Sampler s;

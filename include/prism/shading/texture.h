@@ -199,6 +199,9 @@ private:
     const Texture* tex_ = nullptr;
     const Sampler* sampler_ = nullptr;
     bool supported_ = false;
+    /// GL_LINEAR magnification, GL_LINEAR_MIPMAP_LINEAR minification, GL_REPEAT on both axes and
+    /// power-of-two levels: sample8's short path (masks for the wrap, no nearest or border lanes).
+    bool trilinearPow2_ = false;
     int lastLevel_ = 0;  ///< q of the specification: the last level minification uses
     const Rgba8* base_ = nullptr;  ///< level 0's texels; offset_[k] is level k's, in bytes from it
     std::int64_t offset_[kMaxLevels] = {};
