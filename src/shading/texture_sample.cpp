@@ -448,9 +448,21 @@ PRISM_AVX2 Texels8 sampleLevel8(const Rgba8* base, const Level8& l, __m256 s, __
     return bilinear;
 }
 
-/// Channel c of packed texels / 255 (fetch()'s value).
+/// Channel c of packed texels / 255 (fetch()'s value); the byte taken out with one operation
+/// (a mask, a byte shuffle, a shift).
 PRISM_AVX2 __m256 byteChannel(__m256i p, int c, __m256i byte, __m256 k255) {
-    return _mm256_div_ps(_mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(p, 8 * c), byte)), k255);
+    __m256i v;
+    if (c == 0) {
+        v = _mm256_and_si256(p, byte);
+    } else if (c == 3) {
+        v = _mm256_srli_epi32(p, 24);
+    } else {
+        const char z = char(0x80), b = char(c);  // byte c of each 32-bit texel, zeros above it
+        v = _mm256_shuffle_epi8(p, _mm256_setr_epi8(b, z, z, z, char(b + 4), z, z, z, char(b + 8), z, z, z, char(b + 12), z,
+                                                    z, z, b, z, z, z, char(b + 4), z, z, z, char(b + 8), z, z, z,
+                                                    char(b + 12), z, z, z));
+    }
+    return _mm256_div_ps(_mm256_cvtepi32_ps(v), k255);
 }
 
 /// sampleLevel8 for bilinear lanes all at one level of power-of-two size under GL_REPEAT on both
