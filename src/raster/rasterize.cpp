@@ -401,6 +401,43 @@ ShadeContext shadeContextOf(const SetupChunk& chunk, const TriangleSetup& t, con
     return c;
 }
 
+/// drawTriangle1's scalar per-pixel loop over the pixels [rx0, rx1) x [ry0, ry1): coverage at
+/// the pixel centre (skipped when `full`: the triangle covers them all), the early depth test,
+/// shadePixel, then the stores (colour, depth, distance, AOVs) or the coverage hook.
+inline void scalarPixels(const SetupChunk& chunk, const TriangleSetup& t, const ShadeContext& ctx, TileTarget& tile,
+                         int rx0, int rx1, int ry0, int ry1, bool full) {
+    const std::int64_t a0 = t.a[0], a1 = t.a[1], a2 = t.a[2], b0 = t.b[0], b1 = t.b[1], b2 = t.b[2];
+    const std::int64_t sx0 = a0 << kSubpixelBits, sx1 = a1 << kSubpixelBits, sx2 = a2 << kSubpixelBits;
+    const std::int64_t X = (std::int64_t(rx0) << kSubpixelBits) + kSubpixelHalf;
+    for (int py = ry0; py < ry1; ++py) {
+        // Edge values at the centre of pixel (rx0, py).
+        const std::int64_t Y = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
+        std::int64_t e0 = a0 * X + b0 * Y + t.c[0], e1 = a1 * X + b1 * Y + t.c[1], e2 = a2 * X + b2 * Y + t.c[2];
+        const float zRow = t.zRef + t.dzdy * (float(py) + 0.5f - t.yRef);
+        const std::size_t row = tile.index(0, py);  // + px (index is affine in x)
+        for (int px = rx0; px < rx1; ++px, e0 += sx0, e1 += sx1, e2 += sx2) {
+            if (!full && (e0 | e1 | e2) < 0) continue;
+            const std::size_t k = row + std::size_t(px);
+            if (tile.coverage) {
+                ++tile.coverage[k];
+                continue;
+            }
+            // Early depth test (GL_LESS), before shading.
+            const float z = std::clamp(zRow + t.dzdx * (float(px) + 0.5f - t.xRef), 0.0f, 1.0f);
+            if (!(z < tile.depth[k])) continue;
+            const std::int64_t ec[3] = {e0, e1, e2};
+            Rgba8 rgba;
+            float dist;
+            shadePixel(ctx, t, ec, px, py, rgba, dist);
+            tile.depth[k] = z;
+            tile.color[k] = rgba;
+            if (tile.distance) tile.distance[k] = dist;
+            if (tile.aov.any()) storeAov(tile, k, triangleAov(chunk, t, ec));
+            ++tile.samplesPassed;
+        }
+    }
+}
+
 /// One sample per pixel, at its centre: the common case, kept lean. Edge values are stepped
 /// incrementally along a block row; depth is evaluated directly from the plane.
 void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& tile) {
@@ -408,11 +445,19 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
     const int y0 = std::max(t.minY, tile.y0), y1 = std::min(t.maxY + 1, tile.y1);
     if (x0 >= x1 || y0 >= y1) return;
     const ShadeContext ctx = shadeContextOf(chunk, t, tile);
-    const std::int64_t a0 = t.a[0], a1 = t.a[1], a2 = t.a[2], b0 = t.b[0], b1 = t.b[1], b2 = t.b[2];
-    const std::int64_t sx0 = a0 << kSubpixelBits, sx1 = a1 << kSubpixelBits, sx2 = a2 << kSubpixelBits;
+    // A tiny triangle (at most tile.tinyPixels pixels of bounds in the tile, most triangles of
+    // a fine mesh): the scalar loop over its bounds, without the row kernel's per-triangle
+    // constants or the block tests. Each pixel's bytes depend only on its own position and the
+    // scalar loop gives the row kernel's bytes, so the image is the same.
+    if ((x1 - x0) * (y1 - y0) <= tile.tinyPixels) {
+        scalarPixels(chunk, t, ctx, tile, x0, x1, y0, y1, false);
+        return;
+    }
     const int bx0 = tile.x0 + ((x0 - tile.x0) & ~(kBlockSize - 1));
     const int by0 = tile.y0 + ((y0 - tile.y0) & ~(kBlockSize - 1));
 #ifdef PRISM_RASTER_AVX2
+    const std::int64_t a0 = t.a[0], a1 = t.a[1], a2 = t.a[2], b0 = t.b[0], b1 = t.b[1], b2 = t.b[2];
+    const std::int64_t sx0 = a0 << kSubpixelBits, sx1 = a1 << kSubpixelBits, sx2 = a2 << kSubpixelBits;
     // No AOV, no coverage hook: 8 pixels of a block row at a time (the same bytes).
     const VaryingLayout& L = chunk.draw->layout;
     if (tile.simd && !tile.coverage && !tile.distance && !tile.aov.any() && (!ctx.gouraudOnly || L.color >= 0)) {
@@ -548,35 +593,7 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             const int rx0 = std::max(bx, x0), rx1 = std::min(bx + kBlockSize, x1);
             // Trivial reject / accept of the block.
             if (!rectMayOverlap(t, rx0, ry0, rx1, ry1)) continue;
-            const bool full = rectFullyInside(t, rx0, ry0, rx1, ry1);
-            const std::int64_t X = (std::int64_t(rx0) << kSubpixelBits) + kSubpixelHalf;
-            for (int py = ry0; py < ry1; ++py) {
-                // Edge values at the centre of pixel (rx0, py).
-                const std::int64_t Y = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
-                std::int64_t e0 = a0 * X + b0 * Y + t.c[0], e1 = a1 * X + b1 * Y + t.c[1], e2 = a2 * X + b2 * Y + t.c[2];
-                const float zRow = t.zRef + t.dzdy * (float(py) + 0.5f - t.yRef);
-                const std::size_t row = tile.index(0, py);  // + px (index is affine in x)
-                for (int px = rx0; px < rx1; ++px, e0 += sx0, e1 += sx1, e2 += sx2) {
-                    if (!full && (e0 | e1 | e2) < 0) continue;
-                    const std::size_t k = row + std::size_t(px);
-                    if (tile.coverage) {
-                        ++tile.coverage[k];
-                        continue;
-                    }
-                    // Early depth test (GL_LESS), before shading.
-                    const float z = std::clamp(zRow + t.dzdx * (float(px) + 0.5f - t.xRef), 0.0f, 1.0f);
-                    if (!(z < tile.depth[k])) continue;
-                    const std::int64_t ec[3] = {e0, e1, e2};
-                    Rgba8 rgba;
-                    float dist;
-                    shadePixel(ctx, t, ec, px, py, rgba, dist);
-                    tile.depth[k] = z;
-                    tile.color[k] = rgba;
-                    if (tile.distance) tile.distance[k] = dist;
-                    if (tile.aov.any()) storeAov(tile, k, triangleAov(chunk, t, ec));
-                    ++tile.samplesPassed;
-                }
-            }
+            scalarPixels(chunk, t, ctx, tile, rx0, rx1, ry0, ry1, rectFullyInside(t, rx0, ry0, rx1, ry1));
         }
     }
 }

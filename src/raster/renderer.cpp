@@ -302,6 +302,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             tile.pattern = pattern;
             tile.lineScratch = &sc.lines;
             tile.simd = simd;
+            if (debug.tinyTrianglePixels >= 0) tile.tinyPixels = debug.tinyTrianglePixels;
             TileSamples* sm = nullptr;
             if (direct) {
                 const std::size_t origin = fb.index(tile.x0, tile.y0);

@@ -29,6 +29,10 @@ struct AovPlanes {
 /// Sample s of pixel (x, y) is at index ((y - y0) * stride + (x - x0)) * samples + s. With one
 /// sample the pointers go straight into the framebuffer (stride = its width); with several they
 /// point to the thread's scratch tile (stride = kTileSize), resolved afterwards.
+/// drawTriangle1's tiny-triangle threshold (pixels of bounds in the tile), chosen by callgrind
+/// instruction counts per frame of sphere1M and sphere100k at 1080p.
+inline constexpr int kTinyTrianglePixels = 4;
+
 struct TileTarget {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixel rectangle [x0, x1) x [y0, y1)
     int samples = 1;
@@ -42,6 +46,9 @@ struct TileTarget {
     std::uint64_t samplesPassed = 0;
     LineScratch* lineScratch = nullptr;  ///< null: drawLinesInTile uses its own
     bool simd = false;                   ///< one sample: the AVX2 row kernel (same bytes as the scalar loop)
+    /// One sample: a triangle whose bounds in the tile hold at most this many pixels takes the
+    /// scalar per-pixel loop without block tests or row-kernel setup (same bytes either way).
+    int tinyPixels = kTinyTrianglePixels;
 
     std::size_t index(int x, int y) const {
         return (std::size_t(y - y0) * std::size_t(stride) + std::size_t(x - x0)) * std::size_t(samples);

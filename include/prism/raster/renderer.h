@@ -43,6 +43,10 @@ struct RasterDebug {
     /// renderer.cpp). The frame is assembled, binned and drawn in batches of chunks, each closed
     /// once it holds this many set-up triangles and lines; any budget gives the same bytes.
     std::size_t batchPrimitives = 0;
+    /// One sample: the most pixels of bounds in a tile for which a triangle takes the tiny path
+    /// (the scalar per-pixel loop, no row-kernel setup); -1: the renderer's own threshold
+    /// (kTinyTrianglePixels in src/raster/tile.h), 0: never. Any value gives the same bytes.
+    int tinyTrianglePixels = -1;
 };
 
 /// Wall-clock time of each phase of one render, in milliseconds (not deterministic).
