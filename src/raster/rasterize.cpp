@@ -4,6 +4,7 @@
 // then the fragment stage for pixels that survive.
 #include <algorithm>
 #include <bit>
+#include <optional>
 
 #include "prism/raster/pipeline.h"
 #include "prism/shading/texture.h"
@@ -492,20 +493,20 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
         // Textured pixels: 8 at a time when the lane sampler covers the texture and sampler
         // (otherwise shadePixel below, pixel by pixel).
         TexConstants tc;
-        LaneSampler sampler;
+        std::optional<LaneSampler> sampler;  // built only for a textured triangle (768 bytes of tables)
         const bool phongInputs = L.position >= 0 && L.normal >= 0 && (!draw.hasColors || L.color >= 0);
         if (mode == RowShade::Other && ctx.material->texture >= 0 && L.uv >= 0 &&
             (draw.shade == ShadeMode::Phong ? phongInputs : L.color >= 0)) {
             const TextureMap& map = draw.textures[std::size_t(ctx.material->texture)];
-            if (map.texture) sampler = LaneSampler(*map.texture, map.sampler);
-            if (sampler.supported()) {
+            if (map.texture) sampler.emplace(*map.texture, map.sampler);
+            if (sampler && sampler->supported()) {
                 for (int k = 0; k < 3; ++k) {
                     tc.var[k] = ctx.var + k * L.count;
                     tc.stepY[k] = ctx.stepY[k];
                 }
                 tc.uv = L.uv;
                 tc.color = L.color;
-                tc.sampler = &sampler;
+                tc.sampler = &*sampler;
                 tc.env = map.env;
                 tc.envColor[0] = map.envColor.x;
                 tc.envColor[1] = map.envColor.y;
