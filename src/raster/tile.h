@@ -30,8 +30,9 @@ struct AovPlanes {
 /// sample the pointers go straight into the framebuffer (stride = its width); with several they
 /// point to the thread's scratch tile (stride = kTileSize), resolved afterwards.
 /// drawTriangle1's tiny-triangle threshold (pixels of bounds in the tile), chosen by callgrind
-/// instruction counts per frame of sphere1M and sphere100k at 1080p.
-inline constexpr int kTinyTrianglePixels = 4;
+/// instruction counts per frame at 1080p: sphere1M 503.6 M (off), 499.3 (2), 484.1 (4), 464.9 (6),
+/// 446.2 (9), 445.0 (16); sphere100k 115.4 (off), 115.0 (4), 114.4 (6), 112.2 (16).
+inline constexpr int kTinyTrianglePixels = 16;
 
 struct TileTarget {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< pixel rectangle [x0, x1) x [y0, y1)
