@@ -149,9 +149,11 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
                                                            KeptLanes& out, int base) {
     V4f x[3], y[3], z[3], w[3];
     V4i code[3];
-    const __m128i stride = _mm_setr_epi32(0, 3, 6, 9);
+    const __m128i stride = _mm_setr_epi32(0, 3, 6, 9), first = _mm_set1_epi32(int(vb.base));
     for (int k = 0; k < 3; ++k) {
-        const __m128i j = _mm_i32gather_epi32(reinterpret_cast<const int*>(idx), _mm_add_epi32(stride, _mm_set1_epi32(k)), 4);
+        // The corners' elements in the vertex buffer's window: mesh index - vb.base.
+        const __m128i j = _mm_sub_epi32(
+            _mm_i32gather_epi32(reinterpret_cast<const int*>(idx), _mm_add_epi32(stride, _mm_set1_epi32(k)), 4), first);
         x[k] = _mm_i32gather_ps(vb.cx.data(), j, 4);
         y[k] = _mm_i32gather_ps(vb.cy.data(), j, 4);
         z[k] = _mm_i32gather_ps(vb.cz.data(), j, 4);
@@ -342,6 +344,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     const DrawContext& draw = *chunk.draw;
     const VertexBuffer& vb = *chunk.vertices;
     const Mesh& mesh = *draw.mesh;
+    // vi[] below index the vertex buffer's window: mesh vertex base + vi[k].
+    const std::uint32_t base = vb.base;
     const VaryingLayout& L = draw.layout;
     const int nv = L.count;
     const Vec2 gb = guardBand(width, height);
@@ -369,7 +373,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             const Vec3 centroid =
                 (vb.worldPosition[vi[0]] + vb.worldPosition[vi[1]] + vb.worldPosition[vi[2]]) * (1.0f / 3.0f);
             Vec3 avg;
-            if (draw.hasColors) avg = (mesh.colors[vi[0]] + mesh.colors[vi[1]] + mesh.colors[vi[2]]) * (1.0f / 3.0f);
+            if (draw.hasColors)
+                avg = (mesh.colors[base + vi[0]] + mesh.colors[base + vi[1]] + mesh.colors[base + vi[2]]) * (1.0f / 3.0f);
             const SurfaceColors sc = surfaceColors(*f.material, draw.hasColors ? &avg : nullptr);
             f.flatLit = blinnPhong(centroid, f.useBack ? -f.fn : f.fn, draw.eye, sc, draw.lights, *draw.lightModel);
             f.flatColor = toRgba8(f.flatLit);
@@ -379,7 +384,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     // The varyings of corner k (0..2) of triangle t, written to v: gathered into the chunk after
     // setup keeps an unclipped triangle, into the ClipTriangle for clipping and wireframe. (The
     // draw's modes by value: the stores through v cannot change them, so they are not reloaded.)
-    auto gatherCorner = [&, lay = L, shade = draw.shade, perCorner = vb.perCorner, hasNormals = draw.hasNormals](
+    auto gatherCorner = [&, lay = L, shade = draw.shade, perCorner = vb.perCorner, hasNormals = draw.hasNormals, base,
+                        cornerBase = vb.cornerBase](
                             float* v, std::size_t t, const std::uint32_t* vi, int k, const FaceShading& f) {
         if (lay.color >= 0) {
             Vec3 c;
@@ -387,10 +393,10 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
                 // Textured flat faces carry the face colour to the fragments, which texture it.
                 c = f.flatLit;
             } else if (shade == ShadeMode::Gouraud) {
-                const std::size_t li = perCorner ? 3 * t + std::size_t(k) : vi[k];
+                const std::size_t li = perCorner ? 3 * t + std::size_t(k) - cornerBase : vi[k];
                 c = f.useBack ? vb.litBack[li] : vb.litFront[li];
             } else {
-                c = mesh.colors[vi[k]];
+                c = mesh.colors[base + vi[k]];
             }
             v[lay.color] = c.x, v[lay.color + 1] = c.y, v[lay.color + 2] = c.z;
         }
@@ -403,7 +409,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
             v[lay.position] = p.x, v[lay.position + 1] = p.y, v[lay.position + 2] = p.z;
         }
         if (lay.uv >= 0) {
-            const Vec2& uv = mesh.uvs[vi[k]];
+            const Vec2& uv = mesh.uvs[base + vi[k]];
             v[lay.uv] = uv.x, v[lay.uv + 1] = uv.y;
         }
     };
@@ -412,7 +418,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     // One triangle through the scalar path.
     auto one = [&](std::size_t t) {
         ++chunk.stats.trianglesIn;
-        const std::uint32_t vi[3] = {mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]};
+        const std::uint32_t vi[3] = {mesh.indices[3 * t] - base, mesh.indices[3 * t + 1] - base,
+                                     mesh.indices[3 * t + 2] - base};
         ClipTriangle tri;
         for (int k = 0; k < 3; ++k)
             tri.v[std::size_t(k)].position = {vb.cx[vi[k]], vb.cy[vi[k]], vb.cz[vi[k]], vb.cw[vi[k]]};
@@ -462,7 +469,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
                     col[k] = {v[L.color], v[L.color + 1], v[L.color + 2]};
                 } else {
                     const Vec3 n = draw.hasNormals ? vb.worldNormal[vi[k]] : fn;
-                    const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &mesh.colors[vi[k]] : nullptr);
+                    const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &mesh.colors[base + vi[k]] : nullptr);
                     col[k] = blinnPhong(p, useBack ? -n : n, draw.eye, sc, draw.lights, *draw.lightModel);
                 }
             }
@@ -515,7 +522,8 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         // lane l.
         auto kept = [&](std::size_t tk, const KeptLanes& lanes, int l) {
             ++chunk.stats.trianglesIn;
-            const std::uint32_t vi[3] = {mesh.indices[3 * tk], mesh.indices[3 * tk + 1], mesh.indices[3 * tk + 2]};
+            const std::uint32_t vi[3] = {mesh.indices[3 * tk] - base, mesh.indices[3 * tk + 1] - base,
+                                         mesh.indices[3 * tk + 2] - base};
             const FaceShading f = faceShading(tk, vi, lanes.back[l] != 0);
             emitKept(chunk, lanes, l, std::uint32_t(tk), f.flatColor, nv,
                      [&](float* v, int k) { gatherCorner(v, tk, vi, k, f); });

@@ -17,6 +17,10 @@
 #include "prism/util/error.h"
 #include "tile.h"
 
+#if !defined(PRISM_NO_SIMD)
+#include <immintrin.h>
+#endif
+
 namespace prism {
 
 namespace raster {
@@ -43,6 +47,51 @@ constexpr std::size_t kBatchPrimitives = std::size_t(1) << 14;
 /// checked; fewer for a budget under kBatchGroupChunks chunks (budget / kChunkTriangles), so a
 /// batch overshoots its budget by at most about one budget's worth.
 constexpr std::size_t kBatchGroupChunks = 8;
+/// A draw's vertex stage runs per window of about kWindowChunks chunks (a whole number of
+/// groups), over the vertex index range the window's triangles use, when the draw spans several
+/// windows and they together hold at most kWindowOverlap16 / 16 times the mesh's vertices
+/// (vertices shared by two windows are transformed twice); otherwise (no index locality) once
+/// over the whole mesh. 32 chunks: 65536 triangles, about 1 MB of Gouraud vertices on a sphere,
+/// one row of vertices in ~32 transformed twice (at 8 chunks, 16384 triangles, sphere1M's
+/// vertex stage ran 19% more vertices).
+constexpr std::size_t kWindowChunks = 32;
+constexpr std::size_t kWindowOverlap16 = 20;  // 1.25x
+
+struct IndexRange {
+    std::uint32_t lo, hi;  // [lo, hi]; lo > hi when empty
+};
+
+#if !defined(PRISM_NO_SIMD)
+/// indexRange's first n / 8 * 8 indices in AVX2 lanes (min and max are exact: the same result);
+/// sets i to where the scalar tail starts.
+__attribute__((target("avx2"))) IndexRange indexRangeAvx2(const std::uint32_t* idx, std::size_t n, std::size_t& i) {
+    __m256i lo = _mm256_set1_epi32(-1), hi = _mm256_setzero_si256();
+    for (i = 0; i + 8 <= n; i += 8) {
+        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx + i));
+        lo = _mm256_min_epu32(lo, v);
+        hi = _mm256_max_epu32(hi, v);
+    }
+    alignas(32) std::uint32_t l[8], h[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(l), lo);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(h), hi);
+    IndexRange r{l[0], h[0]};
+    for (int k = 1; k < 8; ++k) r = {std::min(r.lo, l[k]), std::max(r.hi, h[k])};
+    return r;
+}
+#endif
+
+/// The smallest and largest of idx[0, n).
+IndexRange indexRange(const std::uint32_t* idx, std::size_t n, bool simd) {
+    IndexRange r{std::numeric_limits<std::uint32_t>::max(), 0};
+    std::size_t i = 0;
+#if !defined(PRISM_NO_SIMD)
+    if (simd) r = indexRangeAvx2(idx, n, i);
+#else
+    (void)simd;
+#endif
+    for (; i < n; ++i) r = {std::min(r.lo, idx[i]), std::max(r.hi, idx[i])};
+    return r;
+}
 
 /// The samples of one tile while it is drawn (several samples per pixel, or coverage counts).
 struct TileSamples {
@@ -266,6 +315,56 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     strokes.clear();
     const std::size_t budget = debug.batchPrimitives > 0 ? debug.batchPrimitives : kBatchPrimitives;
     const std::size_t group = std::clamp<std::size_t>(budget / kChunkTriangles, 1, kBatchGroupChunks);
+
+    // Vertex windows. The groups are fixed (chunks [g group, (g + 1) group)), so are the spans
+    // of `span` chunks (a whole number of groups) and the windows: one per draw per span, the
+    // draw's triangles in the span and the vertex index range they use (never dependent on the
+    // thread count; a vertex's result does not depend on its window). A draw is windowed when it
+    // spans several windows and they hold at most kWindowOverlap16 / 16 of its vertices in all;
+    // else its vertex stage runs once, whole.
+    const std::size_t spanChunks = debug.vertexWindowChunks > 0 ? debug.vertexWindowChunks : kWindowChunks;
+    const std::size_t span = std::max<std::size_t>(1, spanChunks / group) * group;
+    std::vector<IndexRange> chunkIndices(ranges.size());
+    pool.parallelFor(int(ranges.size()), [&](int k, int) {
+        const ChunkRange& r = ranges[std::size_t(k)];
+        const DrawContext& d = draws[r.draw];
+        chunkIndices[std::size_t(k)] =
+            indexRange(d.mesh->indices.data() + 3 * r.begin, 3 * (r.end - r.begin), d.simdAssembly);
+    });
+    std::vector<VertexWindow> windowOf(ranges.size());  // the window of chunk k
+    std::vector<char> windowFirst(ranges.size(), 0), windowLast(ranges.size(), 0);
+    std::vector<std::size_t> windowSum(draws.size(), 0), windowCount(draws.size(), 0);
+    for (std::size_t g = 0; g < ranges.size(); g += span) {
+        const std::size_t ge = std::min(ranges.size(), g + span);
+        for (std::size_t k = g; k < ge;) {
+            std::size_t j = k;
+            IndexRange u = chunkIndices[k];
+            for (; j < ge && ranges[j].draw == ranges[k].draw; ++j)
+                u = {std::min(u.lo, chunkIndices[j].lo), std::max(u.hi, chunkIndices[j].hi)};
+            const VertexWindow w{u.lo, std::size_t(u.hi) + 1, ranges[k].begin, ranges[j - 1].end};
+            for (std::size_t i = k; i < j; ++i) windowOf[i] = w;
+            windowFirst[k] = windowLast[j - 1] = 1;
+            windowSum[ranges[k].draw] += w.vertexEnd - w.vertexBegin;
+            ++windowCount[ranges[k].draw];
+            k = j;
+        }
+    }
+    std::vector<char> windowed(draws.size(), 0);
+    for (std::size_t d = 0; d < draws.size(); ++d)
+        windowed[d] = !debug.wholeVertexBuffers && windowCount[d] > 1 &&
+                      16 * windowSum[d] <= kWindowOverlap16 * draws[d].mesh->positions.size();
+    std::size_t verticesHeld = 0;
+    auto vertexStage = [&](std::size_t d, const VertexWindow& w) {
+        verticesHeld -= vertices[d].size();
+        vertices[d] = runVertexStage(draws[d], pool, w);
+        verticesHeld += vertices[d].size();
+        result.verticesShaded += vertices[d].size();
+        result.peakVertices = std::max(result.peakVertices, verticesHeld);
+    };
+    auto freeVertices = [&](std::size_t d) {
+        verticesHeld -= vertices[d].size();
+        vertices[d] = VertexBuffer();
+    };
     double vertexMs = ms(t1, t2), setupMs = ms(t2, Clock::now()), rasterMs = 0;
 
     // Tile state. With one sample the tiles draw straight into the framebuffer (which the first
@@ -365,9 +464,9 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         });
     };
 
-    // The batches: assemble and bin a group of chunks at a time (a draw's vertex stage runs when
-    // its first chunk comes up, and its vertex buffer, which only assembly reads, is freed after
-    // its last), until the batch reaches the budget or the chunks run out; then draw it. The
+    // The batches: assemble and bin a group of chunks at a time (a windowed draw's vertex stage
+    // runs when a window's first chunk comes up, freed after its last; a whole draw's when its first chunk
+    // comes up, freed after its last: only assembly reads the vertex buffers), until the batch reaches the budget or the chunks run out; then draw it. The
     // chunks' storage is reused by the next batch. The line chunk goes last, with the last group.
     std::vector<SetupChunk> slots;
     std::size_t next = 0;
@@ -378,8 +477,11 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             const Clock::time_point a = Clock::now();
             const std::size_t end = std::min(ranges.size(), next + group);
             last = end == ranges.size();
-            for (std::size_t k = next; k < end; ++k)
-                if (ranges[k].begin == 0) vertices[ranges[k].draw] = runVertexStage(draws[ranges[k].draw], pool);
+            for (std::size_t k = next; k < end; ++k) {
+                const std::size_t d = ranges[k].draw;
+                if (windowed[d] ? windowFirst[k] != 0 : ranges[k].begin == 0)
+                    vertexStage(d, windowed[d] ? windowOf[k] : VertexWindow());
+            }
             const Clock::time_point b = Clock::now();
             const std::size_t meshCount = end - next, count = meshCount + (last && hasLines ? 1 : 0);
             if (slots.size() < used + count) slots.resize(used + count);
@@ -396,8 +498,11 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                 binChunk(c, grid);
                 if (settings.progress) ++settings.progress->done;
             });
-            for (std::size_t k = next; k < end; ++k)
-                if (ranges[k].end == draws[ranges[k].draw].mesh->triangleCount()) vertices[ranges[k].draw] = VertexBuffer();
+            for (std::size_t k = next; k < end; ++k) {
+                const std::size_t d = ranges[k].draw;
+                if (windowed[d] ? windowLast[k] != 0 : ranges[k].end == draws[d].mesh->triangleCount())
+                    freeVertices(d);
+            }
             for (std::size_t i = used; i < used + count; ++i) {
                 addStats(result.stats, slots[i].stats);
                 held += slots[i].primitives();

@@ -150,27 +150,28 @@ struct VertexPlan {
 /// and (plan.lightVertices) the lit colours.
 inline void vertexScalar(const DrawContext& draw, const VertexPlan& plan, VertexBuffer& vb, std::size_t i) {
     const Mesh& mesh = *draw.mesh;
+    const std::size_t o = i - vb.base;  // the element of mesh vertex i in the window
     const Vec3& p = mesh.positions[i];
     const Vec4 c = draw.modelViewProjection * Vec4(p, 1.0f);
-    vb.cx[i] = c.x;
-    vb.cy[i] = c.y;
-    vb.cz[i] = c.z;
-    vb.cw[i] = c.w;
-    vb.clipCodes[i] = std::uint16_t(outcode(c) | (guardBandOutcode(c, draw.guardBandX, draw.guardBandY)
+    vb.cx[o] = c.x;
+    vb.cy[o] = c.y;
+    vb.cz[o] = c.z;
+    vb.cw[o] = c.w;
+    vb.clipCodes[o] = std::uint16_t(outcode(c) | (guardBandOutcode(c, draw.guardBandX, draw.guardBandY)
                                                    << VertexBuffer::kGuardBandShift));
     const Vec3 wp = transformPoint(draw.model, p);
-    if (plan.keepPosition) vb.worldPosition[i] = wp;
+    if (plan.keepPosition) vb.worldPosition[o] = wp;
     Vec3 wn;
     if (draw.hasNormals) {
         const Vec3 n = draw.normalMatrix * mesh.normals[i];
         const float len = length(n);
         wn = len > 0.0f ? n / len : Vec3(0, 0, 0);
-        if (plan.keepNormal) vb.worldNormal[i] = wn;
+        if (plan.keepNormal) vb.worldNormal[o] = wn;
     }
     if (plan.lightVertices) {
         const SurfaceColors sc = surfaceColors(*draw.material, draw.hasColors ? &mesh.colors[i] : nullptr);
-        vb.litFront[i] = blinnPhong(wp, wn, draw.eye, sc, draw.lights, *draw.lightModel);
-        if (draw.twoSided) vb.litBack[i] = blinnPhong(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel);
+        vb.litFront[o] = blinnPhong(wp, wn, draw.eye, sc, draw.lights, *draw.lightModel);
+        if (draw.twoSided) vb.litBack[o] = blinnPhong(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel);
     }
 }
 
@@ -196,16 +197,17 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
     BasicSurfaceColors<Float8> sc;
     if (plan.lightVertices) sc = BasicSurfaceColors<Float8>::of(*draw.material);
     for (std::size_t i = begin; i < end; i += 8) {
+        const std::size_t o = i - vb.base;  // the element of mesh vertex i in the window
         const V3 p = loadXyz8(&mesh.positions[i].x);
         // Clip coordinates: MVP (p, 1) = ((c0 x + c1 y) + c2 z) + c3, per row.
         auto row4 = [&](int r) {
             return ((m[0][r] * p.x + m[1][r] * p.y) + m[2][r] * p.z) + m[3][r];
         };
         const Float8 cx = row4(0), cy = row4(1), cz = row4(2), cw = row4(3);
-        storeLanes(&vb.cx[i], cx);
-        storeLanes(&vb.cy[i], cy);
-        storeLanes(&vb.cz[i], cz);
-        storeLanes(&vb.cw[i], cw);
+        storeLanes(&vb.cx[o], cx);
+        storeLanes(&vb.cy[o], cy);
+        storeLanes(&vb.cz[o], cz);
+        storeLanes(&vb.cw[o], cw);
         // outcode (the side planes at 1) and guardBandOutcode (at gx, gy; near and far the same).
         const Float8 ncw = -cw;
         const V8i near = laneBit(cz < ncw, kClipNear), far = laneBit(cz > cw, kClipFar);
@@ -217,13 +219,13 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
                           << g);
         using V8u16 = std::uint16_t __attribute__((vector_size(16)));
         const V8u16 code16 = __builtin_convertvector(code, V8u16);
-        std::memcpy(&vb.clipCodes[i], &code16, sizeof code16);
+        std::memcpy(&vb.clipCodes[o], &code16, sizeof code16);
         // World position: M (p, 1).
         auto row3 = [&](int r) {
             return ((w[0][r] * p.x + w[1][r] * p.y) + w[2][r] * p.z) + w[3][r];
         };
         const V3 wp{row3(0), row3(1), row3(2)};
-        if (plan.keepPosition) storeXyz8(&vb.worldPosition[i].x, wp);
+        if (plan.keepPosition) storeXyz8(&vb.worldPosition[o].x, wp);
         V3 wn;
         if (draw.hasNormals) {
             const V3 n0 = loadXyz8(&mesh.normals[i].x);
@@ -234,13 +236,13 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
             const V3 n{rowN(0), rowN(1), rowN(2)};
             const Float8 len = laneSqrt(dot(n, n));
             wn = detail::select3(len > Float8(0.0f), n / len, V3(Float8(0.0f)));
-            if (plan.keepNormal) storeXyz8(&vb.worldNormal[i].x, wn);
+            if (plan.keepNormal) storeXyz8(&vb.worldNormal[o].x, wn);
         }
         if (plan.lightVertices) {
             if (draw.hasColors) sc.ambient = sc.diffuse = loadXyz8(&mesh.colors[i].x);
-            storeXyz8(&vb.litFront[i].x, blinnPhongOf<Float8>(wp, wn, draw.eye, sc, draw.lights, *draw.lightModel));
+            storeXyz8(&vb.litFront[o].x, blinnPhongOf<Float8>(wp, wn, draw.eye, sc, draw.lights, *draw.lightModel));
             if (draw.twoSided)
-                storeXyz8(&vb.litBack[i].x, blinnPhongOf<Float8>(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel));
+                storeXyz8(&vb.litBack[o].x, blinnPhongOf<Float8>(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel));
         }
     }
 }
@@ -248,11 +250,16 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
 
 }  // namespace
 
-VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
+VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindow& window) {
     const Mesh& mesh = *draw.mesh;
-    const std::size_t nv = mesh.positions.size();
+    const std::size_t v0 = std::min(window.vertexBegin, mesh.positions.size());
+    const std::size_t v1 = std::max(v0, std::min(window.vertexEnd, mesh.positions.size()));
+    const std::size_t t0 = std::min(window.triangleBegin, mesh.triangleCount());
+    const std::size_t t1 = std::max(t0, std::min(window.triangleEnd, mesh.triangleCount()));
+    const std::size_t nv = v1 - v0;
     const VaryingLayout& L = draw.layout;
     VertexBuffer vb;
+    vb.base = std::uint32_t(v0);
     // Gouraud lights per vertex when every vertex has one normal and one material; otherwise
     // per triangle corner (mesh without normals -> face normals, or several materials).
     const bool gouraud = draw.shade == ShadeMode::Gouraud;
@@ -287,7 +294,7 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
 #endif
     const int blocks = int((nv + kVertexBlock - 1) / kVertexBlock);
     pool.parallelFor(blocks, [&](int block, int) {
-        const std::size_t begin = std::size_t(block) * kVertexBlock, end = std::min(nv, begin + kVertexBlock);
+        const std::size_t begin = v0 + std::size_t(block) * kVertexBlock, end = std::min(v1, begin + kVertexBlock);
         std::size_t i = begin;
 #ifdef PRISM_VERTEX_AVX2
         if (lanes) {
@@ -301,21 +308,23 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool) {
     if (!vb.perCorner) return vb;
 
     // Gouraud per triangle corner (3 t + k). Colours are clamped here, before interpolation, as
-    // in OpenGL.
-    const std::size_t n = 3 * mesh.triangleCount();
+    // in OpenGL. Only the window's triangles.
+    vb.cornerBase = 3 * t0;
+    const std::size_t n = 3 * (t1 - t0);
     vb.litFront.resize(n);
     if (draw.twoSided) vb.litBack.resize(n);
     const int lightBlocks = int((n + kVertexBlock - 1) / kVertexBlock);
     pool.parallelFor(lightBlocks, [&](int block, int) {
         const std::size_t begin = std::size_t(block) * kVertexBlock, end = std::min(n, begin + kVertexBlock);
-        for (std::size_t k = begin; k < end; ++k) {
-            const std::size_t vi = mesh.indices[k];
+        for (std::size_t j = begin; j < end; ++j) {
+            const std::size_t k = vb.cornerBase + j;  // the corner of the mesh
+            const std::size_t vi = mesh.indices[k], o = vi - v0;
             const Material& mat = draw.materialOf(k / 3);
-            const Vec3 nrm = draw.hasNormals ? vb.worldNormal[vi] : faceNormal(draw, k / 3);
+            const Vec3 nrm = draw.hasNormals ? vb.worldNormal[o] : faceNormal(draw, k / 3);
             const SurfaceColors sc = surfaceColors(mat, draw.hasColors ? &mesh.colors[vi] : nullptr);
-            vb.litFront[k] = blinnPhong(vb.worldPosition[vi], nrm, draw.eye, sc, draw.lights, *draw.lightModel);
+            vb.litFront[j] = blinnPhong(vb.worldPosition[o], nrm, draw.eye, sc, draw.lights, *draw.lightModel);
             if (draw.twoSided)
-                vb.litBack[k] = blinnPhong(vb.worldPosition[vi], -nrm, draw.eye, sc, draw.lights, *draw.lightModel);
+                vb.litBack[j] = blinnPhong(vb.worldPosition[o], -nrm, draw.eye, sc, draw.lights, *draw.lightModel);
         }
     });
     // What only the corner lighting read goes now, before the tiles are drawn.

@@ -1,8 +1,12 @@
 // The frame drawn in batches of chunks (RasterDebug::batchPrimitives): any budget gives the same
-// bytes and statistics as one batch, and the set-up storage held at once stays bounded.
+// bytes and statistics as one batch, and the set-up storage held at once stays bounded; the
+// vertex stage per group of chunks (vertex windows) gives the bytes of whole vertex buffers.
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <memory>
+#include <numeric>
+#include <random>
 #include <vector>
 
 #include "prism/raster/pipeline.h"
@@ -208,6 +212,139 @@ TEST(Batching, ReusedFramebufferIsClearedByTheFirstBatchOnly) {
     const raster::RasterStats stats = raster::renderRasterInto(s, rs, pool, reused);
     expectSameImage(reused, whole.framebuffer);
     expectSameStats(stats, whole.stats);
+}
+
+/// Draws of every kind the vertex windows handle: mesh normals and uvs, vertex colours, no
+/// normals (Gouraud per corner), two materials in one mesh (per corner with normals), one
+/// through the near plane. Each 40 x 60 sphere is three chunks.
+Scene windowScene() {
+    Scene s = batchScene();
+    s.polylines.clear();
+    auto coloured = std::make_shared<Mesh>(*test::uvSphere(40, 60));
+    for (std::size_t i = 0; i < coloured->positions.size(); ++i)
+        coloured->colors.push_back({float(i % 7) / 6.0f, float(i % 5) / 4.0f, float(i % 3) / 2.0f});
+    auto faceted = std::make_shared<Mesh>(*test::uvSphere(40, 60));
+    faceted->normals.clear();
+    auto twoMaterials = std::make_shared<Mesh>(*test::uvSphere(40, 60));
+    twoMaterials->materialIds.assign(twoMaterials->triangleCount(), 0);
+    for (std::size_t t = 0; t < twoMaterials->triangleCount(); t += 3) twoMaterials->materialIds[t] = 1;
+    Material green;
+    green.diffuse = {0.1f, 0.8f, 0.2f};
+    twoMaterials->materials = {s.materials[0], green};
+    const std::shared_ptr<Mesh> meshes[] = {coloured, faceted, twoMaterials};
+    for (int i = 0; i < 3; ++i) {
+        MeshInstance inst = test::instanceOf(meshes[i]);
+        inst.model = translate(Vec3(float(i) - 1.0f, -0.9f, 0.5f)) * scale(Vec3(0.6f));
+        s.meshes.push_back(inst);
+    }
+    return s;
+}
+
+std::size_t vertexCount(const Scene& s) {
+    std::size_t n = 0;
+    for (const MeshInstance& m : s.meshes) n += m.mesh->positions.size();
+    return n;
+}
+
+TEST(VertexWindows, GiveTheBytesAndStatsOfWholeBuffers) {
+    Scene s = windowScene();
+    s.lightModel.twoSided = true;  // litBack windowed too
+    for (int samples : {1, 4})
+        for (ShadeMode shade : {ShadeMode::Gouraud, ShadeMode::Phong, ShadeMode::Flat}) {
+            RenderSettings rs;
+            rs.width = 161;
+            rs.height = 117;
+            rs.samples = samples;
+            rs.shade = shade;
+            rs.cull = CullMode::None;
+            rs.wireframe = samples == 4 && shade == ShadeMode::Gouraud;
+            rs.wantDistance = rs.wantNormal = rs.wantUv = rs.wantTriangleId = true;
+            ThreadPool pool(2);
+            raster::RasterDebug debug;
+            debug.batchPrimitives = 1;  // a group per chunk
+            debug.vertexWindowChunks = 1;  // a window per chunk
+            raster::RasterDebug whole = debug;
+            whole.wholeVertexBuffers = true;
+            const raster::RasterResult a = raster::renderRasterDetailed(s, rs, pool, debug);
+            const raster::RasterResult b = raster::renderRasterDetailed(s, rs, pool, whole);
+            SCOPED_TRACE(testing::Message() << samples << " samples, shade " << int(shade));
+            ASSERT_GT(b.stats.trianglesClipped + b.stats.linesSetUp, 0u);
+            expectSameImage(a.framebuffer, b.framebuffer);
+            expectSameStats(a.stats, b.stats);
+            // Whole: every vertex once, the largest mesh held at most (one draw at a time here).
+            EXPECT_EQ(b.verticesShaded, vertexCount(s));
+            EXPECT_EQ(b.peakVertices, s.meshes[0].mesh->positions.size());
+            // Windows: a third of a mesh or so at once, vertices on window edges twice.
+            EXPECT_LT(a.peakVertices, b.peakVertices / 2);
+            EXPECT_GT(a.verticesShaded, b.verticesShaded);
+            EXPECT_LE(a.verticesShaded, b.verticesShaded * 5 / 4);
+        }
+}
+
+TEST(VertexWindows, MeshWithoutIndexLocalityIsShadedWhole) {
+    // The sphere's vertices shuffled (its triangles unchanged): every chunk's triangles span the
+    // whole vertex range, so the draw falls back to one whole buffer.
+    const auto sphere = test::uvSphere(60, 100);
+    auto shuffled = std::make_shared<Mesh>(*sphere);
+    std::vector<std::uint32_t> to(sphere->positions.size());
+    std::iota(to.begin(), to.end(), 0u);
+    std::shuffle(to.begin(), to.end(), std::mt19937(7));
+    for (std::size_t i = 0; i < to.size(); ++i) {
+        shuffled->positions[to[i]] = sphere->positions[i];
+        shuffled->normals[to[i]] = sphere->normals[i];
+        shuffled->uvs[to[i]] = sphere->uvs[i];
+    }
+    for (std::uint32_t& v : shuffled->indices) v = to[v];
+    Scene s;
+    s.camera.eye = {0.3f, 0.5f, 3};
+    s.meshes.push_back(test::instanceOf(shuffled));
+    RenderSettings rs;
+    rs.width = 120;
+    rs.height = 90;
+    rs.wantUv = true;
+    ThreadPool pool(2);
+    raster::RasterDebug debug;
+    debug.batchPrimitives = 1;
+    debug.vertexWindowChunks = 1;
+    const raster::RasterResult a = raster::renderRasterDetailed(s, rs, pool, debug);
+    EXPECT_EQ(a.verticesShaded, shuffled->positions.size());
+    EXPECT_EQ(a.peakVertices, shuffled->positions.size());
+    // The same bytes as the unshuffled sphere, which is windowed.
+    Scene ordered = s;
+    ordered.meshes[0] = test::instanceOf(sphere);
+    const raster::RasterResult b = raster::renderRasterDetailed(ordered, rs, pool, debug);
+    EXPECT_LT(b.peakVertices, sphere->positions.size() / 2);
+    expectSameImage(a.framebuffer, b.framebuffer);
+    expectSameStats(a.stats, b.stats);
+}
+
+TEST(VertexWindows, VertexStorageStaysBoundedAtAnyThreadCount) {
+    // 40000 triangles: at the renderer's own budget (groups of 8 chunks), windows of one group,
+    // three of up to 16384 triangles.
+    Scene s;
+    s.camera.eye = {0, 0.4f, 3};
+    s.meshes.push_back(test::instanceOf(test::uvSphere(100, 200)));
+    const std::size_t nv = s.meshes[0].mesh->positions.size();
+    RenderSettings rs;
+    rs.width = 160;
+    rs.height = 120;
+    raster::RasterDebug whole;
+    whole.wholeVertexBuffers = true;
+    ThreadPool one(1), three(3);
+    const raster::RasterResult w = raster::renderRasterDetailed(s, rs, one, whole);
+    EXPECT_EQ(w.peakVertices, nv);
+    raster::RasterDebug debug;
+    debug.vertexWindowChunks = 8;
+    const raster::RasterResult a = raster::renderRasterDetailed(s, rs, one, debug);
+    const raster::RasterResult b = raster::renderRasterDetailed(s, rs, three, debug);
+    EXPECT_LT(a.peakVertices, nv / 2);
+    EXPECT_GE(a.verticesShaded, nv);
+    EXPECT_LE(a.verticesShaded, nv * 21 / 20);  // two window edges of one row each
+    EXPECT_EQ(b.peakVertices, a.peakVertices);
+    EXPECT_EQ(b.verticesShaded, a.verticesShaded);
+    expectSameImage(a.framebuffer, w.framebuffer);
+    expectSameImage(b.framebuffer, w.framebuffer);
+    expectSameStats(a.stats, w.stats);
 }
 
 }  // namespace

@@ -152,15 +152,31 @@ struct VertexBuffer {
     /// 6-11 (kGuardBandShift), so assembly tests each vertex once, not once per triangle.
     Array<std::uint16_t> clipCodes;
     static constexpr int kGuardBandShift = 6;
+    /// The window held: mesh vertices [base, base + size()) at [0, size()) (vertex i of the mesh
+    /// is element i - base), and, when perCorner, triangle corners [cornerBase, ...) at 0 (corner
+    /// 3 t + k is element 3 t + k - cornerBase). Both 0 for a whole buffer.
+    std::uint32_t base = 0;
+    std::size_t cornerBase = 0;
     std::size_t size() const { return cx.size(); }
+};
+
+/// The part of a draw the vertex stage computes: vertices [vertexBegin, vertexEnd) of the mesh
+/// and, for per-corner lighting, the corners of triangles [triangleBegin, triangleEnd). It must
+/// hold every vertex those triangles index (assembly reads only the triangles of the window).
+/// The default is the whole mesh.
+struct VertexWindow {
+    std::size_t vertexBegin = 0, vertexEnd = std::size_t(-1);
+    std::size_t triangleBegin = 0, triangleEnd = std::size_t(-1);
 };
 
 /// Transforms and (for Gouraud) lights every vertex of the draw's mesh, in parallel blocks. With
 /// draw.simdAssembly (RenderSettings::simd on an AVX2 CPU; never with PRISM_NO_SIMD) 8 vertices
 /// at a time in vector lanes, lit with blinnPhongOf<Float8>, per-vertex Gouraud included; the
 /// last n % 8 of a block, and per-corner lighting, go through the scalar code. Both give the same
-/// bits (the same operations in the same order).
-VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool);
+/// bits (the same operations in the same order). With a window, only its vertices and corners
+/// (VertexBuffer::base, cornerBase): each vertex's result does not depend on the window, so a
+/// windowed buffer holds the bits of the whole buffer's elements.
+VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindow& window = {});
 
 /// The unit world-space face normal of triangle t: the object-space normal of its
 /// counter-clockwise front, (p1 - p0) x (p2 - p0), taken to world space by the normal matrix

@@ -43,6 +43,12 @@ struct RasterDebug {
     /// renderer.cpp). The frame is assembled, binned and drawn in batches of chunks, each closed
     /// once it holds this many set-up triangles and lines; any budget gives the same bytes.
     std::size_t batchPrimitives = 0;
+    /// Each draw's vertex stage over its whole mesh, once (the fallback for meshes without index
+    /// locality), instead of per group of chunks over the vertices those chunks index. Same bytes.
+    bool wholeVertexBuffers = false;
+    /// The chunks of a vertex window (rounded to whole groups of chunks); 0: the renderer's own
+    /// (kWindowChunks in renderer.cpp). Any window gives the same bytes.
+    std::size_t vertexWindowChunks = 0;
 };
 
 /// Wall-clock time of each phase of one render, in milliseconds (not deterministic).
@@ -62,6 +68,8 @@ struct RasterResult {
     StageTimes times;
     int batches = 0;                       ///< how many batches the frame was drawn in
     std::size_t peakBatchPrimitives = 0;   ///< the most set-up triangles and lines held at once
+    std::size_t peakVertices = 0;          ///< the most vertex-stage vertices held at once
+    std::uint64_t verticesShaded = 0;      ///< vertices run through the vertex stage (windows overlap)
 };
 
 /// renderRaster into an existing framebuffer, reusing its storage (no allocation when the size
