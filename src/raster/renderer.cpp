@@ -51,10 +51,10 @@ constexpr std::size_t kBatchGroupChunks = 8;
 /// groups), over the vertex index range the window's triangles use, when the draw spans several
 /// windows and they together hold at most kWindowOverlap16 / 16 times the mesh's vertices
 /// (vertices shared by two windows are transformed twice); otherwise (no index locality) once
-/// over the whole mesh. 32 chunks: 65536 triangles, about 1 MB of Gouraud vertices on a sphere,
-/// one row of vertices in ~32 transformed twice (at 8 chunks, 16384 triangles, sphere1M's
-/// vertex stage ran 19% more vertices).
-constexpr std::size_t kWindowChunks = 32;
+/// over the whole mesh. 64 chunks: 131072 triangles, about 2 MB of Gouraud vertices on a
+/// sphere, ~2.5% of sphere1M's vertices transformed twice (at 8 chunks, one group, the vertex
+/// stage ran 19% more vertices, +10 M instructions a frame; at 32 chunks 5%, +2.5 M).
+constexpr std::size_t kWindowChunks = 64;
 constexpr std::size_t kWindowOverlap16 = 20;  // 1.25x
 
 struct IndexRange {
@@ -65,12 +65,23 @@ struct IndexRange {
 /// indexRange's first n / 8 * 8 indices in AVX2 lanes (min and max are exact: the same result);
 /// sets i to where the scalar tail starts.
 __attribute__((target("avx2"))) IndexRange indexRangeAvx2(const std::uint32_t* idx, std::size_t n, std::size_t& i) {
-    __m256i lo = _mm256_set1_epi32(-1), hi = _mm256_setzero_si256();
-    for (i = 0; i + 8 <= n; i += 8) {
-        const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx + i));
+    __m256i lo = _mm256_set1_epi32(-1), hi = _mm256_setzero_si256(), lo2 = lo, hi2 = hi;
+    const __m256i* v8 = reinterpret_cast<const __m256i*>(idx);
+    for (i = 0; i + 32 <= n; i += 32) {  // four vectors an iteration, two chains
+        const __m256i a = _mm256_loadu_si256(v8 + i / 8), b = _mm256_loadu_si256(v8 + i / 8 + 1);
+        const __m256i c = _mm256_loadu_si256(v8 + i / 8 + 2), d = _mm256_loadu_si256(v8 + i / 8 + 3);
+        lo = _mm256_min_epu32(lo, _mm256_min_epu32(a, b));
+        hi = _mm256_max_epu32(hi, _mm256_max_epu32(a, b));
+        lo2 = _mm256_min_epu32(lo2, _mm256_min_epu32(c, d));
+        hi2 = _mm256_max_epu32(hi2, _mm256_max_epu32(c, d));
+    }
+    for (; i + 8 <= n; i += 8) {
+        const __m256i v = _mm256_loadu_si256(v8 + i / 8);
         lo = _mm256_min_epu32(lo, v);
         hi = _mm256_max_epu32(hi, v);
     }
+    lo = _mm256_min_epu32(lo, lo2);
+    hi = _mm256_max_epu32(hi, hi2);
     alignas(32) std::uint32_t l[8], h[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(l), lo);
     _mm256_store_si256(reinterpret_cast<__m256i*>(h), hi);
