@@ -509,8 +509,8 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
         // Untextured Phong: lit 8 pixels at a time.
         PhongConstants pc;
         const DrawContext& draw = *chunk.draw;
-        if (mode == RowShade::Other && draw.shade == ShadeMode::Phong && ctx.material->texture < 0 &&
-            L.position >= 0 && L.normal >= 0 && (!draw.hasColors || L.color >= 0)) {
+        const bool phongInputs = L.position >= 0 && L.normal >= 0 && (!draw.hasColors || L.color >= 0);
+        auto usePhong = [&] {
             for (int k = 0; k < 3; ++k) pc.var[k] = ctx.var + k * L.count;
             pc.position = L.position;
             pc.normal = L.normal;
@@ -519,13 +519,15 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             pc.draw = &draw;
             pc.material = SurfaceColors::of(*ctx.material);
             kc.phong = &pc;
+        };
+        if (mode == RowShade::Other && draw.shade == ShadeMode::Phong && ctx.material->texture < 0 && phongInputs) {
+            usePhong();
             mode = RowShade::Phong;
         }
         // Textured pixels: 8 at a time when the lane sampler covers the texture and sampler
         // (otherwise shadePixel below, pixel by pixel).
         TexConstants tc;
         std::optional<LaneSampler> sampler;  // built only for a textured triangle (768 bytes of tables)
-        const bool phongInputs = L.position >= 0 && L.normal >= 0 && (!draw.hasColors || L.color >= 0);
         if (mode == RowShade::Other && ctx.material->texture >= 0 && L.uv >= 0 &&
             (draw.shade == ShadeMode::Phong ? phongInputs : L.color >= 0)) {
             const TextureMap& map = draw.textures[std::size_t(ctx.material->texture)];
@@ -545,14 +547,7 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
                 kc.tex = &tc;
                 mode = RowShade::TexGouraud;
                 if (draw.shade == ShadeMode::Phong) {
-                    for (int k = 0; k < 3; ++k) pc.var[k] = ctx.var + k * L.count;
-                    pc.position = L.position;
-                    pc.normal = L.normal;
-                    pc.color = draw.hasColors ? L.color : -1;
-                    pc.flipNormal = t.backFacing && draw.twoSided;
-                    pc.draw = &draw;
-                    pc.material = SurfaceColors::of(*ctx.material);
-                    kc.phong = &pc;
+                    usePhong();
                     mode = RowShade::TexPhong;
                 }
             }
