@@ -11,6 +11,7 @@
 
 #include "prism/raster/pipeline.h"
 #include "prism/raster/renderer.h"
+#include "support/same_bytes.h"
 #include "support/raster_reference.h"
 
 namespace prism {
@@ -57,19 +58,6 @@ void expectSameStats(const raster::RasterStats& a, const raster::RasterStats& b)
     EXPECT_EQ(a.samplesPassed, b.samplesPassed);
 }
 
-template <typename T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-void expectSameImage(const Framebuffer& a, const Framebuffer& b) {
-    EXPECT_TRUE(sameBytes(a.color, b.color));
-    EXPECT_TRUE(sameBytes(a.depth, b.depth));
-    EXPECT_TRUE(sameBytes(a.distance, b.distance));
-    EXPECT_TRUE(sameBytes(a.normal, b.normal));
-    EXPECT_TRUE(sameBytes(a.uv, b.uv));
-    EXPECT_TRUE(sameBytes(a.triangleId, b.triangleId));
-}
 
 TEST(Batching, ManyBatchesGiveTheBytesAndStatsOfOne) {
     const Scene s = batchScene();
@@ -101,14 +89,14 @@ TEST(Batching, ManyBatchesGiveTheBytesAndStatsOfOne) {
                                                 << " threads");
                 EXPECT_GE(split.batches, 6);
                 EXPECT_LT(split.peakBatchPrimitives, whole.peakBatchPrimitives);
-                expectSameImage(split.framebuffer, whole.framebuffer);
+                test::expectSameFramebuffer(split.framebuffer, whole.framebuffer);
                 expectSameStats(split.stats, whole.stats);
                 // The renderer's own budget (several batches in wireframe: three lines a triangle).
                 const raster::RasterResult own = raster::renderRasterDetailed(s, rs, pool);
                 if (wire) {
                     EXPECT_GT(own.batches, 1);
                 }
-                expectSameImage(own.framebuffer, whole.framebuffer);
+                test::expectSameFramebuffer(own.framebuffer, whole.framebuffer);
                 expectSameStats(own.stats, whole.stats);
             }
         }
@@ -170,7 +158,7 @@ TEST(Batching, SetUpStorageStaysWithinTheBudget) {
     EXPECT_LT(split.peakBatchPrimitives, debug.batchPrimitives + std::size_t(raster::kChunkTriangles));
     EXPECT_GE(split.peakBatchPrimitives, debug.batchPrimitives);
     EXPECT_GE(std::uint64_t(split.batches) * (debug.batchPrimitives + raster::kChunkTriangles), whole.stats.trianglesSetUp);
-    expectSameImage(split.framebuffer, whole.framebuffer);
+    test::expectSameFramebuffer(split.framebuffer, whole.framebuffer);
     expectSameStats(split.stats, whole.stats);
 }
 
@@ -204,13 +192,13 @@ TEST(Batching, ReusedFramebufferIsClearedByTheFirstBatchOnly) {
     oneBatch.batchPrimitives = std::size_t(1) << 30;
     const raster::RasterResult whole = raster::renderRasterDetailed(s, rs, pool, oneBatch);
     ASSERT_EQ(whole.batches, 1);
-    expectSameImage(fresh.framebuffer, whole.framebuffer);
+    test::expectSameFramebuffer(fresh.framebuffer, whole.framebuffer);
 
     Framebuffer reused(W, H, packRgba8(200, 10, 10));
     reused.enableDistance();
     for (float& d : reused.depth) d = 0.0f;  // would hide everything if it were not cleared
     const raster::RasterStats stats = raster::renderRasterInto(s, rs, pool, reused);
-    expectSameImage(reused, whole.framebuffer);
+    test::expectSameFramebuffer(reused, whole.framebuffer);
     expectSameStats(stats, whole.stats);
 }
 
@@ -269,7 +257,7 @@ TEST(VertexWindows, GiveTheBytesAndStatsOfWholeBuffers) {
             const raster::RasterResult b = raster::renderRasterDetailed(s, rs, pool, whole);
             SCOPED_TRACE(testing::Message() << samples << " samples, shade " << int(shade));
             ASSERT_GT(b.stats.trianglesClipped + b.stats.linesSetUp, 0u);
-            expectSameImage(a.framebuffer, b.framebuffer);
+            test::expectSameFramebuffer(a.framebuffer, b.framebuffer);
             expectSameStats(a.stats, b.stats);
             // Whole: every vertex once, the largest mesh held at most (one draw at a time here).
             EXPECT_EQ(b.verticesShaded, vertexCount(s));
@@ -314,7 +302,7 @@ TEST(VertexWindows, MeshWithoutIndexLocalityIsShadedWhole) {
     ordered.meshes[0] = test::instanceOf(sphere);
     const raster::RasterResult b = raster::renderRasterDetailed(ordered, rs, pool, debug);
     EXPECT_LT(b.peakVertices, sphere->positions.size() / 2);
-    expectSameImage(a.framebuffer, b.framebuffer);
+    test::expectSameFramebuffer(a.framebuffer, b.framebuffer);
     expectSameStats(a.stats, b.stats);
 }
 
@@ -342,8 +330,8 @@ TEST(VertexWindows, VertexStorageStaysBoundedAtAnyThreadCount) {
     EXPECT_LE(a.verticesShaded, nv * 21 / 20);  // two window edges of one row each
     EXPECT_EQ(b.peakVertices, a.peakVertices);
     EXPECT_EQ(b.verticesShaded, a.verticesShaded);
-    expectSameImage(a.framebuffer, w.framebuffer);
-    expectSameImage(b.framebuffer, w.framebuffer);
+    test::expectSameFramebuffer(a.framebuffer, w.framebuffer);
+    test::expectSameFramebuffer(b.framebuffer, w.framebuffer);
     expectSameStats(a.stats, w.stats);
 }
 

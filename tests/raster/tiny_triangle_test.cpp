@@ -9,15 +9,12 @@
 #include <random>
 
 #include "prism/raster/renderer.h"
+#include "support/same_bytes.h"
 #include "support/raster_reference.h"
 
 namespace prism {
 namespace {
 
-template <class T>
-bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
 
 /// Loose screen-space triangles (screenCamera: x, y in pixels) of the sizes a fine mesh makes:
 /// sub-pixel, 1, 2 and 4 pixels across, with corners on pixel centres, on pixel edges or
@@ -119,12 +116,7 @@ TEST(TinyTriangles, TinyPathGivesTheGeneralPathsBytes) {
             SCOPED_TRACE(::testing::Message() << "shade " << int(v.shade) << " simd " << v.simd << " aovs " << v.aovs
                                               << " samples " << v.samples << " tiny " << tiny);
             EXPECT_EQ(r.stats.samplesPassed, ref.stats.samplesPassed);
-            EXPECT_TRUE(sameBytes(a.color, b.color));
-            EXPECT_TRUE(sameBytes(a.depth, b.depth));
-            EXPECT_TRUE(sameBytes(a.distance, b.distance));
-            EXPECT_TRUE(sameBytes(a.normal, b.normal));
-            EXPECT_TRUE(sameBytes(a.uv, b.uv));
-            EXPECT_TRUE(sameBytes(a.triangleId, b.triangleId));
+            test::expectSameFramebuffer(a, b);
         }
     }
 }

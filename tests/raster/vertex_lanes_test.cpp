@@ -12,16 +12,12 @@
 #include <memory>
 #include <random>
 
+#include "support/same_bytes.h"
 #include "prism/raster/pipeline.h"
 
 namespace prism::raster {
 namespace {
 
-/// The bytes of a vector, for exact comparison (NaN included).
-template <typename Array>
-bool sameBytes(const Array& a, const Array& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
-}
 
 /// The first index where two Vec3 arrays differ in their bits, or -1.
 long firstDifference(const VertexBuffer::Array<Vec3>& a, const VertexBuffer::Array<Vec3>& b) {
@@ -32,11 +28,11 @@ long firstDifference(const VertexBuffer::Array<Vec3>& a, const VertexBuffer::Arr
 
 void expectSameBuffers(const VertexBuffer& lanes, const VertexBuffer& scalar, const std::string& what) {
     EXPECT_EQ(lanes.perCorner, scalar.perCorner) << what;
-    EXPECT_TRUE(sameBytes(lanes.cx, scalar.cx)) << what;
-    EXPECT_TRUE(sameBytes(lanes.cy, scalar.cy)) << what;
-    EXPECT_TRUE(sameBytes(lanes.cz, scalar.cz)) << what;
-    EXPECT_TRUE(sameBytes(lanes.cw, scalar.cw)) << what;
-    EXPECT_TRUE(sameBytes(lanes.clipCodes, scalar.clipCodes)) << what;
+    EXPECT_TRUE(test::sameBytes(lanes.cx, scalar.cx)) << what;
+    EXPECT_TRUE(test::sameBytes(lanes.cy, scalar.cy)) << what;
+    EXPECT_TRUE(test::sameBytes(lanes.cz, scalar.cz)) << what;
+    EXPECT_TRUE(test::sameBytes(lanes.cw, scalar.cw)) << what;
+    EXPECT_TRUE(test::sameBytes(lanes.clipCodes, scalar.clipCodes)) << what;
     EXPECT_EQ(firstDifference(lanes.worldPosition, scalar.worldPosition), -1) << what;
     EXPECT_EQ(firstDifference(lanes.worldNormal, scalar.worldNormal), -1) << what;
     EXPECT_EQ(firstDifference(lanes.litFront, scalar.litFront), -1) << what;
