@@ -68,7 +68,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(CLI11 CONFIG QUIET)
 find_package(TinyGLTF CONFIG QUIET)
 
 # ---- the library: one folder per stage, every .cpp in src/<stage>/ -------------------------
@@ -116,9 +115,6 @@ add_executable(prism ${PRISM_CLI_SOURCES})
 target_include_directories(prism PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(prism PRIVATE ${PRISM_WARNINGS})
 target_link_libraries(prism PRIVATE prism_lib nlohmann_json::nlohmann_json)
-if(TARGET CLI11::CLI11)
-  target_link_libraries(prism PRIVATE CLI11::CLI11)
-endif()
 
 # ---- tests ---------------------------------------------------------------------------------
 if(PRISM_BUILD_TESTS)

@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "prism/api/request.h"
 #include "prism/geometry/mesh.h"
 #include "prism/geometry/mesh_stats.h"
 #include "prism/geometry/normals.h"
@@ -49,11 +50,13 @@
 #include "prism/math/transform.h"
 #include "prism/math/vec.h"
 #include "prism/scene/import.h"
+#include "prism/scene/framing.h"
 #include "prism/scene/primitive_ids.h"
 #include "prism/scene/scene.h"
 #include "prism/scene/scene_file.h"
 #include "prism/shading/light.h"
 #include "prism/util/error.h"
+#include "prism/util/path.h"
 
 namespace prism {
 
@@ -64,12 +67,14 @@ const char* version();
 
 // ---- scenes ------------------------------------------------------------------------------------
 
-/// Reads what `prism render INPUT` reads. A scene file (.json, docs/SCENE-FORMAT.md) gives its
-/// scene, the render settings it asks for and its renderer; relative paths in it resolve
-/// against its folder. A mesh file (.obj, .ply, .stl, .gltf, .glb) gives a scene holding that
-/// mesh with the default material, the camera framed on it (frameCamera) and one directional
-/// light from over the viewer's right shoulder, as `prism render MESH` draws it. Throws
-/// prism::Error for a missing file, an unknown extension or any problem in the file.
+/// Reads what `prism render INPUT` reads: loadScene(SceneRequest{.input = path})
+/// (prism/api/request.h). A scene file (.json, docs/SCENE-FORMAT.md) gives its scene, the render
+/// settings it asks for and its renderer; relative paths in it resolve against its folder. A
+/// mesh file (.obj, .ply, .stl, .gltf, .glb) gives a scene holding that mesh with the default
+/// material (or the file's own), the camera framed on it (frameBox; a glTF file's own camera
+/// and lights when it has them), one directional light from over the viewer's right shoulder
+/// (defaultLight) and 800 x 600 pixels, as `prism render MESH` draws it. Throws prism::Error
+/// for a missing file, an unknown extension or any problem in the file.
 SceneFile loadScene(const std::string& path);
 
 // loadMesh(path, options) (prism/scene/import.h) reads .obj (+.mtl), .ply, .stl, .gltf and .glb
@@ -104,13 +109,14 @@ Light directionalLight(const Vec3& direction, const Vec3& color = {1, 1, 1});
 Light spotLight(const Vec3& position, const Vec3& direction, float cutoffDegrees, float exponent = 0,
                 const Vec3& color = {1, 1, 1});
 
-/// The world-space bounding box of everything in the scene (mesh instances through their model
-/// matrices, spheres, finite planes). Empty for an empty scene.
+/// The world-space bounding box of everything in the scene (sceneBounds: mesh instances through
+/// their model matrices, spheres, finite planes). Empty for an empty scene.
 Aabb bounds(const Scene& scene);
 
-/// Points scene.camera at the scene's bounding box: the eye on the box centre's +z side (or
-/// along `direction` from it), far enough back that the box's bounding sphere fits the vertical
-/// field of view, near and far planes around the box. `prism render MESH` frames a mesh so.
+/// Points scene.camera at the scene's bounding box (frameBox, prism/scene/framing.h): the eye on
+/// the box centre's +z side (or along `direction` from it), far enough back that the box's
+/// bounding sphere fits the vertical field of view, near and far planes around the box.
+/// `prism render MESH` frames a mesh so.
 void frameCamera(Scene& scene, const Vec3& direction = {0, 0, 1});
 
 // ---- images ------------------------------------------------------------------------------------
@@ -135,8 +141,11 @@ public:
 
     /// Pixel (x, y), x to the right, y = 0 the top row. Throws std::out_of_range outside.
     Pixel pixel(int x, int y) const;
-    /// width() * height() * 4 bytes R, G, B, A, row 0 (the top) first, no padding.
-    const std::uint8_t* rgba() const { return rgba_.data(); }
+    /// width() * height() * 4 bytes R, G, B, A, row 0 (the top) first, no padding. Made from
+    /// the framebuffer on the first call after a render (kept until the next render into this
+    /// Image), so an Image that is only saved never holds a flipped copy. The first call must
+    /// not race with another (as for any non-const use).
+    const std::uint8_t* rgba() const;
     std::size_t rowBytes() const { return std::size_t(fb_.width) * 4; }
 
     /// Window depth at (x, y) (y = 0 the top row) in [0, 1] as OpenGL's depth buffer: 1 where
@@ -180,10 +189,12 @@ public:
     const Framebuffer& framebuffer() const { return fb_; }
 
 private:
+    friend class Renderer;
     std::size_t fbIndex(int x, int y) const;  ///< (x, y top-down) -> Framebuffer index; range-checked
 
     Framebuffer fb_;
-    std::vector<std::uint8_t> rgba_;
+    mutable std::vector<std::uint8_t> rgba_;
+    mutable bool rgbaStale_ = true;  ///< rgba_ is not yet made from fb_
 };
 
 // ---- rendering ---------------------------------------------------------------------------------
@@ -195,6 +206,12 @@ struct RendererOptions {
 /// Renders scenes with a pool of worker threads created once and reused for every picture.
 /// The pixels do not depend on the number of threads. One Renderer renders one picture at a
 /// time; use one Renderer per thread to render several at once.
+///
+/// Repeated frames: render(..., Image& out) renders into `out`, reusing its framebuffer, depth
+/// and AOV planes, and the Renderer keeps its own per-frame storage (vertex buffers, set-up
+/// batches, tile scratch) and, for the ray caster, the scene's BVH while the scene's geometry
+/// (mesh instances, model matrices, spheres, planes) is unchanged. A loop rendering the same
+/// size into one Image allocates nothing after its first frame.
 class Renderer {
 public:
     explicit Renderer(const RendererOptions& options = {});
@@ -210,13 +227,19 @@ public:
     Image render(const Scene& scene, const RenderSettings& settings = {}, RendererKind kind = RendererKind::Raster);
     /// Renders a loaded scene file with the settings and renderer it asks for.
     Image render(const SceneFile& file);
+    /// The same into `out` (what the other overloads return), reusing its storage: same bytes.
+    /// On an exception `out` holds no valid picture.
+    void render(const Scene& scene, const RenderSettings& settings, RendererKind kind, Image& out);
+    void render(const SceneFile& file, Image& out);
 
     int threads() const;
     /// The thread pool, for calling renderRaster / renderRaycast directly.
     ThreadPool& pool();
 
 private:
+    struct FrameState;
     std::unique_ptr<ThreadPool> pool_;
+    std::unique_ptr<FrameState> state_;
 };
 
 }  // namespace prism

@@ -14,6 +14,9 @@
 #include "prism/shading/texture.h"
 #include "prism/util/parallel.h"
 
+#include <optional>
+#include <utility>
+
 #ifndef PRISM_VERSION_STRING
 #define PRISM_VERSION_STRING "0.0.0"
 #endif
@@ -24,26 +27,11 @@ const char* version() { return PRISM_VERSION_STRING; }
 
 // ---- scenes ------------------------------------------------------------------------------------
 
-namespace {
-bool isSceneFile(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext == ".json";
-}
-}  // namespace
-
 SceneFile loadScene(const std::string& path) {
-    if (isSceneFile(path)) return loadSceneFile(path);
-    SceneFile file;
-    addMesh(file.scene, loadMesh(path));
-    frameCamera(file.scene);
-    // The CLI's default light: directional, from over the viewer's right shoulder.
-    const Camera& cam = file.scene.camera;
-    const auto frame = lookAtFrame(cam.eye, cam.target, cam.up);
-    Light light;
-    light.position = {normalize(frame.u * 0.5f + frame.v + frame.w), 0};
-    file.scene.lights.push_back(light);
-    return file;
+    if (path.empty()) throw Error("loadScene: no file name (SceneRequest{} with no input is the demo scene)");
+    SceneRequest request;
+    request.input = path;
+    return loadScene(request);
 }
 
 int addMaterial(Scene& scene, const Material& material) {
@@ -114,49 +102,31 @@ Light spotLight(const Vec3& position, const Vec3& direction, float cutoffDegrees
     return l;
 }
 
-Aabb bounds(const Scene& scene) {
-    Aabb box;
-    for (const auto& inst : scene.meshes)
-        if (inst.mesh)
-            for (const Vec3& p : inst.mesh->positions) box.extend(transformPoint(inst.model, p));
-    for (const auto& s : scene.spheres) {
-        box.extend(s.center - Vec3(s.radius));
-        box.extend(s.center + Vec3(s.radius));
-    }
-    for (const auto& pl : scene.planes)
-        if (pl.halfSize > 0) {
-            box.extend(pl.point - Vec3(pl.halfSize));
-            box.extend(pl.point + Vec3(pl.halfSize));
-        }
-    return box;
-}
+Aabb bounds(const Scene& scene) { return sceneBounds(scene); }
 
 void frameCamera(Scene& scene, const Vec3& direction) {
     if (!(length(direction) > 0)) throw Error("frameCamera: the direction must be non-zero");
-    const Aabb box = bounds(scene);
-    Camera& cam = scene.camera;
-    const Vec3 c = box.empty() ? Vec3(0, 0, 0) : box.center();
-    const float radius = box.empty() ? 1.0f : std::max(0.5f * length(box.diagonal()), 1e-6f);
-    const float dist = radius / std::sin(radians(cam.fovy) * 0.5f) * 1.05f;
-    cam.target = c;
-    cam.eye = c + normalize(direction) * dist;
-    // Keep "up" usable when looking straight down or up.
-    if (length(cross(cam.up, normalize(direction))) < 1e-3f) cam.up = {0, 0, -1};
-    const float reach = dist + radius;
-    cam.near = std::max(reach * 1e-3f, dist - radius * 1.5f);
-    cam.far = reach * 1.5f;
+    frameBox(scene.camera, sceneBounds(scene), direction);
 }
 
 // ---- images ------------------------------------------------------------------------------------
 
-Image::Image(Framebuffer framebuffer) : fb_(std::move(framebuffer)) {
-    rgba_.resize(std::size_t(fb_.width) * std::size_t(fb_.height) * 4);
-    for (int y = 0; y < fb_.height; ++y)
-        for (int x = 0; x < fb_.width; ++x) {
-            const Rgba8 p = fb_.pixel(x, fb_.height - 1 - y);
-            std::uint8_t* out = &rgba_[(std::size_t(y) * std::size_t(fb_.width) + std::size_t(x)) * 4];
-            for (int c = 0; c < 4; ++c) out[c] = channel(p, c);
+Image::Image(Framebuffer framebuffer) : fb_(std::move(framebuffer)) {}
+
+const std::uint8_t* Image::rgba() const {
+    if (rgbaStale_) {
+        // Rgba8 is R | G << 8 | B << 16 | A << 24: on a little-endian machine its bytes are
+        // R, G, B, A already; each row is copied to its flipped place.
+        rgba_.resize(std::size_t(fb_.width) * std::size_t(fb_.height) * 4);
+        for (int y = 0; y < fb_.height; ++y) {
+            const Rgba8* row = &fb_.color[fb_.index(0, fb_.height - 1 - y)];
+            std::uint8_t* out = &rgba_[std::size_t(y) * rowBytes()];
+            for (int x = 0; x < fb_.width; ++x)
+                for (int c = 0; c < 4; ++c) out[std::size_t(x) * 4 + std::size_t(c)] = channel(row[x], c);
         }
+        rgbaStale_ = false;
+    }
+    return rgba_.data();
 }
 
 std::size_t Image::fbIndex(int x, int y) const {
@@ -168,9 +138,8 @@ std::size_t Image::fbIndex(int x, int y) const {
 }
 
 Image::Pixel Image::pixel(int x, int y) const {
-    (void)fbIndex(x, y);
-    const std::uint8_t* p = &rgba_[(std::size_t(y) * std::size_t(fb_.width) + std::size_t(x)) * 4];
-    return {p[0], p[1], p[2], p[3]};
+    const Rgba8 c = fb_.color[fbIndex(x, y)];
+    return {channel(c, 0), channel(c, 1), channel(c, 2), channel(c, 3)};
 }
 
 float Image::depth(int x, int y) const { return fb_.depth[fbIndex(x, y)]; }
@@ -222,9 +191,35 @@ void Image::saveTriangleId(const std::string& path) const { writeTriangleIdAov(p
 
 // ---- rendering ---------------------------------------------------------------------------------
 
+/// What a Renderer keeps between frames: the rasterizer's storage and the ray caster's BVH with
+/// the geometry it was built from (the scene's address and its mesh instances: meshes and model
+/// matrices; the spheres and planes are read at render time).
+struct Renderer::FrameState {
+    raster::FrameStorage raster;
+    std::optional<SceneAccel> accel;
+    const Scene* accelScene = nullptr;
+    /// Held, so that a mesh replaced in the scene cannot be freed and another made at its address.
+    std::vector<std::pair<std::shared_ptr<const Mesh>, Mat4>> accelMeshes;
+
+    const SceneAccel& accelFor(const Scene& scene, ThreadPool& pool) {
+        bool same = accel && accelScene == &scene && accelMeshes.size() == scene.meshes.size();
+        for (std::size_t i = 0; same && i < scene.meshes.size(); ++i)
+            same = accelMeshes[i].first == scene.meshes[i].mesh && accelMeshes[i].second == scene.meshes[i].model;
+        if (!same) {
+            accel.reset();
+            accelMeshes.clear();
+            accel.emplace(scene, pool);
+            accelScene = &scene;
+            for (const MeshInstance& m : scene.meshes) accelMeshes.emplace_back(m.mesh, m.model);
+        }
+        return *accel;
+    }
+};
+
 Renderer::Renderer(const RendererOptions& options) {
     if (options.threads < 0) throw Error("Renderer: threads must be >= 0 (0: one per hardware thread)");
     pool_ = std::make_unique<ThreadPool>(options.threads);
+    state_ = std::make_unique<FrameState>();
 }
 Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
@@ -237,13 +232,22 @@ ThreadPool& Renderer::pool() {
     return *pool_;
 }
 
-Image Renderer::render(const Scene& scene, const RenderSettings& settings, RendererKind kind) {
+void Renderer::render(const Scene& scene, const RenderSettings& settings, RendererKind kind, Image& out) {
     ThreadPool& p = pool();
     // Validate the camera first, so a bad one is an Error before any work.
     (void)scene.camera.view();
     (void)scene.camera.projection(float(settings.width) / float(std::max(settings.height, 1)));
-    if (kind == RendererKind::Raycast) return Image(renderRaycast(scene, settings, p));
-    return Image(renderRaster(scene, settings, p));
+    out.rgbaStale_ = true;
+    if (kind == RendererKind::Raycast) renderRaycastInto(state_->accelFor(scene, p), settings, p, out.fb_);
+    else raster::renderRasterInto(scene, settings, p, out.fb_, &state_->raster);
+}
+
+void Renderer::render(const SceneFile& file, Image& out) { render(file.scene, file.settings, file.renderer, out); }
+
+Image Renderer::render(const Scene& scene, const RenderSettings& settings, RendererKind kind) {
+    Image image;
+    render(scene, settings, kind, image);
+    return image;
 }
 
 Image Renderer::render(const SceneFile& file) { return render(file.scene, file.settings, file.renderer); }

@@ -8,14 +8,13 @@
 #include <vector>
 
 #include "prism/math/vec.h"
+#include "prism/util/error.h"
 
 namespace prism::cli {
 
-/// A bad command line: printed with the command's name, exit status 2.
-class UsageError : public std::runtime_error {
-public:
-    explicit UsageError(const std::string& m) : std::runtime_error(m) {}
-};
+/// A bad command line: printed with the command's name, exit status 2 (the library's
+/// prism::UsageError, which it throws for requests refused before any work).
+using UsageError = prism::UsageError;
 
 /// One sub-command: what `prism --help`, `prism help --man` and the shell completion list.
 /// `{"name", run}` alone is enough to add a command; the rest fills in the overview, man page

@@ -40,12 +40,6 @@ examples:
 
 using nlohmann::json;
 
-bool isSceneFile(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    return ext == ".json";
-}
-
 json vec(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
 std::string fmt(float v) {
     char buf[32];

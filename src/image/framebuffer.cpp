@@ -25,4 +25,21 @@ Framebuffer::Framebuffer(int w, int h, Rgba8 clearColor)
     : width(w), height(h), color(std::size_t(w) * std::size_t(h), clearColor),
       depth(std::size_t(w) * std::size_t(h), 1.0f) {}
 
+void Framebuffer::reset(int w, int h, Rgba8 clearColor, bool wantDistance, bool wantNormal, bool wantUv,
+                        bool wantTriangleId) {
+    width = w;
+    height = h;
+    const std::size_t n = std::size_t(w) * std::size_t(h);
+    color.assign(n, clearColor);
+    depth.assign(n, 1.0f);
+    if (wantDistance) enableDistance();
+    else distance.clear();
+    if (wantNormal) enableNormal();
+    else normal.clear();
+    if (wantUv) enableUv();
+    else uv.clear();
+    if (wantTriangleId) enableTriangleId();
+    else triangleId.clear();
+}
+
 }  // namespace prism

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "prism/util/error.h"
+#include "prism/util/path.h"
 
 // The implementations live in Debian's libstb (linked through pkg-config).
 #include <stb/stb_image.h>
@@ -79,16 +80,21 @@ Image8 toImage(const Framebuffer& fb) {
 }
 
 namespace {
-std::string lowerExtension(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
 void appendBytes(void* context, void* data, int size) {
     static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
 }
 }  // namespace
+
+void encodeSrgb(Image8& img) {
+    std::uint8_t lut[256];
+    for (int i = 0; i < 256; ++i) {
+        const float v = float(i) / 255.0f;
+        const float e = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+        lut[i] = std::uint8_t(std::lround(std::clamp(e, 0.0f, 1.0f) * 255.0f));
+    }
+    for (Rgba8& px : img.pixels)
+        px = packRgba8(lut[channel(px, 0)], lut[channel(px, 1)], lut[channel(px, 2)], channel(px, 3));
+}
 
 void writeImage(const std::string& path, const Image8& image) {
     if (image.width <= 0 || image.height <= 0) throw Error(path + ": the image is empty");

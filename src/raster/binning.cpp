@@ -8,7 +8,9 @@
 namespace prism::raster {
 
 void binChunk(SetupChunk& chunk, const TileGrid& grid) {
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> hits;  // (tile, entry), submission order
+    // (tile, entry), submission order; the chunk's own scratch, kept from frame to frame.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>>& hits = chunk.bins.hits;
+    hits.clear();
     hits.reserve(chunk.order.size() + chunk.order.size() / 4);
     for (std::uint32_t entry : chunk.order) {
         int minX, minY, maxX, maxY;
@@ -39,7 +41,8 @@ void binChunk(SetupChunk& chunk, const TileGrid& grid) {
     for (const auto& h : hits) ++bins.start[h.first + 1];
     for (std::size_t i = 1; i < bins.start.size(); ++i) bins.start[i] += bins.start[i - 1];
     bins.entries.resize(hits.size());
-    std::vector<std::uint32_t> fill(bins.start.begin(), bins.start.end() - 1);
+    std::vector<std::uint32_t>& fill = bins.fill;
+    fill.assign(bins.start.begin(), bins.start.end() - 1);
     for (const auto& h : hits) bins.entries[fill[h.first]++] = h.second;
 }
 

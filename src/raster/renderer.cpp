@@ -8,6 +8,7 @@
 #include <chrono>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 
@@ -25,7 +26,8 @@ namespace prism {
 
 namespace raster {
 
-namespace {
+// Named, not anonymous: FrameStorage::Data (a class with linkage) holds these types.
+namespace frame_detail {
 
 void addStats(RasterStats& sum, const RasterStats& s) {
     sum.trianglesIn += s.trianglesIn;
@@ -132,7 +134,74 @@ struct TileScratch {
     LineScratch lines;
 };
 
-}  // namespace
+struct ChunkRange {
+    std::size_t draw, begin, end;
+};
+
+bool sameSpheres(const std::vector<Sphere>& a, const std::vector<Sphere>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Sphere& x, const Sphere& y) {
+        return x.center == y.center && x.radius == y.radius && x.material == y.material && x.shade == y.shade &&
+               x.slices == y.slices && x.stacks == y.stacks;
+    });
+}
+bool samePlanes(const std::vector<Plane>& a, const std::vector<Plane>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Plane& x, const Plane& y) {
+        return x.point == y.point && x.normal == y.normal && x.halfSize == y.halfSize && x.material == y.material &&
+               x.shade == y.shade;
+    });
+}
+
+}  // namespace frame_detail
+using namespace frame_detail;
+
+/// Everything renderInto keeps from frame to frame (see FrameStorage in renderer.h). Vectors are
+/// cleared or assigned, never shrunk, so their storage serves the next frame.
+struct FrameStorage::Data {
+    // The analytic primitives as tessellated for the last frame, and what they were made from
+    // (an infinite plane's square reaches past the far plane, so it depends on the camera).
+    std::vector<Sphere> spheres;
+    std::vector<Plane> planes;
+    Vec3 eye;
+    float far = 0;
+    bool analyticValid = false;
+    std::vector<MeshInstance> analytic;
+
+    std::vector<VertexBuffer> vertices;  ///< per draw, while its window is assembled
+    std::vector<VertexBuffer> spare;     ///< buffers between uses
+    std::vector<SetupChunk> slots;       ///< a batch's chunks
+    SetupChunk lineChunk;
+    std::vector<TileScratch> scratch;    ///< per thread
+    std::vector<std::unique_ptr<TileSamples>> kept, keptSpare;  ///< multisampled tiles across batches
+    std::vector<ChunkRange> ranges;
+    std::vector<IndexRange> chunkIndices;
+    std::vector<VertexWindow> windowOf;
+    std::vector<char> windowFirst, windowLast, windowed;
+    std::vector<std::size_t> windowSum, windowCount;
+    std::vector<std::uint64_t> tilePassed;
+
+    /// The analytic primitives of `scene` as meshes, tessellated again only when they changed.
+    const std::vector<MeshInstance>& analyticOf(const Scene& scene) {
+        bool infinite = false;
+        for (const Plane& p : scene.planes) infinite = infinite || !(p.halfSize > 0);
+        const bool same = analyticValid && sameSpheres(spheres, scene.spheres) && samePlanes(planes, scene.planes) &&
+                          (!infinite || (eye == scene.camera.eye && far == scene.camera.far));
+        if (!same) {
+            analyticValid = false;
+            analytic = tessellateAnalytic(scene);
+            spheres = scene.spheres;
+            planes = scene.planes;
+            eye = scene.camera.eye;
+            far = scene.camera.far;
+            analyticValid = true;
+        }
+        return analytic;
+    }
+};
+
+FrameStorage::FrameStorage() : data_(std::make_unique<Data>()) {}
+FrameStorage::~FrameStorage() = default;
+FrameStorage::FrameStorage(FrameStorage&&) noexcept = default;
+FrameStorage& FrameStorage::operator=(FrameStorage&&) noexcept = default;
 
 namespace {
 
@@ -210,7 +279,7 @@ void resolveTile(const TileSamples& sm, const TileTarget& tile, Framebuffer& fb)
 /// The whole pipeline into `fb`. `fbCleared`: fb already holds the background, depth 1 and
 /// (if wanted) distance +inf everywhere; otherwise each tile clears its own pixels first.
 RasterResult renderInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
-                        const RasterDebug& debug, Framebuffer& fb, bool fbCleared) {
+                        const RasterDebug& debug, Framebuffer& fb, bool fbCleared, FrameStorage::Data& st) {
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const Clock::time_point t0 = Clock::now();
@@ -243,7 +312,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     const Clock::time_point t1 = Clock::now();
     // Stage 1 per draw: resolve state, transform and light the vertices.
     // Analytic spheres and planes are tessellated here; the ray caster keeps them exact.
-    const std::vector<MeshInstance> analytic = tessellateAnalytic(scene);
+    const std::vector<MeshInstance>& analytic = st.analyticOf(scene);
     // The triangle id AOV's numbering (primitive_ids.h): tessellateAnalytic makes one instance
     // per sphere, then one per plane with a usable normal.
     const PrimitiveIds ids = primitiveIds(scene);
@@ -266,7 +335,11 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             draws.back().idBase = isMesh ? ids.firstOfMesh[i] : analyticIds[i];
             draws.back().idPerTriangle = isMesh;
         }
-    std::vector<VertexBuffer> vertices(draws.size());
+    std::vector<VertexBuffer>& vertices = st.vertices;
+    for (VertexBuffer& v : vertices)
+        if (v.cx.capacity() > 0) st.spare.push_back(std::move(v));  // left by an exception
+    vertices.clear();
+    vertices.resize(draws.size());
     const Clock::time_point t2 = Clock::now();
 
     // Stages 2-5 + binning run per fixed-size chunk of triangles. The frame is drawn in batches
@@ -276,10 +349,8 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // draws that batch's lists on top of the earlier ones. Budget and group are fixed, never
     // derived from the thread count, and each tile still draws every chunk's list in submission
     // order, so the bytes do not depend on them.
-    struct ChunkRange {
-        std::size_t draw, begin, end;
-    };
-    std::vector<ChunkRange> ranges;
+    std::vector<ChunkRange>& ranges = st.ranges;
+    ranges.clear();
     for (std::size_t d = 0; d < draws.size(); ++d) {
         const std::size_t nt = draws[d].mesh->triangleCount();
         for (std::size_t b = 0; b < nt; b += kChunkTriangles) ranges.push_back({d, b, std::min(nt, b + kChunkTriangles)});
@@ -297,7 +368,8 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     }
     for (const SceneCurve& curve : scene.curves)
         for (Stroke& st : curveStrokes(curve, viewProjection, W, H, scene.background)) strokes.push_back(std::move(st));
-    SetupChunk lineChunk;
+    SetupChunk& lineChunk = st.lineChunk;
+    lineChunk.reset();
     const bool hasLines = !strokes.empty();
     if (hasLines) {
         DrawContext eyeOnly;
@@ -335,16 +407,22 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // else its vertex stage runs once, whole.
     const std::size_t spanChunks = debug.vertexWindowChunks > 0 ? debug.vertexWindowChunks : kWindowChunks;
     const std::size_t span = std::max<std::size_t>(1, spanChunks / group) * group;
-    std::vector<IndexRange> chunkIndices(ranges.size());
+    std::vector<IndexRange>& chunkIndices = st.chunkIndices;
+    chunkIndices.resize(ranges.size());
     pool.parallelFor(int(ranges.size()), [&](int k, int) {
         const ChunkRange& r = ranges[std::size_t(k)];
         const DrawContext& d = draws[r.draw];
         chunkIndices[std::size_t(k)] =
             indexRange(d.mesh->indices.data() + 3 * r.begin, 3 * (r.end - r.begin), d.simdAssembly);
     });
-    std::vector<VertexWindow> windowOf(ranges.size());  // the window of chunk k
-    std::vector<char> windowFirst(ranges.size(), 0), windowLast(ranges.size(), 0);
-    std::vector<std::size_t> windowSum(draws.size(), 0), windowCount(draws.size(), 0);
+    std::vector<VertexWindow>& windowOf = st.windowOf;  // the window of chunk k
+    windowOf.resize(ranges.size());
+    std::vector<char>&windowFirst = st.windowFirst, &windowLast = st.windowLast;
+    windowFirst.assign(ranges.size(), 0);
+    windowLast.assign(ranges.size(), 0);
+    std::vector<std::size_t>&windowSum = st.windowSum, &windowCount = st.windowCount;
+    windowSum.assign(draws.size(), 0);
+    windowCount.assign(draws.size(), 0);
     for (std::size_t g = 0; g < ranges.size(); g += span) {
         const std::size_t ge = std::min(ranges.size(), g + span);
         for (std::size_t k = g; k < ge;) {
@@ -360,20 +438,26 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             k = j;
         }
     }
-    std::vector<char> windowed(draws.size(), 0);
+    std::vector<char>& windowed = st.windowed;
+    windowed.assign(draws.size(), 0);
     for (std::size_t d = 0; d < draws.size(); ++d)
         windowed[d] = !debug.wholeVertexBuffers && windowCount[d] > 1 &&
                       16 * windowSum[d] <= kWindowOverlap16 * draws[d].mesh->positions.size();
     std::size_t verticesHeld = 0;
     auto vertexStage = [&](std::size_t d, const VertexWindow& w) {
         verticesHeld -= vertices[d].size();
-        vertices[d] = runVertexStage(draws[d], pool, w);
+        if (vertices[d].cx.capacity() == 0 && !st.spare.empty()) {
+            vertices[d] = std::move(st.spare.back());
+            st.spare.pop_back();
+        }
+        runVertexStage(draws[d], pool, w, vertices[d]);
         verticesHeld += vertices[d].size();
         result.verticesShaded += vertices[d].size();
         result.peakVertices = std::max(result.peakVertices, verticesHeld);
     };
-    auto freeVertices = [&](std::size_t d) {
+    auto freeVertices = [&](std::size_t d) {  // back to the spare buffers, storage kept
         verticesHeld -= vertices[d].size();
+        st.spare.push_back(std::move(vertices[d]));
         vertices[d] = VertexBuffer();
     };
     double vertexMs = ms(t1, t2), setupMs = ms(t2, Clock::now()), rasterMs = 0;
@@ -385,9 +469,16 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // batch that touches it until its resolve.
     const bool direct = S == 1 && !debug.countCoverage;
     const std::size_t tileSamples = std::size_t(kTileSize) * kTileSize * std::size_t(S);
-    std::vector<TileScratch> scratch(std::size_t(pool.size()));
-    std::vector<std::unique_ptr<TileSamples>> kept(direct ? 0 : std::size_t(grid.count()));
-    std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
+    std::vector<TileScratch>& scratch = st.scratch;
+    if (scratch.size() < std::size_t(pool.size())) scratch.resize(std::size_t(pool.size()));
+    std::vector<std::unique_ptr<TileSamples>>& kept = st.kept;
+    for (auto& k : kept)
+        if (k) st.keptSpare.push_back(std::move(k));  // left by an exception
+    kept.clear();
+    kept.resize(direct ? 0 : std::size_t(grid.count()));
+    std::vector<std::uint64_t>& tilePassed = st.tilePassed;
+    tilePassed.assign(std::size_t(grid.count()), 0);
+    std::mutex keptMutex;  // the spare multisampled tiles, taken and given back by the tiles
     if (settings.progress) settings.progress->total += (long long)(ranges.size() + (hasLines ? 1 : 0)) + grid.count();
     const bool simd = settings.simd && simdKernelsAvailable();
     auto drawBatch = [&](std::span<const SetupChunk> batch, bool firstBatch, bool lastBatch) {
@@ -435,7 +526,14 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                     if (lastBatch) {
                         sm = &sc.samples;
                     } else {
-                        kept[t] = std::make_unique<TileSamples>();
+                        {
+                            std::lock_guard lock(keptMutex);
+                            if (!st.keptSpare.empty()) {
+                                kept[t] = std::move(st.keptSpare.back());
+                                st.keptSpare.pop_back();
+                            }
+                        }
+                        if (!kept[t]) kept[t] = std::make_unique<TileSamples>();
                         sm = kept[t].get();
                     }
                     sm->clear(tileSamples, settings, clear, debug.countCoverage);
@@ -472,7 +570,10 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                             result.coverage[fb.index(x, y) * std::size_t(S) + std::size_t(s)] =
                                 sm->coverage[tile.index(x, y) + std::size_t(s)];
             resolveTile(*sm, tile, fb);
-            kept[t].reset();
+            if (kept[t]) {
+                std::lock_guard lock(keptMutex);
+                st.keptSpare.push_back(std::move(kept[t]));
+            }
         });
     };
 
@@ -480,7 +581,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // runs when a window's first chunk comes up, freed after its last; a whole draw's when its first chunk
     // comes up, freed after its last: only assembly reads the vertex buffers), until the batch reaches the budget or the chunks run out; then draw it. The
     // chunks' storage is reused by the next batch. The line chunk goes last, with the last group.
-    std::vector<SetupChunk> slots;
+    std::vector<SetupChunk>& slots = st.slots;
     std::size_t next = 0;
     bool first = true, last = false;
     while (!last) {
@@ -549,14 +650,17 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     if (settings.wantNormal) fb.enableNormal();
     if (settings.wantUv) fb.enableUv();
     if (settings.wantTriangleId) fb.enableTriangleId();
-    RasterResult r = renderInto(scene, settings, pool, debug, fb, true);
+    FrameStorage::Data storage;
+    RasterResult r = renderInto(scene, settings, pool, debug, fb, true, storage);
     r.framebuffer = std::move(fb);
     return r;
 }
 
 RasterStats renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
-                             Framebuffer& target) {
-    return renderInto(scene, settings, pool, {}, target, false).stats;
+                             Framebuffer& target, FrameStorage* storage) {
+    if (storage) return renderInto(scene, settings, pool, {}, target, false, storage->data()).stats;
+    FrameStorage::Data local;
+    return renderInto(scene, settings, pool, {}, target, false, local).stats;
 }
 
 }  // namespace raster

@@ -251,6 +251,12 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
 }  // namespace
 
 VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindow& window) {
+    VertexBuffer vb;
+    runVertexStage(draw, pool, window, vb);
+    return vb;
+}
+
+void runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindow& window, VertexBuffer& vb) {
     const Mesh& mesh = *draw.mesh;
     const std::size_t v0 = std::min(window.vertexBegin, mesh.positions.size());
     const std::size_t v1 = std::max(v0, std::min(window.vertexEnd, mesh.positions.size()));
@@ -258,8 +264,8 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool, const Ver
     const std::size_t t1 = std::max(t0, std::min(window.triangleEnd, mesh.triangleCount()));
     const std::size_t nv = v1 - v0;
     const VaryingLayout& L = draw.layout;
-    VertexBuffer vb;
     vb.base = std::uint32_t(v0);
+    vb.cornerBase = 0;
     // Gouraud lights per vertex when every vertex has one normal and one material; otherwise
     // per triangle corner (mesh without normals -> face normals, or several materials).
     const bool gouraud = draw.shade == ShadeMode::Gouraud;
@@ -276,17 +282,21 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool, const Ver
     plan.keepPosition = plan.keepPosition || vb.perCorner;
     plan.keepNormal = plan.keepNormal || (vb.perCorner && draw.hasNormals);
 
-    vb.cx.resize(nv);
-    vb.cy.resize(nv);
-    vb.cz.resize(nv);
-    vb.cw.resize(nv);
-    vb.clipCodes.resize(nv);
-    if (plan.keepPosition) vb.worldPosition.resize(nv);
-    if (plan.keepNormal) vb.worldNormal.resize(nv);
-    if (plan.lightVertices) {
-        vb.litFront.resize(nv);
-        if (draw.twoSided) vb.litBack.resize(nv);
-    }
+    // Sized without initialisation, keeping the storage of the buffer's last use (planes not
+    // needed are emptied, their storage kept for the next frame).
+    auto size = [](auto& plane, bool keep, std::size_t n) {
+        if (keep) plane.resize(n);
+        else plane.clear();
+    };
+    size(vb.cx, true, nv);
+    size(vb.cy, true, nv);
+    size(vb.cz, true, nv);
+    size(vb.cw, true, nv);
+    size(vb.clipCodes, true, nv);
+    size(vb.worldPosition, plan.keepPosition, nv);
+    size(vb.worldNormal, plan.keepNormal, nv);
+    size(vb.litFront, plan.lightVertices, nv);
+    size(vb.litBack, plan.lightVertices && draw.twoSided, nv);
 
     // Transform (clip = MVP p, world = M p, normal = normalize(N n)) and, per vertex, light.
 #ifdef PRISM_VERTEX_AVX2
@@ -305,7 +315,7 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool, const Ver
 #endif
         for (; i < end; ++i) vertexScalar(draw, plan, vb, i);
     });
-    if (!vb.perCorner) return vb;
+    if (!vb.perCorner) return;
 
     // Gouraud per triangle corner (3 t + k). Colours are clamped here, before interpolation, as
     // in OpenGL. Only the window's triangles.
@@ -328,9 +338,8 @@ VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool, const Ver
         }
     });
     // What only the corner lighting read goes now, before the tiles are drawn.
-    if (positionsForCorners) vb.worldPosition = {};
-    if (normalsForCorners) vb.worldNormal = {};
-    return vb;
+    if (positionsForCorners) vb.worldPosition.clear();
+    if (normalsForCorners) vb.worldNormal.clear();
 }
 
 }  // namespace prism::raster

@@ -293,13 +293,16 @@ Framebuffer renderRaycast(const Scene& scene, const RenderSettings& settings, Th
 }
 
 Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool) {
+    Framebuffer fb;
+    renderRaycastInto(accel, settings, pool, fb);
+    return fb;
+}
+
+void renderRaycastInto(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool, Framebuffer& fb) {
     const Scene& scene = accel.scene();
     const int width = std::max(settings.width, 1), height = std::max(settings.height, 1);
-    Framebuffer fb(width, height, toRgba8(scene.background));
-    if (settings.wantDistance) fb.enableDistance();
-    if (settings.wantNormal) fb.enableNormal();
-    if (settings.wantUv) fb.enableUv();
-    if (settings.wantTriangleId) fb.enableTriangleId();
+    fb.reset(width, height, toRgba8(scene.background), settings.wantDistance, settings.wantNormal, settings.wantUv,
+             settings.wantTriangleId);
     const bool wantAov = settings.wantNormal || settings.wantUv || settings.wantTriangleId;
     const PrimitiveIds ids = primitiveIds(scene);
     if (settings.wantTriangleId && ids.count > kMaxPrimitiveIds)
@@ -378,7 +381,6 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
                 }
             }
     });
-    return fb;
 }
 
 }  // namespace prism

@@ -115,19 +115,10 @@ std::string quote(std::string_view token) {
     return out + "'";
 }
 
-std::string lowerExtension(const std::string& path) {
-    const std::size_t slash = path.find_last_of('/');
-    const std::size_t dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot);
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
-
 }  // namespace import_detail
 
 Mesh loadMesh(const std::string& path, const ImportOptions& options) {
-    const std::string ext = import_detail::lowerExtension(path);
+    const std::string ext = lowerExtension(path);
     if (ext == ".obj") return loadObj(path, options);
     if (ext == ".ply") return loadPly(path, options);
     if (ext == ".stl") return loadStl(path, options);

@@ -8,6 +8,7 @@
 
 #include "prism/scene/import.h"
 #include "prism/util/error.h"
+#include "prism/util/path.h"
 
 namespace prism::import_detail {
 
@@ -36,8 +37,5 @@ std::string folderOf(const std::string& path);
 
 /// A short printable rendering of a token for error messages (at most 40 characters).
 std::string quote(std::string_view token);
-
-/// The lower-case extension including the dot ("" if none).
-std::string lowerExtension(const std::string& path);
 
 }  // namespace prism::import_detail

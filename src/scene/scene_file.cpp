@@ -21,6 +21,7 @@
 #include "prism/scene/import.h"
 #include "prism/scene/texturing.h"
 #include "prism/util/error.h"
+#include "prism/util/path.h"
 
 namespace prism {
 
@@ -810,6 +811,8 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
     }
     return std::move(L.out);
 }
+
+bool isSceneFile(const std::string& path) { return lowerExtension(path) == ".json"; }
 
 SceneFile loadSceneFile(const std::string& path, const SceneLimits& limits) {
     std::ifstream in(path, std::ios::binary);

@@ -167,8 +167,9 @@ TEST(Api, LoadSceneReadsSceneAndMeshFiles) {
     EXPECT_NEAR(mesh.scene.camera.target.x, 0.0f, 1e-6f);
     Renderer renderer({.threads = 1});
     const Image tri = renderer.render(mesh);
-    EXPECT_EQ(tri.width(), 640);
-    EXPECT_GT(tri.pixel(320, 240).g, 0);  // the framed triangle covers the centre
+    EXPECT_EQ(tri.width(), 800);  // as `prism render tri.obj`
+    EXPECT_EQ(tri.height(), 600);
+    EXPECT_GT(tri.pixel(400, 300).g, 0);  // the framed triangle covers the centre
 
     const SceneFile file = loadScene(dir + "/scene.json");
     EXPECT_EQ(file.renderer, RendererKind::Raycast);

@@ -53,6 +53,10 @@ struct Framebuffer {
 
     Framebuffer() = default;
     Framebuffer(int w, int h, Rgba8 clearColor);
+    /// Resizes to w x h, every pixel the clear colour at depth 1, the distance plane (+inf) and
+    /// the other AOV planes present as asked and the rest emptied: the storage is reused, so a
+    /// framebuffer rendered into again at the same size allocates nothing.
+    void reset(int w, int h, Rgba8 clearColor, bool distance, bool normal, bool uv, bool triangleId);
     std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width) + std::size_t(x); }
     Rgba8 pixel(int x, int y) const { return color[index(x, y)]; }
     void enableDistance() { distance.assign(color.size(), std::numeric_limits<float>::infinity()); }

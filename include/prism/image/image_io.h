@@ -20,6 +20,11 @@ struct Image8 {
 /// The framebuffer's colour in file order (flipped so row 0 is the top).
 Image8 toImage(const Framebuffer& fb);
 
+/// The sRGB transfer function applied to the 8-bit colour channels (alpha kept), in place: for
+/// viewers that expect sRGB-encoded files, where prism's colours (as OpenGL's) are linear
+/// (`prism render --gamma`).
+void encodeSrgb(Image8& image);
+
 /// Writes PNG or PPM, chosen by the extension (.png, .ppm). Throws prism::Error.
 void writeImage(const std::string& path, const Image8& image);
 /// Writes a one-channel PFM ("Pf", little-endian, rows bottom to top as the format says).

@@ -177,6 +177,8 @@ struct VertexWindow {
 /// (VertexBuffer::base, cornerBase): each vertex's result does not depend on the window, so a
 /// windowed buffer holds the bits of the whole buffer's elements.
 VertexBuffer runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindow& window = {});
+/// The same into `out`, reusing its storage (the renderer's buffers live from frame to frame).
+void runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindow& window, VertexBuffer& out);
 
 /// The unit world-space face normal of triangle t: the object-space normal of its
 /// counter-clockwise front, (p1 - p0) x (p2 - p0), taken to world space by the normal matrix
@@ -434,6 +436,10 @@ constexpr std::uint32_t kLineBit = 0x80000000u;
 struct TileBins {
     std::vector<std::uint32_t> start;
     std::vector<std::uint32_t> entries;
+    /// binChunk's scratch (the (tile, entry) hits and the fill cursors), kept with the chunk so
+    /// that a repeated frame allocates nothing.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> hits;
+    std::vector<std::uint32_t> fill;
 };
 
 struct TileGrid {

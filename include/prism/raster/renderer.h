@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "prism/image/framebuffer.h"
@@ -76,10 +77,29 @@ struct RasterResult {
     std::uint64_t verticesShaded = 0;      ///< vertices run through the vertex stage (windows overlap)
 };
 
+/// What the rasterizer keeps from one frame to the next, so that a repeated frame allocates
+/// nothing: the vertex buffers, the set-up batches (triangles, varyings, bins), the tiles'
+/// scratch and multisample storage, the per-chunk tables, and the tessellation of the analytic
+/// spheres and planes (redone only when they, or for an infinite plane the camera, change).
+/// One FrameStorage serves one render at a time; prism::Renderer holds one.
+class FrameStorage {
+public:
+    FrameStorage();
+    ~FrameStorage();
+    FrameStorage(FrameStorage&&) noexcept;
+    FrameStorage& operator=(FrameStorage&&) noexcept;
+    struct Data;  ///< defined in renderer.cpp
+    Data& data() { return *data_; }
+
+private:
+    std::unique_ptr<Data> data_;
+};
+
 /// renderRaster into an existing framebuffer, reusing its storage (no allocation when the size
-/// is unchanged): for repeated frames (--frames) and benchmarks. Same bytes as renderRaster.
+/// is unchanged) and, when given, the storage of the frames before: for repeated frames
+/// (prism::Renderer, --frames, --orbit) and benchmarks. Same bytes as renderRaster.
 RasterStats renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
-                             Framebuffer& target);
+                             Framebuffer& target, FrameStorage* storage = nullptr);
 
 /// renderRaster with hooks and statistics.
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,

@@ -59,5 +59,8 @@ Vec2 samplePosition(int x, int y, int k, int samples);
 Framebuffer renderRaycast(const Scene& scene, const RenderSettings& settings, ThreadPool& pool);
 /// The same with a prebuilt accelerator (for rendering one scene many times).
 Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool);
+/// The same into `target`, whose storage is reused (Framebuffer::reset): no allocation when the
+/// size and the AOVs asked for are those of its last frame.
+void renderRaycastInto(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool, Framebuffer& target);
 
 }  // namespace prism

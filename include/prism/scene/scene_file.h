@@ -48,6 +48,10 @@ inline constexpr int kMaxTextureSize = 65536;
 /// The highest maxDepth accepted: each level costs stack in the recursive reader.
 inline constexpr int kMaxSceneDepth = 1000;
 
+/// Whether `path` names a scene file (.json, any case) rather than a mesh file: the one rule by
+/// which `prism render`, `prism info` and prism::loadScene choose the reader.
+bool isSceneFile(const std::string& path);
+
 /// Parses JSON text. `path` names the file in messages and is where relative asset paths
 /// resolve from. Throws prism::Error.
 SceneFile parseSceneFile(const std::string& text, const std::string& path, const SceneLimits& limits = {});

@@ -16,6 +16,14 @@ public:
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// A request that cannot be carried out as asked, found before any work: a bad option value or
+/// combination (an output with the wrong extension, two outputs naming one file). Shells report
+/// it as a usage error (`prism`: exit status 2).
+class UsageError : public Error {
+public:
+    using Error::Error;
+};
+
 [[noreturn]] void checkFailed(const char* expr, const char* file, int line);
 
 }  // namespace prism

@@ -1,0 +1,106 @@
+// prism/api/request.h -- one render as every shell over the library asks for it: what to read,
+// what to change on top of it, and which files to write.
+//
+// `prism render` turns its flags into a SceneRequest and an OutputFiles, then calls
+// loadScene(request), checkOutputFiles, Renderer::render and writeOutputs; the Python package,
+// the web page and the MPI driver call the same functions, so a scene, a framed camera, a default
+// light or an output file is made in one place only (docs/ARCHITECTURE.md, "One path").
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "prism/image/framebuffer.h"
+#include "prism/scene/scene.h"
+#include "prism/scene/scene_file.h"
+#include "prism/scene/texturing.h"
+
+namespace prism {
+
+/// Texture changes applied to the whole scene (`prism render --texture ...`); unset fields keep
+/// what the scene has.
+struct TextureRequest {
+    /// An image file or a procedural pattern ("checker", "grid", "uvtest") on every material;
+    /// unset: the meshes' own textures (map_Kd, glTF base colour) are loaded.
+    std::optional<std::string> texture;
+    std::optional<UvMapping> uv;  ///< generated texture coordinates on every mesh
+    std::optional<Wrap> wrapS, wrapT;
+    std::optional<Vec4> border;
+    std::optional<Filter> magFilter, minFilter;
+    std::optional<float> anisotropy;
+    std::optional<TexEnv> texEnv;
+    bool srgb = false;  ///< decode image files as sRGB
+};
+
+/// What to render: an input and what to change on top of it. Unset fields keep what the input
+/// says (a scene file's camera, lights, materials and settings) or its defaults (a mesh file:
+/// framed camera, default light, 800 x 600).
+struct SceneRequest {
+    std::string input;  ///< a scene file (.json) or a mesh file; "" = the built-in demo scene
+    SceneLimits limits;
+    /// Width x height x samples at most this (`--max-pixels`), checked before any buffer exists.
+    std::size_t maxPixels = std::size_t(1) << 26;
+
+    bool fit = false;  ///< move the bounds' centre to the origin and scale the largest extent to 2
+    // The camera. A mesh file is framed with fovy and eye (if given); target, near and far then
+    // replace the framed ones.
+    std::optional<Vec3> eye, target, up;
+    std::optional<float> fovy, nearPlane, farPlane;
+    std::optional<float> ortho;  ///< orthographic, this half height
+    // Lights and light model.
+    std::vector<Light> lights;  ///< non-empty: they replace the scene's (and a glTF file's) lights
+    std::optional<Vec3> ambient;
+    bool twoSided = false;
+    std::optional<Vec3> background;
+    std::optional<Material> material;  ///< replaces every material, the files' own included
+    TextureRequest textures;
+    // Render settings.
+    std::optional<int> width, height, samples, bounces;
+    std::optional<ShadeMode> shade;
+    std::optional<CullMode> cull;
+    bool wireframe = false, shadows = false;
+    std::optional<RendererKind> renderer;
+    int threads = 0;  ///< RenderSettings::threads
+};
+
+/// Reads and prepares what `request` asks for, as `prism render` does: the demo, a scene file or
+/// a mesh file (vertex normals computed where it has none; a glTF file's first camera and its
+/// KHR_lights_punctual lights), then --fit, the camera (a mesh file framed with frameBox), the
+/// lights (the default light when there are none), materials, textures and settings. Importer
+/// warnings go to SceneFile::warnings. Validates the camera, the pixel count and the bounces
+/// against the limits. Throws prism::Error naming the file and the problem.
+SceneFile loadScene(const SceneRequest& request);
+
+/// The files one render writes. Unset AOV files are not written (nor rendered).
+struct OutputFiles {
+    std::string color = "prism.png";  ///< .png or .ppm
+    std::optional<std::string> depth;     ///< .pfm: window depth in [0, 1], 1 where nothing is drawn
+    std::optional<std::string> distance;  ///< .pfm: eye distance, +inf where nothing is drawn
+    std::optional<std::string> normal;    ///< .pfm or .png (writeNormalAov)
+    std::optional<std::string> uv;        ///< .pfm or .png (writeUvAov)
+    std::optional<std::string> id;        ///< .pfm or .png (writeTriangleIdAov)
+    bool srgb = false;  ///< encode the colour file with the sRGB curve (`--gamma`)
+};
+
+/// Refuses, before any work, outputs that could not be written or would do harm: a wrong
+/// extension, two outputs naming one file, or an output that is the input file
+/// (prism::UsageError); a folder that does not exist or a path that is not a regular file
+/// (prism::Error).
+void checkOutputFiles(const OutputFiles& outputs, const std::string& input = "");
+
+/// Turns on the AOV planes the outputs need, and refuses an id PFM for a scene with more
+/// primitives than a float holds exactly (before rendering).
+void requestOutputs(const OutputFiles& outputs, const Scene& scene, RenderSettings& settings);
+
+/// The outputs' file names for `frame` (an orbit's frame, numbered from 0: "out_0007.png"), or
+/// as they are for frame -1; colour first, then depth, distance, normal, uv, id (those set).
+std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame = -1);
+
+/// Encodes and writes every output of one rendered frame (the colour file and each AOV file set
+/// in `outputs`), each file atomically; `frame` >= 0 numbers the names as outputPaths does.
+/// Throws prism::Error naming the file that could not be encoded or written.
+void writeOutputs(const Framebuffer& frame, const OutputFiles& outputs, int frameNumber = -1);
+
+}  // namespace prism

@@ -1,0 +1,249 @@
+// src/api/request.cpp -- loadScene(SceneRequest) and the output files of a render
+// (prism/api/request.h): what `prism render` and the other shells do around a renderer.
+#include "prism/api/request.h"
+
+#include <filesystem>
+#include <memory>
+
+#include "prism/geometry/normals.h"
+#include "prism/image/image_io.h"
+#include "prism/scene/demo.h"
+#include "prism/scene/framing.h"
+#include "prism/scene/import.h"
+#include "prism/scene/primitive_ids.h"
+#include "prism/shading/texture.h"
+#include "prism/util/error.h"
+#include "prism/util/path.h"
+
+namespace prism {
+
+namespace {
+
+/// The texture request: generated coordinates, the one texture on every material (else the
+/// meshes' own textures), then the sampler and environment on every texture.
+void applyTextures(const TextureRequest& t, const SceneLimits& limits, Scene& scene, std::vector<std::string>& warnings) {
+    if (t.uv) applyUvMapping(scene, *t.uv);
+    const ColorSpace space = t.srgb ? ColorSpace::Srgb : ColorSpace::Linear;
+    if (t.texture) {
+        TextureSource src;
+        if (isProceduralTextureName(*t.texture)) src.procedural = *t.texture;
+        else src.file = *t.texture;
+        src.space = space;
+        src.maxSize = limits.maxTextureSize;
+        TextureMap map;
+        map.texture = std::make_shared<const Texture>(makeTexture(src));
+        textureEveryMaterial(scene, map);
+    } else {
+        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings, limits.maxTextureSize);
+    }
+    for (TextureMap& map : scene.textures) {
+        Sampler& s = map.sampler;
+        if (t.wrapS) s.wrapS = *t.wrapS;
+        if (t.wrapT) s.wrapT = *t.wrapT;
+        if (t.border) s.borderColor = *t.border;
+        if (t.magFilter) s.magFilter = *t.magFilter;
+        if (t.minFilter) s.minFilter = *t.minFilter;
+        if (t.anisotropy) s.maxAnisotropy = *t.anisotropy;
+        if (t.texEnv) map.env = *t.texEnv;
+    }
+}
+
+/// The request's material in place of every material, the meshes' own included.
+void replaceMaterials(Scene& scene, const Material& material) {
+    scene.materials = {material};
+    for (auto& sp : scene.spheres) sp.material = 0;
+    for (auto& pl : scene.planes) pl.material = 0;
+    for (auto& inst : scene.meshes) {
+        inst.material = 0;
+        if (!inst.mesh->materials.empty()) {
+            auto plain = std::make_shared<Mesh>(*inst.mesh);
+            plain->materials.clear();
+            plain->materialIds.clear();
+            plain->textureFiles.clear();
+            inst.mesh = plain;
+        }
+    }
+}
+
+/// Moves the meshes' and spheres' bounding box to the origin, its largest extent scaled to 2.
+void fitScene(Scene& scene) {
+    const Mat4 fit = fitTransform(meshAndSphereBounds(scene));
+    for (auto& inst : scene.meshes) inst.model = fit * inst.model;
+    const float s = fit(0, 0);
+    for (auto& sp : scene.spheres) {
+        sp.center = transformPoint(fit, sp.center);
+        sp.radius *= s;
+    }
+}
+
+/// Width x height x samples against the limit, before any framebuffer is allocated.
+void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
+    const std::size_t n = std::size_t(s.width) * std::size_t(s.height) * std::size_t(std::max(s.samples, 1));
+    if (n > maxPixels)
+        throw Error(std::to_string(s.width) + " x " + std::to_string(s.height) + " pixels x " +
+                    std::to_string(s.samples) + " samples = " + std::to_string(n) + " is over the limit of " +
+                    std::to_string(maxPixels) + " (--max-pixels raises it)");
+}
+
+}  // namespace
+
+SceneFile loadScene(const SceneRequest& rq) {
+    SceneFile file;
+    ImportedScene imported;  // a glTF file's cameras and lights
+    const bool meshInput = !rq.input.empty() && !isSceneFile(rq.input);
+    if (rq.input.empty()) file = demoSceneFile();
+    else if (!meshInput) file = loadSceneFile(rq.input, rq.limits);
+    else {
+        ImportOptions importOptions;
+        importOptions.scene = &imported;
+        importOptions.maxTriangles = rq.limits.maxTriangles;
+        importOptions.warnings = &file.warnings;
+        auto mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
+        if (mesh->normals.empty()) computeVertexNormals(*mesh);
+        MeshInstance inst;
+        inst.mesh = std::move(mesh);
+        inst.fromFile = true;
+        file.scene.meshes.push_back(std::move(inst));
+    }
+    Scene& scene = file.scene;
+    if (rq.fit) fitScene(scene);
+    Camera& cam = scene.camera;
+    if (meshInput) {
+        // A mesh file has no camera: frame its bounding box, unless the request places the camera.
+        const Aabb box = meshAndSphereBounds(scene);
+        if (rq.fovy) cam.fovy = *rq.fovy;
+        frameBox(cam, box, {0, 0, 1}, rq.eye);
+        if (rq.target) cam.target = *rq.target;
+        if (!imported.cameras.empty() && !rq.eye && !rq.target)
+            applyImportedCamera(cam, imported.cameras.front(), box, rq.nearPlane);
+    } else {
+        if (rq.eye) cam.eye = *rq.eye;
+        if (rq.target) cam.target = *rq.target;
+    }
+    if (rq.nearPlane) cam.near = *rq.nearPlane;
+    if (rq.farPlane) cam.far = *rq.farPlane;
+    if (rq.up) cam.up = *rq.up;
+    if (rq.fovy) cam.fovy = *rq.fovy;
+    if (rq.ortho) cam.orthoHalfHeight = *rq.ortho;
+    if (!rq.lights.empty()) scene.lights = rq.lights;
+    else if (!imported.lights.empty()) scene.lights = importedLights(imported.lights);
+    else if (scene.lights.empty() && !file.hasLights) scene.lights.push_back(defaultLight(cam));
+    if (rq.ambient) scene.lightModel.ambient = *rq.ambient;
+    if (rq.twoSided) scene.lightModel.twoSided = true;
+    if (rq.background) scene.background = *rq.background;
+    if (rq.material) replaceMaterials(scene, *rq.material);
+    applyTextures(rq.textures, rq.limits, scene, file.warnings);
+    // Settings: the file's, then those the request sets.
+    RenderSettings& s = file.settings;
+    if (rq.width) s.width = *rq.width;
+    if (rq.height) s.height = *rq.height;
+    if (!rq.width && !rq.height && !file.hasResolution && meshInput) {
+        s.width = 800;
+        s.height = 600;
+    }
+    if (rq.shade) s.shade = *rq.shade;
+    if (rq.cull) s.cull = *rq.cull;
+    if (rq.wireframe) s.wireframe = true;
+    if (rq.samples) s.samples = *rq.samples;
+    if (rq.shadows) s.shadows = true;
+    if (rq.bounces) s.bounces = *rq.bounces;
+    if (rq.renderer) file.renderer = *rq.renderer;
+    s.threads = rq.threads;
+    // Validate the camera now, so a bad one is reported before any work.
+    if (!(cam.near < cam.far))
+        throw Error("the near plane (" + std::to_string(cam.near) + ") must be closer than the far plane (" +
+                    std::to_string(cam.far) + ")");
+    (void)cam.view();
+    (void)cam.projection(float(s.width) / float(s.height));
+    checkPixels(s, rq.maxPixels);
+    if (s.bounces > rq.limits.maxDepth)
+        throw Error("the scene asks for " + std::to_string(s.bounces) + " bounces, over --max-depth " +
+                    std::to_string(rq.limits.maxDepth));
+    return file;
+}
+
+// ---- outputs -----------------------------------------------------------------------------------
+
+namespace {
+
+struct NamedOutput {
+    const char* flag;  ///< the CLI's name for it, for messages
+    std::string path;
+    std::vector<const char*> extensions;
+};
+
+std::vector<NamedOutput> namedOutputs(const OutputFiles& o) {
+    std::vector<NamedOutput> outs{{"--output", o.color, {".png", ".ppm"}}};
+    if (o.depth) outs.push_back({"--depth-out", *o.depth, {".pfm"}});
+    if (o.distance) outs.push_back({"--distance-out", *o.distance, {".pfm"}});
+    if (o.normal) outs.push_back({"--normal-out", *o.normal, {".pfm", ".png"}});
+    if (o.uv) outs.push_back({"--uv-out", *o.uv, {".pfm", ".png"}});
+    if (o.id) outs.push_back({"--id-out", *o.id, {".pfm", ".png"}});
+    return outs;
+}
+
+}  // namespace
+
+void checkOutputFiles(const OutputFiles& outputs, const std::string& input) {
+    namespace fs = std::filesystem;
+    const std::vector<NamedOutput> outs = namedOutputs(outputs);
+    std::error_code ec;
+    if (!input.empty())
+        for (const NamedOutput& out : outs)
+            if (fs::exists(out.path, ec) && fs::equivalent(input, out.path, ec))
+                throw UsageError("the output '" + out.path + "' is the input file; refusing to overwrite it");
+    for (const NamedOutput& out : outs) {
+        const std::string ext = lowerExtension(out.path);
+        bool ok = false;
+        std::string names;
+        for (const char* e : out.extensions) {
+            ok = ok || ext == e;
+            names += std::string(names.empty() ? "" : " or ") + e;
+        }
+        if (!ok) throw UsageError(std::string(out.flag) + ": '" + out.path + "' must end in " + names);
+        const auto dir = fs::path(out.path).parent_path();
+        if (!dir.empty() && !fs::is_directory(dir, ec))
+            throw Error(out.path + ": the folder '" + dir.string() + "' does not exist");
+        if (fs::exists(out.path, ec) && !fs::is_regular_file(out.path, ec))
+            throw Error(out.path + ": exists and is not a regular file; prism replaces only regular files");
+    }
+    // Two outputs naming the same file would overwrite each other.
+    for (std::size_t i = 0; i < outs.size(); ++i)
+        for (std::size_t j = i + 1; j < outs.size(); ++j)
+            if (fs::path(outs[i].path).lexically_normal() == fs::path(outs[j].path).lexically_normal())
+                throw UsageError(std::string(outs[i].flag) + " and " + outs[j].flag + " both write '" + outs[i].path + "'");
+}
+
+void requestOutputs(const OutputFiles& outputs, const Scene& scene, RenderSettings& settings) {
+    settings.wantDistance = outputs.distance.has_value();
+    settings.wantNormal = outputs.normal.has_value();
+    settings.wantUv = outputs.uv.has_value();
+    settings.wantTriangleId = outputs.id.has_value();
+    if (outputs.id && lowerExtension(*outputs.id) == ".pfm") {
+        // Refused before rendering: a float holds every id below 2^24 only.
+        const std::int64_t ids = primitiveIds(scene).count;
+        if (ids > Framebuffer::kAovMaxExactId)
+            throw Error(*outputs.id + ": the scene has " + std::to_string(ids) + " primitives, over the 2^24 = " +
+                        "16777216 ids a PFM's floats hold exactly; write --id-out as .png");
+    }
+}
+
+std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame) {
+    std::vector<std::string> paths;
+    for (const NamedOutput& out : namedOutputs(outputs)) paths.push_back(frame < 0 ? out.path : numberedPath(out.path, frame));
+    return paths;
+}
+
+void writeOutputs(const Framebuffer& fb, const OutputFiles& o, int frame) {
+    auto name = [&](const std::string& path) { return frame < 0 ? path : numberedPath(path, frame); };
+    Image8 img = toImage(fb);
+    if (o.srgb) encodeSrgb(img);
+    writeImage(name(o.color), img);
+    if (o.depth) writePfm(name(*o.depth), fb.width, fb.height, fb.depth);
+    if (o.distance) writePfm(name(*o.distance), fb.width, fb.height, fb.distance);
+    if (o.normal) writeNormalAov(name(*o.normal), fb);
+    if (o.uv) writeUvAov(name(*o.uv), fb);
+    if (o.id) writeTriangleIdAov(name(*o.id), fb);
+}
+
+}  // namespace prism
