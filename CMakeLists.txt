@@ -120,6 +120,20 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(prism PRIVATE CLI11::CLI11)
 endif()
 
+# ---- the Python package (python/) ------------------------------------------------------------
+# Not in the sanitizer build: a Python interpreter cannot load an ASan-instrumented module
+# without preloading the runtime, so the pytest suite runs in the release build only.
+if(PRISM_SANITIZE)
+  set(PRISM_PYTHON_DEFAULT OFF)
+else()
+  set(PRISM_PYTHON_DEFAULT ON)
+endif()
+option(PRISM_PYTHON "Build the Python package's extension module (when pybind11 and a Python with numpy are found)" ${PRISM_PYTHON_DEFAULT})
+set(PRISM_PYTHON_BUILT OFF)
+if(PRISM_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # ---- tests ---------------------------------------------------------------------------------
 if(PRISM_BUILD_TESTS)
   enable_testing()
@@ -209,6 +223,20 @@ if(PRISM_BUILD_TESTS)
             -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.cmake)
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 180 ${PRISM_TEST_ENVIRONMENT})
+endif()
+
+# The Python package's pytest suite, against the module in this build tree (python/tests).
+# Registered only where the module is built, so never in the sanitizer build (see PRISM_PYTHON).
+if(PRISM_BUILD_TESTS AND PRISM_PYTHON_BUILT)
+  execute_process(COMMAND ${PRISM_PYTHON_EXECUTABLE} -c "import pytest" RESULT_VARIABLE pytest_missing OUTPUT_QUIET ERROR_QUIET)
+  if(pytest_missing EQUAL 0)
+    add_test(NAME python.pytest
+      COMMAND ${PRISM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/tests)
+    set_tests_properties(python.pytest PROPERTIES TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python;PRISM_CLI=$<TARGET_FILE:prism>;PYTHONDONTWRITEBYTECODE=1")
+  else()
+    message(STATUS "prism: the Python tests are not registered: ${PRISM_PYTHON_EXECUTABLE} has no pytest (python3-pytest)")
+  endif()
 endif()
 
 if(PRISM_BUILD_FUZZ)

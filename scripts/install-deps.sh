@@ -8,9 +8,11 @@ set -euo pipefail
 packages=(cmake make ninja-build lld g++ pkg-config libgtest-dev libgmock-dev
           libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
           libglm-dev libosmesa6-dev libembree-dev assimp-testmodels
-          clang libclang-rt-14-dev valgrind)
+          clang libclang-rt-14-dev valgrind
+          python3-dev python3-numpy python3-pytest pybind11-dev python3-pip python3-venv python3-setuptools)
 if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(libbenchmark-dev python3 python3-matplotlib)
+  packages+=(libbenchmark-dev python3 python3-matplotlib
+             python3-open3d python3-moderngl python3-vtk9 xvfb python3-psutil)
 fi
 
 missing=()

@@ -236,6 +236,13 @@ RayCamera::RayCamera(const Camera& camera, int width, int height)
     if (ortho_) {
         halfH_ = camera.orthoHalfHeight;
         halfW_ = camera.orthoHalfHeight * aspect;
+    } else if (camera.frustumWindow) {
+        // glFrustum's window at `near`, scaled to the z = -1 plane.
+        const Vec4& w = *camera.frustumWindow;
+        halfW_ = (w.y - w.x) * 0.5f / camera.near;
+        halfH_ = (w.w - w.z) * 0.5f / camera.near;
+        centerX_ = (w.y + w.x) * 0.5f / camera.near;
+        centerY_ = (w.w + w.z) * 0.5f / camera.near;
     } else {
         halfH_ = std::tan(radians(camera.fovy) * 0.5f);
         halfW_ = halfH_ * aspect;
@@ -253,7 +260,7 @@ Ray RayCamera::ray(float x, float y) const {
         r.dir = -w_;
     } else {
         r.origin = eye_;
-        r.dir = u_ * (nx * halfW_) + v_ * (ny * halfH_) - w_;
+        r.dir = u_ * (centerX_ + nx * halfW_) + v_ * (centerY_ + ny * halfH_) - w_;
     }
     r.tMin = near_;
     r.tMax = far_;

@@ -1,5 +1,7 @@
 #include "prism/scene/primitive_ids.h"
 
+#include <algorithm>
+
 namespace prism {
 
 PrimitiveIds primitiveIds(const Scene& scene) {
@@ -16,6 +18,33 @@ PrimitiveIds primitiveIds(const Scene& scene) {
     next += std::int64_t(scene.planes.size());
     ids.count = next;
     return ids;
+}
+
+std::int32_t objectOfPrimitive(const PrimitiveIds& ids, std::int32_t primitive) {
+    const std::int64_t p = primitive;
+    if (p < 0 || p >= ids.count) return primitive;
+    const std::int64_t meshes = std::int64_t(ids.firstOfMesh.size());
+    if (p >= ids.firstPlane) return std::int32_t(meshes + (ids.firstPlane - ids.firstSphere) + (p - ids.firstPlane));
+    if (p >= ids.firstSphere) return std::int32_t(meshes + (p - ids.firstSphere));
+    // The last mesh whose first id is <= p (instances with no triangles share a first id with
+    // the next one and are skipped: upper_bound finds the last of equal firsts).
+    const auto it = std::upper_bound(ids.firstOfMesh.begin(), ids.firstOfMesh.end(), p);
+    return std::int32_t(std::distance(ids.firstOfMesh.begin(), it) - 1);
+}
+
+void objectIds(const Scene& scene, const std::vector<std::int32_t>& triangleIds, std::vector<std::int32_t>& objects) {
+    const PrimitiveIds ids = primitiveIds(scene);
+    objects.resize(triangleIds.size());
+    // Neighbouring pixels mostly see the same object: remember the last range found.
+    std::int32_t lastId = -1, lastObject = -1;
+    for (std::size_t i = 0; i < triangleIds.size(); ++i) {
+        const std::int32_t id = triangleIds[i];
+        if (id != lastId) {
+            lastId = id;
+            lastObject = objectOfPrimitive(ids, id);
+        }
+        objects[i] = lastObject;
+    }
 }
 
 }  // namespace prism

@@ -37,6 +37,7 @@ public:
 private:
     Vec3 eye_, u_, v_, w_;
     float halfW_ = 1, halfH_ = 1;  ///< perspective: tan(fovy/2) * (aspect, 1); ortho: half extents
+    float centerX_ = 0, centerY_ = 0;  ///< an off-centre window's centre on the z = -1 plane (Camera::frustumWindow)
     float near_ = 0, far_ = 0;
     bool ortho_ = false;
     int width_ = 1, height_ = 1;

@@ -27,6 +27,15 @@ struct PrimitiveIds {
 
 PrimitiveIds primitiveIds(const Scene& scene);
 
+/// The object an id of the triangle id AOV belongs to, for instance masks in one pass: mesh
+/// instance i (Scene::meshes[i]) for its triangles' ids, then meshes.size() + j for sphere j and
+/// meshes.size() + spheres.size() + k for plane k. kAovNoPrimitive (-1) and kAovLine (-2) map to
+/// themselves; so does an id outside 0 .. count - 1 (which no renderer writes).
+std::int32_t objectOfPrimitive(const PrimitiveIds& ids, std::int32_t primitive);
+/// objectOfPrimitive for every pixel of a triangle id plane, into `objects` (resized to match).
+/// An instance without triangles is never found (no id points to it).
+void objectIds(const Scene& scene, const std::vector<std::int32_t>& triangleIds, std::vector<std::int32_t>& objects);
+
 /// The largest id count the id AOV holds (its storage is int32).
 constexpr std::int64_t kMaxPrimitiveIds = std::int64_t(1) << 31;
 /// (A PFM id file holds ids below Framebuffer::kAovMaxExactId = 2^24 exactly; see image_io.h.)

@@ -27,6 +27,11 @@ struct Camera {
     float fovy = 45;           ///< vertical field of view, degrees (perspective)
     float near = 0.1f, far = 100;
     float orthoHalfHeight = 0; ///< > 0: orthographic, top = this, right = this * aspect
+    /// Perspective only: an explicit near-plane window (left, right, bottom, top) at `near`, as
+    /// glFrustum takes it, instead of the symmetric one fovy and the image's aspect give. A
+    /// camera from intrinsics (prism/scene/intrinsics.h) has one: an off-centre principal point
+    /// and fx != fy. The window holds for the image size it was made for; fovy is then unused.
+    std::optional<Vec4> frustumWindow;
 
     bool orthographic() const { return orthoHalfHeight > 0; }
     Mat4 view() const { return lookAt(eye, target, up); }

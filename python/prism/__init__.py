@@ -1,0 +1,168 @@
+"""prism: a CPU software renderer -- numpy in, numpy out, no GPU and no GL context.
+
+    import numpy as np, prism
+    scene = prism.Scene()
+    oid = scene.add_mesh(vertices, faces, material=prism.Material(diffuse=(0.8, 0.2, 0.2)))
+    scene.add_light(prism.Light.point((2, 3, 4)))
+    cam = prism.Camera.look_at(eye=(0, 1, 4), target=(0, 0, 0))
+    r = prism.Renderer(640, 480)
+    out = r.render(scene, cam, aovs=("color", "depth", "object_id"))
+    out.color      # (480, 640, 3) uint8, row 0 at the top
+    out.depth      # (480, 640) float32, z along the optical axis, 0 where nothing was drawn
+
+Everything is computed in the C++ library (the one the `prism` command uses), in one pass, with
+the GIL released; docs/PYTHON.md describes every function, its conventions and its errors.
+"""
+
+import os as _os
+
+from . import _prism
+from ._prism import Camera, Light, Material, Scene, Texture
+
+__version__ = _prism.__version__
+
+__all__ = [
+    "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
+    "load", "write_png", "write_pfm", "explain_point", "AOVS",
+]
+
+#: Every AOV name render() accepts, in the order Output lists them.
+AOVS = ("color", "depth", "distance", "normal", "uv", "triangle_id", "object_id")
+
+
+def load(path):
+    """Reads what `prism render PATH` reads: a scene file (.json) with its camera, lights and
+    settings, or a mesh file (.obj, .ply, .stl, .gltf, .glb) framed by the camera with the
+    default light. Returns a prism.Scene. OSError if the file cannot be opened; ValueError with
+    the file, the place and the problem if its content is wrong."""
+    return _prism.load(_os.fspath(path))
+
+
+def explain_point(point, model=None, eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 0), fovy=45.0,
+                  near=0.1, far=100.0, ortho=None, width=640, height=480):
+    """How `point` (object space) reaches a pixel: what `prism explain --point X,Y,Z --json`
+    prints, as a dict ("matrices", "point", "clipped", "clip_reasons"). `model` is the CLI's
+    --model text ("translate(1,0,0) rotate(30,0,1,0) scale(2)") or a 4x4 matrix."""
+    import json
+
+    return json.loads(_prism._explain_point_json(point, model, eye, target, up, fovy, near, far, ortho, width, height))
+
+
+def write_png(path, array):
+    """Writes an (H, W, 3|4) uint8 array (row 0 at the top) as PNG, or PPM for a .ppm path, with
+    the library's writer (the bytes `prism render -o` writes for the same pixels), atomically:
+    a failed write leaves no file and keeps an existing one. OSError if it cannot be written."""
+    _prism.write_png(_os.fspath(path), array)
+
+
+def write_pfm(path, array):
+    """Writes an (H, W) or (H, W, 3) float array (row 0 at the top, as render returns them) as a
+    PFM file (rows bottom to top, as the format says): the bytes `prism render --distance-out`
+    and the other .pfm outputs write for the same values. Atomic; OSError if it cannot be written."""
+    _prism.write_pfm(_os.fspath(path), array)
+
+
+class Image:
+    """An 8-bit colour image (H, W, 3) or (H, W, 4), row 0 at the top. Notebooks show it
+    (_repr_png_); save() writes PNG or PPM by the extension, atomically."""
+
+    def __init__(self, array):
+        import numpy as np
+
+        a = np.asarray(array)
+        if a.ndim != 3 or a.shape[2] not in (3, 4) or a.dtype != np.uint8:
+            raise ValueError(
+                f"Image: expected an (H, W, 3) or (H, W, 4) uint8 array, got shape {a.shape} dtype {a.dtype}")
+        self.array = a
+
+    @property
+    def width(self):
+        return self.array.shape[1]
+
+    @property
+    def height(self):
+        return self.array.shape[0]
+
+    def to_png(self):
+        """The PNG file's bytes, as `prism render -o x.png` writes them."""
+        return _prism._png_bytes(self.array)
+
+    def _repr_png_(self):
+        return self.to_png()
+
+    def save(self, path):
+        write_png(_os.fspath(path), self.array)
+
+    def __repr__(self):
+        return f"prism.Image({self.width} x {self.height})"
+
+
+class Output:
+    """What Renderer.render returns: the AOVs asked for, as fresh numpy arrays (H rows, row 0 at
+    the top) that no later render touches. Reading one that was not asked for raises
+    AttributeError naming the aovs= entry that gives it."""
+
+    __slots__ = ("_arrays", "width", "height")
+
+    def __init__(self, arrays, width, height):
+        self._arrays = arrays
+        self.width = width
+        self.height = height
+
+    def _get(self, name):
+        try:
+            return self._arrays[name]
+        except KeyError:
+            raise AttributeError(
+                f"out.{name} was not rendered: ask for it with render(..., aovs=(..., {name!r}))") from None
+
+    color = property(lambda self: self._get("color"), doc="(H, W, 3) uint8")
+    depth = property(lambda self: self._get("depth"),
+                     doc="(H, W) float32: z along the optical axis in scene units, 0 where nothing")
+    distance = property(lambda self: self._get("distance"),
+                        doc="(H, W) float32: Euclidean distance from the eye, inf where nothing")
+    normal = property(lambda self: self._get("normal"),
+                      doc="(H, W, 3) float32 world-space unit normals, NaN where nothing")
+    uv = property(lambda self: self._get("uv"), doc="(H, W, 2) float32 texture coordinates, NaN where none")
+    triangle_id = property(lambda self: self._get("triangle_id"),
+                           doc="(H, W) int32 scene triangle index, -1 background, -2 lines")
+    object_id = property(lambda self: self._get("object_id"),
+                         doc="(H, W) int32 add_mesh id, -1 background")
+
+    @property
+    def aovs(self):
+        """The names rendered, in AOVS order."""
+        return tuple(n for n in AOVS if n in self._arrays)
+
+    @property
+    def image(self):
+        """The colour as a prism.Image (for notebooks and save())."""
+        return Image(self.color)
+
+    def _repr_png_(self):
+        return self.image.to_png() if "color" in self._arrays else None
+
+    def __repr__(self):
+        return f"prism.Output({self.width} x {self.height}: {', '.join(self.aovs)})"
+
+
+class Renderer(_prism.Renderer):
+    """Renderer(width, height, threads=0, samples=1): a pool of `threads` worker threads (0: one
+    per core) and the frame's buffers, kept and reused for every render. One Renderer renders
+    one frame at a time; several Renderers render at once from Python threads (the GIL is
+    released while they work). The pixels do not depend on `threads`."""
+
+    def render(self, scene, camera=None, shade=None, renderer=None,
+               aovs=("color", "depth"), cull=None, shadows=None, bounces=None):
+        """Renders `scene` seen by `camera` (default: the scene's own camera) and returns an Output
+        with the AOVs named in `aovs` (prism.AOVS lists them), all from one pass.
+
+        shade: "flat", "gouraud" or "phong" (default: the scene file's, else "gouraud");
+        renderer: "raster" (OpenGL's pipeline) or "raycast" (the ray caster: shadows, bounces);
+        cull: "back", "front" or "none" (default "back")."""
+        arrays = super().render(scene, camera, shade, renderer, tuple(aovs) if not isinstance(aovs, str) else aovs,
+                                cull, shadows, bounces)
+        return Output(arrays, self.width, self.height)
+
+    def __repr__(self):
+        return f"prism.Renderer({self.width}, {self.height}, threads={self.threads}, samples={self.samples})"

@@ -1,0 +1,972 @@
+// The _prism extension module: the Python types of `import prism` over the C++ library.
+//
+// This file only translates: numpy arrays and Python values in, the library's Scene, Camera,
+// Light, Material and Texture out, its renderers called (with the GIL released), its
+// framebuffers copied into fresh numpy arrays. Validation messages for Python's own inputs
+// (shapes, dtypes) are written here; everything the library checks keeps the library's message.
+// The Python layer (python/prism/__init__.py) adds the docstrings users read and the pure-Python
+// helpers.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+
+#include <unistd.h>
+#include <string>
+#include <vector>
+
+#include "prism/explain/point.h"
+#include "prism/math/chain.h"
+#include "prism/prism.h"
+#include "prism/raster/renderer.h"
+#include "prism/raycast/accel.h"
+#include "prism/raycast/raycaster.h"
+#include "prism/scene/intrinsics.h"
+#include "prism/scene/primitive_ids.h"
+#include "prism/scene/texturing.h"
+#include "prism/scene/transform_expr.h"
+#include "prism/shading/texture.h"
+#include "prism/util/parallel.h"
+
+namespace py = pybind11;
+using namespace prism;
+
+namespace {
+
+// ---- errors ------------------------------------------------------------------------------------
+
+/// Raises OSError(errno, message, path): Python picks the subclass (FileNotFoundError...).
+[[noreturn]] void raiseOsError(int err, const std::string& message, const std::string& path) {
+    PyErr_SetObject(PyExc_OSError, py::make_tuple(err, message, path).ptr());
+    throw py::error_already_set();
+}
+
+/// Fails with OSError before a reader runs when `path` cannot be opened for reading.
+void requireReadable(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) raiseOsError(EISDIR, path + ": is a folder, not a file", path);
+    errno = 0;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        const int err = errno ? errno : ENOENT;
+        raiseOsError(err, path + ": cannot open (" + std::strerror(err) + ")", path);
+    }
+}
+
+/// Runs a library call that writes `path`: its prism::Error becomes OSError.
+template <typename F>
+void writing(const std::string& path, F&& write) {
+    try {
+        write();
+    } catch (const Error& e) {
+        raiseOsError(EIO, e.what(), path);
+    }
+}
+
+// ---- reading Python values -----------------------------------------------------------------------
+
+std::string dtypeName(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
+
+std::string shapeText(const py::array& a) {
+    std::string s = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+    return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+/// `value` as an ndarray (lists and tuples converted; numpy arrays taken as they are).
+py::array asArray(const py::handle& value) {
+    return py::reinterpret_borrow<py::array>(py::module_::import("numpy").attr("asarray")(value));
+}
+
+bool isFloat(const py::array& a) { return a.dtype().kind() == 'f'; }
+bool isInteger(const py::array& a) { return a.dtype().kind() == 'i' || a.dtype().kind() == 'u'; }
+
+/// A float array of shape (N, cols) (cols in `allowed`) as float64, C order; ValueError otherwise.
+py::array_t<double, py::array::c_style | py::array::forcecast> floatRows(const py::handle& value, const char* name,
+                                                                        std::initializer_list<py::ssize_t> allowed,
+                                                                        bool allowUint8 = false) {
+    const py::array a = asArray(value);
+    std::string want;
+    bool colsOk = false;
+    for (py::ssize_t c : allowed) {
+        want += (want.empty() ? "" : " or ") + std::to_string(c);
+        colsOk = colsOk || (a.ndim() == 2 && a.shape(1) == c);
+    }
+    if (!colsOk) throw py::value_error(std::string(name) + ": expected shape (N, " + want + "), got " + shapeText(a));
+    if (!isFloat(a) && !(allowUint8 && a.dtype().is(py::dtype::of<std::uint8_t>())))
+        throw py::value_error(std::string(name) + ": expected a float32 or float64 array" +
+                              (allowUint8 ? " (or uint8)" : "") + ", got dtype " + dtypeName(a));
+    return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+}
+
+/// A tuple of n finite numbers (a colour, a point, a direction).
+template <int N>
+std::array<double, N> numbers(const py::handle& value, const char* name) {
+    const py::array_t<double, py::array::c_style | py::array::forcecast> a = [&] {
+        try {
+            return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(asArray(value));
+        } catch (const py::error_already_set&) {
+            throw py::value_error(std::string(name) + ": expected " + std::to_string(N) + " numbers");
+        }
+    }();
+    if (!a || a.ndim() != 1 || a.shape(0) != N)
+        throw py::value_error(std::string(name) + ": expected " + std::to_string(N) + " numbers, got " +
+                              (a ? shapeText(a) : std::string("something else")));
+    std::array<double, N> out{};
+    for (int i = 0; i < N; ++i) {
+        out[std::size_t(i)] = a.at(i);
+        if (!std::isfinite(out[std::size_t(i)]))
+            throw py::value_error(std::string(name) + ": component " + std::to_string(i) + " is not finite");
+    }
+    return out;
+}
+
+Vec3 vec3(const py::handle& value, const char* name) {
+    const auto v = numbers<3>(value, name);
+    return {float(v[0]), float(v[1]), float(v[2])};
+}
+
+/// A colour: three numbers >= 0 (the CLI: "colour components must be >= 0").
+Vec3 color3(const py::handle& value, const char* name) {
+    const Vec3 c = vec3(value, name);
+    if (c.x < 0 || c.y < 0 || c.z < 0) throw py::value_error(std::string(name) + ": colour components must be >= 0");
+    return c;
+}
+
+/// A 4x4 matrix of finite numbers (row-major, as numpy prints it).
+Mat4d matrix4(const py::handle& value, const char* name) {
+    const py::array a = asArray(value);
+    if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4)
+        throw py::value_error(std::string(name) + ": expected a 4x4 matrix, got shape " + shapeText(a));
+    if (!isFloat(a) && !isInteger(a))
+        throw py::value_error(std::string(name) + ": expected numbers, got dtype " + dtypeName(a));
+    const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    Mat4d m;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) {
+            m(r, c) = d.at(r, c);
+            if (!std::isfinite(m(r, c)))
+                throw py::value_error(std::string(name) + "[" + std::to_string(r) + "][" + std::to_string(c) +
+                                      "] is not finite");
+        }
+    return m;
+}
+
+Mat3d matrix3(const py::handle& value, const char* name) {
+    const py::array a = asArray(value);
+    if (a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3)
+        throw py::value_error(std::string(name) + ": expected a 3x3 matrix, got shape " + shapeText(a));
+    if (!isFloat(a) && !isInteger(a))
+        throw py::value_error(std::string(name) + ": expected numbers, got dtype " + dtypeName(a));
+    const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    Mat3d m;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) m(r, c) = d.at(r, c);
+    return m;
+}
+
+Mat4 toFloat(const Mat4d& m) {
+    Mat4 f;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) f(r, c) = float(m(r, c));
+    return f;
+}
+
+int sizeValue(int v, const char* name, int lo, int hi) {
+    if (v < lo || v > hi)
+        throw py::value_error(std::string(name) + ": " + std::to_string(v) + " is out of range [" + std::to_string(lo) +
+                              ", " + std::to_string(hi) + "]");
+    return v;
+}
+
+ShadeMode shadeOf(const std::string& v) {
+    if (v == "flat") return ShadeMode::Flat;
+    if (v == "gouraud") return ShadeMode::Gouraud;
+    if (v == "phong") return ShadeMode::Phong;
+    throw py::value_error("shade: '" + v + "' is not one of flat, gouraud, phong");
+}
+CullMode cullOf(const std::string& v) {
+    if (v == "back") return CullMode::Back;
+    if (v == "front") return CullMode::Front;
+    if (v == "none") return CullMode::None;
+    throw py::value_error("cull: '" + v + "' is not one of back, front, none");
+}
+RendererKind rendererOf(const std::string& v) {
+    if (v == "raster") return RendererKind::Raster;
+    if (v == "raycast") return RendererKind::Raycast;
+    throw py::value_error("renderer: '" + v + "' is not one of raster, raycast");
+}
+
+// ---- textures and materials ----------------------------------------------------------------------
+
+struct PyTexture {
+    std::shared_ptr<const Texture> texture;
+    Sampler sampler;
+    int width = 0, height = 0;
+};
+
+/// An image array (H, W), (H, W, 3) or (H, W, 4), uint8 or float in [0, 1], row 0 at the top.
+Image8 imageOf(const py::handle& value, const char* name) {
+    const py::array a = asArray(value);
+    if (a.ndim() != 2 && !(a.ndim() == 3 && (a.shape(2) == 1 || a.shape(2) == 3 || a.shape(2) == 4)))
+        throw py::value_error(std::string(name) + ": expected shape (H, W), (H, W, 3) or (H, W, 4), got " + shapeText(a));
+    if (a.shape(0) < 1 || a.shape(1) < 1) throw py::value_error(std::string(name) + ": the image is empty " + shapeText(a));
+    if (a.shape(0) > kMaxTextureSize || a.shape(1) > kMaxTextureSize)
+        throw py::value_error(std::string(name) + ": the image is larger than " + std::to_string(kMaxTextureSize) +
+                              " texels on a side");
+    const bool u8 = a.dtype().is(py::dtype::of<std::uint8_t>());
+    if (!u8 && !isFloat(a))
+        throw py::value_error(std::string(name) + ": expected uint8 (0-255) or float (0-1) values, got dtype " +
+                              dtypeName(a));
+    const int h = int(a.shape(0)), w = int(a.shape(1)), ch = a.ndim() == 2 ? 1 : int(a.shape(2));
+    Image8 img;
+    img.width = w;
+    img.height = h;
+    img.pixels.resize(std::size_t(w) * std::size_t(h));
+    auto channelAt = [&](const auto& view, std::size_t i, int c) -> std::uint8_t {
+        const double v = double(view[i * std::size_t(ch) + std::size_t(c)]);
+        if (u8) return std::uint8_t(v);
+        if (!(v >= 0 && v <= 1))
+            throw py::value_error(std::string(name) + ": float values must be in [0, 1] (pixel " +
+                                  std::to_string(i % std::size_t(w)) + ", row " + std::to_string(i / std::size_t(w)) + ")");
+        return std::uint8_t(std::lround(v * 255.0));
+    };
+    auto fill = [&](const auto& arr) {
+        const auto* data = arr.data();
+        for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+            const std::uint8_t r = channelAt(data, i, 0);
+            const std::uint8_t g = ch >= 3 ? channelAt(data, i, 1) : r;
+            const std::uint8_t b = ch >= 3 ? channelAt(data, i, 2) : r;
+            const std::uint8_t al = ch == 4 ? channelAt(data, i, 3) : 255;
+            img.pixels[i] = packRgba8(r, g, b, al);
+        }
+    };
+    if (u8) fill(py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(a));
+    else fill(py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a));
+    return img;
+}
+
+PyTexture newTexture(const py::handle& array, const std::string& wrap, const std::string& filter) {
+    PyTexture t;
+    const Image8 img = imageOf(array, "Texture");
+    t.texture = std::make_shared<const Texture>(Texture::fromImage(img));
+    t.width = img.width;
+    t.height = img.height;
+    const auto w = wrapFromName(wrap);
+    if (!w) throw py::value_error("wrap: '" + wrap + "' is not one of " + std::string(wrapNames()));
+    t.sampler.wrapS = t.sampler.wrapT = *w;
+    // "trilinear" is the mipmap preset by its common name.
+    const std::string preset = filter == "trilinear" ? "mipmap" : filter;
+    if (!applyFilterPreset(preset, t.sampler))
+        throw py::value_error("filter: '" + filter + "' is not one of trilinear, " + std::string(filterPresetNames()));
+    return t;
+}
+
+struct PyMaterial {
+    Material material;
+    std::optional<PyTexture> texture;
+};
+
+PyMaterial makeMaterial(const py::object& diffuse, const py::object& specular, double shininess, const py::object& ambient,
+                        const py::object& emission, const std::optional<PyTexture>& texture, double reflectivity,
+                        double transparency, double ior) {
+    PyMaterial m;
+    m.material.diffuse = color3(diffuse, "diffuse");
+    m.material.specular = color3(specular, "specular");
+    m.material.ambient = color3(ambient, "ambient");
+    m.material.emission = color3(emission, "emission");
+    if (!(shininess >= 0 && shininess <= 128)) throw py::value_error("shininess: must be in [0, 128] (as OpenGL)");
+    m.material.shininess = float(shininess);
+    if (!(reflectivity >= 0 && reflectivity <= 1)) throw py::value_error("reflectivity: must be in [0, 1]");
+    if (!(transparency >= 0 && transparency <= 1)) throw py::value_error("transparency: must be in [0, 1]");
+    if (!(ior > 0) || !std::isfinite(ior)) throw py::value_error("ior: must be > 0");
+    m.material.reflectivity = float(reflectivity);
+    m.material.transparency = float(transparency);
+    m.material.ior = float(ior);
+    m.texture = texture;
+    return m;
+}
+
+// ---- lights and cameras --------------------------------------------------------------------------
+
+struct PyLight {
+    Light light;
+};
+
+struct PyCamera {
+    Camera camera;
+    /// A camera from intrinsics holds for this image size only.
+    std::optional<std::pair<int, int>> size;
+};
+
+/// Library calls that validate their input: prism::Error becomes ValueError.
+template <typename F>
+auto validating(F&& f) {
+    try {
+        return f();
+    } catch (const Error& e) {
+        throw py::value_error(e.what());
+    }
+}
+
+PyCamera lookAtCamera(const py::object& eye, const py::object& target, const py::object& up, double fovy, double near,
+                      double far, const py::object& ortho) {
+    PyCamera c;
+    Camera& cam = c.camera;
+    cam.eye = vec3(eye, "eye");
+    cam.target = vec3(target, "target");
+    cam.up = vec3(up, "up");
+    if (!(fovy > 0 && fovy < 180)) throw py::value_error("fovy: must be in (0, 180) degrees");
+    cam.fovy = float(fovy);
+    cam.near = float(near);
+    cam.far = float(far);
+    if (!ortho.is_none()) {
+        const double h = ortho.cast<double>();
+        if (!(h > 0) || !std::isfinite(h)) throw py::value_error("ortho: HALF_HEIGHT must be > 0");
+        cam.orthoHalfHeight = float(h);
+    }
+    validating([&] {
+        (void)cam.view();
+        (void)cam.projection(1.0f);
+        return 0;
+    });
+    return c;
+}
+
+PyCamera intrinsicsCamera(const py::object& K, int width, int height, const py::object& pose, double near, double far,
+                          const std::string& convention) {
+    CameraAxes axes;
+    if (convention == "opencv") axes = CameraAxes::OpenCv;
+    else if (convention == "opengl") axes = CameraAxes::OpenGl;
+    else throw py::value_error("convention: '" + convention + "' is not one of opencv, opengl");
+    const Mat3d k = matrix3(K, "K");
+    const Mat4d p = pose.is_none() ? Mat4d{} : matrix4(pose, "pose");
+    PyCamera c;
+    c.camera = validating([&] {
+        return cameraFromIntrinsics(intrinsicsFromMatrix(k, width, height), p, axes, float(near), float(far));
+    });
+    validating([&] {
+        (void)c.camera.view();
+        (void)c.camera.projection(1.0f);
+        return 0;
+    });
+    c.size = std::pair(width, height);
+    return c;
+}
+
+// ---- scenes --------------------------------------------------------------------------------------
+
+struct PyScene {
+    Scene scene;
+    /// What a loaded scene file asks for (shade, cull, samples, renderer...); defaults otherwise.
+    RenderSettings settings;
+    RendererKind renderer = RendererKind::Raster;
+    /// The scene as the renderers last saw it, shared with them; null after any change, so a
+    /// Renderer knows when its copy (and the ray caster's BVH) must be rebuilt.
+    mutable std::shared_ptr<const Scene> frozen;
+
+    void changed() { frozen.reset(); }
+    std::shared_ptr<const Scene> snapshot() const {
+        if (!frozen) frozen = std::make_shared<const Scene>(scene);
+        return frozen;
+    }
+};
+
+int addTextureMap(Scene& scene, const PyTexture& t) {
+    TextureMap map;
+    map.texture = t.texture;
+    map.sampler = t.sampler;
+    scene.textures.push_back(map);
+    return int(scene.textures.size()) - 1;
+}
+
+int addMeshArrays(PyScene& ps, const py::object& vertices, const py::object& faces, const py::object& normals,
+                  const py::object& uvs, const py::object& colors, const std::optional<PyMaterial>& material,
+                  const py::object& transform, const std::optional<std::string>& shade) {
+    Mesh mesh;
+    const auto v = floatRows(vertices, "vertices", {3});
+    const py::ssize_t n = v.shape(0);
+    mesh.positions.resize(std::size_t(n));
+    {
+        const double* d = v.data();
+        for (py::ssize_t i = 0; i < n; ++i) {
+            const double x = d[3 * i], y = d[3 * i + 1], z = d[3 * i + 2];
+            if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+                throw py::value_error("vertices: row " + std::to_string(i) + " has a NaN or infinite coordinate");
+            mesh.positions[std::size_t(i)] = Vec3(float(x), float(y), float(z));
+        }
+    }
+    const py::array f = asArray(faces);
+    if (f.ndim() != 2 || f.shape(1) != 3) throw py::value_error("faces: expected shape (M, 3), got " + shapeText(f));
+    if (!isInteger(f) && !(f.size() == 0 && isFloat(f)))
+        throw py::value_error("faces: expected an integer array (int32 or int64), got dtype " + dtypeName(f));
+    const auto fi = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(f);
+    const py::ssize_t m = fi.shape(0);
+    mesh.indices.resize(std::size_t(m) * 3);
+    {
+        const std::int64_t* d = fi.data();
+        for (py::ssize_t i = 0; i < 3 * m; ++i) {
+            if (d[i] < 0 || d[i] >= n)
+                throw py::value_error("faces: row " + std::to_string(i / 3) + " refers to vertex " + std::to_string(d[i]) +
+                                      ", but there are " + std::to_string(n) + " vertices (0 .. " +
+                                      std::to_string(n - 1) + ")");
+            mesh.indices[std::size_t(i)] = std::uint32_t(d[i]);
+        }
+    }
+    auto sameCount = [&](const py::array& a, const char* name) {
+        if (a.shape(0) != n)
+            throw py::value_error(std::string(name) + ": " + std::to_string(a.shape(0)) + " rows for " + std::to_string(n) +
+                                  " vertices");
+    };
+    if (!normals.is_none()) {
+        const auto a = floatRows(normals, "normals", {3});
+        sameCount(a, "normals");
+        mesh.normals.resize(std::size_t(n));
+        for (py::ssize_t i = 0; i < n; ++i) {
+            const Vec3 nv(float(a.at(i, 0)), float(a.at(i, 1)), float(a.at(i, 2)));
+            if (!std::isfinite(nv.x) || !std::isfinite(nv.y) || !std::isfinite(nv.z))
+                throw py::value_error("normals: row " + std::to_string(i) + " is not finite");
+            mesh.normals[std::size_t(i)] = nv;
+        }
+    }
+    if (!uvs.is_none()) {
+        const auto a = floatRows(uvs, "uvs", {2});
+        sameCount(a, "uvs");
+        mesh.uvs.resize(std::size_t(n));
+        for (py::ssize_t i = 0; i < n; ++i) {
+            const Vec2 t(float(a.at(i, 0)), float(a.at(i, 1)));
+            if (!std::isfinite(t.x) || !std::isfinite(t.y))
+                throw py::value_error("uvs: row " + std::to_string(i) + " is not finite");
+            mesh.uvs[std::size_t(i)] = t;
+        }
+    }
+    if (!colors.is_none()) {
+        const py::array raw = asArray(colors);
+        const bool u8 = raw.dtype().is(py::dtype::of<std::uint8_t>());
+        const auto a = floatRows(raw, "colors", {3, 4}, true);
+        sameCount(a, "colors");
+        mesh.colors.resize(std::size_t(n));
+        const double scale = u8 ? 1.0 / 255.0 : 1.0;
+        for (py::ssize_t i = 0; i < n; ++i) {
+            const Vec3 c(float(a.at(i, 0) * scale), float(a.at(i, 1) * scale), float(a.at(i, 2) * scale));
+            if (!(c.x >= 0 && c.x <= 1 && c.y >= 0 && c.y <= 1 && c.z >= 0 && c.z <= 1))
+                throw py::value_error("colors: row " + std::to_string(i) + " is outside [0, 1]");
+            mesh.colors[std::size_t(i)] = c;
+        }
+    }
+    Mat4 model;
+    if (!transform.is_none()) {
+        const Mat4d t = matrix4(transform, "transform");
+        validating([&] { return inverse(t); });  // a singular model matrix has no normal matrix
+        model = toFloat(t);
+    }
+    std::optional<ShadeMode> shadeMode;
+    if (shade) shadeMode = shadeOf(*shade);
+    // Normals the mesh does not give are computed (area-weighted, as for mesh files).
+    if (mesh.normals.empty() && !mesh.indices.empty()) computeVertexNormals(mesh);
+    int materialIndex = 0;
+    if (material) {
+        Material mat = material->material;
+        if (material->texture) mat.texture = addTextureMap(ps.scene, *material->texture);
+        materialIndex = addMaterial(ps.scene, mat);
+    }
+    MeshInstance& inst = addMesh(ps.scene, std::move(mesh), model, materialIndex);
+    inst.shade = shadeMode;
+    ps.changed();
+    return int(ps.scene.meshes.size()) - 1;
+}
+
+std::shared_ptr<PyScene> loadPath(const std::string& path) {
+    requireReadable(path);
+    auto ps = std::make_shared<PyScene>();
+    SceneFile file = validating([&] { return loadScene(path); });
+    ps->scene = std::move(file.scene);
+    ps->settings = file.settings;
+    ps->renderer = file.renderer;
+    return ps;
+}
+
+// ---- rendering -----------------------------------------------------------------------------------
+
+enum Aov : unsigned {
+    kColor = 1, kDepth = 2, kDistance = 4, kNormal = 8, kUv = 16, kTriangleId = 32, kObjectId = 64,
+};
+constexpr const char* kAovNames[] = {"color", "depth", "distance", "normal", "uv", "triangle_id", "object_id"};
+
+unsigned aovMask(const py::object& aovs) {
+    if (py::isinstance<py::str>(aovs))
+        throw py::value_error("aovs: expected a sequence of names such as (\"color\", \"depth\"), got a string");
+    unsigned mask = 0;
+    for (const py::handle& h : aovs) {
+        if (!py::isinstance<py::str>(h)) throw py::value_error("aovs: every entry must be a name (a str)");
+        const std::string name = h.cast<std::string>();
+        bool found = false;
+        for (unsigned i = 0; i < 7; ++i)
+            if (name == kAovNames[i]) {
+                mask |= 1u << i;
+                found = true;
+            }
+        if (!found)
+            throw py::value_error("aovs: '" + name + "' is not one of color, depth, distance, normal, uv, triangle_id, object_id");
+    }
+    if (!mask) throw py::value_error("aovs: ask for at least one of color, depth, distance, normal, uv, triangle_id, object_id");
+    return mask;
+}
+
+/// Copies a bottom-row-first plane of `channels` values a pixel into `out` (top row first).
+template <typename T, typename U>
+void flipRows(const std::vector<U>& plane, T* out, int width, int height, int channels) {
+    static_assert(sizeof(U) == sizeof(T) * 1 || sizeof(U) % sizeof(T) == 0);
+    const std::size_t row = std::size_t(width) * std::size_t(channels);
+    const T* src = reinterpret_cast<const T*>(plane.data());
+    for (int y = 0; y < height; ++y)
+        std::memcpy(out + std::size_t(height - 1 - y) * row, src + std::size_t(y) * row, row * sizeof(T));
+}
+
+class PyRenderer {
+public:
+    PyRenderer(int width, int height, int threads, int samples)
+        : width_(sizeValue(width, "width", 1, 16384)), height_(sizeValue(height, "height", 1, 16384)),
+          samples_(samples) {
+        if (threads < 0) throw py::value_error("threads: must be >= 0 (0: one per core)");
+        if (threads > 256) throw py::value_error("threads: " + std::to_string(threads) + " is out of range [0, 256]");
+        if (samples < 1 || samples > 64)
+            throw py::value_error("samples: " + std::to_string(samples) + " is out of range [1, 64]");
+        pool_ = std::make_unique<ThreadPool>(threads);
+    }
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    int threads() const { return pool_->size(); }
+    int samples() const { return samples_; }
+
+    /// The arrays asked for, by name (the Python layer wraps them in prism.Output).
+    py::dict render(const PyScene& ps, const std::optional<PyCamera>& camera, const std::optional<std::string>& shade,
+                    const std::optional<std::string>& renderer, const py::object& aovs, const std::optional<std::string>& cull,
+                    const std::optional<bool> shadows, const std::optional<int> bounces) {
+        // Everything Python is read while the GIL is held.
+        const unsigned mask = aovMask(aovs);
+        RenderSettings s = ps.settings;
+        s.width = width_;
+        s.height = height_;
+        s.samples = samples_;
+        s.threads = 0;
+        s.progress = nullptr;
+        if (shade) s.shade = shadeOf(*shade);
+        if (cull) s.cull = cullOf(*cull);
+        if (shadows) s.shadows = *shadows;
+        if (bounces) s.bounces = sizeValue(*bounces, "bounces", 0, 16);
+        const RendererKind kind = renderer ? rendererOf(*renderer) : ps.renderer;
+        s.wantDistance = (mask & (kDistance | kDepth)) != 0;
+        s.wantNormal = (mask & kNormal) != 0;
+        s.wantUv = (mask & kUv) != 0;
+        s.wantTriangleId = (mask & (kTriangleId | kObjectId)) != 0;
+        Camera cam = camera ? camera->camera : ps.scene.camera;
+        if (camera && camera->size && (camera->size->first != width_ || camera->size->second != height_))
+            throw py::value_error("camera: made from intrinsics for " + std::to_string(camera->size->first) + " x " +
+                                  std::to_string(camera->size->second) + " pixels, but the renderer is " +
+                                  std::to_string(width_) + " x " + std::to_string(height_));
+        validating([&] {
+            (void)cam.view();
+            (void)cam.projection(float(width_) / float(height_));
+            return 0;
+        });
+        const std::shared_ptr<const Scene> frozen = ps.snapshot();
+
+        const py::ssize_t H = height_, W = width_;
+        py::array_t<std::uint8_t> color;
+        py::array_t<float> depth, distance, normal, uv;
+        py::array_t<std::int32_t> triangleId, objectId;
+        if (mask & kColor) color = py::array_t<std::uint8_t>({H, W, py::ssize_t(3)});
+        if (mask & kDepth) depth = py::array_t<float>({H, W});
+        if (mask & kDistance) distance = py::array_t<float>({H, W});
+        if (mask & kNormal) normal = py::array_t<float>({H, W, py::ssize_t(3)});
+        if (mask & kUv) uv = py::array_t<float>({H, W, py::ssize_t(2)});
+        if (mask & kTriangleId) triangleId = py::array_t<std::int32_t>({H, W});
+        if (mask & kObjectId) objectId = py::array_t<std::int32_t>({H, W});
+        // Raw pointers taken now: the arrays are ours until returned, so filling them without the
+        // GIL is safe.
+        std::uint8_t* colorPtr = (mask & kColor) ? color.mutable_data() : nullptr;
+        float* depthPtr = (mask & kDepth) ? depth.mutable_data() : nullptr;
+        float* distancePtr = (mask & kDistance) ? distance.mutable_data() : nullptr;
+        float* normalPtr = (mask & kNormal) ? normal.mutable_data() : nullptr;
+        float* uvPtr = (mask & kUv) ? uv.mutable_data() : nullptr;
+        std::int32_t* triPtr = (mask & kTriangleId) ? triangleId.mutable_data() : nullptr;
+        std::int32_t* objPtr = (mask & kObjectId) ? objectId.mutable_data() : nullptr;
+
+        {
+            py::gil_scoped_release release;
+            std::lock_guard lock(mutex_);
+            try {
+                renderFrame(frozen, cam, s, kind);
+            } catch (const Error& e) {
+                py::gil_scoped_acquire acquire;
+                throw py::value_error(e.what());
+            }
+            const Framebuffer& fb = fb_;
+            const std::size_t n = std::size_t(W) * std::size_t(H);
+            if (colorPtr)
+                for (int y = 0; y < height_; ++y) {
+                    const Rgba8* src = fb.color.data() + std::size_t(y) * std::size_t(W);
+                    std::uint8_t* dst = colorPtr + std::size_t(height_ - 1 - y) * std::size_t(W) * 3;
+                    for (int x = 0; x < width_; ++x) {
+                        const Rgba8 p = src[x];
+                        dst[3 * x] = std::uint8_t(p);
+                        dst[3 * x + 1] = std::uint8_t(p >> 8);
+                        dst[3 * x + 2] = std::uint8_t(p >> 16);
+                    }
+                }
+            if (depthPtr) {
+                depthAlongAxis(cam, width_, height_, fb.distance, scratchFloat_);
+                flipRows(scratchFloat_, depthPtr, width_, height_, 1);
+            }
+            if (distancePtr) flipRows(fb.distance, distancePtr, width_, height_, 1);
+            if (normalPtr) {
+                flipRows(fb.normal, normalPtr, width_, height_, 3);
+                const float nan = std::numeric_limits<float>::quiet_NaN();
+                for (std::size_t i = 0; i < n; ++i) {
+                    float* v = normalPtr + 3 * i;
+                    if (v[0] == 0 && v[1] == 0 && v[2] == 0) v[0] = v[1] = v[2] = nan;
+                }
+            }
+            if (uvPtr) flipRows(fb.uv, uvPtr, width_, height_, 2);
+            if (triPtr) flipRows(fb.triangleId, triPtr, width_, height_, 1);
+            if (objPtr) {
+                objectIds(*own_, fb.triangleId, scratchInt_);
+                flipRows(scratchInt_, objPtr, width_, height_, 1);
+            }
+        }
+        py::dict out;
+        if (mask & kColor) out["color"] = color;
+        if (mask & kDepth) out["depth"] = depth;
+        if (mask & kDistance) out["distance"] = distance;
+        if (mask & kNormal) out["normal"] = normal;
+        if (mask & kUv) out["uv"] = uv;
+        if (mask & kTriangleId) out["triangle_id"] = triangleId;
+        if (mask & kObjectId) out["object_id"] = objectId;
+        return out;
+    }
+
+private:
+    /// Renders into fb_, reusing its storage and, for the ray caster, the BVH of an unchanged scene.
+    void renderFrame(const std::shared_ptr<const Scene>& frozen, const Camera& cam, const RenderSettings& s,
+                     RendererKind kind) {
+        if (frozen != source_) {
+            // The scene changed (or is another one): a private copy whose camera each frame sets.
+            accel_.reset();
+            own_ = std::make_unique<Scene>(*frozen);
+            source_ = frozen;
+        }
+        own_->camera = cam;
+        if (kind == RendererKind::Raycast) {
+            if (!accel_) accel_ = std::make_unique<SceneAccel>(*own_, *pool_);
+            fb_ = renderRaycast(*accel_, s, *pool_);
+        } else {
+            raster::renderRasterInto(*own_, s, *pool_, fb_);
+        }
+    }
+
+    int width_, height_, samples_;
+    std::unique_ptr<ThreadPool> pool_;
+    std::mutex mutex_;  ///< one frame at a time per Renderer (one Renderer per thread renders in parallel)
+    std::shared_ptr<const Scene> source_;
+    std::unique_ptr<Scene> own_;
+    std::unique_ptr<SceneAccel> accel_;
+    Framebuffer fb_;
+    std::vector<float> scratchFloat_;
+    std::vector<std::int32_t> scratchInt_;
+};
+
+// ---- images --------------------------------------------------------------------------------------
+
+/// An image array (H, W, 3|4) uint8 as the library's Image8 (row 0 at the top).
+Image8 image8Of(const py::handle& value) { return imageOf(value, "image"); }
+
+/// PNG bytes of an image, through the library's writer (a temporary file beside the others).
+py::bytes pngBytes(const py::handle& array) {
+    const Image8 img = image8Of(array);
+    std::string bytes;
+    {
+        py::gil_scoped_release release;
+        std::error_code ec;
+        const auto dir = std::filesystem::temp_directory_path(ec);
+        std::ostringstream name;
+        name << "prism-png-" << ::getpid() << "-" << static_cast<const void*>(&img) << ".png";
+        const std::string path = (dir / name.str()).string();
+        try {
+            writeImage(path, img);
+        } catch (const Error& e) {
+            py::gil_scoped_acquire acquire;
+            raiseOsError(EIO, e.what(), path);
+        }
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        std::filesystem::remove(path, ec);
+    }
+    return py::bytes(bytes);
+}
+
+void writeImageFile(const std::string& path, const py::handle& array) {
+    const Image8 img = image8Of(array);
+    writing(path, [&] { writeImage(path, img); });
+}
+
+/// A PFM of an (H, W) or (H, W, 3) float array given top row first (as render returns them).
+void writePfmFile(const std::string& path, const py::handle& value) {
+    const py::array a = asArray(value);
+    if (!(a.ndim() == 2 || (a.ndim() == 3 && a.shape(2) == 3)))
+        throw py::value_error("write_pfm: expected shape (H, W) or (H, W, 3), got " + shapeText(a));
+    if (!isFloat(a)) throw py::value_error("write_pfm: expected a float array, got dtype " + dtypeName(a));
+    if (a.shape(0) < 1 || a.shape(1) < 1) throw py::value_error("write_pfm: the array is empty " + shapeText(a));
+    const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+    const int h = int(a.shape(0)), w = int(a.shape(1)), ch = a.ndim() == 2 ? 1 : 3;
+    std::vector<float> values(std::size_t(w) * std::size_t(h) * std::size_t(ch));
+    const std::size_t row = std::size_t(w) * std::size_t(ch);
+    for (int y = 0; y < h; ++y) std::memcpy(&values[std::size_t(h - 1 - y) * row], f.data() + std::size_t(y) * row, row * 4);
+    writing(path, [&] {
+        if (ch == 1) writePfm(path, w, h, values);
+        else writePfm3(path, w, h, values);
+    });
+}
+
+/// `prism explain --point ... --json`'s document: the same setup, the same library call.
+std::string explainPointJson(const py::object& point, const py::object& model, const py::object& eye,
+                             const py::object& target, const py::object& up, double fovy, double near, double far,
+                             const py::object& ortho, int width, int height) {
+    ChainSetup setup;
+    const auto p = numbers<3>(point, "point");
+    const auto e = numbers<3>(eye, "eye"), t = numbers<3>(target, "target"), u = numbers<3>(up, "up");
+    setup.eye = {e[0], e[1], e[2]};
+    setup.target = {t[0], t[1], t[2]};
+    setup.up = {u[0], u[1], u[2]};
+    setup.fovy = fovy;
+    setup.near = near;
+    setup.far = far;
+    if (!ortho.is_none()) {
+        setup.orthoHalfHeight = ortho.cast<double>();
+        if (!(setup.orthoHalfHeight > 0)) throw py::value_error("ortho: the half height must be > 0");
+    }
+    setup.width = sizeValue(width, "width", 1, 65536);
+    setup.height = sizeValue(height, "height", 1, 65536);
+    if (!model.is_none()) {
+        if (py::isinstance<py::str>(model)) setup.model = validating([&] { return parseTransform(model.cast<std::string>()); });
+        else setup.model = matrix4(model, "model");
+    }
+    return validating([&] { return pointChainJson(traceChain({p[0], p[1], p[2]}, setup)); });
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_prism, m) {
+    m.doc() = "prism's C++ library, bound for Python (see the prism package for the documented API)";
+    m.attr("__version__") = prism::version();
+
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const Error& e) {
+            PyErr_SetString(PyExc_ValueError, e.what());
+        }
+    });
+
+    py::class_<PyTexture>(m, "Texture")
+        .def(py::init(&newTexture), py::arg("array"), py::arg("wrap") = "repeat", py::arg("filter") = "trilinear")
+        .def_property_readonly("width", [](const PyTexture& t) { return t.width; })
+        .def_property_readonly("height", [](const PyTexture& t) { return t.height; })
+        .def("__repr__", [](const PyTexture& t) {
+            return "prism.Texture(" + std::to_string(t.width) + " x " + std::to_string(t.height) + ")";
+        });
+
+    py::class_<PyMaterial>(m, "Material")
+        .def(py::init(&makeMaterial), py::arg("diffuse") = py::make_tuple(0.8, 0.8, 0.8),
+             py::arg("specular") = py::make_tuple(0, 0, 0), py::arg("shininess") = 32.0,
+             py::arg("ambient") = py::make_tuple(0.2, 0.2, 0.2), py::arg("emission") = py::make_tuple(0, 0, 0),
+             py::arg("texture") = py::none(), py::arg("reflectivity") = 0.0, py::arg("transparency") = 0.0,
+             py::arg("ior") = 1.5)
+        .def_property_readonly("diffuse", [](const PyMaterial& p) {
+            return py::make_tuple(p.material.diffuse.x, p.material.diffuse.y, p.material.diffuse.z);
+        })
+        .def_property_readonly("specular", [](const PyMaterial& p) {
+            return py::make_tuple(p.material.specular.x, p.material.specular.y, p.material.specular.z);
+        })
+        .def_property_readonly("shininess", [](const PyMaterial& p) { return p.material.shininess; });
+
+    py::class_<PyLight>(m, "Light")
+        .def_static("point",
+                    [](const py::object& position, const py::object& color, const py::object& attenuation,
+                       const py::object& ambient) {
+                        PyLight l;
+                        l.light = validating([&] {
+                            return pointLight(vec3(position, "position"), color3(color, "color"),
+                                              vec3(attenuation, "attenuation"));
+                        });
+                        l.light.ambient = color3(ambient, "ambient");
+                        return l;
+                    },
+                    py::arg("position"), py::arg("color") = py::make_tuple(1, 1, 1),
+                    py::arg("attenuation") = py::make_tuple(1, 0, 0), py::arg("ambient") = py::make_tuple(0, 0, 0))
+        .def_static("directional",
+                    [](const py::object& direction, const py::object& color, const py::object& ambient) {
+                        PyLight l;
+                        l.light = validating(
+                            [&] { return directionalLight(vec3(direction, "direction"), color3(color, "color")); });
+                        l.light.ambient = color3(ambient, "ambient");
+                        return l;
+                    },
+                    py::arg("direction"), py::arg("color") = py::make_tuple(1, 1, 1),
+                    py::arg("ambient") = py::make_tuple(0, 0, 0))
+        .def_static("spot",
+                    [](const py::object& position, const py::object& direction, double cutoff, double exponent,
+                       const py::object& color, const py::object& attenuation, const py::object& ambient) {
+                        PyLight l;
+                        l.light = validating([&] {
+                            Light s = spotLight(vec3(position, "position"), vec3(direction, "direction"), float(cutoff),
+                                                float(exponent), color3(color, "color"));
+                            const Light a = pointLight(s.position.xyz(), s.diffuse, vec3(attenuation, "attenuation"));
+                            s.constantAttenuation = a.constantAttenuation;
+                            s.linearAttenuation = a.linearAttenuation;
+                            s.quadraticAttenuation = a.quadraticAttenuation;
+                            return s;
+                        });
+                        l.light.ambient = color3(ambient, "ambient");
+                        return l;
+                    },
+                    py::arg("position"), py::arg("direction"), py::arg("cutoff") = 30.0, py::arg("exponent") = 0.0,
+                    py::arg("color") = py::make_tuple(1, 1, 1), py::arg("attenuation") = py::make_tuple(1, 0, 0),
+                    py::arg("ambient") = py::make_tuple(0, 0, 0))
+        .def_property_readonly("positional", [](const PyLight& l) { return l.light.positional(); })
+        .def_property_readonly("position", [](const PyLight& l) {
+            const Vec4& p = l.light.position;
+            return py::make_tuple(p.x, p.y, p.z, p.w);
+        });
+
+    py::class_<PyCamera>(m, "Camera")
+        .def_static("look_at", &lookAtCamera, py::arg("eye"), py::arg("target") = py::make_tuple(0, 0, 0),
+                    py::arg("up") = py::make_tuple(0, 1, 0), py::arg("fovy") = 45.0, py::arg("near") = 0.1,
+                    py::arg("far") = 100.0, py::arg("ortho") = py::none())
+        .def_static("from_intrinsics", &intrinsicsCamera, py::arg("K"), py::arg("width"), py::arg("height"),
+                    py::arg("pose") = py::none(), py::arg("near") = 0.05, py::arg("far") = 100.0,
+                    py::arg("convention") = "opencv")
+        .def_property_readonly("eye", [](const PyCamera& c) { return py::make_tuple(c.camera.eye.x, c.camera.eye.y, c.camera.eye.z); })
+        .def_property_readonly("target", [](const PyCamera& c) {
+            return py::make_tuple(c.camera.target.x, c.camera.target.y, c.camera.target.z);
+        })
+        .def_property_readonly("up", [](const PyCamera& c) { return py::make_tuple(c.camera.up.x, c.camera.up.y, c.camera.up.z); })
+        .def_property_readonly("near", [](const PyCamera& c) { return c.camera.near; })
+        .def_property_readonly("far", [](const PyCamera& c) { return c.camera.far; })
+        .def_property_readonly("fovy", [](const PyCamera& c) { return c.camera.fovy; })
+        .def_property_readonly("ortho", [](const PyCamera& c) -> py::object {
+            if (!c.camera.orthographic()) return py::none();
+            return py::float_(c.camera.orthoHalfHeight);
+        })
+        .def("view_matrix", [](const PyCamera& c) {
+            const Mat4 v = validating([&] { return c.camera.view(); });
+            py::array_t<double> a({4, 4});
+            for (int r = 0; r < 4; ++r)
+                for (int k = 0; k < 4; ++k) a.mutable_at(r, k) = v(r, k);
+            return a;
+        })
+        .def("projection_matrix", [](const PyCamera& c, double aspect) {
+            const Mat4 p = validating([&] { return c.camera.projection(float(aspect)); });
+            py::array_t<double> a({4, 4});
+            for (int r = 0; r < 4; ++r)
+                for (int k = 0; k < 4; ++k) a.mutable_at(r, k) = p(r, k);
+            return a;
+        }, py::arg("aspect"));
+
+    py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene")
+        .def(py::init([] { return std::make_shared<PyScene>(); }))
+        .def("add_mesh", &addMeshArrays, py::arg("vertices"), py::arg("faces"), py::arg("normals") = py::none(),
+             py::arg("uvs") = py::none(), py::arg("colors") = py::none(), py::arg("material") = py::none(),
+             py::arg("transform") = py::none(), py::arg("shade") = py::none())
+        .def("add_light", [](PyScene& s, const PyLight& l) {
+            s.scene.lights.push_back(l.light);
+            s.changed();
+        }, py::arg("light"))
+        .def("clear_lights", [](PyScene& s) {
+            s.scene.lights.clear();
+            s.changed();
+        })
+        .def("set_transform", [](PyScene& s, int object, const py::object& transform) {
+            if (object < 0 || object >= int(s.scene.meshes.size()))
+                throw py::value_error("set_transform: object " + std::to_string(object) + " is not one of the scene's " +
+                                      std::to_string(s.scene.meshes.size()) + " meshes");
+            const Mat4d t = matrix4(transform, "transform");
+            validating([&] { return inverse(t); });
+            s.scene.meshes[std::size_t(object)].model = toFloat(t);
+            s.changed();
+        }, py::arg("object"), py::arg("transform"))
+        .def_property("camera",
+                      [](const PyScene& s) {
+                          PyCamera c;
+                          c.camera = s.scene.camera;
+                          return c;
+                      },
+                      [](PyScene& s, const PyCamera& c) {
+                          s.scene.camera = c.camera;
+                          s.changed();
+                      })
+        .def_property("background",
+                      [](const PyScene& s) { return py::make_tuple(s.scene.background.x, s.scene.background.y, s.scene.background.z); },
+                      [](PyScene& s, const py::object& c) {
+                          s.scene.background = color3(c, "background");
+                          s.changed();
+                      })
+        .def_property("ambient",
+                      [](const PyScene& s) {
+                          const Vec3& a = s.scene.lightModel.ambient;
+                          return py::make_tuple(a.x, a.y, a.z);
+                      },
+                      [](PyScene& s, const py::object& c) {
+                          s.scene.lightModel.ambient = color3(c, "ambient");
+                          s.changed();
+                      })
+        .def_property("two_sided", [](const PyScene& s) { return s.scene.lightModel.twoSided; },
+                      [](PyScene& s, bool v) {
+                          s.scene.lightModel.twoSided = v;
+                          s.changed();
+                      })
+        .def_property_readonly("mesh_count", [](const PyScene& s) { return s.scene.meshes.size(); })
+        .def_property_readonly("light_count", [](const PyScene& s) { return s.scene.lights.size(); })
+        .def_property_readonly("triangle_count", [](const PyScene& s) {
+            std::size_t n = 0;
+            for (const auto& inst : s.scene.meshes) n += inst.mesh ? inst.mesh->triangleCount() : 0;
+            return n;
+        })
+        .def_property_readonly("size", [](const PyScene& s) { return py::make_tuple(s.settings.width, s.settings.height); })
+        .def("bounds", [](const PyScene& s) -> py::object {
+            const Aabb b = prism::bounds(s.scene);
+            if (b.empty()) return py::none();
+            return py::make_tuple(py::make_tuple(b.lo.x, b.lo.y, b.lo.z), py::make_tuple(b.hi.x, b.hi.y, b.hi.z));
+        });
+
+    m.def("load", &loadPath, py::arg("path"));
+
+    py::class_<PyRenderer>(m, "Renderer")
+        .def(py::init<int, int, int, int>(), py::arg("width"), py::arg("height"), py::arg("threads") = 0,
+             py::arg("samples") = 1)
+        .def_property_readonly("width", &PyRenderer::width)
+        .def_property_readonly("height", &PyRenderer::height)
+        .def_property_readonly("threads", &PyRenderer::threads)
+        .def_property_readonly("samples", &PyRenderer::samples)
+        .def("render", &PyRenderer::render, py::arg("scene"), py::arg("camera") = py::none(), py::arg("shade") = py::none(),
+             py::arg("renderer") = py::none(), py::arg("aovs") = py::make_tuple("color", "depth"),
+             py::arg("cull") = py::none(), py::arg("shadows") = py::none(), py::arg("bounces") = py::none());
+
+    m.def("_explain_point_json", &explainPointJson, py::arg("point"), py::arg("model") = py::none(),
+          py::arg("eye") = py::make_tuple(0, 0, 5), py::arg("target") = py::make_tuple(0, 0, 0),
+          py::arg("up") = py::make_tuple(0, 1, 0), py::arg("fovy") = 45.0, py::arg("near") = 0.1, py::arg("far") = 100.0,
+          py::arg("ortho") = py::none(), py::arg("width") = 640, py::arg("height") = 480);
+    m.def("_png_bytes", &pngBytes, py::arg("array"));
+    m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
+    m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));
+}
