@@ -72,13 +72,18 @@ fuzz: sanitize-build
 # The side-by-side comparison (docs/PERFORMANCE.md): prism vs llvmpipe and Embree in one run,
 # the table on stdout, the rows in $(BUILD)/bench/scenes.csv, the plots in docs/.
 # BENCH_ARGS=--quick for a short run, --full for every scene x resolution x thread count.
+# The Python comparison (bench/python/bench_python.py: prism's package against moderngl, VTK and
+# Open3D, each that runs headless) follows; PY_BENCH_ARGS="--frames 20" shortens it.
 BENCH_ARGS ?=
+PY_BENCH_ARGS ?=
 bench:
 	@scripts/install-deps.sh --bench
 	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS) --target prism_bench_scenes prism_bench_micro
 	./$(BUILD)/bench/prism_bench_scenes $(BENCH_ARGS) --csv $(BUILD)/bench/scenes.csv
 	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv docs
+	@cmake --build $(BUILD) -j $(JOBS) --target prism_python
+	/usr/bin/python3 bench/python/bench_python.py --build $(BUILD) $(PY_BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD)

@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -548,6 +549,14 @@ public:
     int height() const { return height_; }
     int threads() const { return pool_->size(); }
     int samples() const { return samples_; }
+    /// The last frame's wall time in the renderer and in making its arrays (allocating and
+    /// filling them), in milliseconds: what docs/PYTHON.md's "Fresh arrays" figure comes from.
+    py::dict lastTimes() const {
+        py::dict d;
+        d["render_ms"] = lastRenderMs_;
+        d["arrays_ms"] = lastArraysMs_;
+        return d;
+    }
 
     /// The arrays asked for, by name (the Python layer wraps them in prism.Output).
     py::dict render(const PyScene& ps, const std::optional<PyCamera>& camera, const std::optional<std::string>& shade,
@@ -582,6 +591,8 @@ public:
         });
         const std::shared_ptr<const Scene> frozen = ps.snapshot();
 
+        using Clock = std::chrono::steady_clock;
+        const auto t0 = Clock::now();
         const py::ssize_t H = height_, W = width_;
         py::array_t<std::uint8_t> color;
         py::array_t<float> depth, distance, normal, uv;
@@ -606,12 +617,14 @@ public:
         {
             py::gil_scoped_release release;
             std::lock_guard lock(mutex_);
+            const auto t1 = Clock::now();
             try {
                 renderFrame(frozen, cam, s, kind);
             } catch (const Error& e) {
                 py::gil_scoped_acquire acquire;
                 throw py::value_error(e.what());
             }
+            const auto t2 = Clock::now();
             const Framebuffer& fb = fb_;
             const std::size_t n = std::size_t(W) * std::size_t(H);
             if (colorPtr)
@@ -644,6 +657,9 @@ public:
                 objectIds(*own_, fb.triangleId, scratchInt_);
                 flipRows(scratchInt_, objPtr, width_, height_, 1);
             }
+            const auto t3 = Clock::now();
+            lastRenderMs_ = std::chrono::duration<double, std::milli>(t2 - t1).count();
+            lastArraysMs_ = std::chrono::duration<double, std::milli>((t1 - t0) + (t3 - t2)).count();
         }
         py::dict out;
         if (mask & kColor) out["color"] = color;
@@ -684,6 +700,7 @@ private:
     Framebuffer fb_;
     std::vector<float> scratchFloat_;
     std::vector<std::int32_t> scratchInt_;
+    double lastRenderMs_ = 0, lastArraysMs_ = 0;
 };
 
 // ---- images --------------------------------------------------------------------------------------
@@ -958,6 +975,7 @@ PYBIND11_MODULE(_prism, m) {
         .def_property_readonly("height", &PyRenderer::height)
         .def_property_readonly("threads", &PyRenderer::threads)
         .def_property_readonly("samples", &PyRenderer::samples)
+        .def_property_readonly("last_times", &PyRenderer::lastTimes)
         .def("render", &PyRenderer::render, py::arg("scene"), py::arg("camera") = py::none(), py::arg("shade") = py::none(),
              py::arg("renderer") = py::none(), py::arg("aovs") = py::make_tuple("color", "depth"),
              py::arg("cull") = py::none(), py::arg("shadows") = py::none(), py::arg("bounces") = py::none());

@@ -298,3 +298,11 @@ def test_loaded_scene_keeps_its_camera_and_lights(root):
     scene = prism.load(root / "scenes" / "lights.json")
     assert scene.light_count >= 3 and scene.camera.eye == pytest.approx((0, 5, 9))
     assert scene.size == (800, 500)
+
+
+def test_only_the_aovs_asked_for_are_returned():
+    out = prism.Renderer(W, H).render(sphere_scene(), prism.Camera.look_at((0, 0, 0), (0, 0, 5)), aovs=("depth",))
+    assert out.aovs == ("depth",)
+    with pytest.raises(AttributeError, match=r"out.color was not rendered: ask for it with render\(\.\.\., aovs="):
+        out.color
+    assert out.depth.dtype == np.float32 and out.depth.shape == (H, W)
