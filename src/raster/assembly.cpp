@@ -543,12 +543,9 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
     }
 #endif
     for (; t < end; ++t) one(t);
-    // The storage was reserved for every triangle of the chunk; on a fine mesh a third or less
-    // survive, so keep only what they use until the tiles are drawn (a copy of the kept records).
-    chunk.triangles.shrink_to_fit();
-    chunk.varyings.shrink_to_fit();
-    chunk.order.shrink_to_fit();
-    chunk.lines.shrink_to_fit();
+    // The storage was reserved for every triangle of the chunk and is kept (not shrunk to what
+    // survived): the renderer reuses the chunk for the next batch and frame, so a repeated frame
+    // allocates nothing. Pages of the reserve that no kept triangle writes are never touched.
 }
 
 }  // namespace prism::raster
