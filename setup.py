@@ -27,6 +27,7 @@ class CMakeBuild(build_ext):
             sys.exit("prism: cmake is needed to build the extension (Debian: apt-get install cmake g++)")
         configure = [cmake, "-S", HERE, "-B", build_dir, "-DCMAKE_BUILD_TYPE=Release",
                      "-DPRISM_BUILD_TESTS=OFF", "-DPRISM_BUILD_EXAMPLES=OFF", "-DPRISM_PYTHON=ON",
+                     "-DPRISM_UNITY_BUILD=ON",  # fewer, larger compiles: a clean build in less CPU time
                      f"-DPython_EXECUTABLE={sys.executable}"]
         if shutil.which("ninja") and not os.path.exists(os.path.join(build_dir, "CMakeCache.txt")):
             configure += ["-G", "Ninja"]
