@@ -147,8 +147,8 @@ class Output:
 
 
 class Renderer(_prism.Renderer):
-    """Renderer(width, height, threads=0, samples=1): a pool of `threads` worker threads (0: one
-    per core) and the frame's buffers, kept and reused for every render. One Renderer renders
+    """Renderer(width, height, threads=0, samples=1, max_pixels=2**26): a pool of `threads` worker
+    threads (0: one per core) and the frame's buffers, kept and reused for every render. One Renderer renders
     one frame at a time; several Renderers render at once from Python threads (the GIL is
     released while they work). The pixels do not depend on `threads`."""
 

@@ -535,13 +535,19 @@ void flipRows(const std::vector<U>& plane, T* out, int width, int height, int ch
 
 class PyRenderer {
 public:
-    PyRenderer(int width, int height, int threads, int samples)
+    PyRenderer(int width, int height, int threads, int samples, std::size_t maxPixels)
         : width_(sizeValue(width, "width", 1, 16384)), height_(sizeValue(height, "height", 1, 16384)),
           samples_(samples) {
         if (threads < 0) throw py::value_error("threads: must be >= 0 (0: one per core)");
         if (threads > 256) throw py::value_error("threads: " + std::to_string(threads) + " is out of range [0, 256]");
         if (samples < 1 || samples > 64)
             throw py::value_error("samples: " + std::to_string(samples) + " is out of range [1, 64]");
+        // The CLI's --max-pixels limit (its default 2^26), so a typo cannot ask for gigabytes.
+        const std::size_t n = std::size_t(width_) * std::size_t(height_) * std::size_t(samples_);
+        if (n > maxPixels)
+            throw py::value_error(std::to_string(width_) + " x " + std::to_string(height_) + " pixels x " +
+                                  std::to_string(samples_) + " samples = " + std::to_string(n) +
+                                  " is over the limit of " + std::to_string(maxPixels) + " (max_pixels= raises it)");
         pool_ = std::make_unique<ThreadPool>(threads);
     }
 
@@ -969,8 +975,8 @@ PYBIND11_MODULE(_prism, m) {
     m.def("load", &loadPath, py::arg("path"));
 
     py::class_<PyRenderer>(m, "Renderer")
-        .def(py::init<int, int, int, int>(), py::arg("width"), py::arg("height"), py::arg("threads") = 0,
-             py::arg("samples") = 1)
+        .def(py::init<int, int, int, int, std::size_t>(), py::arg("width"), py::arg("height"), py::arg("threads") = 0,
+             py::arg("samples") = 1, py::arg("max_pixels") = std::size_t(1) << 26)
         .def_property_readonly("width", &PyRenderer::width)
         .def_property_readonly("height", &PyRenderer::height)
         .def_property_readonly("threads", &PyRenderer::threads)

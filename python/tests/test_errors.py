@@ -95,6 +95,8 @@ CASES = [
     ("width 0", lambda: prism.Renderer(0, 10), ValueError, "width: 0 is out of range [1, 16384]"),
     ("height too large", lambda: prism.Renderer(10, 100000), ValueError, "height: 100000 is out of range"),
     ("negative threads", lambda: prism.Renderer(10, 10, threads=-1), ValueError, "threads: must be >= 0"),
+    ("over the pixel limit", lambda: prism.Renderer(16384, 16384, samples=8), ValueError,
+     "16384 x 16384 pixels x 8 samples = 2147483648 is over the limit of 67108864"),
     ("samples 0", lambda: prism.Renderer(10, 10, samples=0), ValueError, "samples: 0 is out of range [1, 64]"),
     ("samples 3 for the rasterizer", lambda: prism.Renderer(16, 16, samples=3).render(
         prism.Scene(), prism.Camera.look_at((0, 0, 5))), ValueError, "samples"),
