@@ -306,3 +306,24 @@ def test_only_the_aovs_asked_for_are_returned():
     with pytest.raises(AttributeError, match=r"out.color was not rendered: ask for it with render\(\.\.\., aovs="):
         out.color
     assert out.depth.dtype == np.float32 and out.depth.shape == (H, W)
+
+
+def test_one_renderer_shared_by_threads_renders_one_frame_at_a_time():
+    scene = sphere_scene()
+    cams = [prism.Camera.look_at((0.4 * k, 0.1, 0), (0, 0, 5)) for k in range(3)]
+    r = prism.Renderer(W, H, threads=2)
+    serial = [r.render(scene, c, aovs=("color", "object_id")) for c in cams]
+    results = {}
+
+    def work(k):
+        for _ in range(4):
+            results[k] = r.render(scene, cams[k], aovs=("color", "object_id"))
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for k in range(3):
+        assert results[k].color.tobytes() == serial[k].color.tobytes()
+        assert results[k].object_id.tobytes() == serial[k].object_id.tobytes()
