@@ -371,6 +371,8 @@ struct PyScene {
     /// What a loaded scene file asks for (shade, cull, samples, renderer...); defaults otherwise.
     RenderSettings settings;
     RendererKind renderer = RendererKind::Raster;
+    /// The image size a camera from intrinsics set as scene.camera holds for.
+    std::optional<std::pair<int, int>> cameraSize;
     /// The scene as the renderers last saw it, shared with them; null after any change, so a
     /// Renderer knows when its copy (and the ray caster's BVH) must be rebuilt.
     mutable std::shared_ptr<const Scene> frozen;
@@ -586,9 +588,10 @@ public:
         s.wantUv = (mask & kUv) != 0;
         s.wantTriangleId = (mask & (kTriangleId | kObjectId)) != 0;
         Camera cam = camera ? camera->camera : ps.scene.camera;
-        if (camera && camera->size && (camera->size->first != width_ || camera->size->second != height_))
-            throw py::value_error("camera: made from intrinsics for " + std::to_string(camera->size->first) + " x " +
-                                  std::to_string(camera->size->second) + " pixels, but the renderer is " +
+        const std::optional<std::pair<int, int>> size = camera ? camera->size : ps.cameraSize;
+        if (size && (size->first != width_ || size->second != height_))
+            throw py::value_error("camera: made from intrinsics for " + std::to_string(size->first) + " x " +
+                                  std::to_string(size->second) + " pixels, but the renderer is " +
                                   std::to_string(width_) + " x " + std::to_string(height_));
         validating([&] {
             (void)cam.view();
@@ -932,10 +935,12 @@ PYBIND11_MODULE(_prism, m) {
                       [](const PyScene& s) {
                           PyCamera c;
                           c.camera = s.scene.camera;
+                          c.size = s.cameraSize;
                           return c;
                       },
                       [](PyScene& s, const PyCamera& c) {
                           s.scene.camera = c.camera;
+                          s.cameraSize = c.size;
                           s.changed();
                       })
         .def_property("background",

@@ -23,6 +23,13 @@ def render(**kw):
     prism.Renderer(16, 16).render(scene, **kw)
 
 
+def render_scene_camera(camera):
+    scene = prism.Scene()
+    scene.add_mesh(V, F)
+    scene.camera = camera
+    prism.Renderer(16, 16).render(scene)
+
+
 CASES = [
     # meshes
     ("vertices of 2 columns", lambda: add(vertices=V[:, :2]), ValueError, "vertices: expected shape (N, 3)"),
@@ -110,6 +117,8 @@ CASES = [
     ("too many bounces", lambda: render(bounces=100), ValueError, "bounces: 100 is out of range [0, 16]"),
     ("intrinsics of another size", lambda: render(camera=prism.Camera.from_intrinsics(K, 64, 48)), ValueError,
      "made from intrinsics for 64 x 48 pixels, but the renderer is 16 x 16"),
+    ("scene camera from intrinsics of another size", lambda: render_scene_camera(prism.Camera.from_intrinsics(K, 64, 48)),
+     ValueError, "made from intrinsics for 64 x 48 pixels, but the renderer is 16 x 16"),
     ("camera of the wrong type", lambda: render(camera="front"), TypeError, "camera"),
     ("set_transform of a missing object", lambda: prism.Scene().set_transform(3, np.eye(4)), ValueError,
      "set_transform: object 3 is not one of the scene's 0 meshes"),
