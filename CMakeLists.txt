@@ -72,7 +72,7 @@ find_package(CLI11 CONFIG QUIET)
 find_package(TinyGLTF CONFIG QUIET)
 
 # ---- the library: one folder per stage, every .cpp in src/<stage>/ -------------------------
-set(PRISM_STAGES util math geometry shading image scene raster raycast api)
+set(PRISM_STAGES util math geometry shading image scene raster raycast explain api)
 set(PRISM_LIB_SOURCES)
 foreach(stage IN LISTS PRISM_STAGES)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)

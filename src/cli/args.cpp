@@ -31,6 +31,7 @@ const std::vector<SubCommand>& subCommands() {
         {"explain", "shade", explainShadeHelp},
         {"explain", "texture", explainTextureHelp},
         {"explain", "normals", explainNormalsHelp},
+        {"explain", "pixel", explainPixelHelp},
     };
     return list;
 }

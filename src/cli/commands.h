@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "prism/math/vec.h"
+#include "prism/scene/scene_file.h"
 
 namespace prism::cli {
 
@@ -50,8 +51,17 @@ int runExplainCurve(const std::vector<std::string>& args);
 /// `prism explain texture ...` and `prism explain normals ...`.
 int runExplainTexture(const std::vector<std::string>& args);
 int runExplainNormals(const std::vector<std::string>& args);
+/// `prism explain pixel ...`: everything that reached one pixel.
+int runExplainPixel(const std::vector<std::string>& args);
 /// `prism explain line|clip|triangle|shade ...`.
 int runExplainPipeline(const std::string& what, const std::vector<std::string>& args);
+
+/// A scene and its settings as `prism render ARGS` would build them (render.cpp), for the
+/// commands that take the render options (`explain pixel`).
+struct PreparedScene {
+    SceneFile file;
+};
+PreparedScene prepareRenderScene(const std::vector<std::string>& args);
 
 /// The --help texts, printed as they are and turned into the man page and completion.
 const char* renderHelp();
@@ -69,6 +79,7 @@ const char* explainTriangleHelp();
 const char* explainShadeHelp();
 const char* explainTextureHelp();
 const char* explainNormalsHelp();
+const char* explainPixelHelp();
 /// The overview `prism --help` prints.
 std::string usageText();
 

@@ -25,6 +25,7 @@ const char* kExplainHelp = R"HELP(usage: prism explain [point] --point X,Y,Z [op
        prism explain texture --uv S,T [--wrap ...] [--filter ...] [--lod L | --duv ...]  (wrap, texels, weights, mip)
        prism explain texture --map sphere|cylinder --point X,Y,Z     (generated texture coordinates)
        prism explain normals --mesh FILE|cube|sphere --vertex N [--weight area|angle]  (vertex normals)
+       prism explain pixel [SCENE] --at X,Y [render options] [--json]   (everything that reached one pixel)
 
 Shows, with numbers, how a point in object space reaches a pixel: every matrix (M, V = R * T,
 P, viewport) and the point at every stage (object, world, camera, clip, NDC, window), and
@@ -36,6 +37,8 @@ options:
                        (read left to right like the OpenGL calls: M = T * R * S)
   --eye x,y,z          camera position            (default 0,0,5)
   --target x,y,z       the point looked at        (default 0,0,0)
+  --gaze x,y,z         the viewing direction instead of --target (target = eye + gaze, the
+                       course's gaze vector g; w = -normalize(g))
   --up x,y,z           up direction               (default 0,1,0)
   --fovy DEG           vertical field of view     (default 45)
   --near N --far F     clipping planes            (default 0.1, 100)
@@ -75,7 +78,8 @@ nlohmann::json vecJson(const V& v, int n) {
 
 int explainPoint(const std::vector<std::string>& args) {
     ChainSetup setup;
-    std::optional<Vec3d> point;
+    std::optional<Vec3d> point, gaze;
+    bool targetGiven = false;
     std::string modelText;
     bool json = false;
     ArgReader r(args);
@@ -85,7 +89,8 @@ int explainPoint(const std::vector<std::string>& args) {
         else if (f == "--point") point = r.vec3dValue();
         else if (f == "--model") modelText = r.value();
         else if (f == "--eye") setup.eye = r.vec3dValue();
-        else if (f == "--target") setup.target = r.vec3dValue();
+        else if (f == "--target") { setup.target = r.vec3dValue(); targetGiven = true; }
+        else if (f == "--gaze") gaze = r.vec3dValue();
         else if (f == "--up") setup.up = r.vec3dValue();
         else if (f == "--fovy") setup.fovy = r.doubleValue();
         else if (f == "--near") setup.near = r.doubleValue();
@@ -100,12 +105,24 @@ int explainPoint(const std::vector<std::string>& args) {
         else throw UsageError("unknown option '" + f + "' (see 'prism explain --help')");
     }
     if (!point) throw UsageError("--point x,y,z is required (see 'prism explain --help')");
-    if (!modelText.empty()) setup.model = parseTransform(modelText);
+    if (gaze) {
+        if (targetGiven) throw UsageError("give --target or --gaze, not both");
+        if (!(length(*gaze) > 0)) throw UsageError("--gaze must not be zero");
+        setup.target = setup.eye + *gaze;
+    }
+    std::vector<TransformFactor> factors;
+    if (!modelText.empty()) {
+        factors = parseTransformFactors(modelText);
+        setup.model = parseTransform(modelText);
+    }
     const PointChain c = traceChain(*point, setup);
     const double aspect = double(setup.width) / double(setup.height);
 
     if (json) {
         nlohmann::json j;
+        nlohmann::json jf = nlohmann::json::array();
+        for (const TransformFactor& f : factors) jf.push_back({{"call", f.text}, {"matrix", matrixJson(f.matrix)}});
+        j["model_factors"] = jf;
         j["matrices"] = {{"model", matrixJson(c.model)},
                          {"view", {{"u", vecJson(c.view.u, 3)}, {"v", vecJson(c.view.v, 3)}, {"w", vecJson(c.view.w, 3)},
                                    {"R", matrixJson(c.view.rotation)}, {"T", matrixJson(c.view.translation)},
@@ -124,6 +141,16 @@ int explainPoint(const std::vector<std::string>& args) {
     std::ostream& out = std::cout;
     out << "How the point " << vec(*point, 3) << " reaches a pixel\n\n";
     out << "1. Model matrix M" << (modelText.empty() ? " (identity)" : " = " + modelText) << "\n";
+    if (factors.size() > 1) {
+        std::string names;
+        for (std::size_t i = 0; i < factors.size(); ++i) names += (i ? " * " : "") + std::string(1, char('A' + i));
+        out << "   the product of its factors, left to right (the last one acts on the point first): M = " << names << "\n";
+        for (std::size_t i = 0; i < factors.size(); ++i) {
+            out << "   " << char('A' + i) << " = " << factors[i].text << "\n";
+            printMatrix(out, factors[i].matrix, "      ");
+        }
+        out << "   M =\n";
+    }
     printMatrix(out, c.model);
     out << "\n2. View matrix V = R * T (look-at: eye " << vec(setup.eye, 3) << ", target " << vec(setup.target, 3)
         << ", up " << vec(setup.up, 3) << ")\n"
@@ -178,6 +205,7 @@ int runExplain(const std::vector<std::string>& args) {
     if (!args.empty() && args[0] == "curve") return runExplainCurve({args.begin() + 1, args.end()});
     if (!args.empty() && args[0] == "texture") return runExplainTexture({args.begin() + 1, args.end()});
     if (!args.empty() && args[0] == "normals") return runExplainNormals({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "pixel") return runExplainPixel({args.begin() + 1, args.end()});
     for (const char* topic : {"line", "clip", "triangle", "shade"})
         if (!args.empty() && args[0] == topic) return runExplainPipeline(topic, {args.begin() + 1, args.end()});
     if (args.empty()) {

@@ -39,7 +39,7 @@ options:
 
 examples:
   prism explain normals --mesh cube --vertex 0
-  prism explain normals --mesh cube --vertex 0 --weight angle     # (1, 1, 1) / sqrt(3)
+  prism explain normals --mesh cube --vertex 0 --weight angle     # (1, -1, 1) / sqrt(3)
   prism explain normals --mesh sphere --vertex 40 --json
 )HELP";
 

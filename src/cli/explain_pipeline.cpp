@@ -31,7 +31,11 @@ const char* kLineHelp = R"HELP(usage: prism explain line --from X0,Y0 --to X1,Y1
 How Bresenham's algorithm decides which pixel comes next: integers only. Along the major axis
 (the one with the larger extent n) every step moves one pixel; the error term
 e = 2 (i dMinor - k n) (twice the distance from the pixel to the ideal line, times n) grows by
-2 dMinor per step, and when it passes n the minor coordinate steps too and e drops by 2 n.
+2 dMinor per step, and when it passes n (e > n; e >= n where the minor coordinate falls, so
+that a tie goes to the smaller coordinate) the minor coordinate steps too and e drops by 2 n.
+Beside it, the course's decision variable d = 2 dy - dx (dMinor and n here) at the start,
+d += incrE = 2 dy without a minor step and d += incrNE = 2 dy - 2 dx with one; d = e + 2 dMinor
+- n, so "step when d > 0" is the same decision.
 
 example:
   prism explain line --from 0,0 --to 7,3
@@ -50,20 +54,27 @@ int explainLine(const std::vector<std::string>& args) {
     if (!from || !to) throw UsageError("--from and --to are required (see 'prism explain line --help')");
     raster::Bresenham b(from->x, from->y, to->x, to->y);
     const int dx = to->x - from->x, dy = to->y - from->y;
+    const std::int64_t n = b.steps(), dm = b.minorExtent();
+    const bool tie = b.stepsOnTie();
     std::cout << "Bresenham from (" << from->x << ", " << from->y << ") to (" << to->x << ", " << to->y << ")\n"
               << "  dx = " << dx << ", dy = " << dy << ": " << (b.xMajor() ? "x" : "y") << " is the major axis (n = "
-              << b.steps() << " steps), dMinor = " << b.minorExtent() << "\n"
-              << "  each step: e += 2 dMinor = " << 2 * b.minorExtent() << "; if e > n (= " << b.steps()
-              << ") the minor coordinate steps and e -= 2 n = " << 2 * b.steps() << "\n"
-              << "  (ties, e == n, go to the smaller coordinate, so a line and its reverse share pixels)\n\n"
-              << "  step     x     y     e = 2 (i dMinor - k n)\n";
+              << n << " steps), dMinor = " << dm << "\n"
+              << "  each step: e += 2 dMinor = " << 2 * dm << "; if e " << (tie ? ">=" : ">") << " n (= " << n
+              << ") the minor coordinate steps and e -= 2 n = " << 2 * n << "\n"
+              << (tie ? "  (the minor coordinate falls: a tie, e == n, steps, so it goes to the smaller coordinate)\n"
+                      : "  (a tie, e == n, does not step: it stays on the smaller coordinate)\n")
+              << "  the course's d = 2 dMinor - n = " << 2 * dm - n << " at the start, incrE = 2 dMinor = " << 2 * dm
+              << ", incrNE = 2 dMinor - 2 n = " << 2 * dm - 2 * n << "; the next pixel steps the minor coordinate when d "
+              << (tie ? ">=" : ">") << " 0\n\n"
+              << "  step     x     y     e = 2 (i dMinor - k n)     d (course, decides the next step)\n";
     int prevMinor = b.xMajor() ? b.y() : b.x();
     b.seek(0);
     for (;;) {
         const int minor = b.xMajor() ? b.y() : b.x();
-        char line[128];
-        std::snprintf(line, sizeof line, "  %4d %5d %5d %8lld%s\n", b.step(), b.x(), b.y(),
-                      static_cast<long long>(b.error()), b.step() > 0 && minor != prevMinor ? "   minor step" : "");
+        char line[160];
+        const long long d = static_cast<long long>(b.error() + 2 * dm - n);
+        std::snprintf(line, sizeof line, "  %4d %5d %5d %8lld %26lld%s\n", b.step(), b.x(), b.y(),
+                      static_cast<long long>(b.error()), d, b.step() > 0 && minor != prevMinor ? "   minor step" : "");
         std::cout << line;
         prevMinor = minor;
         if (b.step() == b.steps()) break;
@@ -444,8 +455,12 @@ int explainShade(const std::vector<std::string>& args) {
         const Vec3 dif = nl > 0 ? sc.diffuse * L.diffuse * nl : Vec3(0, 0, 0);
         const float specFactor = nl > 0 ? (sc.shininess == 0 ? 1.0f : std::pow(nh, sc.shininess)) : 0.0f;
         const Vec3 spe = sc.specular * L.specular * specFactor;
-        std::cout << "  n.l = " << num(nl) << (nl <= 0 ? "  (<= 0: faces away, no diffuse and no specular)" : "") << "\n"
-                  << "  h = normalize(l + v) = " << vec(h, 3) << ", n.h = " << num(nh) << ", (n.h)^s = " << num(specFactor) << "\n"
+        std::cout << "  n.l = " << num(nl) << (nl <= 0 ? "  (<= 0: faces away, no diffuse and no specular)" : "") << "\n";
+        if (nl > 0)
+            std::cout << "  h = normalize(l + v) = " << vec(h, 3) << ", n.h = " << num(nh) << ", (n.h)^s = " << num(specFactor) << "\n";
+        else
+            std::cout << "  (n.h)^s: not used (the light is behind the surface)\n";
+        std::cout
                   << "  ambient  ka * La              = " << vec(amb, 3) << "\n"
                   << "  diffuse  kd * Ld * max(n.l,0) = " << vec(dif, 3) << "\n"
                   << "  specular ks * Ls * (n.h)^s    = " << vec(spe, 3) << "\n"

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/explain_format.h"
 #include "prism/raycast/explain.h"
 
 namespace prism::cli {
@@ -30,18 +31,10 @@ const char* kUsage =
     "\n"
     "example: prism explain ray --origin 0,0,5 --dir 0,0,-1 --sphere 0,0,0,1\n";
 
-std::string fmt(double v) {
-    std::ostringstream s;
-    s.precision(7);
-    s << v;
-    return s.str();
-}
-std::string fmt(const Vec3& v) {
-    std::ostringstream s;
-    s.precision(7);
-    s << '(' << v.x << ", " << v.y << ", " << v.z << ')';
-    return s.str();
-}
+// Numbers as every explain topic prints them (explain_format.h): 6 significant digits, so a
+// float's last-digit noise (0.9055385 for 0.905539) does not show, and -0 as 0.
+std::string fmt(double v) { return num(v); }
+std::string fmt(const Vec3& v) { return vec(v, 3); }
 nlohmann::json js(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
 
 void verdictJson(nlohmann::json& j, const RayVerdict& v) {
@@ -128,10 +121,10 @@ int runExplainRay(const std::vector<std::string>& args) {
             j["origin_inside"] = e.originInside;
             verdictJson(j, e);
         } else {
-            std::printf("sphere:     centre %s, radius %s\n", fmt(e.center).c_str(), fmt(e.radius).c_str());
-            std::printf("quadratic:  a t^2 + b t + c = 0 with a = d.d = %s, b = 2 d.(o - c) = %s, c = |o - c|^2 - r^2 = %s\n",
+            std::printf("sphere:     centre C = %s, radius r = %s\n", fmt(e.center).c_str(), fmt(e.radius).c_str());
+            std::printf("quadratic:  a t^2 + b t + c = 0 with a = d.d = %s, b = 2 d.(o - C) = %s, c = |o - C|^2 - r^2 = %s\n",
                         fmt(e.a).c_str(), fmt(e.b).c_str(), fmt(e.c).c_str());
-            std::printf("discriminant b^2 - 4ac, computed as 4 (a r^2 - |(o - c) x d|^2) = %s%s\n", fmt(e.discriminant).c_str(), e.originInside ? " (origin inside: c < 0)" : "");
+            std::printf("discriminant b^2 - 4ac, computed as 4 (a r^2 - |(o - C) x d|^2) = %s%s\n", fmt(e.discriminant).c_str(), e.originInside ? " (origin inside: c < 0)" : "");
             if (e.realRoots)
                 std::printf("roots:      q = -(b + sign(b) sqrt(disc)) / 2; t0 = %s, t1 = %s\n", fmt(e.t0).c_str(), fmt(e.t1).c_str());
             printVerdict(e);
@@ -160,8 +153,8 @@ int runExplainRay(const std::vector<std::string>& args) {
             j["p"] = js(e.pvec);
             j["q"] = js(e.qvec);
             j["det"] = e.det;
-            j["u"] = e.u;
-            j["v"] = e.v;
+            j["u"] = e.det == 0 ? nlohmann::json(nullptr) : nlohmann::json(e.u);
+            j["v"] = e.det == 0 ? nlohmann::json(nullptr) : nlohmann::json(e.v);
             j["front_facing"] = e.frontFacing;
             j["watertight_hit"] = e.watertightHit;
             verdictJson(j, e);
@@ -171,8 +164,11 @@ int runExplainRay(const std::vector<std::string>& args) {
             std::printf("            P = d x e2 = %s, det = e1.P = %s (%s)\n", fmt(e.pvec).c_str(), fmt(e.det).c_str(),
                         e.det > 0 ? "front side" : (e.det < 0 ? "back side" : "parallel"));
             std::printf("            T = o - p0 = %s, Q = T x e1 = %s\n", fmt(e.tvec).c_str(), fmt(e.qvec).c_str());
-            std::printf("barycentrics: u = T.P/det = %s, v = d.Q/det = %s, 1-u-v = %s\n", fmt(e.u).c_str(), fmt(e.v).c_str(),
-                        fmt(1.0 - e.u - e.v).c_str());
+            if (e.det == 0)
+                std::printf("barycentrics: none (det = 0: u = T.P/det and v = d.Q/det are undefined)\n");
+            else
+                std::printf("barycentrics: u = T.P/det = %s, v = d.Q/det = %s, 1-u-v = %s\n", fmt(e.u).c_str(), fmt(e.v).c_str(),
+                            fmt(1.0 - e.u - e.v).c_str());
             printVerdict(e);
         }
     }

@@ -53,7 +53,9 @@ sampler:
   --bias B               GL_TEXTURE_LOD_BIAS (default 0)
   --lod-mode M           llvmpipe (default, what OSMesa computes) | exact (the spec's log2)
 mapping:
-  --map sphere|cylinder  the projection
+  --map sphere|cylinder|sphere-course  the projection; sphere-course is the textbook's
+                         theta = atan2(z, x), s = theta / 2pi, t = 1 - phi / pi (axis +y, seam +x,
+                         theta clockwise seen from +y; prism's sphere has s = (3/4 - s_course) mod 1)
   --point X,Y,Z          the point to map
   --center X,Y,Z         the sphere's centre / the cylinder's bottom centre (default 0,0,0)
   --axis X,Y,Z           towards t = 1 (default 0,1,0)
@@ -306,7 +308,7 @@ int explainMapping(bool sphere, Vec3 p, const UvFrame& frame, float height, cons
     const Vec2 uv = sphere ? sphericalUV(p, frame) : cylindricalUV(p, frame, height);
     const Vec3 a = normalize(frame.axis);
     const Vec3 r = normalize(frame.seam - a * dot(frame.seam, a));
-    const Vec3 b = cross(a, r);
+    const Vec3 b = frame.clockwise ? cross(r, a) : cross(a, r);
     const Vec3 d = p - frame.center;
     const float along = dot(d, a);
     const float perp = length(d - a * along);
@@ -350,7 +352,8 @@ int explainMapping(bool sphere, Vec3 p, const UvFrame& frame, float height, cons
     out << (sphere ? "Spherical" : "Cylindrical") << " texture coordinates of p = " << vec(p, 3) << "\n\n"
         << "frame: centre " << vec(frame.center, 3) << ", axis a = " << vec(a, 3) << " (t grows towards it)\n"
         << "       seam r = the seam direction without its part along a = " << vec(r, 3) << " (s = 0 = 1)\n"
-        << "       b = a x r = " << vec(b, 3) << " (s = 1/4)\n"
+        << "       b = " << (frame.clockwise ? "r x a" : "a x r") << " = " << vec(b, 3) << " (s = 1/4"
+        << (frame.clockwise ? ": theta clockwise seen from +a, the course's atan2(z, x)" : "") << ")\n"
         << "d = p - centre = " << vec(d, 3) << ", d.a = " << num(along) << ", distance from the axis = " << num(perp) << "\n";
     if (onAxis)
         out << "theta: undefined (p is on the axis: a pole); atan2(0, 0) = 0 gives s = 0. Meshes get per-triangle\n"
@@ -434,7 +437,8 @@ int runExplainTexture(const std::vector<std::string>& args) {
         }
         else if (f == "--map") {
             map = r.value();
-            if (map != "sphere" && map != "cylinder") throw UsageError("--map: '" + map + "' is not a mapping (sphere, cylinder)");
+            if (map != "sphere" && map != "cylinder" && map != "sphere-course")
+                throw UsageError("--map: '" + map + "' is not a mapping (sphere, cylinder, sphere-course)");
         }
         else if (f == "--point") point = r.vec3Value();
         else if (f == "--center") frame.center = r.vec3Value();
@@ -451,7 +455,13 @@ int runExplainTexture(const std::vector<std::string>& args) {
     if (!map.empty()) {
         if (!point) throw UsageError("--map needs --point X,Y,Z (see 'prism explain texture --help')");
         if (uv || lod || duv) throw UsageError("--map explains a mapping; --uv, --lod and --duv belong to a lookup");
-        return explainMapping(map == "sphere", *point, frame, height, triangle, json);
+        if (map == "sphere-course") {
+            // The course's atan2(z, x) about +y: axis +y, seam +x, theta clockwise from +y.
+            if (frame.axis != Vec3(0, 1, 0) || frame.seam != Vec3(0, 0, -1))
+                throw UsageError("--map sphere-course fixes the axis (+y) and the seam (+x); give --center only");
+            frame = courseSphereFrame(frame.center);
+        }
+        return explainMapping(map != "cylinder", *point, frame, height, triangle, json);
     }
     if (point || triangle) throw UsageError("--point and --triangle need --map sphere|cylinder");
     if (!uv) throw UsageError("--uv S,T is required (or --map; see 'prism explain texture --help')");

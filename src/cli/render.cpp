@@ -44,6 +44,7 @@ camera:
   --width W --height H      image size in pixels (default 800 x 600 for a mesh)
   --eye x,y,z               camera position (default: framed to the model's bounding box)
   --target x,y,z            the point looked at (default: the bounding box centre)
+  --gaze x,y,z              the viewing direction instead (the course's g: target = eye + g)
   --up x,y,z                up direction (default 0,1,0)
   --fovy DEG                vertical field of view (default 45)
   --near N --far F          clipping planes (default: from the bounding box)
@@ -63,7 +64,8 @@ material (replaces the file's own materials):
 textures (a mesh's own map_Kd textures load by themselves; these flags override):
   --texture FILE|checker|grid|uvtest   texture every material with an image or a pattern
                             (a mesh without texture coordinates needs --uv as well)
-  --uv sphere|cylinder|mesh generate texture coordinates (about each mesh's box centre, +y axis)
+  --uv sphere|cylinder|mesh|sphere-course  generate texture coordinates (about each mesh's box
+                            centre, +y axis; sphere-course: the textbook's theta = atan2(z, x))
                             or keep the mesh's own (default)
   --wrap repeat|clamp|mirror|border    both axes; --wrap-s, --wrap-t for one
   --border r,g,b,a          the border colour of --wrap border (default 0,0,0,0)
@@ -133,6 +135,7 @@ struct Options {
     std::optional<std::string> depthOut, distanceOut;
     std::optional<std::string> normalOut, uvOut, idOut;  ///< the AOV files (.pfm or .png)
     std::optional<Vec3> eye, target, up;
+    std::optional<Vec3> gaze;  ///< --gaze: the viewing direction, target = eye + gaze
     std::optional<float> fovy, nearPlane, farPlane, ortho;
     bool fit = false;
     std::vector<Light> lights;
@@ -241,6 +244,10 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--height") o.settings.height = r.intValue(1, 16384);
         else if (f == "--eye") o.eye = r.vec3Value();
         else if (f == "--target") o.target = r.vec3Value();
+        else if (f == "--gaze") {
+            o.gaze = r.vec3Value();
+            if (!(length(*o.gaze) > 0)) throw UsageError("--gaze must not be zero");
+        }
         else if (f == "--up") o.up = r.vec3Value();
         else if (f == "--fovy") o.fovy = r.floatValue();
         else if (f == "--near") o.nearPlane = r.floatValue();
@@ -307,7 +314,7 @@ Options parse(const std::vector<std::string>& args) {
             else if (v == "raycast") o.renderer = RendererKind::Raycast;
             else throw UsageError("--renderer: '" + v + "' is not one of raster, raycast");
         } else if (f == "--texture") o.texture = r.value();
-        else if (f == "--uv") o.uv = named(r, uvMappingFromName, "sphere, cylinder, mesh");
+        else if (f == "--uv") o.uv = named(r, uvMappingFromName, "sphere, cylinder, mesh, sphere-course");
         else if (f == "--wrap") o.wrapS = o.wrapT = named(r, wrapFromName, wrapNames());
         else if (f == "--wrap-s") o.wrapS = named(r, wrapFromName, wrapNames());
         else if (f == "--wrap-t") o.wrapT = named(r, wrapFromName, wrapNames());
@@ -479,6 +486,10 @@ SceneFile buildScene(const Options& o) {
         if (o.target) cam.target = *o.target;
         if (o.nearPlane) cam.near = *o.nearPlane;
         if (o.farPlane) cam.far = *o.farPlane;
+    }
+    if (o.gaze) {
+        if (o.target) throw UsageError("give --target or --gaze, not both");
+        cam.target = cam.eye + *o.gaze;
     }
     if (o.up) cam.up = *o.up;
     if (o.fovy) cam.fovy = *o.fovy;
@@ -887,6 +898,14 @@ int runBench(const std::vector<std::string>& args) {
                 triangleCount(scene, false), pixels, pool.size(), buildMs, cm, cmin,
                 double(pixels) * std::max(1, settings.samples) / (cm * 1e3));
     return 0;
+}
+
+PreparedScene prepareRenderScene(const std::vector<std::string>& args) {
+    const Options o = parse(args);
+    PreparedScene p{buildScene(o)};
+    checkPixels(p.file.settings, o.maxPixels);
+    if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") p.file.settings.simd = false;
+    return p;
 }
 
 const char* renderHelp() { return kRenderHelp; }

@@ -266,6 +266,31 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             draws.back().idBase = isMesh ? ids.firstOfMesh[i] : analyticIds[i];
             draws.back().idPerTriangle = isMesh;
         }
+    // Which scene object each draw is (for RasterDebug::probe).
+    std::vector<ProbeFragment::Source> drawSource;
+    std::vector<int> drawObject;
+    for (std::size_t i = 0; i < scene.meshes.size(); ++i)
+        if (scene.meshes[i].mesh && scene.meshes[i].mesh->triangleCount() > 0) {
+            drawSource.push_back(ProbeFragment::Source::Mesh);
+            drawObject.push_back(int(i));
+        }
+    {
+        std::size_t a = 0;
+        for (std::size_t i = 0; i < scene.spheres.size(); ++i, ++a)
+            if (analytic[a].mesh && analytic[a].mesh->triangleCount() > 0) {
+                drawSource.push_back(ProbeFragment::Source::Sphere);
+                drawObject.push_back(int(i));
+            }
+        for (std::size_t j = 0; j < scene.planes.size(); ++j)
+            if (length(scene.planes[j].normal) > 0) {
+                if (analytic[a].mesh && analytic[a].mesh->triangleCount() > 0) {
+                    drawSource.push_back(ProbeFragment::Source::Plane);
+                    drawObject.push_back(int(j));
+                }
+                ++a;
+            }
+    }
+    PRISM_CHECK(drawSource.size() == draws.size());
     std::vector<VertexBuffer> vertices(draws.size());
     const Clock::time_point t2 = Clock::now();
 
@@ -390,6 +415,109 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
     if (settings.progress) settings.progress->total += (long long)(ranges.size() + (hasLines ? 1 : 0)) + grid.count();
     const bool simd = settings.simd && simdKernelsAvailable();
+    // RasterDebug::probe: the tile holding the probed pixel draws its bin primitive by primitive
+    // (probeBin), recording what reaches the pixel; every other tile draws as usual.
+    const std::size_t probeTile =
+        debug.probe && !debug.countCoverage && (*debug.probe)[0] >= 0 && (*debug.probe)[0] < W && (*debug.probe)[1] >= 0 && (*debug.probe)[1] < H
+            ? std::size_t((*debug.probe)[1] / kTileSize) * std::size_t(grid.tilesX) + std::size_t((*debug.probe)[0] / kTileSize)
+            : std::size_t(-1);
+    auto probeBin = [&](std::span<const SetupChunk> batch, TileTarget& tile, ProbeResult& out) {
+        const int px = (*debug.probe)[0], py = (*debug.probe)[1];
+        const std::size_t at = tile.index(px, py);
+        // A one-pixel target: the same drawing code, depth +inf so each covered sample keeps
+        // the fragment's depth, the colour it starts from the tile's (anti-aliased lines blend).
+        std::array<Rgba8, kMaxSamples> pc{};
+        std::array<float, kMaxSamples> pd{};
+        std::array<std::int32_t, kMaxSamples> pid{};
+        TileTarget one;
+        one.x0 = px;
+        one.y0 = py;
+        one.x1 = px + 1;
+        one.y1 = py + 1;
+        one.samples = S;
+        one.stride = 1;
+        one.pattern = pattern;
+        one.color = pc.data();
+        one.depth = pd.data();
+        one.aov.id = pid.data();
+        one.simd = false;
+        for (const SetupChunk& c : batch) {
+            const std::uint32_t b = c.bins.start[probeTile], e = c.bins.start[probeTile + 1];
+            for (std::uint32_t k = b; k < e;) {
+                const std::uint32_t entry = c.bins.entries[k];
+                for (int s = 0; s < S; ++s) {
+                    pc[std::size_t(s)] = tile.color[at + std::size_t(s)];
+                    pd[std::size_t(s)] = std::numeric_limits<float>::infinity();
+                    pid[std::size_t(s)] = Framebuffer::kAovNoPrimitive;
+                }
+                ProbeFragment f;
+                for (int s = 0; s < S; ++s) f.before[std::size_t(s)] = tile.depth[at + std::size_t(s)];
+                const std::array<Rgba8, kMaxSamples> colorBefore = pc;
+                std::uint32_t next = k + 1;
+                const bool line = (entry & kLineBit) != 0;
+                if (line) {
+                    drawLinesInTile(c, k, e, one);
+                    next = drawLinesInTile(c, k, e, tile);
+                } else {
+                    drawTriangleInTile(c, c.triangles[entry], one);
+                    drawTriangleInTile(c, c.triangles[entry], tile);
+                }
+                for (int s = 0; s < S; ++s) {
+                    const std::size_t i = std::size_t(s);
+                    if (pd[i] != std::numeric_limits<float>::infinity() || pc[i] != colorBefore[i]) f.covered |= 1u << s;
+                    f.depth[i] = pd[i] == std::numeric_limits<float>::infinity() ? f.before[i] : pd[i];
+                    if (tile.depth[at + i] != f.before[i] || tile.color[at + i] != colorBefore[i]) f.passed |= 1u << s;
+                    if (tile.depth[at + i] != f.before[i]) f.wroteDepth |= 1u << s;
+                    if (f.covered & (1u << s)) f.color = pc[i];
+                }
+                k = next;
+                if (!f.covered) continue;
+                f.shadedAtCentre = S > 1;
+                if (line) {
+                    const LineSetup& l = c.lines[entry & ~kLineBit];
+                    f.source = ProbeFragment::Source::Line;
+                    f.id = Framebuffer::kAovLine;
+                    f.lineX0 = l.x0;
+                    f.lineY0 = l.y0;
+                    f.lineX1 = l.x1;
+                    f.lineY1 = l.y1;
+                    f.lineZ0 = l.z0;
+                    f.lineZ1 = l.z1;
+                    out.fragments.push_back(f);
+                    continue;
+                }
+                const TriangleSetup& tri = c.triangles[entry];
+                const DrawContext& d = *c.draw;
+                const std::size_t di = std::size_t(&d - draws.data());
+                f.source = drawSource[di];
+                f.object = drawObject[di];
+                f.triangle = tri.triangle;
+                f.id = std::int32_t(d.idPerTriangle ? d.idBase + std::int64_t(tri.triangle) : d.idBase);
+                f.backFacing = tri.backFacing;
+                const std::int64_t X = (std::int64_t(px) << kSubpixelBits) + kSubpixelHalf;
+                const std::int64_t Y = (std::int64_t(py) << kSubpixelBits) + kSubpixelHalf;
+                for (std::size_t j = 0; j < 3; ++j) f.edge[j] = std::int64_t(tri.a[j]) * X + std::int64_t(tri.b[j]) * Y + tri.c[j];
+                f.invArea2 = tri.invArea2;
+                f.invW = tri.invW;
+                const int nv = d.layout.count;
+                for (int v = 0; v < 3; ++v)
+                    for (int j = 0; j < nv && j < 12; ++j)
+                        f.varyings[std::size_t(v)][std::size_t(j)] = c.varyings[tri.varyingOffset + std::size_t(v * nv + j)];
+                f.colorOffset = d.layout.color;
+                f.normalOffset = d.layout.normal;
+                f.positionOffset = d.layout.position;
+                f.uvOffset = d.layout.uv;
+                out.fragments.push_back(f);
+            }
+        }
+    };
+    auto probeFinal = [&](const TileTarget& tile, ProbeResult& out) {
+        const std::size_t at = tile.index((*debug.probe)[0], (*debug.probe)[1]);
+        for (int s = 0; s < S; ++s) {
+            out.finalDepth[std::size_t(s)] = tile.depth[at + std::size_t(s)];
+            out.finalColor[std::size_t(s)] = tile.color[at + std::size_t(s)];
+        }
+    };
     auto drawBatch = [&](std::span<const SetupChunk> batch, bool firstBatch, bool lastBatch) {
         pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
             const std::size_t t = std::size_t(tileIndex);
@@ -450,15 +578,20 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             }
 
             // The tile's bin in this batch: every chunk's list for this tile, in submission order.
-            for (const SetupChunk& c : batch) {
-                const std::uint32_t b = c.bins.start[t], e = c.bins.start[t + 1];
-                for (std::uint32_t k = b; k < e;) {
-                    const std::uint32_t entry = c.bins.entries[k];
-                    if (entry & kLineBit) {
-                        k = drawLinesInTile(c, k, e, tile);  // a line, or a run of one anti-aliased stroke
-                    } else {
-                        drawTriangleInTile(c, c.triangles[entry], tile);
-                        ++k;
+            if (t == probeTile) {
+                probeBin(batch, tile, result.probe);
+                if (lastBatch && !direct) probeFinal(tile, result.probe);
+            } else {
+                for (const SetupChunk& c : batch) {
+                    const std::uint32_t b = c.bins.start[t], e = c.bins.start[t + 1];
+                    for (std::uint32_t k = b; k < e;) {
+                        const std::uint32_t entry = c.bins.entries[k];
+                        if (entry & kLineBit) {
+                            k = drawLinesInTile(c, k, e, tile);  // a line, or a run of one anti-aliased stroke
+                        } else {
+                            drawTriangleInTile(c, c.triangles[entry], tile);
+                            ++k;
+                        }
                     }
                 }
             }
@@ -531,6 +664,11 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         drawBatch(std::span<const SetupChunk>(slots.data(), used), first, last);
         rasterMs += ms(a, Clock::now());
         first = false;
+    }
+    if (probeTile != std::size_t(-1) && direct) {
+        const std::size_t at = fb.index((*debug.probe)[0], (*debug.probe)[1]);
+        result.probe.finalDepth[0] = fb.depth[at];
+        result.probe.finalColor[0] = fb.color[at];
     }
     for (std::uint64_t p : tilePassed) result.stats.samplesPassed += p;
     result.times = {vertexMs, setupMs, rasterMs, ms(t0, Clock::now())};

@@ -64,8 +64,15 @@ SphereExplanation explainSphere(const Ray& ray, const Vec3& center, float radius
                    " is negative: the line misses the sphere (no real roots)";
     } else if (e.hit) {
         const bool nearRoot = double(e.t) == double(float(r.t0));
-        e.reason = std::string(nearRoot ? "the nearer root t0" : "the farther root t1 (the origin is inside the sphere, t0 is behind it)") +
-                   " = " + num(e.t) + " lies in " + range(ray);
+        std::string why;
+        if (nearRoot)
+            why = "the nearer root t0";
+        else if (e.originInside)
+            why = "the origin is inside the sphere (c < 0), so t0 = " + num(r.t0) + " is behind it: the farther root t1";
+        else
+            why = "the origin is outside the sphere (c > 0) but t0 = " + num(r.t0) + " is below tMin = " + num(ray.tMin) +
+                  ": the farther root t1";
+        e.reason = why + " = " + num(e.t) + " lies in " + range(ray);
     } else if (r.t1 < ray.tMin) {
         e.reason = "both roots (" + num(r.t0) + ", " + num(r.t1) + ") are before tMin = " + num(ray.tMin) + ": the sphere is behind the ray";
     } else {

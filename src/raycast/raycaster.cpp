@@ -109,7 +109,8 @@ struct Tracer {
     }
 
     Vec3 shade(const Ray& ray, const Hit& hit, const Vec3& viewer, int depth,
-               const RayDifferential* footprint = nullptr) const {
+               const RayDifferential* footprint = nullptr,
+               std::vector<RayPixelTrace::ShadowRay>* shadowLog = nullptr) const {
         const SurfacePoint sp = accel.surface(ray, hit);
         SurfaceColors colors = SurfaceColors::of(*sp.material);
         if (sp.hasColor) colors.ambient = colors.diffuse = sp.color;  // GL_AMBIENT_AND_DIFFUSE
@@ -126,7 +127,10 @@ struct Tracer {
             for (std::size_t i = 0; i < nl; ++i) {
                 const Light& L = scene.lights[i];
                 const Vec3 l = directionToLight(L, sp.point);
-                if (dot(n, l) <= 0.0f) continue;  // unlit side: no diffuse to block
+                if (dot(n, l) <= 0.0f) {  // unlit side: no diffuse to block
+                    if (shadowLog) shadowLog->push_back({int(i), false, Ray(), false});
+                    continue;
+                }
                 Ray sr;
                 sr.origin = offsetPoint(sp.point, sp.geometricNormal, l);
                 if (L.positional()) {
@@ -136,6 +140,7 @@ struct Tracer {
                     sr.dir = l;
                 }
                 shadowedStore[i] = accel.occluded(sr);
+                if (shadowLog) shadowLog->push_back({int(i), true, sr, shadowedStore[i]});
             }
             shadowed = std::span<const bool>(shadowedStore.data(), nl);
         }
@@ -287,6 +292,95 @@ Vec2 samplePosition(int x, int y, int k, int samples) {
 }
 
 // ---- the renderer ------------------------------------------------------------------------------
+namespace {
+
+/// What one frame's pixels share.
+struct PixelContext {
+    const SceneAccel& accel;
+    const Scene& scene;
+    const RayCamera& camera;
+    const Tracer& tracer;
+    const PrimitiveIds& ids;
+    int samples;
+    bool wantAov;
+};
+
+struct PixelResult {
+    Rgba8 color = 0;
+    bool found = false;  ///< some sample hit
+    float depth = 1.0f, distance = std::numeric_limits<float>::infinity();
+    Vec3 normal{0, 0, 0};
+    Vec2 uv = Framebuffer::kAovNoUv;
+    std::int32_t id = Framebuffer::kAovNoPrimitive;
+};
+
+/// Pixel (x, y): every sample's primary ray, its nearest hit and shading, the mean colour and
+/// the nearest sample's depth, distance and AOVs. One sample: `found0` / `hit0` are the packet
+/// traversal's hit for the centre ray (the same as intersect's). `trace`: record each step.
+PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, const Hit* hit0, RayPixelTrace* trace) {
+    PixelResult out;
+    Vec3 sum(0.0f);
+    float bestT = std::numeric_limits<float>::infinity();
+    for (int k = 0; k < c.samples; ++k) {
+        const Vec2 s = samplePosition(x, y, k, c.samples);
+        Ray ray = c.camera.ray(float(x) + s.x, float(y) + s.y);
+        const Ray primary = ray;
+        Hit hit;
+        const bool found = found0 ? *found0 : c.accel.intersect(ray, hit);
+        if (hit0) hit = *hit0;
+        RayPixelTrace::Sample* log = nullptr;
+        if (trace) {
+            trace->samples.push_back({});
+            log = &trace->samples.back();
+            log->position = s;
+            log->ray = primary;
+            log->hit = found;
+            if (found) log->nearest = hit;
+        }
+        if (!found) {
+            sum += c.scene.background;
+            if (log) log->color = c.scene.background;
+            continue;
+        }
+        const RayDifferential footprint{c.camera.ray(float(x) + s.x + 1.0f, float(y) + s.y),
+                                        c.camera.ray(float(x) + s.x, float(y) + s.y + 1.0f)};
+        const Vec3 color = c.tracer.shade(primary, hit, c.tracer.cameraEye, 0, &footprint, log ? &log->shadows : nullptr);
+        sum += color;
+        if (log) {
+            log->color = color;
+            log->point = c.accel.surface(primary, hit).point;
+        }
+        if (hit.t < bestT) {
+            bestT = hit.t;
+            out.found = true;
+            if (trace) trace->nearestSample = k;
+            const SurfacePoint sp = c.accel.surface(primary, hit);
+            out.depth = c.camera.windowDepth(sp.point);
+            out.distance = c.camera.distance(primary, hit.t);
+            if (c.wantAov) aovOfHit(c.accel, c.ids, primary, hit, out.normal, out.uv, out.id);
+        }
+    }
+    out.color = toRgba8(c.samples == 1 ? sum : sum / float(c.samples));
+    return out;
+}
+
+}  // namespace
+
+RayPixelTrace traceRaycastPixel(const SceneAccel& accel, const RenderSettings& settings, int x, int y) {
+    const Scene& scene = accel.scene();
+    const int width = std::max(settings.width, 1), height = std::max(settings.height, 1);
+    const PrimitiveIds ids = primitiveIds(scene);
+    const RayCamera camera(scene.camera, width, height);
+    const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel)};
+    const PixelContext ctx{accel, scene, camera, tracer, ids, std::clamp(settings.samples, 1, kMaxSamples), true};
+    RayPixelTrace trace;
+    const PixelResult p = shadePixel(ctx, x, y, nullptr, nullptr, &trace);
+    trace.color = p.color;
+    trace.depth = p.depth;
+    trace.id = p.id;
+    return trace;
+}
+
 Framebuffer renderRaycast(const Scene& scene, const RenderSettings& settings, ThreadPool& pool) {
     const SceneAccel accel(scene, pool);
     return renderRaycast(accel, settings, pool);
@@ -309,6 +403,7 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
     const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel)};
     const int samples = std::clamp(settings.samples, 1, kMaxSamples);
     const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+    const PixelContext ctx{accel, scene, camera, tracer, ids, samples, wantAov};
 
     if (settings.progress) settings.progress->total += tilesX * tilesY;
     pool.parallelFor(tilesX * tilesY, [&](int tile, int) {
@@ -338,43 +433,17 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
                 }
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
-                Vec3 sum(0.0f);
-                float bestT = std::numeric_limits<float>::infinity();
-                float depth = 1.0f, dist = std::numeric_limits<float>::infinity();
-                Vec3 normal(0, 0, 0);
-                Vec2 uv = Framebuffer::kAovNoUv;
-                std::int32_t id = Framebuffer::kAovNoPrimitive;
-                for (int k = 0; k < samples; ++k) {
-                    const Vec2 s = samplePosition(x, y, k, samples);
-                    Ray ray = camera.ray(float(x) + s.x, float(y) + s.y);
-                    const Ray primary = ray;
-                    Hit hit;
-                    const std::size_t inTile = std::size_t((y - y0) * kTile + (x - x0));
-                    const bool found = samples == 1 ? tileFound[inTile] : accel.intersect(ray, hit);
-                    if (samples == 1) hit = tileHit[inTile];
-                    if (!found) {
-                        sum += scene.background;
-                        continue;
-                    }
-                    const RayDifferential footprint{camera.ray(float(x) + s.x + 1.0f, float(y) + s.y),
-                                                    camera.ray(float(x) + s.x, float(y) + s.y + 1.0f)};
-                    sum += tracer.shade(primary, hit, tracer.cameraEye, 0, &footprint);
-                    if (hit.t < bestT) {
-                        bestT = hit.t;
-                        const SurfacePoint sp = accel.surface(primary, hit);
-                        depth = camera.windowDepth(sp.point);
-                        dist = camera.distance(primary, hit.t);
-                        if (wantAov) aovOfHit(accel, ids, primary, hit, normal, uv, id);
-                    }
-                }
+                const std::size_t inTile = std::size_t((y - y0) * kTile + (x - x0));
+                const PixelResult p = shadePixel(ctx, x, y, samples == 1 ? &tileFound[inTile] : nullptr,
+                                                 samples == 1 ? &tileHit[inTile] : nullptr, nullptr);
                 const std::size_t i = fb.index(x, y);
-                fb.color[i] = toRgba8(samples == 1 ? sum : sum / float(samples));
-                if (bestT < std::numeric_limits<float>::infinity()) {
-                    fb.depth[i] = depth;
-                    if (settings.wantDistance) fb.distance[i] = dist;
-                    if (settings.wantNormal) fb.normal[i] = normal;
-                    if (settings.wantUv) fb.uv[i] = uv;
-                    if (settings.wantTriangleId) fb.triangleId[i] = id;
+                fb.color[i] = p.color;
+                if (p.found) {
+                    fb.depth[i] = p.depth;
+                    if (settings.wantDistance) fb.distance[i] = p.distance;
+                    if (settings.wantNormal) fb.normal[i] = p.normal;
+                    if (settings.wantUv) fb.uv[i] = p.uv;
+                    if (settings.wantTriangleId) fb.triangleId[i] = p.id;
                 }
             }
     });

@@ -553,7 +553,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
     if (n.has("shade"))
         shade = n["shade"].choice<ShadeMode>({{"flat", ShadeMode::Flat}, {"gouraud", ShadeMode::Gouraud}, {"phong", ShadeMode::Phong}});
     Scene& scene = L.out.scene;
-    const UvMapping uv = n.has("uv") ? namedValue<UvMapping>(n["uv"], uvMappingFromName, "sphere, cylinder, mesh")
+    const UvMapping uv = n.has("uv") ? namedValue<UvMapping>(n["uv"], uvMappingFromName, "sphere, cylinder, mesh, sphere-course")
                                      : UvMapping::Mesh;
     auto place = [&](Mesh mesh) {
         applyUvMapping(mesh, uv);
@@ -642,7 +642,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         const int slices = intAt("slices", 48, 3, 4096), stacks = intAt("stacks", 24, 2, 4096);
         addTriangles(L, std::size_t(slices) * std::size_t(stacks) * 2, n);  // as the rasterizer tessellates it
         double s = 1;
-        if (isTranslateUniformScale(model, s) && uv != UvMapping::Cylinder) {
+        if (isTranslateUniformScale(model, s) && (uv == UvMapping::Mesh || uv == UvMapping::Sphere)) {
             // Stays analytic: the ray caster intersects it exactly, the rasterizer tessellates it.
             Sphere sp;
             sp.center = Vec3(transformPoint(model, Vec3d(center)));

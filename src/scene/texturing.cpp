@@ -44,7 +44,8 @@ constexpr Named<TexEnv> kEnvs[] = {
     {"modulate", TexEnv::Modulate}, {"replace", TexEnv::Replace}, {"decal", TexEnv::Decal},
     {"blend", TexEnv::Blend},       {"add", TexEnv::Add}};
 constexpr Named<UvMapping> kMappings[] = {
-    {"mesh", UvMapping::Mesh}, {"sphere", UvMapping::Sphere}, {"cylinder", UvMapping::Cylinder}};
+    {"mesh", UvMapping::Mesh}, {"sphere", UvMapping::Sphere}, {"cylinder", UvMapping::Cylinder},
+    {"sphere-course", UvMapping::SphereCourse}};
 
 /// A private copy of an instance's mesh, made once per shared mesh (`copies` remembers them).
 Mesh& ownMesh(MeshInstance& inst, std::map<const Mesh*, std::shared_ptr<Mesh>>& copies) {
@@ -116,6 +117,8 @@ void applyUvMapping(Mesh& mesh, UvMapping mapping) {
     frame.center = box.center();
     if (mapping == UvMapping::Sphere) {
         generateSphericalUVs(mesh, frame);
+    } else if (mapping == UvMapping::SphereCourse) {
+        generateSphericalUVs(mesh, courseSphereFrame(frame.center));
     } else {
         frame.center.y = box.lo.y;
         generateCylindricalUVs(mesh, frame, 0.0f);  // t spans the mesh's height
@@ -131,7 +134,9 @@ void applyUvMapping(Scene& scene, UvMapping mapping) {
         Mesh& m = ownMesh(inst, copies);
         if (fresh) applyUvMapping(m, mapping);
     }
-    if (mapping != UvMapping::Cylinder) return;
+    // Analytic spheres carry prism's spherical mapping (the ray caster's sphericalUV); any other
+    // mapping turns them into meshes that carry it.
+    if (mapping == UvMapping::Sphere) return;
     for (const Sphere& s : scene.spheres) {
         MeshInstance inst;
         Mesh m = uvSphere(1.0f, s.slices, s.stacks);

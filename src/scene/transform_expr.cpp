@@ -74,16 +74,16 @@ Mat4d build(const std::string& fn, const std::vector<double>& a, Parser& p) {
 }
 }  // namespace
 
-Mat4d parseTransform(const std::string& text) {
+std::vector<TransformFactor> parseTransformFactors(const std::string& text) {
     Parser p{text};
-    Mat4d m;
+    std::vector<TransformFactor> out;
     p.skipSpace();
     while (p.i < text.size()) {
         const std::size_t at = p.i;
         const std::string fn = p.name();
         const auto a = p.args();
         try {
-            m = m * build(fn, a, p);
+            out.push_back({text.substr(at, p.i - at), build(fn, a, p)});
         } catch (const Error& e) {
             p.i = at;
             if (std::string(e.what()).rfind("transform \"", 0) == 0) throw;
@@ -91,6 +91,12 @@ Mat4d parseTransform(const std::string& text) {
         }
         p.skipSpace();
     }
+    return out;
+}
+
+Mat4d parseTransform(const std::string& text) {
+    Mat4d m;
+    for (const TransformFactor& f : parseTransformFactors(text)) m = m * f.matrix;
     return m;
 }
 

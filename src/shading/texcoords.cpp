@@ -24,7 +24,7 @@ Basis basisOf(const UvFrame& f) {
     if (!(rl > 1e-6f * std::max(1.0f, length(f.seam))))
         throw Error("texture projection: the seam direction is parallel to the axis");
     const Vec3 r = r0 / rl;
-    return {a, r, cross(a, r)};
+    return {a, r, f.clockwise ? cross(r, a) : cross(a, r)};
 }
 
 float thetaS(const Vec3& d, const Basis& B) {

@@ -36,7 +36,7 @@ TEST(ExplainLine, PrintsBresenhamsPixelsAndErrorTerm) {
     // By hand: y = 3x/7 rounded: 0 0 1 1 2 2 3 3.
     const std::set<std::pair<int, int>> expected = {{0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 3}};
     EXPECT_EQ(steps(r.out), expected);
-    EXPECT_NE(r.out.find("     2     2     1       -2   minor step"), std::string::npos) << r.out;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(\n +2 +2 +1 +-2 +-3   minor step\n)"))) << r.out;
     // A steep line in another octant: the same pixels as the library's walk, reversed too.
     const auto s = runCli({"explain", "line", "--from", "3,-2", "--to", "-1,9"});
     ASSERT_EQ(s.status, 0) << s.err;

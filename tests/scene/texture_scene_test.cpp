@@ -93,7 +93,7 @@ TEST(SceneTextures, Errors) {
     EXPECT_EQ(errorOf(R"({"materials": {"m": {"texture": {}}}})"),
               "test.json: /materials/m/texture: a texture needs exactly one of \"file\" and \"procedural\"");
     EXPECT_EQ(errorOf(R"({"objects": [{"type": "cube", "uv": "planar"}]})"),
-              "test.json: /objects/0/uv: 'planar' is not one of sphere, cylinder, mesh");
+              "test.json: /objects/0/uv: 'planar' is not one of sphere, cylinder, mesh, sphere-course");
     // A missing file and an empty file are named.
     const std::string missing = errorOf(R"({"materials": {"m": {"texture": {"file": "nope.png"}}}})", "/tmp/x/s.json");
     EXPECT_NE(missing.find("/materials/m/texture/file"), std::string::npos) << missing;

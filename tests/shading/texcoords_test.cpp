@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "prism/scene/texturing.h"
 #include "prism/shading/texcoords.h"
 #include "prism/util/error.h"
 
@@ -162,4 +163,35 @@ TEST(TexCoords, SeamAwareDelta) {
     EXPECT_NEAR(seamAwareDelta({-0.97f, 0.1f}).x, 0.03f, 1e-6);
     EXPECT_NEAR(seamAwareDelta({0.01f, 0.1f}).x, 0.01f, 1e-6);
     EXPECT_EQ(seamAwareDelta({0.01f, 0.1f}).y, 0.1f);
+}
+
+// The course's spherical mapping (docs/ALGORITHMS.md section 9): theta = atan2(z, x),
+// s = theta / 2pi, t = 1 - phi / pi; courseSphereFrame gives it exactly, and prism's default
+// frame gives s = (0.75 - s_course) mod 1 with the same t.
+TEST(SphericalUv, CourseFrameIsTheTextbookFormulaAndDefaultIsItsMirror) {
+    const Vec3 c(0.5f, -1, 2);
+    for (int i = 0; i < 200; ++i) {
+        const float th = 0.37f * float(i), ph = 0.05f + 3.0f * float(i % 19) / 19.0f;
+        const Vec3 d(std::sin(ph) * std::cos(th), std::cos(ph), std::sin(ph) * std::sin(th));
+        const Vec3 p = c + d * 1.7f;
+        double theta = std::atan2(double(d.z), double(d.x));
+        if (theta < 0) theta += 2 * M_PI;
+        const double sCourse = theta / (2 * M_PI), tCourse = 1 - std::acos(double(d.y)) / M_PI;
+        const Vec2 course = sphericalUV(p, courseSphereFrame(c));
+        EXPECT_NEAR(std::fmod(double(course.x) - sCourse + 1.5, 1.0) - 0.5, 0, 1e-5) << i;
+        EXPECT_NEAR(course.y, tCourse, 1e-5) << i;
+        UvFrame prismFrame;
+        prismFrame.center = c;
+        const Vec2 ours = sphericalUV(p, prismFrame);
+        const double expected = std::fmod(0.75 - sCourse + 2.0, 1.0);
+        EXPECT_NEAR(std::fmod(double(ours.x) - expected + 1.5, 1.0) - 0.5, 0, 1e-5) << i;
+        EXPECT_NEAR(ours.y, course.y, 1e-6) << i;
+    }
+    // A mesh through the scene-level mapping gets the course's coordinates too.
+    Mesh m;
+    m.positions = {{1, 0, 0}, {0, 0, 1}, {-1, 0, 0}, {0, 0, -1}, {0.5f, 0.5f, 0.5f}, {0, 1, 0}, {0, -1, 0}};
+    m.indices = {1, 2, 4};
+    applyUvMapping(m, UvMapping::SphereCourse);  // about the box centre, the origin
+    EXPECT_NEAR(m.uvs[m.indices[0]].x, 0.25, 1e-5);  // +z
+    EXPECT_NEAR(m.uvs[m.indices[1]].x, 0.5, 1e-5);   // -x
 }

@@ -542,6 +542,9 @@ public:
     /// line, scaled by n (prism explain line prints it).
     std::int64_t error() const { return err_; }
     std::int64_t minorExtent() const { return dMinor_; }
+    /// The rule next() steps the minor coordinate by: e >= n when it falls (sMinor < 0, so that
+    /// a tie goes to the smaller coordinate), e > n when it rises.
+    bool stepsOnTie() const { return roundUp_; }
     /// All pixels of the line, for tests and simple callers.
     template <typename F>
     void forEach(F&& plot) {

@@ -7,7 +7,9 @@
 // docs/ALGORITHMS.md sections 3-6 and 8 for the algorithms.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "prism/image/framebuffer.h"
@@ -34,8 +36,54 @@ struct RasterStats {
     std::uint64_t samplesPassed = 0;     ///< samples that passed the depth test and were written
 };
 
+/// One primitive's visit to the probed pixel (RasterDebug::probe), in drawing order: what the
+/// rasterizer itself computed there. Recorded by drawing each primitive of the pixel's tile a
+/// second time into a one-pixel target (the same drawTriangleInTile / drawLinesInTile code,
+/// depth cleared to +inf so every covered sample reports its depth and the shaded colour),
+/// then for real into the tile: no second implementation of coverage, depth or shading.
+struct ProbeFragment {
+    enum class Source : std::uint8_t { Mesh, Sphere, Plane, Line };
+    Source source = Source::Mesh;
+    /// Mesh: index into Scene::meshes; Sphere / Plane: into Scene::spheres / planes; Line: -1.
+    int object = -1;
+    std::uint32_t triangle = 0;  ///< the triangle of the draw's (possibly tessellated) mesh
+    std::int32_t id = -1;        ///< the triangle id AOV's number (primitive_ids.h); -2 for lines
+    unsigned covered = 0;        ///< bit s: sample s is inside the primitive
+    unsigned passed = 0;         ///< bit s: sample s passed the depth test (GL_LESS) and was written
+    /// bit s: it wrote sample s's depth (a passing triangle; an anti-aliased line only where its
+    /// coverage is >= 1/2, overlays never): what the depth buffer and the id AOV then hold.
+    unsigned wroteDepth = 0;
+    std::array<float, 8> depth{};   ///< the fragment's window depth at each covered sample
+    std::array<float, 8> before{};  ///< the depth buffer's value there before this primitive
+    std::uint32_t color = 0;     ///< the fragment's shaded RGBA8 (once per pixel, at its centre)
+    bool backFacing = false;
+    bool shadedAtCentre = true;  ///< several samples: the colour is shaded at the pixel centre
+    // The rasterizer's own numbers for the pixel centre (triangles): the edge values E_k of the
+    // set-up triangle (vertex k of the set-up order, counter-clockwise), 1 / (2 area) and 1 / w
+    // of its vertices, the varyings of its three vertices (layout below) and whether assembly
+    // clipped it (the set-up triangle is then a piece of the mesh triangle).
+    std::array<std::int64_t, 3> edge{};
+    float invArea2 = 0;
+    std::array<float, 3> invW{};
+    std::array<std::array<float, 12>, 3> varyings{};
+    int colorOffset = -1, normalOffset = -1, positionOffset = -1, uvOffset = -1;
+    /// Lines: the end pixels and window depths of the segment.
+    int lineX0 = 0, lineY0 = 0, lineX1 = 0, lineY1 = 0;
+    float lineZ0 = 0, lineZ1 = 0;
+};
+
+/// The probe's result: every fragment that reached the pixel, and its samples at the end.
+struct ProbeResult {
+    std::vector<ProbeFragment> fragments;
+    std::array<float, 8> finalDepth{};       ///< each sample's depth after the frame
+    std::array<std::uint32_t, 8> finalColor{};  ///< each sample's RGBA8 after the frame
+};
+
 /// Test and inspection hooks that the normal renderRaster never uses.
 struct RasterDebug {
+    /// Record every fragment that reaches this pixel (window coordinates: x right, y up) into
+    /// RasterResult::probe (prism/explain/pixel.h explains them). Off: no cost (one test per tile).
+    std::optional<std::array<int, 2>> probe;
     /// Instead of depth testing and shading, count how many primitives cover each sample (no
     /// depth test): RasterResult::coverage gets width * height * samples counts.
     bool countCoverage = false;
@@ -74,6 +122,7 @@ struct RasterResult {
     std::size_t peakBatchPrimitives = 0;   ///< the most set-up triangles and lines held at once
     std::size_t peakVertices = 0;          ///< the most vertex-stage vertices held at once
     std::uint64_t verticesShaded = 0;      ///< vertices run through the vertex stage (windows overlap)
+    ProbeResult probe;                     ///< with RasterDebug::probe
 };
 
 /// renderRaster into an existing framebuffer, reusing its storage (no allocation when the size

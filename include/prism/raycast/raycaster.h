@@ -49,6 +49,33 @@ private:
 /// (a per-pixel shuffle), jittered. Jitter comes from a hash of (x, y, k): deterministic.
 Vec2 samplePosition(int x, int y, int k, int samples);
 
+/// What the ray caster computed for one pixel, by the code renderRaycast runs for it (for
+/// `prism explain pixel --renderer raycast`, prism/explain/pixel.h).
+struct RayPixelTrace {
+    struct ShadowRay {
+        int light = 0;
+        bool cast = false;      ///< false: the point faces away from the light (no ray needed)
+        Ray ray;                ///< origin offset off the surface; tMax 1 - 1e-5 for a positional light
+        bool occluded = false;
+    };
+    struct Sample {
+        Vec2 position;          ///< in the pixel, [0, 1)^2 from its lower-left corner
+        Ray ray;                ///< the primary ray (before the hit shortened it)
+        bool hit = false;
+        Hit nearest;
+        Vec3 point;             ///< the hit point (world)
+        Vec3 color;             ///< the sample's colour (shaded, textured, reflections), float
+        std::vector<ShadowRay> shadows;
+    };
+    std::vector<Sample> samples;
+    int nearestSample = -1;     ///< the sample whose depth, distance and AOVs the pixel keeps
+    Rgba8 color = 0;            ///< the pixel, as renderRaycast stores it
+    float depth = 1;            ///< window depth (1: nothing hit)
+    std::int32_t id = -1;       ///< the triangle id AOV
+};
+/// Traces pixel (x, y) (window coordinates, y up) as renderRaycast does.
+RayPixelTrace traceRaycastPixel(const SceneAccel& accel, const RenderSettings& settings, int x, int y);
+
 /// Renders the scene: colour (RGBA8, alpha 1), window depth (1 where nothing was hit) and, when
 /// settings.wantDistance, the distance AOV. Pixels are computed in 16x16 tiles spread over
 /// `pool`; the bytes do not depend on the thread count. With samples > 1 the colour is the mean

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "prism/math/mat.h"
 
@@ -14,5 +15,14 @@ namespace prism {
 /// rotateY(deg), rotateZ(deg), shear(xy,xz,yx,yz,zx,zy) and matrix(16 numbers, row by row in reading order).
 /// Throws prism::Error naming the offending character position.
 Mat4d parseTransform(const std::string& text);
+
+/// One call of a transform text and its matrix (`prism explain --point` prints each).
+struct TransformFactor {
+    std::string text;  ///< the call as written, e.g. "rotate(30,0,1,0)"
+    Mat4d matrix;
+};
+/// The calls of `text` in order, each with its matrix: parseTransform is their product, left to
+/// right. Throws as parseTransform does.
+std::vector<TransformFactor> parseTransformFactors(const std::string& text);
 
 }  // namespace prism

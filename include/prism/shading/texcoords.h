@@ -8,6 +8,9 @@
 // the back and s = 0.5 faces +z, the default camera.
 //   spherical:   s = theta / 2 pi,  t = 1 - phi / pi  (phi = angle from +axis)
 //   cylindrical: s = theta / 2 pi,  t = (p - center) . axis / height
+// `clockwise` counts theta the other way (seen from +axis): the textbook's spherical mapping
+// theta = atan2(z, x) about +y is axis +y, seam +x, clockwise (it reads mirrored from outside;
+// prism's default gives s_prism = (3/4 - s_course) mod 1, the same t).
 #pragma once
 
 #include <cmath>
@@ -20,7 +23,11 @@ struct UvFrame {
     Vec3 center{0, 0, 0};  ///< the sphere's centre; the cylinder's bottom centre
     Vec3 axis{0, 1, 0};    ///< towards t = 1 (need not be unit length)
     Vec3 seam{0, 0, -1};   ///< where s = 0; must not be parallel to axis
+    bool clockwise = false;  ///< theta clockwise seen from +axis (the course's atan2(z, x))
 };
+/// The frame of the course's spherical mapping: theta = atan2(z - cz, x - cx), s = theta / 2 pi
+/// (in [0, 1)), t = 1 - phi / pi with phi from +y.
+inline UvFrame courseSphereFrame(const Vec3& center = {0, 0, 0}) { return {center, {0, 1, 0}, {1, 0, 0}, true}; }
 
 /// (s, t) of one point, no seam or pole handling (s in [0, 1), t in [0, 1]). The ray caster
 /// uses these for analytic spheres per hit.
