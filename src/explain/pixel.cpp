@@ -61,7 +61,9 @@ Json jvec(const V& v, int n) {
 }
 std::array<int, 3> rgbOf(Rgba8 c) { return {channel(c, 0), channel(c, 1), channel(c, 2)}; }
 std::string rgbText(const std::array<int, 3>& c) {
-    return "(" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + ")";
+    char buf[48];  // snprintf: GCC 12's -Wrestrict misfires on the equivalent string concatenation
+    std::snprintf(buf, sizeof buf, "(%d, %d, %d)", c[0], c[1], c[2]);
+    return buf;
 }
 Json rgbJson(const std::array<int, 3>& c) { return Json::array({c[0], c[1], c[2]}); }
 const char* shadeName(ShadeMode m) {
