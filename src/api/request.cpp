@@ -122,6 +122,10 @@ SceneFile loadScene(const SceneRequest& rq) {
     }
     if (rq.nearPlane) cam.near = *rq.nearPlane;
     if (rq.farPlane) cam.far = *rq.farPlane;
+    if (rq.gaze) {
+        if (rq.target) throw UsageError("give --target or --gaze, not both");
+        cam.target = cam.eye + *rq.gaze;
+    }
     if (rq.up) cam.up = *rq.up;
     if (rq.fovy) cam.fovy = *rq.fovy;
     if (rq.ortho) cam.orthoHalfHeight = *rq.ortho;

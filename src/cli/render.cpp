@@ -34,6 +34,7 @@ camera:
   --width W --height H      image size in pixels (default 800 x 600 for a mesh)
   --eye x,y,z               camera position (default: framed to the model's bounding box)
   --target x,y,z            the point looked at (default: the bounding box centre)
+  --gaze x,y,z              the viewing direction instead (the course's g: target = eye + g)
   --up x,y,z                up direction (default 0,1,0)
   --fovy DEG                vertical field of view (default 45)
   --near N --far F          clipping planes (default: from the bounding box)
@@ -53,7 +54,8 @@ material (replaces the file's own materials):
 textures (a mesh's own map_Kd textures load by themselves; these flags override):
   --texture FILE|checker|grid|uvtest   texture every material with an image or a pattern
                             (a mesh without texture coordinates needs --uv as well)
-  --uv sphere|cylinder|mesh generate texture coordinates (about each mesh's box centre, +y axis)
+  --uv sphere|cylinder|mesh|sphere-course  generate texture coordinates (about each mesh's box
+                            centre, +y axis; sphere-course: the textbook's theta = atan2(z, x))
                             or keep the mesh's own (default)
   --wrap repeat|clamp|mirror|border    both axes; --wrap-s, --wrap-t for one
   --border r,g,b,a          the border colour of --wrap border (default 0,0,0,0)
@@ -183,6 +185,10 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--height") q.height = r.intValue(1, 16384);
         else if (f == "--eye") q.eye = r.vec3Value();
         else if (f == "--target") q.target = r.vec3Value();
+        else if (f == "--gaze") {
+            q.gaze = r.vec3Value();
+            if (!(length(*q.gaze) > 0)) throw UsageError("--gaze must not be zero");
+        }
         else if (f == "--up") q.up = r.vec3Value();
         else if (f == "--fovy") q.fovy = r.floatValue();
         else if (f == "--near") q.nearPlane = r.floatValue();
@@ -249,7 +255,7 @@ Options parse(const std::vector<std::string>& args) {
             else if (v == "raycast") q.renderer = RendererKind::Raycast;
             else throw UsageError("--renderer: '" + v + "' is not one of raster, raycast");
         } else if (f == "--texture") t.texture = r.value();
-        else if (f == "--uv") t.uv = named(r, uvMappingFromName, "sphere, cylinder, mesh");
+        else if (f == "--uv") t.uv = named(r, uvMappingFromName, "sphere, cylinder, mesh, sphere-course");
         else if (f == "--wrap") t.wrapS = t.wrapT = named(r, wrapFromName, wrapNames());
         else if (f == "--wrap-s") t.wrapS = named(r, wrapFromName, wrapNames());
         else if (f == "--wrap-t") t.wrapT = named(r, wrapFromName, wrapNames());
@@ -492,6 +498,14 @@ int runBench(const std::vector<std::string>& args) {
                 triangleCount(scene, false), pixels, pool.size(), buildMs, cm, cmin,
                 double(pixels) * std::max(1, settings.samples) / (cm * 1e3));
     return 0;
+}
+
+PreparedScene prepareRenderScene(const std::vector<std::string>& args) {
+    const Options o = parse(args);
+    if (o.help) throw UsageError("--help is not a render option here (see 'prism render --help')");
+    PreparedScene p{loadScene(o.request)};
+    if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") p.file.settings.simd = false;
+    return p;
 }
 
 const char* renderHelp() { return kRenderHelp; }

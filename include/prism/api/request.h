@@ -47,6 +47,7 @@ struct SceneRequest {
     // The camera. A mesh file is framed with fovy and eye (if given); target, near and far then
     // replace the framed ones.
     std::optional<Vec3> eye, target, up;
+    std::optional<Vec3> gaze;  ///< the viewing direction instead of a target: target = eye + gaze
     std::optional<float> fovy, nearPlane, farPlane;
     std::optional<float> ortho;  ///< orthographic, this half height
     // Lights and light model.
