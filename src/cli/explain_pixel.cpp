@@ -77,7 +77,8 @@ int runExplainPixel(const std::vector<std::string>& args) {
             continue;
         }
         if (a == "-o" || a == "--output" || a == "--depth-out" || a == "--distance-out" || a == "--normal-out" ||
-            a == "--uv-out" || a == "--id-out" || a == "--orbit" || a == "--frames")
+            a == "--uv-out" || a == "--id-out" || a == "--orbit" || a == "--frames" || a == "--overdraw-out" ||
+            a == "--clip-out" || a == "--clipped-out" || a == "--wire-over")
             throw UsageError(a + ": explain pixel writes no files and renders one frame");
         rest.push_back(a);
     }

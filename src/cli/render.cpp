@@ -20,7 +20,9 @@
 #include "prism/geometry/mesh_stats.h"
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
+#include "prism/image/viewable.h"
 #include "prism/raster/renderer.h"
+#include "prism/raster/views.h"
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
@@ -89,8 +91,20 @@ drawing:
   --threads N               worker threads (default: all cores)
 output:
   -o, --output FILE         .png or .ppm (default prism.png)
-  --depth-out FILE.pfm      window depth in [0, 1] (1 where nothing is drawn), rows bottom to top
-  --distance-out FILE.pfm   distance from the eye to the visible point (+inf where nothing is drawn)
+  --depth-out FILE          .pfm: window depth in [0, 1] (1 where nothing is drawn), rows bottom to
+                            top. .png: viewable: each pixel's depth linearised back to eye space
+                            (z_e = 2 f n / ((f + n) - z_ndc (f - n)); orthographic n + z_w (f - n))
+                            and stretched over the nearest..farthest drawn pixel: nearest white,
+                            farthest dark grey (40), black where nothing is drawn
+  --distance-out FILE       .pfm: distance from the eye to the visible point (+inf where nothing is
+                            drawn); .png: stretched over the visible range as --depth-out's .png
+  --overdraw-out FILE.png   how many fragments each pixel received (primitives covering its centre,
+                            no depth test) as a heat map: black 0, dark blue 1, through cyan, green,
+                            yellow and red to white at the largest count (raster)
+  --wire-over               lay the visible triangle edges over the shaded image, in yellow (raster)
+  --clip-out FILE.png       the clip-space picture: every triangle's edges in NDC x, y over [-2, 2]^2,
+                            the view volume's square outlined, front faces green, back faces red
+  --clipped-out FILE.png    the same after clipping against the view volume (raster)
   --normal-out FILE         the visible point's shading normal (world space, unit; flipped towards the
                             viewer on back faces with --two-sided): .pfm 3 floats (0,0,0 where nothing
                             is drawn) or .png 0.5 + 0.5 n (black where nothing is drawn)
@@ -133,6 +147,10 @@ struct Options {
     std::optional<std::string> input;
     std::string output = "prism.png";
     std::optional<std::string> depthOut, distanceOut;
+    /// The pipeline's pictures (prism/raster/views.h): fragments per pixel, the clip-space
+    /// picture before and after clipping; --wire-over lays the wireframe over the image.
+    std::optional<std::string> overdrawOut, clipOut, clippedOut;
+    bool wireOver = false;
     std::optional<std::string> normalOut, uvOut, idOut;  ///< the AOV files (.pfm or .png)
     std::optional<Vec3> eye, target, up;
     std::optional<Vec3> gaze;  ///< --gaze: the viewing direction, target = eye + gaze
@@ -346,6 +364,10 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--threads") o.settings.threads = r.intValue(1, 256);
         else if (f == "--depth-out") o.depthOut = r.value();
         else if (f == "--distance-out") o.distanceOut = r.value();
+        else if (f == "--overdraw-out") o.overdrawOut = r.value();
+        else if (f == "--clip-out") o.clipOut = r.value();
+        else if (f == "--clipped-out") o.clippedOut = r.value();
+        else if (f == "--wire-over") o.wireOver = true;
         else if (f == "--normal-out") o.normalOut = r.value();
         else if (f == "--uv-out") o.uvOut = r.value();
         else if (f == "--id-out") o.idOut = r.value();
@@ -668,6 +690,9 @@ void refuseSharedOutputs(const Options& o) {
     if (o.normalOut) outs.emplace_back("--normal-out", *o.normalOut);
     if (o.uvOut) outs.emplace_back("--uv-out", *o.uvOut);
     if (o.idOut) outs.emplace_back("--id-out", *o.idOut);
+    if (o.overdrawOut) outs.emplace_back("--overdraw-out", *o.overdrawOut);
+    if (o.clipOut) outs.emplace_back("--clip-out", *o.clipOut);
+    if (o.clippedOut) outs.emplace_back("--clipped-out", *o.clippedOut);
     for (std::size_t i = 0; i < outs.size(); ++i)
         for (std::size_t j = i + 1; j < outs.size(); ++j)
             if (std::filesystem::path(outs[i].second).lexically_normal() ==
@@ -747,8 +772,14 @@ int runRender(const std::vector<std::string>& args) {
     if (o.uvOut) refuseOverwritingInput(o, *o.uvOut);
     if (o.idOut) refuseOverwritingInput(o, *o.idOut);
     checkOutputPath(o.output, {".png", ".ppm"}, "--output");
-    if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm"}, "--depth-out");
-    if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm"}, "--distance-out");
+    if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm", ".png"}, "--depth-out");
+    if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm", ".png"}, "--distance-out");
+    for (const auto& [flag, path] : {std::pair{"--overdraw-out", o.overdrawOut}, std::pair{"--clip-out", o.clipOut},
+                                     std::pair{"--clipped-out", o.clippedOut}})
+        if (path) {
+            refuseOverwritingInput(o, *path);
+            checkOutputPath(*path, {".png"}, flag);
+        }
     if (o.normalOut) checkOutputPath(*o.normalOut, {".pfm", ".png"}, "--normal-out");
     if (o.uvOut) checkOutputPath(*o.uvOut, {".pfm", ".png"}, "--uv-out");
     if (o.idOut) checkOutputPath(*o.idOut, {".pfm", ".png"}, "--id-out");
@@ -786,15 +817,30 @@ int runRender(const std::vector<std::string>& args) {
     // refers to `scene`, whose camera may move for an orbit).
     std::optional<SceneAccel> accel;
     if (file.renderer == RendererKind::Raycast) accel.emplace(scene, pool);
+    if (accel && (o.wireOver || o.overdrawOut || o.clipOut || o.clippedOut))
+        throw UsageError(std::string(o.wireOver ? "--wire-over" : o.overdrawOut ? "--overdraw-out" : o.clipOut ? "--clip-out" : "--clipped-out") +
+                         " shows the rasterizer's pipeline; it does not apply to --renderer raycast");
     auto renderOnce = [&] {
-        return accel ? renderRaycast(*accel, settings, pool) : renderRaster(scene, settings, pool);
+        if (accel) return renderRaycast(*accel, settings, pool);
+        return o.wireOver ? renderRasterWireOver(scene, settings, pool) : renderRaster(scene, settings, pool);
     };
     auto writeOutputs = [&](const Framebuffer& fb, int frame) {
         auto name = [&](const std::string& path) { return frame < 0 ? path : numbered(path, frame); };
         const Image8 img = toImage(fb);
         writeImage(name(o.output), o.gamma ? encodeSrgb(img) : img);
-        if (o.depthOut) writePfm(name(*o.depthOut), fb.width, fb.height, fb.depth);
-        if (o.distanceOut) writePfm(name(*o.distanceOut), fb.width, fb.height, fb.distance);
+        const Camera& cam = scene.camera;
+        if (o.depthOut) {
+            if (isPfm(*o.depthOut)) writePfm(name(*o.depthOut), fb.width, fb.height, fb.depth);
+            else writeImage(name(*o.depthOut), viewableDepth(fb, cam.near, cam.far, cam.orthographic()));
+        }
+        if (o.distanceOut) {
+            if (isPfm(*o.distanceOut)) writePfm(name(*o.distanceOut), fb.width, fb.height, fb.distance);
+            else writeImage(name(*o.distanceOut), viewableDistance(fb));
+        }
+        if (o.overdrawOut)
+            writeImage(name(*o.overdrawOut), heatMap(overdrawCounts(scene, settings, pool), fb.width, fb.height));
+        if (o.clipOut) writeImage(name(*o.clipOut), clipSpacePicture(scene, settings, false));
+        if (o.clippedOut) writeImage(name(*o.clippedOut), clipSpacePicture(scene, settings, true));
         if (o.normalOut) writeNormalAov(name(*o.normalOut), fb);
         if (o.uvOut) writeUvAov(name(*o.uvOut), fb);
         if (o.idOut) writeTriangleIdAov(name(*o.idOut), fb);

@@ -48,7 +48,7 @@ TEST(RenderOutput, BadOutputPathsFailBeforeRendering) {
     // A device is never replaced (the atomic write would rename over it).
     r = runCli({"render", "-o", "/dev/null"});
     EXPECT_NE(r.status, 0);
-    r = runCli({"render", "-o", dir + "/x.png", "--depth-out", dir + "/d.png"});
+    r = runCli({"render", "-o", dir + "/x.png", "--depth-out", dir + "/d.jpg"});
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("--depth-out"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/x.png"));

@@ -639,7 +639,7 @@ TEST_F(Render, UnknownExtensions) {
     // Output formats are checked before rendering, and nothing is written.
     expectFailure({quad, "-o", dir + "/out.bmp"}, 2, "must end in .png or .ppm");
     EXPECT_FALSE(std::filesystem::exists(dir + "/out.bmp"));
-    expectFailure({quad, "-o", out, "--depth-out", dir + "/depth.png"}, 2, "must end in .pfm");
+    expectFailure({quad, "-o", out, "--depth-out", dir + "/depth.jpg"}, 2, "must end in .pfm or .png");
     expectFailure({quad, "-o", out, "--distance-out", dir + "/dist"}, 2, ".pfm");
     EXPECT_FALSE(std::filesystem::exists(out)) << "a bad --depth-out must fail before the image is written";
     expectFailure({dir + "/missing.obj"}, 1, "missing.obj");
