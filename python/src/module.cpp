@@ -783,11 +783,17 @@ std::string explainPointJson(const py::object& point, const py::object& model, c
     }
     setup.width = sizeValue(width, "width", 1, 65536);
     setup.height = sizeValue(height, "height", 1, 65536);
+    std::vector<TransformFactor> factors;
     if (!model.is_none()) {
-        if (py::isinstance<py::str>(model)) setup.model = validating([&] { return parseTransform(model.cast<std::string>()); });
-        else setup.model = matrix4(model, "model");
+        if (py::isinstance<py::str>(model)) {
+            const std::string text = model.cast<std::string>();
+            factors = validating([&] { return parseTransformFactors(text); });
+            setup.model = validating([&] { return parseTransform(text); });
+        } else {
+            setup.model = matrix4(model, "model");
+        }
     }
-    return validating([&] { return pointChainJson(traceChain({p[0], p[1], p[2]}, setup)); });
+    return validating([&] { return pointChainJson(traceChain({p[0], p[1], p[2]}, setup), factors); });
 }
 
 }  // namespace

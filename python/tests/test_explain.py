@@ -30,4 +30,6 @@ def test_explain_point_takes_a_matrix_for_the_model():
     m[:3, 3] = (1, 0, 0)
     a = prism.explain_point((1, 2, 3), model=m)
     b = prism.explain_point((1, 2, 3), model="translate(1,0,0)")
-    assert a == b and a["point"]["world"] == [2, 2, 3, 1]
+    assert a["matrices"] == b["matrices"] and a["point"] == b["point"] and a["point"]["world"] == [2, 2, 3, 1]
+    # A matrix has no calls to list; the text has one.
+    assert a["model_factors"] == [] and b["model_factors"][0]["call"] == "translate(1,0,0)"

@@ -19,7 +19,7 @@ nlohmann::json vecJson(const V& v, int n) {
 }
 }  // namespace
 
-std::string pointChainJson(const PointChain& c, int indent) {
+std::string pointChainJson(const PointChain& c, const std::vector<TransformFactor>& factors, int indent) {
     nlohmann::json j;
     j["matrices"] = {{"model", matrixJson(c.model)},
                      {"view", {{"u", vecJson(c.view.u, 3)}, {"v", vecJson(c.view.v, 3)}, {"w", vecJson(c.view.w, 3)},
@@ -32,6 +32,9 @@ std::string pointChainJson(const PointChain& c, int indent) {
                   {"pixel", {{"x", c.pixelX}, {"row_from_bottom", c.pixelRowFromBottom}, {"row_from_top", c.pixelRowFromTop}}}};
     j["clipped"] = c.clipped;
     j["clip_reasons"] = c.clipReasons;
+    nlohmann::json jf = nlohmann::json::array();
+    for (const TransformFactor& f : factors) jf.push_back({{"call", f.text}, {"matrix", matrixJson(f.matrix)}});
+    j["model_factors"] = jf;
     return j.dump(indent);
 }
 

@@ -3,8 +3,6 @@
 #include <iostream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "cli/commands.h"
 #include "cli/explain_format.h"
 #include "prism/explain/point.h"
@@ -108,16 +106,7 @@ int explainPoint(const std::vector<std::string>& args) {
     const double aspect = double(setup.width) / double(setup.height);
 
     if (json) {
-        // The library's JSON of the chain, with each factor of M beside it.
-        nlohmann::json j = nlohmann::json::parse(pointChainJson(c));
-        nlohmann::json jf = nlohmann::json::array();
-        for (const TransformFactor& f : factors) {
-            nlohmann::json rows = nlohmann::json::array();
-            for (int i = 0; i < 4; ++i) rows.push_back({f.matrix(i, 0), f.matrix(i, 1), f.matrix(i, 2), f.matrix(i, 3)});
-            jf.push_back({{"call", f.text}, {"matrix", rows}});
-        }
-        j["model_factors"] = jf;
-        std::cout << j.dump(2) << "\n";
+        std::cout << pointChainJson(c, factors) << "\n";
         return 0;
     }
 
