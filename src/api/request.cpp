@@ -7,6 +7,8 @@
 
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
+#include "prism/image/viewable.h"
+#include "prism/raster/views.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/framing.h"
 #include "prism/scene/import.h"
@@ -178,11 +180,14 @@ struct NamedOutput {
 
 std::vector<NamedOutput> namedOutputs(const OutputFiles& o) {
     std::vector<NamedOutput> outs{{"--output", o.color, {".png", ".ppm"}}};
-    if (o.depth) outs.push_back({"--depth-out", *o.depth, {".pfm"}});
-    if (o.distance) outs.push_back({"--distance-out", *o.distance, {".pfm"}});
+    if (o.depth) outs.push_back({"--depth-out", *o.depth, {".pfm", ".png"}});
+    if (o.distance) outs.push_back({"--distance-out", *o.distance, {".pfm", ".png"}});
     if (o.normal) outs.push_back({"--normal-out", *o.normal, {".pfm", ".png"}});
     if (o.uv) outs.push_back({"--uv-out", *o.uv, {".pfm", ".png"}});
     if (o.id) outs.push_back({"--id-out", *o.id, {".pfm", ".png"}});
+    if (o.overdraw) outs.push_back({"--overdraw-out", *o.overdraw, {".png"}});
+    if (o.clip) outs.push_back({"--clip-out", *o.clip, {".png"}});
+    if (o.clipped) outs.push_back({"--clipped-out", *o.clipped, {".png"}});
     return outs;
 }
 
@@ -238,13 +243,30 @@ std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame) {
     return paths;
 }
 
-void writeOutputs(const Framebuffer& fb, const OutputFiles& o, int frame) {
+void writeOutputs(const Framebuffer& fb, const OutputFiles& o, const OutputContext& ctx, int frame) {
     auto name = [&](const std::string& path) { return frame < 0 ? path : numberedPath(path, frame); };
+    auto isPfm = [](const std::string& path) { return lowerExtension(path) == ".pfm"; };
+    const bool needScene = (o.depth && !isPfm(*o.depth)) || o.overdraw || o.clip || o.clipped;
+    if (needScene && !(ctx.scene && ctx.settings && ctx.pool))
+        throw Error("writeOutputs: the viewable depth and the pipeline pictures need the scene, settings and pool");
     Image8 img = toImage(fb);
     if (o.srgb) encodeSrgb(img);
     writeImage(name(o.color), img);
-    if (o.depth) writePfm(name(*o.depth), fb.width, fb.height, fb.depth);
-    if (o.distance) writePfm(name(*o.distance), fb.width, fb.height, fb.distance);
+    if (o.depth) {
+        if (isPfm(*o.depth)) writePfm(name(*o.depth), fb.width, fb.height, fb.depth);
+        else {
+            const Camera& cam = ctx.scene->camera;
+            writeImage(name(*o.depth), viewableDepth(fb, cam.near, cam.far, cam.orthographic()));
+        }
+    }
+    if (o.distance) {
+        if (isPfm(*o.distance)) writePfm(name(*o.distance), fb.width, fb.height, fb.distance);
+        else writeImage(name(*o.distance), viewableDistance(fb));
+    }
+    if (o.overdraw)
+        writeImage(name(*o.overdraw), heatMap(overdrawCounts(*ctx.scene, *ctx.settings, *ctx.pool), fb.width, fb.height));
+    if (o.clip) writeImage(name(*o.clip), clipSpacePicture(*ctx.scene, *ctx.settings, false));
+    if (o.clipped) writeImage(name(*o.clipped), clipSpacePicture(*ctx.scene, *ctx.settings, true));
     if (o.normal) writeNormalAov(name(*o.normal), fb);
     if (o.uv) writeUvAov(name(*o.uv), fb);
     if (o.id) writeTriangleIdAov(name(*o.id), fb);

@@ -16,6 +16,8 @@
 #include "cli/commands.h"
 #include "prism/prism.h"
 #include "prism/raster/renderer.h"
+#include "prism/raster/views.h"
+#include "prism/raster/views.h"
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/tessellate.h"
 #include "prism/scene/warnings.h"
@@ -79,8 +81,20 @@ drawing:
   --threads N               worker threads (default: all cores)
 output:
   -o, --output FILE         .png or .ppm (default prism.png)
-  --depth-out FILE.pfm      window depth in [0, 1] (1 where nothing is drawn), rows bottom to top
-  --distance-out FILE.pfm   distance from the eye to the visible point (+inf where nothing is drawn)
+  --depth-out FILE          .pfm: window depth in [0, 1] (1 where nothing is drawn), rows bottom to
+                            top. .png: viewable: each pixel's depth linearised back to eye space
+                            (z_e = 2 f n / ((f + n) - z_ndc (f - n)); orthographic n + z_w (f - n))
+                            and stretched over the nearest..farthest drawn pixel: nearest white,
+                            farthest dark grey (40), black where nothing is drawn
+  --distance-out FILE       .pfm: distance from the eye to the visible point (+inf where nothing is
+                            drawn); .png: stretched over the visible range as --depth-out's .png
+  --overdraw-out FILE.png   how many fragments each pixel received (primitives covering its centre,
+                            no depth test) as a heat map: black 0, dark blue 1, through cyan, green,
+                            yellow and red to white at the largest count (raster)
+  --wire-over               lay the visible triangle edges over the shaded image, in yellow (raster)
+  --clip-out FILE.png       the clip-space picture: every triangle's edges in NDC x, y over [-2, 2]^2,
+                            the view volume's square outlined, front faces green, back faces red
+  --clipped-out FILE.png    the same after clipping against the view volume (raster)
   --normal-out FILE         the visible point's shading normal (world space, unit; flipped towards the
                             viewer on back faces with --two-sided): .pfm 3 floats (0,0,0 where nothing
                             is drawn) or .png 0.5 + 0.5 n (black where nothing is drawn)
@@ -122,6 +136,7 @@ Vec3 rgb(ArgReader& r) {
 struct Options {
     SceneRequest request;  ///< what to render (the input, the flags that change the scene)
     OutputFiles outputs;   ///< what to write
+    bool wireOver = false;  ///< lay the visible triangle edges over the image (prism/raster/views.h)
     int frames = 0;
     int orbit = 0;
     bool stats = false;
@@ -286,6 +301,10 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--samples") q.samples = r.intValue(1, 64);
         else if (f == "--threads") q.threads = r.intValue(1, 256);
         else if (f == "--depth-out") out.depth = r.value();
+        else if (f == "--overdraw-out") out.overdraw = r.value();
+        else if (f == "--clip-out") out.clip = r.value();
+        else if (f == "--clipped-out") out.clipped = r.value();
+        else if (f == "--wire-over") o.wireOver = true;
         else if (f == "--distance-out") out.distance = r.value();
         else if (f == "--normal-out") out.normal = r.value();
         else if (f == "--uv-out") out.uv = r.value();
@@ -385,12 +404,19 @@ int runRender(const std::vector<std::string>& args) {
     settings.progress = &progress;
     ProgressBar bar(progress, !o.quiet);
 
+    if (file.renderer == RendererKind::Raycast && (o.wireOver || o.outputs.overdraw || o.outputs.clip || o.outputs.clipped))
+        throw UsageError(std::string(o.wireOver ? "--wire-over" : o.outputs.overdraw ? "--overdraw-out" : o.outputs.clip ? "--clip-out" : "--clipped-out") +
+                         " shows the rasterizer's pipeline; it does not apply to --renderer raycast");
+
     // One Image for every frame: its buffers and the Renderer's storage (and the ray caster's
     // BVH) are reused from frame to frame.
     Image image;
-    auto renderOnce = [&] { renderer.render(scene, settings, file.renderer, image); };
+    auto renderOnce = [&] {
+        if (o.wireOver) image = Image(renderRasterWireOver(scene, settings, renderer.pool()));
+        else renderer.render(scene, settings, file.renderer, image);
+    };
     auto write = [&](int frame) {
-        writeOutputs(image.framebuffer(), o.outputs, frame);
+        writeOutputs(image.framebuffer(), o.outputs, {&scene, &settings, &renderer.pool()}, frame);
         if (!o.quiet && !o.stats)
             std::fprintf(stderr, "%sprism: wrote %s (%d x %d)\n", ::isatty(2) ? "\r\033[K" : "",
                          outputPaths(o.outputs, frame).front().c_str(), image.width(), image.height());

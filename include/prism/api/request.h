@@ -16,6 +16,7 @@
 #include "prism/scene/scene.h"
 #include "prism/scene/scene_file.h"
 #include "prism/scene/texturing.h"
+#include "prism/util/parallel.h"
 
 namespace prism {
 
@@ -77,11 +78,14 @@ SceneFile loadScene(const SceneRequest& request);
 /// The files one render writes. Unset AOV files are not written (nor rendered).
 struct OutputFiles {
     std::string color = "prism.png";  ///< .png or .ppm
-    std::optional<std::string> depth;     ///< .pfm: window depth in [0, 1], 1 where nothing is drawn
-    std::optional<std::string> distance;  ///< .pfm: eye distance, +inf where nothing is drawn
+    std::optional<std::string> depth;     ///< .pfm: window depth in [0, 1], 1 where nothing is drawn; .png viewable
+    std::optional<std::string> distance;  ///< .pfm: eye distance, +inf where nothing is drawn; .png viewable
     std::optional<std::string> normal;    ///< .pfm or .png (writeNormalAov)
     std::optional<std::string> uv;        ///< .pfm or .png (writeUvAov)
     std::optional<std::string> id;        ///< .pfm or .png (writeTriangleIdAov)
+    /// The rasterizer's pipeline pictures (prism/raster/views.h), .png: fragments per pixel, the
+    /// clip-space picture before and after clipping.
+    std::optional<std::string> overdraw, clip, clipped;
     bool srgb = false;  ///< encode the colour file with the sRGB curve (`--gamma`)
 };
 
@@ -99,9 +103,18 @@ void requestOutputs(const OutputFiles& outputs, const Scene& scene, RenderSettin
 /// as they are for frame -1; colour first, then depth, distance, normal, uv, id (those set).
 std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame = -1);
 
+/// What the viewable depth and the pipeline pictures are drawn from (the rendered frame's scene,
+/// settings and a thread pool); may be left empty when `outputs` asks for none of them.
+struct OutputContext {
+    const Scene* scene = nullptr;
+    const RenderSettings* settings = nullptr;
+    ThreadPool* pool = nullptr;
+};
+
 /// Encodes and writes every output of one rendered frame (the colour file and each AOV file set
 /// in `outputs`), each file atomically; `frame` >= 0 numbers the names as outputPaths does.
 /// Throws prism::Error naming the file that could not be encoded or written.
-void writeOutputs(const Framebuffer& frame, const OutputFiles& outputs, int frameNumber = -1);
+void writeOutputs(const Framebuffer& frame, const OutputFiles& outputs, const OutputContext& context = {},
+                  int frameNumber = -1);
 
 }  // namespace prism
