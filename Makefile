@@ -22,7 +22,7 @@ generator = $(if $(wildcard $(1)/CMakeCache.txt),,-G Ninja)
 FAST_BUILD_FLAGS ?= -DPRISM_UNITY_BUILD=ON
 FUZZ_SECONDS ?= 600
 
-.PHONY: demo test unit build deps bench sanitize sanitize-build valgrind fuzz clean
+.PHONY: demo test unit build deps web bench sanitize sanitize-build valgrind fuzz clean
 
 demo: build
 	./$(BUILD)/prism render -o prism.png
@@ -35,6 +35,12 @@ unit: build
 
 deps:
 	@scripts/install-deps.sh
+
+# The learners' web page (docs/WEB.md): the library compiled to WebAssembly with emscripten
+# and the static page, in web/dist (built in $(BUILD)/web). Serve it with
+# `cd web/dist && python3 -m http.server` and open http://localhost:8000.
+web: deps
+	@JOBS=$(JOBS) scripts/web-build.sh $(BUILD)/web web/dist
 
 build: deps
 	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON $(FAST_BUILD_FLAGS) $(CMAKE_FLAGS) >/dev/null

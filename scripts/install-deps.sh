@@ -8,7 +8,8 @@ set -euo pipefail
 packages=(cmake make ninja-build lld g++ pkg-config libgtest-dev libgmock-dev
           libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
           libglm-dev libosmesa6-dev libembree-dev assimp-testmodels
-          clang libclang-rt-14-dev valgrind)
+          clang libclang-rt-14-dev valgrind
+          emscripten nodejs npm chromium)
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(libbenchmark-dev python3 python3-matplotlib)
 fi
@@ -31,6 +32,14 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   "${SUDO[@]}" apt-get update -qq
   "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The web page's browser test drives Chromium through playwright-core, from the npm registry,
+# into build/web/node_modules (where tests/web/web_tests.cmake looks for it).
+if [[ ! -f build/web/node_modules/playwright-core/package.json ]] && command -v npm >/dev/null; then
+  mkdir -p build/web
+  npm install --silent --no-audit --no-fund --prefix build/web playwright-core@1.66.1 >/dev/null || \
+    echo "prism: could not fetch playwright-core from npm; the web.browser test will fail" >&2
 fi
 
 # The Stanford bunny comes from the npm registry (package "bunny"), into build/assets.

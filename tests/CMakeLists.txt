@@ -143,3 +143,8 @@ if(PRISM_SANITIZE AND OSMESA_FOUND)
   set_tests_properties(sanitizer.prism_leak_reported PROPERTIES
     PASS_REGULAR_EXPRESSION "LeakSanitizer: detected memory leaks.*in prism::test::leakPrismMesh.*leak check: leaks reported")
 endif()
+
+# The web page (web/): its own emscripten build, Node and Chromium tests; release build only.
+if(NOT PRISM_SANITIZE)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/web/web_tests.cmake)
+endif()

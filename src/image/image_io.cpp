@@ -183,11 +183,16 @@ void writeNormalAov(const std::string& path, const Framebuffer& fb) {
         writePfm3(path, fb.width, fb.height, v);
         return;
     }
-    writeImage(path, planeImage(fb, [&](std::size_t i) {
-                   const Vec3& n = fb.normal[i];
-                   if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f) return packRgba8(0, 0, 0);
-                   return packRgba8(unit8(0.5f + 0.5f * n.x), unit8(0.5f + 0.5f * n.y), unit8(0.5f + 0.5f * n.z));
-               }));
+    writeImage(path, normalAovImage(fb));
+}
+
+Image8 normalAovImage(const Framebuffer& fb) {
+    if (fb.normal.empty()) throw Error("the normal AOV was not rendered (RenderSettings::wantNormal)");
+    return planeImage(fb, [&](std::size_t i) {
+        const Vec3& n = fb.normal[i];
+        if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f) return packRgba8(0, 0, 0);
+        return packRgba8(unit8(0.5f + 0.5f * n.x), unit8(0.5f + 0.5f * n.y), unit8(0.5f + 0.5f * n.z));
+    });
 }
 
 void writeUvAov(const std::string& path, const Framebuffer& fb) {
@@ -197,11 +202,16 @@ void writeUvAov(const std::string& path, const Framebuffer& fb) {
         writePfm3(path, fb.width, fb.height, v);
         return;
     }
-    writeImage(path, planeImage(fb, [&](std::size_t i) {
-                   const Vec2& t = fb.uv[i];
-                   if (!std::isfinite(t.x) || !std::isfinite(t.y)) return packRgba8(0, 0, 0);
-                   return packRgba8(unit8(t.x - std::floor(t.x)), unit8(t.y - std::floor(t.y)), 0);
-               }));
+    writeImage(path, uvAovImage(fb));
+}
+
+Image8 uvAovImage(const Framebuffer& fb) {
+    if (fb.uv.empty()) throw Error("the uv AOV was not rendered (RenderSettings::wantUv)");
+    return planeImage(fb, [&](std::size_t i) {
+        const Vec2& t = fb.uv[i];
+        if (!std::isfinite(t.x) || !std::isfinite(t.y)) return packRgba8(0, 0, 0);
+        return packRgba8(unit8(t.x - std::floor(t.x)), unit8(t.y - std::floor(t.y)), 0);
+    });
 }
 
 void writeTriangleIdAov(const std::string& path, const Framebuffer& fb) {
@@ -217,12 +227,17 @@ void writeTriangleIdAov(const std::string& path, const Framebuffer& fb) {
         writePfm(path, fb.width, fb.height, v);
         return;
     }
-    writeImage(path, planeImage(fb, [&](std::size_t i) {
-                   const std::int32_t id = fb.triangleId[i];
-                   if (id == Framebuffer::kAovNoPrimitive) return packRgba8(0, 0, 0);
-                   if (id == Framebuffer::kAovLine) return packRgba8(255, 255, 255);
-                   return idFalseColor(id);
-               }));
+    writeImage(path, triangleIdAovImage(fb));
+}
+
+Image8 triangleIdAovImage(const Framebuffer& fb) {
+    if (fb.triangleId.empty()) throw Error("the triangle id AOV was not rendered (RenderSettings::wantTriangleId)");
+    return planeImage(fb, [&](std::size_t i) {
+        const std::int32_t id = fb.triangleId[i];
+        if (id == Framebuffer::kAovNoPrimitive) return packRgba8(0, 0, 0);
+        if (id == Framebuffer::kAovLine) return packRgba8(255, 255, 255);
+        return idFalseColor(id);
+    });
 }
 
 namespace {

@@ -124,14 +124,25 @@ constexpr float kBig = std::numeric_limits<float>::infinity();
 /// (index + 2^23: a positive normal float, so the vector arithmetic on lane 3 never meets a
 /// denormal or a NaN), lane 3 of hi is 0. Only lanes 0-2 of any result are ever read.
 constexpr std::uint32_t kIdBias = 0x00800000u;
+// (memcpy rather than std::bit_cast: the libc++ of the WebAssembly build, web/, lacks it.)
+inline std::uint32_t bitsOf(float f) {
+    std::uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
+    return u;
+}
+inline float floatOfBits(std::uint32_t u) {
+    float f;
+    std::memcpy(&f, &u, sizeof f);
+    return f;
+}
 struct alignas(16) PrimRef {
     F4 lo, hi;
-    std::uint32_t id() const { return std::bit_cast<std::uint32_t>(lo[3]) - kIdBias; }
+    std::uint32_t id() const { return bitsOf(lo[3]) - kIdBias; }
     F4 centroid2() const { return lo + hi; }  // twice the box centre: saves a multiply
 };
 static_assert(sizeof(PrimRef) == 32);
 PrimRef makeRef(F4 lo, F4 hi, std::uint32_t id) {
-    lo[3] = std::bit_cast<float>(id + kIdBias);
+    lo[3] = floatOfBits(id + kIdBias);
     hi[3] = 0.0f;
     return {lo, hi};
 }
@@ -875,7 +886,7 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     if (std::find(chunkBad.begin(), chunkBad.end(), 1) != chunkBad.end()) {
         n = 0;
         for (std::size_t i = 0; i < triCount; ++i)
-            if (std::bit_cast<std::uint32_t>(refs[i].lo[3]) != 0) refs[n++] = refs[i];
+            if (bitsOf(refs[i].lo[3]) != 0) refs[n++] = refs[i];
     }
     if (n == 0) return bvh;
 

@@ -1,7 +1,9 @@
 // src/scene/import.cpp -- loadMesh (choice by extension) and the helpers all importers share.
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
@@ -91,6 +93,26 @@ void finishMesh(Mesh& mesh, const std::string& path, const ImportOptions& option
         for (Vec3& v : mesh.normals)
             if (!(length(v) > 1e-12f) || !isFinite(v)) v = Vec3{0, 0, 1};
     }
+}
+
+std::from_chars_result parseDouble(const char* first, const char* last, double& value) {
+#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
+    return std::from_chars(first, last, value);
+#else
+    // strtod reads more than from_chars: leading blanks and signs, hexadecimal; refused here.
+    if (first == last || *first == '+' || std::isspace(static_cast<unsigned char>(*first)) ||
+        std::find_if(first, last, [](char c) { return c == 'x' || c == 'X'; }) != last)
+        return {first, std::errc::invalid_argument};
+    const std::string text(first, last);  // strtod needs a terminated string
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end == text.c_str()) return {first, std::errc::invalid_argument};
+    const char* stop = first + (end - text.c_str());
+    if (errno == ERANGE && (v == HUGE_VAL || v == -HUGE_VAL)) return {stop, std::errc::result_out_of_range};
+    value = v;
+    return {stop, std::errc()};
+#endif
 }
 
 std::string folderOf(const std::string& path) {

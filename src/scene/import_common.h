@@ -2,6 +2,7 @@
 // with a place, and the final checks every imported mesh passes. Private to src/scene/.
 #pragma once
 
+#include <charconv>
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -30,6 +31,11 @@ void warn(const ImportOptions& options, const std::string& path, const std::stri
 /// missing normals as the options ask and normalises the stored ones (zero-length normals are
 /// replaced by computed ones).
 void finishMesh(Mesh& mesh, const std::string& path, const ImportOptions& options);
+
+/// std::from_chars for a double (the C++17 general format: no leading '+' or blanks, no hex), with
+/// strtod where the standard library has no floating-point from_chars (libc++ 14, which the
+/// WebAssembly build of web/ uses). Both round correctly, so they give the same doubles.
+std::from_chars_result parseDouble(const char* first, const char* last, double& value);
 
 /// The folder part of a path ("" for a bare file name), with a trailing '/'.
 std::string folderOf(const std::string& path);

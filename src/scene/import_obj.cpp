@@ -39,7 +39,7 @@ std::vector<std::string_view> splitWords(std::string_view s) {
 bool parseNumber(std::string_view t, double& v) {
     if (t.empty()) return false;
     const char* first = t.data() + (t[0] == '+' ? 1 : 0);
-    const auto [p, ec] = std::from_chars(first, t.data() + t.size(), v);
+    const auto [p, ec] = import_detail::parseDouble(first, t.data() + t.size(), v);
     return ec == std::errc() && p == t.data() + t.size();
 }
 

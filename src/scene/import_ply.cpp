@@ -124,7 +124,7 @@ private:
         double v = 0;
         const char* first = tok.data();
         if (!tok.empty() && tok[0] == '+') ++first;
-        const auto [ptr, ec] = std::from_chars(first, tok.data() + tok.size(), v);
+        const auto [ptr, ec] = import_detail::parseDouble(first, tok.data() + tok.size(), v);
         if (ec != std::errc() || ptr != tok.data() + tok.size())
             failHere(std::string("expected a number for ") + what + ", found " + quote(tok));
         if (isInteger(t) && (!std::isfinite(v) || v != std::floor(v)))

@@ -95,7 +95,7 @@ public:
         if (t.empty()) failAtLine(path_, tokLine_, std::string("unexpected end of file: expected ") + what);
         double v = 0;
         const char* first = t.data() + (t[0] == '+' ? 1 : 0);
-        const auto [p, ec] = std::from_chars(first, t.data() + t.size(), v);
+        const auto [p, ec] = import_detail::parseDouble(first, t.data() + t.size(), v);
         if (ec != std::errc() || p != t.data() + t.size())
             failAtLine(path_, tokLine_, std::string("expected a number for ") + what + ", found " + quote(t));
         return static_cast<float>(v);

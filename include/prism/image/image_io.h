@@ -45,6 +45,11 @@ void writeTriangleIdAov(const std::string& path, const Framebuffer& fb);
 /// levels per id, so consecutive ids always differ visibly; every channel is in [48, 240], so
 /// no id is black (the background) or white (lines).
 Rgba8 idFalseColor(std::int32_t id);
+/// The PNG forms of the three AOVs as images in memory (row 0 at the top), for a viewer that
+/// shows them without a file (the web page); each throws prism::Error if the plane is missing.
+Image8 normalAovImage(const Framebuffer& fb);
+Image8 uvAovImage(const Framebuffer& fb);
+Image8 triangleIdAovImage(const Framebuffer& fb);
 
 /// The largest width or height readImage accepts by default: a texture is decoded to RGBA8 and
 /// its mip chain is built in float (16 bytes a texel), so 8192 x 8192 costs about 1.3 GiB.

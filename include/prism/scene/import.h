@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,8 @@ struct ImportOptions {
     bool computeMissingNormals = true;
     NormalWeighting weighting = NormalWeighting::Area;
     /// Limits, so a hostile file gives an error instead of exhausting memory.
-    std::size_t maxFileBytes = std::size_t(4) << 30;   ///< 4 GiB
+    /// 4 GiB (on a 32-bit target, e.g. the WebAssembly build of web/: the largest size_t).
+    std::size_t maxFileBytes = sizeof(std::size_t) > 4 ? std::size_t(std::uint64_t(4) << 30) : ~std::size_t(0);
     std::size_t maxTriangles = 100'000'000;
     /// If set, receives one line per recoverable oddity (skipped degenerate faces, missing MTL,
     /// unknown material, ...), each prefixed with the file name.
