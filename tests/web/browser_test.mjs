@@ -7,8 +7,9 @@
 //   2. a mouse drag orbits the camera: the eye turns about the up axis by the angle the page
 //      promises (0.5 degree a pixel), the image changes, and it is the native render from there;
 //   3. switching the shading to flat re-renders: again the native image of that setting;
-//   4. a click on a pixel shows the explain panel, whose colour, depth and triangle equal what
-//      the native render's PNG, --depth-out and --id-out hold at that pixel.
+//   4. a click on a pixel shows the explain panel: the same text as `prism explain pixel`, the
+//      same JSON as its --json, whose winner (colour, depth, triangle) is what the native
+//      render's image, --depth-out and --id-out hold at that pixel.
 // With --screenshots, also saves pictures of the page's tabs for the docs.
 import { spawnSync } from 'node:child_process';
 import { createServer } from 'node:http';
@@ -154,27 +155,34 @@ try {
   await afterFrame(() => page.selectOption('#shade', 'flat'));
   await compareWithNative('flat');
 
-  // 4. Click a pixel: the panel's numbers against the native render's files at that pixel.
-  const ids = join(work, 'ids.pfm'), depth = join(work, 'depth.pfm'), color = join(work, 'flat-native.png');
-  prism('render', '--width', await field('width'), '--height', await field('height'), '--eye', (await field('eye')).replace(/ /g, ''),
-        '--target', (await field('target')).replace(/ /g, ''), '--up', (await field('up')).replace(/ /g, ''), '--shade', 'flat',
-        '-q', '-o', join(work, 'probe.ppm'), '--id-out', ids, '--depth-out', depth);
+  // 4. Click a pixel: the panel holds the CLI's `prism explain pixel` text for it, its JSON
+  //    the CLI's --json, and the winner is what the native render's files hold there.
+  const flags = ['--width', await field('width'), '--height', await field('height'), '--eye', await field('eye'),
+                 '--target', await field('target'), '--up', await field('up'), '--shade', 'flat'].map((f) => f.replace(/ /g, ''));
+  const ids = join(work, 'ids.pfm'), depth = join(work, 'depth.pfm');
+  prism('render', ...flags, '-q', '-o', join(work, 'probe.ppm'), '--id-out', ids, '--depth-out', depth);
   const idImg = readPfm(ids), depthImg = readPfm(depth);
   const ppm = readFileSync(join(work, 'probe.ppm'));
   const ppmHeader = ppm.indexOf('\n255\n') + 5;
   const [px, py] = [Math.round(box.width * 0.3), Math.round(box.height * 0.6)];
   await page.mouse.click(box.x + px + 0.5, box.y + py + 0.5);
-  const text = await page.$eval('#explain', (e) => e.textContent);
-  const grab = (label) => { const m = new RegExp(`${label}\\s+([-0-9.e, ]+)`).exec(text); return m ? m[1].split(',').map(Number) : null; };
+  await page.waitForFunction(() => window.prismExplained, null, { timeout: 60000 });
   const at = (await page.$eval('#explain-at', (e) => e.textContent)).match(/-?\d+/g).map(Number);
   const [x, y] = at;
   check(x === px && y === py, `click: the panel explains the clicked pixel (${x}, ${y})`);
+  const text = await page.$eval('#explain', (e) => e.textContent);
+  const cliText = prism('explain', 'pixel', '--at', `${x},${y}`, ...flags).stdout;
+  check(text === cliText, `click: the panel's text is \`prism explain pixel\`'s (${text.split('\n').length} lines)`);
+  if (text !== cliText) { writeFileSync(join(work, 'panel.txt'), text); writeFileSync(join(work, 'cli.txt'), cliText); }
+  const cli = JSON.parse(prism('explain', 'pixel', '--at', `${x},${y}`, ...flags, '--json').stdout);
+  const pageJson = await page.evaluate(() => window.prismExplained);
+  check(JSON.stringify(pageJson) === JSON.stringify(cli), 'click: the page\'s explanation equals `prism explain pixel --json`');
+  const w = pageJson.winner;
   const wantColor = [0, 1, 2].map((c) => ppm[ppmHeader + (y * idImg.w + x) * 3 + c]);
-  check(JSON.stringify(grab('colour')) === JSON.stringify(wantColor), `click: colour ${grab('colour')} = the native PNG's ${wantColor}`);
-  check(grab('triangle') && grab('triangle')[0] === idImg.at(x, y), `click: triangle ${grab('triangle')} = --id-out's ${idImg.at(x, y)}`);
-  check(grab('depth') && Math.abs(grab('depth')[0] - depthImg.at(x, y)) < 1e-5,
-        `click: depth ${grab('depth')} = --depth-out's ${depthImg.at(x, y)}`);
-  void color;
+  check(w && JSON.stringify(w.color) === JSON.stringify(wantColor), `click: the winner's colour ${w && w.color} = the native image's ${wantColor}`);
+  check(w && w.triangle === idImg.at(x, y), `click: the winner's triangle ${w && w.triangle} = --id-out's ${idImg.at(x, y)}`);
+  check(w && Math.abs(w.depth - depthImg.at(x, y)) <= 1e-6 * Math.max(1, Math.abs(w.depth)),
+        `click: the winner's depth ${w && w.depth} = --depth-out's ${depthImg.at(x, y)}`);
 
   // Pictures of the page for the docs.
   if (args.screenshots) {

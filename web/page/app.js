@@ -197,15 +197,16 @@ function zoom(factor) {
   if (+$('ortho').value > 0) $('ortho').value = num(+$('ortho').value * factor);
 }
 
+/// The library's `prism explain pixel` for the clicked pixel of the frame on the canvas: the
+/// same text as the CLI prints.
 function explainPixel(x, y) {
   $('explain-at').textContent = `(${x}, ${y})`;
   try {
-    const p = JSON.parse(page.probe(x, y));
-    $('explain').textContent =
-      `pixel (${x}, ${y}) (row 0 at the top)\n` +
-      `  colour   ${p.color.join(', ')}\n  depth    ${num(p.depth)}\n  triangle ${p.triangle}`;
-  } catch (e) {
-    $('explain').textContent = String(e.message || e);
+    const e = JSON.parse(page.explain(x, y));
+    $('explain').textContent = e.text;
+    window.prismExplained = JSON.parse(e.json);  // for tests: the --json form
+  } catch (err) {
+    $('explain').textContent = String(err.message || err);
   }
 }
 

@@ -13,6 +13,7 @@
 #include <emscripten/val.h>
 #include <nlohmann/json.hpp>
 
+#include "prism/explain/pixel.h"
 #include "prism/prism.h"
 #include "prism/raster/renderer.h"
 #include "prism/raycast/raycaster.h"
@@ -114,6 +115,15 @@ public:
         Json out{{"pixel", {x, y}}, {"color", {channel(c, 0), channel(c, 1), channel(c, 2)}}, {"depth", fb_.depth[i]},
                  {"triangle", fb_.triangleId[i]}};
         return out.dump();
+    }
+
+    /// `prism explain pixel` of the last frame's scene and settings at (x, y), row 0 at the top:
+    /// {"text": what the CLI prints, "json": what --json prints}.
+    std::string explain(int x, int y) {
+        RenderSettings s = current_.settings;
+        s.wantNormal = s.wantUv = s.wantTriangleId = false;
+        const PixelExplanation e = explainPixel(current_.scene, s, current_.renderer, x, y, pool_);
+        return Json{{"text", e.text}, {"json", e.json}}.dump();
     }
 
 private:
@@ -240,6 +250,7 @@ std::string pageRender(Page& p, const std::string& state) { return guarded([&] {
 emscripten::val pagePixels(Page& p, const std::string& b) { return guarded([&] { return p.pixels(b); }); }
 emscripten::val pageDepth(Page& p) { return guarded([&] { return p.depth(); }); }
 std::string pageProbe(const Page& p, int x, int y) { return guarded([&] { return p.probe(x, y); }); }
+std::string pageExplain(Page& p, int x, int y) { return guarded([&] { return p.explain(x, y); }); }
 
 }  // namespace prism::web
 
@@ -251,6 +262,7 @@ EMSCRIPTEN_BINDINGS(prism_page) {
         .function("render", &pageRender)
         .function("pixels", &pagePixels)
         .function("depth", &pageDepth)
-        .function("probe", &pageProbe);
+        .function("probe", &pageProbe)
+        .function("explain", &pageExplain);
     emscripten::function("version", emscripten::optional_override([] { return std::string(prism::version()); }));
 }
