@@ -184,6 +184,19 @@ try {
   check(w && Math.abs(w.depth - depthImg.at(x, y)) <= 1e-6 * Math.max(1, Math.abs(w.depth)),
         `click: the winner's depth ${w && w.depth} = --depth-out's ${depthImg.at(x, y)}`);
 
+  // 5. The buffer buttons: each shows a picture of its own, and no error.
+  const colorShot = await canvas.screenshot();
+  for (const b of ['depth', 'normal', 'uv', 'id', 'overdraw']) {
+    await page.click(`#buffers button[data-buffer="${b}"]`);
+    const shot = join(work, `buffer-${b}.png`);
+    await canvas.screenshot({ path: shot });
+    writeFileSync(join(work, 'buffer-color.png'), colorShot);
+    const status = await page.$eval('#status', (e) => e.className);
+    const p = psnr(join(work, 'buffer-color.png'), shot);
+    check(status !== 'error' && p < 30, `buffer ${b}: shown (PSNR ${p.toFixed(2)} dB against the colour)`);
+  }
+  await page.click('#buffers button[data-buffer="color"]');
+
   // Pictures of the page for the docs.
   if (args.screenshots) {
     mkdirSync(args.screenshots, { recursive: true });

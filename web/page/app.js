@@ -95,21 +95,8 @@ function show() {
   canvas.height = frame.height;
   const ctx = canvas.getContext('2d');
   const img = ctx.createImageData(frame.width, frame.height);
-  if (buffer === 'depth') {
-    // Window depth, stretched over the range the drawn pixels cover (near: white).
-    const d = page.depth();
-    let lo = Infinity, hi = -Infinity;
-    for (const z of d) if (z < 1) { lo = Math.min(lo, z); hi = Math.max(hi, z); }
-    const span = hi > lo ? hi - lo : 1;
-    for (let i = 0; i < d.length; ++i) {
-      const g = d[i] < 1 ? Math.round(255 * (1 - (d[i] - lo) / span)) : 0;
-      img.data[4 * i] = img.data[4 * i + 1] = img.data[4 * i + 2] = g;
-      img.data[4 * i + 3] = 255;
-    }
-  } else {
-    img.data.set(page.pixels(buffer));
-    for (let i = 3; i < img.data.length; i += 4) img.data[i] = 255;
-  }
+  img.data.set(page.pixels(buffer));
+  for (let i = 3; i < img.data.length; i += 4) img.data[i] = 255;
   ctx.putImageData(img, 0, 0);
 }
 
@@ -317,8 +304,6 @@ async function main() {
   page = new prism.Page();
   wireControls();
   wireMouse();
-  $('overdraw-button').disabled = true;
-  $('overdraw-button').title = 'not offered by this build of the library';
   if (window.prismCurves) window.prismCurves(prism);
   if (window.prismBresenham) window.prismBresenham(prism);
   load('');

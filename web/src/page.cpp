@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "prism/explain/pixel.h"
+#include "prism/image/viewable.h"
+#include "prism/raster/views.h"
 #include "prism/prism.h"
 #include "prism/raster/renderer.h"
 #include "prism/raycast/raycaster.h"
@@ -87,9 +89,15 @@ public:
         return out.dump();
     }
 
-    /// The last frame's buffer as RGBA8, row 0 at the top: "color", "normal", "uv", "id".
+    /// The last frame's buffer as RGBA8, row 0 at the top: "color", "depth" (linearised over the
+    /// visible range, as --depth-out .png), "normal", "uv", "id", "overdraw" (the rasterizer's
+    /// fragments per pixel as a heat map, as --overdraw-out).
     emscripten::val pixels(const std::string& buffer) {
+        const Camera& cam = current_.scene.camera;
         if (buffer == "color") view_ = toImage(fb_);
+        else if (buffer == "depth") view_ = viewableDepth(fb_, cam.near, cam.far, cam.orthographic());
+        else if (buffer == "overdraw")
+            view_ = heatMap(overdrawCounts(current_.scene, current_.settings, pool_), fb_.width, fb_.height);
         else if (buffer == "normal") view_ = normalAovImage(fb_);
         else if (buffer == "uv") view_ = uvAovImage(fb_);
         else if (buffer == "id") view_ = triangleIdAovImage(fb_);
