@@ -72,7 +72,7 @@ find_package(CLI11 CONFIG QUIET)
 find_package(TinyGLTF CONFIG QUIET)
 
 # ---- the library: one folder per stage, every .cpp in src/<stage>/ -------------------------
-set(PRISM_STAGES util math geometry shading image scene raster raycast api)
+set(PRISM_STAGES util math geometry shading image scene raster raycast distributed api)
 set(PRISM_LIB_SOURCES)
 foreach(stage IN LISTS PRISM_STAGES)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
@@ -110,12 +110,31 @@ if(PRISM_SANITIZE)
   target_link_options(prism_lib INTERFACE -fsanitize=address,undefined)
 endif()
 
+# ---- distributed rendering (MPI) -----------------------------------------------------------
+# The work split and compositing are in the library (src/distributed/); the process group and
+# the messages (src/distributed/mpi/) are prism_distributed, over Open MPI when PRISM_MPI, else
+# a Session that says the build has no MPI (the tool is then unchanged otherwise).
+find_package(MPI QUIET COMPONENTS C)
+include(CMakeDependentOption)
+cmake_dependent_option(PRISM_MPI "Distributed rendering over MPI (prism render --distribute)" ON "MPI_C_FOUND" OFF)
+if(PRISM_MPI)
+  add_library(prism_distributed STATIC src/distributed/mpi/session_mpi.cpp src/distributed/mpi/composite.cpp)
+  target_link_libraries(prism_distributed PUBLIC prism_lib MPI::MPI_C)
+  # The C API only (mpi.h would otherwise bring Open MPI's deprecated C++ bindings along).
+  target_compile_definitions(prism_distributed PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+else()
+  add_library(prism_distributed STATIC src/distributed/mpi/session_none.cpp src/distributed/mpi/composite.cpp)
+  target_link_libraries(prism_distributed PUBLIC prism_lib)
+endif()
+target_include_directories(prism_distributed PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(prism_distributed PRIVATE ${PRISM_WARNINGS})
+
 # ---- the command-line tool -----------------------------------------------------------------
 file(GLOB PRISM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(prism ${PRISM_CLI_SOURCES})
 target_include_directories(prism PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(prism PRIVATE ${PRISM_WARNINGS})
-target_link_libraries(prism PRIVATE prism_lib nlohmann_json::nlohmann_json)
+target_link_libraries(prism PRIVATE prism_distributed prism_lib nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(prism PRIVATE CLI11::CLI11)
 endif()
@@ -159,7 +178,8 @@ install(TARGETS prism_lib EXPORT prismTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS prism RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/prism DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+# (prism/distributed/mpi.h is the tool's: its Session is in prism_distributed, which is not installed.)
+install(DIRECTORY include/prism DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "mpi.h" EXCLUDE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prism.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prism-completion.bash
   DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME prism)

@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(cmake make ninja-build lld g++ pkg-config libgtest-dev libgmock-dev
           libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
           libglm-dev libosmesa6-dev libembree-dev assimp-testmodels
-          clang libclang-rt-14-dev valgrind)
+          clang libclang-rt-14-dev valgrind openmpi-bin libopenmpi-dev)
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(libbenchmark-dev python3 python3-matplotlib)
 fi

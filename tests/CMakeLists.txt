@@ -121,7 +121,7 @@ add_executable(prism_scalar $<TARGET_OBJECTS:prism>
 target_compile_definitions(prism_scalar PRIVATE PRISM_NO_SIMD=1)
 target_include_directories(prism_scalar PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(prism_scalar PRIVATE ${PRISM_WARNINGS})
-target_link_libraries(prism_scalar PRIVATE prism_lib nlohmann_json::nlohmann_json)
+target_link_libraries(prism_scalar PRIVATE prism_distributed prism_lib nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(prism_scalar PRIVATE CLI11::CLI11)
 endif()
@@ -143,3 +143,4 @@ if(PRISM_SANITIZE AND OSMESA_FOUND)
   set_tests_properties(sanitizer.prism_leak_reported PROPERTIES
     PASS_REGULAR_EXPRESSION "LeakSanitizer: detected memory leaks.*in prism::test::leakPrismMesh.*leak check: leaks reported")
 endif()
+

@@ -143,6 +143,8 @@ void checkSettings(const RenderSettings& settings) {
         throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
                     std::to_string(kMaxFramebufferSize));
     samplePattern(settings.samples);  // throws for unsupported counts
+    static_assert(kTileSize == kRegionTileSize, "a region tile of RenderSettings::tileMask is one raster tile");
+    (void)tileSelected(settings, 0, 0);  // throws for a mask of the wrong size
 }
 
 /// Sizes the AOV planes of `fb` that `settings` asks for (the tiles clear them) and drops the
@@ -175,9 +177,27 @@ void copyAov(const AovPlanes& from, std::size_t i, const AovPlanes& to, std::siz
     if (from.id) to.id[o] = from.id[i];
 }
 
-/// Resolves the samples `sm` of `tile` into the framebuffer: the average of the samples (box
-/// filter); depth, distance and the other AOVs of the nearest sample (the first of equally near
-/// ones).
+/// One pixel's resolve from its S samples: the rounded average colour (box filter) and which
+/// sample is the nearest (the first of equally near ones), whose depth and AOVs the pixel takes.
+struct ResolvedPixel {
+    Rgba8 color;
+    std::size_t nearest;
+};
+ResolvedPixel resolvePixel(const Rgba8* color, const float* depth, int S) {
+    unsigned sum[4] = {0, 0, 0, 0};
+    std::size_t nearest = 0;
+    for (int s = 0; s < S; ++s) {
+        const Rgba8 c = color[s];
+        for (int ch = 0; ch < 4; ++ch) sum[ch] += channel(c, ch);
+        if (depth[s] < depth[nearest]) nearest = std::size_t(s);
+    }
+    const unsigned half = unsigned(S) / 2;
+    return {packRgba8(std::uint8_t((sum[0] + half) / unsigned(S)), std::uint8_t((sum[1] + half) / unsigned(S)),
+                      std::uint8_t((sum[2] + half) / unsigned(S)), std::uint8_t((sum[3] + half) / unsigned(S))),
+            nearest};
+}
+
+/// Resolves the samples `sm` of `tile` into the framebuffer (resolvePixel per pixel).
 void resolveTile(const TileSamples& sm, const TileTarget& tile, Framebuffer& fb) {
     const int S = tile.samples;
     const AovPlanes fbAov = aovPlanesOf(fb, 0);
@@ -191,26 +211,43 @@ void resolveTile(const TileSamples& sm, const TileTarget& tile, Framebuffer& fb)
                 copyAov(tile.aov, base, fbAov, out);
                 continue;
             }
-            unsigned sum[4] = {0, 0, 0, 0};
-            int nearest = 0;
-            for (int s = 0; s < S; ++s) {
-                const Rgba8 c = sm.color[base + std::size_t(s)];
-                for (int ch = 0; ch < 4; ++ch) sum[ch] += channel(c, ch);
-                if (sm.depth[base + std::size_t(s)] < sm.depth[base + std::size_t(nearest)]) nearest = s;
-            }
-            const unsigned half = unsigned(S) / 2;
-            fb.color[out] = packRgba8(std::uint8_t((sum[0] + half) / unsigned(S)), std::uint8_t((sum[1] + half) / unsigned(S)),
-                                      std::uint8_t((sum[2] + half) / unsigned(S)), std::uint8_t((sum[3] + half) / unsigned(S)));
-            fb.depth[out] = sm.depth[base + std::size_t(nearest)];
-            if (tile.distance) fb.distance[out] = sm.distance[base + std::size_t(nearest)];
-            copyAov(tile.aov, base + std::size_t(nearest), fbAov, out);
+            const ResolvedPixel r = resolvePixel(sm.color.data() + base, sm.depth.data() + base, S);
+            fb.color[out] = r.color;
+            fb.depth[out] = sm.depth[base + r.nearest];
+            if (tile.distance) fb.distance[out] = sm.distance[base + r.nearest];
+            copyAov(tile.aov, base + r.nearest, fbAov, out);
         }
+}
+
+/// Copies the samples `sm` of `tile` into the frame's sample buffer (renderRasterSamples), or
+/// (`load`) the frame's samples of the tile into `sm` (renderRasterSamplesOver).
+void copyTileSamples(TileSamples& sm, const TileTarget& tile, SampleBuffer& frame, bool load) {
+    const std::size_t S = std::size_t(tile.samples);
+    auto copy = [&](auto& tilePlane, auto& framePlane, std::size_t t, std::size_t f, std::size_t n) {
+        if (framePlane.empty()) return;
+        if (load) std::copy_n(framePlane.data() + f, n, tilePlane.data() + t);
+        else std::copy_n(tilePlane.data() + t, n, framePlane.data() + f);
+    };
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const std::size_t t = tile.index(tile.x0, y), f = frame.index(tile.x0, y, 0);
+        const std::size_t n = std::size_t(tile.x1 - tile.x0) * S;
+        copy(sm.color, frame.color, t, f, n);
+        copy(sm.depth, frame.depth, t, f, n);
+        copy(sm.distance, frame.distance, t, f, n);
+        copy(sm.normal, frame.normal, t, f, n);
+        copy(sm.uv, frame.uv, t, f, n);
+        copy(sm.id, frame.id, t, f, n);
+    }
 }
 
 /// The whole pipeline into `fb`. `fbCleared`: fb already holds the background, depth 1 and
 /// (if wanted) distance +inf everywhere; otherwise each tile clears its own pixels first.
+/// `keep` (several samples a pixel): the tiles' samples go there, sized already, instead of
+/// being resolved into fb; with `drawOver`, each tile starts from keep's samples instead of
+/// clearing them.
 RasterResult renderInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
-                        const RasterDebug& debug, Framebuffer& fb, bool fbCleared) {
+                        const RasterDebug& debug, Framebuffer& fb, bool fbCleared, SampleBuffer* keep = nullptr,
+                        bool drawOver = false) {
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const Clock::time_point t0 = Clock::now();
@@ -394,12 +431,15 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
             const std::size_t t = std::size_t(tileIndex);
             if (lastBatch && settings.progress) ++settings.progress->done;
+            // A tile the mask leaves out draws nothing (it is cleared, and resolved as cleared).
+            const bool drawn = tileSelected(settings, tileIndex % grid.tilesX, tileIndex / grid.tilesX);
             bool any = false;
-            for (const SetupChunk& c : batch)
-                if (c.bins.start[t] != c.bins.start[t + 1]) {
-                    any = true;
-                    break;
-                }
+            if (drawn)
+                for (const SetupChunk& c : batch)
+                    if (c.bins.start[t] != c.bins.start[t + 1]) {
+                        any = true;
+                        break;
+                    }
             const bool clearDirect = direct && firstBatch && !fbCleared;
             if (!any && !clearDirect && !(lastBatch && !direct)) return;
             TileScratch& sc = scratch[std::size_t(thread)];
@@ -439,6 +479,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                         sm = kept[t].get();
                     }
                     sm->clear(tileSamples, settings, clear, debug.countCoverage);
+                    if (keep && drawOver) copyTileSamples(*sm, tile, *keep, true);
                 }
                 tile.color = sm->color.data();
                 tile.depth = sm->depth.data();
@@ -451,6 +492,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
 
             // The tile's bin in this batch: every chunk's list for this tile, in submission order.
             for (const SetupChunk& c : batch) {
+                if (!drawn) break;  // cleared only
                 const std::uint32_t b = c.bins.start[t], e = c.bins.start[t + 1];
                 for (std::uint32_t k = b; k < e;) {
                     const std::uint32_t entry = c.bins.entries[k];
@@ -471,7 +513,8 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                         for (int s = 0; s < S; ++s)
                             result.coverage[fb.index(x, y) * std::size_t(S) + std::size_t(s)] =
                                 sm->coverage[tile.index(x, y) + std::size_t(s)];
-            resolveTile(*sm, tile, fb);
+            if (keep) copyTileSamples(*sm, tile, *keep, false);
+            else resolveTile(*sm, tile, fb);
             kept[t].reset();
         });
     };
@@ -557,6 +600,100 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
 RasterStats renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                              Framebuffer& target) {
     return renderInto(scene, settings, pool, {}, target, false).stats;
+}
+
+SampleBuffer renderRasterSamples(const Scene& scene, const RenderSettings& settings, ThreadPool& pool) {
+    checkSettings(settings);
+    SampleBuffer out;
+    out.width = settings.width;
+    out.height = settings.height;
+    out.samples = settings.samples;
+    Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
+    if (settings.wantDistance) fb.enableDistance();
+    if (settings.wantNormal) fb.enableNormal();
+    if (settings.wantUv) fb.enableUv();
+    if (settings.wantTriangleId) fb.enableTriangleId();
+    if (settings.samples == 1) {
+        // One sample a pixel: the framebuffer is the sample buffer.
+        renderInto(scene, settings, pool, {}, fb, true);
+        out.color = std::move(fb.color);
+        out.depth = std::move(fb.depth);
+        out.distance = std::move(fb.distance);
+        out.normal = std::move(fb.normal);
+        out.uv = std::move(fb.uv);
+        out.id = std::move(fb.triangleId);
+        return out;
+    }
+    const std::size_t n = std::size_t(settings.width) * std::size_t(settings.height) * std::size_t(settings.samples);
+    out.color.resize(n);
+    out.depth.resize(n);
+    if (settings.wantDistance) out.distance.resize(n);
+    if (settings.wantNormal) out.normal.resize(n);
+    if (settings.wantUv) out.uv.resize(n);
+    if (settings.wantTriangleId) out.id.resize(n);
+    renderInto(scene, settings, pool, {}, fb, true, &out);
+    return out;
+}
+
+void renderRasterSamplesOver(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                             SampleBuffer& target) {
+    checkSettings(settings);
+    const std::size_t n = std::size_t(settings.width) * std::size_t(settings.height) * std::size_t(settings.samples);
+    auto planeOk = [&](std::size_t size, bool wanted) { return size == (wanted ? n : 0); };
+    if (target.width != settings.width || target.height != settings.height || target.samples != settings.samples ||
+        !planeOk(target.color.size(), true) || !planeOk(target.depth.size(), true) ||
+        !planeOk(target.distance.size(), settings.wantDistance) || !planeOk(target.normal.size(), settings.wantNormal) ||
+        !planeOk(target.uv.size(), settings.wantUv) || !planeOk(target.id.size(), settings.wantTriangleId))
+        throw Error("renderRasterSamplesOver: the sample buffer's size or planes are not those the settings ask for");
+    if (settings.samples > 1) {
+        Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
+        if (settings.wantDistance) fb.enableDistance();
+        if (settings.wantNormal) fb.enableNormal();
+        if (settings.wantUv) fb.enableUv();
+        if (settings.wantTriangleId) fb.enableTriangleId();
+        renderInto(scene, settings, pool, {}, fb, true, &target, true);
+        return;
+    }
+    // One sample a pixel: the samples are a framebuffer, drawn on as it is.
+    Framebuffer fb;
+    fb.width = target.width;
+    fb.height = target.height;
+    fb.color = std::move(target.color);
+    fb.depth = std::move(target.depth);
+    fb.distance = std::move(target.distance);
+    fb.normal = std::move(target.normal);
+    fb.uv = std::move(target.uv);
+    fb.triangleId = std::move(target.id);
+    renderInto(scene, settings, pool, {}, fb, true);
+    target.color = std::move(fb.color);
+    target.depth = std::move(fb.depth);
+    target.distance = std::move(fb.distance);
+    target.normal = std::move(fb.normal);
+    target.uv = std::move(fb.uv);
+    target.id = std::move(fb.triangleId);
+}
+
+Framebuffer resolveSamples(const SampleBuffer& sb) {
+    PRISM_CHECK(sb.samples >= 1 && sb.color.size() == std::size_t(sb.width) * std::size_t(sb.height) * std::size_t(sb.samples));
+    Framebuffer fb(sb.width, sb.height, 0);
+    const std::size_t S = std::size_t(sb.samples);
+    if (!sb.distance.empty()) fb.enableDistance();
+    if (!sb.normal.empty()) fb.enableNormal();
+    if (!sb.uv.empty()) fb.enableUv();
+    if (!sb.id.empty()) fb.enableTriangleId();
+    for (std::size_t i = 0; i < fb.color.size(); ++i) {
+        const std::size_t base = i * S;
+        const ResolvedPixel r = S == 1 ? ResolvedPixel{sb.color[base], 0}
+                                       : resolvePixel(sb.color.data() + base, sb.depth.data() + base, int(S));
+        const std::size_t k = base + r.nearest;
+        fb.color[i] = r.color;
+        fb.depth[i] = sb.depth[k];
+        if (!sb.distance.empty()) fb.distance[i] = sb.distance[k];
+        if (!sb.normal.empty()) fb.normal[i] = sb.normal[k];
+        if (!sb.uv.empty()) fb.uv[i] = sb.uv[k];
+        if (!sb.id.empty()) fb.triangleId[i] = sb.id[k];
+    }
+    return fb;
 }
 
 }  // namespace raster

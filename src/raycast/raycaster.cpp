@@ -309,12 +309,15 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
     const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel)};
     const int samples = std::clamp(settings.samples, 1, kMaxSamples);
     const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+    static_assert(kRegionTileSize % kTile == 0, "a region tile of RenderSettings::tileMask is whole ray tiles");
+    (void)tileSelected(settings, 0, 0);  // throws for a mask of the wrong size
 
     if (settings.progress) settings.progress->total += tilesX * tilesY;
     pool.parallelFor(tilesX * tilesY, [&](int tile, int) {
         if (settings.progress) ++settings.progress->done;
         const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
         const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+        if (!tileSelected(settings, x0 / kRegionTileSize, y0 / kRegionTileSize)) return;  // left as cleared
         // One sample per pixel: the tile's primary rays are cast first, in packets of 4 x 2
         // pixels (SceneAccel::intersect8 gives the hits intersect() gives one ray at a time).
         std::array<Hit, kTile * kTile> tileHit;

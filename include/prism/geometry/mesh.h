@@ -54,4 +54,10 @@ struct Mesh {
     Aabb bounds() const;
 };
 
+/// Triangles [begin, end) of `mesh` as a mesh of their own: the vertices they use (in the
+/// order of `mesh`, every attribute), their indices renumbered, their material ids, and the
+/// mesh's materials and textures. Each triangle draws as it did in `mesh` (a share of a
+/// distributed render). Throws prism::Error for a range outside the mesh.
+Mesh triangleRange(const Mesh& mesh, std::size_t begin, std::size_t end);
+
 }  // namespace prism

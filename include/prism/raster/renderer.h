@@ -81,6 +81,45 @@ struct RasterResult {
 RasterStats renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                              Framebuffer& target);
 
+/// Every sample of a frame before the multisample resolve: what renderRaster resolves into its
+/// Framebuffer. Sample s of pixel (x, y) is at index (y * width + x) * samples + s; each plane
+/// holds what the framebuffer's does, per sample (colour, window depth, and the AOVs that
+/// RenderSettings asks for; the others empty). With one sample it is the framebuffer itself.
+/// Samples can be composited by depth before the resolve (a distributed render: prism's
+/// depth test keeps the first of equally near fragments, so the image of triangles drawn in
+/// order is the per-sample nearest of the images of consecutive ranges of them, the earlier
+/// range winning ties).
+struct SampleBuffer {
+    int width = 0, height = 0, samples = 1;
+    std::vector<Rgba8> color;
+    std::vector<float> depth, distance;
+    std::vector<Vec3> normal;
+    std::vector<Vec2> uv;
+    std::vector<std::int32_t> id;
+
+    std::size_t index(int x, int y, int s) const {
+        return (std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(samples) + std::size_t(s);
+    }
+    std::size_t size() const { return color.size(); }
+};
+
+/// renderRaster without the resolve: every sample. resolveSamples(renderRasterSamples(...))
+/// has the bytes of renderRaster(...).
+SampleBuffer renderRasterSamples(const Scene& scene, const RenderSettings& settings, ThreadPool& pool);
+
+/// Draws `scene` over the samples already in `target` (as OpenGL draws without a glClear):
+/// depth-tested against them, blended onto them. Drawing scene A's objects, then scene B's over
+/// them, gives the samples of one scene drawing A's then B's (same camera and settings). The
+/// target's size, sample count and planes must be those `settings` asks for (else
+/// prism::Error).
+void renderRasterSamplesOver(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                             SampleBuffer& target);
+
+/// The multisample resolve renderRaster applies: the rounded average of each pixel's sample
+/// colours (box filter); depth, distance and the other AOVs of its nearest sample (the first of
+/// equally near ones).
+Framebuffer resolveSamples(const SampleBuffer& samples);
+
 /// renderRaster with hooks and statistics.
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                                   const RasterDebug& debug = {});

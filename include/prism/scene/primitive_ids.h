@@ -8,6 +8,8 @@
 //   spheres:         firstSphere + i for Scene::spheres[i], one id for the whole sphere (the
 //                    rasterizer's tessellated triangles all carry it);
 //   planes:          firstPlane + j for Scene::planes[j], one id per plane.
+// MeshInstance::firstId and Scene::firstAnalyticId, where set (>= 0), restart the count there: a
+// part of a larger scene keeps the whole scene's ids.
 // Nothing drawn is Framebuffer::kAovNoPrimitive (-1); lines (polylines, curves, wireframe edges)
 // are Framebuffer::kAovLine (-2) where they write depth.
 #pragma once
@@ -22,7 +24,7 @@ namespace prism {
 struct PrimitiveIds {
     std::vector<std::int64_t> firstOfMesh;  ///< one per Scene::meshes entry
     std::int64_t firstSphere = 0, firstPlane = 0;
-    std::int64_t count = 0;  ///< ids in use: 0 .. count - 1
+    std::int64_t count = 0;  ///< ids in use: 0 .. count - 1 (one past the last object's ids)
 };
 
 PrimitiveIds primitiveIds(const Scene& scene);

@@ -1,0 +1,189 @@
+// prism render --distribute MODE over MPI (docs/DISTRIBUTED.md).
+#include "cli/distribute.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+
+#include "prism/distributed/mpi.h"
+#include "prism/raster/renderer.h"
+#include "prism/raycast/raycaster.h"
+#include "prism/util/parallel.h"
+
+// GCC 12 at -O3 takes Scene's default materials ({Material{}}) for uninitialised where a Scene
+// is default-constructed in a long function (a false -Wmaybe-uninitialized).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+namespace prism::cli {
+
+namespace {
+
+using namespace prism::distributed;
+using Clock = std::chrono::steady_clock;
+
+/// The test hook: PRISM_TEST_FAIL_RANK=R[:STEP] makes process R fail in STEP (load, the
+/// default; render; or exit, which ends the process at once, as a crash would). Used only by
+/// the tests of failure handling (tests/distributed/mpi_render.sh).
+void failOnPurpose(int rank, const char* step) {
+    const char* v = std::getenv("PRISM_TEST_FAIL_RANK");
+    if (!v) return;
+    const std::string s(v);
+    const std::size_t colon = s.find(':');
+    const std::string who = s.substr(0, colon), what = colon == std::string::npos ? "load" : s.substr(colon + 1);
+    if (who != std::to_string(rank)) return;
+    if (what == "exit" && std::string(step) == "load") std::_Exit(3);
+    if (what == step) throw Error(std::string("failing on purpose in step '") + step + "' (PRISM_TEST_FAIL_RANK)");
+}
+
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+/// The polylines and curves of `scene` alone (sort-last draws them over the composite when they
+/// blend), and the scene without them.
+Scene linesOnly(const Scene& scene) {
+    Scene s = scene;
+    s.meshes.clear();
+    s.spheres.clear();
+    s.planes.clear();
+    return s;
+}
+
+}  // namespace
+
+int runDistributed(const DistributedJob& job) {
+    Session session;
+    const int rank = session.rank(), N = session.size();
+    try {
+        SceneFile file;
+        session.step([&] {
+            failOnPurpose(rank, "load");
+            job.load(file, rank, N);
+            if (job.mode == Mode::Frames && job.orbit <= 0)
+                throw Error("--distribute frames renders the frames of --orbit N; give --orbit");
+            if (job.mode == Mode::SortLast && file.renderer != RendererKind::Raster)
+                throw Error("--distribute sort-last composites the rasterizer's samples; with the ray caster use "
+                            "--distribute tiles or frames");
+            if (job.mode != Mode::Frames && job.orbit > 0)
+                throw Error(std::string("--orbit with --distribute ") + modeName(job.mode) +
+                            ": distribute the frames of an orbit with --distribute frames");
+        });
+        const RenderSettings settings = file.settings;
+        ThreadPool pool(settings.threads);
+        std::optional<SceneAccel> accel;
+        auto renderWhole = [&](const RenderSettings& st) {
+            return accel ? renderRaycast(*accel, st, pool) : renderRaster(file.scene, st, pool);
+        };
+        std::size_t triangles = 0;
+        double renderMs = 0;
+        CompositeTimes times;
+        std::size_t sent = 0;
+
+        if (job.mode == Mode::Frames) {
+            if (file.renderer == RendererKind::Raycast) session.step([&] { accel.emplace(file.scene, pool); });
+            const Camera start = file.scene.camera;
+            // In rounds of one frame per process, each round agreed before the next, so that a
+            // failure stops every process within a frame (the frames written stay, whole).
+            for (int round = 0; round * N < job.orbit; ++round) {
+                const int frame = round * N + rank;
+                Framebuffer fb;
+                session.step([&] {
+                    failOnPurpose(rank, "render");
+                    if (frame >= job.orbit) return;
+                    file.scene.camera = job.orbitCamera(start, frame);
+                    const Clock::time_point t = Clock::now();
+                    fb = renderWhole(settings);
+                    renderMs += msSince(t);
+                });
+                session.step([&] {
+                    if (frame < job.orbit) job.write(fb, frame);
+                });
+            }
+            triangles = 0;
+            for (const auto& m : file.scene.meshes) triangles += m.mesh ? m.mesh->triangleCount() : 0;
+        } else if (job.mode == Mode::Tiles) {
+            RenderSettings mine = settings;
+            mine.tileMask = tileMaskOf(rank, N, settings.width, settings.height);
+            Framebuffer part;
+            session.step([&] {
+                failOnPurpose(rank, "render");
+                if (file.renderer == RendererKind::Raycast) accel.emplace(file.scene, pool);
+                const Clock::time_point t = Clock::now();
+                part = renderWhole(mine);
+                renderMs = msSince(t);
+            });
+            for (const auto& m : file.scene.meshes) triangles += m.mesh ? m.mesh->triangleCount() : 0;
+            Framebuffer whole;
+            session.resetBytesSent();
+            session.step([&] {
+                const Clock::time_point t = Clock::now();
+                whole = gatherTiles(session, part, settings);
+                times.gatherMs = msSince(t);
+            });
+            sent = session.bytesSent();
+            session.step([&] {
+                if (rank == 0) job.write(whole, -1);
+            });
+        } else {
+            // Sort-last: this process's share of the drawing order; the rest is dropped.
+            Scene share, overlay;
+            bool hasOverlay = false;
+            session.step([&] {
+                Scene drawn = std::move(file.scene);  // dropped at the end of this step, but for the share
+                hasOverlay = sortLastRefusal(drawn, settings).has_value();
+                if (hasOverlay) {
+                    overlay = linesOnly(drawn);
+                    drawn.polylines.clear();
+                    drawn.curves.clear();
+                }
+                const std::vector<Share> shares = splitShares(meshTriangleCounts(drawn), N, kMinSplitTriangles);
+                share = shareScene(drawn, shares[std::size_t(rank)]);
+                triangles = shares[std::size_t(rank)].triangles();
+                if (job.maxTriangles && triangles > job.maxTriangles)
+                    throw Error("its share of " + std::to_string(triangles) + " triangles is over --max-triangles " +
+                                std::to_string(job.maxTriangles) + " (more processes make the shares smaller)");
+            });
+            SampleBuffer samples;
+            session.step([&] {
+                failOnPurpose(rank, "render");
+                const Clock::time_point t = Clock::now();
+                samples = raster::renderRasterSamples(share, settings, pool);
+                renderMs = msSince(t);
+            });
+            Framebuffer whole;
+            session.resetBytesSent();
+            session.step([&] {
+                const bool gather = std::getenv("PRISM_COMPOSITE") && std::string(std::getenv("PRISM_COMPOSITE")) == "gather";
+                whole = gather ? compositeGather(session, samples, hasOverlay ? &overlay : nullptr, settings, pool, &times)
+                               : compositeBinarySwap(session, samples, hasOverlay ? &overlay : nullptr, settings, pool, &times);
+            });
+            sent = session.bytesSent();
+            session.step([&] {
+                if (rank == 0) job.write(whole, -1);
+            });
+        }
+
+        if (job.stats) {
+            const std::vector<double> tri = session.gather(double(triangles));
+            const std::vector<double> peak = session.gather(double(peakResidentBytes()));
+            const std::vector<double> rms = session.gather(renderMs);
+            const std::vector<double> cms = session.gather(times.compositeMs);
+            const std::vector<double> gms = session.gather(times.gatherMs);
+            const std::vector<double> bytes = session.gather(double(sent));
+            if (rank == 0)
+                for (int r = 0; r < N; ++r)
+                    std::printf("rank=%d mode=%s triangles=%.0f peak_rss_mib=%.1f render_ms=%.3f composite_ms=%.3f "
+                                "gather_ms=%.3f bytes_sent=%.0f\n",
+                                r, modeName(job.mode), tri[std::size_t(r)], peak[std::size_t(r)] / (1024.0 * 1024.0),
+                                rms[std::size_t(r)], cms[std::size_t(r)], gms[std::size_t(r)], bytes[std::size_t(r)]);
+        }
+        return 0;
+    } catch (const RankError& e) {
+        if (rank == 0) std::fprintf(stderr, "prism render: error: %s\n", e.what());
+        return 1;
+    }
+}
+
+}  // namespace prism::cli

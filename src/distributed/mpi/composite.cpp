@@ -1,0 +1,169 @@
+// Sort-last compositing (binary swap, and the gather-to-rank-0 baseline) and the tile farm's
+// gather, over a Session's messages.
+#include <sys/resource.h>
+
+#include <chrono>
+
+#include "prism/distributed/mpi.h"
+
+namespace prism::distributed {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+constexpr int kTagFold = 1, kTagGather = 2, kTagRound = 16;
+
+/// Pixels [begin, end) of `b` resolved (resolveSamples on that run of pixels).
+Framebuffer resolveRun(const SampleBuffer& b, std::size_t begin, std::size_t end) {
+    SampleBuffer run;
+    run.width = int(end - begin);
+    run.height = 1;
+    run.samples = b.samples;
+    const std::size_t S = std::size_t(b.samples);
+    std::vector<std::byte> bytes;
+    packSamples(b, begin * S, end * S, bytes);
+    run.color.resize((end - begin) * S);
+    run.depth.resize(run.color.size());
+    if (!b.distance.empty()) run.distance.resize(run.color.size());
+    if (!b.normal.empty()) run.normal.resize(run.color.size());
+    if (!b.uv.empty()) run.uv.resize(run.color.size());
+    if (!b.id.empty()) run.id.resize(run.color.size());
+    unpackSamples(run, 0, run.color.size(), bytes.data());
+    return run.width > 0 ? raster::resolveSamples(run) : Framebuffer();
+}
+
+/// A framebuffer of the settings' size with the planes a sample buffer has (for the gather).
+Framebuffer framebufferLike(const SampleBuffer& b) {
+    Framebuffer fb(b.width, b.height, 0);
+    if (!b.distance.empty()) fb.enableDistance();
+    if (!b.normal.empty()) fb.enableNormal();
+    if (!b.uv.empty()) fb.enableUv();
+    if (!b.id.empty()) fb.enableTriangleId();
+    return fb;
+}
+
+/// Rank 0 draws the overlay over the whole composited samples and resolves them.
+Framebuffer finish(SampleBuffer& whole, const Scene* overlay, const RenderSettings& settings, ThreadPool& pool) {
+    if (overlay) raster::renderRasterSamplesOver(*overlay, settings, pool, whole);
+    return raster::resolveSamples(whole);
+}
+
+}  // namespace
+
+Framebuffer compositeBinarySwap(Session& session, SampleBuffer& mine, const Scene* overlay, const RenderSettings& settings,
+                                ThreadPool& pool, CompositeTimes* times) {
+    const Clock::time_point t0 = Clock::now();
+    const int rank = session.rank(), N = session.size();
+    const std::size_t pixels = std::size_t(mine.width) * std::size_t(mine.height), S = std::size_t(mine.samples);
+    const SwapPlan plan = binarySwapPlan(rank, N, pixels);
+    std::vector<std::byte> out;
+    if (plan.fold >= 0 && plan.fold < rank) {
+        packSamples(mine, 0, pixels * S, out);
+        session.send(plan.fold, out, kTagFold);
+    } else if (plan.fold > rank) {
+        const std::vector<std::byte> in = session.receive(plan.fold, kTagFold);
+        compositePacked(mine, 0, pixels * S, in.data(), false);
+    }
+    for (std::size_t k = 0; k < plan.steps.size(); ++k) {
+        const SwapStep& st = plan.steps[k];
+        out.clear();
+        packSamples(mine, st.sendBegin * S, st.sendEnd * S, out);
+        const std::vector<std::byte> in = session.exchange(st.partner, out, kTagRound + int(k));
+        compositePacked(mine, st.keepBegin * S, st.keepEnd * S, in.data(), st.partnerIsEarlier);
+    }
+    std::vector<std::byte>().swap(out);
+    const Clock::time_point t1 = Clock::now();
+    Framebuffer result;
+    if (overlay) {
+        // The samples of each region to rank 0, which draws the overlay over them.
+        if (rank == 0) {
+            for (int r = 1; r < N; ++r) {
+                const SwapPlan p = binarySwapPlan(r, N, pixels);
+                if (p.ownEnd == p.ownBegin) continue;
+                const std::vector<std::byte> in = session.receive(r, kTagGather);
+                unpackSamples(mine, p.ownBegin * S, p.ownEnd * S, in.data());
+            }
+            result = finish(mine, overlay, settings, pool);
+        } else if (plan.ownEnd > plan.ownBegin) {
+            std::vector<std::byte> bytes;
+            packSamples(mine, plan.ownBegin * S, plan.ownEnd * S, bytes);
+            session.send(0, bytes, kTagGather);
+        }
+    } else {
+        // Each region resolved where it is, the pixels to rank 0.
+        const Framebuffer part = resolveRun(mine, plan.ownBegin, plan.ownEnd);
+        if (rank == 0) {
+            result = framebufferLike(mine);
+            if (plan.ownEnd > plan.ownBegin) {
+                std::vector<std::byte> bytes;
+                packPixels(part, 0, plan.ownEnd - plan.ownBegin, bytes);
+                unpackPixels(result, plan.ownBegin, plan.ownEnd, bytes.data());
+            }
+            for (int r = 1; r < N; ++r) {
+                const SwapPlan p = binarySwapPlan(r, N, pixels);
+                if (p.ownEnd == p.ownBegin) continue;
+                const std::vector<std::byte> in = session.receive(r, kTagGather);
+                unpackPixels(result, p.ownBegin, p.ownEnd, in.data());
+            }
+        } else if (plan.ownEnd > plan.ownBegin) {
+            std::vector<std::byte> bytes;
+            packPixels(part, 0, plan.ownEnd - plan.ownBegin, bytes);
+            session.send(0, bytes, kTagGather);
+        }
+    }
+    if (times) *times = {std::chrono::duration<double, std::milli>(t1 - t0).count(), msSince(t1)};
+    return result;
+}
+
+Framebuffer compositeGather(Session& session, SampleBuffer& mine, const Scene* overlay, const RenderSettings& settings,
+                            ThreadPool& pool, CompositeTimes* times) {
+    const Clock::time_point t0 = Clock::now();
+    const std::size_t n = mine.size();
+    Framebuffer result;
+    if (session.rank() == 0) {
+        for (int r = 1; r < session.size(); ++r) {
+            const std::vector<std::byte> in = session.receive(r, kTagGather);
+            compositePacked(mine, 0, n, in.data(), false);
+        }
+    } else {
+        std::vector<std::byte> bytes;
+        packSamples(mine, 0, n, bytes);
+        session.send(0, bytes, kTagGather);
+    }
+    const Clock::time_point t1 = Clock::now();
+    if (session.rank() == 0) result = finish(mine, overlay, settings, pool);
+    if (times) *times = {std::chrono::duration<double, std::milli>(t1 - t0).count(), msSince(t1)};
+    return result;
+}
+
+Framebuffer gatherTiles(Session& session, const Framebuffer& mine, const RenderSettings& settings) {
+    const int W = settings.width, H = settings.height;
+    auto rowsOf = [&](int rank, auto&& each) {
+        for (const PixelRect& t : tilesOf(tileMaskOf(rank, session.size(), W, H), W, H))
+            for (int y = t.y0; y < t.y1; ++y) each(mine.index(t.x0, y), mine.index(t.x1, y));
+    };
+    if (session.rank() != 0) {
+        std::vector<std::byte> bytes;
+        rowsOf(session.rank(), [&](std::size_t b, std::size_t e) { packPixels(mine, b, e, bytes); });
+        session.send(0, bytes, kTagGather);
+        return {};
+    }
+    Framebuffer result = mine;
+    for (int r = 1; r < session.size(); ++r) {
+        const std::vector<std::byte> in = session.receive(r, kTagGather);
+        const std::byte* p = in.data();
+        rowsOf(r, [&](std::size_t b, std::size_t e) { p += unpackPixels(result, b, e, p); });
+        if (p != in.data() + in.size()) throw Error("the tiles of rank " + std::to_string(r) + " do not fit the image");
+    }
+    return result;
+}
+
+std::size_t peakResidentBytes() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return std::size_t(u.ru_maxrss) * 1024;  // Linux: kilobytes
+}
+
+}  // namespace prism::distributed

@@ -1,0 +1,277 @@
+// The work split of a distributed render and the per-sample depth compositing (no MPI here).
+#include "prism/distributed/share.h"
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+
+#include "prism/util/error.h"
+
+namespace prism::distributed {
+
+std::optional<Mode> modeFromName(std::string_view name) {
+    if (name == "sort-last") return Mode::SortLast;
+    if (name == "tiles") return Mode::Tiles;
+    if (name == "frames") return Mode::Frames;
+    return std::nullopt;
+}
+
+const char* modeName(Mode mode) {
+    switch (mode) {
+        case Mode::SortLast: return "sort-last";
+        case Mode::Tiles: return "tiles";
+        case Mode::Frames: return "frames";
+    }
+    return "?";
+}
+
+std::vector<std::size_t> meshTriangleCounts(const Scene& scene) {
+    std::vector<std::size_t> n;
+    for (const MeshInstance& inst : scene.meshes) n.push_back(inst.mesh ? inst.mesh->triangleCount() : 0);
+    return n;
+}
+
+std::vector<Share> splitShares(std::span<const std::size_t> meshTriangles, int ranks, std::size_t minSplit) {
+    PRISM_CHECK(ranks >= 1);
+    std::vector<std::size_t> first{0};  // each mesh's first triangle in the whole sequence
+    for (std::size_t n : meshTriangles) first.push_back(first.back() + n);
+    const std::size_t total = first.back();
+    std::vector<std::size_t> cut(std::size_t(ranks) + 1, 0);
+    cut.back() = total;
+    for (int k = 1; k < ranks; ++k) {
+        // The even cut floor(total k / ranks), without overflowing total * k.
+        const std::size_t R = std::size_t(ranks), K = std::size_t(k);
+        std::size_t c = total / R * K + total % R * K / R;
+        // Inside a mesh too small to split: to the nearer end of it.
+        const auto it = std::upper_bound(first.begin(), first.end(), c);
+        if (it != first.begin() && it != first.end()) {
+            const std::size_t lo = *(it - 1), hi = *it;
+            if (c > lo && c < hi && hi - lo < minSplit) c = c - lo <= hi - c ? lo : hi;
+        }
+        cut[std::size_t(k)] = std::max(c, cut[std::size_t(k) - 1]);
+    }
+    std::vector<Share> shares;
+    for (int k = 0; k < ranks; ++k) shares.push_back({cut[std::size_t(k)], cut[std::size_t(k) + 1], k == ranks - 1});
+    return shares;
+}
+
+Scene shareScene(const Scene& scene, const Share& share) {
+    Scene out;
+    out.camera = scene.camera;
+    out.lights = scene.lights;
+    out.lightModel = scene.lightModel;
+    out.materials = scene.materials;
+    out.textures = scene.textures;
+    out.background = scene.background;
+    const PrimitiveIds ids = primitiveIds(scene);
+    std::size_t first = 0;
+    for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+        const MeshInstance& inst = scene.meshes[i];
+        const std::size_t n = inst.mesh ? inst.mesh->triangleCount() : 0;
+        const std::size_t b = std::max(first, share.begin), e = std::min(first + n, share.end);
+        if (b < e) {
+            MeshInstance part = inst;
+            if (b != first || e != first + n)
+                part.mesh = std::make_shared<const Mesh>(triangleRange(*inst.mesh, b - first, e - first));
+            part.firstId = ids.firstOfMesh[i] + std::int64_t(b - first);
+            out.meshes.push_back(std::move(part));
+        }
+        first += n;
+    }
+    if (share.analytic) {
+        out.spheres = scene.spheres;
+        out.planes = scene.planes;
+        out.polylines = scene.polylines;
+        out.curves = scene.curves;
+        out.firstAnalyticId = ids.firstSphere;
+    }
+    return out;
+}
+
+std::optional<std::string> sortLastRefusal(const Scene& scene, const RenderSettings& settings) {
+    (void)settings;
+    for (const Polyline& p : scene.polylines)
+        if (p.antialiased)
+            return std::string("an anti-aliased polyline blends with what is under it, which depth compositing cannot "
+                               "reproduce; use --distribute tiles");
+    for (const SceneCurve& c : scene.curves)
+        if (c.antialiased)
+            return std::string("an anti-aliased curve blends with what is under it, which depth compositing cannot "
+                               "reproduce; use --distribute tiles");
+    return std::nullopt;
+}
+
+// ---- packing --------------------------------------------------------------------------------
+
+namespace {
+
+template <typename T>
+void putRun(const std::vector<T>& v, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
+    if (v.empty()) return;
+    const std::size_t at = out.size(), n = (end - begin) * sizeof(T);
+    out.resize(at + n);
+    std::memcpy(out.data() + at, v.data() + begin, n);
+}
+template <typename T>
+const std::byte* getRun(std::vector<T>& v, std::size_t begin, std::size_t end, const std::byte* in) {
+    if (v.empty()) return in;
+    std::memcpy(v.data() + begin, in, (end - begin) * sizeof(T));
+    return in + (end - begin) * sizeof(T);
+}
+/// A view of n packed values of T (possibly unaligned).
+template <typename T>
+T loadAt(const std::byte* run, std::size_t i) {
+    T v;
+    std::memcpy(&v, run + i * sizeof(T), sizeof(T));
+    return v;
+}
+
+}  // namespace
+
+SampleLayout SampleLayout::of(const SampleBuffer& b) {
+    return {!b.distance.empty(), !b.normal.empty(), !b.uv.empty(), !b.id.empty()};
+}
+std::size_t SampleLayout::bytesPerSample() const {
+    return sizeof(Rgba8) + sizeof(float) + (distance ? sizeof(float) : 0) + (normal ? sizeof(Vec3) : 0) +
+           (uv ? sizeof(Vec2) : 0) + (id ? sizeof(std::int32_t) : 0);
+}
+
+void packSamples(const SampleBuffer& b, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
+    putRun(b.color, begin, end, out);
+    putRun(b.depth, begin, end, out);
+    putRun(b.distance, begin, end, out);
+    putRun(b.normal, begin, end, out);
+    putRun(b.uv, begin, end, out);
+    putRun(b.id, begin, end, out);
+}
+
+std::size_t unpackSamples(SampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed) {
+    const std::byte* p = packed;
+    p = getRun(b.color, begin, end, p);
+    p = getRun(b.depth, begin, end, p);
+    p = getRun(b.distance, begin, end, p);
+    p = getRun(b.normal, begin, end, p);
+    p = getRun(b.uv, begin, end, p);
+    p = getRun(b.id, begin, end, p);
+    return std::size_t(p - packed);
+}
+
+std::size_t compositePacked(SampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed,
+                            bool packedIsEarlier) {
+    const std::size_t n = end - begin;
+    const std::byte* color = packed;
+    const std::byte* depth = color + n * sizeof(Rgba8);
+    const std::byte* next = depth + n * sizeof(float);
+    const std::byte* distance = b.distance.empty() ? nullptr : next;
+    if (distance) next += n * sizeof(float);
+    const std::byte* normal = b.normal.empty() ? nullptr : next;
+    if (normal) next += n * sizeof(Vec3);
+    const std::byte* uv = b.uv.empty() ? nullptr : next;
+    if (uv) next += n * sizeof(Vec2);
+    const std::byte* id = b.id.empty() ? nullptr : next;
+    if (id) next += n * sizeof(std::int32_t);
+    for (std::size_t i = 0; i < n; ++i) {
+        const float d = loadAt<float>(depth, i);
+        const std::size_t k = begin + i;
+        // prism's depth test: a later fragment replaces an earlier one only when nearer.
+        if (!(packedIsEarlier ? d <= b.depth[k] : d < b.depth[k])) continue;
+        b.depth[k] = d;
+        b.color[k] = loadAt<Rgba8>(color, i);
+        if (distance) b.distance[k] = loadAt<float>(distance, i);
+        if (normal) b.normal[k] = loadAt<Vec3>(normal, i);
+        if (uv) b.uv[k] = loadAt<Vec2>(uv, i);
+        if (id) b.id[k] = loadAt<std::int32_t>(id, i);
+    }
+    return std::size_t(next - packed);
+}
+
+void packPixels(const Framebuffer& fb, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
+    putRun(fb.color, begin, end, out);
+    putRun(fb.depth, begin, end, out);
+    putRun(fb.distance, begin, end, out);
+    putRun(fb.normal, begin, end, out);
+    putRun(fb.uv, begin, end, out);
+    putRun(fb.triangleId, begin, end, out);
+}
+
+std::size_t unpackPixels(Framebuffer& fb, std::size_t begin, std::size_t end, const std::byte* in) {
+    const std::byte* p = in;
+    p = getRun(fb.color, begin, end, p);
+    p = getRun(fb.depth, begin, end, p);
+    p = getRun(fb.distance, begin, end, p);
+    p = getRun(fb.normal, begin, end, p);
+    p = getRun(fb.uv, begin, end, p);
+    p = getRun(fb.triangleId, begin, end, p);
+    return std::size_t(p - in);
+}
+
+// ---- plans ----------------------------------------------------------------------------------
+
+SwapPlan binarySwapPlan(int rank, int ranks, std::size_t pixels) {
+    PRISM_CHECK(ranks >= 1 && rank >= 0 && rank < ranks);
+    int P = 1;
+    while (P * 2 <= ranks) P *= 2;
+    const int extra = ranks - P;
+    SwapPlan plan;
+    plan.ownBegin = 0;
+    plan.ownEnd = pixels;
+    // The fold: pairs (2i, 2i + 1) for i < extra; the odd one sends and drops out.
+    int v;  // this process among the P that remain
+    if (rank < 2 * extra) {
+        if (rank % 2) {
+            plan.fold = rank - 1;
+            plan.active = false;
+            plan.ownBegin = plan.ownEnd = 0;
+            return plan;
+        }
+        plan.fold = rank + 1;
+        v = rank / 2;
+    } else {
+        v = rank - extra;
+    }
+    auto processOf = [&](int virt) { return virt < extra ? 2 * virt : virt + extra; };
+    std::size_t lo = 0, hi = pixels;
+    for (int bit = 1; bit < P; bit *= 2) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        SwapStep st;
+        st.partner = processOf(v ^ bit);
+        const bool lower = (v & bit) == 0;
+        st.partnerIsEarlier = !lower;
+        if (lower) {
+            st.keepBegin = lo, st.keepEnd = mid, st.sendBegin = mid, st.sendEnd = hi;
+            hi = mid;
+        } else {
+            st.keepBegin = mid, st.keepEnd = hi, st.sendBegin = lo, st.sendEnd = mid;
+            lo = mid;
+        }
+        plan.steps.push_back(st);
+    }
+    plan.ownBegin = lo;
+    plan.ownEnd = hi;
+    return plan;
+}
+
+std::vector<std::uint8_t> tileMaskOf(int rank, int ranks, int width, int height) {
+    std::vector<std::uint8_t> mask(regionTileCount(width, height), 0);
+    for (std::size_t t = 0; t < mask.size(); ++t) mask[t] = int(t % std::size_t(ranks)) == rank ? 1 : 0;
+    return mask;
+}
+
+std::vector<PixelRect> tilesOf(const std::vector<std::uint8_t>& mask, int width, int height) {
+    const int tilesX = (width + kRegionTileSize - 1) / kRegionTileSize;
+    std::vector<PixelRect> rects;
+    for (std::size_t t = 0; t < mask.size(); ++t) {
+        if (!mask[t]) continue;
+        const int x0 = int(t % std::size_t(tilesX)) * kRegionTileSize, y0 = int(t / std::size_t(tilesX)) * kRegionTileSize;
+        rects.push_back({x0, y0, std::min(x0 + kRegionTileSize, width), std::min(y0 + kRegionTileSize, height)});
+    }
+    return rects;
+}
+
+std::vector<int> framesOf(int rank, int ranks, int frames) {
+    std::vector<int> out;
+    for (int i = rank; i < frames; i += ranks) out.push_back(i);
+    return out;
+}
+
+}  // namespace prism::distributed
