@@ -144,3 +144,65 @@ if(PRISM_SANITIZE AND OSMESA_FOUND)
     PASS_REGULAR_EXPRESSION "LeakSanitizer: detected memory leaks.*in prism::test::leakPrismMesh.*leak check: leaks reported")
 endif()
 
+# ---- distributed rendering under mpirun (tests/distributed/mpi_render.sh) -------------------
+# Each test renders once in one process and once with `mpirun -np N prism render --distribute`,
+# and compares the files byte for byte (or checks that a failing process ends the job cleanly).
+# Registered in the release build only: mpirun starting an ASan-instrumented prism needs the
+# sanitizer runtime's options in every process and reports Open MPI's own leaks; the compositing
+# code itself runs under the sanitizers in test_distributed (processes simulated in one program).
+if(PRISM_MPI AND NOT PRISM_SANITIZE)
+  find_program(PRISM_MPIRUN NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+endif()
+if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
+  set(mpi_script ${CMAKE_CURRENT_SOURCE_DIR}/distributed/mpi_render.sh)
+  set(mpi_scratch ${PROJECT_BINARY_DIR}/test-scratch/mpi)
+  # name, processes, what the script checks, then prism render's arguments
+  set(PRISM_MPI_TESTS
+    "sortlast_np1|1|same|--distribute sort-last"
+    "sortlast_np2|2|same|--distribute sort-last"
+    "sortlast_np3|3|same|--distribute sort-last"
+    "sortlast_np4|4|same|--distribute sort-last --depth-out @depth.pfm --id-out @id.pfm"
+    "sortlast_msaa_np3|3|same|--distribute sort-last --samples 4 --normal-out @n.pfm"
+    "sortlast_empty_share_np4|4|same|@scene:two_objects --distribute sort-last"
+    "sortlast_demo_curves_np2|2|same|@demo --distribute sort-last"
+    "tiles_np2|2|same|--distribute tiles"
+    "tiles_np3|3|same|--distribute tiles --samples 4 --depth-out @depth.pfm"
+    "tiles_raycast_np4|4|same|--distribute tiles --renderer raycast --shadows --bounces 2"
+    "frames_np3|3|frames|--distribute frames --orbit 5"
+    "frames_raycast_np2|2|frames|--distribute frames --orbit 3 --renderer raycast"
+    "fail_load_np3|3|fail:1|--distribute sort-last"
+    "fail_render_np4|4|fail:2:render|--distribute tiles"
+    "fail_exit_np2|2|fail:1:exit|--distribute sort-last"
+    "max_triangles_np4|4|limit|--distribute sort-last")
+  foreach(spec IN LISTS PRISM_MPI_TESTS)
+    string(REPLACE "|" ";" parts "${spec}")
+    list(GET parts 0 name)
+    list(GET parts 1 np)
+    list(GET parts 2 check)
+    list(GET parts 3 args)
+    separate_arguments(args UNIX_COMMAND "${args}")
+    add_test(NAME distributed.mpi.${name}
+      COMMAND bash ${mpi_script} $<TARGET_FILE:prism> ${PRISM_MPIRUN} ${np} ${check} ${mpi_scratch}/${name} ${args})
+    set_tests_properties(distributed.mpi.${name} PROPERTIES TIMEOUT 120 LABELS mpi)
+  endforeach()
+endif()
+
+# A build without MPI says so: the tool's objects linked with the Session of a build without
+# MPI (two small files, instead of configuring a second build with -DPRISM_MPI=OFF).
+if(PRISM_MPI)
+  add_executable(prism_nompi $<TARGET_OBJECTS:prism> ${PROJECT_SOURCE_DIR}/src/distributed/mpi/session_none.cpp
+                 ${PROJECT_SOURCE_DIR}/src/distributed/mpi/composite.cpp)
+  target_include_directories(prism_nompi PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(prism_nompi PRIVATE ${PRISM_WARNINGS})
+  target_link_libraries(prism_nompi PRIVATE prism_lib nlohmann_json::nlohmann_json)
+  if(TARGET CLI11::CLI11)
+    target_link_libraries(prism_nompi PRIVATE CLI11::CLI11)
+  endif()
+  set(PRISM_NOMPI_CLI $<TARGET_FILE:prism_nompi>)
+else()
+  set(PRISM_NOMPI_CLI $<TARGET_FILE:prism>)
+endif()
+add_test(NAME distributed.without_mpi_says_so
+  COMMAND bash -c "out=$(\"$0\" render --distribute tiles -o \"$1\" 2>&1); s=$?; echo \"$out\"; [ $s -eq 1 ] && [ ! -e \"$1\" ] && echo \"$out\" | grep -q 'this build of prism has no MPI'"
+          ${PRISM_NOMPI_CLI} ${PROJECT_BINARY_DIR}/test-scratch/nompi.png)
+set_tests_properties(distributed.without_mpi_says_so PROPERTIES TIMEOUT 60 ${PRISM_TEST_ENVIRONMENT})

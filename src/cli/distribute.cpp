@@ -1,6 +1,7 @@
 // prism render --distribute MODE over MPI (docs/DISTRIBUTED.md).
 #include "cli/distribute.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include "prism/distributed/mpi.h"
 #include "prism/raster/renderer.h"
 #include "prism/raycast/raycaster.h"
+#include "prism/scene/tessellate.h"
 #include "prism/util/parallel.h"
 
 // GCC 12 at -O3 takes Scene's default materials ({Material{}}) for uninitialised where a Scene
@@ -37,6 +39,21 @@ void failOnPurpose(int rank, const char* step) {
     if (who != std::to_string(rank)) return;
     if (what == "exit" && std::string(step) == "load") std::_Exit(3);
     if (what == step) throw Error(std::string("failing on purpose in step '") + step + "' (PRISM_TEST_FAIL_RANK)");
+}
+
+/// The bytes of the vertex and index arrays of the scene's meshes (each mesh once).
+std::size_t meshBytes(const Scene& scene) {
+    std::size_t n = 0;
+    std::vector<const Mesh*> seen;
+    for (const MeshInstance& inst : scene.meshes) {
+        const Mesh* m = inst.mesh.get();
+        if (!m || std::find(seen.begin(), seen.end(), m) != seen.end()) continue;
+        seen.push_back(m);
+        n += m->positions.size() * sizeof(Vec3) + m->normals.size() * sizeof(Vec3) + m->uvs.size() * sizeof(Vec2) +
+             m->colors.size() * sizeof(Vec3) + m->indices.size() * sizeof(std::uint32_t) +
+             m->materialIds.size() * sizeof(std::int32_t);
+    }
+    return n;
 }
 
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
@@ -76,7 +93,7 @@ int runDistributed(const DistributedJob& job) {
         auto renderWhole = [&](const RenderSettings& st) {
             return accel ? renderRaycast(*accel, st, pool) : renderRaster(file.scene, st, pool);
         };
-        std::size_t triangles = 0;
+        std::size_t triangles = 0, geometryBytes = 0;
         double renderMs = 0;
         CompositeTimes times;
         std::size_t sent = 0;
@@ -101,8 +118,8 @@ int runDistributed(const DistributedJob& job) {
                     if (frame < job.orbit) job.write(fb, frame);
                 });
             }
-            triangles = 0;
             for (const auto& m : file.scene.meshes) triangles += m.mesh ? m.mesh->triangleCount() : 0;
+            geometryBytes = meshBytes(file.scene);
         } else if (job.mode == Mode::Tiles) {
             RenderSettings mine = settings;
             mine.tileMask = tileMaskOf(rank, N, settings.width, settings.height);
@@ -115,8 +132,10 @@ int runDistributed(const DistributedJob& job) {
                 renderMs = msSince(t);
             });
             for (const auto& m : file.scene.meshes) triangles += m.mesh ? m.mesh->triangleCount() : 0;
+            geometryBytes = meshBytes(file.scene);
             Framebuffer whole;
             session.resetBytesSent();
+            session.barrier();
             session.step([&] {
                 const Clock::time_point t = Clock::now();
                 whole = gatherTiles(session, part, settings);
@@ -141,6 +160,8 @@ int runDistributed(const DistributedJob& job) {
                 const std::vector<Share> shares = splitShares(meshTriangleCounts(drawn), N, kMinSplitTriangles);
                 share = shareScene(drawn, shares[std::size_t(rank)]);
                 triangles = shares[std::size_t(rank)].triangles();
+                for (const MeshInstance& m : tessellateAnalytic(share)) triangles += m.mesh->triangleCount();
+                geometryBytes = meshBytes(share);
                 if (job.maxTriangles && triangles > job.maxTriangles)
                     throw Error("its share of " + std::to_string(triangles) + " triangles is over --max-triangles " +
                                 std::to_string(job.maxTriangles) + " (more processes make the shares smaller)");
@@ -154,6 +175,7 @@ int runDistributed(const DistributedJob& job) {
             });
             Framebuffer whole;
             session.resetBytesSent();
+            session.barrier();  // the compositing starts when every share is drawn (and its time is its own)
             session.step([&] {
                 const bool gather = std::getenv("PRISM_COMPOSITE") && std::string(std::getenv("PRISM_COMPOSITE")) == "gather";
                 whole = gather ? compositeGather(session, samples, hasOverlay ? &overlay : nullptr, settings, pool, &times)
@@ -168,15 +190,17 @@ int runDistributed(const DistributedJob& job) {
         if (job.stats) {
             const std::vector<double> tri = session.gather(double(triangles));
             const std::vector<double> peak = session.gather(double(peakResidentBytes()));
+            const std::vector<double> geometry = session.gather(double(geometryBytes));
             const std::vector<double> rms = session.gather(renderMs);
             const std::vector<double> cms = session.gather(times.compositeMs);
             const std::vector<double> gms = session.gather(times.gatherMs);
             const std::vector<double> bytes = session.gather(double(sent));
             if (rank == 0)
                 for (int r = 0; r < N; ++r)
-                    std::printf("rank=%d mode=%s triangles=%.0f peak_rss_mib=%.1f render_ms=%.3f composite_ms=%.3f "
-                                "gather_ms=%.3f bytes_sent=%.0f\n",
-                                r, modeName(job.mode), tri[std::size_t(r)], peak[std::size_t(r)] / (1024.0 * 1024.0),
+                    std::printf("rank=%d mode=%s triangles=%.0f geometry_mib=%.1f peak_rss_mib=%.1f render_ms=%.3f "
+                                "composite_ms=%.3f gather_ms=%.3f bytes_sent=%.0f\n",
+                                r, modeName(job.mode), tri[std::size_t(r)], geometry[std::size_t(r)] / (1024.0 * 1024.0),
+                                peak[std::size_t(r)] / (1024.0 * 1024.0),
                                 rms[std::size_t(r)], cms[std::size_t(r)], gms[std::size_t(r)], bytes[std::size_t(r)]);
         }
         return 0;

@@ -17,6 +17,7 @@
 #include <set>
 
 #include "cli/commands.h"
+#include "cli/distribute.h"
 #include "prism/geometry/mesh_stats.h"
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
@@ -103,6 +104,13 @@ output:
                             (and the --depth-out, ... --id-out files numbered likewise)
   --frames N --stats        render N times after one warm-up and print the frame times
   -q, --quiet               print nothing but errors (warnings included)
+distributed (under mpirun; docs/DISTRIBUTED.md):
+  --distribute sort-last|tiles|frames   share the render between the MPI job's processes:
+                            sort-last: each holds a part of the geometry, the images composited
+                            by depth (the rasterizer; --max-triangles then limits each part);
+                            tiles: the image in tiles; frames: the frames of --orbit N. Rank 0
+                            writes the image (frames: each frame's renderer). The same bytes as
+                            one process.
 limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.md):
   --max-pixels N            width x height x samples at most N (default 67108864 = 8192^2)
   --max-triangles N         triangles in the scene at most N (default 20000000)
@@ -156,6 +164,7 @@ struct Options {
     bool gamma = false;
     bool stats = false;
     bool quiet = false;
+    std::optional<distributed::Mode> distribute;  ///< --distribute MODE (under mpirun)
     std::set<std::string> given;  ///< the flags on the command line
     // Limits (docs/RELIABILITY.md).
     std::size_t maxPixels = std::size_t(1) << 26;
@@ -347,6 +356,7 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--gamma") o.gamma = true;
         else if (f == "--stats") o.stats = true;
         else if (f == "--quiet" || f == "-q") o.quiet = true;
+        else if (f == "--distribute") o.distribute = named(r, distributed::modeFromName, "sort-last, tiles, frames");
         else if (f == "--max-pixels") o.maxPixels = countValue(r);
         else if (f == "--max-triangles") o.limits.maxTriangles = countValue(r);
         else if (f == "--max-depth") o.limits.maxDepth = r.intValue(1, kMaxSceneDepth);
@@ -742,41 +752,38 @@ int runRender(const std::vector<std::string>& args) {
     if (o.uvOut) checkOutputPath(*o.uvOut, {".pfm", ".png"}, "--uv-out");
     if (o.idOut) checkOutputPath(*o.idOut, {".pfm", ".png"}, "--id-out");
     refuseSharedOutputs(o);
-    SceneFile file = buildScene(o);
-    checkPixels(file.settings, o.maxPixels);
-    if (file.settings.bounces > o.limits.maxDepth)
-        throw Error("the scene asks for " + std::to_string(file.settings.bounces) + " bounces, over --max-depth " +
-                    std::to_string(o.limits.maxDepth));
-    if (!o.quiet) {
-        const std::string w = warningSummary(file.scene, {});
-        if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
-    }
-    Scene& scene = file.scene;
-    RenderSettings settings = file.settings;
-    settings.wantDistance = o.distanceOut.has_value();
-    settings.wantNormal = o.normalOut.has_value();
-    settings.wantUv = o.uvOut.has_value();
-    settings.wantTriangleId = o.idOut.has_value();
-    if (o.idOut && isPfm(*o.idOut)) {
-        // Refused before rendering: a float holds every id below 2^24 only.
-        const std::int64_t ids = primitiveIds(scene).count;
-        if (ids > Framebuffer::kAovMaxExactId)
-            throw Error(*o.idOut + ": the scene has " + std::to_string(ids) + " primitives, over the 2^24 = 16777216 " +
-                        "ids a PFM's floats hold exactly; write --id-out as .png");
-    }
-    // PRISM_SIMD=0 forces the scalar kernels (the SIMD ones give the same bytes; for comparisons).
-    if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") settings.simd = false;
-    ThreadPool pool(settings.threads);
-    Progress progress;
-    settings.progress = &progress;
-    ProgressBar bar(progress, !o.quiet);
-
-    // The ray caster's acceleration structure is built once and reused for every frame (it
-    // refers to `scene`, whose camera may move for an orbit).
-    std::optional<SceneAccel> accel;
-    if (file.renderer == RendererKind::Raycast) accel.emplace(scene, pool);
-    auto renderOnce = [&] {
-        return accel ? renderRaycast(*accel, settings, pool) : renderRaster(scene, settings, pool);
+    // Frame i of --orbit: the eye circles the target about the up axis.
+    auto orbitCamera = [n = o.orbit](const Camera& start, int i) {
+        Camera c = start;
+        const Mat4 turn = rotate(360.0f * float(i) / float(n), normalize(start.up));
+        c.eye = start.target + transformVector(turn, start.eye - start.target);
+        return c;
+    };
+    // The scene and its settings (every process of a distributed render loads them).
+    auto prepare = [](const Options& o, SceneFile& file, bool printWarnings) {
+        file = buildScene(o);
+        checkPixels(file.settings, o.maxPixels);
+        if (file.settings.bounces > o.limits.maxDepth)
+            throw Error("the scene asks for " + std::to_string(file.settings.bounces) + " bounces, over --max-depth " +
+                        std::to_string(o.limits.maxDepth));
+        if (!o.quiet && printWarnings) {
+            const std::string w = warningSummary(file.scene, {});
+            if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
+        }
+        RenderSettings& settings = file.settings;
+        settings.wantDistance = o.distanceOut.has_value();
+        settings.wantNormal = o.normalOut.has_value();
+        settings.wantUv = o.uvOut.has_value();
+        settings.wantTriangleId = o.idOut.has_value();
+        if (o.idOut && isPfm(*o.idOut)) {
+            // Refused before rendering: a float holds every id below 2^24 only.
+            const std::int64_t ids = primitiveIds(file.scene).count;
+            if (ids > Framebuffer::kAovMaxExactId)
+                throw Error(*o.idOut + ": the scene has " + std::to_string(ids) + " primitives, over the 2^24 = 16777216 " +
+                            "ids a PFM's floats hold exactly; write --id-out as .png");
+        }
+        // PRISM_SIMD=0 forces the scalar kernels (the SIMD ones give the same bytes; for comparisons).
+        if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") settings.simd = false;
     };
     auto writeOutputs = [&](const Framebuffer& fb, int frame) {
         auto name = [&](const std::string& path) { return frame < 0 ? path : numbered(path, frame); };
@@ -792,13 +799,45 @@ int runRender(const std::vector<std::string>& args) {
                          fb.width, fb.height);
     };
 
+    if (o.distribute) {
+        // Under mpirun (cli/distribute.cpp). Sort-last: --max-triangles limits each process's
+        // share; the processes together may hold that many times their count.
+        DistributedJob job;
+        job.mode = *o.distribute;
+        job.load = [&](SceneFile& file, int rank, int processes) {
+            Options mine = o;
+            if (job.mode == distributed::Mode::SortLast)
+                mine.limits.maxTriangles = o.limits.maxTriangles * std::size_t(processes);
+            prepare(mine, file, rank == 0);
+        };
+        job.write = writeOutputs;
+        job.orbitCamera = orbitCamera;
+        job.orbit = o.orbit;
+        job.maxTriangles = o.limits.maxTriangles;
+        job.stats = o.stats;
+        return runDistributed(job);
+    }
+    SceneFile file;
+    prepare(o, file, true);
+    Scene& scene = file.scene;
+    RenderSettings settings = file.settings;
+    ThreadPool pool(settings.threads);
+    Progress progress;
+    settings.progress = &progress;
+    ProgressBar bar(progress, !o.quiet);
+
+    // The ray caster's acceleration structure is built once and reused for every frame (it
+    // refers to `scene`, whose camera may move for an orbit).
+    std::optional<SceneAccel> accel;
+    if (file.renderer == RendererKind::Raycast) accel.emplace(scene, pool);
+    auto renderOnce = [&] {
+        return accel ? renderRaycast(*accel, settings, pool) : renderRaster(scene, settings, pool);
+    };
     if (o.orbit > 0) {
         // A turntable: the eye circles the target about the up axis, one frame per step.
         const Camera start = scene.camera;
-        const Vec3 axis = normalize(start.up);
         for (int i = 0; i < o.orbit; ++i) {
-            const Mat4 turn = rotate(360.0f * float(i) / float(o.orbit), axis);
-            scene.camera.eye = start.target + transformVector(turn, start.eye - start.target);
+            scene.camera = orbitCamera(start, i);
             writeOutputs(renderOnce(), i);
         }
         return 0;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <memory>
 
+#include "prism/scene/primitive_ids.h"
 #include "prism/util/error.h"
 
 namespace prism::distributed {

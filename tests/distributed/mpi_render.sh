@@ -1,0 +1,139 @@
+#!/usr/bin/env bash
+# One distributed-render test (tests/CMakeLists.txt registers them):
+#   mpi_render.sh PRISM MPIRUN NP CHECK SCRATCH [prism render arguments...]
+# CHECK:
+#   same        render once in one process and once under `mpirun -np NP`; every output
+#               file must be byte-identical
+#   frames      the same for the numbered files of an --orbit
+#   fail:R[:S]  process R fails on purpose (PRISM_TEST_FAIL_RANK=R:S): the job must end with
+#               status != 0 within the timeout, print "rank R" once, and write no output
+#   limit       a scene over --max-triangles for one process renders with NP processes, each
+#               share under the limit, with the single-process bytes; --stats gives NP lines
+# Arguments: @NAME.EXT is an output file (one per run); @demo renders the built-in demo;
+# @scene:NAME uses a generated scene (default: "mix", several objects, a split mesh, ties).
+set -uo pipefail
+prism=$1 mpirun=$2 np=$3 check=$4 dir=$5
+shift 5
+rm -rf "$dir" && mkdir -p "$dir"
+
+# Open MPI as root (CI containers) and with more processes than cores.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1
+mpi=("$mpirun" --oversubscribe -np "$np")
+
+cat > "$dir/mix.json" <<'JSON'
+{
+  "camera": {"eye": [0.5, 2.2, 6], "target": [0, 0.5, 0]},
+  "render": {"width": 160, "height": 120},
+  "lights": [{"type": "point", "position": [3, 5, 4]}],
+  "materials": {"red": {"diffuse": [0.8, 0.2, 0.2]}, "blue": {"diffuse": [0.2, 0.3, 0.9]},
+                "gold": {"diffuse": [0.9, 0.7, 0.2], "specular": [0.6, 0.6, 0.6], "shininess": 40}},
+  "objects": [
+    {"type": "plane", "size": 8, "divisions": 4},
+    {"type": "cube", "size": 1, "material": "red", "transform": {"translate": [-1.8, 0.5, 0]}},
+    {"type": "cube", "size": 1, "material": "blue", "transform": {"translate": [-1.8, 0.5, 0]}},
+    {"type": "torus", "major_radius": 0.8, "minor_radius": 0.3, "slices": 96, "rings": 48, "material": "gold",
+     "transform": {"translate": [0.4, 0.6, 0]}},
+    {"type": "teapot", "subdivisions": 6, "material": "blue", "transform": [{"translate": [1.9, 0, 0.5]}, {"scale": 0.4}]},
+    {"type": "sphere", "center": [0, 0.5, -1.5], "radius": 0.6, "material": "red"},
+    {"type": "curve", "kind": "bezier", "points": [[-2, 0.1, 1], [-1, 2, 1], [1, 2, 1], [2, 0.1, 1]], "width": 2}
+  ]
+}
+JSON
+cat > "$dir/two_objects.json" <<'JSON'
+{
+  "camera": {"eye": [0, 1.5, 5], "target": [0, 0.3, 0]},
+  "render": {"width": 96, "height": 72},
+  "objects": [
+    {"type": "cube", "size": 1, "transform": {"translate": [-0.8, 0.5, 0]}},
+    {"type": "sphere", "center": [0.8, 0.5, 0], "radius": 0.5}
+  ]
+}
+JSON
+
+# The arguments of one run ("one" or "mpi"): outputs renamed per run, inputs resolved.
+input=("$dir/mix.json")
+declare -a rest=()
+outputs=()
+for a in "$@"; do
+  case "$a" in
+    @demo) input=(--width 160 --height 120) ;;
+    @scene:*) input=("$dir/${a#@scene:}.json") ;;
+    @*) outputs+=("${a#@}"); rest+=("$a") ;;
+    *) rest+=("$a") ;;
+  esac
+done
+argsFor() {  # argsFor RUN [--no-distribute]
+  local run=$1 skip=0 out=()
+  for a in "${rest[@]}"; do
+    if ((skip)); then skip=0; continue; fi
+    if [[ $2 == strip && $a == --distribute ]]; then skip=1; continue; fi
+    if [[ $a == @* ]]; then out+=("$dir/$run-${a#@}"); else out+=("$a"); fi
+  done
+  printf '%s\n' "${input[@]}" -o "$dir/$run.png" "${out[@]}"
+}
+mapfile -t one < <(argsFor one strip)
+mapfile -t dist < <(argsFor mpi keep)
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+compare() {  # compare A B
+  cmp "$1" "$2" || fail "$2 differs from the single-process $1"
+}
+
+case "$check" in
+  same)
+    "$prism" render "${one[@]}" -q || fail "the single-process render failed"
+    timeout 100 "${mpi[@]}" "$prism" render "${dist[@]}" -q || fail "the distributed render failed"
+    compare "$dir/one.png" "$dir/mpi.png"
+    for o in "${outputs[@]}"; do compare "$dir/one-$o" "$dir/mpi-$o"; done
+    echo "same bytes: one.png and mpi.png ${outputs[*]} ($np processes)"
+    ;;
+  frames)
+    "$prism" render "${one[@]}" -q || fail "the single-process render failed"
+    timeout 100 "${mpi[@]}" "$prism" render "${dist[@]}" -q || fail "the distributed render failed"
+    n=0
+    for f in "$dir"/one_*.png; do
+      compare "$f" "${f/one_/mpi_}"
+      n=$((n + 1))
+    done
+    ((n > 1)) || fail "no frames"
+    [[ $(ls "$dir"/mpi_*.png | wc -l) -eq $n ]] || fail "the frame counts differ"
+    echo "same bytes: $n frames ($np processes)"
+    ;;
+  fail:*)
+    spec=${check#fail:}
+    rank=${spec%%:*}
+    start=$(date +%s)
+    PRISM_TEST_FAIL_RANK=$spec timeout 60 "${mpi[@]}" "$prism" render "${dist[@]}" > "$dir/out.txt" 2> "$dir/err.txt"
+    status=$?
+    cat "$dir/err.txt"
+    ((status != 0)) || fail "the job exited 0"
+    ((status != 124)) || fail "the job hung (timeout)"
+    ls "$dir"/mpi* 2>/dev/null && fail "an output file was written"
+    if [[ $spec != *:exit ]]; then
+      [[ $(grep -c "prism render: error: rank $rank: failing on purpose" "$dir/err.txt") -eq 1 ]] ||
+        fail "expected one message naming rank $rank"
+      [[ $(grep -c "prism render: error" "$dir/err.txt") -eq 1 ]] || fail "expected one message in all"
+    fi
+    echo "rank $rank failed: status $status after $(( $(date +%s) - start )) s, no output"
+    ;;
+  limit)
+    total=$("$prism" render "${one[@]}" -q --stats | sed -n 's/^triangles=\([0-9]*\).*/\1/p')
+    # The meshes' triangles (the analytic sphere and plane come tessellated in the total).
+    limit=$((total * 45 / 100))
+    "$prism" render "${one[@]}" -q --max-triangles "$limit" -o "$dir/over.png" 2> "$dir/err1.txt" &&
+      fail "one process rendered a scene over --max-triangles $limit"
+    grep -q "max-triangles\|limit" "$dir/err1.txt" || fail "no limit message: $(cat "$dir/err1.txt")"
+    [[ -e $dir/over.png ]] && fail "an output was written over the limit"
+    "$prism" render "${one[@]}" -q || fail "the single-process render failed"
+    timeout 100 "${mpi[@]}" "$prism" render "${dist[@]}" -q --max-triangles "$limit" --stats > "$dir/stats.txt" ||
+      fail "the distributed render under --max-triangles $limit failed"
+    cat "$dir/stats.txt"
+    compare "$dir/one.png" "$dir/mpi.png"
+    [[ $(grep -c '^rank=.*peak_rss_mib=' "$dir/stats.txt") -eq $np ]] || fail "expected $np rank lines"
+    awk -v l="$limit" '/^rank=/ { for (i = 1; i <= NF; ++i) if ($i ~ /^triangles=/) { split($i, t, "="); if (t[2] + 0 > l) bad = 1 } }
+                       END { exit bad }' "$dir/stats.txt" || fail "a share is over the limit"
+    echo "$total triangles over --max-triangles $limit: rendered by $np processes, same bytes"
+    ;;
+  *) fail "unknown check $check" ;;
+esac
