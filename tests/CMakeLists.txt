@@ -206,3 +206,8 @@ add_test(NAME distributed.without_mpi_says_so
   COMMAND bash -c "out=$(\"$0\" render --distribute tiles -o \"$1\" 2>&1); s=$?; echo \"$out\"; [ $s -eq 1 ] && [ ! -e \"$1\" ] && echo \"$out\" | grep -q 'this build of prism has no MPI'"
           ${PRISM_NOMPI_CLI} ${PROJECT_BINARY_DIR}/test-scratch/nompi.png)
 set_tests_properties(distributed.without_mpi_says_so PROPERTIES TIMEOUT 60 ${PRISM_TEST_ENVIRONMENT})
+
+# The web page (web/): its own emscripten build, Node and Chromium tests; release build only.
+if(NOT PRISM_SANITIZE)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/web/web_tests.cmake)
+endif()

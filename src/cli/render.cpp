@@ -21,7 +21,9 @@
 #include "prism/geometry/mesh_stats.h"
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
+#include "prism/image/viewable.h"
 #include "prism/raster/renderer.h"
+#include "prism/raster/views.h"
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/import.h"
@@ -90,8 +92,20 @@ drawing:
   --threads N               worker threads (default: all cores)
 output:
   -o, --output FILE         .png or .ppm (default prism.png)
-  --depth-out FILE.pfm      window depth in [0, 1] (1 where nothing is drawn), rows bottom to top
-  --distance-out FILE.pfm   distance from the eye to the visible point (+inf where nothing is drawn)
+  --depth-out FILE          .pfm: window depth in [0, 1] (1 where nothing is drawn), rows bottom to
+                            top. .png: viewable: each pixel's depth linearised back to eye space
+                            (z_e = 2 f n / ((f + n) - z_ndc (f - n)); orthographic n + z_w (f - n))
+                            and stretched over the nearest..farthest drawn pixel: nearest white,
+                            farthest dark grey (40), black where nothing is drawn
+  --distance-out FILE       .pfm: distance from the eye to the visible point (+inf where nothing is
+                            drawn); .png: stretched over the visible range as --depth-out's .png
+  --overdraw-out FILE.png   how many fragments each pixel received (primitives covering its centre,
+                            no depth test) as a heat map: black 0, dark blue 1, through cyan, green,
+                            yellow and red to white at the largest count (raster)
+  --wire-over               lay the visible triangle edges over the shaded image, in yellow (raster)
+  --clip-out FILE.png       the clip-space picture: every triangle's edges in NDC x, y over [-2, 2]^2,
+                            the view volume's square outlined, front faces green, back faces red
+  --clipped-out FILE.png    the same after clipping against the view volume (raster)
   --normal-out FILE         the visible point's shading normal (world space, unit; flipped towards the
                             viewer on back faces with --two-sided): .pfm 3 floats (0,0,0 where nothing
                             is drawn) or .png 0.5 + 0.5 n (black where nothing is drawn)
@@ -141,6 +155,10 @@ struct Options {
     std::optional<std::string> input;
     std::string output = "prism.png";
     std::optional<std::string> depthOut, distanceOut;
+    /// The pipeline's pictures (prism/raster/views.h): fragments per pixel, the clip-space
+    /// picture before and after clipping; --wire-over lays the wireframe over the image.
+    std::optional<std::string> overdrawOut, clipOut, clippedOut;
+    bool wireOver = false;
     std::optional<std::string> normalOut, uvOut, idOut;  ///< the AOV files (.pfm or .png)
     std::optional<Vec3> eye, target, up;
     std::optional<Vec3> gaze;  ///< --gaze: the viewing direction, target = eye + gaze
@@ -355,6 +373,10 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--threads") o.settings.threads = r.intValue(1, 256);
         else if (f == "--depth-out") o.depthOut = r.value();
         else if (f == "--distance-out") o.distanceOut = r.value();
+        else if (f == "--overdraw-out") o.overdrawOut = r.value();
+        else if (f == "--clip-out") o.clipOut = r.value();
+        else if (f == "--clipped-out") o.clippedOut = r.value();
+        else if (f == "--wire-over") o.wireOver = true;
         else if (f == "--normal-out") o.normalOut = r.value();
         else if (f == "--uv-out") o.uvOut = r.value();
         else if (f == "--id-out") o.idOut = r.value();
@@ -678,6 +700,9 @@ void refuseSharedOutputs(const Options& o) {
     if (o.normalOut) outs.emplace_back("--normal-out", *o.normalOut);
     if (o.uvOut) outs.emplace_back("--uv-out", *o.uvOut);
     if (o.idOut) outs.emplace_back("--id-out", *o.idOut);
+    if (o.overdrawOut) outs.emplace_back("--overdraw-out", *o.overdrawOut);
+    if (o.clipOut) outs.emplace_back("--clip-out", *o.clipOut);
+    if (o.clippedOut) outs.emplace_back("--clipped-out", *o.clippedOut);
     for (std::size_t i = 0; i < outs.size(); ++i)
         for (std::size_t j = i + 1; j < outs.size(); ++j)
             if (std::filesystem::path(outs[i].second).lexically_normal() ==
@@ -757,81 +782,105 @@ int runRender(const std::vector<std::string>& args) {
     if (o.uvOut) refuseOverwritingInput(o, *o.uvOut);
     if (o.idOut) refuseOverwritingInput(o, *o.idOut);
     checkOutputPath(o.output, {".png", ".ppm"}, "--output");
-    if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm"}, "--depth-out");
-    if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm"}, "--distance-out");
+    if (o.depthOut) checkOutputPath(*o.depthOut, {".pfm", ".png"}, "--depth-out");
+    if (o.distanceOut) checkOutputPath(*o.distanceOut, {".pfm", ".png"}, "--distance-out");
+    for (const auto& [flag, path] : {std::pair{"--overdraw-out", o.overdrawOut}, std::pair{"--clip-out", o.clipOut},
+                                     std::pair{"--clipped-out", o.clippedOut}})
+        if (path) {
+            refuseOverwritingInput(o, *path);
+            checkOutputPath(*path, {".png"}, flag);
+        }
     if (o.normalOut) checkOutputPath(*o.normalOut, {".pfm", ".png"}, "--normal-out");
     if (o.uvOut) checkOutputPath(*o.uvOut, {".pfm", ".png"}, "--uv-out");
     if (o.idOut) checkOutputPath(*o.idOut, {".pfm", ".png"}, "--id-out");
     refuseSharedOutputs(o);
-    // Frame i of --orbit: the eye circles the target about the up axis.
-    auto orbitCamera = [n = o.orbit](const Camera& start, int i) {
-        Camera c = start;
-        const Mat4 turn = rotate(360.0f * float(i) / float(n), normalize(start.up));
-        c.eye = start.target + transformVector(turn, start.eye - start.target);
-        return c;
-    };
-    // The scene and its settings (every process of a distributed render loads them).
-    auto prepare = [](const Options& o, SceneFile& file, bool printWarnings) {
-        file = buildScene(o);
-        checkPixels(file.settings, o.maxPixels);
-        if (file.settings.bounces > o.limits.maxDepth)
-            throw Error("the scene asks for " + std::to_string(file.settings.bounces) + " bounces, over --max-depth " +
-                        std::to_string(o.limits.maxDepth));
-        if (!o.quiet && printWarnings) {
-            const std::string w = warningSummary(file.scene, {});
-            if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
-        }
-        RenderSettings& settings = file.settings;
-        settings.wantDistance = o.distanceOut.has_value();
-        settings.wantNormal = o.normalOut.has_value();
-        settings.wantUv = o.uvOut.has_value();
-        settings.wantTriangleId = o.idOut.has_value();
-        if (o.idOut && isPfm(*o.idOut)) {
-            // Refused before rendering: a float holds every id below 2^24 only.
-            const std::int64_t ids = primitiveIds(file.scene).count;
-            if (ids > Framebuffer::kAovMaxExactId)
-                throw Error(*o.idOut + ": the scene has " + std::to_string(ids) + " primitives, over the 2^24 = 16777216 " +
-                            "ids a PFM's floats hold exactly; write --id-out as .png");
-        }
-        // PRISM_SIMD=0 forces the scalar kernels (the SIMD ones give the same bytes; for comparisons).
-        if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") settings.simd = false;
-    };
-    auto writeOutputs = [&](const Framebuffer& fb, int frame) {
-        auto name = [&](const std::string& path) { return frame < 0 ? path : numbered(path, frame); };
-        const Image8 img = toImage(fb);
-        writeImage(name(o.output), o.gamma ? encodeSrgb(img) : img);
-        if (o.depthOut) writePfm(name(*o.depthOut), fb.width, fb.height, fb.depth);
-        if (o.distanceOut) writePfm(name(*o.distanceOut), fb.width, fb.height, fb.distance);
-        if (o.normalOut) writeNormalAov(name(*o.normalOut), fb);
-        if (o.uvOut) writeUvAov(name(*o.uvOut), fb);
-        if (o.idOut) writeTriangleIdAov(name(*o.idOut), fb);
-        if (!o.quiet && !o.stats)
-            std::fprintf(stderr, "%sprism: wrote %s (%d x %d)\n", ::isatty(2) ? "\r\033[K" : "", name(o.output).c_str(),
-                         fb.width, fb.height);
-    };
-
     if (o.distribute) {
-        // Under mpirun (cli/distribute.cpp). Sort-last: --max-triangles limits each process's
-        // share; the processes together may hold that many times their count.
+        // Under mpirun (cli/distribute.cpp): every process loads the scene as below; sort-last:
+        // --max-triangles limits each process's share, the processes together may hold that
+        // many times their count.
+        if (o.wireOver || o.overdrawOut || o.clipOut || o.clippedOut)
+            throw UsageError("--distribute: the pipeline pictures (--wire-over, --overdraw-out, --clip-out, "
+                             "--clipped-out) are one process's; leave them out");
         DistributedJob job;
         job.mode = *o.distribute;
+        Camera camera;  // for the viewable depth files
         job.load = [&](SceneFile& file, int rank, int processes) {
             Options mine = o;
             if (job.mode == distributed::Mode::SortLast)
                 mine.limits.maxTriangles = o.limits.maxTriangles * std::size_t(processes);
-            prepare(mine, file, rank == 0);
+            file = buildScene(mine);
+            checkPixels(file.settings, o.maxPixels);
+            if (file.settings.bounces > o.limits.maxDepth)
+                throw Error("the scene asks for " + std::to_string(file.settings.bounces) + " bounces, over --max-depth " +
+                            std::to_string(o.limits.maxDepth));
+            if (!o.quiet && rank == 0) {
+                const std::string w = warningSummary(file.scene, {});
+                if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
+            }
+            RenderSettings& st = file.settings;
+            st.wantDistance = o.distanceOut.has_value();
+            st.wantNormal = o.normalOut.has_value();
+            st.wantUv = o.uvOut.has_value();
+            st.wantTriangleId = o.idOut.has_value();
+            if (o.idOut && isPfm(*o.idOut) && primitiveIds(file.scene).count > Framebuffer::kAovMaxExactId)
+                throw Error(*o.idOut + ": the scene has over the 2^24 = 16777216 ids a PFM's floats hold exactly; "
+                            "write --id-out as .png");
+            if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") st.simd = false;
+            camera = file.scene.camera;
         };
-        job.write = writeOutputs;
-        job.orbitCamera = orbitCamera;
+        job.write = [&](const Framebuffer& fb, int frame) {
+            auto name = [&](const std::string& path) { return frame < 0 ? path : numbered(path, frame); };
+            const Image8 img = toImage(fb);
+            writeImage(name(o.output), o.gamma ? encodeSrgb(img) : img);
+            if (o.depthOut) {
+                if (isPfm(*o.depthOut)) writePfm(name(*o.depthOut), fb.width, fb.height, fb.depth);
+                else writeImage(name(*o.depthOut), viewableDepth(fb, camera.near, camera.far, camera.orthographic()));
+            }
+            if (o.distanceOut) {
+                if (isPfm(*o.distanceOut)) writePfm(name(*o.distanceOut), fb.width, fb.height, fb.distance);
+                else writeImage(name(*o.distanceOut), viewableDistance(fb));
+            }
+            if (o.normalOut) writeNormalAov(name(*o.normalOut), fb);
+            if (o.uvOut) writeUvAov(name(*o.uvOut), fb);
+            if (o.idOut) writeTriangleIdAov(name(*o.idOut), fb);
+            if (!o.quiet && !o.stats) std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", name(o.output).c_str(), fb.width, fb.height);
+        };
+        job.orbitCamera = [n = o.orbit](const Camera& start, int i) {
+            // Frame i of --orbit: the eye circles the target about the up axis, as below.
+            Camera c = start;
+            const Mat4 turn = rotate(360.0f * float(i) / float(n), normalize(start.up));
+            c.eye = start.target + transformVector(turn, start.eye - start.target);
+            return c;
+        };
         job.orbit = o.orbit;
         job.maxTriangles = o.limits.maxTriangles;
         job.stats = o.stats;
         return runDistributed(job);
     }
-    SceneFile file;
-    prepare(o, file, true);
+    SceneFile file = buildScene(o);
+    checkPixels(file.settings, o.maxPixels);
+    if (file.settings.bounces > o.limits.maxDepth)
+        throw Error("the scene asks for " + std::to_string(file.settings.bounces) + " bounces, over --max-depth " +
+                    std::to_string(o.limits.maxDepth));
+    if (!o.quiet) {
+        const std::string w = warningSummary(file.scene, {});
+        if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
+    }
     Scene& scene = file.scene;
     RenderSettings settings = file.settings;
+    settings.wantDistance = o.distanceOut.has_value();
+    settings.wantNormal = o.normalOut.has_value();
+    settings.wantUv = o.uvOut.has_value();
+    settings.wantTriangleId = o.idOut.has_value();
+    if (o.idOut && isPfm(*o.idOut)) {
+        // Refused before rendering: a float holds every id below 2^24 only.
+        const std::int64_t ids = primitiveIds(scene).count;
+        if (ids > Framebuffer::kAovMaxExactId)
+            throw Error(*o.idOut + ": the scene has " + std::to_string(ids) + " primitives, over the 2^24 = 16777216 " +
+                        "ids a PFM's floats hold exactly; write --id-out as .png");
+    }
+    // PRISM_SIMD=0 forces the scalar kernels (the SIMD ones give the same bytes; for comparisons).
+    if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") settings.simd = false;
     ThreadPool pool(settings.threads);
     Progress progress;
     settings.progress = &progress;
@@ -841,14 +890,45 @@ int runRender(const std::vector<std::string>& args) {
     // refers to `scene`, whose camera may move for an orbit).
     std::optional<SceneAccel> accel;
     if (file.renderer == RendererKind::Raycast) accel.emplace(scene, pool);
+    if (accel && (o.wireOver || o.overdrawOut || o.clipOut || o.clippedOut))
+        throw UsageError(std::string(o.wireOver ? "--wire-over" : o.overdrawOut ? "--overdraw-out" : o.clipOut ? "--clip-out" : "--clipped-out") +
+                         " shows the rasterizer's pipeline; it does not apply to --renderer raycast");
     auto renderOnce = [&] {
-        return accel ? renderRaycast(*accel, settings, pool) : renderRaster(scene, settings, pool);
+        if (accel) return renderRaycast(*accel, settings, pool);
+        return o.wireOver ? renderRasterWireOver(scene, settings, pool) : renderRaster(scene, settings, pool);
     };
+    auto writeOutputs = [&](const Framebuffer& fb, int frame) {
+        auto name = [&](const std::string& path) { return frame < 0 ? path : numbered(path, frame); };
+        const Image8 img = toImage(fb);
+        writeImage(name(o.output), o.gamma ? encodeSrgb(img) : img);
+        const Camera& cam = scene.camera;
+        if (o.depthOut) {
+            if (isPfm(*o.depthOut)) writePfm(name(*o.depthOut), fb.width, fb.height, fb.depth);
+            else writeImage(name(*o.depthOut), viewableDepth(fb, cam.near, cam.far, cam.orthographic()));
+        }
+        if (o.distanceOut) {
+            if (isPfm(*o.distanceOut)) writePfm(name(*o.distanceOut), fb.width, fb.height, fb.distance);
+            else writeImage(name(*o.distanceOut), viewableDistance(fb));
+        }
+        if (o.overdrawOut)
+            writeImage(name(*o.overdrawOut), heatMap(overdrawCounts(scene, settings, pool), fb.width, fb.height));
+        if (o.clipOut) writeImage(name(*o.clipOut), clipSpacePicture(scene, settings, false));
+        if (o.clippedOut) writeImage(name(*o.clippedOut), clipSpacePicture(scene, settings, true));
+        if (o.normalOut) writeNormalAov(name(*o.normalOut), fb);
+        if (o.uvOut) writeUvAov(name(*o.uvOut), fb);
+        if (o.idOut) writeTriangleIdAov(name(*o.idOut), fb);
+        if (!o.quiet && !o.stats)
+            std::fprintf(stderr, "%sprism: wrote %s (%d x %d)\n", ::isatty(2) ? "\r\033[K" : "", name(o.output).c_str(),
+                         fb.width, fb.height);
+    };
+
     if (o.orbit > 0) {
         // A turntable: the eye circles the target about the up axis, one frame per step.
         const Camera start = scene.camera;
+        const Vec3 axis = normalize(start.up);
         for (int i = 0; i < o.orbit; ++i) {
-            scene.camera = orbitCamera(start, i);
+            const Mat4 turn = rotate(360.0f * float(i) / float(o.orbit), axis);
+            scene.camera.eye = start.target + transformVector(turn, start.eye - start.target);
             writeOutputs(renderOnce(), i);
         }
         return 0;
