@@ -10,7 +10,12 @@ packages=(cmake make ninja-build lld g++ pkg-config libgtest-dev libgmock-dev
           libglm-dev libosmesa6-dev libembree-dev assimp-testmodels
           clang libclang-rt-14-dev valgrind
           python3-dev python3-numpy python3-pytest pybind11-dev python3-pip python3-venv python3-setuptools
-          emscripten nodejs npm chromium)
+          emscripten chromium)
+# Node.js and npm (the web page's tests): Debian's packages only where the commands are missing;
+# a machine whose Node.js comes from elsewhere (NodeSource's nodejs carries its own npm, and
+# Debian's npm then cannot be installed beside it) keeps its own.
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(libbenchmark-dev python3 python3-matplotlib
              python3-open3d python3-moderngl python3-vtk9 xvfb python3-psutil)
