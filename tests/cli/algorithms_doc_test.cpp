@@ -155,6 +155,9 @@ TEST(AlgorithmsDoc, EveryQuotedExplainCommandRuns) {
         std::vector<std::string> args = words(q.text);
         ASSERT_GE(args.size(), 2u) << q.text;
         args.erase(args.begin());  // "prism"
+        // The doc's commands run from the checkout; the test runs from the build folder.
+        for (auto& a : args)
+            if (a.rfind("scenes/", 0) == 0) a = std::string(PRISM_SOURCE_DIR) + "/" + a;
         const auto r = runCli(args);
         EXPECT_EQ(r.status, 0) << "[" << q.section << "] " << q.text << "\n" << r.err;
         EXPECT_FALSE(r.out.empty()) << q.text;

@@ -69,10 +69,10 @@ TEST(SafeOutput, UnknownOutputFormatIsRefusedBeforeRendering) {
     // the -o image must not be replaced when --depth-out is unusable.
     TempDir d;
     const std::string out = d.write("out.png", kOld);
-    const Outcome r = runPrism({"render", "-o", out, "--depth-out", d.path() + "/depth.png", "--width", "16", "--height", "16"});
+    const Outcome r = runPrism({"render", "-o", out, "--depth-out", d.path() + "/depth.jpg", "--width", "16", "--height", "16"});
     EXPECT_GE(r.status, 1) << r.err;
     EXPECT_LT(r.status, 128);
-    EXPECT_NE(r.err.find("depth.png"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("depth.jpg"), std::string::npos) << r.err;
     expectOnly(d, {{"out.png", kOld}}, r);
     const Outcome r2 = runPrism({"render", "-o", d.path() + "/out.bmp", "--width", "16", "--height", "16"});
     EXPECT_GE(r2.status, 1) << r2.err;
