@@ -718,6 +718,34 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     return result;
 }
 
+/// A framebuffer of the settings' size, cleared to the background, with the AOV planes they ask for.
+Framebuffer framebufferFor(const Scene& scene, const RenderSettings& settings) {
+    Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
+    if (settings.wantDistance) fb.enableDistance();
+    if (settings.wantNormal) fb.enableNormal();
+    if (settings.wantUv) fb.enableUv();
+    if (settings.wantTriangleId) fb.enableTriangleId();
+    return fb;
+}
+
+/// One sample a pixel: a framebuffer's planes are a sample buffer's, moved without copies.
+void movePlanes(Framebuffer& from, SampleBuffer& to) {
+    to.color = std::move(from.color);
+    to.depth = std::move(from.depth);
+    to.distance = std::move(from.distance);
+    to.normal = std::move(from.normal);
+    to.uv = std::move(from.uv);
+    to.id = std::move(from.triangleId);
+}
+void movePlanes(SampleBuffer& from, Framebuffer& to) {
+    to.color = std::move(from.color);
+    to.depth = std::move(from.depth);
+    to.distance = std::move(from.distance);
+    to.normal = std::move(from.normal);
+    to.uv = std::move(from.uv);
+    to.triangleId = std::move(from.id);
+}
+
 }  // namespace
 
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
@@ -725,11 +753,7 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     checkSettings(settings);
     // A fresh image is filled once by its constructor (a resize would zero it, then the tiles
     // would clear it again).
-    Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
-    if (settings.wantDistance) fb.enableDistance();
-    if (settings.wantNormal) fb.enableNormal();
-    if (settings.wantUv) fb.enableUv();
-    if (settings.wantTriangleId) fb.enableTriangleId();
+    Framebuffer fb = framebufferFor(scene, settings);
     RasterResult r = renderInto(scene, settings, pool, debug, fb, true);
     r.framebuffer = std::move(fb);
     return r;
@@ -746,20 +770,11 @@ SampleBuffer renderRasterSamples(const Scene& scene, const RenderSettings& setti
     out.width = settings.width;
     out.height = settings.height;
     out.samples = settings.samples;
-    Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
-    if (settings.wantDistance) fb.enableDistance();
-    if (settings.wantNormal) fb.enableNormal();
-    if (settings.wantUv) fb.enableUv();
-    if (settings.wantTriangleId) fb.enableTriangleId();
+    Framebuffer fb = framebufferFor(scene, settings);
     if (settings.samples == 1) {
         // One sample a pixel: the framebuffer is the sample buffer.
         renderInto(scene, settings, pool, {}, fb, true);
-        out.color = std::move(fb.color);
-        out.depth = std::move(fb.depth);
-        out.distance = std::move(fb.distance);
-        out.normal = std::move(fb.normal);
-        out.uv = std::move(fb.uv);
-        out.id = std::move(fb.triangleId);
+        movePlanes(fb, out);
         return out;
     }
     const std::size_t n = std::size_t(settings.width) * std::size_t(settings.height) * std::size_t(settings.samples);
@@ -784,11 +799,7 @@ void renderRasterSamplesOver(const Scene& scene, const RenderSettings& settings,
         !planeOk(target.uv.size(), settings.wantUv) || !planeOk(target.id.size(), settings.wantTriangleId))
         throw Error("renderRasterSamplesOver: the sample buffer's size or planes are not those the settings ask for");
     if (settings.samples > 1) {
-        Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
-        if (settings.wantDistance) fb.enableDistance();
-        if (settings.wantNormal) fb.enableNormal();
-        if (settings.wantUv) fb.enableUv();
-        if (settings.wantTriangleId) fb.enableTriangleId();
+        Framebuffer fb = framebufferFor(scene, settings);
         renderInto(scene, settings, pool, {}, fb, true, &target, true);
         return;
     }
@@ -796,19 +807,9 @@ void renderRasterSamplesOver(const Scene& scene, const RenderSettings& settings,
     Framebuffer fb;
     fb.width = target.width;
     fb.height = target.height;
-    fb.color = std::move(target.color);
-    fb.depth = std::move(target.depth);
-    fb.distance = std::move(target.distance);
-    fb.normal = std::move(target.normal);
-    fb.uv = std::move(target.uv);
-    fb.triangleId = std::move(target.id);
+    movePlanes(target, fb);
     renderInto(scene, settings, pool, {}, fb, true);
-    target.color = std::move(fb.color);
-    target.depth = std::move(fb.depth);
-    target.distance = std::move(fb.distance);
-    target.normal = std::move(fb.normal);
-    target.uv = std::move(fb.uv);
-    target.id = std::move(fb.triangleId);
+    movePlanes(fb, target);
 }
 
 Framebuffer resolveSamples(const SampleBuffer& sb) {
