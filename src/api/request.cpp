@@ -246,9 +246,9 @@ std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame) {
 void writeOutputs(const Framebuffer& fb, const OutputFiles& o, const OutputContext& ctx, int frame) {
     auto name = [&](const std::string& path) { return frame < 0 ? path : numberedPath(path, frame); };
     auto isPfm = [](const std::string& path) { return lowerExtension(path) == ".pfm"; };
-    const bool needScene = (o.depth && !isPfm(*o.depth)) || o.overdraw || o.clip || o.clipped;
-    if (needScene && !(ctx.scene && ctx.settings && ctx.pool))
-        throw Error("writeOutputs: the viewable depth and the pipeline pictures need the scene, settings and pool");
+    if (o.depth && !isPfm(*o.depth) && !ctx.scene) throw Error("writeOutputs: the viewable depth needs the scene's camera");
+    if ((o.overdraw || o.clip || o.clipped) && !(ctx.scene && ctx.settings && ctx.pool))
+        throw Error("writeOutputs: the pipeline pictures need the scene, settings and pool");
     Image8 img = toImage(fb);
     if (o.srgb) encodeSrgb(img);
     writeImage(name(o.color), img);

@@ -14,9 +14,9 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/distribute.h"
 #include "prism/prism.h"
 #include "prism/raster/renderer.h"
-#include "prism/raster/views.h"
 #include "prism/raster/views.h"
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/tessellate.h"
@@ -109,6 +109,13 @@ output:
                             (and the --depth-out, ... --id-out files numbered likewise)
   --frames N --stats        render N times after one warm-up and print the frame times
   -q, --quiet               print nothing but errors (warnings included)
+distributed (under mpirun; docs/DISTRIBUTED.md):
+  --distribute sort-last|tiles|frames   share the render between the MPI job's processes:
+                            sort-last: each holds a part of the geometry, the images composited
+                            by depth (the rasterizer; --max-triangles then limits each part);
+                            tiles: the image in tiles; frames: the frames of --orbit N. Rank 0
+                            writes the image (frames: each frame's renderer). The same bytes as
+                            one process.
 limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.md):
   --max-pixels N            width x height x samples at most N (default 67108864 = 8192^2)
   --max-triangles N         triangles in the scene at most N (default 20000000)
@@ -142,6 +149,7 @@ struct Options {
     bool stats = false;
     bool quiet = false;
     bool help = false;
+    std::optional<distributed::Mode> distribute;  ///< --distribute MODE (under mpirun)
 };
 
 /// A positive count up to 2^48, for the --max-* flags.
@@ -314,6 +322,7 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--gamma") out.srgb = true;
         else if (f == "--stats") o.stats = true;
         else if (f == "--quiet" || f == "-q") o.quiet = true;
+        else if (f == "--distribute") o.distribute = named(r, distributed::modeFromName, "sort-last, tiles, frames");
         else if (f == "--max-pixels") q.maxPixels = countValue(r);
         else if (f == "--max-triangles") q.limits.maxTriangles = countValue(r);
         else if (f == "--max-depth") q.limits.maxDepth = r.intValue(1, kMaxSceneDepth);
@@ -382,6 +391,48 @@ private:
     bool stop_ = false, shown_ = false;
 };
 
+/// `prism render --distribute MODE` under mpirun (cli/distribute.cpp): every process loads the
+/// scene through loadScene as below (sort-last: --max-triangles limits each process's share, the
+/// processes together may hold that many times their count) and writes through writeOutputs.
+static int runRenderDistributed(const Options& o) {
+    if (o.wireOver || o.outputs.overdraw || o.outputs.clip || o.outputs.clipped)
+        throw UsageError("--distribute: the pipeline pictures (--wire-over, --overdraw-out, --clip-out, "
+                         "--clipped-out) are one process's; leave them out");
+    DistributedJob job;
+    job.mode = *o.distribute;
+    Scene cameraOnly;  // what the viewable depth file is drawn from (the camera's near and far)
+    RenderSettings settings;
+    job.load = [&](SceneFile& file, int rank, int processes) {
+        SceneRequest mine = o.request;
+        if (job.mode == distributed::Mode::SortLast) mine.limits.maxTriangles = o.request.limits.maxTriangles * std::size_t(processes);
+        file = loadScene(mine);
+        if (!o.quiet && rank == 0) {
+            const std::string w = warningSummary(file.scene, {});
+            if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
+        }
+        requestOutputs(o.outputs, file.scene, file.settings);
+        if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") file.settings.simd = false;
+        cameraOnly.camera = file.scene.camera;
+        settings = file.settings;
+    };
+    job.write = [&](const Framebuffer& fb, int frame) {
+        writeOutputs(fb, o.outputs, {&cameraOnly, &settings, nullptr}, frame);
+        if (!o.quiet && !o.stats)
+            std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", outputPaths(o.outputs, frame).front().c_str(), fb.width, fb.height);
+    };
+    job.orbitCamera = [n = o.orbit](const Camera& start, int i) {
+        // Frame i of --orbit: the eye circles the target about the up axis, as runRender does.
+        Camera c = start;
+        const Mat4 turn = rotate(360.0f * float(i) / float(n), normalize(start.up));
+        c.eye = start.target + transformVector(turn, start.eye - start.target);
+        return c;
+    };
+    job.orbit = o.orbit;
+    job.maxTriangles = o.request.limits.maxTriangles;
+    job.stats = o.stats;
+    return runDistributed(job);
+}
+
 int runRender(const std::vector<std::string>& args) {
     const Options o = parse(args);
     if (o.help) {
@@ -389,6 +440,7 @@ int runRender(const std::vector<std::string>& args) {
         return 0;
     }
     checkOutputFiles(o.outputs, o.request.input);
+    if (o.distribute) return runRenderDistributed(o);
     SceneFile file = loadScene(o.request);
     if (!o.quiet) {
         const std::string w = warningSummary(file.scene, {});

@@ -103,8 +103,9 @@ void requestOutputs(const OutputFiles& outputs, const Scene& scene, RenderSettin
 /// as they are for frame -1; colour first, then depth, distance, normal, uv, id (those set).
 std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame = -1);
 
-/// What the viewable depth and the pipeline pictures are drawn from (the rendered frame's scene,
-/// settings and a thread pool); may be left empty when `outputs` asks for none of them.
+/// What the viewable depth and the pipeline pictures are drawn from: the viewable depth needs the
+/// scene (its camera's near and far), the pipeline pictures the scene, settings and a thread
+/// pool; may be left empty when `outputs` asks for none of them.
 struct OutputContext {
     const Scene* scene = nullptr;
     const RenderSettings* settings = nullptr;
