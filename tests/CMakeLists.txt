@@ -167,6 +167,7 @@ if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
     "tiles_raycast_np4|4|same|--distribute tiles --renderer raycast --shadows --bounces 2"
     "frames_np3|3|frames|--distribute frames --orbit 5"
     "frames_raycast_np2|2|frames|--distribute frames --orbit 3 --renderer raycast"
+    "frames_camera_list_np3|3|frames|@scene:cameras --distribute frames --depth-out @depth.png"
     "fail_load_np3|3|fail:1|--distribute sort-last"
     "fail_render_np4|4|fail:2:render|--distribute tiles"
     "fail_exit_np2|2|fail:1:exit|--distribute sort-last"

@@ -118,19 +118,23 @@ SceneFile loadScene(const SceneRequest& rq) {
         if (rq.target) cam.target = *rq.target;
         if (!imported.cameras.empty() && !rq.eye && !rq.target)
             applyImportedCamera(cam, imported.cameras.front(), box, rq.nearPlane);
-    } else {
-        if (rq.eye) cam.eye = *rq.eye;
-        if (rq.target) cam.target = *rq.target;
     }
-    if (rq.nearPlane) cam.near = *rq.nearPlane;
-    if (rq.farPlane) cam.far = *rq.farPlane;
-    if (rq.gaze) {
-        if (rq.target) throw UsageError("give --target or --gaze, not both");
-        cam.target = cam.eye + *rq.gaze;
-    }
-    if (rq.up) cam.up = *rq.up;
-    if (rq.fovy) cam.fovy = *rq.fovy;
-    if (rq.ortho) cam.orthoHalfHeight = *rq.ortho;
+    if (rq.gaze && rq.target) throw UsageError("give --target or --gaze, not both");
+    // The request's camera changes, on the scene's camera and on each of a camera list's.
+    auto adjust = [&](Camera& c) {
+        if (!meshInput) {
+            if (rq.eye) c.eye = *rq.eye;
+            if (rq.target) c.target = *rq.target;
+        }
+        if (rq.nearPlane) c.near = *rq.nearPlane;
+        if (rq.farPlane) c.far = *rq.farPlane;
+        if (rq.gaze) c.target = c.eye + *rq.gaze;
+        if (rq.up) c.up = *rq.up;
+        if (rq.fovy) c.fovy = *rq.fovy;
+        if (rq.ortho) c.orthoHalfHeight = *rq.ortho;
+    };
+    adjust(cam);
+    for (Camera& c : file.cameras) adjust(c);
     if (!rq.lights.empty()) scene.lights = rq.lights;
     else if (!imported.lights.empty()) scene.lights = importedLights(imported.lights);
     else if (scene.lights.empty() && !file.hasLights) scene.lights.push_back(defaultLight(cam));
@@ -155,12 +159,22 @@ SceneFile loadScene(const SceneRequest& rq) {
     if (rq.bounces) s.bounces = *rq.bounces;
     if (rq.renderer) file.renderer = *rq.renderer;
     s.threads = rq.threads;
-    // Validate the camera now, so a bad one is reported before any work.
-    if (!(cam.near < cam.far))
-        throw Error("the near plane (" + std::to_string(cam.near) + ") must be closer than the far plane (" +
-                    std::to_string(cam.far) + ")");
-    (void)cam.view();
-    (void)cam.projection(float(s.width) / float(s.height));
+    // Validate the cameras now, so a bad one is reported before any work.
+    auto check = [&](const Camera& c, const std::string& which) {
+        try {
+            if (!(c.near < c.far))
+                throw Error("the near plane (" + std::to_string(c.near) + ") must be closer than the far plane (" +
+                            std::to_string(c.far) + ")");
+            (void)c.view();
+            (void)c.projection(float(s.width) / float(s.height));
+        } catch (const Error& e) {
+            if (which.empty()) throw;
+            throw Error(which + ": " + e.what());
+        }
+    };
+    check(cam, "");
+    for (std::size_t i = 0; i < file.cameras.size(); ++i)
+        check(file.cameras[i], rq.input + ": /cameras/" + std::to_string(i));
     checkPixels(s, rq.maxPixels);
     if (s.bounces > rq.limits.maxDepth)
         throw Error("the scene asks for " + std::to_string(s.bounces) + " bounces, over --max-depth " +

@@ -78,8 +78,14 @@ int runDistributed(const DistributedJob& job) {
         session.step([&] {
             failOnPurpose(rank, "load");
             job.load(file, rank, N);
-            if (job.mode == Mode::Frames && job.orbit <= 0)
-                throw Error("--distribute frames renders the frames of --orbit N; give --orbit");
+            if (job.orbit > 0 && !file.cameras.empty())
+                throw UsageError("--orbit: the scene file has a \"cameras\" list, which gives the frames; leave out --orbit");
+            if (job.mode == Mode::Frames && job.orbit <= 0 && file.cameras.empty())
+                throw Error("--distribute frames renders the frames of --orbit N or of the scene file's \"cameras\" "
+                            "list; give --orbit");
+            if (job.mode != Mode::Frames && !file.cameras.empty())
+                throw Error(std::string("the scene file's \"cameras\" list makes one frame per camera: distribute them "
+                                        "with --distribute frames (not ") + modeName(job.mode) + ")");
             if (job.mode == Mode::SortLast && file.renderer != RendererKind::Raster)
                 throw Error("--distribute sort-last composites the rasterizer's samples; with the ray caster use "
                             "--distribute tiles or frames");
@@ -101,21 +107,24 @@ int runDistributed(const DistributedJob& job) {
         if (job.mode == Mode::Frames) {
             if (file.renderer == RendererKind::Raycast) session.step([&] { accel.emplace(file.scene, pool); });
             const Camera start = file.scene.camera;
+            // The frames: of --orbit N, or one per camera of the scene file's list.
+            const int frames = job.orbit > 0 ? job.orbit : int(file.cameras.size());
+            auto cameraOf = [&](int i) { return job.orbit > 0 ? job.orbitCamera(start, i) : file.cameras[std::size_t(i)]; };
             // In rounds of one frame per process, each round agreed before the next, so that a
             // failure stops every process within a frame (the frames written stay, whole).
-            for (int round = 0; round * N < job.orbit; ++round) {
+            for (int round = 0; round * N < frames; ++round) {
                 const int frame = round * N + rank;
                 Framebuffer fb;
                 session.step([&] {
                     failOnPurpose(rank, "render");
-                    if (frame >= job.orbit) return;
-                    file.scene.camera = job.orbitCamera(start, frame);
+                    if (frame >= frames) return;
+                    file.scene.camera = cameraOf(frame);
                     const Clock::time_point t = Clock::now();
                     fb = renderWhole(settings);
                     renderMs += msSince(t);
                 });
                 session.step([&] {
-                    if (frame < job.orbit) job.write(fb, frame);
+                    if (frame < frames) job.write(fb, frame, file.scene.camera);
                 });
             }
             for (const auto& m : file.scene.meshes) triangles += m.mesh ? m.mesh->triangleCount() : 0;
@@ -143,7 +152,7 @@ int runDistributed(const DistributedJob& job) {
             });
             sent = session.bytesSent();
             session.step([&] {
-                if (rank == 0) job.write(whole, -1);
+                if (rank == 0) job.write(whole, -1, file.scene.camera);
             });
         } else {
             // Sort-last: this process's share of the drawing order; the rest is dropped.
@@ -183,7 +192,7 @@ int runDistributed(const DistributedJob& job) {
             });
             sent = session.bytesSent();
             session.step([&] {
-                if (rank == 0) job.write(whole, -1);
+                if (rank == 0) job.write(whole, -1, share.camera);
             });
         }
 

@@ -17,9 +17,10 @@ struct DistributedJob {
     distributed::Mode mode = distributed::Mode::SortLast;
     /// Builds the scene, its settings and the renderer kind; run by every process (may throw).
     std::function<void(SceneFile& file, int rank, int processes)> load;
-    /// Writes the outputs of one image (frame -1) or of orbit frame i, atomically: on rank 0,
-    /// or (frames) on the process that rendered the frame.
-    std::function<void(const Framebuffer& fb, int frame)> write;
+    /// Writes the outputs of one image (frame -1) or of frame i (of --orbit or of the scene
+    /// file's camera list), made with `camera`, atomically: on rank 0, or (frames) on the
+    /// process that rendered the frame.
+    std::function<void(const Framebuffer& fb, int frame, const Camera& camera)> write;
     /// The camera of orbit frame i (of `orbit`), from the scene's camera.
     std::function<Camera(const Camera& start, int frame)> orbitCamera;
     int orbit = 0;

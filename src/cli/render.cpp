@@ -106,14 +106,16 @@ output:
                             colour per id (black nothing, white lines)
   --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
-                            (and the --depth-out, ... --id-out files numbered likewise)
+                            (and the --depth-out, ... --id-out files numbered likewise); a scene
+                            file's "cameras" list is rendered the same way, one frame per camera
   --frames N --stats        render N times after one warm-up and print the frame times
   -q, --quiet               print nothing but errors (warnings included)
 distributed (under mpirun; docs/DISTRIBUTED.md):
   --distribute sort-last|tiles|frames   share the render between the MPI job's processes:
                             sort-last: each holds a part of the geometry, the images composited
                             by depth (the rasterizer; --max-triangles then limits each part);
-                            tiles: the image in tiles; frames: the frames of --orbit N. Rank 0
+                            tiles: the image in tiles; frames: the frames of --orbit N or of
+                            the scene file's "cameras" list. Rank 0
                             writes the image (frames: each frame's renderer). The same bytes as
                             one process.
 limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.md):
@@ -415,7 +417,8 @@ static int runRenderDistributed(const Options& o) {
         cameraOnly.camera = file.scene.camera;
         settings = file.settings;
     };
-    job.write = [&](const Framebuffer& fb, int frame) {
+    job.write = [&](const Framebuffer& fb, int frame, const Camera& camera) {
+        cameraOnly.camera = camera;
         writeOutputs(fb, o.outputs, {&cameraOnly, &settings, nullptr}, frame);
         if (!o.quiet && !o.stats)
             std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", outputPaths(o.outputs, frame).front().c_str(), fb.width, fb.height);
@@ -474,6 +477,17 @@ int runRender(const std::vector<std::string>& args) {
                          outputPaths(o.outputs, frame).front().c_str(), image.width(), image.height());
     };
 
+    if (!file.cameras.empty()) {
+        // The scene file's camera list: one frame per camera, numbered as an orbit's.
+        if (o.orbit > 0)
+            throw UsageError("--orbit: " + o.request.input + " has a \"cameras\" list, which gives the frames; leave out --orbit");
+        for (std::size_t i = 0; i < file.cameras.size(); ++i) {
+            scene.camera = file.cameras[i];
+            renderOnce();
+            write(int(i));
+        }
+        return 0;
+    }
     if (o.orbit > 0) {
         // A turntable: the eye circles the target about the up axis, one frame per step.
         const Camera start = scene.camera;

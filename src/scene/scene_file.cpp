@@ -780,13 +780,25 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
     L.fileStack.push_back(path);
     const Node root{j, "", path};
     root.requireObject("a scene");
-    root.allowKeys({"camera", "lights", "materials", "objects", "render", "$schema", "description"});
+    root.allowKeys({"camera", "cameras", "lights", "materials", "objects", "render", "$schema", "description"});
     Scene& scene = L.out.scene;
     scene.lights.clear();
     if (root.has("render")) readRender(root["render"], L.out);
     if (root.has("camera")) {
         readCamera(root["camera"], scene.camera);
         L.out.hasCamera = true;
+    }
+    if (root.has("cameras")) {
+        // A camera list: one frame per camera, each starting from "camera" (or the default).
+        const Node list = root["cameras"];
+        if (!list.j.is_array() || list.j.empty()) list.fail("expected a non-empty array of cameras");
+        if (list.j.size() > kMaxSceneCameras)
+            list.fail("more than " + std::to_string(kMaxSceneCameras) + " cameras");
+        for (std::size_t i = 0; i < list.j.size(); ++i) {
+            Camera c = scene.camera;
+            readCamera(list.at(i), c);
+            L.out.cameras.push_back(c);
+        }
     }
     if (root.has("lights")) {
         const Node lights = root["lights"];

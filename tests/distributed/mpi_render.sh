@@ -4,7 +4,7 @@
 # CHECK:
 #   same        render once in one process and once under `mpirun -np NP`; every output
 #               file must be byte-identical
-#   frames      the same for the numbered files of an --orbit
+#   frames      the same for the numbered files of an --orbit or a scene's camera list
 #   fail:R[:S]  process R fails on purpose (PRISM_TEST_FAIL_RANK=R:S): the job must end with
 #               status != 0 within the timeout, print "rank R" once, and write no output
 #   limit       a scene over --max-triangles for one process renders with NP processes, each
@@ -45,6 +45,21 @@ cat > "$dir/two_objects.json" <<'JSON'
   "camera": {"eye": [0, 1.5, 5], "target": [0, 0.3, 0]},
   "render": {"width": 96, "height": 72},
   "objects": [
+    {"type": "cube", "size": 1, "transform": {"translate": [-0.8, 0.5, 0]}},
+    {"type": "sphere", "center": [0.8, 0.5, 0], "radius": 0.5}
+  ]
+}
+JSON
+
+cat > "$dir/cameras.json" <<'JSON'
+{
+  "camera": {"target": [0, 0.3, 0], "near": 0.5, "far": 20},
+  "cameras": [{"eye": [0, 1.5, 5]}, {"eye": [5, 1, 0], "near": 1, "far": 12}, {"eye": [-3, 3, 3], "fovy": 60},
+              {"eye": [0, 6, 0.5]}, {"eye": [2, 0.5, -4], "ortho": 2}],
+  "render": {"width": 96, "height": 72},
+  "lights": [{"type": "point", "position": [3, 5, 4]}],
+  "objects": [
+    {"type": "plane", "size": 6, "divisions": 2},
     {"type": "cube", "size": 1, "transform": {"translate": [-0.8, 0.5, 0]}},
     {"type": "sphere", "center": [0.8, 0.5, 0], "radius": 0.5}
   ]
@@ -98,6 +113,10 @@ case "$check" in
     done
     ((n > 1)) || fail "no frames"
     [[ $(ls "$dir"/mpi_*.png | wc -l) -eq $n ]] || fail "the frame counts differ"
+    for o in "${outputs[@]}"; do  # the AOV files, numbered likewise
+      for f in "$dir/one-${o%.*}"_*."${o##*.}"; do compare "$f" "${f/one-/mpi-}"; done
+      [[ $(ls "$dir/mpi-${o%.*}"_* | wc -l) -eq $n ]] || fail "the $o frame counts differ"
+    done
     echo "same bytes: $n frames ($np processes)"
     ;;
   fail:*)

@@ -189,3 +189,59 @@ TEST(SceneFile, RayCasterSettingsAndFit) {
     EXPECT_NEAR(b.y, 5 + 0.5, 1e-5);
     EXPECT_NE(errorOf(R"({"render": {"bounces": 99}})").find("/render/bounces"), std::string::npos);
 }
+
+TEST(SceneFile, CameraListStartsFromTheCamera) {
+    const SceneFile f = parseSceneFile(R"({
+      "camera": {"eye": [0, 2, 6], "target": [0, 0.5, 0], "fovy": 40},
+      "cameras": [{"eye": [6, 2, 0]}, {"fovy": 60, "near": 0.5}, {"eye": [1, 1, 1], "target": [0, 0, 0], "ortho": 2}]
+    })", "cams.json");
+    ASSERT_EQ(f.cameras.size(), 3u);
+    EXPECT_EQ(f.scene.camera.eye, Vec3(0, 2, 6));
+    EXPECT_EQ(f.cameras[0].eye, Vec3(6, 2, 0));
+    EXPECT_EQ(f.cameras[0].target, Vec3(0, 0.5f, 0));  // kept from "camera"
+    EXPECT_FLOAT_EQ(f.cameras[0].fovy, 40.0f);
+    EXPECT_EQ(f.cameras[1].eye, Vec3(0, 2, 6));
+    EXPECT_FLOAT_EQ(f.cameras[1].fovy, 60.0f);
+    EXPECT_FLOAT_EQ(f.cameras[1].near, 0.5f);
+    EXPECT_FLOAT_EQ(f.cameras[2].orthoHalfHeight, 2.0f);
+    EXPECT_TRUE(parseSceneFile(R"({"camera": {"eye": [0, 0, 3]}})", "one.json").cameras.empty());
+}
+
+TEST(SceneFile, CameraListErrorsNameTheEntry) {
+    EXPECT_NE(errorOf(R"({"cameras": []})").find("/cameras: expected a non-empty array of cameras"), std::string::npos)
+        << errorOf(R"({"cameras": []})");
+    EXPECT_NE(errorOf(R"({"cameras": {"eye": [0, 0, 1]}})").find("/cameras"), std::string::npos);
+    const std::string bad = errorOf(R"({"cameras": [{"eye": [0, 0, 5]}, {"eye": [0, 5, 0], "up": [0, 1, 0]}]})");
+    EXPECT_NE(bad.find("/cameras/1"), std::string::npos) << bad;
+    const std::string key = errorOf(R"({"cameras": [{"eyes": [0, 0, 5]}]})");
+    EXPECT_NE(key.find("/cameras/0"), std::string::npos) << key;
+}
+
+TEST(SceneFile, CameraListRendersOneFramePerCamera) {
+    // prism render of a scene with a camera list: numbered files, each the render of that camera
+    // given on its own (--eye, --fovy on a scene without the list); --fovy applies to every camera.
+    const std::string dir = prism::test::scratchDir("camera_list");
+    const std::string objects = R"("render": {"width": 64, "height": 48}, "lights": [{"type": "point", "position": [3, 5, 4]}],
+      "objects": [{"type": "cube", "size": 1}, {"type": "sphere", "center": [1, 0, 0], "radius": 0.5}])";
+    write(dir + "/list.json", "{" + objects + R"(, "camera": {"target": [0, 0, 0]},
+      "cameras": [{"eye": [0, 2, 5]}, {"eye": [4, 1, 1]}]})");
+    write(dir + "/one.json", "{" + objects + "}");
+    auto r = prism::test::runCli({"render", dir + "/list.json", "-o", dir + "/f.png", "--fovy", "50", "-q"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    ASSERT_FALSE(std::filesystem::exists(dir + "/f.png"));
+    ASSERT_FALSE(std::filesystem::exists(dir + "/f_0002.png"));
+    const char* eyes[] = {"0,2,5", "4,1,1"};
+    for (int i = 0; i < 2; ++i) {
+        const std::string single = dir + "/single" + std::to_string(i) + ".png";
+        r = prism::test::runCli({"render", dir + "/one.json", "-o", single, "--eye", eyes[i], "--fovy", "50", "-q"});
+        ASSERT_EQ(r.status, 0) << r.err;
+        std::ifstream a(dir + "/f_000" + std::to_string(i) + ".png", std::ios::binary), b(single, std::ios::binary);
+        const std::string x((std::istreambuf_iterator<char>(a)), {}), y((std::istreambuf_iterator<char>(b)), {});
+        EXPECT_FALSE(x.empty());
+        EXPECT_EQ(x, y) << "frame " << i;
+    }
+    r = prism::test::runCli({"render", dir + "/list.json", "-o", dir + "/g.png", "--orbit", "3", "-q"});
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("\"cameras\" list"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/g_0000.png"));
+}

@@ -24,6 +24,10 @@ struct SceneFile {
     Scene scene;
     RenderSettings settings;
     RendererKind renderer = RendererKind::Raster;
+    /// The file's "cameras" list (docs/SCENE-FORMAT.md): when not empty, one frame per camera,
+    /// in order, as `prism render --orbit N` makes N frames (numbered outputs); `scene.camera`
+    /// is then the "camera" entry the list's cameras start from.
+    std::vector<Camera> cameras;
     /// Which settings the file set explicitly (so the CLI knows what it may default).
     bool hasCamera = false, hasLights = false, hasResolution = false;
     /// Problems that did not stop the load (e.g. a mesh's missing texture file).
@@ -45,6 +49,9 @@ struct SceneLimits {
 /// The highest maxTextureSize accepted (`prism render --max-texture-size`): 65536^2 RGBA8
 /// texels would be 16 GiB before the mip chain.
 inline constexpr int kMaxTextureSize = 65536;
+/// The most cameras a scene file's "cameras" list may hold (frames are numbered with 4 digits
+/// and up).
+inline constexpr std::size_t kMaxSceneCameras = 100000;
 /// The highest maxDepth accepted: each level costs stack in the recursive reader.
 inline constexpr int kMaxSceneDepth = 1000;
 
