@@ -86,9 +86,11 @@ int runDistributed(const DistributedJob& job) {
             if (job.mode != Mode::Frames && !file.cameras.empty())
                 throw Error(std::string("the scene file's \"cameras\" list makes one frame per camera: distribute them "
                                         "with --distribute frames (not ") + modeName(job.mode) + ")");
-            if (job.mode == Mode::SortLast && file.renderer != RendererKind::Raster)
-                throw Error("--distribute sort-last composites the rasterizer's samples; with the ray caster use "
-                            "--distribute tiles or frames");
+            if (job.mode == Mode::SortLast && file.renderer == RendererKind::Raycast &&
+                (file.settings.shadows || file.settings.bounces > 0))
+                throw Error(std::string("--distribute sort-last composites the ray caster's primary hits; ") +
+                            (file.settings.shadows ? "shadow rays" : "reflection and refraction rays (--bounces)") +
+                            " need the whole scene: use --distribute tiles or frames");
             if (job.mode != Mode::Frames && job.orbit > 0)
                 throw Error(std::string("--orbit with --distribute ") + modeName(job.mode) +
                             ": distribute the frames of an orbit with --distribute frames");
@@ -158,9 +160,11 @@ int runDistributed(const DistributedJob& job) {
             // Sort-last: this process's share of the drawing order; the rest is dropped.
             Scene share, overlay;
             bool hasOverlay = false;
+            const bool raycast = file.renderer == RendererKind::Raycast;
             session.step([&] {
                 Scene drawn = std::move(file.scene);  // dropped at the end of this step, but for the share
-                hasOverlay = sortLastRefusal(drawn, settings).has_value();
+                // (The ray caster draws no lines: nothing to draw over its composite.)
+                hasOverlay = !raycast && sortLastRefusal(drawn, settings).has_value();
                 if (hasOverlay) {
                     overlay = linesOnly(drawn);
                     drawn.polylines.clear();
@@ -169,17 +173,20 @@ int runDistributed(const DistributedJob& job) {
                 const std::vector<Share> shares = splitShares(meshTriangleCounts(drawn), N, kMinSplitTriangles);
                 share = shareScene(drawn, shares[std::size_t(rank)]);
                 triangles = shares[std::size_t(rank)].triangles();
-                for (const MeshInstance& m : tessellateAnalytic(share)) triangles += m.mesh->triangleCount();
+                if (!raycast)  // the rasterizer's spheres and planes are triangles, the ray caster's exact
+                    for (const MeshInstance& m : tessellateAnalytic(share)) triangles += m.mesh->triangleCount();
                 geometryBytes = meshBytes(share);
                 if (job.maxTriangles && triangles > job.maxTriangles)
                     throw Error("its share of " + std::to_string(triangles) + " triangles is over --max-triangles " +
                                 std::to_string(job.maxTriangles) + " (more processes make the shares smaller)");
             });
             SampleBuffer samples;
+            RaySampleBuffer raySamples;
             session.step([&] {
                 failOnPurpose(rank, "render");
                 const Clock::time_point t = Clock::now();
-                samples = raster::renderRasterSamples(share, settings, pool);
+                if (raycast) raySamples = renderRaycastSamples(SceneAccel(share, pool), settings, pool);
+                else samples = raster::renderRasterSamples(share, settings, pool);
                 renderMs = msSince(t);
             });
             Framebuffer whole;
@@ -187,8 +194,12 @@ int runDistributed(const DistributedJob& job) {
             session.barrier();  // the compositing starts when every share is drawn (and its time is its own)
             session.step([&] {
                 const bool gather = std::getenv("PRISM_COMPOSITE") && std::string(std::getenv("PRISM_COMPOSITE")) == "gather";
-                whole = gather ? compositeGather(session, samples, hasOverlay ? &overlay : nullptr, settings, pool, &times)
-                               : compositeBinarySwap(session, samples, hasOverlay ? &overlay : nullptr, settings, pool, &times);
+                const Scene* over = hasOverlay ? &overlay : nullptr;
+                if (raycast)
+                    whole = gather ? compositeGather(session, raySamples, &times) : compositeBinarySwap(session, raySamples, &times);
+                else
+                    whole = gather ? compositeGather(session, samples, over, settings, pool, &times)
+                                   : compositeBinarySwap(session, samples, over, settings, pool, &times);
             });
             sent = session.bytesSent();
             session.step([&] {

@@ -113,7 +113,8 @@ output:
 distributed (under mpirun; docs/DISTRIBUTED.md):
   --distribute sort-last|tiles|frames   share the render between the MPI job's processes:
                             sort-last: each holds a part of the geometry, the images composited
-                            by depth (the rasterizer; --max-triangles then limits each part);
+                            by depth (the rasterizer, or the ray caster without --shadows and
+                            --bounces; --max-triangles then limits each part);
                             tiles: the image in tiles; frames: the frames of --orbit N or of
                             the scene file's "cameras" list. Rank 0
                             writes the image (frames: each frame's renderer). The same bytes as

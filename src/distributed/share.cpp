@@ -132,8 +132,11 @@ T loadAt(const std::byte* run, std::size_t i) {
 SampleLayout SampleLayout::of(const SampleBuffer& b) {
     return {!b.distance.empty(), !b.normal.empty(), !b.uv.empty(), !b.id.empty()};
 }
+SampleLayout SampleLayout::of(const RaySampleBuffer& b) {
+    return {!b.distance.empty(), !b.normal.empty(), !b.uv.empty(), !b.id.empty(), true};
+}
 std::size_t SampleLayout::bytesPerSample() const {
-    return sizeof(Rgba8) + sizeof(float) + (distance ? sizeof(float) : 0) + (normal ? sizeof(Vec3) : 0) +
+    return (ray ? sizeof(float) + sizeof(Vec3) : sizeof(Rgba8)) + sizeof(float) + (distance ? sizeof(float) : 0) + (normal ? sizeof(Vec3) : 0) +
            (uv ? sizeof(Vec2) : 0) + (id ? sizeof(std::int32_t) : 0);
 }
 
@@ -178,6 +181,59 @@ std::size_t compositePacked(SampleBuffer& b, std::size_t begin, std::size_t end,
         if (!(packedIsEarlier ? d <= b.depth[k] : d < b.depth[k])) continue;
         b.depth[k] = d;
         b.color[k] = loadAt<Rgba8>(color, i);
+        if (distance) b.distance[k] = loadAt<float>(distance, i);
+        if (normal) b.normal[k] = loadAt<Vec3>(normal, i);
+        if (uv) b.uv[k] = loadAt<Vec2>(uv, i);
+        if (id) b.id[k] = loadAt<std::int32_t>(id, i);
+    }
+    return std::size_t(next - packed);
+}
+
+void packSamples(const RaySampleBuffer& b, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
+    putRun(b.t, begin, end, out);
+    putRun(b.color, begin, end, out);
+    putRun(b.depth, begin, end, out);
+    putRun(b.distance, begin, end, out);
+    putRun(b.normal, begin, end, out);
+    putRun(b.uv, begin, end, out);
+    putRun(b.id, begin, end, out);
+}
+
+std::size_t unpackSamples(RaySampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed) {
+    const std::byte* p = packed;
+    p = getRun(b.t, begin, end, p);
+    p = getRun(b.color, begin, end, p);
+    p = getRun(b.depth, begin, end, p);
+    p = getRun(b.distance, begin, end, p);
+    p = getRun(b.normal, begin, end, p);
+    p = getRun(b.uv, begin, end, p);
+    p = getRun(b.id, begin, end, p);
+    return std::size_t(p - packed);
+}
+
+std::size_t compositePacked(RaySampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed,
+                            bool packedIsEarlier) {
+    const std::size_t n = end - begin;
+    const std::byte* t = packed;
+    const std::byte* color = t + n * sizeof(float);
+    const std::byte* depth = color + n * sizeof(Vec3);
+    const std::byte* next = depth + n * sizeof(float);
+    const std::byte* distance = b.distance.empty() ? nullptr : next;
+    if (distance) next += n * sizeof(float);
+    const std::byte* normal = b.normal.empty() ? nullptr : next;
+    if (normal) next += n * sizeof(Vec3);
+    const std::byte* uv = b.uv.empty() ? nullptr : next;
+    if (uv) next += n * sizeof(Vec2);
+    const std::byte* id = b.id.empty() ? nullptr : next;
+    if (id) next += n * sizeof(std::int32_t);
+    for (std::size_t i = 0; i < n; ++i) {
+        const float d = loadAt<float>(t, i);
+        const std::size_t k = begin + i;
+        // The ray caster's nearest hit: a later primitive replaces an earlier one when as near.
+        if (!(packedIsEarlier ? d < b.t[k] : d <= b.t[k])) continue;
+        b.t[k] = d;
+        b.color[k] = loadAt<Vec3>(color, i);
+        b.depth[k] = loadAt<float>(depth, i);
         if (distance) b.distance[k] = loadAt<float>(distance, i);
         if (normal) b.normal[k] = loadAt<Vec3>(normal, i);
         if (uv) b.uv[k] = loadAt<Vec2>(uv, i);

@@ -1163,13 +1163,16 @@ PRISM_BVH_CLONES bool Bvh::intersect(Ray& ray, BvhHit& hit) const {
             alignas(16) float t[4], u[4], v[4];
             for (std::uint32_t j = 0; 4 * j < count; ++j) {
                 int mask = pr.hit(packets[first + j], laneMask(count, j), ray.tMin, ray.tMax, t, u, v);
-                // The nearest; an equal t goes to the later slot (leaf order, then lane), so the
-                // result does not depend on the order the leaves were visited in (intersect8).
+                // The nearest; an equal t goes to the later triangle of the input (its index), so
+                // the result depends neither on the order the leaves were visited in (intersect8)
+                // nor on the tree: a BVH over any subsequence of the triangles resolves a tie
+                // between two of them alike (sort-last ray casting, prism/distributed/share.h).
                 while (mask) {
                     const int i = __builtin_ctz(unsigned(mask));
                     mask &= mask - 1;
                     const int slot = int(4 * (first + j)) + i;
-                    if (t[i] < ray.tMax || (t[i] == ray.tMax && slot > hitSlot)) {
+                    if (t[i] < ray.tMax ||
+                        (t[i] == ray.tMax && (hitSlot < 0 || primIds_[std::size_t(slot)] > primIds_[std::size_t(hitSlot)]))) {
                         ray.tMax = hit.t = t[i];
                         hit.u = u[i];
                         hit.v = v[i];
@@ -1353,10 +1356,10 @@ unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count, bool useAvx2) const
 #if defined(PRISM_PACKET_AVX2)
     static const bool haveAvx2 = __builtin_cpu_supports("avx2");
     if (haveAvx2 && useAvx2)
-        avx2::traverse8(nodes_.data(), packets_.data(), in, out);
+        avx2::traverse8(nodes_.data(), packets_.data(), primIds_.data(), in, out);
     else
 #endif
-        base::traverse8(nodes_.data(), packets_.data(), in, out);
+        base::traverse8(nodes_.data(), packets_.data(), primIds_.data(), in, out);
     unsigned mask = 0;
     for (int i = 0; i < count; ++i) {
         if (out.slot[i] < 0) continue;

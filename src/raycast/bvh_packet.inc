@@ -21,9 +21,11 @@ inline float hmin(F8 v) {
     return v[0];
 }
 
-/// The closest hits of the packet `in` in the tree (nodes, packets): per lane t, u, v and the
-/// slot (4 packet + lane) of the triangle, or slot -1.
-inline void traverse8(const Bvh::Node* nodes, const Bvh::Packet* packets, const PacketIn& in, PacketOut& out) {
+/// The closest hits of the packet `in` in the tree (nodes, packets; primIds: slot -> input
+/// triangle): per lane t, u, v and the slot (4 packet + lane) of the triangle, or slot -1. An
+/// equal t goes to the later input triangle, as in Bvh::intersect.
+inline void traverse8(const Bvh::Node* nodes, const Bvh::Packet* packets, const std::uint32_t* primIds,
+                      const PacketIn& in, PacketOut& out) {
     const unsigned lanes = (1u << in.count) - 1;
     const int nr0 = in.nearRow[0], nr1 = in.nearRow[1], nr2 = in.nearRow[2];
     const int fr0 = in.farRow[0], fr1 = in.farRow[1], fr2 = in.farRow[2];
@@ -46,6 +48,7 @@ inline void traverse8(const Bvh::Node* nodes, const Bvh::Packet* packets, const 
     const F8 widen = kWiden + F8{}, inf = kInf + F8{}, zero = F8{};
     F8 hitU = zero, hitV = zero, tCull = tMax;
     I8 hitSlot = I8{-1, -1, -1, -1, -1, -1, -1, -1};
+    I8 hitPrim = hitSlot;  // the input triangle of hitSlot (< 2^27: fits)
     PacketEntry stack[kStackSize];
     int sp = 0;
     std::uint32_t current = 0;
@@ -122,13 +125,15 @@ inline void traverse8(const Bvh::Node* nodes, const Bvh::Packet* packets, const 
                 const F8 t = tScaled * inv;
                 const int slot = int(4 * (firstPacket + j / 4) + lane);
                 const I8 slotV = slot + I8{};
+                const I8 primV = std::int32_t(primIds[slot]) + I8{};
                 const I8 ok = (allPos | allNeg) & (det != zero) & (t >= tMin) & (t <= tMax) &
-                              ((t < tMax) | (slot > hitSlot));
+                              ((t < tMax) | (primV > hitPrim));
                 if (!(bits(ok) & lanes)) continue;
                 tMax = ok ? t : tMax;
                 hitU = ok ? v * inv : hitU;
                 hitV = ok ? w * inv : hitV;
                 hitSlot = ok ? slotV : hitSlot;
+                hitPrim = ok ? primV : hitPrim;
                 const F8 absT = reinterpret_cast<F8>(reinterpret_cast<I8>(t) & absMask);
                 tCull = ok ? t + absT * 0x1p-16f : tCull;  // cullLimit(t), per lane
             }

@@ -321,10 +321,19 @@ struct PixelResult {
     std::int32_t id = Framebuffer::kAovNoPrimitive;
 };
 
+/// Where shadePixel writes each sample of its pixel (renderRaycastSamples): the buffer and the
+/// index of the pixel's first sample.
+struct SampleSink {
+    RaySampleBuffer* buffer = nullptr;
+    std::size_t first = 0;
+};
+
 /// Pixel (x, y): every sample's primary ray, its nearest hit and shading, the mean colour and
 /// the nearest sample's depth, distance and AOVs. One sample: `found0` / `hit0` are the packet
 /// traversal's hit for the centre ray (the same as intersect's). `trace`: record each step.
-PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, const Hit* hit0, RayPixelTrace* trace) {
+/// `sink`: also write each sample's t, colour, depth and AOVs there.
+PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, const Hit* hit0, RayPixelTrace* trace,
+                       const SampleSink* sink = nullptr) {
     PixelResult out;
     Vec3 sum(0.0f);
     float bestT = std::numeric_limits<float>::infinity();
@@ -347,6 +356,7 @@ PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, 
         if (!found) {
             sum += c.scene.background;
             if (log) log->color = c.scene.background;
+            if (sink) sink->buffer->color[sink->first + std::size_t(k)] = c.scene.background;
             continue;
         }
         const RayDifferential footprint{c.camera.ray(float(x) + s.x + 1.0f, float(y) + s.y),
@@ -356,6 +366,24 @@ PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, 
         if (log) {
             log->color = color;
             log->point = c.accel.surface(primary, hit).point;
+        }
+        if (sink) {
+            // Every sample's own values, as the pixel keeps them for its nearest sample.
+            RaySampleBuffer& b = *sink->buffer;
+            const std::size_t i = sink->first + std::size_t(k);
+            b.t[i] = hit.t;
+            b.color[i] = color;
+            b.depth[i] = c.camera.windowDepth(c.accel.surface(primary, hit).point);
+            if (!b.distance.empty()) b.distance[i] = c.camera.distance(primary, hit.t);
+            if (c.wantAov) {
+                Vec3 n(0.0f);
+                Vec2 uv = Framebuffer::kAovNoUv;
+                std::int32_t id = Framebuffer::kAovNoPrimitive;
+                aovOfHit(c.accel, c.ids, primary, hit, n, uv, id);
+                if (!b.normal.empty()) b.normal[i] = n;
+                if (!b.uv.empty()) b.uv[i] = uv;
+                if (!b.id.empty()) b.id[i] = id;
+            }
         }
         if (hit.t < bestT) {
             bestT = hit.t;
@@ -399,11 +427,14 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
     return fb;
 }
 
-void renderRaycastInto(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool, Framebuffer& fb) {
+namespace {
+
+/// The frame's pixels over `pool`, in 16 x 16 tiles (those RenderSettings::tileMask selects):
+/// pixel(ctx, x, y, found0, hit0) with, for one sample a pixel, the hit of its centre ray.
+template <typename Pixel>
+void forEachPixel(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool, Pixel&& pixel) {
     const Scene& scene = accel.scene();
     const int width = std::max(settings.width, 1), height = std::max(settings.height, 1);
-    fb.reset(width, height, toRgba8(scene.background), settings.wantDistance, settings.wantNormal, settings.wantUv,
-             settings.wantTriangleId);
     const bool wantAov = settings.wantNormal || settings.wantUv || settings.wantTriangleId;
     const PrimitiveIds ids = primitiveIds(scene);
     if (settings.wantTriangleId && ids.count > kMaxPrimitiveIds)
@@ -447,8 +478,19 @@ void renderRaycastInto(const SceneAccel& accel, const RenderSettings& settings, 
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 const std::size_t inTile = std::size_t((y - y0) * kTile + (x - x0));
-                const PixelResult p = shadePixel(ctx, x, y, samples == 1 ? &tileFound[inTile] : nullptr,
-                                                 samples == 1 ? &tileHit[inTile] : nullptr, nullptr);
+                pixel(ctx, x, y, samples == 1 ? &tileFound[inTile] : nullptr, samples == 1 ? &tileHit[inTile] : nullptr);
+            }
+    });
+}
+
+}  // namespace
+
+void renderRaycastInto(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool, Framebuffer& fb) {
+    const int width = std::max(settings.width, 1), height = std::max(settings.height, 1);
+    fb.reset(width, height, toRgba8(accel.scene().background), settings.wantDistance, settings.wantNormal,
+             settings.wantUv, settings.wantTriangleId);
+    forEachPixel(accel, settings, pool, [&](const PixelContext& ctx, int x, int y, const bool* found0, const Hit* hit0) {
+                const PixelResult p = shadePixel(ctx, x, y, found0, hit0, nullptr);
                 const std::size_t i = fb.index(x, y);
                 fb.color[i] = p.color;
                 if (p.found) {
@@ -458,8 +500,56 @@ void renderRaycastInto(const SceneAccel& accel, const RenderSettings& settings, 
                     if (settings.wantUv) fb.uv[i] = p.uv;
                     if (settings.wantTriangleId) fb.triangleId[i] = p.id;
                 }
-            }
     });
+}
+
+RaySampleBuffer renderRaycastSamples(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool) {
+    RaySampleBuffer b;
+    b.width = std::max(settings.width, 1);
+    b.height = std::max(settings.height, 1);
+    b.samples = std::clamp(settings.samples, 1, kMaxSamples);
+    const std::size_t n = std::size_t(b.width) * std::size_t(b.height) * std::size_t(b.samples);
+    b.t.assign(n, std::numeric_limits<float>::infinity());
+    b.color.assign(n, accel.scene().background);
+    b.depth.assign(n, 1.0f);
+    if (settings.wantDistance) b.distance.assign(n, std::numeric_limits<float>::infinity());
+    if (settings.wantNormal) b.normal.assign(n, Vec3(0.0f));
+    if (settings.wantUv) b.uv.assign(n, Framebuffer::kAovNoUv);
+    if (settings.wantTriangleId) b.id.assign(n, Framebuffer::kAovNoPrimitive);
+    forEachPixel(accel, settings, pool, [&](const PixelContext& ctx, int x, int y, const bool* found0, const Hit* hit0) {
+        const SampleSink sink{&b, b.index(x, y, 0)};
+        (void)shadePixel(ctx, x, y, found0, hit0, nullptr, &sink);
+    });
+    return b;
+}
+
+Framebuffer resolveRaySamples(const RaySampleBuffer& b) {
+    // As shadePixel: the colours summed in sample order, the first strictly nearest sample kept.
+    Framebuffer fb;
+    fb.reset(b.width, b.height, 0, !b.distance.empty(), !b.normal.empty(), !b.uv.empty(), !b.id.empty());
+    const std::size_t S = std::size_t(b.samples);
+    for (std::size_t p = 0; p < std::size_t(b.width) * std::size_t(b.height); ++p) {
+        Vec3 sum(0.0f);
+        float bestT = std::numeric_limits<float>::infinity();
+        std::size_t nearest = 0;
+        bool found = false;
+        for (std::size_t k = p * S; k < (p + 1) * S; ++k) {
+            sum += b.color[k];
+            if (b.t[k] < bestT) {
+                bestT = b.t[k];
+                nearest = k;
+                found = true;
+            }
+        }
+        fb.color[p] = toRgba8(S == 1 ? sum : sum / float(S));
+        if (!found) continue;
+        fb.depth[p] = b.depth[nearest];
+        if (!b.distance.empty()) fb.distance[p] = b.distance[nearest];
+        if (!b.normal.empty()) fb.normal[p] = b.normal[nearest];
+        if (!b.uv.empty()) fb.uv[p] = b.uv[nearest];
+        if (!b.id.empty()) fb.triangleId[p] = b.id[nearest];
+    }
+    return fb;
 }
 
 }  // namespace prism

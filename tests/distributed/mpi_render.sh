@@ -7,6 +7,7 @@
 #   frames      the same for the numbered files of an --orbit or a scene's camera list
 #   fail:R[:S]  process R fails on purpose (PRISM_TEST_FAIL_RANK=R:S): the job must end with
 #               status != 0 within the timeout, print "rank R" once, and write no output
+#   refused:T   the distributed render is refused with a message containing T, no output
 #   limit       a scene over --max-triangles for one process renders with NP processes, each
 #               share under the limit, with the single-process bytes; --stats gives NP lines
 # Arguments: @NAME.EXT is an output file (one per run); @demo renders the built-in demo;
@@ -135,6 +136,13 @@ case "$check" in
       [[ $(grep -c "prism render: error" "$dir/err.txt") -eq 1 ]] || fail "expected one message in all"
     fi
     echo "rank $rank failed: status $status after $(( $(date +%s) - start )) s, no output"
+    ;;
+  refused:*)
+    timeout 60 "${mpi[@]}" "$prism" render "${dist[@]}" -q > "$dir/out.txt" 2> "$dir/err.txt" && fail "the job exited 0"
+    cat "$dir/err.txt"
+    grep -q "prism render: error: rank 0: .*${check#refused:}" "$dir/err.txt" || fail "expected: ${check#refused:}"
+    ls "$dir"/mpi* 2>/dev/null && fail "an output file was written"
+    echo "refused: ${check#refused:}"
     ;;
   limit)
     total=$("$prism" render "${one[@]}" -q --stats | sed -n 's/^triangles=\([0-9]*\).*/\1/p')

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <memory>
 #include <numeric>
+#include <type_traits>
 
 #include "prism/distributed/share.h"
 #include "prism/geometry/primitives.h"
@@ -76,9 +77,11 @@ RenderSettings settingsOf(int samples, bool aovs) {
     return st;
 }
 
-/// Binary swap over the shares' sample buffers, as the MPI driver runs it (binarySwapPlan), the
-/// owners' regions resolved and assembled; `overlay` drawn over the composite first.
-Framebuffer binarySwap(std::vector<SampleBuffer> buf, const Scene* overlay, const RenderSettings& st, ThreadPool& pool) {
+/// Binary swap over the shares' sample buffers (the rasterizer's or the ray caster's), as the
+/// MPI driver runs it (binarySwapPlan), the owners' regions resolved and assembled; `overlay`
+/// drawn over the composite first.
+template <typename Buffer>
+Framebuffer binarySwap(std::vector<Buffer> buf, const Scene* overlay, const RenderSettings& st, ThreadPool& pool) {
     const int N = int(buf.size());
     const std::size_t pixels = std::size_t(buf[0].width) * std::size_t(buf[0].height), S = std::size_t(buf[0].samples);
     std::vector<SwapPlan> plans;
@@ -110,7 +113,7 @@ Framebuffer binarySwap(std::vector<SampleBuffer> buf, const Scene* overlay, cons
             }
     }
     // The regions cover the image once.
-    SampleBuffer whole = buf[0];
+    Buffer whole = buf[0];
     std::size_t covered = 0;
     for (int r = 0; r < N; ++r) {
         const SwapPlan& p = plans[std::size_t(r)];
@@ -121,8 +124,13 @@ Framebuffer binarySwap(std::vector<SampleBuffer> buf, const Scene* overlay, cons
         covered += p.ownEnd - p.ownBegin;
     }
     EXPECT_EQ(covered, pixels);
-    if (overlay) raster::renderRasterSamplesOver(*overlay, st, pool, whole);
-    return raster::resolveSamples(whole);
+    if constexpr (std::is_same_v<Buffer, RaySampleBuffer>) {
+        EXPECT_EQ(overlay, nullptr);
+        return resolveRaySamples(whole);
+    } else {
+        if (overlay) raster::renderRasterSamplesOver(*overlay, st, pool, whole);
+        return raster::resolveSamples(whole);
+    }
 }
 
 /// The scene without its polylines and curves, and a scene of them alone (the overlay).
@@ -175,6 +183,48 @@ TEST(SortLast, AntialiasedCurvesOfTheDemoAreDrawnOverTheComposite) {
     expectSortLastSame(demo.scene, st, 3, 1, true);
     st.samples = 4;
     expectSortLastSame(demo.scene, st, 4, 1000, true);
+}
+
+void expectRaySortLastSame(const Scene& scene, const RenderSettings& st, int ranks, std::size_t minSplit) {
+    ThreadPool pool(2);
+    const Framebuffer single = renderRaycast(scene, st, pool);
+    std::vector<RaySampleBuffer> buf;
+    for (const Share& sh : splitShares(meshTriangleCounts(scene), ranks, minSplit)) {
+        const Scene part = shareScene(scene, sh);
+        buf.push_back(renderRaycastSamples(SceneAccel(part, pool), st, pool));
+    }
+    SCOPED_TRACE("ray caster, ranks " + std::to_string(ranks) + " samples " + std::to_string(st.samples));
+    test::expectSameFramebuffer(binarySwap(std::move(buf), nullptr, st, pool), single);
+}
+
+TEST(SortLast, RayCasterSharesCompositeToTheSingleProcessBytes) {
+    // The tie scene's duplicated grids hit at equal t inside one share and across shares; the
+    // ray caster keeps the later triangle of the drawing order in any BVH, so does the composite.
+    const Scene scene = tieScene();
+    for (int ranks : {1, 2, 3, 4, 5, 8}) expectRaySortLastSame(scene, settingsOf(1, true), ranks, 1);
+    for (int ranks : {2, 3}) expectRaySortLastSame(scene, settingsOf(4, true), ranks, 1);
+    expectRaySortLastSame(scene, settingsOf(1, false), 6, kMinSplitTriangles);  // whole meshes, empty shares
+}
+
+TEST(SortLast, RayCasterTiesGoToTheLaterRange) {
+    RaySampleBuffer b;
+    b.width = 2;
+    b.height = 1;
+    b.t = {2.0f, 2.0f};
+    b.color = {Vec3(1, 0, 0), Vec3(1, 0, 0)};
+    b.depth = {0.5f, 0.5f};
+    RaySampleBuffer other = b;
+    other.t = {2.0f, 1.0f};
+    other.color = {Vec3(0, 1, 0), Vec3(0, 0, 1)};
+    std::vector<std::byte> msg;
+    packSamples(other, 0, 2, msg);
+    EXPECT_EQ(msg.size(), 2 * SampleLayout::of(other).bytesPerSample());
+    RaySampleBuffer later = b, earlier = b;
+    EXPECT_EQ(compositePacked(later, 0, 2, msg.data(), false), msg.size());
+    compositePacked(earlier, 0, 2, msg.data(), true);
+    EXPECT_EQ(later.color, (std::vector<Vec3>{Vec3(0, 1, 0), Vec3(0, 0, 1)}));
+    EXPECT_EQ(earlier.color, (std::vector<Vec3>{Vec3(1, 0, 0), Vec3(0, 0, 1)}));
+    EXPECT_EQ(earlier.t, (std::vector<float>{2.0f, 1.0f}));
 }
 
 TEST(SortLast, TiesGoToTheEarlierRange) {
@@ -256,6 +306,18 @@ TEST(Samples, ResolvedSamplesAreTheRenderersFramebuffer) {
         EXPECT_EQ(sb.size(), std::size_t(st.width) * std::size_t(st.height) * std::size_t(samples));
         test::expectSameFramebuffer(raster::resolveSamples(sb), renderRaster(scene, st, pool));
     }
+}
+
+TEST(Samples, ResolvedRaySamplesAreTheRayCastersFramebuffer) {
+    const Scene scene = tieScene();
+    ThreadPool pool(3);
+    const SceneAccel accel(scene, pool);
+    for (int samples : {1, 4, 5})
+        for (bool aovs : {false, true}) {
+            SCOPED_TRACE("samples " + std::to_string(samples) + (aovs ? " with AOVs" : ""));
+            const RenderSettings st = settingsOf(samples, aovs);
+            test::expectSameFramebuffer(resolveRaySamples(renderRaycastSamples(accel, st, pool)), renderRaycast(accel, st, pool));
+        }
 }
 
 TEST(Samples, DrawingOverSamplesOfTheWrongShapeIsAnError) {

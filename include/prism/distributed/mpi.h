@@ -91,6 +91,11 @@ Framebuffer compositeBinarySwap(Session& session, SampleBuffer& mine, const Scen
 Framebuffer compositeGather(Session& session, SampleBuffer& mine, const Scene* overlay, const RenderSettings& settings,
                             ThreadPool& pool, CompositeTimes* times = nullptr);
 
+/// The same for the ray caster's samples (sort-last ray casting without secondary rays): the
+/// composite keeps the nearest hit of each sample, the later share's of equally near ones.
+Framebuffer compositeBinarySwap(Session& session, RaySampleBuffer& mine, CompositeTimes* times = nullptr);
+Framebuffer compositeGather(Session& session, RaySampleBuffer& mine, CompositeTimes* times = nullptr);
+
 /// A tile farm's gather: each process drew the tiles of tileMaskOf(rank, size) into `mine`;
 /// rank 0 returns the whole image (others: an empty framebuffer).
 Framebuffer gatherTiles(Session& session, const Framebuffer& mine, const RenderSettings& settings);

@@ -20,11 +20,13 @@
 
 #include "prism/image/framebuffer.h"
 #include "prism/raster/renderer.h"
+#include "prism/raycast/raycaster.h"
 #include "prism/scene/scene.h"
 
 namespace prism::distributed {
 
 using raster::SampleBuffer;
+using prism::RaySampleBuffer;
 
 enum class Mode { SortLast, Tiles, Frames };
 std::optional<Mode> modeFromName(std::string_view name);  ///< "sort-last", "tiles", "frames"
@@ -60,10 +62,13 @@ std::optional<std::string> sortLastRefusal(const Scene& scene, const RenderSetti
 
 // ---- compositing ----------------------------------------------------------------------------
 
-/// The planes of a SampleBuffer that travel, and the bytes of one sample.
+/// The planes of a SampleBuffer (or of the ray caster's RaySampleBuffer: `ray`) that travel,
+/// and the bytes of one sample.
 struct SampleLayout {
     bool distance = false, normal = false, uv = false, id = false;
+    bool ray = false;  ///< the ray caster's: t and a float colour before the depth
     static SampleLayout of(const SampleBuffer& b);
+    static SampleLayout of(const RaySampleBuffer& b);
     std::size_t bytesPerSample() const;
 };
 
@@ -76,6 +81,16 @@ std::size_t compositePacked(SampleBuffer& b, std::size_t begin, std::size_t end,
                             bool packedIsEarlier);
 /// Samples [begin, end) of `packed` (as packSamples wrote them) copied into `b`.
 std::size_t unpackSamples(SampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed);
+
+/// The same for the ray caster's samples (sort-last ray casting without secondary rays, where a
+/// sample's colour depends only on its own hit). The ray caster keeps the later of equally near
+/// hits (the later triangle of the drawing order, then the spheres, then the planes: Bvh::intersect,
+/// SceneAccel::intersect), so the composite compares the hits' t and a packed sample replaces
+/// b's where it is nearer, or equally near and NOT `packedIsEarlier`.
+void packSamples(const RaySampleBuffer& b, std::size_t begin, std::size_t end, std::vector<std::byte>& out);
+std::size_t compositePacked(RaySampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed,
+                            bool packedIsEarlier);
+std::size_t unpackSamples(RaySampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed);
 
 /// Pixels [begin, end) of a framebuffer's planes (colour, depth and the AOVs it holds) as
 /// bytes, appended to `out`; unpackPixels copies them back into a framebuffer with the same

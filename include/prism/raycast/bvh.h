@@ -68,7 +68,9 @@ public:
 
     /// Closest hit with t in [ray.tMin, ray.tMax]; on a hit sets ray.tMax = hit.t and fills
     /// `hit`. Watertight (Woop et al.): a ray through a shared edge or vertex of a closed mesh
-    /// always hits one of the triangles there. Invalid rays (validRay) never hit.
+    /// always hits one of the triangles there. Invalid rays (validRay) never hit. Of equally near
+    /// triangles, the one later in the input wins, whatever the tree (so a BVH over a range of
+    /// the triangles agrees with one over all of them: sort-last ray casting).
     bool intersect(Ray& ray, BvhHit& hit) const;
     /// The closest hits of `count` (1 to 8) rays in one traversal: a packet of coherent rays
     /// (primary rays of neighbouring pixels) visits the nodes together and tests each box and

@@ -8,6 +8,9 @@
 // - RenderSettings::shade is ignored: shading is always per hit (= Phong), wireframe likewise.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "prism/image/framebuffer.h"
 #include "prism/raycast/accel.h"
 #include "prism/scene/scene.h"
@@ -90,5 +93,30 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
 /// The same into `target`, whose storage is reused (Framebuffer::reset): no allocation when the
 /// size and the AOVs asked for are those of its last frame.
 void renderRaycastInto(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool, Framebuffer& target);
+
+/// renderRaycast without the resolve, for sort-last compositing (prism/distributed/share.h):
+/// every sample's hit distance t along its primary ray (+inf where it hit nothing), its colour
+/// before the pixel's mean (the background where it hit nothing), and the window depth and the
+/// AOVs the settings ask for of its hit (the values a pixel keeps when that sample is its
+/// nearest; the cleared values where it hit nothing). resolveRaySamples(renderRaycastSamples(...))
+/// has the bytes of renderRaycast(...).
+struct RaySampleBuffer {
+    int width = 0, height = 0, samples = 1;
+    std::vector<float> t;
+    std::vector<Vec3> color;
+    std::vector<float> depth, distance;
+    std::vector<Vec3> normal;
+    std::vector<Vec2> uv;
+    std::vector<std::int32_t> id;
+
+    std::size_t index(int x, int y, int s) const {
+        return (std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(samples) + std::size_t(s);
+    }
+    std::size_t size() const { return t.size(); }
+};
+RaySampleBuffer renderRaycastSamples(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool);
+/// The pixels of renderRaycast from its samples: the mean of the samples' colours, the depth,
+/// distance and AOVs of the nearest sample (the first of equally near ones).
+Framebuffer resolveRaySamples(const RaySampleBuffer& samples);
 
 }  // namespace prism

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <type_traits>
 
 #include "prism/distributed/mpi.h"
 
@@ -15,27 +16,33 @@ double msSince(Clock::time_point t) { return std::chrono::duration<double, std::
 
 constexpr int kTagFold = 1, kTagGather = 2, kTagRound = 16;
 
+Framebuffer resolve(const SampleBuffer& b) { return raster::resolveSamples(b); }
+Framebuffer resolve(const RaySampleBuffer& b) { return resolveRaySamples(b); }
+
 /// Pixels [begin, end) of `b` resolved (resolveSamples on that run of pixels).
-Framebuffer resolveRun(const SampleBuffer& b, std::size_t begin, std::size_t end) {
-    SampleBuffer run;
+template <typename Buffer>
+Framebuffer resolveRun(const Buffer& b, std::size_t begin, std::size_t end) {
+    Buffer run;
     run.width = int(end - begin);
     run.height = 1;
     run.samples = b.samples;
-    const std::size_t S = std::size_t(b.samples);
+    const std::size_t S = std::size_t(b.samples), n = (end - begin) * S;
     std::vector<std::byte> bytes;
     packSamples(b, begin * S, end * S, bytes);
-    run.color.resize((end - begin) * S);
-    run.depth.resize(run.color.size());
-    if (!b.distance.empty()) run.distance.resize(run.color.size());
-    if (!b.normal.empty()) run.normal.resize(run.color.size());
-    if (!b.uv.empty()) run.uv.resize(run.color.size());
-    if (!b.id.empty()) run.id.resize(run.color.size());
-    unpackSamples(run, 0, run.color.size(), bytes.data());
-    return run.width > 0 ? raster::resolveSamples(run) : Framebuffer();
+    if constexpr (std::is_same_v<Buffer, RaySampleBuffer>) run.t.resize(n);
+    run.color.resize(n);
+    run.depth.resize(n);
+    if (!b.distance.empty()) run.distance.resize(n);
+    if (!b.normal.empty()) run.normal.resize(n);
+    if (!b.uv.empty()) run.uv.resize(n);
+    if (!b.id.empty()) run.id.resize(n);
+    unpackSamples(run, 0, n, bytes.data());
+    return run.width > 0 ? resolve(run) : Framebuffer();
 }
 
 /// A framebuffer of the settings' size with the planes a sample buffer has (for the gather).
-Framebuffer framebufferLike(const SampleBuffer& b) {
+template <typename Buffer>
+Framebuffer framebufferLike(const Buffer& b) {
     Framebuffer fb(b.width, b.height, 0);
     if (!b.distance.empty()) fb.enableDistance();
     if (!b.normal.empty()) fb.enableNormal();
@@ -45,15 +52,17 @@ Framebuffer framebufferLike(const SampleBuffer& b) {
 }
 
 /// Rank 0 draws the overlay over the whole composited samples and resolves them.
-Framebuffer finish(SampleBuffer& whole, const Scene* overlay, const RenderSettings& settings, ThreadPool& pool) {
-    if (overlay) raster::renderRasterSamplesOver(*overlay, settings, pool, whole);
+Framebuffer finish(SampleBuffer& whole, const Scene* overlay, const RenderSettings* settings, ThreadPool* pool) {
+    if (overlay) raster::renderRasterSamplesOver(*overlay, *settings, *pool, whole);
     return raster::resolveSamples(whole);
 }
+Framebuffer finish(RaySampleBuffer& whole, const Scene*, const RenderSettings*, ThreadPool*) {
+    return resolveRaySamples(whole);
+}
 
-}  // namespace
-
-Framebuffer compositeBinarySwap(Session& session, SampleBuffer& mine, const Scene* overlay, const RenderSettings& settings,
-                                ThreadPool& pool, CompositeTimes* times) {
+template <typename Buffer>
+Framebuffer binarySwap(Session& session, Buffer& mine, const Scene* overlay, const RenderSettings* settings,
+                       ThreadPool* pool, CompositeTimes* times) {
     const Clock::time_point t0 = Clock::now();
     const int rank = session.rank(), N = session.size();
     const std::size_t pixels = std::size_t(mine.width) * std::size_t(mine.height), S = std::size_t(mine.samples);
@@ -117,8 +126,9 @@ Framebuffer compositeBinarySwap(Session& session, SampleBuffer& mine, const Scen
     return result;
 }
 
-Framebuffer compositeGather(Session& session, SampleBuffer& mine, const Scene* overlay, const RenderSettings& settings,
-                            ThreadPool& pool, CompositeTimes* times) {
+template <typename Buffer>
+Framebuffer gather(Session& session, Buffer& mine, const Scene* overlay, const RenderSettings* settings, ThreadPool* pool,
+                   CompositeTimes* times) {
     const Clock::time_point t0 = Clock::now();
     const std::size_t n = mine.size();
     Framebuffer result;
@@ -136,6 +146,23 @@ Framebuffer compositeGather(Session& session, SampleBuffer& mine, const Scene* o
     if (session.rank() == 0) result = finish(mine, overlay, settings, pool);
     if (times) *times = {std::chrono::duration<double, std::milli>(t1 - t0).count(), msSince(t1)};
     return result;
+}
+
+}  // namespace
+
+Framebuffer compositeBinarySwap(Session& session, SampleBuffer& mine, const Scene* overlay, const RenderSettings& settings,
+                                ThreadPool& pool, CompositeTimes* times) {
+    return binarySwap(session, mine, overlay, &settings, &pool, times);
+}
+Framebuffer compositeGather(Session& session, SampleBuffer& mine, const Scene* overlay, const RenderSettings& settings,
+                            ThreadPool& pool, CompositeTimes* times) {
+    return gather(session, mine, overlay, &settings, &pool, times);
+}
+Framebuffer compositeBinarySwap(Session& session, RaySampleBuffer& mine, CompositeTimes* times) {
+    return binarySwap(session, mine, nullptr, nullptr, nullptr, times);
+}
+Framebuffer compositeGather(Session& session, RaySampleBuffer& mine, CompositeTimes* times) {
+    return gather(session, mine, nullptr, nullptr, nullptr, times);
 }
 
 Framebuffer gatherTiles(Session& session, const Framebuffer& mine, const RenderSettings& settings) {
