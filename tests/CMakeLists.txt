@@ -174,7 +174,10 @@ if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
     "fail_load_np3|3|fail:1|--distribute sort-last"
     "fail_render_np4|4|fail:2:render|--distribute tiles"
     "fail_exit_np2|2|fail:1:exit|--distribute sort-last"
-    "max_triangles_np4|4|limit|--distribute sort-last")
+    "max_triangles_np4|4|limit|--distribute sort-last"
+    "stl_ranges_np3|3|same|@stl:90x40 --distribute sort-last --id-out @id.pfm --normal-out @n.pfm --samples 2"
+    "stl_ranges_raycast_fit_np2|2|same|@stl:60x30 --distribute sort-last --renderer raycast --fit --depth-out @d.pfm"
+    "stl_ranges_max_triangles_np4|4|limit|@stl:150x80 --distribute sort-last")
   foreach(spec IN LISTS PRISM_MPI_TESTS)
     string(REPLACE "|" ";" parts "${spec}")
     list(GET parts 0 name)

@@ -11,6 +11,7 @@
 #include "prism/raster/views.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/framing.h"
+#include "prism/scene/import_range.h"
 #include "prism/scene/import.h"
 #include "prism/scene/primitive_ids.h"
 #include "prism/shading/texture.h"
@@ -92,7 +93,9 @@ void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
 SceneFile loadScene(const SceneRequest& rq) {
     SceneFile file;
     ImportedScene imported;  // a glTF file's cameras and lights
+    std::optional<Aabb> wholeBounds;  // of the whole mesh file, when only a range of it is read
     const bool meshInput = !rq.input.empty() && !isSceneFile(rq.input);
+    if (rq.triangles && !meshInput) throw UsageError("only a mesh file is read by triangle ranges");
     if (rq.input.empty()) file = demoSceneFile();
     else if (!meshInput) file = loadSceneFile(rq.input, rq.limits);
     else {
@@ -100,19 +103,40 @@ SceneFile loadScene(const SceneRequest& rq) {
         importOptions.scene = &imported;
         importOptions.maxTriangles = rq.limits.maxTriangles;
         importOptions.warnings = &file.warnings;
-        auto mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
-        if (mesh->normals.empty()) computeVertexNormals(*mesh);
         MeshInstance inst;
+        std::shared_ptr<Mesh> mesh;
+        if (rq.triangles) {
+            MeshFileRange part = loadMeshRange(rq.input, rq.triangles->begin, rq.triangles->end, importOptions);
+            wholeBounds = part.fileBounds;
+            inst.firstId = std::int64_t(rq.triangles->begin);
+            mesh = std::make_shared<Mesh>(std::move(part.mesh));
+        } else {
+            mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
+        }
+        if (mesh->normals.empty()) computeVertexNormals(*mesh);
         inst.mesh = std::move(mesh);
         inst.fromFile = true;
         file.scene.meshes.push_back(std::move(inst));
     }
     Scene& scene = file.scene;
-    if (rq.fit) fitScene(scene);
+    if (rq.fit && wholeBounds) {
+        // The whole file's bounds, fitted as fitScene fits the scene's (a scale and a translation
+        // move each bound to the transformed bound).
+        const Mat4 fit = fitTransform(*wholeBounds);
+        for (auto& inst : scene.meshes) inst.model = fit * inst.model;
+        Aabb moved;
+        for (int k = 0; k < 8; ++k)
+            moved.extend(transformPoint(fit, Vec3(k & 1 ? wholeBounds->hi.x : wholeBounds->lo.x,
+                                                  k & 2 ? wholeBounds->hi.y : wholeBounds->lo.y,
+                                                  k & 4 ? wholeBounds->hi.z : wholeBounds->lo.z)));
+        wholeBounds = moved;
+    } else if (rq.fit) {
+        fitScene(scene);
+    }
     Camera& cam = scene.camera;
     if (meshInput) {
         // A mesh file has no camera: frame its bounding box, unless the request places the camera.
-        const Aabb box = meshAndSphereBounds(scene);
+        const Aabb box = wholeBounds ? *wholeBounds : meshAndSphereBounds(scene);
         if (rq.fovy) cam.fovy = *rq.fovy;
         frameBox(cam, box, {0, 0, 1}, rq.eye);
         if (rq.target) cam.target = *rq.target;

@@ -75,9 +75,10 @@ int runDistributed(const DistributedJob& job) {
     const int rank = session.rank(), N = session.size();
     try {
         SceneFile file;
+        bool ownShare = false;  // the scene is this process's share already (read by ranges)
         session.step([&] {
             failOnPurpose(rank, "load");
-            job.load(file, rank, N);
+            ownShare = job.load(file, rank, N);
             if (job.orbit > 0 && !file.cameras.empty())
                 throw UsageError("--orbit: the scene file has a \"cameras\" list, which gives the frames; leave out --orbit");
             if (job.mode == Mode::Frames && job.orbit <= 0 && file.cameras.empty())
@@ -170,9 +171,14 @@ int runDistributed(const DistributedJob& job) {
                     drawn.polylines.clear();
                     drawn.curves.clear();
                 }
-                const std::vector<Share> shares = splitShares(meshTriangleCounts(drawn), N, kMinSplitTriangles);
-                share = shareScene(drawn, shares[std::size_t(rank)]);
-                triangles = shares[std::size_t(rank)].triangles();
+                if (ownShare) {
+                    share = std::move(drawn);
+                    for (const MeshInstance& m : share.meshes) triangles += m.mesh ? m.mesh->triangleCount() : 0;
+                } else {
+                    const std::vector<Share> shares = splitShares(meshTriangleCounts(drawn), N, kMinSplitTriangles);
+                    share = shareScene(drawn, shares[std::size_t(rank)]);
+                    triangles = shares[std::size_t(rank)].triangles();
+                }
                 if (!raycast)  // the rasterizer's spheres and planes are triangles, the ray caster's exact
                     for (const MeshInstance& m : tessellateAnalytic(share)) triangles += m.mesh->triangleCount();
                 geometryBytes = meshBytes(share);
@@ -215,11 +221,12 @@ int runDistributed(const DistributedJob& job) {
             const std::vector<double> cms = session.gather(times.compositeMs);
             const std::vector<double> gms = session.gather(times.gatherMs);
             const std::vector<double> bytes = session.gather(double(sent));
+            const std::vector<double> ranges = session.gather(ownShare ? 1.0 : 0.0);
             if (rank == 0)
                 for (int r = 0; r < N; ++r)
-                    std::printf("rank=%d mode=%s triangles=%.0f geometry_mib=%.1f peak_rss_mib=%.1f render_ms=%.3f "
+                    std::printf("rank=%d mode=%s triangles=%.0f read=%s geometry_mib=%.1f peak_rss_mib=%.1f render_ms=%.3f "
                                 "composite_ms=%.3f gather_ms=%.3f bytes_sent=%.0f\n",
-                                r, modeName(job.mode), tri[std::size_t(r)], geometry[std::size_t(r)] / (1024.0 * 1024.0),
+                                r, modeName(job.mode), tri[std::size_t(r)], ranges[std::size_t(r)] > 0 ? "ranges" : "whole", geometry[std::size_t(r)] / (1024.0 * 1024.0),
                                 peak[std::size_t(r)] / (1024.0 * 1024.0),
                                 rms[std::size_t(r)], cms[std::size_t(r)], gms[std::size_t(r)], bytes[std::size_t(r)]);
         }

@@ -16,7 +16,10 @@ namespace prism::cli {
 struct DistributedJob {
     distributed::Mode mode = distributed::Mode::SortLast;
     /// Builds the scene, its settings and the renderer kind; run by every process (may throw).
-    std::function<void(SceneFile& file, int rank, int processes)> load;
+    /// Returns true when the scene is already this process's sort-last share (a mesh file read
+    /// by ranges: only its share's triangles were read, their ids global); false when it is the
+    /// whole scene.
+    std::function<bool(SceneFile& file, int rank, int processes)> load;
     /// Writes the outputs of one image (frame -1) or of frame i (of --orbit or of the scene
     /// file's camera list), made with `camera`, atomically: on rank 0, or (frames) on the
     /// process that rendered the frame.

@@ -19,6 +19,7 @@
 #include "prism/raster/renderer.h"
 #include "prism/raster/views.h"
 #include "prism/raycast/raycaster.h"
+#include "prism/scene/import_range.h"
 #include "prism/scene/tessellate.h"
 #include "prism/scene/warnings.h"
 #include "prism/util/parallel.h"
@@ -407,7 +408,19 @@ static int runRenderDistributed(const Options& o) {
     RenderSettings settings;
     job.load = [&](SceneFile& file, int rank, int processes) {
         SceneRequest mine = o.request;
-        if (job.mode == distributed::Mode::SortLast) mine.limits.maxTriangles = o.request.limits.maxTriangles * std::size_t(processes);
+        bool ownShare = false;
+        if (job.mode == distributed::Mode::SortLast) {
+            mine.limits.maxTriangles = o.request.limits.maxTriangles * std::size_t(processes);
+            // A mesh file that can be read by ranges: this process reads only its share of it.
+            if (!mine.input.empty() && !isSceneFile(mine.input))
+                if (const std::optional<std::size_t> n = rangeReadableTriangles(mine.input)) {
+                    const std::vector<std::size_t> counts{*n};
+                    const distributed::Share s =
+                        distributed::splitShares(counts, processes, distributed::kMinSplitTriangles)[std::size_t(rank)];
+                    mine.triangles = SceneRequest::TriangleRange{s.begin, s.end};
+                    ownShare = true;
+                }
+        }
         file = loadScene(mine);
         if (!o.quiet && rank == 0) {
             const std::string w = warningSummary(file.scene, {});
@@ -417,6 +430,7 @@ static int runRenderDistributed(const Options& o) {
         if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") file.settings.simd = false;
         cameraOnly.camera = file.scene.camera;
         settings = file.settings;
+        return ownShare;
     };
     job.write = [&](const Framebuffer& fb, int frame, const Camera& camera) {
         cameraOnly.camera = camera;

@@ -40,6 +40,27 @@ bool sumVanishes(double len, double totalWeight) {
 
 }  // namespace
 
+void addToNormalSums(const Vec3 corners[3], NormalWeighting weighting, NormalSum* const sums[3]) {
+    const Vec3d p[3] = {Vec3d(corners[0]), Vec3d(corners[1]), Vec3d(corners[2])};
+    const Vec3d c = cross(p[1] - p[0], p[2] - p[0]);  // |c| = twice the area
+    const double len = length(c);
+    if (!(len > 0) || !std::isfinite(len)) return;  // zero-area faces contribute nothing
+    const Vec3d unit = c / len;
+    for (int k = 0; k < 3; ++k) {
+        if (!sums[k]) continue;
+        const double w = cornerWeight(weighting, len, p, k);
+        sums[k]->sum += unit * w;
+        sums[k]->weight += w;
+        if (sums[k]->fallback == Vec3{0, 0, 0}) sums[k]->fallback = Vec3(unit);
+    }
+}
+
+Vec3 normalOfSum(const NormalSum& s) {
+    const double len = length(s.sum);
+    if (!sumVanishes(len, s.weight)) return Vec3(s.sum / len);
+    return s.fallback == Vec3{0, 0, 0} ? Vec3{0, 0, 1} : s.fallback;
+}
+
 void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosition) {
     const std::size_t n = mesh.positions.size();
     // Group vertices that share a position (or each on its own without welding).
@@ -60,37 +81,19 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosi
 
     // Accumulate the weighted face normals of every triangle into its corners' groups (double,
     // so the sum of many small faces keeps its precision).
-    std::vector<Vec3d> sum(groups, Vec3d{0, 0, 0});
-    std::vector<double> weights(groups, 0.0);
-    std::vector<Vec3> fallback(groups, Vec3{0, 0, 0});
+    std::vector<NormalSum> sums(groups);
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const std::uint32_t ids[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
         if (ids[0] >= n || ids[1] >= n || ids[2] >= n) continue;  // not ours to judge: skip
-        const Vec3d p[3] = {Vec3d(mesh.positions[ids[0]]), Vec3d(mesh.positions[ids[1]]), Vec3d(mesh.positions[ids[2]])};
-        const Vec3d c = cross(p[1] - p[0], p[2] - p[0]);  // |c| = twice the area
-        const double len = length(c);
-        if (!(len > 0) || !std::isfinite(len)) continue;  // zero-area faces contribute nothing
-        const Vec3d unit = c / len;
-        for (int k = 0; k < 3; ++k) {
-            const double w = cornerWeight(weighting, len, p, k);
-            sum[group[ids[k]]] += unit * w;
-            weights[group[ids[k]]] += w;
-            Vec3& fb = fallback[group[ids[k]]];
-            if (fb == Vec3{0, 0, 0}) fb = Vec3(unit);
-        }
+        const Vec3 corners[3] = {mesh.positions[ids[0]], mesh.positions[ids[1]], mesh.positions[ids[2]]};
+        NormalSum* const at[3] = {&sums[group[ids[0]]], &sums[group[ids[1]]], &sums[group[ids[2]]]};
+        addToNormalSums(corners, weighting, at);
     }
 
     // Normalise; a (near) zero sum -- opposite faces cancel, or no faces at all -- takes the
     // fallback. "Near" is relative to the total weight, so rounding noise never picks a direction.
     std::vector<Vec3> result(groups);
-    for (std::size_t g = 0; g < groups; ++g) {
-        const double len = length(sum[g]);
-        if (!sumVanishes(len, weights[g])) {
-            result[g] = Vec3(sum[g] / len);
-        } else {
-            result[g] = fallback[g] == Vec3{0, 0, 0} ? Vec3{0, 0, 1} : fallback[g];
-        }
-    }
+    for (std::size_t g = 0; g < groups; ++g) result[g] = normalOfSum(sums[g]);
     mesh.normals.resize(n);
     for (std::size_t i = 0; i < n; ++i) mesh.normals[i] = result[group[i]];
 }

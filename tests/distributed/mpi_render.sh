@@ -67,6 +67,25 @@ cat > "$dir/cameras.json" <<'JSON'
 }
 JSON
 
+# stl FILE SLICESxRINGS: a binary STL torus of 2 x slices x rings triangles (shared vertices).
+stl() {
+  python3 - "$1" "${2%x*}" "${2#*x}" <<'PY'
+import math, struct, sys
+out, slices, rings = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+def p(i, j):
+    u, v = 2 * math.pi * (i % slices) / slices, 2 * math.pi * (j % rings) / rings
+    return ((1 + 0.4 * math.cos(v)) * math.cos(u), 0.4 * math.sin(v), (1 + 0.4 * math.cos(v)) * math.sin(u))
+rec = struct.Struct('<12fH')
+with open(out, 'wb') as f:
+    f.write(b'prism test torus'.ljust(80, b' ') + struct.pack('<I', 2 * slices * rings))
+    for i in range(slices):
+        for j in range(rings):
+            a, b, c, d = p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1)
+            f.write(rec.pack(0, 0, 0, *a, *c, *b, 0))
+            f.write(rec.pack(0, 0, 0, *a, *d, *c, 0))
+PY
+}
+
 # The arguments of one run ("one" or "mpi"): outputs renamed per run, inputs resolved.
 input=("$dir/mix.json")
 declare -a rest=()
@@ -75,6 +94,7 @@ for a in "$@"; do
   case "$a" in
     @demo) input=(--width 160 --height 120) ;;
     @scene:*) input=("$dir/${a#@scene:}.json") ;;
+    @stl:*) input=("$dir/torus.stl"); stl "$dir/torus.stl" "${a#@stl:}" ;;
     @*) outputs+=("${a#@}"); rest+=("$a") ;;
     *) rest+=("$a") ;;
   esac
@@ -160,6 +180,9 @@ case "$check" in
     [[ $(grep -c '^rank=.*peak_rss_mib=' "$dir/stats.txt") -eq $np ]] || fail "expected $np rank lines"
     awk -v l="$limit" '/^rank=/ { for (i = 1; i <= NF; ++i) if ($i ~ /^triangles=/) { split($i, t, "="); if (t[2] + 0 > l) bad = 1 } }
                        END { exit bad }' "$dir/stats.txt" || fail "a share is over the limit"
+    if [[ ${input[0]} == *.stl ]]; then  # each process read only its share of the file
+      [[ $(grep -c '^rank=.* read=ranges ' "$dir/stats.txt") -eq $np ]] || fail "expected every process to read by ranges"
+    fi
     echo "$total triangles over --max-triangles $limit: rendered by $np processes, same bytes"
     ;;
   *) fail "unknown check $check" ;;

@@ -44,6 +44,15 @@ struct SceneRequest {
     /// Width x height x samples at most this (`--max-pixels`), checked before any buffer exists.
     std::size_t maxPixels = std::size_t(1) << 26;
 
+    /// Only triangles [begin, end) of a mesh file input (sort-last rendering: one process's
+    /// share), read by ranges (loadMeshRange; rangeReadableTriangles must accept the file): the
+    /// scene holds that part of the mesh, its triangle ids global (MeshInstance::firstId), and the
+    /// camera, --fit and the default light are those of the whole file.
+    struct TriangleRange {
+        std::size_t begin = 0, end = 0;
+    };
+    std::optional<TriangleRange> triangles;
+
     bool fit = false;  ///< move the bounds' centre to the origin and scale the largest extent to 2
     // The camera. A mesh file is framed with fovy and eye (if given); target, near and far then
     // replace the framed ones.

@@ -26,6 +26,20 @@ enum class NormalWeighting {
 void computeVertexNormals(Mesh& mesh, NormalWeighting weighting = NormalWeighting::Area,
                           bool weldByPosition = true);
 
+/// computeVertexNormals' sum for one vertex (or welded group), built one triangle at a time, for
+/// readers that stream a mesh's triangles and keep the normals of some vertices only
+/// (prism/scene/import_range.h). computeVertexNormals runs these same two functions.
+struct NormalSum {
+    Vec3d sum{0, 0, 0};
+    double weight = 0;
+    Vec3 fallback{0, 0, 0};  ///< the first adjacent non-degenerate face's unit normal
+};
+/// Adds the triangle with these corners to the sums of its corners: sums[k] for corner k, null
+/// for a corner whose vertex is not summed. Zero-area triangles add nothing.
+void addToNormalSums(const Vec3 corners[3], NormalWeighting weighting, NormalSum* const sums[3]);
+/// The unit normal of a finished sum (the fallback, or (0, 0, 1), where it vanishes).
+Vec3 normalOfSum(const NormalSum& s);
+
 /// One triangle's contribution to a vertex normal (see explainVertexNormal).
 struct VertexNormalTerm {
     std::size_t triangle = 0;       ///< the triangle's index (its corners are indices[3t..3t+2])
