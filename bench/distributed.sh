@@ -25,10 +25,10 @@ cat > "$dir/scene.json" <<'JSON'
 }
 JSON
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2) }'; }
-printf '%-6s %-12s %14s %14s %16s %16s\n' ranks method composite_ms gather_ms bytes_sent_max bytes_sent_rank0
+printf '%-6s %-12s %14s %14s %14s %16s %16s\n' ranks method composite_ms cpu_ms gather_ms bytes_sent_max bytes_sent_rank0
 for n in 2 4 8; do
   for method in binary-swap gather; do
-    comp=() gath=()
+    comp=() work=() gath=()
     for ((i = 0; i < runs; ++i)); do
       env=()
       [[ $method == gather ]] && env=(PRISM_COMPOSITE=gather)
@@ -36,11 +36,13 @@ for n in 2 4 8; do
         --distribute sort-last --threads 1 --stats > "$dir/stats.txt"
       # The frame's compositing time: the slowest process's.
       comp+=("$(sed -n 's/.*composite_ms=\([0-9.]*\).*/\1/p' "$dir/stats.txt" | sort -g | tail -1)")
+      work+=("$(sed -n 's/.*composite_cpu_ms=\([0-9.]*\).*/\1/p' "$dir/stats.txt" | sort -g | tail -1)")
       gath+=("$(sed -n 's/.*gather_ms=\([0-9.]*\).*/\1/p' "$dir/stats.txt" | sort -g | tail -1)")
     done
     bmax=$(sed -n 's/.*bytes_sent=\([0-9]*\).*/\1/p' "$dir/stats.txt" | sort -g | tail -1)
     b0=$(sed -n 's/^rank=0 .*bytes_sent=\([0-9]*\).*/\1/p' "$dir/stats.txt")
-    printf '%-6s %-12s %14s %14s %16s %16s\n' "$n" "$method" "$(printf '%s\n' "${comp[@]}" | median)" \
+    printf '%-6s %-12s %14s %14s %14s %16s %16s\n' "$n" "$method" "$(printf '%s\n' "${comp[@]}" | median)" \
+      "$(printf '%s\n' "${work[@]}" | median)" \
       "$(printf '%s\n' "${gath[@]}" | median)" "$bmax" "$b0"
   done
 done

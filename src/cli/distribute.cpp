@@ -220,15 +220,17 @@ int runDistributed(const DistributedJob& job) {
             const std::vector<double> rms = session.gather(renderMs);
             const std::vector<double> cms = session.gather(times.compositeMs);
             const std::vector<double> gms = session.gather(times.gatherMs);
+            const std::vector<double> wms = session.gather(times.workMs);
             const std::vector<double> bytes = session.gather(double(sent));
             const std::vector<double> ranges = session.gather(ownShare ? 1.0 : 0.0);
             if (rank == 0)
                 for (int r = 0; r < N; ++r)
                     std::printf("rank=%d mode=%s triangles=%.0f read=%s geometry_mib=%.1f peak_rss_mib=%.1f render_ms=%.3f "
-                                "composite_ms=%.3f gather_ms=%.3f bytes_sent=%.0f\n",
+                                "composite_ms=%.3f composite_cpu_ms=%.3f gather_ms=%.3f bytes_sent=%.0f\n",
                                 r, modeName(job.mode), tri[std::size_t(r)], ranges[std::size_t(r)] > 0 ? "ranges" : "whole", geometry[std::size_t(r)] / (1024.0 * 1024.0),
                                 peak[std::size_t(r)] / (1024.0 * 1024.0),
-                                rms[std::size_t(r)], cms[std::size_t(r)], gms[std::size_t(r)], bytes[std::size_t(r)]);
+                                rms[std::size_t(r)], cms[std::size_t(r)], wms[std::size_t(r)], gms[std::size_t(r)],
+                                bytes[std::size_t(r)]);
         }
         return 0;
     } catch (const RankError& e) {

@@ -109,22 +109,41 @@ namespace {
 template <typename T>
 void putRun(const std::vector<T>& v, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
     if (v.empty()) return;
-    const std::size_t at = out.size(), n = (end - begin) * sizeof(T);
-    out.resize(at + n);
-    std::memcpy(out.data() + at, v.data() + begin, n);
+    const auto* first = reinterpret_cast<const std::byte*>(v.data() + begin);
+    out.insert(out.end(), first, first + (end - begin) * sizeof(T));  // one pass (resize would zero first)
+}
+
+/// Where each packed sample replaces b's, by the depths (raster: packed < b, or <= when
+/// `packedWinsTies`; the ray caster's t likewise), into `take` (one byte a sample); how many.
+template <bool packedWinsTies>
+std::size_t winners(const float* mine, const std::byte* packed, std::size_t n, std::vector<std::uint8_t>& take) {
+    take.resize(n);
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        float d;
+        std::memcpy(&d, packed + i * sizeof(float), sizeof d);
+        const bool t = packedWinsTies ? d <= mine[i] : d < mine[i];
+        take[i] = std::uint8_t(t);
+        count += t;
+    }
+    return count;
+}
+
+/// b[begin + i] = packed[i] where take[i] (a plane of n values of T).
+template <typename T>
+void copyWhere(std::vector<T>& b, std::size_t begin, const std::byte* packed, const std::vector<std::uint8_t>& take) {
+    T* out = b.data() + begin;
+    for (std::size_t i = 0; i < take.size(); ++i) {
+        T v;
+        std::memcpy(&v, packed + i * sizeof(T), sizeof(T));
+        out[i] = take[i] ? v : out[i];
+    }
 }
 template <typename T>
 const std::byte* getRun(std::vector<T>& v, std::size_t begin, std::size_t end, const std::byte* in) {
     if (v.empty()) return in;
     std::memcpy(v.data() + begin, in, (end - begin) * sizeof(T));
     return in + (end - begin) * sizeof(T);
-}
-/// A view of n packed values of T (possibly unaligned).
-template <typename T>
-T loadAt(const std::byte* run, std::size_t i) {
-    T v;
-    std::memcpy(&v, run + i * sizeof(T), sizeof(T));
-    return v;
 }
 
 }  // namespace
@@ -174,18 +193,18 @@ std::size_t compositePacked(SampleBuffer& b, std::size_t begin, std::size_t end,
     if (uv) next += n * sizeof(Vec2);
     const std::byte* id = b.id.empty() ? nullptr : next;
     if (id) next += n * sizeof(std::int32_t);
-    for (std::size_t i = 0; i < n; ++i) {
-        const float d = loadAt<float>(depth, i);
-        const std::size_t k = begin + i;
-        // prism's depth test: a later fragment replaces an earlier one only when nearer.
-        if (!(packedIsEarlier ? d <= b.depth[k] : d < b.depth[k])) continue;
-        b.depth[k] = d;
-        b.color[k] = loadAt<Rgba8>(color, i);
-        if (distance) b.distance[k] = loadAt<float>(distance, i);
-        if (normal) b.normal[k] = loadAt<Vec3>(normal, i);
-        if (uv) b.uv[k] = loadAt<Vec2>(uv, i);
-        if (id) b.id[k] = loadAt<std::int32_t>(id, i);
-    }
+    // prism's depth test: a later fragment replaces an earlier one only when nearer. The
+    // samples taken first (a branch-free pass), then each plane copied where taken.
+    thread_local std::vector<std::uint8_t> take;
+    const std::size_t taken = packedIsEarlier ? winners<true>(b.depth.data() + begin, depth, n, take)
+                                              : winners<false>(b.depth.data() + begin, depth, n, take);
+    if (taken == 0) return std::size_t(next - packed);
+    copyWhere(b.depth, begin, depth, take);
+    copyWhere(b.color, begin, color, take);
+    if (distance) copyWhere(b.distance, begin, distance, take);
+    if (normal) copyWhere(b.normal, begin, normal, take);
+    if (uv) copyWhere(b.uv, begin, uv, take);
+    if (id) copyWhere(b.id, begin, id, take);
     return std::size_t(next - packed);
 }
 
@@ -226,19 +245,18 @@ std::size_t compositePacked(RaySampleBuffer& b, std::size_t begin, std::size_t e
     if (uv) next += n * sizeof(Vec2);
     const std::byte* id = b.id.empty() ? nullptr : next;
     if (id) next += n * sizeof(std::int32_t);
-    for (std::size_t i = 0; i < n; ++i) {
-        const float d = loadAt<float>(t, i);
-        const std::size_t k = begin + i;
-        // The ray caster's nearest hit: a later primitive replaces an earlier one when as near.
-        if (!(packedIsEarlier ? d < b.t[k] : d <= b.t[k])) continue;
-        b.t[k] = d;
-        b.color[k] = loadAt<Vec3>(color, i);
-        b.depth[k] = loadAt<float>(depth, i);
-        if (distance) b.distance[k] = loadAt<float>(distance, i);
-        if (normal) b.normal[k] = loadAt<Vec3>(normal, i);
-        if (uv) b.uv[k] = loadAt<Vec2>(uv, i);
-        if (id) b.id[k] = loadAt<std::int32_t>(id, i);
-    }
+    // The ray caster's nearest hit: a later primitive replaces an earlier one when as near.
+    thread_local std::vector<std::uint8_t> take;
+    const std::size_t taken = packedIsEarlier ? winners<false>(b.t.data() + begin, t, n, take)
+                                              : winners<true>(b.t.data() + begin, t, n, take);
+    if (taken == 0) return std::size_t(next - packed);
+    copyWhere(b.t, begin, t, take);
+    copyWhere(b.color, begin, color, take);
+    copyWhere(b.depth, begin, depth, take);
+    if (distance) copyWhere(b.distance, begin, distance, take);
+    if (normal) copyWhere(b.normal, begin, normal, take);
+    if (uv) copyWhere(b.uv, begin, uv, take);
+    if (id) copyWhere(b.id, begin, id, take);
     return std::size_t(next - packed);
 }
 

@@ -66,6 +66,8 @@ public:
     void send(int to, const std::vector<std::byte>& data, int tag);
     std::vector<std::byte> receive(int from, int tag);
     std::vector<std::byte> exchange(int partner, const std::vector<std::byte>& data, int tag);
+    /// exchange() into `in`, whose storage is reused (the rounds of binary swap: no fresh pages).
+    void exchange(int partner, const std::vector<std::byte>& data, int tag, std::vector<std::byte>& in);
 
 private:
     int rank_ = 0, size_ = 1;
@@ -76,6 +78,10 @@ private:
 struct CompositeTimes {
     double compositeMs = 0;  ///< from its image to its part composited (binary swap: all rounds)
     double gatherMs = 0;     ///< the gather of the parts on rank 0 (and the overlay, the resolve)
+    /// The CPU time of packing and compositing samples (this thread's, outside the message
+    /// calls): the work of compositeMs, without the transfers and the waiting for a partner,
+    /// which oversubscription inflates.
+    double workMs = 0;
 };
 
 /// Sort-last: every process holds the sample buffer of its range of the drawing order (ranks

@@ -1,6 +1,7 @@
 // Sort-last compositing (binary swap, and the gather-to-rank-0 baseline) and the tile farm's
 // gather, over a Session's messages.
 #include <sys/resource.h>
+#include <time.h>
 
 #include <chrono>
 #include <type_traits>
@@ -13,6 +14,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+/// This thread's CPU time, ms (the work of compositing, whatever the scheduling).
+double cpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 
 constexpr int kTagFold = 1, kTagGather = 2, kTagRound = 16;
 
@@ -68,21 +75,37 @@ Framebuffer binarySwap(Session& session, Buffer& mine, const Scene* overlay, con
     const std::size_t pixels = std::size_t(mine.width) * std::size_t(mine.height), S = std::size_t(mine.samples);
     const SwapPlan plan = binarySwapPlan(rank, N, pixels);
     std::vector<std::byte> out;
+    const double cpu0 = cpuMs();
+    double messageCpuMs = 0;  // CPU time in the message calls (the rest is packing and compositing)
+    auto timed = [&](auto&& call) {
+        const double c = cpuMs();
+        auto r = call();
+        messageCpuMs += cpuMs() - c;
+        return r;
+    };
     if (plan.fold >= 0 && plan.fold < rank) {
         packSamples(mine, 0, pixels * S, out);
-        session.send(plan.fold, out, kTagFold);
+        timed([&] { session.send(plan.fold, out, kTagFold); return 0; });
     } else if (plan.fold > rank) {
-        const std::vector<std::byte> in = session.receive(plan.fold, kTagFold);
+        const std::vector<std::byte> in = timed([&] { return session.receive(plan.fold, kTagFold); });
         compositePacked(mine, 0, pixels * S, in.data(), false);
+    }
+    // The first round's halves are the largest: both buffers sized once, their pages reused.
+    std::vector<std::byte> in;
+    if (!plan.steps.empty()) {
+        const std::size_t bytes = (plan.steps[0].sendEnd - plan.steps[0].sendBegin + 1) * S * SampleLayout::of(mine).bytesPerSample();
+        out.reserve(bytes);
+        in.reserve(bytes);
     }
     for (std::size_t k = 0; k < plan.steps.size(); ++k) {
         const SwapStep& st = plan.steps[k];
         out.clear();
         packSamples(mine, st.sendBegin * S, st.sendEnd * S, out);
-        const std::vector<std::byte> in = session.exchange(st.partner, out, kTagRound + int(k));
+        timed([&] { session.exchange(st.partner, out, kTagRound + int(k), in); return 0; });
         compositePacked(mine, st.keepBegin * S, st.keepEnd * S, in.data(), st.partnerIsEarlier);
     }
     std::vector<std::byte>().swap(out);
+    const double workMs = cpuMs() - cpu0 - messageCpuMs;
     const Clock::time_point t1 = Clock::now();
     Framebuffer result;
     if (overlay) {
@@ -122,7 +145,10 @@ Framebuffer binarySwap(Session& session, Buffer& mine, const Scene* overlay, con
             session.send(0, bytes, kTagGather);
         }
     }
-    if (times) *times = {std::chrono::duration<double, std::milli>(t1 - t0).count(), msSince(t1)};
+    if (times) {
+        const double all = std::chrono::duration<double, std::milli>(t1 - t0).count();
+        *times = {all, msSince(t1), workMs};
+    }
     return result;
 }
 
@@ -132,19 +158,29 @@ Framebuffer gather(Session& session, Buffer& mine, const Scene* overlay, const R
     const Clock::time_point t0 = Clock::now();
     const std::size_t n = mine.size();
     Framebuffer result;
+    const double cpu0 = cpuMs();
+    double messageCpuMs = 0;  // CPU time in the message calls
     if (session.rank() == 0) {
         for (int r = 1; r < session.size(); ++r) {
+            const double c = cpuMs();
             const std::vector<std::byte> in = session.receive(r, kTagGather);
+            messageCpuMs += cpuMs() - c;
             compositePacked(mine, 0, n, in.data(), false);
         }
     } else {
         std::vector<std::byte> bytes;
         packSamples(mine, 0, n, bytes);
+        const double c = cpuMs();
         session.send(0, bytes, kTagGather);
+        messageCpuMs += cpuMs() - c;
     }
+    const double workMs = cpuMs() - cpu0 - messageCpuMs;
     const Clock::time_point t1 = Clock::now();
     if (session.rank() == 0) result = finish(mine, overlay, settings, pool);
-    if (times) *times = {std::chrono::duration<double, std::milli>(t1 - t0).count(), msSince(t1)};
+    if (times) {
+        const double all = std::chrono::duration<double, std::milli>(t1 - t0).count();
+        *times = {all, msSince(t1), workMs};
+    }
     return result;
 }
 

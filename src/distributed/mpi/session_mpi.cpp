@@ -95,11 +95,17 @@ std::vector<std::byte> Session::receive(int from, int tag) {
 }
 
 std::vector<std::byte> Session::exchange(int partner, const std::vector<std::byte>& data, int tag) {
+    std::vector<std::byte> in;
+    exchange(partner, data, tag, in);
+    return in;
+}
+
+void Session::exchange(int partner, const std::vector<std::byte>& data, int tag, std::vector<std::byte>& in) {
     unsigned long long n = data.size(), m = 0;
     check(MPI_Sendrecv(&n, 1, MPI_UNSIGNED_LONG_LONG, partner, tag, &m, 1, MPI_UNSIGNED_LONG_LONG, partner, tag,
                        MPI_COMM_WORLD, MPI_STATUS_IGNORE),
           "MPI_Sendrecv");
-    std::vector<std::byte> in(m);
+    in.resize(m);
     for (std::size_t at = 0; at < std::max<std::size_t>(n, m); at += kPiece) {
         const int sendLen = at < n ? int(std::min<std::size_t>(kPiece, n - at)) : 0;
         const int recvLen = at < m ? int(std::min<std::size_t>(kPiece, m - at)) : 0;
@@ -109,7 +115,6 @@ std::vector<std::byte> Session::exchange(int partner, const std::vector<std::byt
               "MPI_Sendrecv");
     }
     bytesSent_ += data.size();
-    return in;
 }
 
 }  // namespace prism::distributed

@@ -19,5 +19,6 @@ void Session::barrier() {}
 void Session::send(int, const std::vector<std::byte>&, int) { throw Error("no MPI"); }
 std::vector<std::byte> Session::receive(int, int) { throw Error("no MPI"); }
 std::vector<std::byte> Session::exchange(int, const std::vector<std::byte>&, int) { throw Error("no MPI"); }
+void Session::exchange(int, const std::vector<std::byte>&, int, std::vector<std::byte>&) { throw Error("no MPI"); }
 
 }  // namespace prism::distributed
