@@ -37,19 +37,22 @@ RenderSettings allAovs(int w, int h) {
             .wantUv = true, .wantTriangleId = true};
 }
 
+/// The same bytes in two planes (memcmp is not given the null data() of empty planes).
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
 void expectSameImage(const Image& a, const Image& b, const char* what) {
     SCOPED_TRACE(what);
     const Framebuffer &x = a.framebuffer(), &y = b.framebuffer();
     ASSERT_EQ(x.width, y.width);
     ASSERT_EQ(x.height, y.height);
     EXPECT_EQ(x.color, y.color);
-    EXPECT_EQ(std::memcmp(x.depth.data(), y.depth.data(), x.depth.size() * 4), 0);
-    ASSERT_EQ(x.distance.size(), y.distance.size());
-    EXPECT_EQ(std::memcmp(x.distance.data(), y.distance.data(), x.distance.size() * 4), 0);
-    ASSERT_EQ(x.normal.size(), y.normal.size());
-    EXPECT_EQ(std::memcmp(x.normal.data(), y.normal.data(), x.normal.size() * sizeof(Vec3)), 0);
-    ASSERT_EQ(x.uv.size(), y.uv.size());
-    EXPECT_EQ(std::memcmp(x.uv.data(), y.uv.data(), x.uv.size() * sizeof(Vec2)), 0);
+    EXPECT_TRUE(sameBytes(x.depth, y.depth));
+    EXPECT_TRUE(sameBytes(x.distance, y.distance));
+    EXPECT_TRUE(sameBytes(x.normal, y.normal));
+    EXPECT_TRUE(sameBytes(x.uv, y.uv));
     EXPECT_EQ(x.triangleId, y.triangleId);
     EXPECT_EQ(std::memcmp(a.rgba(), b.rgba(), a.rowBytes() * std::size_t(a.height())), 0);
 }
