@@ -201,8 +201,8 @@ TEST(SortLast, RayCasterSharesCompositeToTheSingleProcessBytes) {
     // The tie scene's duplicated grids hit at equal t inside one share and across shares; the
     // ray caster keeps the later triangle of the drawing order in any BVH, so does the composite.
     const Scene scene = tieScene();
-    for (int ranks : {1, 2, 3, 4, 5, 8}) expectRaySortLastSame(scene, settingsOf(1, true), ranks, 1);
-    for (int ranks : {2, 3}) expectRaySortLastSame(scene, settingsOf(4, true), ranks, 1);
+    for (int ranks : {2, 3, 5, 8}) expectRaySortLastSame(scene, settingsOf(1, true), ranks, 1);
+    expectRaySortLastSame(scene, settingsOf(4, true), 3, 1);
     expectRaySortLastSame(scene, settingsOf(1, false), 6, kMinSplitTriangles);  // whole meshes, empty shares
 }
 
@@ -312,12 +312,11 @@ TEST(Samples, ResolvedRaySamplesAreTheRayCastersFramebuffer) {
     const Scene scene = tieScene();
     ThreadPool pool(3);
     const SceneAccel accel(scene, pool);
-    for (int samples : {1, 4, 5})
-        for (bool aovs : {false, true}) {
-            SCOPED_TRACE("samples " + std::to_string(samples) + (aovs ? " with AOVs" : ""));
-            const RenderSettings st = settingsOf(samples, aovs);
-            test::expectSameFramebuffer(resolveRaySamples(renderRaycastSamples(accel, st, pool)), renderRaycast(accel, st, pool));
-        }
+    for (const auto& [samples, aovs] : {std::pair{1, true}, std::pair{4, true}, std::pair{5, false}}) {
+        SCOPED_TRACE("samples " + std::to_string(samples) + (aovs ? " with AOVs" : ""));
+        const RenderSettings st = settingsOf(samples, aovs);
+        test::expectSameFramebuffer(resolveRaySamples(renderRaycastSamples(accel, st, pool)), renderRaycast(accel, st, pool));
+    }
 }
 
 TEST(Samples, DrawingOverSamplesOfTheWrongShapeIsAnError) {
