@@ -22,7 +22,7 @@ generator = $(if $(wildcard $(1)/CMakeCache.txt),,-G Ninja)
 FAST_BUILD_FLAGS ?= -DPRISM_UNITY_BUILD=ON
 FUZZ_SECONDS ?= 600
 
-.PHONY: demo test unit build deps bench sanitize sanitize-build valgrind fuzz clean
+.PHONY: demo test unit build deps bench bench-docs sanitize sanitize-build valgrind fuzz clean
 
 demo: build
 	./$(BUILD)/prism render -o prism.png
@@ -70,15 +70,25 @@ fuzz: sanitize-build
 	@scripts/fuzz.sh $(SANITIZE_BUILD) $(FUZZ_SECONDS)
 
 # The side-by-side comparison (docs/PERFORMANCE.md): prism vs llvmpipe and Embree in one run,
-# the table on stdout, the rows in $(BUILD)/bench/scenes.csv, the plots in docs/.
+# the table on stdout, the rows in $(BUILD)/bench/scenes.csv, the plots in $(BUILD)/bench/ (a run
+# leaves the checkout clean). `make bench-docs` (or `make bench BENCH_DOCS=1`) then copies the
+# plots into docs/, for a run whose figures go to docs/PERFORMANCE.md.
 # BENCH_ARGS=--quick for a short run, --full for every scene x resolution x thread count.
 BENCH_ARGS ?=
+BENCH_DOCS ?=
+BENCH_PLOTS = $(BUILD)/bench/perf-triangles.png $(BUILD)/bench/perf-pixels.png
 bench:
 	@scripts/install-deps.sh --bench
 	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS) --target prism_bench_scenes prism_bench_micro
 	./$(BUILD)/bench/prism_bench_scenes $(BENCH_ARGS) --csv $(BUILD)/bench/scenes.csv
-	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv docs
+	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv $(BUILD)/bench
+	$(if $(BENCH_DOCS),cp $(BENCH_PLOTS) docs/ && echo "prism: copied the plots into docs/")
+
+# Copies the last `make bench` run's plots into docs/ (run `make bench` first).
+bench-docs:
+	@test -f $(BUILD)/bench/perf-triangles.png || { echo "prism: no plots in $(BUILD)/bench/; run make bench first" >&2; exit 1; }
+	cp $(BENCH_PLOTS) docs/
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD)

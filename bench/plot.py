@@ -3,7 +3,8 @@
 (1920x1080, Gouraud) and against pixel count (fixed meshes, three resolutions), prism and
 llvmpipe, per thread count, on log-log axes.
 
-    bench/plot.py build/bench/scenes.csv docs   ->  docs/perf-triangles.png, docs/perf-pixels.png
+    bench/plot.py build/bench/scenes.csv build/bench   ->  build/bench/perf-triangles.png, perf-pixels.png
+    (make bench does this; make bench-docs copies the two plots into docs/)
 """
 import csv
 import os

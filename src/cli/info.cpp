@@ -16,7 +16,7 @@ namespace prism::cli {
 
 namespace {
 
-const char* kInfoHelp = R"HELP(usage: prism info FILE [--json] [--strict]
+const char* kInfoHelp = R"HELP(usage: prism info FILE [--json] [--strict] [--allow-outside-paths]
 
 Tells what a mesh file (.obj, .ply, .stl, .gltf, .glb) or a scene file (.json) holds: counts
 of vertices, triangles, materials and textures, the bounding box, which vertex attributes are
@@ -28,6 +28,7 @@ lights and render settings. Normals are reported as the file has them (none are 
 options:
   --json      print the same as JSON
   --strict    exit with status 1 when a problem is found (for scripts and CI)
+  --allow-outside-paths  let files name files outside their own folder (as prism render's flag)
 
 exit status: 0 (1 with --strict and a problem found), 1 when the file cannot be read,
 2 for a bad command line.
@@ -167,9 +168,10 @@ void printMesh(const Mesh& mesh, const std::string& indent) {
 
 const char* shadeName(ShadeMode m) { return m == ShadeMode::Flat ? "flat" : m == ShadeMode::Phong ? "phong" : "gouraud"; }
 
-int infoMesh(const std::string& path, bool asJson, bool strict) {
+int infoMesh(const std::string& path, bool asJson, bool strict, bool allowOutside) {
     std::vector<std::string> warnings;
     ImportOptions opt;
+    opt.allowOutsidePaths = allowOutside;
     opt.computeMissingNormals = false;
     opt.warnings = &warnings;
     const Mesh mesh = loadMesh(path, opt);
@@ -188,8 +190,10 @@ int infoMesh(const std::string& path, bool asJson, bool strict) {
     return strict && bad ? 1 : 0;
 }
 
-int infoScene(const std::string& path, bool asJson, bool strict) {
-    const SceneFile file = loadSceneFile(path);
+int infoScene(const std::string& path, bool asJson, bool strict, bool allowOutside) {
+    SceneLimits limits;
+    limits.allowOutsidePaths = allowOutside;
+    const SceneFile file = loadSceneFile(path, limits);
     const Scene& scene = file.scene;
     std::size_t vertices = 0, triangles = 0;
     bool bad = false;
@@ -283,7 +287,7 @@ const char* infoHelp() { return kInfoHelp; }
 
 int runInfo(const std::vector<std::string>& args) {
     std::optional<std::string> file;
-    bool asJson = false, strict = false;
+    bool asJson = false, strict = false, allowOutside = false;
     ArgReader r(args);
     while (r.next()) {
         const std::string f = r.current();
@@ -295,10 +299,11 @@ int runInfo(const std::vector<std::string>& args) {
             return 0;
         } else if (f == "--json") asJson = true;
         else if (f == "--strict") strict = true;
+        else if (f == "--allow-outside-paths") allowOutside = true;
         else throw UsageError("unknown option '" + f + "' (see 'prism info --help')");
     }
     if (!file) throw UsageError("expected a mesh or scene file (see 'prism info --help')");
-    return isSceneFile(*file) ? infoScene(*file, asJson, strict) : infoMesh(*file, asJson, strict);
+    return isSceneFile(*file) ? infoScene(*file, asJson, strict, allowOutside) : infoMesh(*file, asJson, strict, allowOutside);
 }
 
 }  // namespace prism::cli

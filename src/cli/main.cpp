@@ -6,8 +6,11 @@
 
 #include "cli/commands.h"
 #include "prism/prism.h"
+#include "prism/util/temp_files.h"
 
 int main(int argc, char** argv) {
+    // An interrupted write leaves no ".NAME.tmp.XXXXXX" behind (docs/RELIABILITY.md).
+    prism::removeTempFilesOnSignals();
     std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty() || args[0] == "--help" || args[0] == "-h") {
         std::fputs(prism::cli::usageText().c_str(), args.empty() ? stderr : stdout);

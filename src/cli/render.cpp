@@ -110,6 +110,11 @@ limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.
                             most N (default 64, at most 1000)
   --max-texture-size N      texture images at most N texels wide and high, checked from the
                             file's header before decoding (default 8192, at most 65536)
+  --max-texture-bytes N     texture memory at most N bytes (decoded images with their mipmaps,
+                            counted from each image's header before decoding; default 268435456)
+  --allow-outside-paths     let files name files outside their own folder (absolute paths,
+                            ".." escapes: a scene's meshes and textures, an OBJ's mtllib and
+                            map_Kd, a glTF's buffers and images); refused by default
 
 examples:
   prism render -o demo.png
@@ -197,7 +202,7 @@ auto named(ArgReader& r, F fromName, const char* names) {
 
 /// The texture flags: generated coordinates, the --texture map on every material (else the
 /// meshes' own map_Kd textures), then the sampler and environment flags on every texture.
-void applyTextureFlags(const Options& o, Scene& scene, std::vector<std::string>& warnings) {
+void applyTextureFlags(const Options& o, Scene& scene, std::vector<std::string>& warnings, TextureBudget& budget) {
     if (o.uv) applyUvMapping(scene, *o.uv);
     const ColorSpace space = o.srgbTexture ? ColorSpace::Srgb : ColorSpace::Linear;
     if (o.texture) {
@@ -206,11 +211,12 @@ void applyTextureFlags(const Options& o, Scene& scene, std::vector<std::string>&
         else src.file = *o.texture;
         src.space = space;
         src.maxSize = o.limits.maxTextureSize;
+        src.budget = &budget;
         TextureMap map;
         map.texture = std::make_shared<const Texture>(makeTexture(src));
         textureEveryMaterial(scene, map);
     } else {
-        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings, o.limits.maxTextureSize);
+        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings, o.limits.maxTextureSize, &budget);
     }
     for (TextureMap& map : scene.textures) {
         Sampler& s = map.sampler;
@@ -351,6 +357,8 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--max-triangles") o.limits.maxTriangles = countValue(r);
         else if (f == "--max-depth") o.limits.maxDepth = r.intValue(1, kMaxSceneDepth);
         else if (f == "--max-texture-size") o.limits.maxTextureSize = r.intValue(1, kMaxTextureSize);
+        else if (f == "--allow-outside-paths") o.limits.allowOutsidePaths = true;
+        else if (f == "--max-texture-bytes") o.limits.maxTextureBytes = countValue(r);
         else throw UsageError("unknown option '" + f + "' (see 'prism render --help')");
     }
     if (o.settings.bounces > o.limits.maxDepth)
@@ -435,6 +443,8 @@ bool isSceneFile(const std::string& path) {
 SceneFile buildScene(const Options& o) {
     SceneFile file;
     ImportedScene imported;  // a glTF file's cameras and lights
+    TextureBudget textures;  // every texture of the render: the scene file's, the mesh's, --texture's
+    textures.maxBytes = o.limits.maxTextureBytes;
     const bool meshInput = o.input && !isSceneFile(*o.input);
     if (!o.input) file = demoSceneFile();
     else if (!meshInput) file = loadSceneFile(*o.input, o.limits);
@@ -442,6 +452,10 @@ SceneFile buildScene(const Options& o) {
         ImportOptions importOptions;
         importOptions.scene = &imported;
         importOptions.maxTriangles = o.limits.maxTriangles;
+        importOptions.allowOutsidePaths = o.limits.allowOutsidePaths;
+        importOptions.warnings = &file.warnings;
+        importOptions.textureBudget = &textures;
+        importOptions.maxTextureSize = o.limits.maxTextureSize;
         auto mesh = std::make_shared<Mesh>(loadMesh(*o.input, importOptions));
         if (mesh->normals.empty()) computeVertexNormals(*mesh);
         MeshInstance inst;
@@ -511,7 +525,8 @@ SceneFile buildScene(const Options& o) {
             }
         }
     }
-    applyTextureFlags(o, scene, file.warnings);
+    textures.used += file.textureBytes;  // one budget for the scene file's textures and the flags
+    applyTextureFlags(o, scene, file.warnings, textures);
     // Settings: the file's, then the flags that were given.
     RenderSettings& s = file.settings;
     const RenderSettings& f = o.settings;
@@ -748,7 +763,10 @@ int runRender(const std::vector<std::string>& args) {
         throw Error("the scene asks for " + std::to_string(file.settings.bounces) + " bounces, over --max-depth " +
                     std::to_string(o.limits.maxDepth));
     if (!o.quiet) {
-        const std::string w = warningSummary(file.scene, {});
+        // The importers' and texture loader's warnings, each on its line (as prism info prints
+        // them), then the count of everything.
+        for (const std::string& line : file.warnings) std::fprintf(stderr, "prism: %s\n", line.c_str());
+        const std::string w = warningSummary(file.scene, file.warnings);
         if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
     }
     Scene& scene = file.scene;

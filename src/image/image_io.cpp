@@ -2,6 +2,8 @@
 #include "prism/image/image_io.h"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +18,8 @@
 #include <unistd.h>
 
 #include "prism/util/error.h"
+#include "prism/util/input_file.h"
+#include "prism/util/temp_files.h"
 
 // The implementations live in Debian's libstb (linked through pkg-config).
 #include <stb/stb_image.h>
@@ -44,6 +48,11 @@ void writeFileAtomic(const std::string& path, const std::string& bytes) {
     name.push_back('\0');
     const int fd = mkstemp(name.data());
     if (fd < 0) throw Error(path + ": cannot create a temporary file: " + std::strerror(errno));
+    // Removed by the CLI's SIGINT/SIGTERM handler if the process is stopped before the rename.
+    struct Tracked {
+        int slot;
+        ~Tracked() { untrackTempFile(slot); }
+    } tracked{trackTempFile(name.data())};
     std::size_t written = 0;
     while (written < bytes.size()) {
         const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
@@ -227,17 +236,37 @@ void writeTriangleIdAov(const std::string& path, const Framebuffer& fb) {
 
 namespace {
 std::string readWholeFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path + ": cannot open the file (" + std::strerror(errno) + ")");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    return readInputFile(path, kDefaultMaxInputBytes, "");
 }
 }  // namespace
 
-Image8 readImage(const std::string& path, int maxSize) { return decodeImage(readWholeFile(path), path, maxSize); }
+std::uint64_t textureBytes(int width, int height) {
+    std::uint64_t w = std::uint64_t(std::max(width, 1)), h = std::uint64_t(std::max(height, 1));
+    std::uint64_t total = 4 * w * h;  // the decoded image
+    for (;;) {                        // the mip chain, level 0 down to 1 x 1
+        total += 4 * w * h;
+        if (w == 1 && h == 1) break;
+        w = std::max<std::uint64_t>(w / 2, 1);
+        h = std::max<std::uint64_t>(h / 2, 1);
+    }
+    return total;
+}
 
-Image8 decodeImage(std::string_view bytes, const std::string& name, int maxSize) {
+void TextureBudget::charge(const std::string& name, int width, int height) {
+    const std::uint64_t cost = textureBytes(width, height);
+    if (cost > maxBytes || used > maxBytes - cost)
+        throw Error(name + ": a " + std::to_string(width) + " x " + std::to_string(height) + " texture takes " +
+                    std::to_string(cost) + " bytes (decoded, with its mipmaps); with the " + std::to_string(used) +
+                    " bytes of textures before it that is over the texture memory limit of " + std::to_string(maxBytes) +
+                    " bytes (prism render --max-texture-bytes raises it)");
+    used += cost;
+}
+
+Image8 readImage(const std::string& path, int maxSize, TextureBudget* budget) {
+    return decodeImage(readWholeFile(path), path, maxSize, budget);
+}
+
+Image8 decodeImage(std::string_view bytes, const std::string& name, int maxSize, TextureBudget* budget) {
     if (bytes.empty()) throw Error(name + ": the image is empty (0 bytes)");
     if (bytes.size() > std::size_t(std::numeric_limits<int>::max()))
         throw Error(name + ": too large to be an image (" + std::to_string(bytes.size()) + " bytes)");
@@ -259,12 +288,35 @@ Image8 decodeImage(std::string_view bytes, const std::string& name, int maxSize)
         const std::uint64_t pw = be32(16), ph = be32(20);
         if (pw > std::uint64_t(maxSize) || ph > std::uint64_t(maxSize)) overLimit(pw, ph);
     }
+    // A binary PPM/PGM's maxval: stb_image divides by it without a check, so a maxval of 0 (or
+    // over the format's 65535) is refused here.
+    if (bytes.size() >= 3 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '6') &&
+        std::isspace(static_cast<unsigned char>(bytes[2]))) {
+        std::size_t at = 2;
+        std::string fields[3];
+        for (std::string& f : fields) {
+            for (;;) {
+                while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+                if (at < bytes.size() && bytes[at] == '#') {
+                    while (at < bytes.size() && bytes[at] != '\n') ++at;
+                    continue;
+                }
+                break;
+            }
+            while (at < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[at])) && f.size() < 12) f += bytes[at++];
+        }
+        const long long maxval = fields[2].empty() ? -1 : std::stoll(fields[2]);
+        if (maxval < 1 || maxval > 65535)
+            throw Error(name + ": a PPM/PGM maxval of " + (fields[2].empty() ? std::string("(none)") : fields[2]) +
+                        "; it must be in [1, 65535]");
+    }
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     int w = 0, h = 0, n = 0;
     if (!stbi_info_from_memory(data, int(bytes.size()), &w, &h, &n))
         throw Error(name + ": cannot decode the image: " + stbi_failure_reason());
     if (w <= 0 || h <= 0) throw Error(name + ": the image is " + std::to_string(w) + " x " + std::to_string(h) + " pixels");
     if (w > maxSize || h > maxSize) overLimit(std::uint64_t(w), std::uint64_t(h));
+    if (budget) budget->charge(name, w, h);  // before a pixel is decoded
     stbi_uc* pixels = stbi_load_from_memory(data, int(bytes.size()), &w, &h, &n, 4);
     if (!pixels) throw Error(name + ": cannot decode the image: " + stbi_failure_reason());
     Image8 img{w, h, std::vector<Rgba8>(std::size_t(w) * std::size_t(h))};
@@ -273,23 +325,60 @@ Image8 decodeImage(std::string_view bytes, const std::string& name, int maxSize)
     return img;
 }
 
+bool looksLikePfm(std::string_view bytes) {
+    return bytes.size() >= 3 && bytes[0] == 'P' && (bytes[1] == 'f' || bytes[1] == 'F') &&
+           std::isspace(static_cast<unsigned char>(bytes[2]));
+}
+
+FloatImage decodePfm(std::string_view bytes, const std::string& name) {
+    if (!looksLikePfm(bytes)) throw Error(name + ": not a PFM file (it does not start with 'Pf' or 'PF')");
+    FloatImage img;
+    img.channels = bytes[1] == 'F' ? 3 : 1;
+    // The header: magic, width, height, scale, each followed by white space (one after the scale).
+    std::size_t at = 2;
+    auto token = [&](const char* what) {
+        while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+        const std::size_t start = at;
+        while (at < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+        if (start == at || at >= bytes.size()) throw Error(name + ": PFM header: the " + std::string(what) + " is missing");
+        return std::string(bytes.substr(start, at - start));
+    };
+    auto integer = [&](const char* what) {
+        const std::string t = token(what);
+        long long v = 0;
+        const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (ec != std::errc() || p != t.data() + t.size() || v <= 0 || v > 1 << 20)
+            throw Error(name + ": PFM header: the " + what + " '" + t + "' is not a size in [1, 1048576]");
+        return int(v);
+    };
+    img.width = integer("width");
+    img.height = integer("height");
+    const std::string scaleText = token("scale");
+    double scaleValue = 0;
+    const auto [p, ec] = std::from_chars(scaleText.data(), scaleText.data() + scaleText.size(), scaleValue);
+    if (ec != std::errc() || p != scaleText.data() + scaleText.size() || scaleValue == 0 || !std::isfinite(scaleValue))
+        throw Error(name + ": PFM header: the scale '" + scaleText + "' is not a non-zero number");
+    if (scaleValue > 0) throw Error(name + ": a big-endian PFM (positive scale); prism reads little-endian PFM files");
+    ++at;  // the one white space character after the scale
+    const std::size_t count = std::size_t(img.width) * std::size_t(img.height) * std::size_t(img.channels);
+    if (bytes.size() - at != count * sizeof(float))
+        throw Error(name + ": PFM data is " + std::to_string(bytes.size() - at) + " bytes, expected " +
+                    std::to_string(count * sizeof(float)) + " for " + std::to_string(img.width) + " x " +
+                    std::to_string(img.height) + " x " + std::to_string(img.channels) + " floats" +
+                    (bytes.size() - at < count * sizeof(float) ? " (truncated)" : ""));
+    img.values.resize(count);
+    std::memcpy(img.values.data(), bytes.data() + at, count * sizeof(float));
+    return img;
+}
+
 namespace {
 std::vector<float> readPfmChannels(const std::string& path, int& width, int& height, int channels) {
-    const std::string bytes = readWholeFile(path);
-    std::istringstream in(bytes);
-    std::string magic;
-    double scaleValue = 0;
-    in >> magic >> width >> height >> scaleValue;
-    if (magic != (channels == 3 ? "PF" : "Pf") || !in || width <= 0 || height <= 0 || scaleValue >= 0)
-        throw Error(path + (channels == 3 ? ": not a three-channel little-endian PFM file"
-                                          : ": not a one-channel little-endian PFM file"));
-    in.get();
-    const std::size_t header = std::size_t(in.tellg());
-    const std::size_t count = std::size_t(width) * std::size_t(height) * std::size_t(channels);
-    if (bytes.size() - header != count * sizeof(float)) throw Error(path + ": PFM data is truncated");
-    std::vector<float> values(count);
-    std::memcpy(values.data(), bytes.data() + header, count * sizeof(float));
-    return values;
+    FloatImage img = decodePfm(readWholeFile(path), path);
+    if (img.channels != channels)
+        throw Error(path + (channels == 3 ? ": not a three-channel PFM file (\"PF\")" : ": not a one-channel PFM file (\"Pf\")"));
+    width = img.width;
+    height = img.height;
+    return std::move(img.values);
 }
 }  // namespace
 

@@ -1,6 +1,7 @@
 // Modeling, viewing and projection matrices.
 #include "prism/math/transform.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -70,9 +71,46 @@ TMat4<T> shear(T xy, T xz, T yx, T yz, T zx, T zy) {
     return TMat4<T>::rows({1, xy, xz, 0}, {yx, 1, yz, 0}, {zx, zy, 1, 0}, {0, 0, 0, 1});
 }
 
+namespace {
+/// A power of two that brings `largest` near 1, or 1 when it is already in [2^-30, 2^30]. Scaling
+/// by a power of two is exact, so a vector or matrix scaled by it keeps its direction bit for bit,
+/// while products of its components no longer overflow or underflow (a model of extent 1e20
+/// or 1e-30, coordinates near 1e30).
+template <typename T>
+T rescaleFactor(T largest) {
+    if (!(largest > T(0)) || !std::isfinite(largest)) return T(1);
+    int e = 0;
+    (void)std::frexp(largest, &e);
+    return e >= -30 && e <= 30 ? T(1) : std::ldexp(T(1), -e);
+}
+
+template <typename T>
+T largestComponent(const TVec3<T>& v) {
+    return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+}
+
+/// v / |v|, computed so that |v| neither overflows nor underflows (0 for a zero or non-finite v).
+template <typename T>
+TVec3<T> unitOrZero(const TVec3<T>& v, T& lengthOut) {
+    const T k = rescaleFactor(largestComponent(v));
+    const TVec3<T> s = v * k;
+    const T len = length(s);
+    lengthOut = len / k;
+    return len > T(0) && std::isfinite(len) ? s / len : TVec3<T>(0, 0, 0);
+}
+}  // namespace
+
 template <typename T>
 TMat3<T> normalMatrix(const TMat4<T>& m) {
-    return transpose(inverse(m.upper3x3()));
+    // The inverse transpose up to a positive power-of-two factor (normals are renormalised after
+    // it): a matrix of scale 1e20 or 1e-30 would otherwise overflow or underflow its determinant.
+    TMat3<T> a = m.upper3x3();
+    T largest = 0;
+    for (const auto& col : a.c) largest = std::max(largest, largestComponent(col));
+    const T k = rescaleFactor(largest);
+    if (k != T(1))
+        for (auto& col : a.c) col = col * k;
+    return transpose(inverse(a));
 }
 
 template <typename T>
@@ -80,15 +118,18 @@ TLookAt<T> lookAtFrame(const TVec3<T>& eye, const TVec3<T>& target, const TVec3<
     requireFinite(eye, "eye");
     requireFinite(target, "target");
     requireFinite(up, "up");
+    // Directions are normalised with a power-of-two prescale when their length would overflow or
+    // underflow (an eye 1e30 away from its target); otherwise exactly as v / |v|.
     const TVec3<T> gaze = eye - target;
-    const T gazeLen = length(gaze);
-    if (!(gazeLen > T(0))) throw Error("the eye and the target are the same point: there is no gaze direction");
-    const T upLen = length(up);
-    if (!(upLen > T(0))) throw Error("the up vector has zero length");
+    if (!isFinite(gaze)) throw Error("the eye and the target are too far apart for the camera's arithmetic");
+    T gazeLen = 0, upLen = 0, sideLen = 0;
     TLookAt<T> f;
-    f.w = gaze / gazeLen;
-    const TVec3<T> side = cross(up / upLen, f.w);
-    const T sideLen = length(side);
+    f.w = unitOrZero(gaze, gazeLen);
+    if (!(gazeLen > T(0))) throw Error("the eye and the target are the same point: there is no gaze direction");
+    const TVec3<T> upUnit = unitOrZero(up, upLen);
+    if (!(upLen > T(0))) throw Error("the up vector has zero length");
+    const TVec3<T> side = cross(upUnit, f.w);
+    sideLen = length(side);
     if (!(sideLen > T(1e-6))) throw Error("the up vector is parallel to the gaze direction: the camera's roll is undefined");
     f.u = side / sideLen;
     f.v = cross(f.w, f.u);

@@ -286,4 +286,41 @@ std::vector<GltfImageSource> checkGltfImages(const std::string& path, std::strin
     return out;
 }
 
+std::vector<GltfExternalFile> gltfExternalFiles(std::string_view jsonText) {
+    const json root = json::parse(jsonText.begin(), jsonText.end(), nullptr, /*allow_exceptions=*/false);
+    std::vector<GltfExternalFile> out;
+    if (!root.is_object()) return out;
+    for (const char* array : {"buffers", "images"}) {
+        const auto a = root.find(array);
+        if (a == root.end() || !a->is_array()) continue;
+        for (std::size_t i = 0; i < a->size(); ++i) {
+            const json& e = (*a)[i];
+            if (!e.is_object()) continue;
+            const auto u = e.find("uri");
+            if (u == e.end() || !u->is_string() || u->get_ref<const std::string&>().rfind("data:", 0) == 0) continue;
+            out.push_back({std::string(array) + "[" + std::to_string(i) + "].uri", u->get<std::string>(),
+                           std::string_view(array) == "images"});
+        }
+    }
+    return out;
+}
+
+std::string uriDecode(std::string_view uri) {
+    auto hex = [](char c) {
+        if (c >= '0' && c <= '9') return c - '0';
+        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+        return 0;
+    };
+    std::string out;
+    for (std::size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '+') out += ' ';
+        else if (uri[i] == '%' && i + 2 < uri.size()) {
+            out += char((hex(uri[i + 1]) << 4) | hex(uri[i + 2]));
+            i += 2;
+        } else out += uri[i];
+    }
+    return out;
+}
+
 }  // namespace prism::import_detail

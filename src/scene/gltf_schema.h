@@ -31,6 +31,19 @@ struct GltfImageSource {
 /// "file: images[0].uri: the base64 data is truncated (...)".
 std::vector<GltfImageSource> checkGltfImages(const std::string& path, std::string_view jsonText);
 
+/// A file outside the glTF that its JSON names: a buffer's or an image's "uri" that is not a
+/// data: URI.
+struct GltfExternalFile {
+    std::string where;  ///< "buffers[0].uri", "images[2].uri"
+    std::string uri;    ///< as written (percent-encoded)
+    bool image = false;
+};
+/// Every external file of the glTF JSON (none if it does not parse: tinygltf reports that).
+std::vector<GltfExternalFile> gltfExternalFiles(std::string_view jsonText);
+
+/// A URI's percent escapes decoded ("%20" -> ' ', and '+' -> ' '), as tinygltf decodes it.
+std::string uriDecode(std::string_view uri);
+
 /// The JSON chunk of a GLB container (empty if there is none).
 std::string_view glbJsonChunk(std::string_view bytes);
 

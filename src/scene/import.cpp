@@ -2,34 +2,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <system_error>
 
+#include "prism/util/input_file.h"
 #include "scene/import_common.h"
 
 namespace prism {
 namespace import_detail {
 
 std::string readWholeFile(const std::string& path, const ImportOptions& options) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::file_status st = fs::status(path, ec);
-    if (ec || !fs::exists(st)) fail(path, "no such file");
-    if (fs::is_directory(st)) fail(path, "is a folder, not a file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(path, "cannot open the file for reading");
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    if (size < 0) fail(path, "cannot determine the file's size");
-    if (size == 0) fail(path, "the file is empty");
-    if (static_cast<std::uintmax_t>(size) > options.maxFileBytes)
-        fail(path, "the file is " + std::to_string(size) + " bytes, over the limit of " +
-                       std::to_string(options.maxFileBytes) + " (ImportOptions::maxFileBytes)");
-    std::string data(static_cast<std::size_t>(size), '\0');
-    in.seekg(0, std::ios::beg);
-    in.read(data.data(), size);
-    if (in.gcount() != size) fail(path, "read error: got fewer bytes than the file's size");
+    std::string data = readInputFile(path, options.maxFileBytes, "ImportOptions::maxFileBytes");
+    if (data.empty()) fail(path, "the file is empty");
     return data;
 }
 

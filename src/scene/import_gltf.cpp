@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -20,6 +21,7 @@
 
 #include "prism/image/image_io.h"
 #include "prism/math/transform.h"
+#include "prism/util/input_file.h"
 #endif
 
 namespace prism {
@@ -46,6 +48,79 @@ bool keepEmbeddedBytes(tinygltf::Image* image, const int, std::string*, std::str
     if (image->uri.empty() && bytes && size > 0) image->image.assign(bytes, bytes + size);
     return true;
 }
+
+/// The GLB container's header and chunk lengths, checked against the file's size (tinygltf says
+/// only "Invalid glTF binary." for a truncated file): errors name the byte offset.
+void checkGlbContainer(const std::string& path, std::string_view bytes) {
+    auto u32 = [&](std::size_t at) {
+        std::uint32_t v = 0;
+        std::memcpy(&v, bytes.data() + at, 4);  // little endian, as every host prism runs on
+        return v;
+    };
+    const std::size_t size = bytes.size();
+    if (size < 12)
+        failAtByte(path, size, "truncated: a GLB file starts with a 12-byte header, the file has " + std::to_string(size) + " bytes");
+    if (bytes.compare(0, 4, "glTF") != 0) failAtByte(path, 0, "not a GLB file: it does not start with 'glTF'");
+    if (u32(4) != 2) failAtByte(path, 4, "GLB version " + std::to_string(u32(4)) + "; prism reads version 2");
+    if (u32(8) != size)
+        failAtByte(path, 8, "the GLB header gives a length of " + std::to_string(u32(8)) + " bytes, the file has " +
+                                std::to_string(size) + (u32(8) > size ? " (truncated)" : ""));
+    std::size_t at = 12;
+    for (int chunk = 0; at < size; ++chunk) {
+        const char* name = chunk == 0 ? "JSON" : "BIN";
+        if (size - at < 8)
+            failAtByte(path, at, std::string("truncated: the ") + name + " chunk's 8-byte header has only " +
+                                     std::to_string(size - at) + " bytes");
+        const std::uint32_t length = u32(at);
+        if (chunk == 0 && bytes.compare(at + 4, 4, "JSON") != 0)
+            failAtByte(path, at + 4, "the first chunk of a GLB file must be its JSON");
+        if (length > size - at - 8)
+            failAtByte(path, at + 8, std::string("the ") + name + " chunk of " + std::to_string(length) +
+                                         " bytes runs past the end of the file (" + std::to_string(size - at - 8) +
+                                         " bytes left)");
+        at += 8 + std::size_t(length);
+    }
+    if (at == 12) failAtByte(path, 12, "truncated: a GLB file needs a JSON chunk after its header");
+}
+
+/// The files a glTF names outside itself, resolved by prism before tinygltf runs, and the file
+/// system callbacks tinygltf gets instead of its own: it may open only these (no search of the
+/// current folder, no "~" expansion), reads buffers through readInputFile, and never reads an
+/// external image (the texture stage does that, if a material uses it).
+struct ExternalFiles {
+    struct File {
+        std::string where, resolved;
+        bool image = false;
+    };
+    std::map<std::string, File> byTinygltfPath;  ///< keyed by the path tinygltf asks for
+    std::uint64_t maxBytes = 0;
+    std::string error;  ///< the first failure inside a callback (tinygltf only passes a bool on)
+
+    static bool exists(const std::string& p, void* self) {
+        return static_cast<ExternalFiles*>(self)->byTinygltfPath.count(p) != 0;
+    }
+    static std::string expand(const std::string& p, void*) { return p; }
+    static bool read(std::vector<unsigned char>* out, std::string* err, const std::string& p, void* self) {
+        auto& x = *static_cast<ExternalFiles*>(self);
+        const auto it = x.byTinygltfPath.find(p);
+        if (it == x.byTinygltfPath.end()) return false;
+        if (it->second.image) {
+            out->assign(1, 0);  // a placeholder: keepEmbeddedBytes ignores external images
+            return true;
+        }
+        try {
+            const std::string bytes = readInputFile(it->second.resolved, x.maxBytes, "ImportOptions::maxFileBytes");
+            out->assign(bytes.begin(), bytes.end());
+            if (bytes.empty() && x.error.empty()) x.error = it->second.where + ": " + it->second.resolved + ": the file is empty";
+            return true;
+        } catch (const Error& e) {
+            if (x.error.empty()) x.error = it->second.where + ": " + e.what();
+            if (err) *err = e.what();
+            return false;
+        }
+    }
+    static bool write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+};
 
 /// A checked view of one accessor: element i's bytes start at base + i * stride.
 struct View {
@@ -264,7 +339,7 @@ public:
             info.image = embeddedImage(tex.source, src);
             file = path_ + "#" + iat;
         } else {
-            file = img.uri[0] == '/' ? img.uri : folderOf(path_) + img.uri;
+            file = resolveReference(path_, uriDecode(img.uri), options_.allowOutsidePaths, iat + ".uri");
         }
         // The coordinates.
         rule.textured = true;
@@ -286,7 +361,8 @@ private:
         const std::vector<unsigned char>& bytes = model_.images[std::size_t(i)].image;
         if (bytes.empty()) rd_.failAt(iat, "the embedded image holds no bytes");
         const std::string_view view(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-        slot = std::make_shared<const Image8>(decodeImage(view, path_ + ": " + iat));
+        slot = std::make_shared<const Image8>(decodeImage(view, path_ + ": " + iat, options_.maxTextureSize,
+                                                          options_.textureBudget ? options_.textureBudget : &ownBudget_));
         return slot;
     }
 
@@ -344,6 +420,7 @@ private:
     const Reader& rd_;
     const ImportOptions& options_;
     std::vector<std::shared_ptr<const Image8>> decoded_;
+    TextureBudget ownBudget_;  ///< when the options give none: this file's embedded images alone
 };
 
 /// The camera and the KHR_lights_punctual light a node holds, if any, placed by its world matrix.
@@ -399,15 +476,28 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     const std::string bytes = readWholeFile(path, options);
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keepEmbeddedBytes, nullptr);
+    ExternalFiles external;
+    external.maxBytes = options.maxFileBytes;
     tinygltf::Model model;
     std::string err, warnText;
     const std::string base = folderOf(path);
-    const bool binary = lowerExtension(path) == ".glb" || bytes.compare(0, 4, "glTF") == 0;
+    const bool binary = import_detail::lowerExtension(path) == ".glb" || bytes.compare(0, 4, "glTF") == 0;
     const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
     if (bytes.size() > std::numeric_limits<unsigned>::max()) fail(path, "glTF files over 4 GiB are not supported");
+    if (binary) checkGlbContainer(path, bytes);
     const std::string_view jsonText = binary ? glbJsonChunk(bytes) : std::string_view(bytes);
     // Embedded images are checked before tinygltf reads them (it trusts their bufferViews).
     const std::vector<GltfImageSource> imageSources = checkGltfImages(path, jsonText);
+    // External buffers and images: resolved inside the model's folder (or refused) before any is
+    // read; tinygltf asks for base + the decoded URI.
+    for (const GltfExternalFile& f : gltfExternalFiles(jsonText)) {
+        const std::string decoded = uriDecode(f.uri);
+        if (decoded.empty()) continue;  // tinygltf reports an empty URI
+        const std::string resolved = resolveReference(path, decoded, options.allowOutsidePaths, f.where);
+        external.byTinygltfPath[base + decoded] = {f.where, resolved, f.image};
+    }
+    loader.SetFsCallbacks({&ExternalFiles::exists, &ExternalFiles::expand, &ExternalFiles::read, &ExternalFiles::write,
+                           &external});
     bool ok = false;
     try {
         ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warnText, data, unsigned(bytes.size()), base)
@@ -415,6 +505,7 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     } catch (const std::exception& e) {  // exceptions never leave an importer as anything but Error
         fail(path, std::string("glTF: ") + e.what());
     }
+    if (!external.error.empty()) fail(path, external.error);
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         fail(path, "glTF: " + (err.empty() ? std::string("cannot parse the file") : err));
@@ -472,7 +563,13 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
 
         const std::size_t first = mesh.positions.size();
         if (first + pos.count > std::numeric_limits<std::uint32_t>::max()) rd.failAt(where, "too many vertices");
-        const Mat3 nmat = transpose(inverse(world.upper3x3()));
+        Mat3 nmat;
+        try {
+            nmat = normalMatrix(world);
+        } catch (const Error&) {
+            rd.failAt(where, "the world transform of the node that draws it is singular (a scale of 0 or a matrix of "
+                             "rank < 3): the mesh would be flat, its normals undefined");
+        }
         for (std::size_t i = 0; i < pos.count; ++i) {
             const Vec3 p{Reader::component(pos, i, 0), Reader::component(pos, i, 1), Reader::component(pos, i, 2)};
             if (!isFinite(p)) rd.failAt(where + ".attributes.POSITION", "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");

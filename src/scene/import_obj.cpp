@@ -13,6 +13,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include "prism/util/input_file.h"
 #include "scene/import_common.h"
 
 namespace prism {
@@ -140,6 +141,47 @@ struct CornerHash {
 
 Vec3 rgb(const tinyobj::real_t c[3]) { return {float(c[0]), float(c[1]), float(c[2])}; }
 
+/// tinyobjloader's MTL reader, replaced so that an mtllib is read like every other input
+/// (readInputFile: no FIFO, no device, a size limit), resolves inside the OBJ's folder, and a
+/// missing file, a folder or a file that is not an MTL is a warning with its reason.
+class MtlReader : public tinyobj::MaterialReader {
+public:
+    MtlReader(const std::string& objPath, const ImportOptions& options) : objPath_(objPath), options_(options) {}
+
+    bool operator()(const std::string& matId, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* matMap, std::string* warnOut, std::string* err) override {
+        std::string name = matId;
+        std::replace(name.begin(), name.end(), '\\', '/');
+        const std::string file = resolveReference(objPath_, name, options_.allowOutsidePaths, "mtllib " + quote(matId));
+        auto warnLine = [&](const std::string& what) {
+            if (warnOut) *warnOut += "mtllib " + quote(matId) + ": " + what + "; its materials are left out\n";
+            return false;
+        };
+        const std::string kind = fileKind(file);
+        if (kind == "missing") return warnLine(file + " not found");
+        if (kind == "a folder") return warnLine(file + " is a folder, not an MTL file");
+        const std::string text = readInputFile(file, options_.maxFileBytes, "ImportOptions::maxFileBytes");
+        if (text.find('\0') != std::string::npos) return warnLine(file + " is not an MTL file (binary data)");
+        if (!hasNewmtl(text)) return warnLine(file + " is not an MTL file (no newmtl line)");
+        std::istringstream in(text);
+        tinyobj::LoadMtl(matMap, materials, &in, warnOut, err);
+        return true;
+    }
+
+private:
+    static bool hasNewmtl(const std::string& text) {
+        for (std::size_t at = text.find("newmtl"); at != std::string::npos; at = text.find("newmtl", at + 1)) {
+            std::size_t k = at;
+            while (k > 0 && (text[k - 1] == ' ' || text[k - 1] == '\t')) --k;
+            if (k == 0 || text[k - 1] == '\n' || text[k - 1] == '\r') return true;
+        }
+        return false;
+    }
+
+    const std::string& objPath_;
+    const ImportOptions& options_;
+};
+
 }  // namespace
 
 Mesh loadObj(const std::string& path, const ImportOptions& options) {
@@ -152,11 +194,13 @@ Mesh loadObj(const std::string& path, const ImportOptions& options) {
     std::vector<tinyobj::material_t> mats;
     std::string warnText, errText;
     std::istringstream stream(data);
-    tinyobj::MaterialFileReader mtlReader(folderOf(path));
+    MtlReader mtlReader(path, options);
     bool ok = false;
     try {
         ok = tinyobj::LoadObj(&attrib, &shapes, &mats, &warnText, &errText, &stream, &mtlReader,
                               /*triangulate=*/true, /*default_vcols_fallback=*/false);
+    } catch (const Error&) {  // from the MTL reader: it names the file already
+        throw;
     } catch (const std::exception& e) {  // exceptions never leave an importer as anything but Error
         fail(path, std::string("tinyobjloader: ") + e.what());
     }
@@ -182,11 +226,11 @@ Mesh loadObj(const std::string& path, const ImportOptions& options) {
         if (m.shininess > 128) warn(options, path, "material '" + m.name + "': Ns " + std::to_string(m.shininess) +
                                                        " clamped to OpenGL's maximum shininess 128");
         mesh.materials.push_back(out);
-        // Resolve map_Kd against the OBJ's folder; MTLs written on Windows use '\\' separators.
+        // Resolve map_Kd inside the OBJ's folder; MTLs written on Windows use '\\' separators.
         std::string tex = m.diffuse_texname;
         std::replace(tex.begin(), tex.end(), '\\', '/');
-        while (tex.rfind("./", 0) == 0) tex.erase(0, 2);
-        if (!tex.empty() && tex[0] != '/') tex = folderOf(path) + tex;
+        if (!tex.empty())
+            tex = resolveReference(path, tex, options.allowOutsidePaths, "material '" + m.name + "': map_Kd");
         mesh.textureFiles.push_back(tex);
     }
     int defaultMaterial = -1;

@@ -355,7 +355,6 @@ Mesh loadPly(const std::string& path, const ImportOptions& options) {
                 failAtLine(path, e.headerLine, "face indices must have an integer type");
             const std::size_t nv = mesh.positions.size();
             mesh.indices.reserve(static_cast<std::size_t>(e.count) * 3);
-            std::size_t skipped = 0;
             std::vector<std::uint32_t> poly;
             for (std::uint64_t i = 0; i < e.count; ++i) {
                 for (std::size_t k = 0; k < e.props.size(); ++k) {
@@ -386,10 +385,9 @@ Mesh loadPly(const std::string& path, const ImportOptions& options) {
                         }
                         poly.push_back(static_cast<std::uint32_t>(idx));
                     }
-                    if (poly.size() < 3) {
-                        ++skipped;
-                        continue;
-                    }
+                    if (poly.size() < 3)  // an error, as in OBJ: a silent skip would draw nothing, exit 0
+                        in.failHere("face " + std::to_string(i) + ": a face needs at least 3 vertices, found " +
+                                    std::to_string(poly.size()));
                     // Fan triangulation: exact for convex polygons, which is what PLY writers emit.
                     for (std::size_t j = 1; j + 1 < poly.size(); ++j) {
                         mesh.indices.push_back(poly[0]);
@@ -401,7 +399,6 @@ Mesh loadPly(const std::string& path, const ImportOptions& options) {
                                     " triangles (ImportOptions::maxTriangles)");
                 }
             }
-            if (skipped) warn(options, path, std::to_string(skipped) + " faces with fewer than 3 vertices skipped");
         } else {
             // Unknown element (edge, material, a second vertex element...): skip it value by value.
             for (std::uint64_t i = 0; i < e.count; ++i)

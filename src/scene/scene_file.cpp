@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "prism/scene/import.h"
 #include "prism/scene/texturing.h"
 #include "prism/util/error.h"
+#include "prism/util/input_file.h"
 
 namespace prism {
 
@@ -54,6 +56,8 @@ struct Loader {
     int depth = 0;
     SceneLimits limits;
     std::size_t triangles = 0;  ///< so far, all objects (an instanced mesh counts each time)
+    bool allowOutsidePaths = false;  ///< SceneLimits::allowOutsidePaths or the file's "allow_outside_paths"
+    TextureBudget textures;          ///< every texture of the load, against SceneLimits::maxTextureBytes
 };
 
 /// A JSON value with its location, for messages.
@@ -99,6 +103,10 @@ struct Node {
         if (!j.is_number()) fail(std::string("expected a number, got ") + j.type_name());
         const double v = j.get<double>();
         if (!std::isfinite(v)) fail("expected a finite number");
+        // Every value ends up in a float; one beyond its range would become infinity there.
+        if (std::fabs(v) > double(std::numeric_limits<float>::max()))
+            fail("the number " + fmt(v) + " does not fit a float (at most " +
+                 fmt(double(std::numeric_limits<float>::max())) + " in magnitude)");
         return v;
     }
     double number(double lo, double hi) const {
@@ -160,10 +168,71 @@ void addTriangles(Loader& L, std::size_t n, const Node& at) {
     L.triangles += n;
 }
 
-std::string resolvePath(const std::string& sceneFile, const std::string& asset) {
-    const fs::path p(asset);
-    if (p.is_absolute()) return asset;
-    return (fs::path(sceneFile).parent_path() / p).lexically_normal().string();
+/// Parses JSON text of the file `path`: a syntax error names the line and column; a key that
+/// appears twice in one object (JSON parsers keep one of them silently) is an error naming the
+/// JSON path; a number too large for a double is an error, not an exception of the parser's.
+json parseJson(const std::string& text, const std::string& path) {
+    struct Frame {
+        bool object;
+        std::set<std::string> keys;
+        std::string key;
+        std::size_t index = 0;
+    };
+    std::vector<Frame> stack;
+    auto pointer = [&] {
+        std::string p;
+        for (std::size_t k = 0; k + 1 < stack.size(); ++k)
+            p += "/" + (stack[k].object ? stack[k].key : std::to_string(stack[k].index));
+        return p;
+    };
+    auto element = [&] {  // one more element of the enclosing array
+        if (!stack.empty() && !stack.back().object) ++stack.back().index;
+    };
+    const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
+        switch (event) {
+            case json::parse_event_t::object_start: stack.push_back({true, {}, {}, 0}); break;
+            case json::parse_event_t::array_start: stack.push_back({false, {}, {}, 0}); break;
+            case json::parse_event_t::object_end:
+            case json::parse_event_t::array_end:
+                stack.pop_back();
+                element();
+                break;
+            case json::parse_event_t::key: {
+                Frame& f = stack.back();
+                f.key = parsed.get<std::string>();
+                if (!f.keys.insert(f.key).second)
+                    throw Error(path + ": " + (stack.size() > 1 ? pointer() : std::string("/")) + ": the key '" + f.key +
+                                "' appears twice in one object (JSON keys must be unique)");
+                break;
+            }
+            case json::parse_event_t::value: element(); break;
+        }
+        return true;
+    };
+    try {
+        return json::parse(text, callback);
+    } catch (const json::parse_error& e) {
+        // Turn the byte offset into a line and column.
+        std::size_t line = 1, col = 1;
+        for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+            if (text[i] == '\n') { ++line; col = 1; }
+            else ++col;
+        }
+        std::string what = e.what();
+        const auto colon = what.find(": ", what.find("parse error"));
+        throw Error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON" +
+                    (colon != std::string::npos ? what.substr(colon) : ": " + what));
+    } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
+        throw Error(path + ": invalid JSON: " + e.what());
+    }
+}
+
+/// A file named by a scene file (a mesh, a texture, an include): inside the scene file's folder
+/// unless outside paths are allowed (resolveReference).
+std::string resolvePath(const Node& n, const Loader& L) {
+    const std::string asset = n.string();
+    if (asset.empty()) n.fail("the file name is empty");
+    return resolveReference(n.file, asset, L.allowOutsidePaths, n.path);
 }
 
 // ---- transforms ------------------------------------------------------------------------------
@@ -234,15 +303,17 @@ E namedValue(const Node& n, F fromName, const char* names) {
 
 /// A material's "texture": the image (a file or a procedural pattern) and its parameters, added
 /// to scene.textures; returns its index.
-int textureOf(const Node& n, Scene& scene, const std::string& file, int maxTextureSize) {
+int textureOf(const Node& n, Loader& L) {
+    Scene& scene = L.out.scene;
     n.requireObject("a texture, e.g. {\"file\": \"wood.png\"} or {\"procedural\": \"checker\"}");
     n.allowKeys({"file", "procedural", "size", "cells", "colors", "wrap", "wrap_s", "wrap_t", "border", "filter",
                  "min_filter", "mag_filter", "anisotropy", "env", "env_color", "srgb"});
     if (n.has("file") == n.has("procedural")) n.fail("a texture needs exactly one of \"file\" and \"procedural\"");
     TextureSource src;
-    src.maxSize = maxTextureSize;
+    src.maxSize = L.limits.maxTextureSize;
+    src.budget = &L.textures;
     if (n.has("file")) {
-        src.file = resolvePath(file, n["file"].string());
+        src.file = resolvePath(n["file"], L);
         if (n.has("size") || n.has("cells") || n.has("colors"))
             n.fail("\"size\", \"cells\" and \"colors\" are for procedural textures");
     } else {
@@ -286,12 +357,12 @@ int textureOf(const Node& n, Scene& scene, const std::string& file, int maxTextu
 }
 
 // ---- materials and lights --------------------------------------------------------------------
-Material materialOf(const Node& n, Scene& scene, int maxTextureSize) {
+Material materialOf(const Node& n, Loader& L) {
     n.requireObject("a material");
     n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior",
                  "texture"});
     Material m;
-    if (n.has("texture")) m.texture = textureOf(n["texture"], scene, n.file, maxTextureSize);
+    if (n.has("texture")) m.texture = textureOf(n["texture"], L);
     if (n.has("ambient")) m.ambient = n["ambient"].color();
     if (n.has("diffuse")) m.diffuse = n["diffuse"].color();
     if (n.has("specular")) m.specular = n["specular"].color();
@@ -401,7 +472,7 @@ int materialRef(const Node& n, Loader& L) {
         }
         return it->second;
     }
-    L.out.scene.materials.push_back(materialOf(n, L.out.scene, L.limits.maxTextureSize));
+    L.out.scene.materials.push_back(materialOf(n, L));
     return int(L.out.scene.materials.size()) - 1;
 }
 
@@ -548,6 +619,17 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
                "bspline_patch, curve, group or include");
     const std::string type = n["type"].string();
     const Mat4d model = parent * (n.has("transform") ? transformOf(n["transform"]) : Mat4d());
+    if (type != "group" && type != "include" && type != "curve") {
+        // The renderers need the inverse transpose for normals: a transform that flattens the
+        // object (a scale of 0, a matrix of rank < 3) is refused here, with its place.
+        try {
+            (void)normalMatrix(Mat4(model));
+        } catch (const Error&) {
+            (n.has("transform") ? n["transform"] : n)
+                .fail("the transform is singular (a scale of 0 or a matrix of rank < 3, here or in an enclosing "
+                      "group): it flattens the object, whose normals are then undefined");
+        }
+    }
     const int material = n.has("material") ? materialRef(n["material"], L) : 0;
     std::optional<ShadeMode> shade;
     if (n.has("shade"))
@@ -574,7 +656,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
     } else if (type == "include") {
         n.allowKeys({"type", "name", "transform", "file"});
         if (!n.has("file")) n.fail("an include needs \"file\": another scene file whose objects are placed here");
-        const std::string path = resolvePath(file, n["file"].string());
+        const std::string path = resolvePath(n["file"], L);
         std::error_code ec;
         for (const auto& open : L.fileStack)
             if (fs::equivalent(open, path, ec))
@@ -582,18 +664,13 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         if (L.depth >= L.limits.maxDepth)
             n["file"].fail("groups and includes nest deeper than " + std::to_string(L.limits.maxDepth) +
                            " levels (the limit; prism render --max-depth raises it)");
-        std::ifstream in(path, std::ios::binary);
-        if (!in) n["file"].fail("cannot open '" + path + "'");
-        std::stringstream ss;
-        ss << in.rdbuf();
-        json sub;
+        std::string text;
         try {
-            sub = json::parse(ss.str());
-        } catch (const json::parse_error& e) {
-            throw Error(path + ": byte " + std::to_string(e.byte) + ": invalid JSON: " + e.what());
-        } catch (const json::exception& e) {  // e.g. a number too large for a double
-            throw Error(path + ": invalid JSON: " + e.what());
+            text = readInputFile(path, L.limits.maxFileBytes, "SceneLimits::maxFileBytes");
+        } catch (const Error& e) {
+            n["file"].fail(e.what());
         }
+        const json sub = parseJson(text, path);
         L.fileStack.push_back(path);
         const Node root{sub, "", L.fileStack.back()};
         root.requireObject("a scene");
@@ -604,8 +681,12 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
     } else if (type == "mesh") {
         n.allowKeys({"type", "name", "transform", "material", "shade", "file", "normals", "fit", "uv"});
         if (!n.has("file")) n.fail("a mesh needs \"file\" (.obj, .ply, .stl, .gltf, .glb)");
-        const std::string path = resolvePath(file, n["file"].string());
+        const std::string path = resolvePath(n["file"], L);
         ImportOptions opt;
+        opt.allowOutsidePaths = L.allowOutsidePaths;
+        opt.warnings = &L.out.warnings;
+        opt.textureBudget = &L.textures;
+        opt.maxTextureSize = L.limits.maxTextureSize;
         opt.maxTriangles = L.limits.maxTriangles - L.triangles;
         if (n.has("normals"))
             opt.weighting = n["normals"].choice<NormalWeighting>({{"area", NormalWeighting::Area}, {"angle", NormalWeighting::Angle}});
@@ -753,25 +834,10 @@ void readObjects(const Node& list, const Mat4d& parent, Loader& L, const std::st
 }  // namespace
 
 SceneFile parseSceneFile(const std::string& text, const std::string& path, const SceneLimits& limits) {
-    json j;
-    try {
-        j = json::parse(text);
-    } catch (const json::parse_error& e) {
-        // Turn the byte offset into a line and column.
-        std::size_t line = 1, col = 1;
-        for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-            if (text[i] == '\n') { ++line; col = 1; }
-            else ++col;
-        }
-        std::string what = e.what();
-        const auto colon = what.find(": ", what.find("parse error"));
-        throw Error(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON" +
-                    (colon != std::string::npos ? what.substr(colon) : ": " + what));
-    } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
-        throw Error(path + ": invalid JSON: " + e.what());
-    }
+    const json j = parseJson(text, path);
     Loader L;
     L.limits = limits;
+    L.textures.maxBytes = limits.maxTextureBytes;
     if (L.limits.maxDepth < 1 || L.limits.maxDepth > kMaxSceneDepth)
         throw Error(path + ": SceneLimits::maxDepth must be in [1, " + std::to_string(kMaxSceneDepth) + "]");
     if (L.limits.maxTextureSize < 1 || L.limits.maxTextureSize > kMaxTextureSize)
@@ -779,7 +845,8 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
     L.fileStack.push_back(path);
     const Node root{j, "", path};
     root.requireObject("a scene");
-    root.allowKeys({"camera", "lights", "materials", "objects", "render", "$schema", "description"});
+    root.allowKeys({"camera", "lights", "materials", "objects", "render", "$schema", "description", "allow_outside_paths"});
+    L.allowOutsidePaths = limits.allowOutsidePaths || (root.has("allow_outside_paths") && root["allow_outside_paths"].boolean());
     Scene& scene = L.out.scene;
     scene.lights.clear();
     if (root.has("render")) readRender(root["render"], L.out);
@@ -797,26 +864,24 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
         const Node mats = root["materials"];
         mats.requireObject("materials by name, e.g. {\"red\": {\"diffuse\": [1, 0, 0]}}");
         for (auto it = mats.j.begin(); it != mats.j.end(); ++it) {
-            scene.materials.push_back(materialOf(mats[it.key()], scene, L.limits.maxTextureSize));
+            scene.materials.push_back(materialOf(mats[it.key()], L));
             L.materialIndex[it.key()] = int(scene.materials.size()) - 1;
         }
     }
     if (root.has("objects")) readObjects(root["objects"], Mat4d(), L, path);
     // The mesh files' own textures (OBJ map_Kd) for materials that have none.
     try {
-        loadMeshTextures(scene, {}, TexEnv::Modulate, ColorSpace::Linear, &L.out.warnings, L.limits.maxTextureSize);
+        loadMeshTextures(scene, {}, TexEnv::Modulate, ColorSpace::Linear, &L.out.warnings, L.limits.maxTextureSize,
+                         &L.textures);
     } catch (const Error& e) {
         throw Error(path + ": " + e.what());
     }
+    L.out.textureBytes = L.textures.used;
     return std::move(L.out);
 }
 
 SceneFile loadSceneFile(const std::string& path, const SceneLimits& limits) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path + ": cannot open the scene file");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parseSceneFile(ss.str(), path, limits);
+    return parseSceneFile(readInputFile(path, limits.maxFileBytes, "SceneLimits::maxFileBytes"), path, limits);
 }
 
 }  // namespace prism

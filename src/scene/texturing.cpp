@@ -62,7 +62,7 @@ Texture makeTexture(const TextureSource& src) {
     if (!src.file.empty()) {
         std::error_code ec;
         if (!std::filesystem::exists(src.file, ec)) throw Error(src.file + ": no such texture file");
-        Texture t = Texture::load(src.file, src.space, src.maxSize);  // names the file on any failure
+        Texture t = Texture::load(src.file, src.space, src.maxSize, src.budget);  // names the file on any failure
         if (t.width() <= 0 || t.height() <= 0) throw Error(src.file + ": the texture image has zero size");
         return t;
     }
@@ -72,6 +72,7 @@ Texture makeTexture(const TextureSource& src) {
     if (src.cells < 1 || src.cells > src.size)
         throw Error("procedural texture '" + src.procedural + "': cells " + std::to_string(src.cells) +
                     " is outside 1.." + std::to_string(src.size));
+    if (src.budget) src.budget->charge("procedural texture '" + src.procedural + "'", src.size, src.size);
     if (src.procedural == "checker")
         return checkerTexture(src.size, src.size, src.cells, src.cells, src.color0.value_or(Vec4{1, 1, 1, 1}),
                               src.color1.value_or(Vec4{0, 0, 0, 1}));
@@ -146,7 +147,7 @@ void applyUvMapping(Scene& scene, UvMapping mapping) {
 }
 
 void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpace space,
-                      std::vector<std::string>* warnings, int maxTextureSize) {
+                      std::vector<std::string>* warnings, int maxTextureSize, TextureBudget* budget) {
     std::set<std::string> missing;
     // One Texture per image (a file, or an embedded image by address), one TextureMap per image
     // and sampler: a file mapped with two glTF samplers shares its mip chain.
@@ -200,6 +201,7 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
                     src.file = file;
                     src.space = space;
                     src.maxSize = maxTextureSize;
+                    src.budget = budget;
                     it = images.emplace(file, std::make_shared<const Texture>(makeTexture(src))).first;
                 }
                 texture = it->second;

@@ -168,8 +168,8 @@ Texture Texture::fromImage(const Image8& image, ColorSpace space) {
     return fromTexels(image.width, image.height, std::move(texels), space);
 }
 
-Texture Texture::load(const std::string& path, ColorSpace space, int maxSize) {
-    Texture t = fromImage(readImage(path, maxSize), space);
+Texture Texture::load(const std::string& path, ColorSpace space, int maxSize, TextureBudget* budget) {
+    Texture t = fromImage(readImage(path, maxSize, budget), space);
     t.name = path;
     return t;
 }

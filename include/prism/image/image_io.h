@@ -3,6 +3,7 @@
 // truncated file or destroys an existing one.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,15 +47,47 @@ void writeTriangleIdAov(const std::string& path, const Framebuffer& fb);
 /// no id is black (the background) or white (lines).
 Rgba8 idFalseColor(std::int32_t id);
 
+/// The texture memory a render may use by default (`prism render --max-texture-bytes`): a
+/// 4096 x 4096 texture takes 149 MiB (its decoded RGBA8 image and mip chain), an 8000 x 8000
+/// one 570 MiB, over it.
+inline constexpr std::uint64_t kDefaultMaxTextureBytes = std::uint64_t(256) << 20;  // 256 MiB
+
+/// What a texture of width x height texels costs, counted before it is decoded: the decoded
+/// RGBA8 image (4 bytes a texel) plus its complete mip chain (4 bytes a texel per level).
+std::uint64_t textureBytes(int width, int height);
+
+/// Texture memory counted against a limit, image by image, before each is decoded or built. One
+/// budget serves one render (every texture of its scene, its mesh files and flags).
+struct TextureBudget {
+    std::uint64_t maxBytes = kDefaultMaxTextureBytes;
+    std::uint64_t used = 0;
+    /// Adds textureBytes(width, height); throws prism::Error naming `name`, the sizes and the
+    /// limit when the total would exceed maxBytes (nothing is added then).
+    void charge(const std::string& name, int width, int height);
+};
+
 /// The largest width or height readImage accepts by default: a texture is decoded to RGBA8 and
 /// its mip chain is built in float (16 bytes a texel), so 8192 x 8192 costs about 1.3 GiB.
 inline constexpr int kDefaultMaxImageSize = 8192;
 /// Reads a PNG (or anything stb_image reads) as 8-bit RGBA. Throws prism::Error, also when
 /// the header announces a width or height over maxSize (checked before decoding).
-Image8 readImage(const std::string& path, int maxSize = kDefaultMaxImageSize);
+/// With a budget, the image's textureBytes are charged from its header, before decoding.
+Image8 readImage(const std::string& path, int maxSize = kDefaultMaxImageSize, TextureBudget* budget = nullptr);
 /// The same for an encoded image already in memory (a PNG or JPEG embedded in a glTF file), with
 /// the same checks and limits; `name` starts every error message ("model.glb: images[0]").
-Image8 decodeImage(std::string_view bytes, const std::string& name, int maxSize = kDefaultMaxImageSize);
+Image8 decodeImage(std::string_view bytes, const std::string& name, int maxSize = kDefaultMaxImageSize,
+                   TextureBudget* budget = nullptr);
+/// A PFM image in memory: one ("Pf") or three ("PF") float channels per pixel, rows bottom to
+/// top as the format stores them.
+struct FloatImage {
+    int width = 0, height = 0, channels = 1;
+    std::vector<float> values;  ///< width * height * channels
+};
+/// True when `bytes` start like a PFM file ("Pf" or "PF" and a white space).
+bool looksLikePfm(std::string_view bytes);
+/// Decodes a little-endian PFM of one or three channels; `name` starts every error message.
+/// Throws prism::Error for a bad header, a big-endian file or truncated data.
+FloatImage decodePfm(std::string_view bytes, const std::string& name);
 /// Reads a one-channel PFM, bottom row first.
 std::vector<float> readPfm(const std::string& path, int& width, int& height);
 /// Reads a three-channel little-endian PFM ("PF"): width * height triples, bottom row first.

@@ -21,6 +21,7 @@
 
 #include "prism/geometry/mesh.h"
 #include "prism/geometry/normals.h"
+#include "prism/image/image_io.h"
 
 namespace prism {
 
@@ -53,6 +54,15 @@ struct ImportOptions {
     /// Limits, so a hostile file gives an error instead of exhausting memory.
     std::size_t maxFileBytes = std::size_t(4) << 30;   ///< 4 GiB
     std::size_t maxTriangles = 100'000'000;
+    /// References inside the file (an OBJ's mtllib and map_Kd, a glTF's buffer and image URIs)
+    /// must stay inside the file's folder unless this is set (resolveReference,
+    /// prism/util/input_file.h; `prism render --allow-outside-paths`).
+    bool allowOutsidePaths = false;
+    /// Embedded images (glTF data: URIs and bufferViews) are decoded by the importer: each is
+    /// charged to this budget from its header first (none given: a budget of
+    /// kDefaultMaxTextureBytes for this file alone), and refused over maxTextureSize per side.
+    TextureBudget* textureBudget = nullptr;
+    int maxTextureSize = kDefaultMaxImageSize;
     /// If set, receives one line per recoverable oddity (skipped degenerate faces, missing MTL,
     /// unknown material, ...), each prefixed with the file name.
     std::vector<std::string>* warnings = nullptr;

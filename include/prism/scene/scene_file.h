@@ -7,6 +7,7 @@
 // the scene file's folder.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ struct SceneFile {
     bool hasCamera = false, hasLights = false, hasResolution = false;
     /// Problems that did not stop the load (e.g. a mesh's missing texture file).
     std::vector<std::string> warnings;
+    /// The texture memory the scene's textures took (TextureBudget::used), so a caller adding
+    /// more textures can go on counting against the same limit.
+    std::uint64_t textureBytes = 0;
 };
 
 /// Limits, so a hostile scene gives an error instead of exhausting memory or the stack
@@ -41,6 +45,17 @@ struct SceneLimits {
     /// Width and height of every texture image, each at most this (read from the image's header
     /// before it is decoded). At most kMaxTextureSize.
     int maxTextureSize = kDefaultMaxImageSize;
+    /// The size of a scene file and of each included one (read with readInputFile, so a FIFO or
+    /// a device is refused, never read without end).
+    std::uint64_t maxFileBytes = std::uint64_t(64) << 20;  // 64 MiB
+    /// Files named by the scene (meshes, textures, includes) and by its mesh files (mtllib,
+    /// map_Kd, glTF buffers and images) must lie inside the folder of the file that names them
+    /// (resolveReference, prism/util/input_file.h) unless this is set (`prism render
+    /// --allow-outside-paths`) or the scene file says "allow_outside_paths": true.
+    bool allowOutsidePaths = false;
+    /// Texture memory of the whole scene (every image decoded, with its mip chain; procedural
+    /// patterns too), counted from each image's header before it is decoded (TextureBudget).
+    std::uint64_t maxTextureBytes = kDefaultMaxTextureBytes;
 };
 /// The highest maxTextureSize accepted (`prism render --max-texture-size`): 65536^2 RGBA8
 /// texels would be 16 GiB before the mip chain.

@@ -27,6 +27,9 @@ struct TextureSource {
     /// files only: the largest width or height accepted, read from the image header before
     /// anything is decoded (`prism render --max-texture-size`).
     int maxSize = kDefaultMaxImageSize;
+    /// If set, the texture's memory is charged to it before the image is decoded or the pattern
+    /// drawn (`prism render --max-texture-bytes`).
+    TextureBudget* budget = nullptr;
 };
 
 /// The texture a source describes. Throws Error naming the file for a missing, empty,
@@ -76,10 +79,12 @@ void applyUvMapping(Mesh& mesh, UvMapping mapping);
 /// A texture file that does not exist (common in models found in the wild) leaves its material
 /// untextured and adds a line to `warnings`; a file that exists but cannot be decoded throws
 /// Error naming the file. (Embedded images were decoded and checked by the importer.)
-/// A texture wider or taller than maxTextureSize throws Error naming the file.
+/// A texture wider or taller than maxTextureSize throws Error naming the file; with a budget, each
+/// texture file is charged to it before it is decoded (embedded images were charged by the
+/// importer, ImportOptions::textureBudget).
 void loadMeshTextures(Scene& scene, const Sampler& sampler = {}, TexEnv env = TexEnv::Modulate,
                       ColorSpace space = ColorSpace::Linear, std::vector<std::string>* warnings = nullptr,
-                      int maxTextureSize = kDefaultMaxImageSize);
+                      int maxTextureSize = kDefaultMaxImageSize, TextureBudget* budget = nullptr);
 
 /// Adds `map` to scene.textures and gives it to every material: the scene's and the meshes'
 /// own (the --texture flag).

@@ -49,9 +49,10 @@ public:
     /// image's bottom row.
     static Texture fromImage(const Image8& image, ColorSpace space = ColorSpace::Linear);
     /// Reads a PNG or JPEG (anything stb_image reads) through readImage. Throws Error, also for
-    /// an image wider or taller than maxSize (read from the header, before decoding).
+    /// an image wider or taller than maxSize (read from the header, before decoding) or, with a
+    /// budget, one whose memory would exceed it (also from the header).
     static Texture load(const std::string& path, ColorSpace space = ColorSpace::Linear,
-                        int maxSize = kDefaultMaxImageSize);
+                        int maxSize = kDefaultMaxImageSize, TextureBudget* budget = nullptr);
 
     bool empty() const { return levels_.empty(); }
     int width() const { return levels_.empty() ? 0 : levels_[0].width; }

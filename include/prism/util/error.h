@@ -11,9 +11,15 @@
 namespace prism {
 
 /// An error in the user's input. The message names the file, the place and the problem.
+/// Control bytes in it (a NUL from a JSON string "a\u0000c", an escape sequence from a file
+/// name) are written as \xNN, so the message is never cut short or garbles a terminal; line
+/// breaks and tabs stay.
 class Error : public std::runtime_error {
 public:
-    explicit Error(const std::string& message) : std::runtime_error(message) {}
+    explicit Error(const std::string& message) : std::runtime_error(printableMessage(message)) {}
+
+    /// `message` with control bytes other than '\n' and '\t' written as \xNN.
+    static std::string printableMessage(const std::string& message);
 };
 
 [[noreturn]] void checkFailed(const char* expr, const char* file, int line);
