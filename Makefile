@@ -74,9 +74,12 @@ fuzz: sanitize-build
 # leaves the checkout clean). `make bench-docs` (or `make bench BENCH_DOCS=1`) then copies the
 # plots into docs/, for a run whose figures go to docs/PERFORMANCE.md.
 # BENCH_ARGS=--quick for a short run, --full for every scene x resolution x thread count.
+# The Python comparison (bench/python/bench_python.py: prism's package against moderngl, VTK and
+# Open3D, each that runs headless) follows; PY_BENCH_ARGS="--frames 20" shortens it.
 BENCH_ARGS ?=
 BENCH_DOCS ?=
 BENCH_PLOTS = $(BUILD)/bench/perf-triangles.png $(BUILD)/bench/perf-pixels.png
+PY_BENCH_ARGS ?=
 bench:
 	@scripts/install-deps.sh --bench
 	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
@@ -84,6 +87,8 @@ bench:
 	./$(BUILD)/bench/prism_bench_scenes $(BENCH_ARGS) --csv $(BUILD)/bench/scenes.csv
 	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv $(BUILD)/bench
 	$(if $(BENCH_DOCS),cp $(BENCH_PLOTS) docs/ && echo "prism: copied the plots into docs/")
+	@cmake --build $(BUILD) -j $(JOBS) --target prism_python
+	/usr/bin/python3 bench/python/bench_python.py --build $(BUILD) $(PY_BENCH_ARGS)
 
 # Copies the last `make bench` run's plots into docs/ (run `make bench` first).
 bench-docs:
