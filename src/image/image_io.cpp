@@ -12,8 +12,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <sstream>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -44,15 +46,27 @@ void writeFileAtomic(const std::string& path, const std::string& bytes) {
     hidden += target.filename().string();
     hidden += ".tmp.XXXXXX";
     const std::string tmpl = (dir / hidden).string();
+    // The name is made and registered for removal on SIGINT/SIGTERM *before* the file is created
+    // (O_EXCL), so a signal at any moment finds it (mkstemp would create it before we knew its
+    // name). The suffix: six characters from a per-call random number, tried until unused.
+    struct Tracked {
+        int slot = -1;
+        ~Tracked() { untrackTempFile(slot); }
+    } tracked;
     std::vector<char> name(tmpl.begin(), tmpl.end());
     name.push_back('\0');
-    const int fd = mkstemp(name.data());
+    static constexpr char kChars[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+    std::random_device entropy;
+    int fd = -1;
+    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+        std::uint64_t r = (std::uint64_t(entropy()) << 32) ^ entropy();
+        for (std::size_t k = name.size() - 7; k + 1 < name.size(); ++k, r /= 62) name[k] = kChars[r % 62];
+        untrackTempFile(tracked.slot);
+        tracked.slot = trackTempFile(name.data());
+        fd = ::open(name.data(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+        if (fd < 0 && errno != EEXIST) break;
+    }
     if (fd < 0) throw Error(path + ": cannot create a temporary file: " + std::strerror(errno));
-    // Removed by the CLI's SIGINT/SIGTERM handler if the process is stopped before the rename.
-    struct Tracked {
-        int slot;
-        ~Tracked() { untrackTempFile(slot); }
-    } tracked{trackTempFile(name.data())};
     std::size_t written = 0;
     while (written < bytes.size()) {
         const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);

@@ -429,6 +429,9 @@ void readCamera(const Node& n, Camera& c) {
     if (n.has("near")) c.near = float(n["near"].number());
     if (n.has("far")) c.far = float(n["far"].number());
     if (n.has("ortho")) c.orthoHalfHeight = float(n["ortho"].number(1e-9, 1e30));
+    // As prism render checks it: info and render must judge a scene file the same way.
+    if (!(c.near < c.far))
+        n.fail("the near plane (" + Node::fmt(c.near) + ") must be closer than the far plane (" + Node::fmt(c.far) + ")");
     try {
         (void)c.view();
         (void)c.projection(1.0f);
@@ -623,11 +626,14 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         // The renderers need the inverse transpose for normals: a transform that flattens the
         // object (a scale of 0, a matrix of rank < 3) is refused here, with its place.
         try {
-            (void)normalMatrix(Mat4(model));
+            const Mat4 m(model);
+            for (const auto& col : m.c)
+                if (!isFinite(col.xyz()) || !std::isfinite(col.w)) throw Error("not finite");
+            (void)normalMatrix(m);
         } catch (const Error&) {
             (n.has("transform") ? n["transform"] : n)
                 .fail("the transform is singular (a scale of 0 or a matrix of rank < 3, here or in an enclosing "
-                      "group): it flattens the object, whose normals are then undefined");
+                      "group: it flattens the object, whose normals are then undefined) or its values overflow a float");
         }
     }
     const int material = n.has("material") ? materialRef(n["material"], L) : 0;

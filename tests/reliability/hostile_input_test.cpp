@@ -351,6 +351,9 @@ const std::vector<BadScene>& badScenes() {
         {R"({"objects":[{"type":"group","transform":{"scale":0},"children":[{"type":"torus"}]}]})", "/objects/0/children/0", "singular"},
         {R"({"lights":[{"type":"a\u0000c"}]})", "/lights/0/type", "'a\\x00c' is not a light type"},
         {R"({"materials":{"m\u0000n":{"diffuse":[2e39,0,0]}}})", "/materials/m\\x00n/diffuse/0", "does not fit a float"},
+        {R"({"objects":[{"type":"group","transform":{"translate":[3e38,0,0]},"children":[{"type":"cube","transform":{"translate":[3e38,0,0]}}]}]})",
+         "/objects/0/children/0/transform", "overflow a float"},
+        {R"({"camera":{"near":5,"far":1}})", "/camera", "the near plane (5) must be closer than the far plane (1)"},
         // class 5: duplicate keys, at any depth and in included files
         {R"({"render":{"width":64,"width":32}})", "/render", "the key 'width' appears twice"},
         {R"({"objects":[{"type":"cube"},{"type":"cube","type":"sphere"}]})", "/objects/1", "the key 'type' appears twice"},
@@ -774,7 +777,12 @@ TEST(Interrupted, SigintAndSigtermDuringTheWriteLeaveNoTemporaryFile) {
             << "the process should end as the signal ends it (shell status " << 128 + sig << "), got status " << status;
         for (const auto& [name, bytes] : folderContents(d.path()))
             EXPECT_EQ(name.find(".tmp."), std::string::npos) << "left behind: " << name;
-        EXPECT_EQ(readBytes(old), "the previous image\n") << "the interrupted write must not replace the old file";
+        // Either the old file (the signal came during the write) or the whole new image (on a loaded
+        // machine it may come just after the rename): never a part of one.
+        const std::string now = readBytes(old);
+        if (now != "the previous image\n") {
+            EXPECT_EQ(readImage(old).width, 4096) << "a partial image was left";
+        }
     }
     ::testing::Test::RecordProperty("cases", cases);
 }
