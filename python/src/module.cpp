@@ -371,6 +371,8 @@ struct PyScene {
     /// What a loaded scene file asks for (shade, cull, samples, renderer...); defaults otherwise.
     RenderSettings settings;
     RendererKind renderer = RendererKind::Raster;
+    /// The image size a camera from intrinsics set as scene.camera holds for.
+    std::optional<std::pair<int, int>> cameraSize;
     /// The scene as the renderers last saw it, shared with them; null after any change, so a
     /// Renderer knows when its copy (and the ray caster's BVH) must be rebuilt.
     mutable std::shared_ptr<const Scene> frozen;
@@ -535,13 +537,19 @@ void flipRows(const std::vector<U>& plane, T* out, int width, int height, int ch
 
 class PyRenderer {
 public:
-    PyRenderer(int width, int height, int threads, int samples)
+    PyRenderer(int width, int height, int threads, int samples, std::size_t maxPixels)
         : width_(sizeValue(width, "width", 1, 16384)), height_(sizeValue(height, "height", 1, 16384)),
           samples_(samples) {
         if (threads < 0) throw py::value_error("threads: must be >= 0 (0: one per core)");
         if (threads > 256) throw py::value_error("threads: " + std::to_string(threads) + " is out of range [0, 256]");
         if (samples < 1 || samples > 64)
             throw py::value_error("samples: " + std::to_string(samples) + " is out of range [1, 64]");
+        // The CLI's --max-pixels limit (its default 2^26), so a typo cannot ask for gigabytes.
+        const std::size_t n = std::size_t(width_) * std::size_t(height_) * std::size_t(samples_);
+        if (n > maxPixels)
+            throw py::value_error(std::to_string(width_) + " x " + std::to_string(height_) + " pixels x " +
+                                  std::to_string(samples_) + " samples = " + std::to_string(n) +
+                                  " is over the limit of " + std::to_string(maxPixels) + " (max_pixels= raises it)");
         pool_ = std::make_unique<ThreadPool>(threads);
     }
 
@@ -580,9 +588,10 @@ public:
         s.wantUv = (mask & kUv) != 0;
         s.wantTriangleId = (mask & (kTriangleId | kObjectId)) != 0;
         Camera cam = camera ? camera->camera : ps.scene.camera;
-        if (camera && camera->size && (camera->size->first != width_ || camera->size->second != height_))
-            throw py::value_error("camera: made from intrinsics for " + std::to_string(camera->size->first) + " x " +
-                                  std::to_string(camera->size->second) + " pixels, but the renderer is " +
+        const std::optional<std::pair<int, int>> size = camera ? camera->size : ps.cameraSize;
+        if (size && (size->first != width_ || size->second != height_))
+            throw py::value_error("camera: made from intrinsics for " + std::to_string(size->first) + " x " +
+                                  std::to_string(size->second) + " pixels, but the renderer is " +
                                   std::to_string(width_) + " x " + std::to_string(height_));
         validating([&] {
             (void)cam.view();
@@ -926,10 +935,12 @@ PYBIND11_MODULE(_prism, m) {
                       [](const PyScene& s) {
                           PyCamera c;
                           c.camera = s.scene.camera;
+                          c.size = s.cameraSize;
                           return c;
                       },
                       [](PyScene& s, const PyCamera& c) {
                           s.scene.camera = c.camera;
+                          s.cameraSize = c.size;
                           s.changed();
                       })
         .def_property("background",
@@ -969,8 +980,8 @@ PYBIND11_MODULE(_prism, m) {
     m.def("load", &loadPath, py::arg("path"));
 
     py::class_<PyRenderer>(m, "Renderer")
-        .def(py::init<int, int, int, int>(), py::arg("width"), py::arg("height"), py::arg("threads") = 0,
-             py::arg("samples") = 1)
+        .def(py::init<int, int, int, int, std::size_t>(), py::arg("width"), py::arg("height"), py::arg("threads") = 0,
+             py::arg("samples") = 1, py::arg("max_pixels") = std::size_t(1) << 26)
         .def_property_readonly("width", &PyRenderer::width)
         .def_property_readonly("height", &PyRenderer::height)
         .def_property_readonly("threads", &PyRenderer::threads)
