@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -206,11 +207,16 @@ void writeNormalAov(const std::string& path, const Framebuffer& fb) {
         writePfm3(path, fb.width, fb.height, v);
         return;
     }
-    writeImage(path, planeImage(fb, [&](std::size_t i) {
-                   const Vec3& n = fb.normal[i];
-                   if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f) return packRgba8(0, 0, 0);
-                   return packRgba8(unit8(0.5f + 0.5f * n.x), unit8(0.5f + 0.5f * n.y), unit8(0.5f + 0.5f * n.z));
-               }));
+    writeImage(path, normalAovImage(fb));
+}
+
+Image8 normalAovImage(const Framebuffer& fb) {
+    if (fb.normal.empty()) throw Error("the normal AOV was not rendered (RenderSettings::wantNormal)");
+    return planeImage(fb, [&](std::size_t i) {
+        const Vec3& n = fb.normal[i];
+        if (n.x == 0.0f && n.y == 0.0f && n.z == 0.0f) return packRgba8(0, 0, 0);
+        return packRgba8(unit8(0.5f + 0.5f * n.x), unit8(0.5f + 0.5f * n.y), unit8(0.5f + 0.5f * n.z));
+    });
 }
 
 void writeUvAov(const std::string& path, const Framebuffer& fb) {
@@ -220,11 +226,16 @@ void writeUvAov(const std::string& path, const Framebuffer& fb) {
         writePfm3(path, fb.width, fb.height, v);
         return;
     }
-    writeImage(path, planeImage(fb, [&](std::size_t i) {
-                   const Vec2& t = fb.uv[i];
-                   if (!std::isfinite(t.x) || !std::isfinite(t.y)) return packRgba8(0, 0, 0);
-                   return packRgba8(unit8(t.x - std::floor(t.x)), unit8(t.y - std::floor(t.y)), 0);
-               }));
+    writeImage(path, uvAovImage(fb));
+}
+
+Image8 uvAovImage(const Framebuffer& fb) {
+    if (fb.uv.empty()) throw Error("the uv AOV was not rendered (RenderSettings::wantUv)");
+    return planeImage(fb, [&](std::size_t i) {
+        const Vec2& t = fb.uv[i];
+        if (!std::isfinite(t.x) || !std::isfinite(t.y)) return packRgba8(0, 0, 0);
+        return packRgba8(unit8(t.x - std::floor(t.x)), unit8(t.y - std::floor(t.y)), 0);
+    });
 }
 
 void writeTriangleIdAov(const std::string& path, const Framebuffer& fb) {
@@ -240,12 +251,17 @@ void writeTriangleIdAov(const std::string& path, const Framebuffer& fb) {
         writePfm(path, fb.width, fb.height, v);
         return;
     }
-    writeImage(path, planeImage(fb, [&](std::size_t i) {
-                   const std::int32_t id = fb.triangleId[i];
-                   if (id == Framebuffer::kAovNoPrimitive) return packRgba8(0, 0, 0);
-                   if (id == Framebuffer::kAovLine) return packRgba8(255, 255, 255);
-                   return idFalseColor(id);
-               }));
+    writeImage(path, triangleIdAovImage(fb));
+}
+
+Image8 triangleIdAovImage(const Framebuffer& fb) {
+    if (fb.triangleId.empty()) throw Error("the triangle id AOV was not rendered (RenderSettings::wantTriangleId)");
+    return planeImage(fb, [&](std::size_t i) {
+        const std::int32_t id = fb.triangleId[i];
+        if (id == Framebuffer::kAovNoPrimitive) return packRgba8(0, 0, 0);
+        if (id == Framebuffer::kAovLine) return packRgba8(255, 255, 255);
+        return idFalseColor(id);
+    });
 }
 
 namespace {
@@ -368,9 +384,10 @@ FloatImage decodePfm(std::string_view bytes, const std::string& name) {
     img.width = integer("width");
     img.height = integer("height");
     const std::string scaleText = token("scale");
-    double scaleValue = 0;
-    const auto [p, ec] = std::from_chars(scaleText.data(), scaleText.data() + scaleText.size(), scaleValue);
-    if (ec != std::errc() || p != scaleText.data() + scaleText.size() || scaleValue == 0 || !std::isfinite(scaleValue))
+    // strtod, not from_chars: the WebAssembly build's standard library has no floating from_chars.
+    char* scaleEnd = nullptr;
+    const double scaleValue = std::strtod(scaleText.c_str(), &scaleEnd);
+    if (scaleEnd != scaleText.c_str() + scaleText.size() || scaleValue == 0 || !std::isfinite(scaleValue))
         throw Error(name + ": PFM header: the scale '" + scaleText + "' is not a non-zero number");
     if (scaleValue > 0) throw Error(name + ": a big-endian PFM (positive scale); prism reads little-endian PFM files");
     ++at;  // the one white space character after the scale

@@ -46,6 +46,11 @@ void writeTriangleIdAov(const std::string& path, const Framebuffer& fb);
 /// levels per id, so consecutive ids always differ visibly; every channel is in [48, 240], so
 /// no id is black (the background) or white (lines).
 Rgba8 idFalseColor(std::int32_t id);
+/// The PNG forms of the three AOVs as images in memory (row 0 at the top), for a viewer that
+/// shows them without a file (the web page); each throws prism::Error if the plane is missing.
+Image8 normalAovImage(const Framebuffer& fb);
+Image8 uvAovImage(const Framebuffer& fb);
+Image8 triangleIdAovImage(const Framebuffer& fb);
 
 /// The texture memory a render may use by default (`prism render --max-texture-bytes`): a
 /// 4096 x 4096 texture takes 149 MiB (its decoded RGBA8 image and mip chain), an 8000 x 8000
