@@ -8,6 +8,7 @@
 #include <chrono>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 
@@ -25,7 +26,8 @@ namespace prism {
 
 namespace raster {
 
-namespace {
+// Named, not anonymous: FrameStorage::Data (a class with linkage) holds these types.
+namespace frame_detail {
 
 void addStats(RasterStats& sum, const RasterStats& s) {
     sum.trianglesIn += s.trianglesIn;
@@ -132,7 +134,74 @@ struct TileScratch {
     LineScratch lines;
 };
 
-}  // namespace
+struct ChunkRange {
+    std::size_t draw, begin, end;
+};
+
+bool sameSpheres(const std::vector<Sphere>& a, const std::vector<Sphere>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Sphere& x, const Sphere& y) {
+        return x.center == y.center && x.radius == y.radius && x.material == y.material && x.shade == y.shade &&
+               x.slices == y.slices && x.stacks == y.stacks;
+    });
+}
+bool samePlanes(const std::vector<Plane>& a, const std::vector<Plane>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Plane& x, const Plane& y) {
+        return x.point == y.point && x.normal == y.normal && x.halfSize == y.halfSize && x.material == y.material &&
+               x.shade == y.shade;
+    });
+}
+
+}  // namespace frame_detail
+using namespace frame_detail;
+
+/// Everything renderInto keeps from frame to frame (see FrameStorage in renderer.h). Vectors are
+/// cleared or assigned, never shrunk, so their storage serves the next frame.
+struct FrameStorage::Data {
+    // The analytic primitives as tessellated for the last frame, and what they were made from
+    // (an infinite plane's square reaches past the far plane, so it depends on the camera).
+    std::vector<Sphere> spheres;
+    std::vector<Plane> planes;
+    Vec3 eye;
+    float far = 0;
+    bool analyticValid = false;
+    std::vector<MeshInstance> analytic;
+
+    std::vector<VertexBuffer> vertices;  ///< per draw, while its window is assembled
+    std::vector<VertexBuffer> spare;     ///< buffers between uses
+    std::vector<SetupChunk> slots;       ///< a batch's chunks
+    SetupChunk lineChunk;
+    std::vector<TileScratch> scratch;    ///< per thread
+    std::vector<std::unique_ptr<TileSamples>> kept, keptSpare;  ///< multisampled tiles across batches
+    std::vector<ChunkRange> ranges;
+    std::vector<IndexRange> chunkIndices;
+    std::vector<VertexWindow> windowOf;
+    std::vector<char> windowFirst, windowLast, windowed;
+    std::vector<std::size_t> windowSum, windowCount;
+    std::vector<std::uint64_t> tilePassed;
+
+    /// The analytic primitives of `scene` as meshes, tessellated again only when they changed.
+    const std::vector<MeshInstance>& analyticOf(const Scene& scene) {
+        bool infinite = false;
+        for (const Plane& p : scene.planes) infinite = infinite || !(p.halfSize > 0);
+        const bool same = analyticValid && sameSpheres(spheres, scene.spheres) && samePlanes(planes, scene.planes) &&
+                          (!infinite || (eye == scene.camera.eye && far == scene.camera.far));
+        if (!same) {
+            analyticValid = false;
+            analytic = tessellateAnalytic(scene);
+            spheres = scene.spheres;
+            planes = scene.planes;
+            eye = scene.camera.eye;
+            far = scene.camera.far;
+            analyticValid = true;
+        }
+        return analytic;
+    }
+};
+
+FrameStorage::FrameStorage() : data_(std::make_unique<Data>()) {}
+FrameStorage::~FrameStorage() = default;
+FrameStorage::FrameStorage(FrameStorage&&) noexcept = default;
+FrameStorage& FrameStorage::operator=(FrameStorage&&) noexcept = default;
 
 namespace {
 
@@ -143,6 +212,8 @@ void checkSettings(const RenderSettings& settings) {
         throw Error("image size " + std::to_string(W) + "x" + std::to_string(H) + " is outside 1.." +
                     std::to_string(kMaxFramebufferSize));
     samplePattern(settings.samples);  // throws for unsupported counts
+    static_assert(kTileSize == kRegionTileSize, "a region tile of RenderSettings::tileMask is one raster tile");
+    (void)tileSelected(settings, 0, 0);  // throws for a mask of the wrong size
 }
 
 /// Sizes the AOV planes of `fb` that `settings` asks for (the tiles clear them) and drops the
@@ -175,9 +246,27 @@ void copyAov(const AovPlanes& from, std::size_t i, const AovPlanes& to, std::siz
     if (from.id) to.id[o] = from.id[i];
 }
 
-/// Resolves the samples `sm` of `tile` into the framebuffer: the average of the samples (box
-/// filter); depth, distance and the other AOVs of the nearest sample (the first of equally near
-/// ones).
+/// One pixel's resolve from its S samples: the rounded average colour (box filter) and which
+/// sample is the nearest (the first of equally near ones), whose depth and AOVs the pixel takes.
+struct ResolvedPixel {
+    Rgba8 color;
+    std::size_t nearest;
+};
+ResolvedPixel resolvePixel(const Rgba8* color, const float* depth, int S) {
+    unsigned sum[4] = {0, 0, 0, 0};
+    std::size_t nearest = 0;
+    for (int s = 0; s < S; ++s) {
+        const Rgba8 c = color[s];
+        for (int ch = 0; ch < 4; ++ch) sum[ch] += channel(c, ch);
+        if (depth[s] < depth[nearest]) nearest = std::size_t(s);
+    }
+    const unsigned half = unsigned(S) / 2;
+    return {packRgba8(std::uint8_t((sum[0] + half) / unsigned(S)), std::uint8_t((sum[1] + half) / unsigned(S)),
+                      std::uint8_t((sum[2] + half) / unsigned(S)), std::uint8_t((sum[3] + half) / unsigned(S))),
+            nearest};
+}
+
+/// Resolves the samples `sm` of `tile` into the framebuffer (resolvePixel per pixel).
 void resolveTile(const TileSamples& sm, const TileTarget& tile, Framebuffer& fb) {
     const int S = tile.samples;
     const AovPlanes fbAov = aovPlanesOf(fb, 0);
@@ -191,26 +280,43 @@ void resolveTile(const TileSamples& sm, const TileTarget& tile, Framebuffer& fb)
                 copyAov(tile.aov, base, fbAov, out);
                 continue;
             }
-            unsigned sum[4] = {0, 0, 0, 0};
-            int nearest = 0;
-            for (int s = 0; s < S; ++s) {
-                const Rgba8 c = sm.color[base + std::size_t(s)];
-                for (int ch = 0; ch < 4; ++ch) sum[ch] += channel(c, ch);
-                if (sm.depth[base + std::size_t(s)] < sm.depth[base + std::size_t(nearest)]) nearest = s;
-            }
-            const unsigned half = unsigned(S) / 2;
-            fb.color[out] = packRgba8(std::uint8_t((sum[0] + half) / unsigned(S)), std::uint8_t((sum[1] + half) / unsigned(S)),
-                                      std::uint8_t((sum[2] + half) / unsigned(S)), std::uint8_t((sum[3] + half) / unsigned(S)));
-            fb.depth[out] = sm.depth[base + std::size_t(nearest)];
-            if (tile.distance) fb.distance[out] = sm.distance[base + std::size_t(nearest)];
-            copyAov(tile.aov, base + std::size_t(nearest), fbAov, out);
+            const ResolvedPixel r = resolvePixel(sm.color.data() + base, sm.depth.data() + base, S);
+            fb.color[out] = r.color;
+            fb.depth[out] = sm.depth[base + r.nearest];
+            if (tile.distance) fb.distance[out] = sm.distance[base + r.nearest];
+            copyAov(tile.aov, base + r.nearest, fbAov, out);
         }
+}
+
+/// Copies the samples `sm` of `tile` into the frame's sample buffer (renderRasterSamples), or
+/// (`load`) the frame's samples of the tile into `sm` (renderRasterSamplesOver).
+void copyTileSamples(TileSamples& sm, const TileTarget& tile, SampleBuffer& frame, bool load) {
+    const std::size_t S = std::size_t(tile.samples);
+    auto copy = [&](auto& tilePlane, auto& framePlane, std::size_t t, std::size_t f, std::size_t n) {
+        if (framePlane.empty()) return;
+        if (load) std::copy_n(framePlane.data() + f, n, tilePlane.data() + t);
+        else std::copy_n(tilePlane.data() + t, n, framePlane.data() + f);
+    };
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const std::size_t t = tile.index(tile.x0, y), f = frame.index(tile.x0, y, 0);
+        const std::size_t n = std::size_t(tile.x1 - tile.x0) * S;
+        copy(sm.color, frame.color, t, f, n);
+        copy(sm.depth, frame.depth, t, f, n);
+        copy(sm.distance, frame.distance, t, f, n);
+        copy(sm.normal, frame.normal, t, f, n);
+        copy(sm.uv, frame.uv, t, f, n);
+        copy(sm.id, frame.id, t, f, n);
+    }
 }
 
 /// The whole pipeline into `fb`. `fbCleared`: fb already holds the background, depth 1 and
 /// (if wanted) distance +inf everywhere; otherwise each tile clears its own pixels first.
+/// `keep` (several samples a pixel): the tiles' samples go there, sized already, instead of
+/// being resolved into fb; with `drawOver`, each tile starts from keep's samples instead of
+/// clearing them.
 RasterResult renderInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
-                        const RasterDebug& debug, Framebuffer& fb, bool fbCleared) {
+                        const RasterDebug& debug, Framebuffer& fb, bool fbCleared, FrameStorage::Data& st,
+                        SampleBuffer* keep = nullptr, bool drawOver = false) {
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const Clock::time_point t0 = Clock::now();
@@ -243,7 +349,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     const Clock::time_point t1 = Clock::now();
     // Stage 1 per draw: resolve state, transform and light the vertices.
     // Analytic spheres and planes are tessellated here; the ray caster keeps them exact.
-    const std::vector<MeshInstance> analytic = tessellateAnalytic(scene);
+    const std::vector<MeshInstance>& analytic = st.analyticOf(scene);
     // The triangle id AOV's numbering (primitive_ids.h): tessellateAnalytic makes one instance
     // per sphere, then one per plane with a usable normal.
     const PrimitiveIds ids = primitiveIds(scene);
@@ -291,7 +397,11 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             }
     }
     PRISM_CHECK(drawSource.size() == draws.size());
-    std::vector<VertexBuffer> vertices(draws.size());
+    std::vector<VertexBuffer>& vertices = st.vertices;
+    for (VertexBuffer& v : vertices)
+        if (v.cx.capacity() > 0) st.spare.push_back(std::move(v));  // left by an exception
+    vertices.clear();
+    vertices.resize(draws.size());
     const Clock::time_point t2 = Clock::now();
 
     // Stages 2-5 + binning run per fixed-size chunk of triangles. The frame is drawn in batches
@@ -301,10 +411,8 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // draws that batch's lists on top of the earlier ones. Budget and group are fixed, never
     // derived from the thread count, and each tile still draws every chunk's list in submission
     // order, so the bytes do not depend on them.
-    struct ChunkRange {
-        std::size_t draw, begin, end;
-    };
-    std::vector<ChunkRange> ranges;
+    std::vector<ChunkRange>& ranges = st.ranges;
+    ranges.clear();
     for (std::size_t d = 0; d < draws.size(); ++d) {
         const std::size_t nt = draws[d].mesh->triangleCount();
         for (std::size_t b = 0; b < nt; b += kChunkTriangles) ranges.push_back({d, b, std::min(nt, b + kChunkTriangles)});
@@ -322,7 +430,8 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     }
     for (const SceneCurve& curve : scene.curves)
         for (Stroke& st : curveStrokes(curve, viewProjection, W, H, scene.background)) strokes.push_back(std::move(st));
-    SetupChunk lineChunk;
+    SetupChunk& lineChunk = st.lineChunk;
+    lineChunk.reset();
     const bool hasLines = !strokes.empty();
     if (hasLines) {
         DrawContext eyeOnly;
@@ -360,16 +469,22 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // else its vertex stage runs once, whole.
     const std::size_t spanChunks = debug.vertexWindowChunks > 0 ? debug.vertexWindowChunks : kWindowChunks;
     const std::size_t span = std::max<std::size_t>(1, spanChunks / group) * group;
-    std::vector<IndexRange> chunkIndices(ranges.size());
+    std::vector<IndexRange>& chunkIndices = st.chunkIndices;
+    chunkIndices.resize(ranges.size());
     pool.parallelFor(int(ranges.size()), [&](int k, int) {
         const ChunkRange& r = ranges[std::size_t(k)];
         const DrawContext& d = draws[r.draw];
         chunkIndices[std::size_t(k)] =
             indexRange(d.mesh->indices.data() + 3 * r.begin, 3 * (r.end - r.begin), d.simdAssembly);
     });
-    std::vector<VertexWindow> windowOf(ranges.size());  // the window of chunk k
-    std::vector<char> windowFirst(ranges.size(), 0), windowLast(ranges.size(), 0);
-    std::vector<std::size_t> windowSum(draws.size(), 0), windowCount(draws.size(), 0);
+    std::vector<VertexWindow>& windowOf = st.windowOf;  // the window of chunk k
+    windowOf.resize(ranges.size());
+    std::vector<char>&windowFirst = st.windowFirst, &windowLast = st.windowLast;
+    windowFirst.assign(ranges.size(), 0);
+    windowLast.assign(ranges.size(), 0);
+    std::vector<std::size_t>&windowSum = st.windowSum, &windowCount = st.windowCount;
+    windowSum.assign(draws.size(), 0);
+    windowCount.assign(draws.size(), 0);
     for (std::size_t g = 0; g < ranges.size(); g += span) {
         const std::size_t ge = std::min(ranges.size(), g + span);
         for (std::size_t k = g; k < ge;) {
@@ -385,20 +500,26 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             k = j;
         }
     }
-    std::vector<char> windowed(draws.size(), 0);
+    std::vector<char>& windowed = st.windowed;
+    windowed.assign(draws.size(), 0);
     for (std::size_t d = 0; d < draws.size(); ++d)
         windowed[d] = !debug.wholeVertexBuffers && windowCount[d] > 1 &&
                       16 * windowSum[d] <= kWindowOverlap16 * draws[d].mesh->positions.size();
     std::size_t verticesHeld = 0;
     auto vertexStage = [&](std::size_t d, const VertexWindow& w) {
         verticesHeld -= vertices[d].size();
-        vertices[d] = runVertexStage(draws[d], pool, w);
+        if (vertices[d].cx.capacity() == 0 && !st.spare.empty()) {
+            vertices[d] = std::move(st.spare.back());
+            st.spare.pop_back();
+        }
+        runVertexStage(draws[d], pool, w, vertices[d]);
         verticesHeld += vertices[d].size();
         result.verticesShaded += vertices[d].size();
         result.peakVertices = std::max(result.peakVertices, verticesHeld);
     };
-    auto freeVertices = [&](std::size_t d) {
+    auto freeVertices = [&](std::size_t d) {  // back to the spare buffers, storage kept
         verticesHeld -= vertices[d].size();
+        st.spare.push_back(std::move(vertices[d]));
         vertices[d] = VertexBuffer();
     };
     double vertexMs = ms(t1, t2), setupMs = ms(t2, Clock::now()), rasterMs = 0;
@@ -410,9 +531,16 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // batch that touches it until its resolve.
     const bool direct = S == 1 && !debug.countCoverage;
     const std::size_t tileSamples = std::size_t(kTileSize) * kTileSize * std::size_t(S);
-    std::vector<TileScratch> scratch(std::size_t(pool.size()));
-    std::vector<std::unique_ptr<TileSamples>> kept(direct ? 0 : std::size_t(grid.count()));
-    std::vector<std::uint64_t> tilePassed(std::size_t(grid.count()), 0);
+    std::vector<TileScratch>& scratch = st.scratch;
+    if (scratch.size() < std::size_t(pool.size())) scratch.resize(std::size_t(pool.size()));
+    std::vector<std::unique_ptr<TileSamples>>& kept = st.kept;
+    for (auto& k : kept)
+        if (k) st.keptSpare.push_back(std::move(k));  // left by an exception
+    kept.clear();
+    kept.resize(direct ? 0 : std::size_t(grid.count()));
+    std::vector<std::uint64_t>& tilePassed = st.tilePassed;
+    tilePassed.assign(std::size_t(grid.count()), 0);
+    std::mutex keptMutex;  // the spare multisampled tiles, taken and given back by the tiles
     if (settings.progress) settings.progress->total += (long long)(ranges.size() + (hasLines ? 1 : 0)) + grid.count();
     const bool simd = settings.simd && simdKernelsAvailable();
     // RasterDebug::probe: the tile holding the probed pixel draws its bin primitive by primitive
@@ -522,12 +650,15 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
             const std::size_t t = std::size_t(tileIndex);
             if (lastBatch && settings.progress) ++settings.progress->done;
+            // A tile the mask leaves out draws nothing (it is cleared, and resolved as cleared).
+            const bool drawn = tileSelected(settings, tileIndex % grid.tilesX, tileIndex / grid.tilesX);
             bool any = false;
-            for (const SetupChunk& c : batch)
-                if (c.bins.start[t] != c.bins.start[t + 1]) {
-                    any = true;
-                    break;
-                }
+            if (drawn)
+                for (const SetupChunk& c : batch)
+                    if (c.bins.start[t] != c.bins.start[t + 1]) {
+                        any = true;
+                        break;
+                    }
             const bool clearDirect = direct && firstBatch && !fbCleared;
             if (!any && !clearDirect && !(lastBatch && !direct)) return;
             TileScratch& sc = scratch[std::size_t(thread)];
@@ -563,10 +694,18 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                     if (lastBatch) {
                         sm = &sc.samples;
                     } else {
-                        kept[t] = std::make_unique<TileSamples>();
+                        {
+                            std::lock_guard lock(keptMutex);
+                            if (!st.keptSpare.empty()) {
+                                kept[t] = std::move(st.keptSpare.back());
+                                st.keptSpare.pop_back();
+                            }
+                        }
+                        if (!kept[t]) kept[t] = std::make_unique<TileSamples>();
                         sm = kept[t].get();
                     }
                     sm->clear(tileSamples, settings, clear, debug.countCoverage);
+                    if (keep && drawOver) copyTileSamples(*sm, tile, *keep, true);
                 }
                 tile.color = sm->color.data();
                 tile.depth = sm->depth.data();
@@ -578,11 +717,12 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             }
 
             // The tile's bin in this batch: every chunk's list for this tile, in submission order.
-            if (t == probeTile) {
+            if (t == probeTile && drawn) {
                 probeBin(batch, tile, result.probe);
                 if (lastBatch && !direct) probeFinal(tile, result.probe);
             } else {
                 for (const SetupChunk& c : batch) {
+                    if (!drawn) break;  // cleared only
                     const std::uint32_t b = c.bins.start[t], e = c.bins.start[t + 1];
                     for (std::uint32_t k = b; k < e;) {
                         const std::uint32_t entry = c.bins.entries[k];
@@ -604,8 +744,12 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                         for (int s = 0; s < S; ++s)
                             result.coverage[fb.index(x, y) * std::size_t(S) + std::size_t(s)] =
                                 sm->coverage[tile.index(x, y) + std::size_t(s)];
-            resolveTile(*sm, tile, fb);
-            kept[t].reset();
+            if (keep) copyTileSamples(*sm, tile, *keep, false);
+            else resolveTile(*sm, tile, fb);
+            if (kept[t]) {
+                std::lock_guard lock(keptMutex);
+                st.keptSpare.push_back(std::move(kept[t]));
+            }
         });
     };
 
@@ -613,7 +757,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // runs when a window's first chunk comes up, freed after its last; a whole draw's when its first chunk
     // comes up, freed after its last: only assembly reads the vertex buffers), until the batch reaches the budget or the chunks run out; then draw it. The
     // chunks' storage is reused by the next batch. The line chunk goes last, with the last group.
-    std::vector<SetupChunk> slots;
+    std::vector<SetupChunk>& slots = st.slots;
     std::size_t next = 0;
     bool first = true, last = false;
     while (!last) {
@@ -675,6 +819,34 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     return result;
 }
 
+/// A framebuffer of the settings' size, cleared to the background, with the AOV planes they ask for.
+Framebuffer framebufferFor(const Scene& scene, const RenderSettings& settings) {
+    Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
+    if (settings.wantDistance) fb.enableDistance();
+    if (settings.wantNormal) fb.enableNormal();
+    if (settings.wantUv) fb.enableUv();
+    if (settings.wantTriangleId) fb.enableTriangleId();
+    return fb;
+}
+
+/// One sample a pixel: a framebuffer's planes are a sample buffer's, moved without copies.
+void movePlanes(Framebuffer& from, SampleBuffer& to) {
+    to.color = std::move(from.color);
+    to.depth = std::move(from.depth);
+    to.distance = std::move(from.distance);
+    to.normal = std::move(from.normal);
+    to.uv = std::move(from.uv);
+    to.id = std::move(from.triangleId);
+}
+void movePlanes(SampleBuffer& from, Framebuffer& to) {
+    to.color = std::move(from.color);
+    to.depth = std::move(from.depth);
+    to.distance = std::move(from.distance);
+    to.normal = std::move(from.normal);
+    to.uv = std::move(from.uv);
+    to.triangleId = std::move(from.id);
+}
+
 }  // namespace
 
 RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
@@ -682,19 +854,93 @@ RasterResult renderRasterDetailed(const Scene& scene, const RenderSettings& sett
     checkSettings(settings);
     // A fresh image is filled once by its constructor (a resize would zero it, then the tiles
     // would clear it again).
-    Framebuffer fb(settings.width, settings.height, toRgba8(scene.background));
-    if (settings.wantDistance) fb.enableDistance();
-    if (settings.wantNormal) fb.enableNormal();
-    if (settings.wantUv) fb.enableUv();
-    if (settings.wantTriangleId) fb.enableTriangleId();
-    RasterResult r = renderInto(scene, settings, pool, debug, fb, true);
+    Framebuffer fb = framebufferFor(scene, settings);
+    FrameStorage::Data storage;
+    RasterResult r = renderInto(scene, settings, pool, debug, fb, true, storage);
     r.framebuffer = std::move(fb);
     return r;
 }
 
 RasterStats renderRasterInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
-                             Framebuffer& target) {
-    return renderInto(scene, settings, pool, {}, target, false).stats;
+                             Framebuffer& target, FrameStorage* storage) {
+    if (storage) return renderInto(scene, settings, pool, {}, target, false, storage->data()).stats;
+    FrameStorage::Data local;
+    return renderInto(scene, settings, pool, {}, target, false, local).stats;
+}
+
+SampleBuffer renderRasterSamples(const Scene& scene, const RenderSettings& settings, ThreadPool& pool) {
+    checkSettings(settings);
+    SampleBuffer out;
+    out.width = settings.width;
+    out.height = settings.height;
+    out.samples = settings.samples;
+    Framebuffer fb = framebufferFor(scene, settings);
+    if (settings.samples == 1) {
+        // One sample a pixel: the framebuffer is the sample buffer.
+        FrameStorage::Data storage;
+        renderInto(scene, settings, pool, {}, fb, true, storage);
+        movePlanes(fb, out);
+        return out;
+    }
+    const std::size_t n = std::size_t(settings.width) * std::size_t(settings.height) * std::size_t(settings.samples);
+    out.color.resize(n);
+    out.depth.resize(n);
+    if (settings.wantDistance) out.distance.resize(n);
+    if (settings.wantNormal) out.normal.resize(n);
+    if (settings.wantUv) out.uv.resize(n);
+    if (settings.wantTriangleId) out.id.resize(n);
+    FrameStorage::Data storage;
+    renderInto(scene, settings, pool, {}, fb, true, storage, &out);
+    return out;
+}
+
+void renderRasterSamplesOver(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
+                             SampleBuffer& target) {
+    checkSettings(settings);
+    const std::size_t n = std::size_t(settings.width) * std::size_t(settings.height) * std::size_t(settings.samples);
+    auto planeOk = [&](std::size_t size, bool wanted) { return size == (wanted ? n : 0); };
+    if (target.width != settings.width || target.height != settings.height || target.samples != settings.samples ||
+        !planeOk(target.color.size(), true) || !planeOk(target.depth.size(), true) ||
+        !planeOk(target.distance.size(), settings.wantDistance) || !planeOk(target.normal.size(), settings.wantNormal) ||
+        !planeOk(target.uv.size(), settings.wantUv) || !planeOk(target.id.size(), settings.wantTriangleId))
+        throw Error("renderRasterSamplesOver: the sample buffer's size or planes are not those the settings ask for");
+    if (settings.samples > 1) {
+        Framebuffer fb = framebufferFor(scene, settings);
+        FrameStorage::Data storage;
+        renderInto(scene, settings, pool, {}, fb, true, storage, &target, true);
+        return;
+    }
+    // One sample a pixel: the samples are a framebuffer, drawn on as it is.
+    Framebuffer fb;
+    fb.width = target.width;
+    fb.height = target.height;
+    movePlanes(target, fb);
+    FrameStorage::Data storage;
+    renderInto(scene, settings, pool, {}, fb, true, storage);
+    movePlanes(fb, target);
+}
+
+Framebuffer resolveSamples(const SampleBuffer& sb) {
+    PRISM_CHECK(sb.samples >= 1 && sb.color.size() == std::size_t(sb.width) * std::size_t(sb.height) * std::size_t(sb.samples));
+    Framebuffer fb(sb.width, sb.height, 0);
+    const std::size_t S = std::size_t(sb.samples);
+    if (!sb.distance.empty()) fb.enableDistance();
+    if (!sb.normal.empty()) fb.enableNormal();
+    if (!sb.uv.empty()) fb.enableUv();
+    if (!sb.id.empty()) fb.enableTriangleId();
+    for (std::size_t i = 0; i < fb.color.size(); ++i) {
+        const std::size_t base = i * S;
+        const ResolvedPixel r = S == 1 ? ResolvedPixel{sb.color[base], 0}
+                                       : resolvePixel(sb.color.data() + base, sb.depth.data() + base, int(S));
+        const std::size_t k = base + r.nearest;
+        fb.color[i] = r.color;
+        fb.depth[i] = sb.depth[k];
+        if (!sb.distance.empty()) fb.distance[i] = sb.distance[k];
+        if (!sb.normal.empty()) fb.normal[i] = sb.normal[k];
+        if (!sb.uv.empty()) fb.uv[i] = sb.uv[k];
+        if (!sb.id.empty()) fb.triangleId[i] = sb.id[k];
+    }
+    return fb;
 }
 
 }  // namespace raster

@@ -394,13 +394,16 @@ Framebuffer renderRaycast(const Scene& scene, const RenderSettings& settings, Th
 }
 
 Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool) {
+    Framebuffer fb;
+    renderRaycastInto(accel, settings, pool, fb);
+    return fb;
+}
+
+void renderRaycastInto(const SceneAccel& accel, const RenderSettings& settings, ThreadPool& pool, Framebuffer& fb) {
     const Scene& scene = accel.scene();
     const int width = std::max(settings.width, 1), height = std::max(settings.height, 1);
-    Framebuffer fb(width, height, toRgba8(scene.background));
-    if (settings.wantDistance) fb.enableDistance();
-    if (settings.wantNormal) fb.enableNormal();
-    if (settings.wantUv) fb.enableUv();
-    if (settings.wantTriangleId) fb.enableTriangleId();
+    fb.reset(width, height, toRgba8(scene.background), settings.wantDistance, settings.wantNormal, settings.wantUv,
+             settings.wantTriangleId);
     const bool wantAov = settings.wantNormal || settings.wantUv || settings.wantTriangleId;
     const PrimitiveIds ids = primitiveIds(scene);
     if (settings.wantTriangleId && ids.count > kMaxPrimitiveIds)
@@ -410,6 +413,8 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
     const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel)};
     const int samples = std::clamp(settings.samples, 1, kMaxSamples);
     const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
+    static_assert(kRegionTileSize % kTile == 0, "a region tile of RenderSettings::tileMask is whole ray tiles");
+    (void)tileSelected(settings, 0, 0);  // throws for a mask of the wrong size
     const PixelContext ctx{accel, scene, camera, tracer, ids, samples, wantAov};
 
     if (settings.progress) settings.progress->total += tilesX * tilesY;
@@ -417,6 +422,7 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
         if (settings.progress) ++settings.progress->done;
         const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
         const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+        if (!tileSelected(settings, x0 / kRegionTileSize, y0 / kRegionTileSize)) return;  // left as cleared
         // One sample per pixel: the tile's primary rays are cast first, in packets of 4 x 2
         // pixels (SceneAccel::intersect8 gives the hits intersect() gives one ray at a time).
         std::array<Hit, kTile * kTile> tileHit;
@@ -454,7 +460,6 @@ Framebuffer renderRaycast(const SceneAccel& accel, const RenderSettings& setting
                 }
             }
     });
-    return fb;
 }
 
 }  // namespace prism

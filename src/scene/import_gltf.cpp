@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "scene/gltf_schema.h"
+#include "prism/util/path.h"
 #include "scene/import_common.h"
 
 #ifdef PRISM_HAVE_TINYGLTF
@@ -481,7 +482,7 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     tinygltf::Model model;
     std::string err, warnText;
     const std::string base = folderOf(path);
-    const bool binary = import_detail::lowerExtension(path) == ".glb" || bytes.compare(0, 4, "glTF") == 0;
+    const bool binary = lowerExtension(path) == ".glb" || bytes.compare(0, 4, "glTF") == 0;
     const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
     if (bytes.size() > std::numeric_limits<unsigned>::max()) fail(path, "glTF files over 4 GiB are not supported");
     if (binary) checkGlbContainer(path, bytes);

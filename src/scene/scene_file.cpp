@@ -23,6 +23,7 @@
 #include "prism/scene/texturing.h"
 #include "prism/util/error.h"
 #include "prism/util/input_file.h"
+#include "prism/util/path.h"
 
 namespace prism {
 
@@ -885,6 +886,8 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
     L.out.textureBytes = L.textures.used;
     return std::move(L.out);
 }
+
+bool isSceneFile(const std::string& path) { return lowerExtension(path) == ".json"; }
 
 SceneFile loadSceneFile(const std::string& path, const SceneLimits& limits) {
     return parseSceneFile(readInputFile(path, limits.maxFileBytes, "SceneLimits::maxFileBytes"), path, limits);
