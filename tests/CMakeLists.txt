@@ -162,15 +162,22 @@ if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
     "sortlast_msaa_np3|3|same|--distribute sort-last --samples 4 --normal-out @n.pfm"
     "sortlast_empty_share_np4|4|same|@scene:two_objects --distribute sort-last"
     "sortlast_demo_curves_np2|2|same|@demo --distribute sort-last"
+    "sortlast_raycast_np3|3|same|--distribute sort-last --renderer raycast --depth-out @depth.pfm --id-out @id.pfm"
+    "sortlast_raycast_ssaa_np4|4|same|--distribute sort-last --renderer raycast --samples 4 --normal-out @n.pfm --distance-out @d.pfm"
+    "sortlast_raycast_shadows_refused_np2|2|refused:shadow rays need the whole scene|--distribute sort-last --renderer raycast --shadows"
     "tiles_np2|2|same|--distribute tiles"
     "tiles_np3|3|same|--distribute tiles --samples 4 --depth-out @depth.pfm"
     "tiles_raycast_np4|4|same|--distribute tiles --renderer raycast --shadows --bounces 2"
     "frames_np3|3|frames|--distribute frames --orbit 5"
     "frames_raycast_np2|2|frames|--distribute frames --orbit 3 --renderer raycast"
+    "frames_camera_list_np3|3|frames|@scene:cameras --distribute frames --depth-out @depth.png"
     "fail_load_np3|3|fail:1|--distribute sort-last"
     "fail_render_np4|4|fail:2:render|--distribute tiles"
     "fail_exit_np2|2|fail:1:exit|--distribute sort-last"
-    "max_triangles_np4|4|limit|--distribute sort-last")
+    "max_triangles_np4|4|limit|--distribute sort-last"
+    "stl_ranges_np3|3|same|@stl:90x40 --distribute sort-last --id-out @id.pfm --normal-out @n.pfm --samples 2"
+    "stl_ranges_raycast_fit_np2|2|same|@stl:60x30 --distribute sort-last --renderer raycast --fit --depth-out @d.pfm"
+    "stl_ranges_max_triangles_np4|4|limit|@stl:150x80 --distribute sort-last")
   foreach(spec IN LISTS PRISM_MPI_TESTS)
     string(REPLACE "|" ";" parts "${spec}")
     list(GET parts 0 name)

@@ -11,6 +11,7 @@
 #include "prism/raster/views.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/framing.h"
+#include "prism/scene/import_range.h"
 #include "prism/scene/import.h"
 #include "prism/scene/primitive_ids.h"
 #include "prism/shading/texture.h"
@@ -96,7 +97,9 @@ SceneFile loadScene(const SceneRequest& rq) {
     ImportedScene imported;  // a glTF file's cameras and lights
     TextureBudget textures;  // every texture of the render: the scene file's, the mesh's, the request's
     textures.maxBytes = rq.limits.maxTextureBytes;
+    std::optional<Aabb> wholeBounds;  // of the whole mesh file, when only a range of it is read
     const bool meshInput = !rq.input.empty() && !isSceneFile(rq.input);
+    if (rq.triangles && !meshInput) throw UsageError("only a mesh file is read by triangle ranges");
     if (rq.input.empty()) file = demoSceneFile();
     else if (!meshInput) file = loadSceneFile(rq.input, rq.limits);
     else {
@@ -107,37 +110,62 @@ SceneFile loadScene(const SceneRequest& rq) {
         importOptions.allowOutsidePaths = rq.limits.allowOutsidePaths;
         importOptions.textureBudget = &textures;
         importOptions.maxTextureSize = rq.limits.maxTextureSize;
-        auto mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
-        if (mesh->normals.empty()) computeVertexNormals(*mesh);
         MeshInstance inst;
+        std::shared_ptr<Mesh> mesh;
+        if (rq.triangles) {
+            MeshFileRange part = loadMeshRange(rq.input, rq.triangles->begin, rq.triangles->end, importOptions);
+            wholeBounds = part.fileBounds;
+            inst.firstId = std::int64_t(rq.triangles->begin);
+            mesh = std::make_shared<Mesh>(std::move(part.mesh));
+        } else {
+            mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
+        }
+        if (mesh->normals.empty()) computeVertexNormals(*mesh);
         inst.mesh = std::move(mesh);
         inst.fromFile = true;
         file.scene.meshes.push_back(std::move(inst));
     }
     Scene& scene = file.scene;
-    if (rq.fit) fitScene(scene);
+    if (rq.fit && wholeBounds) {
+        // The whole file's bounds, fitted as fitScene fits the scene's (a scale and a translation
+        // move each bound to the transformed bound).
+        const Mat4 fit = fitTransform(*wholeBounds);
+        for (auto& inst : scene.meshes) inst.model = fit * inst.model;
+        Aabb moved;
+        for (int k = 0; k < 8; ++k)
+            moved.extend(transformPoint(fit, Vec3(k & 1 ? wholeBounds->hi.x : wholeBounds->lo.x,
+                                                  k & 2 ? wholeBounds->hi.y : wholeBounds->lo.y,
+                                                  k & 4 ? wholeBounds->hi.z : wholeBounds->lo.z)));
+        wholeBounds = moved;
+    } else if (rq.fit) {
+        fitScene(scene);
+    }
     Camera& cam = scene.camera;
     if (meshInput) {
         // A mesh file has no camera: frame its bounding box, unless the request places the camera.
-        const Aabb box = meshAndSphereBounds(scene);
+        const Aabb box = wholeBounds ? *wholeBounds : meshAndSphereBounds(scene);
         if (rq.fovy) cam.fovy = *rq.fovy;
         frameBox(cam, box, {0, 0, 1}, rq.eye);
         if (rq.target) cam.target = *rq.target;
         if (!imported.cameras.empty() && !rq.eye && !rq.target)
             applyImportedCamera(cam, imported.cameras.front(), box, rq.nearPlane);
-    } else {
-        if (rq.eye) cam.eye = *rq.eye;
-        if (rq.target) cam.target = *rq.target;
     }
-    if (rq.nearPlane) cam.near = *rq.nearPlane;
-    if (rq.farPlane) cam.far = *rq.farPlane;
-    if (rq.gaze) {
-        if (rq.target) throw UsageError("give --target or --gaze, not both");
-        cam.target = cam.eye + *rq.gaze;
-    }
-    if (rq.up) cam.up = *rq.up;
-    if (rq.fovy) cam.fovy = *rq.fovy;
-    if (rq.ortho) cam.orthoHalfHeight = *rq.ortho;
+    if (rq.gaze && rq.target) throw UsageError("give --target or --gaze, not both");
+    // The request's camera changes, on the scene's camera and on each of a camera list's.
+    auto adjust = [&](Camera& c) {
+        if (!meshInput) {
+            if (rq.eye) c.eye = *rq.eye;
+            if (rq.target) c.target = *rq.target;
+        }
+        if (rq.nearPlane) c.near = *rq.nearPlane;
+        if (rq.farPlane) c.far = *rq.farPlane;
+        if (rq.gaze) c.target = c.eye + *rq.gaze;
+        if (rq.up) c.up = *rq.up;
+        if (rq.fovy) c.fovy = *rq.fovy;
+        if (rq.ortho) c.orthoHalfHeight = *rq.ortho;
+    };
+    adjust(cam);
+    for (Camera& c : file.cameras) adjust(c);
     if (!rq.lights.empty()) scene.lights = rq.lights;
     else if (!imported.lights.empty()) scene.lights = importedLights(imported.lights);
     else if (scene.lights.empty() && !file.hasLights) scene.lights.push_back(defaultLight(cam));
@@ -163,12 +191,22 @@ SceneFile loadScene(const SceneRequest& rq) {
     if (rq.bounces) s.bounces = *rq.bounces;
     if (rq.renderer) file.renderer = *rq.renderer;
     s.threads = rq.threads;
-    // Validate the camera now, so a bad one is reported before any work.
-    if (!(cam.near < cam.far))
-        throw Error("the near plane (" + std::to_string(cam.near) + ") must be closer than the far plane (" +
-                    std::to_string(cam.far) + ")");
-    (void)cam.view();
-    (void)cam.projection(float(s.width) / float(s.height));
+    // Validate the cameras now, so a bad one is reported before any work.
+    auto check = [&](const Camera& c, const std::string& which) {
+        try {
+            if (!(c.near < c.far))
+                throw Error("the near plane (" + std::to_string(c.near) + ") must be closer than the far plane (" +
+                            std::to_string(c.far) + ")");
+            (void)c.view();
+            (void)c.projection(float(s.width) / float(s.height));
+        } catch (const Error& e) {
+            if (which.empty()) throw;
+            throw Error(which + ": " + e.what());
+        }
+    };
+    check(cam, "");
+    for (std::size_t i = 0; i < file.cameras.size(); ++i)
+        check(file.cameras[i], rq.input + ": /cameras/" + std::to_string(i));
     checkPixels(s, rq.maxPixels);
     if (s.bounces > rq.limits.maxDepth)
         throw Error("the scene asks for " + std::to_string(s.bounces) + " bounces, over --max-depth " +

@@ -19,6 +19,7 @@
 #include "prism/raster/renderer.h"
 #include "prism/raster/views.h"
 #include "prism/raycast/raycaster.h"
+#include "prism/scene/import_range.h"
 #include "prism/scene/tessellate.h"
 #include "prism/scene/warnings.h"
 #include "prism/util/parallel.h"
@@ -106,14 +107,17 @@ output:
                             colour per id (black nothing, white lines)
   --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
-                            (and the --depth-out, ... --id-out files numbered likewise)
+                            (and the --depth-out, ... --id-out files numbered likewise); a scene
+                            file's "cameras" list is rendered the same way, one frame per camera
   --frames N --stats        render N times after one warm-up and print the frame times
   -q, --quiet               print nothing but errors (warnings included)
 distributed (under mpirun; docs/DISTRIBUTED.md):
   --distribute sort-last|tiles|frames   share the render between the MPI job's processes:
                             sort-last: each holds a part of the geometry, the images composited
-                            by depth (the rasterizer; --max-triangles then limits each part);
-                            tiles: the image in tiles; frames: the frames of --orbit N. Rank 0
+                            by depth (the rasterizer, or the ray caster without --shadows and
+                            --bounces; --max-triangles then limits each part);
+                            tiles: the image in tiles; frames: the frames of --orbit N or of
+                            the scene file's "cameras" list. Rank 0
                             writes the image (frames: each frame's renderer). The same bytes as
                             one process.
 limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.md):
@@ -411,7 +415,19 @@ static int runRenderDistributed(const Options& o) {
     RenderSettings settings;
     job.load = [&](SceneFile& file, int rank, int processes) {
         SceneRequest mine = o.request;
-        if (job.mode == distributed::Mode::SortLast) mine.limits.maxTriangles = o.request.limits.maxTriangles * std::size_t(processes);
+        bool ownShare = false;
+        if (job.mode == distributed::Mode::SortLast) {
+            mine.limits.maxTriangles = o.request.limits.maxTriangles * std::size_t(processes);
+            // A mesh file that can be read by ranges: this process reads only its share of it.
+            if (!mine.input.empty() && !isSceneFile(mine.input))
+                if (const std::optional<std::size_t> n = rangeReadableTriangles(mine.input)) {
+                    const std::vector<std::size_t> counts{*n};
+                    const distributed::Share s =
+                        distributed::splitShares(counts, processes, distributed::kMinSplitTriangles)[std::size_t(rank)];
+                    mine.triangles = SceneRequest::TriangleRange{s.begin, s.end};
+                    ownShare = true;
+                }
+        }
         file = loadScene(mine);
         if (!o.quiet && rank == 0) {
             for (const std::string& line : file.warnings) std::fprintf(stderr, "prism: %s\n", line.c_str());
@@ -422,8 +438,10 @@ static int runRenderDistributed(const Options& o) {
         if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") file.settings.simd = false;
         cameraOnly.camera = file.scene.camera;
         settings = file.settings;
+        return ownShare;
     };
-    job.write = [&](const Framebuffer& fb, int frame) {
+    job.write = [&](const Framebuffer& fb, int frame, const Camera& camera) {
+        cameraOnly.camera = camera;
         writeOutputs(fb, o.outputs, {&cameraOnly, &settings, nullptr}, frame);
         if (!o.quiet && !o.stats)
             std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", outputPaths(o.outputs, frame).front().c_str(), fb.width, fb.height);
@@ -485,6 +503,17 @@ int runRender(const std::vector<std::string>& args) {
                          outputPaths(o.outputs, frame).front().c_str(), image.width(), image.height());
     };
 
+    if (!file.cameras.empty()) {
+        // The scene file's camera list: one frame per camera, numbered as an orbit's.
+        if (o.orbit > 0)
+            throw UsageError("--orbit: " + o.request.input + " has a \"cameras\" list, which gives the frames; leave out --orbit");
+        for (std::size_t i = 0; i < file.cameras.size(); ++i) {
+            scene.camera = file.cameras[i];
+            renderOnce();
+            write(int(i));
+        }
+        return 0;
+    }
     if (o.orbit > 0) {
         // A turntable: the eye circles the target about the up axis, one frame per step.
         const Camera start = scene.camera;

@@ -4,9 +4,10 @@
 # CHECK:
 #   same        render once in one process and once under `mpirun -np NP`; every output
 #               file must be byte-identical
-#   frames      the same for the numbered files of an --orbit
+#   frames      the same for the numbered files of an --orbit or a scene's camera list
 #   fail:R[:S]  process R fails on purpose (PRISM_TEST_FAIL_RANK=R:S): the job must end with
 #               status != 0 within the timeout, print "rank R" once, and write no output
+#   refused:T   the distributed render is refused with a message containing T, no output
 #   limit       a scene over --max-triangles for one process renders with NP processes, each
 #               share under the limit, with the single-process bytes; --stats gives NP lines
 # Arguments: @NAME.EXT is an output file (one per run); @demo renders the built-in demo;
@@ -51,6 +52,40 @@ cat > "$dir/two_objects.json" <<'JSON'
 }
 JSON
 
+cat > "$dir/cameras.json" <<'JSON'
+{
+  "camera": {"target": [0, 0.3, 0], "near": 0.5, "far": 20},
+  "cameras": [{"eye": [0, 1.5, 5]}, {"eye": [5, 1, 0], "near": 1, "far": 12}, {"eye": [-3, 3, 3], "fovy": 60},
+              {"eye": [0, 6, 0.5]}, {"eye": [2, 0.5, -4], "ortho": 2}],
+  "render": {"width": 96, "height": 72},
+  "lights": [{"type": "point", "position": [3, 5, 4]}],
+  "objects": [
+    {"type": "plane", "size": 6, "divisions": 2},
+    {"type": "cube", "size": 1, "transform": {"translate": [-0.8, 0.5, 0]}},
+    {"type": "sphere", "center": [0.8, 0.5, 0], "radius": 0.5}
+  ]
+}
+JSON
+
+# stl FILE SLICESxRINGS: a binary STL torus of 2 x slices x rings triangles (shared vertices).
+stl() {
+  python3 - "$1" "${2%x*}" "${2#*x}" <<'PY'
+import math, struct, sys
+out, slices, rings = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+def p(i, j):
+    u, v = 2 * math.pi * (i % slices) / slices, 2 * math.pi * (j % rings) / rings
+    return ((1 + 0.4 * math.cos(v)) * math.cos(u), 0.4 * math.sin(v), (1 + 0.4 * math.cos(v)) * math.sin(u))
+rec = struct.Struct('<12fH')
+with open(out, 'wb') as f:
+    f.write(b'prism test torus'.ljust(80, b' ') + struct.pack('<I', 2 * slices * rings))
+    for i in range(slices):
+        for j in range(rings):
+            a, b, c, d = p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1)
+            f.write(rec.pack(0, 0, 0, *a, *c, *b, 0))
+            f.write(rec.pack(0, 0, 0, *a, *d, *c, 0))
+PY
+}
+
 # The arguments of one run ("one" or "mpi"): outputs renamed per run, inputs resolved.
 input=("$dir/mix.json")
 declare -a rest=()
@@ -59,6 +94,7 @@ for a in "$@"; do
   case "$a" in
     @demo) input=(--width 160 --height 120) ;;
     @scene:*) input=("$dir/${a#@scene:}.json") ;;
+    @stl:*) input=("$dir/torus.stl"); stl "$dir/torus.stl" "${a#@stl:}" ;;
     @*) outputs+=("${a#@}"); rest+=("$a") ;;
     *) rest+=("$a") ;;
   esac
@@ -98,6 +134,10 @@ case "$check" in
     done
     ((n > 1)) || fail "no frames"
     [[ $(ls "$dir"/mpi_*.png | wc -l) -eq $n ]] || fail "the frame counts differ"
+    for o in "${outputs[@]}"; do  # the AOV files, numbered likewise
+      for f in "$dir/one-${o%.*}"_*."${o##*.}"; do compare "$f" "${f/one-/mpi-}"; done
+      [[ $(ls "$dir/mpi-${o%.*}"_* | wc -l) -eq $n ]] || fail "the $o frame counts differ"
+    done
     echo "same bytes: $n frames ($np processes)"
     ;;
   fail:*)
@@ -117,6 +157,13 @@ case "$check" in
     fi
     echo "rank $rank failed: status $status after $(( $(date +%s) - start )) s, no output"
     ;;
+  refused:*)
+    timeout 60 "${mpi[@]}" "$prism" render "${dist[@]}" -q > "$dir/out.txt" 2> "$dir/err.txt" && fail "the job exited 0"
+    cat "$dir/err.txt"
+    grep -q "prism render: error: rank 0: .*${check#refused:}" "$dir/err.txt" || fail "expected: ${check#refused:}"
+    ls "$dir"/mpi* 2>/dev/null && fail "an output file was written"
+    echo "refused: ${check#refused:}"
+    ;;
   limit)
     total=$("$prism" render "${one[@]}" -q --stats | sed -n 's/^triangles=\([0-9]*\).*/\1/p')
     # The meshes' triangles (the analytic sphere and plane come tessellated in the total).
@@ -133,6 +180,9 @@ case "$check" in
     [[ $(grep -c '^rank=.*peak_rss_mib=' "$dir/stats.txt") -eq $np ]] || fail "expected $np rank lines"
     awk -v l="$limit" '/^rank=/ { for (i = 1; i <= NF; ++i) if ($i ~ /^triangles=/) { split($i, t, "="); if (t[2] + 0 > l) bad = 1 } }
                        END { exit bad }' "$dir/stats.txt" || fail "a share is over the limit"
+    if [[ ${input[0]} == *.stl ]]; then  # each process read only its share of the file
+      [[ $(grep -c '^rank=.* read=ranges ' "$dir/stats.txt") -eq $np ]] || fail "expected every process to read by ranges"
+    fi
     echo "$total triangles over --max-triangles $limit: rendered by $np processes, same bytes"
     ;;
   *) fail "unknown check $check" ;;
