@@ -24,7 +24,8 @@ namespace {
 
 /// The texture request: generated coordinates, the one texture on every material (else the
 /// meshes' own textures), then the sampler and environment on every texture.
-void applyTextures(const TextureRequest& t, const SceneLimits& limits, Scene& scene, std::vector<std::string>& warnings) {
+void applyTextures(const TextureRequest& t, const SceneLimits& limits, Scene& scene, std::vector<std::string>& warnings,
+                   TextureBudget& budget) {
     if (t.uv) applyUvMapping(scene, *t.uv);
     const ColorSpace space = t.srgb ? ColorSpace::Srgb : ColorSpace::Linear;
     if (t.texture) {
@@ -33,11 +34,12 @@ void applyTextures(const TextureRequest& t, const SceneLimits& limits, Scene& sc
         else src.file = *t.texture;
         src.space = space;
         src.maxSize = limits.maxTextureSize;
+        src.budget = &budget;
         TextureMap map;
         map.texture = std::make_shared<const Texture>(makeTexture(src));
         textureEveryMaterial(scene, map);
     } else {
-        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings, limits.maxTextureSize);
+        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings, limits.maxTextureSize, &budget);
     }
     for (TextureMap& map : scene.textures) {
         Sampler& s = map.sampler;
@@ -93,6 +95,8 @@ void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
 SceneFile loadScene(const SceneRequest& rq) {
     SceneFile file;
     ImportedScene imported;  // a glTF file's cameras and lights
+    TextureBudget textures;  // every texture of the render: the scene file's, the mesh's, the request's
+    textures.maxBytes = rq.limits.maxTextureBytes;
     std::optional<Aabb> wholeBounds;  // of the whole mesh file, when only a range of it is read
     const bool meshInput = !rq.input.empty() && !isSceneFile(rq.input);
     if (rq.triangles && !meshInput) throw UsageError("only a mesh file is read by triangle ranges");
@@ -103,6 +107,9 @@ SceneFile loadScene(const SceneRequest& rq) {
         importOptions.scene = &imported;
         importOptions.maxTriangles = rq.limits.maxTriangles;
         importOptions.warnings = &file.warnings;
+        importOptions.allowOutsidePaths = rq.limits.allowOutsidePaths;
+        importOptions.textureBudget = &textures;
+        importOptions.maxTextureSize = rq.limits.maxTextureSize;
         MeshInstance inst;
         std::shared_ptr<Mesh> mesh;
         if (rq.triangles) {
@@ -166,7 +173,8 @@ SceneFile loadScene(const SceneRequest& rq) {
     if (rq.twoSided) scene.lightModel.twoSided = true;
     if (rq.background) scene.background = *rq.background;
     if (rq.material) replaceMaterials(scene, *rq.material);
-    applyTextures(rq.textures, rq.limits, scene, file.warnings);
+    textures.used += file.textureBytes;  // one budget for the scene file's textures and the request's
+    applyTextures(rq.textures, rq.limits, scene, file.warnings, textures);
     // Settings: the file's, then those the request sets.
     RenderSettings& s = file.settings;
     if (rq.width) s.width = *rq.width;

@@ -127,6 +127,11 @@ limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.
                             most N (default 64, at most 1000)
   --max-texture-size N      texture images at most N texels wide and high, checked from the
                             file's header before decoding (default 8192, at most 65536)
+  --max-texture-bytes N     texture memory at most N bytes (decoded images with their mipmaps,
+                            counted from each image's header before decoding; default 268435456)
+  --allow-outside-paths     let files name files outside their own folder (absolute paths,
+                            ".." escapes: a scene's meshes and textures, an OBJ's mtllib and
+                            map_Kd, a glTF's buffers and images); refused by default
 
 examples:
   prism render -o demo.png
@@ -331,6 +336,8 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--max-triangles") q.limits.maxTriangles = countValue(r);
         else if (f == "--max-depth") q.limits.maxDepth = r.intValue(1, kMaxSceneDepth);
         else if (f == "--max-texture-size") q.limits.maxTextureSize = r.intValue(1, kMaxTextureSize);
+        else if (f == "--allow-outside-paths") q.limits.allowOutsidePaths = true;
+        else if (f == "--max-texture-bytes") q.limits.maxTextureBytes = countValue(r);
         else throw UsageError("unknown option '" + f + "' (see 'prism render --help')");
     }
     if (q.bounces && *q.bounces > q.limits.maxDepth)
@@ -423,7 +430,8 @@ static int runRenderDistributed(const Options& o) {
         }
         file = loadScene(mine);
         if (!o.quiet && rank == 0) {
-            const std::string w = warningSummary(file.scene, {});
+            for (const std::string& line : file.warnings) std::fprintf(stderr, "prism: %s\n", line.c_str());
+            const std::string w = warningSummary(file.scene, file.warnings);
             if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
         }
         requestOutputs(o.outputs, file.scene, file.settings);
@@ -461,7 +469,10 @@ int runRender(const std::vector<std::string>& args) {
     if (o.distribute) return runRenderDistributed(o);
     SceneFile file = loadScene(o.request);
     if (!o.quiet) {
-        const std::string w = warningSummary(file.scene, {});
+        // The importers' and texture loader's warnings, each on its line (as prism info prints
+        // them), then the count of everything.
+        for (const std::string& line : file.warnings) std::fprintf(stderr, "prism: %s\n", line.c_str());
+        const std::string w = warningSummary(file.scene, file.warnings);
         if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
     }
     Scene& scene = file.scene;

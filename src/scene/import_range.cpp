@@ -12,6 +12,7 @@
 
 #include "geometry/normals_weld.h"
 #include "prism/geometry/normals.h"
+#include "prism/util/input_file.h"
 #include "scene/import_common.h"
 
 namespace prism {
@@ -47,6 +48,7 @@ std::optional<BinaryStl> openBinaryStl(const std::string& path, const ImportOpti
     const fs::file_status st = fs::status(path, ec);
     if (ec || !fs::exists(st)) fail(path, "no such file");
     if (fs::is_directory(st)) fail(path, "is a folder, not a file");
+    if (!fs::is_regular_file(st)) fail(path, "not a regular file (" + fileKind(path) + ")");  // as readInputFile
     const std::uintmax_t size = fs::file_size(path, ec);
     if (ec) fail(path, "cannot determine the file's size");
     if (size > options.maxFileBytes)
