@@ -53,10 +53,12 @@ std::vector<std::array<float, 9>> rangeTestGrid(int w, int h) {
 void expectSameRangeMesh(const Mesh& a, const Mesh& b) {
     ASSERT_EQ(a.positions.size(), b.positions.size());
     ASSERT_EQ(a.normals.size(), b.normals.size());
-    if (!a.positions.empty())  // (memcmp of an empty vector's null data() is undefined)
+    if (!a.positions.empty()) {  // (memcmp of an empty vector's null data() is undefined)
         EXPECT_EQ(std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)), 0);
-    if (!a.normals.empty())
+    }
+    if (!a.normals.empty()) {
         EXPECT_EQ(std::memcmp(a.normals.data(), b.normals.data(), a.normals.size() * sizeof(Vec3)), 0);
+    }
     EXPECT_EQ(a.indices, b.indices);
     EXPECT_EQ(a.uvs.size(), b.uvs.size());
     EXPECT_EQ(a.colors.size(), b.colors.size());
