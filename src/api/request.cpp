@@ -2,8 +2,12 @@
 // (prism/api/request.h): what `prism render` and the other shells do around a renderer.
 #include "prism/api/request.h"
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
@@ -17,6 +21,7 @@
 #include "prism/shading/texture.h"
 #include "prism/util/error.h"
 #include "prism/util/path.h"
+#include "prism/util/temp_files.h"
 
 namespace prism {
 
@@ -107,6 +112,7 @@ SceneFile loadScene(const SceneRequest& rq) {
         importOptions.scene = &imported;
         importOptions.maxTriangles = rq.limits.maxTriangles;
         importOptions.warnings = &file.warnings;
+        importOptions.readFiles = &file.inputFiles;
         importOptions.allowOutsidePaths = rq.limits.allowOutsidePaths;
         importOptions.textureBudget = &textures;
         importOptions.maxTextureSize = rq.limits.maxTextureSize;
@@ -175,6 +181,12 @@ SceneFile loadScene(const SceneRequest& rq) {
     if (rq.material) replaceMaterials(scene, *rq.material);
     textures.used += file.textureBytes;  // one budget for the scene file's textures and the request's
     applyTextures(rq.textures, rq.limits, scene, file.warnings, textures);
+    // The texture images read: the request's, and the meshes' own (map_Kd, glTF images).
+    if (rq.textures.texture && !isProceduralTextureName(*rq.textures.texture)) file.inputFiles.push_back(*rq.textures.texture);
+    for (const MeshInstance& inst : scene.meshes)
+        if (inst.mesh)
+            for (const std::string& t : inst.mesh->textureFiles)
+                if (!t.empty()) file.inputFiles.push_back(t);
     // Settings: the file's, then those the request sets.
     RenderSettings& s = file.settings;
     if (rq.width) s.width = *rq.width;
@@ -269,6 +281,41 @@ void checkOutputFiles(const OutputFiles& outputs, const std::string& input) {
                 throw UsageError(std::string(outs[i].flag) + " and " + outs[j].flag + " both write '" + outs[i].path + "'");
 }
 
+void checkOutputsAgainstInputs(const OutputFiles& outputs, const std::vector<std::string>& inputs, int frames) {
+    // A file is its device and inode: a hard link, a symbolic link or another spelling of a path
+    // names the same file. Outputs that do not exist yet cannot be any input.
+    struct Id {
+        dev_t dev;
+        ino_t ino;
+        bool operator==(const Id&) const = default;
+    };
+    auto idOf = [](const std::string& path) -> std::optional<Id> {
+        struct stat st {};
+        if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+        return Id{st.st_dev, st.st_ino};
+    };
+    std::vector<std::pair<Id, std::string>> read;
+    for (const std::string& in : inputs)
+        if (const auto id = idOf(in)) read.emplace_back(*id, in);
+    const std::vector<NamedOutput> outs = namedOutputs(outputs);
+    std::vector<std::pair<Id, std::string>> written;  // (the outputs that exist already)
+    for (int frame = frames > 0 ? 0 : -1; frame < std::max(frames, 0); ++frame)
+        for (const NamedOutput& out : outs) {
+            const std::string path = frame < 0 ? out.path : numberedPath(out.path, frame);
+            const auto id = idOf(path);
+            if (!id) continue;
+            for (const auto& [inId, in] : read)
+                if (*id == inId)
+                    throw UsageError(std::string(out.flag) + ": '" + path + "' is '" + in +
+                                     "', a file this render reads; refusing to overwrite it");
+            for (const auto& [outId, other] : written)
+                if (*id == outId)
+                    throw UsageError(std::string(out.flag) + ": '" + path + "' is the same file as the output '" + other +
+                                     "'; they would overwrite each other");
+            written.emplace_back(*id, path);
+        }
+}
+
 void requestOutputs(const OutputFiles& outputs, const Scene& scene, RenderSettings& settings) {
     settings.wantDistance = outputs.distance.has_value();
     settings.wantNormal = outputs.normal.has_value();
@@ -290,32 +337,49 @@ std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame) {
 }
 
 void writeOutputs(const Framebuffer& fb, const OutputFiles& o, const OutputContext& ctx, int frame) {
-    auto name = [&](const std::string& path) { return frame < 0 ? path : numberedPath(path, frame); };
     auto isPfm = [](const std::string& path) { return lowerExtension(path) == ".pfm"; };
     if (o.depth && !isPfm(*o.depth) && !ctx.scene) throw Error("writeOutputs: the viewable depth needs the scene's camera");
     if ((o.overdraw || o.clip || o.clipped) && !(ctx.scene && ctx.settings && ctx.pool))
         throw Error("writeOutputs: the pipeline pictures need the scene, settings and pool");
+    // All or none: every file is written beside its target first, and the targets are replaced
+    // only when every one has been written (a full disk at the depth file leaves the colour file
+    // as it was).
+    StagedFiles files;
+    auto write = [&](const std::string& path, auto&& writeTo) {
+        const std::string target = frame < 0 ? path : numberedPath(path, frame);
+        const std::string temp = files.stage(target);
+        try {
+            writeTo(temp);
+        } catch (const Error& e) {
+            std::string what = e.what();  // the writers name the file they wrote: the target's
+            if (const std::size_t at = what.find(temp); at != std::string::npos) what.replace(at, temp.size(), target);
+            throw Error(what);
+        }
+    };
     Image8 img = toImage(fb);
     if (o.srgb) encodeSrgb(img);
-    writeImage(name(o.color), img);
+    write(o.color, [&](const std::string& p) { writeImage(p, img); });
     if (o.depth) {
-        if (isPfm(*o.depth)) writePfm(name(*o.depth), fb.width, fb.height, fb.depth);
+        if (isPfm(*o.depth)) write(*o.depth, [&](const std::string& p) { writePfm(p, fb.width, fb.height, fb.depth); });
         else {
             const Camera& cam = ctx.scene->camera;
-            writeImage(name(*o.depth), viewableDepth(fb, cam.near, cam.far, cam.orthographic()));
+            write(*o.depth, [&](const std::string& p) { writeImage(p, viewableDepth(fb, cam.near, cam.far, cam.orthographic())); });
         }
     }
     if (o.distance) {
-        if (isPfm(*o.distance)) writePfm(name(*o.distance), fb.width, fb.height, fb.distance);
-        else writeImage(name(*o.distance), viewableDistance(fb));
+        if (isPfm(*o.distance)) write(*o.distance, [&](const std::string& p) { writePfm(p, fb.width, fb.height, fb.distance); });
+        else write(*o.distance, [&](const std::string& p) { writeImage(p, viewableDistance(fb)); });
     }
     if (o.overdraw)
-        writeImage(name(*o.overdraw), heatMap(overdrawCounts(*ctx.scene, *ctx.settings, *ctx.pool), fb.width, fb.height));
-    if (o.clip) writeImage(name(*o.clip), clipSpacePicture(*ctx.scene, *ctx.settings, false));
-    if (o.clipped) writeImage(name(*o.clipped), clipSpacePicture(*ctx.scene, *ctx.settings, true));
-    if (o.normal) writeNormalAov(name(*o.normal), fb);
-    if (o.uv) writeUvAov(name(*o.uv), fb);
-    if (o.id) writeTriangleIdAov(name(*o.id), fb);
+        write(*o.overdraw, [&](const std::string& p) {
+            writeImage(p, heatMap(overdrawCounts(*ctx.scene, *ctx.settings, *ctx.pool), fb.width, fb.height));
+        });
+    if (o.clip) write(*o.clip, [&](const std::string& p) { writeImage(p, clipSpacePicture(*ctx.scene, *ctx.settings, false)); });
+    if (o.clipped) write(*o.clipped, [&](const std::string& p) { writeImage(p, clipSpacePicture(*ctx.scene, *ctx.settings, true)); });
+    if (o.normal) write(*o.normal, [&](const std::string& p) { writeNormalAov(p, fb); });
+    if (o.uv) write(*o.uv, [&](const std::string& p) { writeUvAov(p, fb); });
+    if (o.id) write(*o.id, [&](const std::string& p) { writeTriangleIdAov(p, fb); });
+    files.commit();
 }
 
 }  // namespace prism

@@ -429,6 +429,7 @@ static int runRenderDistributed(const Options& o) {
                 }
         }
         file = loadScene(mine);
+        checkOutputsAgainstInputs(o.outputs, file.inputFiles, file.cameras.empty() ? o.orbit : int(file.cameras.size()));
         if (!o.quiet && rank == 0) {
             for (const std::string& line : file.warnings) std::fprintf(stderr, "prism: %s\n", line.c_str());
             const std::string w = warningSummary(file.scene, file.warnings);
@@ -468,6 +469,7 @@ int runRender(const std::vector<std::string>& args) {
     checkOutputFiles(o.outputs, o.request.input);
     if (o.distribute) return runRenderDistributed(o);
     SceneFile file = loadScene(o.request);
+    checkOutputsAgainstInputs(o.outputs, file.inputFiles, file.cameras.empty() ? o.orbit : int(file.cameras.size()));
     if (!o.quiet) {
         // The importers' and texture loader's warnings, each on its line (as prism info prints
         // them), then the count of everything.
@@ -503,6 +505,22 @@ int runRender(const std::vector<std::string>& args) {
                          outputPaths(o.outputs, frame).front().c_str(), image.width(), image.height());
     };
 
+    // Numbered frames (a camera list, an orbit): frame i's files are all written or none, and a
+    // failure says which frames are on disk and which are not.
+    auto writeFrame = [&](int i, int count) {
+        try {
+            write(i);
+        } catch (const Error& e) {
+            const std::vector<std::string> first = outputPaths(o.outputs, 0);
+            std::string done = i == 0 ? "no frame was written"
+                                      : (i == 1 ? "frame 0 was written (" + first.front() + ")"
+                                                : "frames 0-" + std::to_string(i - 1) + " were written (" + first.front() + " to " +
+                                                      outputPaths(o.outputs, i - 1).front() + ")");
+            const std::string notDone = i == count - 1 ? "frame " + std::to_string(i) + " was not"
+                                                       : "frames " + std::to_string(i) + "-" + std::to_string(count - 1) + " were not";
+            throw Error(std::string(e.what()) + "; of " + std::to_string(count) + " frames, " + done + ", " + notDone);
+        }
+    };
     if (!file.cameras.empty()) {
         // The scene file's camera list: one frame per camera, numbered as an orbit's.
         if (o.orbit > 0)
@@ -510,7 +528,7 @@ int runRender(const std::vector<std::string>& args) {
         for (std::size_t i = 0; i < file.cameras.size(); ++i) {
             scene.camera = file.cameras[i];
             renderOnce();
-            write(int(i));
+            writeFrame(int(i), int(file.cameras.size()));
         }
         return 0;
     }
@@ -522,7 +540,7 @@ int runRender(const std::vector<std::string>& args) {
             const Mat4 turn = rotate(360.0f * float(i) / float(o.orbit), axis);
             scene.camera.eye = start.target + transformVector(turn, start.eye - start.target);
             renderOnce();
-            write(i);
+            writeFrame(i, o.orbit);
         }
         return 0;
     }

@@ -168,9 +168,15 @@ TMat4<T> orthographic(T l, T r, T b, T t, T n, T f) {
 template <typename T>
 TMat4<T> frustum(T l, T r, T b, T t, T n, T f) {
     checkVolume(l, r, b, t, n, f, true);
+    T depthOffset = T(-2) * f * n / (f - n);
+    // The product f n overflows a float for planes beyond about 1e19 and underflows below about
+    // 1e-19 (a model far from the origin, framed without --fit), though the quotient fits: then
+    // it is taken in double. Ordinary planes keep their float arithmetic, and their bytes.
+    if (!std::isfinite(depthOffset) || (depthOffset == T(0)))
+        depthOffset = T(-2.0 * double(f) * double(n) / (double(f) - double(n)));
     return TMat4<T>::rows({T(2) * n / (r - l), 0, (r + l) / (r - l), 0},
                           {0, T(2) * n / (t - b), (t + b) / (t - b), 0},
-                          {0, 0, -(f + n) / (f - n), T(-2) * f * n / (f - n)},
+                          {0, 0, -(f + n) / (f - n), depthOffset},
                           {0, 0, -1, 0});
 }
 

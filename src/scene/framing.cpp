@@ -31,13 +31,22 @@ Aabb sceneBounds(const Scene& scene) {
     return box;
 }
 
+namespace {
+/// |a - b| in double: at coordinates near 1e30 the float sum of squares overflows to inf.
+float distanceInDouble(const Vec3& a, const Vec3& b) {
+    const double x = double(a.x) - b.x, y = double(a.y) - b.y, z = double(a.z) - b.z;
+    return float(std::sqrt(x * x + y * y + z * z));
+}
+float lengthInDouble(const Vec3& v) { return distanceInDouble(v, Vec3(0, 0, 0)); }
+}  // namespace
+
 void frameBox(Camera& cam, const Aabb& box, const Vec3& direction, const std::optional<Vec3>& eye) {
     if (!(length(direction) > 0)) throw Error("frameBox: the direction must be non-zero");
     const Vec3 c = box.empty() ? Vec3(0, 0, 0) : box.center();
     // The diagonal's length in double: at coordinates near 1e30 its square overflows a float.
-    const Vec3 dg = box.empty() ? Vec3(0, 0, 0) : box.diagonal();
-    const double diag = std::sqrt(double(dg.x) * dg.x + double(dg.y) * dg.y + double(dg.z) * dg.z);
-    const float radius = box.empty() ? 1.0f : std::max(float(0.5 * diag), 1e-6f);
+    const float diag = box.empty() ? 0.0f : lengthInDouble(box.diagonal());
+    // A model of any size fills the view; only a single point (no extent) gets a radius chosen here.
+    const float radius = box.empty() ? 1.0f : diag > 0 ? 0.5f * diag : 1e-6f;
     const float dist = radius / std::sin(radians(cam.fovy) * 0.5f) * 1.05f;
     cam.target = c;
     // Components of a zero direction axis stay exact (0 * dist is NaN for an infinite dist).
@@ -46,8 +55,9 @@ void frameBox(Camera& cam, const Aabb& box, const Vec3& direction, const std::op
     cam.eye = eye.value_or(Vec3(along(c.x, n.x), along(c.y, n.y), along(c.z, n.z)));
     // Keep "up" usable when looking straight down or up.
     if (length(cross(cam.up, normalize(direction))) < 1e-3f) cam.up = {0, 0, -1};
-    const float reach = distance(cam.eye, c) + radius;
-    cam.near = std::max(reach * 1e-3f, distance(cam.eye, c) - radius * 1.5f);
+    const float toCentre = distanceInDouble(cam.eye, c);
+    const float reach = toCentre + radius;
+    cam.near = std::max(reach * 1e-3f, toCentre - radius * 1.5f);
     cam.far = reach * 1.5f;
 }
 
@@ -65,7 +75,7 @@ void applyImportedCamera(Camera& cam, const ImportedCamera& c, const Aabb& box, 
     if (c.orthographic) cam.orthoHalfHeight = c.yHalfHeight;
     else cam.fovy = c.yfovDegrees;
     cam.near = nearPlane.value_or(c.znear > 0 ? c.znear : cam.near);
-    const float reach = box.empty() ? 100.0f : distance(cam.eye, box.center()) + length(box.diagonal());
+    const float reach = box.empty() ? 100.0f : distanceInDouble(cam.eye, box.center()) + lengthInDouble(box.diagonal());
     cam.far = c.zfar > cam.near ? c.zfar : std::max(reach * 1.5f, cam.near * 2);
 }
 

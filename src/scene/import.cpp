@@ -12,6 +12,7 @@ namespace prism {
 namespace import_detail {
 
 std::string readWholeFile(const std::string& path, const ImportOptions& options) {
+    if (options.readFiles) options.readFiles->push_back(path);
     std::string data = readInputFile(path, options.maxFileBytes, "ImportOptions::maxFileBytes");
     if (data.empty()) fail(path, "the file is empty");
     return data;

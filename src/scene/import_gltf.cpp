@@ -496,6 +496,7 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
         if (decoded.empty()) continue;  // tinygltf reports an empty URI
         const std::string resolved = resolveReference(path, decoded, options.allowOutsidePaths, f.where);
         external.byTinygltfPath[base + decoded] = {f.where, resolved, f.image};
+        if (options.readFiles) options.readFiles->push_back(resolved);
     }
     loader.SetFsCallbacks({&ExternalFiles::exists, &ExternalFiles::expand, &ExternalFiles::read, &ExternalFiles::write,
                            &external});

@@ -160,6 +160,7 @@ public:
         const std::string kind = fileKind(file);
         if (kind == "missing") return warnLine(file + " not found");
         if (kind == "a folder") return warnLine(file + " is a folder, not an MTL file");
+        if (options_.readFiles) options_.readFiles->push_back(file);
         const std::string text = readInputFile(file, options_.maxFileBytes, "ImportOptions::maxFileBytes");
         if (text.find('\0') != std::string::npos) return warnLine(file + " is not an MTL file (binary data)");
         if (!hasNewmtl(text)) return warnLine(file + " is not an MTL file (no newmtl line)");

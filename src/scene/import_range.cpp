@@ -97,6 +97,7 @@ std::optional<std::size_t> rangeReadableTriangles(const std::string& path, const
 }
 
 MeshFileRange loadMeshRange(const std::string& path, std::size_t begin, std::size_t end, const ImportOptions& options) {
+    if (options.readFiles) options.readFiles->push_back(path);
     std::optional<BinaryStl> f = openBinaryStl(path, options);
     if (!f) fail(path, "not a file that can be read by ranges (binary STL)");
     const std::size_t n = f->triangles;

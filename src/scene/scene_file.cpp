@@ -173,45 +173,9 @@ void addTriangles(Loader& L, std::size_t n, const Node& at) {
 /// appears twice in one object (JSON parsers keep one of them silently) is an error naming the
 /// JSON path; a number too large for a double is an error, not an exception of the parser's.
 json parseJson(const std::string& text, const std::string& path) {
-    struct Frame {
-        bool object;
-        std::set<std::string> keys;
-        std::string key;
-        std::size_t index = 0;
-    };
-    std::vector<Frame> stack;
-    auto pointer = [&] {
-        std::string p;
-        for (std::size_t k = 0; k + 1 < stack.size(); ++k)
-            p += "/" + (stack[k].object ? stack[k].key : std::to_string(stack[k].index));
-        return p;
-    };
-    auto element = [&] {  // one more element of the enclosing array
-        if (!stack.empty() && !stack.back().object) ++stack.back().index;
-    };
-    const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
-        switch (event) {
-            case json::parse_event_t::object_start: stack.push_back({true, {}, {}, 0}); break;
-            case json::parse_event_t::array_start: stack.push_back({false, {}, {}, 0}); break;
-            case json::parse_event_t::object_end:
-            case json::parse_event_t::array_end:
-                stack.pop_back();
-                element();
-                break;
-            case json::parse_event_t::key: {
-                Frame& f = stack.back();
-                f.key = parsed.get<std::string>();
-                if (!f.keys.insert(f.key).second)
-                    throw Error(path + ": " + (stack.size() > 1 ? pointer() : std::string("/")) + ": the key '" + f.key +
-                                "' appears twice in one object (JSON keys must be unique)");
-                break;
-            }
-            case json::parse_event_t::value: element(); break;
-        }
-        return true;
-    };
+    json parsed;
     try {
-        return json::parse(text, callback);
+        parsed = json::parse(text);
     } catch (const json::parse_error& e) {
         // Turn the byte offset into a line and column.
         std::size_t line = 1, col = 1;
@@ -226,6 +190,64 @@ json parseJson(const std::string& text, const std::string& path) {
     } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
         throw Error(path + ": invalid JSON: " + e.what());
     }
+    // The keys of every object, in a second pass over the text (a SAX pass without a DOM: nlohmann's
+    // parse callback re-scans an array at the end of each of its objects, quadratic in a scene of
+    // 100000 objects).
+    struct Keys : json::json_sax_t {
+        struct Frame {
+            bool object;
+            std::set<std::string> keys;
+            std::string key;
+            std::size_t index = 0;
+        };
+        const std::string& path;
+        std::vector<Frame> stack;
+        explicit Keys(const std::string& p) : path(p) {}
+        std::string pointer() const {
+            std::string p;
+            for (std::size_t k = 0; k + 1 < stack.size(); ++k)
+                p += "/" + (stack[k].object ? stack[k].key : std::to_string(stack[k].index));
+            return p;
+        }
+        bool element() {  // one more element of the enclosing array
+            if (!stack.empty() && !stack.back().object) ++stack.back().index;
+            return true;
+        }
+        bool null() override { return element(); }
+        bool boolean(bool) override { return element(); }
+        bool number_integer(number_integer_t) override { return element(); }
+        bool number_unsigned(number_unsigned_t) override { return element(); }
+        bool number_float(number_float_t, const string_t&) override { return element(); }
+        bool string(string_t&) override { return element(); }
+        bool binary(binary_t&) override { return element(); }
+        bool start_object(std::size_t) override {
+            stack.push_back({true, {}, {}, 0});
+            return true;
+        }
+        bool key(string_t& k) override {
+            Frame& f = stack.back();
+            f.key = k;
+            if (!f.keys.insert(f.key).second)
+                throw Error(path + ": " + (stack.size() > 1 ? pointer() : std::string("/")) + ": the key '" + f.key +
+                            "' appears twice in one object (JSON keys must be unique)");
+            return true;
+        }
+        bool end_object() override {
+            stack.pop_back();
+            return element();
+        }
+        bool start_array(std::size_t) override {
+            stack.push_back({false, {}, {}, 0});
+            return true;
+        }
+        bool end_array() override {
+            stack.pop_back();
+            return element();
+        }
+        bool parse_error(std::size_t, const std::string&, const json::exception&) override { return false; }
+    } keys(path);
+    json::sax_parse(text, &keys);
+    return parsed;
 }
 
 /// A file named by a scene file (a mesh, a texture, an include): inside the scene file's folder
@@ -332,6 +354,7 @@ int textureOf(const Node& n, Loader& L) {
     }
     if (n.has("srgb")) src.space = n["srgb"].boolean() ? ColorSpace::Srgb : ColorSpace::Linear;
     TextureMap map;
+    if (!src.file.empty()) L.out.inputFiles.push_back(src.file);
     try {
         map.texture = std::make_shared<const Texture>(makeTexture(src));
     } catch (const Error& e) {
@@ -673,6 +696,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
                            " levels (the limit; prism render --max-depth raises it)");
         std::string text;
         try {
+            L.out.inputFiles.push_back(path);
             text = readInputFile(path, L.limits.maxFileBytes, "SceneLimits::maxFileBytes");
         } catch (const Error& e) {
             n["file"].fail(e.what());
@@ -692,6 +716,7 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         ImportOptions opt;
         opt.allowOutsidePaths = L.allowOutsidePaths;
         opt.warnings = &L.out.warnings;
+        opt.readFiles = &L.out.inputFiles;
         opt.textureBudget = &L.textures;
         opt.maxTextureSize = L.limits.maxTextureSize;
         opt.maxTriangles = L.limits.maxTriangles - L.triangles;
@@ -903,7 +928,9 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
 bool isSceneFile(const std::string& path) { return lowerExtension(path) == ".json"; }
 
 SceneFile loadSceneFile(const std::string& path, const SceneLimits& limits) {
-    return parseSceneFile(readInputFile(path, limits.maxFileBytes, "SceneLimits::maxFileBytes"), path, limits);
+    SceneFile file = parseSceneFile(readInputFile(path, limits.maxFileBytes, "SceneLimits::maxFileBytes"), path, limits);
+    file.inputFiles.insert(file.inputFiles.begin(), path);
+    return file;
 }
 
 }  // namespace prism

@@ -1,10 +1,20 @@
 // src/util/temp_files.cpp -- temporary files removed on SIGINT/SIGTERM (prism/util/temp_files.h).
 #include "prism/util/temp_files.h"
 
-#include <atomic>
-#include <csignal>
-#include <cstring>
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "prism/util/error.h"
+#include "prism/util/path.h"
 
 namespace prism {
 
@@ -49,6 +59,65 @@ int trackTempFile(const char* path) {
 
 void untrackTempFile(int slot) {
     if (slot >= 0 && slot < kSlots) gSlots[slot].state.store(0, std::memory_order_release);
+}
+
+StagedFiles::~StagedFiles() {
+    for (const Entry& e : entries_) {
+        ::unlink(e.temp.c_str());
+        untrackTempFile(e.slot);
+    }
+}
+
+std::string StagedFiles::stage(const std::string& target) {
+    namespace fs = std::filesystem;
+    const fs::path t(target);
+    const fs::path dir = t.has_parent_path() ? t.parent_path() : fs::path(".");
+    const std::string ext = lowerExtension(target);
+    std::string hidden = ".";
+    hidden += t.filename().string();
+    hidden += ".tmp.XXXXXX";
+    const std::string head = (dir / hidden).string();
+    // As writeFileAtomic: the name is registered for removal before the file is created.
+    static constexpr char kChars[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+    std::random_device entropy;
+    Entry e;
+    e.target = target;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        std::string name = head;
+        std::uint64_t r = (std::uint64_t(entropy()) << 32) ^ entropy();
+        for (std::size_t k = name.size() - 6; k < name.size(); ++k, r /= 62) name[k] = kChars[r % 62];
+        name += ext;
+        untrackTempFile(e.slot);
+        e.slot = trackTempFile(name.c_str());
+        const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+        if (fd >= 0) {
+            ::close(fd);
+            e.temp = name;
+            entries_.push_back(e);
+            return entries_.back().temp;
+        }
+        if (errno != EEXIST) break;
+    }
+    const std::string why = std::strerror(errno);
+    untrackTempFile(e.slot);
+    throw Error(target + ": cannot create a temporary file: " + why);
+}
+
+void StagedFiles::commit() {
+    // What would make a rename fail is looked for first, so that no target is replaced when one
+    // cannot be (a folder has taken a target's name).
+    for (const Entry& e : entries_) {
+        std::error_code ec;
+        if (std::filesystem::is_directory(e.target, ec))
+            throw Error(e.target + ": is a folder, not a file; no output of this render was written");
+    }
+    while (!entries_.empty()) {
+        Entry& e = entries_.front();
+        if (std::rename(e.temp.c_str(), e.target.c_str()) != 0)
+            throw Error(e.target + ": cannot move the finished file into place: " + std::strerror(errno));
+        untrackTempFile(e.slot);
+        entries_.erase(entries_.begin());
+    }
 }
 
 void removeTempFilesOnSignals() {

@@ -104,6 +104,13 @@ struct OutputFiles {
 /// (prism::Error).
 void checkOutputFiles(const OutputFiles& outputs, const std::string& input = "");
 
+/// Refuses (prism::UsageError), once the scene is loaded and before anything is rendered, an
+/// output that is one of the files the render reads (`inputs`: SceneFile::inputFiles, the scene
+/// and mesh files, includes, MTL files, glTF buffers, texture images) or the same file as another
+/// output, comparing device and inode: a hard link, a symbolic link or another spelling of a path
+/// is the same file. `frames` > 0: the numbered outputs of that many frames (outputPaths).
+void checkOutputsAgainstInputs(const OutputFiles& outputs, const std::vector<std::string>& inputs, int frames = 0);
+
 /// Turns on the AOV planes the outputs need, and refuses an id PFM for a scene with more
 /// primitives than a float holds exactly (before rendering).
 void requestOutputs(const OutputFiles& outputs, const Scene& scene, RenderSettings& settings);
@@ -122,8 +129,10 @@ struct OutputContext {
 };
 
 /// Encodes and writes every output of one rendered frame (the colour file and each AOV file set
-/// in `outputs`), each file atomically; `frame` >= 0 numbers the names as outputPaths does.
-/// Throws prism::Error naming the file that could not be encoded or written.
+/// in `outputs`), all or none: each is written to a temporary file beside its target, and the
+/// targets are replaced only once every file is written (StagedFiles, prism/util/temp_files.h).
+/// `frame` >= 0 numbers the names as outputPaths does. Throws prism::Error naming the file that
+/// could not be encoded or written; no target has changed then.
 void writeOutputs(const Framebuffer& frame, const OutputFiles& outputs, const OutputContext& context = {},
                   int frameNumber = -1);
 

@@ -68,6 +68,10 @@ struct ImportOptions {
     /// If set, receives one line per recoverable oddity (skipped degenerate faces, missing MTL,
     /// unknown material, ...), each prefixed with the file name.
     std::vector<std::string>* warnings = nullptr;
+    /// If set, receives the path of every file the import reads (the mesh file, an OBJ's MTL, a
+    /// glTF's external buffers and images), so a caller can refuse an output that would replace
+    /// one of them (checkOutputsAgainstInputs, prism/api/request.h).
+    std::vector<std::string>* readFiles = nullptr;
     /// If set, a glTF import fills in the file's cameras and lights.
     ImportedScene* scene = nullptr;
 };

@@ -31,6 +31,10 @@ struct SceneFile {
     std::vector<Camera> cameras;
     /// Which settings the file set explicitly (so the CLI knows what it may default).
     bool hasCamera = false, hasLights = false, hasResolution = false;
+    /// Every file the load read: the scene file, its includes, mesh files (and their MTL files,
+    /// glTF buffers and images) and texture images, so no output replaces one of them
+    /// (checkOutputsAgainstInputs, prism/api/request.h).
+    std::vector<std::string> inputFiles;
     /// Problems that did not stop the load (e.g. a mesh's missing texture file).
     std::vector<std::string> warnings;
     /// The texture memory the scene's textures took (TextureBudget::used), so a caller adding

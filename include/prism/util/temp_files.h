@@ -12,6 +12,9 @@
 // file written.
 #pragma once
 
+#include <string>
+#include <vector>
+
 namespace prism {
 
 /// Registers a temporary file for removal on SIGINT/SIGTERM; returns its slot, or -1 when the
@@ -22,5 +25,34 @@ void untrackTempFile(int slot);
 /// Installs the SIGINT and SIGTERM handlers that remove every tracked file and re-raise the
 /// signal. Call once, from main.
 void removeTempFilesOnSignals();
+
+/// The files of one operation, written all or none (the outputs of one render: the colour file
+/// and its AOV files). stage(target) gives a temporary path beside the target, with the target's
+/// extension (so a writer that picks the format by extension picks the same); the caller writes
+/// the file there; commit() renames every staged file onto its target once all are written. If
+/// anything throws before commit(), the destructor removes the staged files and no target has
+/// changed. Staged files are tracked (trackTempFile), so SIGINT/SIGTERM removes them too.
+class StagedFiles {
+public:
+    StagedFiles() = default;
+    StagedFiles(const StagedFiles&) = delete;
+    StagedFiles& operator=(const StagedFiles&) = delete;
+    ~StagedFiles();
+
+    /// Creates an empty temporary file ".NAME.tmp.XXXXXX.EXT" in target's folder and returns
+    /// its path. Throws prism::Error naming the target when it cannot be created.
+    std::string stage(const std::string& target);
+    /// Renames every staged file onto its target, in the order staged. Throws prism::Error
+    /// naming the file that could not be moved (the files before it are in place then: a rename
+    /// within one folder fails only when the folder itself goes away).
+    void commit();
+
+private:
+    struct Entry {
+        std::string temp, target;
+        int slot = -1;
+    };
+    std::vector<Entry> entries_;
+};
 
 }  // namespace prism
