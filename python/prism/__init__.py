@@ -23,7 +23,7 @@ __version__ = _prism.__version__
 
 __all__ = [
     "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
-    "load", "write_png", "write_pfm", "explain_point", "AOVS",
+    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "AOVS",
 ]
 
 #: Every AOV name render() accepts, in the order Output lists them.
@@ -47,6 +47,20 @@ def explain_point(point, model=None, eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 
 
     return json.loads(_prism._explain_point_json(point, model, eye, target, up, fovy, near, far, ortho, width, height))
 
+
+
+def explain_pixel(scene, at, camera=None, shade=None, renderer=None, cull=None, shadows=None, bounces=None,
+                  samples=None, width=None, height=None):
+    """Everything that reached pixel `at` = (x, y) (row 0 at the top, as in the arrays) of `scene`:
+    what `prism explain pixel SCENE --at X,Y --json` prints, as a dict ("pixel", "fragments",
+    "winner": None where nothing was drawn, ...). The scene's own settings are used (a loaded
+    scene file's, as the CLI reads them); the keywords stand for the CLI's --shade, --renderer,
+    --cull, --shadows, --bounces, --samples, --width and --height, and `camera` for the scene's
+    camera. ValueError for a pixel outside the image."""
+    import json
+
+    return json.loads(_prism._explain_pixel_json(scene, at, camera, shade, renderer, cull, shadows, bounces,
+                                                 samples, width, height))
 
 def write_png(path, array):
     """Writes an (H, W, 3|4) uint8 array (row 0 at the top) as PNG, or PPM for a .ppm path, with

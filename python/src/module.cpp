@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "prism/explain/pixel.h"
 #include "prism/explain/point.h"
 #include "prism/math/chain.h"
 #include "prism/prism.h"
@@ -550,12 +551,12 @@ public:
             throw py::value_error(std::to_string(width_) + " x " + std::to_string(height_) + " pixels x " +
                                   std::to_string(samples_) + " samples = " + std::to_string(n) +
                                   " is over the limit of " + std::to_string(maxPixels) + " (max_pixels= raises it)");
-        pool_ = std::make_unique<ThreadPool>(threads);
+        renderer_ = std::make_unique<Renderer>(RendererOptions{.threads = threads});
     }
 
     int width() const { return width_; }
     int height() const { return height_; }
-    int threads() const { return pool_->size(); }
+    int threads() const { return renderer_->threads(); }
     int samples() const { return samples_; }
     /// The last frame's wall time in the renderer and in making its arrays (allocating and
     /// filling them), in milliseconds: what docs/PYTHON.md's "Fresh arrays" figure comes from.
@@ -634,7 +635,7 @@ public:
                 throw py::value_error(e.what());
             }
             const auto t2 = Clock::now();
-            const Framebuffer& fb = fb_;
+            const Framebuffer& fb = image_.framebuffer();
             const std::size_t n = std::size_t(W) * std::size_t(H);
             if (colorPtr)
                 for (int y = 0; y < height_; ++y) {
@@ -682,31 +683,26 @@ public:
     }
 
 private:
-    /// Renders into fb_, reusing its storage and, for the ray caster, the BVH of an unchanged scene.
+    /// Renders into image_ through the library's render-into call, which reuses the image's
+    /// planes and the renderer's per-frame storage (vertex buffers, set-up batches, tile
+    /// scratch) and, for the ray caster, the BVH while the scene's geometry is unchanged.
     void renderFrame(const std::shared_ptr<const Scene>& frozen, const Camera& cam, const RenderSettings& s,
                      RendererKind kind) {
         if (frozen != source_) {
             // The scene changed (or is another one): a private copy whose camera each frame sets.
-            accel_.reset();
             own_ = std::make_unique<Scene>(*frozen);
             source_ = frozen;
         }
         own_->camera = cam;
-        if (kind == RendererKind::Raycast) {
-            if (!accel_) accel_ = std::make_unique<SceneAccel>(*own_, *pool_);
-            fb_ = renderRaycast(*accel_, s, *pool_);
-        } else {
-            raster::renderRasterInto(*own_, s, *pool_, fb_);
-        }
+        renderer_->render(*own_, s, kind, image_);
     }
 
     int width_, height_, samples_;
-    std::unique_ptr<ThreadPool> pool_;
+    std::unique_ptr<Renderer> renderer_;
     std::mutex mutex_;  ///< one frame at a time per Renderer (one Renderer per thread renders in parallel)
     std::shared_ptr<const Scene> source_;
     std::unique_ptr<Scene> own_;
-    std::unique_ptr<SceneAccel> accel_;
-    Framebuffer fb_;
+    Image image_;
     std::vector<float> scratchFloat_;
     std::vector<std::int32_t> scratchInt_;
     double lastRenderMs_ = 0, lastArraysMs_ = 0;
@@ -794,6 +790,49 @@ std::string explainPointJson(const py::object& point, const py::object& model, c
         }
     }
     return validating([&] { return pointChainJson(traceChain({p[0], p[1], p[2]}, setup), factors); });
+}
+
+/// `prism explain pixel SCENE --at X,Y [render options] --json`'s document for a prism.Scene:
+/// the scene's own settings (a loaded scene file's, as the CLI reads them) with the options given
+/// here in place of the CLI's, and the same library call (explainPixel).
+std::string explainPixelJson(const PyScene& ps, const py::object& at, const std::optional<PyCamera>& camera,
+                             const std::optional<std::string>& shade, const std::optional<std::string>& renderer,
+                             const std::optional<std::string>& cull, const std::optional<bool> shadows,
+                             const std::optional<int> bounces, const std::optional<int> samples,
+                             const std::optional<int> width, const std::optional<int> height) {
+    const auto p = numbers<2>(at, "at");
+    for (double c : p)
+        if (c != std::floor(c) || c < 0 || c > 1e6)
+            throw py::value_error("at: expected two whole pixel coordinates (x, y) >= 0");
+    RenderSettings s = ps.settings;
+    if (width) s.width = sizeValue(*width, "width", 1, 16384);
+    if (height) s.height = sizeValue(*height, "height", 1, 16384);
+    if (samples) s.samples = sizeValue(*samples, "samples", 1, 64);
+    if (shade) s.shade = shadeOf(*shade);
+    if (cull) s.cull = cullOf(*cull);
+    if (shadows) s.shadows = *shadows;
+    if (bounces) s.bounces = sizeValue(*bounces, "bounces", 0, 16);
+    s.progress = nullptr;
+    const RendererKind kind = renderer ? rendererOf(*renderer) : ps.renderer;
+    const std::optional<std::pair<int, int>> size = camera ? camera->size : ps.cameraSize;
+    if (size && (size->first != s.width || size->second != s.height))
+        throw py::value_error("camera: made from intrinsics for " + std::to_string(size->first) + " x " +
+                              std::to_string(size->second) + " pixels, but the image is " + std::to_string(s.width) +
+                              " x " + std::to_string(s.height));
+    Scene scene = ps.scene;
+    if (camera) scene.camera = camera->camera;
+    std::string json;
+    {
+        py::gil_scoped_release release;
+        try {
+            ThreadPool pool(s.threads);
+            json = explainPixel(scene, s, kind, int(p[0]), int(p[1]), pool).json;
+        } catch (const Error& e) {
+            py::gil_scoped_acquire acquire;
+            throw py::value_error(e.what());
+        }
+    }
+    return json;
 }
 
 }  // namespace
@@ -1001,6 +1040,10 @@ PYBIND11_MODULE(_prism, m) {
           py::arg("eye") = py::make_tuple(0, 0, 5), py::arg("target") = py::make_tuple(0, 0, 0),
           py::arg("up") = py::make_tuple(0, 1, 0), py::arg("fovy") = 45.0, py::arg("near") = 0.1, py::arg("far") = 100.0,
           py::arg("ortho") = py::none(), py::arg("width") = 640, py::arg("height") = 480);
+    m.def("_explain_pixel_json", &explainPixelJson, py::arg("scene"), py::arg("at"), py::arg("camera") = py::none(),
+          py::arg("shade") = py::none(), py::arg("renderer") = py::none(), py::arg("cull") = py::none(),
+          py::arg("shadows") = py::none(), py::arg("bounces") = py::none(), py::arg("samples") = py::none(),
+          py::arg("width") = py::none(), py::arg("height") = py::none());
     m.def("_png_bytes", &pngBytes, py::arg("array"));
     m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
     m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));

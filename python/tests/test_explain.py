@@ -1,11 +1,13 @@
-"""prism.explain_point returns what `prism explain --point ... --json` prints."""
+"""prism.explain_point and prism.explain_pixel return what `prism explain ... --json` prints."""
 
 import json
 import subprocess
 
 import numpy as np
+import pytest
 
 import prism
+from conftest import ROOT
 
 
 def cli_json(cli, *args):
@@ -33,3 +35,48 @@ def test_explain_point_takes_a_matrix_for_the_model():
     assert a["matrices"] == b["matrices"] and a["point"] == b["point"] and a["point"]["world"] == [2, 2, 3, 1]
     # A matrix has no calls to list; the text has one.
     assert a["model_factors"] == [] and b["model_factors"][0]["call"] == "translate(1,0,0)"
+
+
+def test_explain_pixel_equals_the_clis_json(cli, root):
+    demo = root / "scenes" / "demo.json"
+    scene = prism.load(demo)
+    got = prism.explain_pixel(scene, (480, 270))
+    assert got == cli_json(cli, "pixel", str(demo), "--at", "480,270")
+    assert got["winner"] is not None and got["fragments"]
+    # The render options in place of the CLI's flags.
+    got = prism.explain_pixel(scene, (470, 280), shade="phong", samples=4, cull="none")
+    assert got == cli_json(cli, "pixel", str(demo), "--at", "470,280", "--shade", "phong", "--samples", "4",
+                           "--cull", "none")
+    got = prism.explain_pixel(scene, (480, 270), renderer="raycast", shadows=True)
+    assert got == cli_json(cli, "pixel", str(demo), "--at", "480,270", "--renderer", "raycast", "--shadows")
+    # A background pixel: nothing won.
+    corner = prism.explain_pixel(scene, (0, 0), width=320, height=180)
+    assert corner == cli_json(cli, "pixel", str(demo), "--at", "0,0", "--width", "320", "--height", "180")
+    assert corner["winner"] is None
+
+
+def test_explain_pixel_winner_is_the_renderers_triangle():
+    from conftest import uv_sphere
+
+    v, f, n = uv_sphere(center=(0.0, 0.0, 0.0))
+    scene = prism.Scene()
+    scene.add_mesh(v, f, normals=n)
+    scene.add_light(prism.Light.point((2, 3, 4)))
+    cam = prism.Camera.look_at((0.2, 0.1, 4), (0, 0, 0))
+    out = prism.Renderer(64, 48).render(scene, cam, aovs=("triangle_id", "color"))
+    for x, y in ((32, 24), (20, 30), (1, 1)):
+        e = prism.explain_pixel(scene, (x, y), camera=cam, width=64, height=48)
+        want = int(out.triangle_id[y, x])
+        if want < 0:
+            assert e["winner"] is None
+        else:
+            assert e["winner"]["triangle"] == want
+            assert e["winner"]["color"] == [int(c) for c in out.color[y, x]]
+
+
+def test_explain_pixel_outside_the_image_raises():
+    scene = prism.load(ROOT / "scenes" / "demo.json")
+    with pytest.raises(ValueError):
+        prism.explain_pixel(scene, (960, 10))
+    with pytest.raises(ValueError):
+        prism.explain_pixel(scene, (1.5, 2))
