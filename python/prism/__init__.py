@@ -23,7 +23,7 @@ __version__ = _prism.__version__
 
 __all__ = [
     "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
-    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "AOVS",
+    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "AOVS",
 ]
 
 #: Every AOV name render() accepts, in the order Output lists them.
@@ -61,6 +61,17 @@ def explain_pixel(scene, at, camera=None, shade=None, renderer=None, cull=None, 
 
     return json.loads(_prism._explain_pixel_json(scene, at, camera, shade, renderer, cull, shadows, bounces,
                                                  samples, width, height))
+
+
+def explain_ray(origin, dir, sphere=None, plane=None, triangle=None, tmin=None, tmax=None):
+    """One ray against one primitive: what `prism explain ray --origin X,Y,Z --dir X,Y,Z
+    (--sphere | --plane | --triangle) --json` prints, as a dict ("ray", "primitive", the algebra,
+    "hit", "t", "point", "normal", "reason"). Give exactly one of sphere=(cx, cy, cz, r),
+    plane=(nx, ny, nz, d) or (px, py, pz, nx, ny, nz), triangle=(x0, y0, z0, ..., z2) (or a
+    3x3 array of the points); tmin/tmax as the CLI's --tmin/--tmax."""
+    import json
+
+    return json.loads(_prism._explain_ray_json(origin, dir, sphere, plane, triangle, tmin, tmax))
 
 def write_png(path, array):
     """Writes an (H, W, 3|4) uint8 array (row 0 at the top) as PNG, or PPM for a .ppm path, with

@@ -27,6 +27,7 @@
 
 #include "prism/explain/pixel.h"
 #include "prism/explain/point.h"
+#include "prism/explain/ray.h"
 #include "prism/math/chain.h"
 #include "prism/prism.h"
 #include "prism/raster/renderer.h"
@@ -835,6 +836,43 @@ std::string explainPixelJson(const PyScene& ps, const py::object& at, const std:
     return json;
 }
 
+/// `prism explain ray --origin ... --dir ... (--sphere | --plane | --triangle) --json`'s document:
+/// exactly one primitive, its numbers as the CLI's flag takes them, the same library call.
+std::string explainRayJsonOf(const py::object& origin, const py::object& dir, const py::object& sphere,
+                             const py::object& plane, const py::object& triangle, const std::optional<double> tmin,
+                             const std::optional<double> tmax) {
+    Ray ray;
+    ray.origin = vec3(origin, "origin");
+    ray.dir = vec3(dir, "dir");
+    if (tmin) ray.tMin = float(*tmin);
+    if (tmax) ray.tMax = float(*tmax);
+    const int given = int(!sphere.is_none()) + int(!plane.is_none()) + int(!triangle.is_none());
+    if (given != 1) throw py::value_error("give exactly one of sphere=, plane= or triangle=");
+    RayPrimitive prim;
+    auto take = [&](const auto& values) {
+        for (std::size_t i = 0; i < values.size(); ++i) prim.values[i] = float(values[i]);
+    };
+    if (!sphere.is_none()) {
+        prim.kind = RayPrimitive::Kind::Sphere;
+        take(numbers<4>(sphere, "sphere (cx, cy, cz, r)"));
+    } else if (!triangle.is_none()) {
+        prim.kind = RayPrimitive::Kind::Triangle;
+        const py::array a = asArray(triangle);
+        if (a.size() != 9) throw py::value_error("triangle: expected 9 numbers (3 points x, y, z), got " + shapeText(a));
+        take(numbers<9>(a.attr("reshape")(9), "triangle"));
+    } else {
+        const py::array a = asArray(plane);
+        if (a.ndim() == 1 && a.shape(0) == 6) {
+            prim.kind = RayPrimitive::Kind::PlanePoint;
+            take(numbers<6>(a, "plane (px, py, pz, nx, ny, nz)"));
+        } else {
+            prim.kind = RayPrimitive::Kind::PlaneEquation;
+            take(numbers<4>(a, "plane (nx, ny, nz, d or px, py, pz, nx, ny, nz)"));
+        }
+    }
+    return explainRayJson(ray, prim);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_prism, m) {
@@ -1044,6 +1082,9 @@ PYBIND11_MODULE(_prism, m) {
           py::arg("shade") = py::none(), py::arg("renderer") = py::none(), py::arg("cull") = py::none(),
           py::arg("shadows") = py::none(), py::arg("bounces") = py::none(), py::arg("samples") = py::none(),
           py::arg("width") = py::none(), py::arg("height") = py::none());
+    m.def("_explain_ray_json", &explainRayJsonOf, py::arg("origin"), py::arg("dir"), py::arg("sphere") = py::none(),
+          py::arg("plane") = py::none(), py::arg("triangle") = py::none(), py::arg("tmin") = py::none(),
+          py::arg("tmax") = py::none());
     m.def("_png_bytes", &pngBytes, py::arg("array"));
     m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
     m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));

@@ -1,4 +1,4 @@
-"""prism.explain_point and prism.explain_pixel return what `prism explain ... --json` prints."""
+"""prism.explain_point, explain_pixel and explain_ray return what `prism explain ... --json` prints."""
 
 import json
 import subprocess
@@ -80,3 +80,39 @@ def test_explain_pixel_outside_the_image_raises():
         prism.explain_pixel(scene, (960, 10))
     with pytest.raises(ValueError):
         prism.explain_pixel(scene, (1.5, 2))
+
+
+def test_explain_ray_equals_the_clis_json(cli):
+    o = ["--origin", "0,0,5", "--dir", "0,0,-1"]
+    hit = prism.explain_ray((0, 0, 5), (0, 0, -1), sphere=(0, 0, 0, 1))
+    assert hit == cli_json(cli, "ray", *o, "--sphere", "0,0,0,1")
+    assert hit["hit"] and hit["t"] == 4 and hit["point"] == [0, 0, 1]
+    assert prism.explain_ray((0, 0, 5), (0, 0.5, -1), sphere=(0, 0, 0, 1)) == cli_json(
+        cli, "ray", "--origin", "0,0,5", "--dir", "0,0.5,-1", "--sphere", "0,0,0,1")
+    # Both plane forms, the 4-number equation and point + normal.
+    plane = prism.explain_ray((0, 0, 5), (0, 0.25, -1), plane=(0, 1, 0, -1))
+    assert plane == cli_json(cli, "ray", "--origin", "0,0,5", "--dir", "0,0.25,-1", "--plane", "0,1,0,-1")
+    assert plane["primitive"]["type"] == "plane" and not plane["hit"]
+    assert prism.explain_ray((0, 1, 0), (0, -1, 0), plane=(0, -1, 0, 0, 1, 0)) == cli_json(
+        cli, "ray", "--origin", "0,1,0", "--dir", "0,-1,0", "--plane", "0,-1,0,0,1,0")
+    tri = [[-1, -1, 0], [1, -1, 0], [0, 1, 0]]
+    got = prism.explain_ray((0.25, 0.125, 5), (0, 0, -1), triangle=np.array(tri))
+    assert got == cli_json(cli, "ray", "--origin", "0.25,0.125,5", "--dir", "0,0,-1", "--triangle",
+                           "-1,-1,0,1,-1,0,0,1,0")
+    assert got["hit"] and got["front_facing"]
+    # A parallel ray (det = 0: u and v are null) and the t range.
+    par = prism.explain_ray((0, 0, 5), (1, 0, 0), triangle=np.ravel(tri), tmin=0.5, tmax=9)
+    assert par == cli_json(cli, "ray", *o[:2], "--dir", "1,0,0", "--triangle", "-1,-1,0,1,-1,0,0,1,0",
+                           "--tmin", "0.5", "--tmax", "9")
+    assert par["u"] is None and par["ray"]["tmin"] == 0.5 and par["ray"]["tmax"] == 9
+
+
+def test_explain_ray_wants_one_primitive():
+    with pytest.raises(ValueError):
+        prism.explain_ray((0, 0, 5), (0, 0, -1))
+    with pytest.raises(ValueError):
+        prism.explain_ray((0, 0, 5), (0, 0, -1), sphere=(0, 0, 0, 1), plane=(0, 1, 0, 0))
+    with pytest.raises(ValueError):
+        prism.explain_ray((0, 0, 5), (0, 0, -1), triangle=(1, 2, 3))
+    with pytest.raises(ValueError):
+        prism.explain_ray((0, 0, 5), (0, 0, -1), plane=(0, 1, 0))

@@ -5,10 +5,9 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "cli/commands.h"
 #include "cli/explain_format.h"
+#include "prism/explain/ray.h"
 #include "prism/raycast/explain.h"
 
 namespace prism::cli {
@@ -35,19 +34,6 @@ const char* kUsage =
 // float's last-digit noise (0.9055385 for 0.905539) does not show, and -0 as 0.
 std::string fmt(double v) { return num(v); }
 std::string fmt(const Vec3& v) { return vec(v, 3); }
-nlohmann::json js(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
-
-void verdictJson(nlohmann::json& j, const RayVerdict& v) {
-    j["valid_ray"] = v.validRay;
-    j["hit"] = v.hit;
-    if (v.hit) {
-        j["t"] = v.t;
-        j["point"] = js(v.point);
-        j["normal"] = js(v.normal);
-    }
-    j["reason"] = v.reason;
-}
-
 void printVerdict(const RayVerdict& v) {
     if (v.hit) {
         std::printf("hit:        t = %s at %s, normal %s\n", fmt(v.t).c_str(), fmt(v.point).c_str(), fmt(v.normal).c_str());
@@ -103,76 +89,49 @@ int runExplainRay(const std::vector<std::string>& args) {
     if (!haveOrigin || !haveDir) throw UsageError(std::string("--origin and --dir are required\n") + kUsage);
     if (kind == Kind::None) throw UsageError(std::string("give --sphere, --plane or --triangle\n") + kUsage);
 
-    nlohmann::json j;
-    j["ray"] = {{"origin", js(ray.origin)}, {"dir", js(ray.dir)}, {"tmin", ray.tMin}, {"tmax", ray.tMax}};
-    if (!json)
-        std::printf("ray:        o = %s, d = %s, t in [%s, %s]\n", fmt(ray.origin).c_str(), fmt(ray.dir).c_str(),
-                    fmt(ray.tMin).c_str(), fmt(ray.tMax).c_str());
+    if (json) {
+        RayPrimitive primitive;
+        primitive.kind = kind == Kind::Sphere   ? RayPrimitive::Kind::Sphere
+                         : kind == Kind::Plane4 ? RayPrimitive::Kind::PlaneEquation
+                         : kind == Kind::Plane6 ? RayPrimitive::Kind::PlanePoint
+                                                : RayPrimitive::Kind::Triangle;
+        std::copy(prim.begin(), prim.end(), primitive.values.begin());
+        std::printf("%s\n", explainRayJson(ray, primitive).c_str());
+        return 0;
+    }
+    std::printf("ray:        o = %s, d = %s, t in [%s, %s]\n", fmt(ray.origin).c_str(), fmt(ray.dir).c_str(),
+                fmt(ray.tMin).c_str(), fmt(ray.tMax).c_str());
     if (kind == Kind::Sphere) {
         const SphereExplanation e = explainSphere(ray, {prim[0], prim[1], prim[2]}, prim[3]);
-        if (json) {
-            j["primitive"] = {{"type", "sphere"}, {"center", js(e.center)}, {"radius", e.radius}};
-            j["a"] = e.a;
-            j["b"] = e.b;
-            j["c"] = e.c;
-            j["discriminant"] = e.discriminant;
-            j["real_roots"] = e.realRoots;
-            if (e.realRoots) j["roots"] = {e.t0, e.t1};
-            j["origin_inside"] = e.originInside;
-            verdictJson(j, e);
-        } else {
-            std::printf("sphere:     centre C = %s, radius r = %s\n", fmt(e.center).c_str(), fmt(e.radius).c_str());
-            std::printf("quadratic:  a t^2 + b t + c = 0 with a = d.d = %s, b = 2 d.(o - C) = %s, c = |o - C|^2 - r^2 = %s\n",
-                        fmt(e.a).c_str(), fmt(e.b).c_str(), fmt(e.c).c_str());
-            std::printf("discriminant b^2 - 4ac, computed as 4 (a r^2 - |(o - C) x d|^2) = %s%s\n", fmt(e.discriminant).c_str(), e.originInside ? " (origin inside: c < 0)" : "");
-            if (e.realRoots)
-                std::printf("roots:      q = -(b + sign(b) sqrt(disc)) / 2; t0 = %s, t1 = %s\n", fmt(e.t0).c_str(), fmt(e.t1).c_str());
-            printVerdict(e);
-        }
+        std::printf("sphere:     centre C = %s, radius r = %s\n", fmt(e.center).c_str(), fmt(e.radius).c_str());
+        std::printf("quadratic:  a t^2 + b t + c = 0 with a = d.d = %s, b = 2 d.(o - C) = %s, c = |o - C|^2 - r^2 = %s\n",
+                    fmt(e.a).c_str(), fmt(e.b).c_str(), fmt(e.c).c_str());
+        std::printf("discriminant b^2 - 4ac, computed as 4 (a r^2 - |(o - C) x d|^2) = %s%s\n", fmt(e.discriminant).c_str(), e.originInside ? " (origin inside: c < 0)" : "");
+        if (e.realRoots)
+            std::printf("roots:      q = -(b + sign(b) sqrt(disc)) / 2; t0 = %s, t1 = %s\n", fmt(e.t0).c_str(), fmt(e.t1).c_str());
+        printVerdict(e);
     } else if (kind == Kind::Plane4 || kind == Kind::Plane6) {
         const PlaneExplanation e = kind == Kind::Plane4
                                        ? explainPlaneEquation(ray, {prim[0], prim[1], prim[2]}, prim[3])
                                        : explainPlane(ray, {prim[0], prim[1], prim[2]}, {prim[3], prim[4], prim[5]});
-        if (json) {
-            j["primitive"] = {{"type", "plane"}, {"point", js(e.planePoint)}, {"normal", js(e.planeNormal)}};
-            j["n_dot_d"] = e.nDotD;
-            j["n_dot_p_minus_o"] = e.nDotOriginOffset;
-            verdictJson(j, e);
-        } else {
-            std::printf("plane:      through %s, unit normal n = %s\n", fmt(e.planePoint).c_str(), fmt(e.planeNormal).c_str());
-            std::printf("n.d = %s, n.(p - o) = %s\n", fmt(e.nDotD).c_str(), fmt(e.nDotOriginOffset).c_str());
-            printVerdict(e);
-        }
+        std::printf("plane:      through %s, unit normal n = %s\n", fmt(e.planePoint).c_str(), fmt(e.planeNormal).c_str());
+        std::printf("n.d = %s, n.(p - o) = %s\n", fmt(e.nDotD).c_str(), fmt(e.nDotOriginOffset).c_str());
+        printVerdict(e);
     } else {
         const TriangleExplanation e = explainTriangle(ray, {prim[0], prim[1], prim[2]}, {prim[3], prim[4], prim[5]},
                                                       {prim[6], prim[7], prim[8]});
-        if (json) {
-            j["primitive"] = {{"type", "triangle"}, {"p0", js(e.p0)}, {"p1", js(e.p1)}, {"p2", js(e.p2)}};
-            j["e1"] = js(e.e1);
-            j["e2"] = js(e.e2);
-            j["p"] = js(e.pvec);
-            j["q"] = js(e.qvec);
-            j["det"] = e.det;
-            j["u"] = e.det == 0 ? nlohmann::json(nullptr) : nlohmann::json(e.u);
-            j["v"] = e.det == 0 ? nlohmann::json(nullptr) : nlohmann::json(e.v);
-            j["front_facing"] = e.frontFacing;
-            j["watertight_hit"] = e.watertightHit;
-            verdictJson(j, e);
-        } else {
-            std::printf("triangle:   p0 %s, p1 %s, p2 %s\n", fmt(e.p0).c_str(), fmt(e.p1).c_str(), fmt(e.p2).c_str());
-            std::printf("Moller-Trumbore: e1 = p1 - p0 = %s, e2 = p2 - p0 = %s\n", fmt(e.e1).c_str(), fmt(e.e2).c_str());
-            std::printf("            P = d x e2 = %s, det = e1.P = %s (%s)\n", fmt(e.pvec).c_str(), fmt(e.det).c_str(),
-                        e.det > 0 ? "front side" : (e.det < 0 ? "back side" : "parallel"));
-            std::printf("            T = o - p0 = %s, Q = T x e1 = %s\n", fmt(e.tvec).c_str(), fmt(e.qvec).c_str());
-            if (e.det == 0)
-                std::printf("barycentrics: none (det = 0: u = T.P/det and v = d.Q/det are undefined)\n");
-            else
-                std::printf("barycentrics: u = T.P/det = %s, v = d.Q/det = %s, 1-u-v = %s\n", fmt(e.u).c_str(), fmt(e.v).c_str(),
-                            fmt(1.0 - e.u - e.v).c_str());
-            printVerdict(e);
-        }
+        std::printf("triangle:   p0 %s, p1 %s, p2 %s\n", fmt(e.p0).c_str(), fmt(e.p1).c_str(), fmt(e.p2).c_str());
+        std::printf("Moller-Trumbore: e1 = p1 - p0 = %s, e2 = p2 - p0 = %s\n", fmt(e.e1).c_str(), fmt(e.e2).c_str());
+        std::printf("            P = d x e2 = %s, det = e1.P = %s (%s)\n", fmt(e.pvec).c_str(), fmt(e.det).c_str(),
+                    e.det > 0 ? "front side" : (e.det < 0 ? "back side" : "parallel"));
+        std::printf("            T = o - p0 = %s, Q = T x e1 = %s\n", fmt(e.tvec).c_str(), fmt(e.qvec).c_str());
+        if (e.det == 0)
+            std::printf("barycentrics: none (det = 0: u = T.P/det and v = d.Q/det are undefined)\n");
+        else
+            std::printf("barycentrics: u = T.P/det = %s, v = d.Q/det = %s, 1-u-v = %s\n", fmt(e.u).c_str(), fmt(e.v).c_str(),
+                        fmt(1.0 - e.u - e.v).c_str());
+        printVerdict(e);
     }
-    if (json) std::printf("%s\n", j.dump(2).c_str());
     return 0;
 }
 
