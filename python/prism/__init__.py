@@ -23,7 +23,7 @@ __version__ = _prism.__version__
 
 __all__ = [
     "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
-    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "AOVS",
+    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "explain_normals", "AOVS",
 ]
 
 #: Every AOV name render() accepts, in the order Output lists them.
@@ -72,6 +72,18 @@ def explain_ray(origin, dir, sphere=None, plane=None, triangle=None, tmin=None, 
     import json
 
     return json.loads(_prism._explain_ray_json(origin, dir, sphere, plane, triangle, tmin, tmax))
+
+
+def explain_normals(mesh, vertex, weight="area", weld=True):
+    """How vertex `vertex`'s normal is computed: what `prism explain normals --mesh MESH --vertex N
+    [--weight angle] [--no-weld] --json` prints, as a dict ("faces" with each triangle's face
+    normal, area, angle and weight, "sum", "normal", "computeVertexNormals"...). `mesh` is a
+    built-in name (cube, sphere, cylinder, cone, torus, plane) or a mesh file's path.
+    OSError for a file that cannot be opened, ValueError for a vertex the mesh does not have."""
+    import json
+
+    name = mesh if mesh in ("cube", "sphere", "cylinder", "cone", "torus", "plane") else _os.fspath(mesh)
+    return json.loads(_prism._explain_normals_json(name, int(vertex), weight, bool(weld)))
 
 def write_png(path, array):
     """Writes an (H, W, 3|4) uint8 array (row 0 at the top) as PNG, or PPM for a .ppm path, with

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "prism/explain/normals.h"
 #include "prism/explain/pixel.h"
 #include "prism/explain/point.h"
 #include "prism/explain/ray.h"
@@ -873,6 +874,21 @@ std::string explainRayJsonOf(const py::object& origin, const py::object& dir, co
     return explainRayJson(ray, prim);
 }
 
+/// `prism explain normals --mesh NAME --vertex N [--weight W] [--no-weld] --json`'s document.
+std::string explainNormalsJsonOf(const std::string& mesh, long long vertex, const std::string& weight, bool weld) {
+    NormalWeighting weighting = NormalWeighting::Area;
+    if (weight == "angle") weighting = NormalWeighting::Angle;
+    else if (weight != "area") throw py::value_error("weight: '" + weight + "' is not a weighting (area, angle)");
+    const bool builtin = mesh == "cube" || mesh == "sphere" || mesh == "cylinder" || mesh == "cone" || mesh == "torus" ||
+                         mesh == "plane";
+    if (!builtin) requireReadable(mesh);
+    return validating([&] {
+        const Mesh m = explainNormalsMesh(mesh);
+        requireVertex(m, mesh, vertex);
+        return explainNormalsJson(m, mesh, std::uint32_t(vertex), weighting, weld);
+    });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_prism, m) {
@@ -1085,6 +1101,8 @@ PYBIND11_MODULE(_prism, m) {
     m.def("_explain_ray_json", &explainRayJsonOf, py::arg("origin"), py::arg("dir"), py::arg("sphere") = py::none(),
           py::arg("plane") = py::none(), py::arg("triangle") = py::none(), py::arg("tmin") = py::none(),
           py::arg("tmax") = py::none());
+    m.def("_explain_normals_json", &explainNormalsJsonOf, py::arg("mesh"), py::arg("vertex"), py::arg("weight") = "area",
+          py::arg("weld") = true);
     m.def("_png_bytes", &pngBytes, py::arg("array"));
     m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
     m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));

@@ -1,4 +1,4 @@
-"""prism.explain_point, explain_pixel and explain_ray return what `prism explain ... --json` prints."""
+"""prism.explain_point, explain_pixel, explain_ray and explain_normals return what `prism explain ... --json` prints."""
 
 import json
 import subprocess
@@ -116,3 +116,23 @@ def test_explain_ray_wants_one_primitive():
         prism.explain_ray((0, 0, 5), (0, 0, -1), triangle=(1, 2, 3))
     with pytest.raises(ValueError):
         prism.explain_ray((0, 0, 5), (0, 0, -1), plane=(0, 1, 0))
+
+
+def test_explain_normals_equals_the_clis_json(cli, root):
+    got = prism.explain_normals("sphere", 40)
+    assert got == cli_json(cli, "normals", "--mesh", "sphere", "--vertex", "40")
+    assert got["normal"] == got["computeVertexNormals"] and got["faces"]
+    cube = prism.explain_normals("cube", 3, weight="angle", weld=False)
+    assert cube == cli_json(cli, "normals", "--mesh", "cube", "--vertex", "3", "--weight", "angle", "--no-weld")
+    assert cube["weighting"] == "angle" and cube["weld"] is False
+    tetra = root / "tests" / "api" / "data" / "tetra.obj"
+    assert prism.explain_normals(tetra, 2) == cli_json(cli, "normals", "--mesh", str(tetra), "--vertex", "2")
+
+
+def test_explain_normals_bad_input():
+    with pytest.raises(ValueError, match="559 vertices"):
+        prism.explain_normals("sphere", 559)
+    with pytest.raises(ValueError, match="weighting"):
+        prism.explain_normals("sphere", 1, weight="volume")
+    with pytest.raises(OSError):
+        prism.explain_normals("/nonexistent/mesh.obj", 0)

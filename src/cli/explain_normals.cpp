@@ -6,13 +6,10 @@
 #include <iostream>
 #include <optional>
 
-#include <nlohmann/json.hpp>
-
 #include "cli/commands.h"
 #include "cli/explain_format.h"
+#include "prism/explain/normals.h"
 #include "prism/geometry/normals.h"
-#include "prism/geometry/primitives.h"
-#include "prism/scene/import.h"
 
 namespace prism::cli {
 
@@ -43,25 +40,6 @@ examples:
   prism explain normals --mesh sphere --vertex 40 --json
 )HELP";
 
-template <typename V>
-nlohmann::json jvec(const V& v, int n) {
-    nlohmann::json a = nlohmann::json::array();
-    for (int i = 0; i < n; ++i) a.push_back(v[i]);
-    return a;
-}
-
-Mesh builtinOrFile(const std::string& name) {
-    if (name == "cube") return cube();
-    if (name == "sphere") return uvSphere();
-    if (name == "cylinder") return cylinder();
-    if (name == "cone") return cone();
-    if (name == "torus") return torus();
-    if (name == "plane") return plane();
-    ImportOptions options;
-    options.computeMissingNormals = false;  // show the file's own normals, if any
-    return loadMesh(name, options);
-}
-
 }  // namespace
 
 int runExplainNormals(const std::vector<std::string>& args) {
@@ -87,11 +65,8 @@ int runExplainNormals(const std::vector<std::string>& args) {
     }
     if (meshName.empty() || !vertex)
         throw UsageError("--mesh and --vertex are required (see 'prism explain normals --help')");
-    const Mesh mesh = builtinOrFile(meshName);
-    if (std::size_t(*vertex) >= mesh.positions.size())
-        throw UsageError("--vertex " + std::to_string(*vertex) + ": " + meshName + " has " +
-                         std::to_string(mesh.positions.size()) + " vertices (0.." +
-                         std::to_string(mesh.positions.empty() ? 0 : mesh.positions.size() - 1) + ")");
+    const Mesh mesh = explainNormalsMesh(meshName);
+    requireVertex(mesh, meshName, *vertex);
     const auto v = std::uint32_t(*vertex);
     const VertexNormalExplanation e = explainVertexNormal(mesh, v, weighting, weld);
     Mesh computed = mesh;
@@ -101,26 +76,7 @@ int runExplainNormals(const std::vector<std::string>& args) {
     const char* weightName = weighting == NormalWeighting::Area ? "area" : "angle";
 
     if (json) {
-        nlohmann::json j;
-        j["mesh"] = meshName;
-        j["vertex"] = v;
-        j["position"] = jvec(mesh.positions[v], 3);
-        j["weighting"] = weightName;
-        j["weld"] = weld;
-        j["welded"] = e.welded;
-        nlohmann::json faces = nlohmann::json::array();
-        for (const auto& t : e.terms)
-            faces.push_back({{"triangle", t.triangle}, {"corners", {t.corners[0], t.corners[1], t.corners[2]}},
-                             {"corner", t.corner}, {"face_normal", jvec(t.faceNormal, 3)}, {"area", t.area},
-                             {"angle", t.angle}, {"weight", t.weight}});
-        j["faces"] = faces;
-        j["sum"] = jvec(e.sum, 3);
-        j["total_weight"] = e.totalWeight;
-        j["fallback"] = e.fallback;
-        j["normal"] = jvec(e.normal, 3);
-        j["computeVertexNormals"] = jvec(library, 3);
-        if (mesh.normals.size() == mesh.positions.size()) j["stored_normal"] = jvec(mesh.normals[v], 3);
-        std::cout << j.dump(2) << "\n";
+        std::cout << explainNormalsJson(mesh, meshName, v, weighting, weld) << "\n";
         return same ? 0 : 1;
     }
     std::ostream& out = std::cout;
