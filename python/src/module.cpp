@@ -25,7 +25,10 @@
 #include <string>
 #include <vector>
 
+#include "prism/explain/normals.h"
+#include "prism/explain/pixel.h"
 #include "prism/explain/point.h"
+#include "prism/explain/ray.h"
 #include "prism/math/chain.h"
 #include "prism/prism.h"
 #include "prism/raster/renderer.h"
@@ -550,12 +553,12 @@ public:
             throw py::value_error(std::to_string(width_) + " x " + std::to_string(height_) + " pixels x " +
                                   std::to_string(samples_) + " samples = " + std::to_string(n) +
                                   " is over the limit of " + std::to_string(maxPixels) + " (max_pixels= raises it)");
-        pool_ = std::make_unique<ThreadPool>(threads);
+        renderer_ = std::make_unique<Renderer>(RendererOptions{.threads = threads});
     }
 
     int width() const { return width_; }
     int height() const { return height_; }
-    int threads() const { return pool_->size(); }
+    int threads() const { return renderer_->threads(); }
     int samples() const { return samples_; }
     /// The last frame's wall time in the renderer and in making its arrays (allocating and
     /// filling them), in milliseconds: what docs/PYTHON.md's "Fresh arrays" figure comes from.
@@ -634,7 +637,7 @@ public:
                 throw py::value_error(e.what());
             }
             const auto t2 = Clock::now();
-            const Framebuffer& fb = fb_;
+            const Framebuffer& fb = image_.framebuffer();
             const std::size_t n = std::size_t(W) * std::size_t(H);
             if (colorPtr)
                 for (int y = 0; y < height_; ++y) {
@@ -682,31 +685,26 @@ public:
     }
 
 private:
-    /// Renders into fb_, reusing its storage and, for the ray caster, the BVH of an unchanged scene.
+    /// Renders into image_ through the library's render-into call, which reuses the image's
+    /// planes and the renderer's per-frame storage (vertex buffers, set-up batches, tile
+    /// scratch) and, for the ray caster, the BVH while the scene's geometry is unchanged.
     void renderFrame(const std::shared_ptr<const Scene>& frozen, const Camera& cam, const RenderSettings& s,
                      RendererKind kind) {
         if (frozen != source_) {
             // The scene changed (or is another one): a private copy whose camera each frame sets.
-            accel_.reset();
             own_ = std::make_unique<Scene>(*frozen);
             source_ = frozen;
         }
         own_->camera = cam;
-        if (kind == RendererKind::Raycast) {
-            if (!accel_) accel_ = std::make_unique<SceneAccel>(*own_, *pool_);
-            fb_ = renderRaycast(*accel_, s, *pool_);
-        } else {
-            raster::renderRasterInto(*own_, s, *pool_, fb_);
-        }
+        renderer_->render(*own_, s, kind, image_);
     }
 
     int width_, height_, samples_;
-    std::unique_ptr<ThreadPool> pool_;
+    std::unique_ptr<Renderer> renderer_;
     std::mutex mutex_;  ///< one frame at a time per Renderer (one Renderer per thread renders in parallel)
     std::shared_ptr<const Scene> source_;
     std::unique_ptr<Scene> own_;
-    std::unique_ptr<SceneAccel> accel_;
-    Framebuffer fb_;
+    Image image_;
     std::vector<float> scratchFloat_;
     std::vector<std::int32_t> scratchInt_;
     double lastRenderMs_ = 0, lastArraysMs_ = 0;
@@ -794,6 +792,101 @@ std::string explainPointJson(const py::object& point, const py::object& model, c
         }
     }
     return validating([&] { return pointChainJson(traceChain({p[0], p[1], p[2]}, setup), factors); });
+}
+
+/// `prism explain pixel SCENE --at X,Y [render options] --json`'s document for a prism.Scene:
+/// the scene's own settings (a loaded scene file's, as the CLI reads them) with the options given
+/// here in place of the CLI's, and the same library call (explainPixel).
+std::string explainPixelJson(const PyScene& ps, const py::object& at, const std::optional<PyCamera>& camera,
+                             const std::optional<std::string>& shade, const std::optional<std::string>& renderer,
+                             const std::optional<std::string>& cull, const std::optional<bool> shadows,
+                             const std::optional<int> bounces, const std::optional<int> samples,
+                             const std::optional<int> width, const std::optional<int> height) {
+    const auto p = numbers<2>(at, "at");
+    for (double c : p)
+        if (c != std::floor(c) || c < 0 || c > 1e6)
+            throw py::value_error("at: expected two whole pixel coordinates (x, y) >= 0");
+    RenderSettings s = ps.settings;
+    if (width) s.width = sizeValue(*width, "width", 1, 16384);
+    if (height) s.height = sizeValue(*height, "height", 1, 16384);
+    if (samples) s.samples = sizeValue(*samples, "samples", 1, 64);
+    if (shade) s.shade = shadeOf(*shade);
+    if (cull) s.cull = cullOf(*cull);
+    if (shadows) s.shadows = *shadows;
+    if (bounces) s.bounces = sizeValue(*bounces, "bounces", 0, 16);
+    s.progress = nullptr;
+    const RendererKind kind = renderer ? rendererOf(*renderer) : ps.renderer;
+    const std::optional<std::pair<int, int>> size = camera ? camera->size : ps.cameraSize;
+    if (size && (size->first != s.width || size->second != s.height))
+        throw py::value_error("camera: made from intrinsics for " + std::to_string(size->first) + " x " +
+                              std::to_string(size->second) + " pixels, but the image is " + std::to_string(s.width) +
+                              " x " + std::to_string(s.height));
+    Scene scene = ps.scene;
+    if (camera) scene.camera = camera->camera;
+    std::string json;
+    {
+        py::gil_scoped_release release;
+        try {
+            ThreadPool pool(s.threads);
+            json = explainPixel(scene, s, kind, int(p[0]), int(p[1]), pool).json;
+        } catch (const Error& e) {
+            py::gil_scoped_acquire acquire;
+            throw py::value_error(e.what());
+        }
+    }
+    return json;
+}
+
+/// `prism explain ray --origin ... --dir ... (--sphere | --plane | --triangle) --json`'s document:
+/// exactly one primitive, its numbers as the CLI's flag takes them, the same library call.
+std::string explainRayJsonOf(const py::object& origin, const py::object& dir, const py::object& sphere,
+                             const py::object& plane, const py::object& triangle, const std::optional<double> tmin,
+                             const std::optional<double> tmax) {
+    Ray ray;
+    ray.origin = vec3(origin, "origin");
+    ray.dir = vec3(dir, "dir");
+    if (tmin) ray.tMin = float(*tmin);
+    if (tmax) ray.tMax = float(*tmax);
+    const int given = int(!sphere.is_none()) + int(!plane.is_none()) + int(!triangle.is_none());
+    if (given != 1) throw py::value_error("give exactly one of sphere=, plane= or triangle=");
+    RayPrimitive prim;
+    auto take = [&](const auto& values) {
+        for (std::size_t i = 0; i < values.size(); ++i) prim.values[i] = float(values[i]);
+    };
+    if (!sphere.is_none()) {
+        prim.kind = RayPrimitive::Kind::Sphere;
+        take(numbers<4>(sphere, "sphere (cx, cy, cz, r)"));
+    } else if (!triangle.is_none()) {
+        prim.kind = RayPrimitive::Kind::Triangle;
+        const py::array a = asArray(triangle);
+        if (a.size() != 9) throw py::value_error("triangle: expected 9 numbers (3 points x, y, z), got " + shapeText(a));
+        take(numbers<9>(a.attr("reshape")(9), "triangle"));
+    } else {
+        const py::array a = asArray(plane);
+        if (a.ndim() == 1 && a.shape(0) == 6) {
+            prim.kind = RayPrimitive::Kind::PlanePoint;
+            take(numbers<6>(a, "plane (px, py, pz, nx, ny, nz)"));
+        } else {
+            prim.kind = RayPrimitive::Kind::PlaneEquation;
+            take(numbers<4>(a, "plane (nx, ny, nz, d or px, py, pz, nx, ny, nz)"));
+        }
+    }
+    return explainRayJson(ray, prim);
+}
+
+/// `prism explain normals --mesh NAME --vertex N [--weight W] [--no-weld] --json`'s document.
+std::string explainNormalsJsonOf(const std::string& mesh, long long vertex, const std::string& weight, bool weld) {
+    NormalWeighting weighting = NormalWeighting::Area;
+    if (weight == "angle") weighting = NormalWeighting::Angle;
+    else if (weight != "area") throw py::value_error("weight: '" + weight + "' is not a weighting (area, angle)");
+    const bool builtin = mesh == "cube" || mesh == "sphere" || mesh == "cylinder" || mesh == "cone" || mesh == "torus" ||
+                         mesh == "plane";
+    if (!builtin) requireReadable(mesh);
+    return validating([&] {
+        const Mesh m = explainNormalsMesh(mesh);
+        requireVertex(m, mesh, vertex);
+        return explainNormalsJson(m, mesh, std::uint32_t(vertex), weighting, weld);
+    });
 }
 
 }  // namespace
@@ -1001,6 +1094,15 @@ PYBIND11_MODULE(_prism, m) {
           py::arg("eye") = py::make_tuple(0, 0, 5), py::arg("target") = py::make_tuple(0, 0, 0),
           py::arg("up") = py::make_tuple(0, 1, 0), py::arg("fovy") = 45.0, py::arg("near") = 0.1, py::arg("far") = 100.0,
           py::arg("ortho") = py::none(), py::arg("width") = 640, py::arg("height") = 480);
+    m.def("_explain_pixel_json", &explainPixelJson, py::arg("scene"), py::arg("at"), py::arg("camera") = py::none(),
+          py::arg("shade") = py::none(), py::arg("renderer") = py::none(), py::arg("cull") = py::none(),
+          py::arg("shadows") = py::none(), py::arg("bounces") = py::none(), py::arg("samples") = py::none(),
+          py::arg("width") = py::none(), py::arg("height") = py::none());
+    m.def("_explain_ray_json", &explainRayJsonOf, py::arg("origin"), py::arg("dir"), py::arg("sphere") = py::none(),
+          py::arg("plane") = py::none(), py::arg("triangle") = py::none(), py::arg("tmin") = py::none(),
+          py::arg("tmax") = py::none());
+    m.def("_explain_normals_json", &explainNormalsJsonOf, py::arg("mesh"), py::arg("vertex"), py::arg("weight") = "area",
+          py::arg("weld") = true);
     m.def("_png_bytes", &pngBytes, py::arg("array"));
     m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
     m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));
