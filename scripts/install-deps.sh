@@ -6,7 +6,7 @@
 set -euo pipefail
 
 packages=(cmake make ninja-build lld g++ pkg-config libgtest-dev libgmock-dev
-          libstb-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
+          libstb-dev libdeflate-dev libspng-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev
           libglm-dev libosmesa6-dev libembree-dev assimp-testmodels
           clang libclang-rt-14-dev valgrind openmpi-bin libopenmpi-dev
           python3-dev python3-numpy python3-pytest pybind11-dev python3-pip python3-venv python3-setuptools

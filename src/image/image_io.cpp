@@ -18,9 +18,9 @@
 #include "prism/util/error.h"
 #include "prism/util/path.h"
 
-// The implementations live in Debian's libstb (linked through pkg-config).
+// The implementation lives in Debian's libstb (linked through pkg-config). PNG files are
+// written by encodePng (png_write.cpp, libdeflate).
 #include <stb/stb_image.h>
-#include <stb/stb_image_write.h>
 
 namespace prism {
 
@@ -79,12 +79,6 @@ Image8 toImage(const Framebuffer& fb) {
     return img;
 }
 
-namespace {
-void appendBytes(void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
-}
-}  // namespace
-
 void encodeSrgb(Image8& img) {
     std::uint8_t lut[256];
     for (int i = 0; i < 256; ++i) {
@@ -96,26 +90,28 @@ void encodeSrgb(Image8& img) {
         px = packRgba8(lut[channel(px, 0)], lut[channel(px, 1)], lut[channel(px, 2)], channel(px, 3));
 }
 
-void writeImage(const std::string& path, const Image8& image) {
+std::string encodeImage(const std::string& path, const Image8& image, int pngLevel) {
     if (image.width <= 0 || image.height <= 0) throw Error(path + ": the image is empty");
     const std::string ext = lowerExtension(path);
-    std::string bytes;
     if (ext == ".png") {
-        // Colour type 2 (RGB): the alpha channel is always opaque in prism's output.
-        std::vector<unsigned char> rgb(std::size_t(image.width) * std::size_t(image.height) * 3);
-        for (std::size_t i = 0; i < image.pixels.size(); ++i)
-            for (int c = 0; c < 3; ++c) rgb[i * 3 + std::size_t(c)] = channel(image.pixels[i], c);
-        if (!stbi_write_png_to_func(appendBytes, &bytes, image.width, image.height, 3, rgb.data(), image.width * 3))
-            throw Error(path + ": PNG encoding failed");
-    } else if (ext == ".ppm") {
-        bytes = "P6\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n255\n";
+        try {
+            return encodePng(image, pngLevel);
+        } catch (const Error& e) {
+            throw Error(path + ": " + e.what());
+        }
+    }
+    if (ext == ".ppm") {
+        std::string bytes = "P6\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n255\n";
         bytes.reserve(bytes.size() + image.pixels.size() * 3);
         for (Rgba8 p : image.pixels)
             for (int c = 0; c < 3; ++c) bytes.push_back(char(channel(p, c)));
-    } else {
-        throw Error(path + ": unknown image format '" + ext + "' (use .png or .ppm)");
+        return bytes;
     }
-    writeFileAtomic(path, bytes);
+    throw Error(path + ": unknown image format '" + ext + "' (use .png or .ppm)");
+}
+
+void writeImage(const std::string& path, const Image8& image, int pngLevel) {
+    writeFileAtomic(path, encodeImage(path, image, pngLevel));
 }
 
 namespace {

@@ -25,8 +25,21 @@ Image8 toImage(const Framebuffer& fb);
 /// (`prism render --gamma`).
 void encodeSrgb(Image8& image);
 
+/// The compression levels of PNG files: libdeflate's, 0 (stored) to 12 (smallest, slowest).
+inline constexpr int kMaxPngLevel = 12;
+/// The level used unless one is asked for (`prism render --png-level`), chosen by measurement
+/// (docs/PERFORMANCE.md, "PNG encoding"): past it the files shrink by a few per cent for several
+/// times the time.
+inline constexpr int kDefaultPngLevel = 2;
+/// The image as a PNG file's bytes: 8-bit RGB (alpha dropped: prism's pixels are opaque),
+/// adaptive row filters, one zlib stream compressed by libdeflate at `level`. Throws
+/// prism::Error for an empty image or a level outside 0..kMaxPngLevel.
+std::string encodePng(const Image8& image, int level = kDefaultPngLevel);
+/// The bytes of an image file, PNG or PPM chosen by the extension of `path` (.png, .ppm).
+std::string encodeImage(const std::string& path, const Image8& image, int pngLevel = kDefaultPngLevel);
+
 /// Writes PNG or PPM, chosen by the extension (.png, .ppm). Throws prism::Error.
-void writeImage(const std::string& path, const Image8& image);
+void writeImage(const std::string& path, const Image8& image, int pngLevel = kDefaultPngLevel);
 /// Writes a one-channel PFM ("Pf", little-endian, rows bottom to top as the format says).
 /// `values` are width * height floats, bottom row first (a Framebuffer's order).
 void writePfm(const std::string& path, int width, int height, const std::vector<float>& values);
