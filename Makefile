@@ -24,7 +24,15 @@ FUZZ_SECONDS ?= 600
 
 .PHONY: demo test unit build deps web bench sanitize sanitize-build valgrind fuzz clean
 
-demo: build
+# The demo builds the library and the tool only (not the test programs, the Python module, the
+# web page or the MPI test tools: `make test` builds those), after installing only what they
+# need (scripts/install-deps.sh --demo). A build folder that `make build` configured keeps its
+# settings; a new one is configured without the tests and the Python module.
+DEMO_CONFIG = $(if $(wildcard $(BUILD)/CMakeCache.txt),,-G Ninja -DPRISM_BUILD_TESTS=OFF -DPRISM_PYTHON=OFF)
+demo:
+	@scripts/install-deps.sh --demo
+	@cmake -S . -B $(BUILD) $(DEMO_CONFIG) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON $(FAST_BUILD_FLAGS) $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS) --target prism
 	./$(BUILD)/prism render -o prism.png
 	@echo "prism: wrote prism.png"
 
@@ -42,8 +50,10 @@ deps:
 web: deps
 	@JOBS=$(JOBS) scripts/web-build.sh $(BUILD)/web web/dist
 
+# (The tests and the Python module are asked for by name: a folder `make demo` configured has
+# them off.)
 build: deps
-	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON $(FAST_BUILD_FLAGS) $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_WERROR=ON -DPRISM_BUILD_TESTS=ON -DPRISM_PYTHON=ON $(FAST_BUILD_FLAGS) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # clang, -O1 -g1: the cheapest build that keeps ASan's reports readable (file:line) while the
@@ -78,16 +88,22 @@ fuzz: sanitize-build
 # The side-by-side comparison (docs/PERFORMANCE.md): prism vs llvmpipe and Embree in one run,
 # the table on stdout, the rows in $(BUILD)/bench/scenes.csv, the plots in docs/.
 # BENCH_ARGS=--quick for a short run, --full for every scene x resolution x thread count.
+# Then PNG encoding by level and model loading in MB/s (bench/io.cpp), and the end-to-end table
+# (bench/e2e.py: whole `prism render FILE -o out.png` processes against the OSMesa program and
+# f3d under Xvfb; E2E_ARGS="--runs 3" shortens it).
 # The Python comparison (bench/python/bench_python.py: prism's package against moderngl, VTK and
 # Open3D, each that runs headless) follows; PY_BENCH_ARGS="--frames 20" shortens it.
 BENCH_ARGS ?=
 PY_BENCH_ARGS ?=
+E2E_ARGS ?=
 bench:
 	@scripts/install-deps.sh --bench
 	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
-	@cmake --build $(BUILD) -j $(JOBS) --target prism_bench_scenes prism_bench_micro
+	@cmake --build $(BUILD) -j $(JOBS) --target prism prism_bench_scenes prism_bench_micro prism_bench_io prism_bench_osmesa_render
 	./$(BUILD)/bench/prism_bench_scenes $(BENCH_ARGS) --csv $(BUILD)/bench/scenes.csv
 	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv docs
+	./$(BUILD)/bench/prism_bench_io
+	/usr/bin/python3 bench/e2e.py $(BUILD) $(E2E_ARGS) --csv $(BUILD)/bench/e2e.csv
 	@cmake --build $(BUILD) -j $(JOBS) --target prism_python
 	/usr/bin/python3 bench/python/bench_python.py --build $(BUILD) $(PY_BENCH_ARGS)
 

@@ -32,3 +32,20 @@ target_link_libraries(prism_bench_micro PRIVATE prism_bench_support benchmark::b
 add_executable(prism_bench_scenes scenes.cpp)
 target_compile_options(prism_bench_scenes PRIVATE ${PRISM_WARNINGS})
 target_link_libraries(prism_bench_scenes PRIVATE prism_bench_support)
+
+# PNG encoding by level and model loading in MB/s, against references in the same run (stb,
+# libspng, tinyobjloader, tinygltf, reading the file).
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+find_package(tinyobjloader REQUIRED)
+add_executable(prism_bench_io io.cpp)
+target_compile_options(prism_bench_io PRIVATE ${PRISM_WARNINGS})
+target_link_libraries(prism_bench_io PRIVATE prism_bench_support PkgConfig::SPNG PkgConfig::STB tinyobjloader::tinyobjloader)
+if(TARGET TinyGLTF::TinyGLTF)
+  target_link_libraries(prism_bench_io PRIVATE TinyGLTF::TinyGLTF)
+endif()
+
+# The OpenGL reference of the end-to-end benchmark (bench/e2e.py): a whole process that loads a
+# model with prism's loader, draws it with OSMesa/llvmpipe and writes a PNG with stb.
+add_executable(prism_bench_osmesa_render e2e_osmesa.cpp)
+target_compile_options(prism_bench_osmesa_render PRIVATE ${PRISM_WARNINGS})
+target_link_libraries(prism_bench_osmesa_render PRIVATE prism_bench_support PkgConfig::STB)

@@ -7,7 +7,10 @@ against the OpenGL fixed-function reference program on OSMesa/llvmpipe
 (build/bench/prism_bench_osmesa_render: the same loader, GL draw, stb PNG) and `f3d --output`
 (Mesa llvmpipe under one Xvfb server, started once), each run N times in turn; the medians of
 wall time and of peak resident memory (getrusage of the child), the ratios prism / reference,
-and prism's own per-stage breakdown (`--stats`: load, prepare, render, encode, write).
+and prism's own per-stage breakdown (`--stats`: load = parse, prepare, render, encode, write, in
+ms, medians), with prism's peak memory against the issue's budget: 1.3 x (file bytes +
+framebuffer (colour and depth, 8 bytes a pixel) + the mesh in memory (positions, normals, uvs and
+colours as the file has them, indices)), from `prism info --json`.
 
   bench/e2e.py BUILD_DIR [--runs N] [--csv FILE]
 
@@ -15,7 +18,7 @@ The models are written into BUILD_DIR/bench/e2e/ the first time (no download): W
 assimp's test models (256x256), a 96k-triangle OBJ (1920x1080) and a 1M-triangle binary PLY
 (1920x1080), both generated here.
 """
-import argparse, math, os, resource, shutil, signal, statistics, struct, subprocess, sys, time
+import argparse, json, math, os, shutil, signal, statistics, struct, subprocess, sys, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -78,6 +81,15 @@ def write_sphere_ply(path, slices=1000, stacks=500):
     return len(faces)
 
 
+def budget_mib(prism, path, w, h):
+    """1.3 x (file + colour and depth buffers + the mesh's arrays), MiB."""
+    info = json.loads(subprocess.run([prism, "info", path, "--json"], capture_output=True, text=True, check=True).stdout)
+    v, t, a = info["vertices"], info["triangles"], info["attributes"]
+    per_vertex = 24 + (8 if a.get("uvs") else 0) + (12 if a.get("colors") else 0)
+    total = os.path.getsize(path) + w * h * 8 + v * per_vertex + t * 12
+    return 1.3 * total / (1024 * 1024), t
+
+
 def run(cmd, env=None):
     """Wall time (s) and peak RSS (MiB) of one child process."""
     t0 = time.perf_counter()
@@ -121,11 +133,13 @@ def main():
         env["DISPLAY"] = display
     rows = []
     try:
-        print("e2e: whole process, median of %d runs (wall ms, peak RSS MiB)" % a.runs)
-        print("%-9s %-10s %8s %7s | %8s %7s %6s | %8s %7s %6s | %6s %6s %6s %6s %6s" % (
-            "model", "size", "prism", "MiB", "osmesa", "MiB", "ratio", "f3d", "MiB", "ratio",
+        print("e2e: whole process, median of %d runs (wall ms, peak RSS MiB); ratio = prism / reference;"
+              " budget = 1.3 x (file + framebuffer + mesh)" % a.runs)
+        print("%-9s %-9s %5s | %7s %6s %6s | %7s %6s %6s | %7s %6s %6s | %6s %6s %6s %6s %6s" % (
+            "model", "size", "ktri", "prism", "MiB", "budget", "osmesa", "MiB", "ratio", "f3d", "MiB", "ratio",
             "load", "prep", "render", "encode", "write"))
         for name, path, w, h in cases:
+            budget, tris = budget_mib(prism, path, w, h)
             out = os.path.join(work, name + ".png")
             cmds = {"prism": [prism, "render", path, "-o", out, "--width", str(w), "--height", str(h), "-q", "--stats"]}
             if os.path.exists(osm):
@@ -153,9 +167,9 @@ def main():
             p = med["prism"]
             def col(k):
                 m = med.get(k)
-                return ("%8.1f %7.1f %6.3f" % (m[0], m[1], p[0] / m[0])) if m else "%8s %7s %6s" % ("-", "-", "-")
-            print("%-9s %-10s %8.1f %7.1f | %s | %s | %6.1f %6.1f %6.1f %6.1f %6.1f" % (
-                name, "%dx%d" % (w, h), p[0], p[1], col("osmesa"), col("f3d"), *st))
+                return ("%7.1f %6.1f %6.3f" % (m[0], m[1], p[0] / m[0])) if m else "%7s %6s %6s" % ("-", "-", "-")
+            print("%-9s %-9s %5.0f | %7.1f %6.1f %6.1f | %s | %s | %6.1f %6.1f %6.1f %6.1f %6.1f" % (
+                name, "%dx%d" % (w, h), tris / 1e3, p[0], p[1], budget, col("osmesa"), col("f3d"), *st), flush=True)
             rows.append((name, w, h, med, st))
     finally:
         if xvfb:

@@ -106,6 +106,11 @@ foreach(dir IN LISTS test_dirs)
   endif()
 endforeach()
 
+# The PNG writer's files are decoded again by libspng, a second decoder beside stb_image
+# (tests/image/png_write_test.cpp).
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+target_link_libraries(test_image PRIVATE PkgConfig::SPNG)
+
 # The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel,
 # assembly pre-pass and 8-lane vertex stage, the texture sampler's SSE2 texel decode and the BVH's
 # SSE box and triangle tests, 8-ray packets and AVX2 clones. Those five

@@ -42,6 +42,8 @@ foreach(stage IN LISTS PRISM_STAGES)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${PRISM_ROOT}/src/${stage}/*.cpp)
   list(APPEND PRISM_LIB_SOURCES ${stage_sources})
 endforeach()
+# The PNG writer's libdeflate back end: its wasm counterpart is in src/third_party.cpp.
+list(REMOVE_ITEM PRISM_LIB_SOURCES ${PRISM_ROOT}/src/image/deflate.cpp)
 file(READ ${PRISM_ROOT}/scenes/demo.json PRISM_DEMO_JSON)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRISM_ROOT}/scenes/demo.json)
 configure_file(${PRISM_ROOT}/cmake/demo_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene.cpp @ONLY)

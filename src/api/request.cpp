@@ -2,6 +2,7 @@
 // (prism/api/request.h): what `prism render` and the other shells do around a renderer.
 #include "prism/api/request.h"
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 
@@ -89,7 +90,10 @@ void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
 
 }  // namespace
 
-SceneFile loadScene(const SceneRequest& rq) {
+SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    auto read = start;  // when the file has been parsed
     SceneFile file;
     ImportedScene imported;  // a glTF file's cameras and lights
     const bool meshInput = !rq.input.empty() && !isSceneFile(rq.input);
@@ -101,12 +105,14 @@ SceneFile loadScene(const SceneRequest& rq) {
         importOptions.maxTriangles = rq.limits.maxTriangles;
         importOptions.warnings = &file.warnings;
         auto mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
+        read = Clock::now();
         if (mesh->normals.empty()) computeVertexNormals(*mesh);
         MeshInstance inst;
         inst.mesh = std::move(mesh);
         inst.fromFile = true;
         file.scene.meshes.push_back(std::move(inst));
     }
+    if (!meshInput) read = Clock::now();
     Scene& scene = file.scene;
     if (rq.fit) fitScene(scene);
     Camera& cam = scene.camera;
@@ -165,6 +171,10 @@ SceneFile loadScene(const SceneRequest& rq) {
     if (s.bounces > rq.limits.maxDepth)
         throw Error("the scene asks for " + std::to_string(s.bounces) + " bounces, over --max-depth " +
                     std::to_string(rq.limits.maxDepth));
+    if (times) {
+        times->readMs = std::chrono::duration<double, std::milli>(read - start).count();
+        times->prepareMs = std::chrono::duration<double, std::milli>(Clock::now() - read).count();
+    }
     return file;
 }
 
@@ -195,6 +205,8 @@ std::vector<NamedOutput> namedOutputs(const OutputFiles& o) {
 
 void checkOutputFiles(const OutputFiles& outputs, const std::string& input) {
     namespace fs = std::filesystem;
+    if (outputs.pngLevel < 0 || outputs.pngLevel > kMaxPngLevel)
+        throw UsageError("--png-level: " + std::to_string(outputs.pngLevel) + " is outside 0.." + std::to_string(kMaxPngLevel));
     const std::vector<NamedOutput> outs = namedOutputs(outputs);
     std::error_code ec;
     if (!input.empty())
@@ -243,33 +255,63 @@ std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame) {
     return paths;
 }
 
+namespace {
+
+/// Every output of writeOutputs but the colour file.
+template <typename Name>
+void writeOtherOutputs(const Framebuffer& fb, const OutputFiles& o, const OutputContext& ctx, const Name& name) {
+    auto isPfm = [](const std::string& path) { return lowerExtension(path) == ".pfm"; };
+    const int level = o.pngLevel;
+    if (o.depth) {
+        if (isPfm(*o.depth)) writePfm(name(*o.depth), fb.width, fb.height, fb.depth);
+        else {
+            const Camera& cam = ctx.scene->camera;
+            writeImage(name(*o.depth), viewableDepth(fb, cam.near, cam.far, cam.orthographic()), level);
+        }
+    }
+    if (o.distance) {
+        if (isPfm(*o.distance)) writePfm(name(*o.distance), fb.width, fb.height, fb.distance);
+        else writeImage(name(*o.distance), viewableDistance(fb), level);
+    }
+    if (o.overdraw)
+        writeImage(name(*o.overdraw), heatMap(overdrawCounts(*ctx.scene, *ctx.settings, *ctx.pool), fb.width, fb.height), level);
+    if (o.clip) writeImage(name(*o.clip), clipSpacePicture(*ctx.scene, *ctx.settings, false), level);
+    if (o.clipped) writeImage(name(*o.clipped), clipSpacePicture(*ctx.scene, *ctx.settings, true), level);
+    if (o.normal) writeNormalAov(name(*o.normal), fb, level);
+    if (o.uv) writeUvAov(name(*o.uv), fb, level);
+    if (o.id) writeTriangleIdAov(name(*o.id), fb, level);
+}
+
+}  // namespace
+
 void writeOutputs(const Framebuffer& fb, const OutputFiles& o, const OutputContext& ctx, int frame) {
     auto name = [&](const std::string& path) { return frame < 0 ? path : numberedPath(path, frame); };
     auto isPfm = [](const std::string& path) { return lowerExtension(path) == ".pfm"; };
     if (o.depth && !isPfm(*o.depth) && !ctx.scene) throw Error("writeOutputs: the viewable depth needs the scene's camera");
     if ((o.overdraw || o.clip || o.clipped) && !(ctx.scene && ctx.settings && ctx.pool))
         throw Error("writeOutputs: the pipeline pictures need the scene, settings and pool");
-    Image8 img = toImage(fb);
-    if (o.srgb) encodeSrgb(img);
-    writeImage(name(o.color), img);
-    if (o.depth) {
-        if (isPfm(*o.depth)) writePfm(name(*o.depth), fb.width, fb.height, fb.depth);
-        else {
-            const Camera& cam = ctx.scene->camera;
-            writeImage(name(*o.depth), viewableDepth(fb, cam.near, cam.far, cam.orthographic()));
-        }
+    using Clock = std::chrono::steady_clock;
+    auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    const auto t0 = Clock::now();
+    // The colour file: encoded from the framebuffer in place, or from a copy for the sRGB curve.
+    const std::string colorPath = name(o.color);
+    std::string bytes;
+    if (o.srgb) {
+        Image8 img = toImage(fb);
+        encodeSrgb(img);
+        bytes = encodeImage(colorPath, view(img), o.pngLevel);
+    } else {
+        bytes = encodeImage(colorPath, colorView(fb), o.pngLevel);
     }
-    if (o.distance) {
-        if (isPfm(*o.distance)) writePfm(name(*o.distance), fb.width, fb.height, fb.distance);
-        else writeImage(name(*o.distance), viewableDistance(fb));
+    const auto t1 = Clock::now();
+    writeFileAtomic(colorPath, bytes);
+    const auto t2 = Clock::now();
+    writeOtherOutputs(fb, o, ctx, name);
+    if (ctx.times) {
+        ctx.times->encodeMs += ms(t0, t1);
+        ctx.times->writeMs += ms(t1, t2);
+        ctx.times->otherOutputsMs += ms(t2, Clock::now());
     }
-    if (o.overdraw)
-        writeImage(name(*o.overdraw), heatMap(overdrawCounts(*ctx.scene, *ctx.settings, *ctx.pool), fb.width, fb.height));
-    if (o.clip) writeImage(name(*o.clip), clipSpacePicture(*ctx.scene, *ctx.settings, false));
-    if (o.clipped) writeImage(name(*o.clipped), clipSpacePicture(*ctx.scene, *ctx.settings, true));
-    if (o.normal) writeNormalAov(name(*o.normal), fb);
-    if (o.uv) writeUvAov(name(*o.uv), fb);
-    if (o.id) writeTriangleIdAov(name(*o.id), fb);
 }
 
 }  // namespace prism

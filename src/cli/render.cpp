@@ -105,9 +105,13 @@ output:
                             nothing, -2 a line; ids of 2^24 and more are refused) or .png a false
                             colour per id (black nothing, white lines)
   --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
+  --png-level N             PNG compression, 0 (stored, largest) to 12 (smallest, slowest); default 1,
+                            the fastest (docs/PERFORMANCE.md, "PNG encoding"); the pixels are the same
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
                             (and the --depth-out, ... --id-out files numbered likewise)
   --frames N --stats        render N times after one warm-up and print the frame times
+  --stats                   print triangles and pixels, then where the process's time went:
+                            load_ms (parse) prepare_ms render_ms encode_ms write_ms outputs_ms
   -q, --quiet               print nothing but errors (warnings included)
 distributed (under mpirun; docs/DISTRIBUTED.md):
   --distribute sort-last|tiles|frames   share the render between the MPI job's processes:
@@ -320,6 +324,7 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--frames") o.frames = r.intValue(1, 100000);
         else if (f == "--orbit") o.orbit = r.intValue(1, 100000);
         else if (f == "--gamma") out.srgb = true;
+        else if (f == "--png-level") out.pngLevel = r.intValue(0, kMaxPngLevel);
         else if (f == "--stats") o.stats = true;
         else if (f == "--quiet" || f == "-q") o.quiet = true;
         else if (f == "--distribute") o.distribute = named(r, distributed::modeFromName, "sort-last, tiles, frames");
@@ -441,7 +446,9 @@ int runRender(const std::vector<std::string>& args) {
     }
     checkOutputFiles(o.outputs, o.request.input);
     if (o.distribute) return runRenderDistributed(o);
-    SceneFile file = loadScene(o.request);
+    LoadTimes loadTimes;
+    OutputTimes outputTimes;
+    SceneFile file = loadScene(o.request, &loadTimes);
     if (!o.quiet) {
         const std::string w = warningSummary(file.scene, {});
         if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
@@ -468,7 +475,7 @@ int runRender(const std::vector<std::string>& args) {
         else renderer.render(scene, settings, file.renderer, image);
     };
     auto write = [&](int frame) {
-        writeOutputs(image.framebuffer(), o.outputs, {&scene, &settings, &renderer.pool()}, frame);
+        writeOutputs(image.framebuffer(), o.outputs, {&scene, &settings, &renderer.pool(), &outputTimes}, frame);
         if (!o.quiet && !o.stats)
             std::fprintf(stderr, "%sprism: wrote %s (%d x %d)\n", ::isatty(2) ? "\r\033[K" : "",
                          outputPaths(o.outputs, frame).front().c_str(), image.width(), image.height());
@@ -487,7 +494,9 @@ int runRender(const std::vector<std::string>& args) {
         return 0;
     }
 
+    const auto renderStart = std::chrono::steady_clock::now();
     renderOnce();
+    const double renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - renderStart).count();
     const bool raster = file.renderer == RendererKind::Raster;
     if (o.frames > 0) {
         std::vector<double> ms;
@@ -505,6 +514,10 @@ int runRender(const std::vector<std::string>& args) {
                     static_cast<long long>(settings.width) * settings.height);
     }
     write(-1);
+    if (o.stats)  // the one frame written: where the process's time went
+        std::printf("load_ms=%.3f prepare_ms=%.3f render_ms=%.3f encode_ms=%.3f write_ms=%.3f outputs_ms=%.3f\n",
+                    loadTimes.readMs, loadTimes.prepareMs, renderMs, outputTimes.encodeMs, outputTimes.writeMs,
+                    outputTimes.otherOutputsMs);
     return 0;
 }
 

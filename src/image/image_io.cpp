@@ -1,7 +1,9 @@
-// Image writers and readers (PNG through stb, PPM and PFM by hand), all atomic.
+// Image writers and readers (PNG read through stb, written by png_write.cpp; PPM and PFM by
+// hand), all atomic.
 #include "prism/image/image_io.h"
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -26,7 +29,9 @@ namespace prism {
 
 namespace fs = std::filesystem;
 
-void writeFileAtomic(const std::string& path, const std::string& bytes) {
+void writeFileAtomic(const std::string& path, const std::string& bytes) { writeFileAtomic(path, {std::string_view(bytes)}); }
+
+void writeFileAtomic(const std::string& path, std::initializer_list<std::string_view> pieces) {
     if (path.empty()) throw Error("output path is empty");
     const fs::path target(path);
     const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -45,17 +50,19 @@ void writeFileAtomic(const std::string& path, const std::string& bytes) {
     name.push_back('\0');
     const int fd = mkstemp(name.data());
     if (fd < 0) throw Error(path + ": cannot create a temporary file: " + std::strerror(errno));
-    std::size_t written = 0;
-    while (written < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            const std::string why = std::strerror(errno);
-            ::close(fd);
-            ::unlink(name.data());
-            throw Error(path + ": write failed: " + why);
+    for (const std::string_view bytes : pieces) {
+        std::size_t written = 0;
+        while (written < bytes.size()) {
+            const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+            if (n < 0) {
+                if (errno == EINTR) continue;
+                const std::string why = std::strerror(errno);
+                ::close(fd);
+                ::unlink(name.data());
+                throw Error(path + ": write failed: " + why);
+            }
+            written += std::size_t(n);
         }
-        written += std::size_t(n);
     }
     // mkstemp creates the file 0600; give it the permissions a normal new file gets.
     const mode_t mask = ::umask(0);
@@ -90,8 +97,24 @@ void encodeSrgb(Image8& img) {
         px = packRgba8(lut[channel(px, 0)], lut[channel(px, 1)], lut[channel(px, 2)], channel(px, 3));
 }
 
-std::string encodeImage(const std::string& path, const Image8& image, int pngLevel) {
-    if (image.width <= 0 || image.height <= 0) throw Error(path + ": the image is empty");
+Image8View view(const Image8& image) {
+    return {image.pixels.empty() ? nullptr : image.pixels.data(), image.width, image.height, image.width};
+}
+
+Image8View colorView(const Framebuffer& fb) {
+    if (fb.width <= 0 || fb.height <= 0 || fb.color.size() != std::size_t(fb.width) * std::size_t(fb.height)) return {};
+    return {&fb.color[fb.index(0, fb.height - 1)], fb.width, fb.height, -std::ptrdiff_t(fb.width)};
+}
+
+std::string encodePng(const Image8& image, int level) {
+    if (image.pixels.size() != std::size_t(std::max(image.width, 0)) * std::size_t(std::max(image.height, 0)))
+        throw Error("PNG: the image has " + std::to_string(image.pixels.size()) + " pixels, not " +
+                    std::to_string(image.width) + " x " + std::to_string(image.height));
+    return encodePng(view(image), level);
+}
+
+std::string encodeImage(const std::string& path, const Image8View& image, int pngLevel) {
+    if (image.width <= 0 || image.height <= 0 || !image.top) throw Error(path + ": the image is empty");
     const std::string ext = lowerExtension(path);
     if (ext == ".png") {
         try {
@@ -102,40 +125,49 @@ std::string encodeImage(const std::string& path, const Image8& image, int pngLev
     }
     if (ext == ".ppm") {
         std::string bytes = "P6\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n255\n";
-        bytes.reserve(bytes.size() + image.pixels.size() * 3);
-        for (Rgba8 p : image.pixels)
-            for (int c = 0; c < 3; ++c) bytes.push_back(char(channel(p, c)));
+        bytes.reserve(bytes.size() + std::size_t(image.width) * std::size_t(image.height) * 3);
+        for (int y = 0; y < image.height; ++y) {
+            const Rgba8* row = image.top + std::ptrdiff_t(y) * image.stride;
+            for (int x = 0; x < image.width; ++x)
+                for (int c = 0; c < 3; ++c) bytes.push_back(char(channel(row[x], c)));
+        }
         return bytes;
     }
     throw Error(path + ": unknown image format '" + ext + "' (use .png or .ppm)");
 }
 
-void writeImage(const std::string& path, const Image8& image, int pngLevel) {
+void writeImage(const std::string& path, const Image8View& image, int pngLevel) {
     writeFileAtomic(path, encodeImage(path, image, pngLevel));
 }
 
+void writeImage(const std::string& path, const Image8& image, int pngLevel) {
+    if (image.pixels.size() != std::size_t(std::max(image.width, 0)) * std::size_t(std::max(image.height, 0)))
+        throw Error(path + ": the image has " + std::to_string(image.pixels.size()) + " pixels, not " +
+                    std::to_string(image.width) + " x " + std::to_string(image.height));
+    writeImage(path, view(image), pngLevel);
+}
+
 namespace {
-/// The bytes of a PFM with `channels` = 1 ("Pf") or 3 ("PF"). Scale -1 means little-endian
-/// (prism's targets are); rows run bottom to top.
-std::string pfmBytes(const std::string& path, int width, int height, int channels, const std::vector<float>& values) {
+/// Writes a PFM with `channels` = 1 ("Pf") or 3 ("PF") floats a pixel, its header then the
+/// `count` floats straight from `values`. Scale -1 means little-endian (prism's targets are);
+/// rows run bottom to top.
+void writePfmFloats(const std::string& path, int width, int height, int channels, const float* values, std::size_t count) {
+    static_assert(std::endian::native == std::endian::little, "PFM files are written little-endian");
     if (lowerExtension(path) != ".pfm") throw Error(path + ": PFM images are written as .pfm");
-    if (values.size() != std::size_t(width) * std::size_t(height) * std::size_t(channels))
-        throw Error(path + ": PFM size mismatch");
-    std::string bytes = std::string(channels == 3 ? "PF" : "Pf") + "\n" + std::to_string(width) + " " +
-                        std::to_string(height) + "\n-1.0\n";
-    const std::size_t header = bytes.size();
-    bytes.resize(header + values.size() * sizeof(float));
-    std::memcpy(bytes.data() + header, values.data(), values.size() * sizeof(float));
-    return bytes;
+    if (width <= 0 || height <= 0) throw Error(path + ": the image is empty");
+    if (count != std::size_t(width) * std::size_t(height) * std::size_t(channels)) throw Error(path + ": PFM size mismatch");
+    const std::string header = std::string(channels == 3 ? "PF" : "Pf") + "\n" + std::to_string(width) + " " +
+                               std::to_string(height) + "\n-1.0\n";
+    writeFileAtomic(path, {header, std::string_view(reinterpret_cast<const char*>(values), count * sizeof(float))});
 }
 }  // namespace
 
 void writePfm(const std::string& path, int width, int height, const std::vector<float>& values) {
-    writeFileAtomic(path, pfmBytes(path, width, height, 1, values));
+    writePfmFloats(path, width, height, 1, values.data(), values.size());
 }
 
 void writePfm3(const std::string& path, int width, int height, const std::vector<float>& values) {
-    writeFileAtomic(path, pfmBytes(path, width, height, 3, values));
+    writePfmFloats(path, width, height, 3, values.data(), values.size());
 }
 
 Rgba8 idFalseColor(std::int32_t id) {
@@ -177,15 +209,14 @@ bool aovIsPfm(const std::string& path, bool present, const char* what, const cha
 std::uint8_t unit8(float v) { return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); }
 }  // namespace
 
-void writeNormalAov(const std::string& path, const Framebuffer& fb) {
+void writeNormalAov(const std::string& path, const Framebuffer& fb, int pngLevel) {
     if (aovIsPfm(path, !fb.normal.empty(), "normal", "wantNormal")) {
-        std::vector<float> v(fb.normal.size() * 3);
-        for (std::size_t i = 0; i < fb.normal.size(); ++i)
-            v[3 * i] = fb.normal[i].x, v[3 * i + 1] = fb.normal[i].y, v[3 * i + 2] = fb.normal[i].z;
-        writePfm3(path, fb.width, fb.height, v);
+        // The plane as it is: three floats a pixel, no copy.
+        static_assert(sizeof(Vec3) == 3 * sizeof(float) && std::is_standard_layout_v<Vec3>);
+        writePfmFloats(path, fb.width, fb.height, 3, &fb.normal.data()->x, fb.normal.size() * 3);
         return;
     }
-    writeImage(path, normalAovImage(fb));
+    writeImage(path, normalAovImage(fb), pngLevel);
 }
 
 Image8 normalAovImage(const Framebuffer& fb) {
@@ -197,14 +228,14 @@ Image8 normalAovImage(const Framebuffer& fb) {
     });
 }
 
-void writeUvAov(const std::string& path, const Framebuffer& fb) {
+void writeUvAov(const std::string& path, const Framebuffer& fb, int pngLevel) {
     if (aovIsPfm(path, !fb.uv.empty(), "uv", "wantUv")) {
         std::vector<float> v(fb.uv.size() * 3);
         for (std::size_t i = 0; i < fb.uv.size(); ++i) v[3 * i] = fb.uv[i].x, v[3 * i + 1] = fb.uv[i].y, v[3 * i + 2] = 0;
         writePfm3(path, fb.width, fb.height, v);
         return;
     }
-    writeImage(path, uvAovImage(fb));
+    writeImage(path, uvAovImage(fb), pngLevel);
 }
 
 Image8 uvAovImage(const Framebuffer& fb) {
@@ -216,7 +247,7 @@ Image8 uvAovImage(const Framebuffer& fb) {
     });
 }
 
-void writeTriangleIdAov(const std::string& path, const Framebuffer& fb) {
+void writeTriangleIdAov(const std::string& path, const Framebuffer& fb, int pngLevel) {
     if (aovIsPfm(path, !fb.triangleId.empty(), "triangle id", "wantTriangleId")) {
         std::vector<float> v(fb.triangleId.size());
         for (std::size_t i = 0; i < v.size(); ++i) {
@@ -229,7 +260,7 @@ void writeTriangleIdAov(const std::string& path, const Framebuffer& fb) {
         writePfm(path, fb.width, fb.height, v);
         return;
     }
-    writeImage(path, triangleIdAovImage(fb));
+    writeImage(path, triangleIdAovImage(fb), pngLevel);
 }
 
 Image8 triangleIdAovImage(const Framebuffer& fb) {

@@ -1,23 +1,25 @@
-// PNG encoding (encodePng, prism/image/image_io.h): 8-bit RGB (colour type 2), each row filtered
-// with the filter that gives the smallest sum of absolute byte values (the heuristic of the PNG
-// specification and libpng), the whole image compressed as one zlib stream by libdeflate, the
-// chunks' CRCs by libdeflate's crc32. docs/PERFORMANCE.md ("PNG encoding") gives the size and
-// time of each level.
-#include <libdeflate.h>
-
+// src/image/png_write.cpp -- encodePng (prism/image/image_io.h): 8-bit RGB (colour type 2), each
+// row filtered with the filter of smallest sum of |signed byte| (the heuristic the PNG
+// specification suggests and libpng uses), the whole image one zlib stream (deflate.h: libdeflate
+// natively). docs/PERFORMANCE.md ("PNG encoding") gives the size and time of each level.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdlib>
-#include <memory>
 #include <string>
 #include <vector>
 
+#include "image/deflate.h"
 #include "prism/image/image_io.h"
 #include "prism/util/error.h"
 
 namespace prism {
 
+// (A named namespace: in the unity build this file shares a translation unit with others.)
+namespace png_write {
 namespace {
+
+constexpr std::size_t kBpp = 3;  // bytes a pixel: R, G, B
 
 void put32(std::string& out, std::uint32_t v) {
     out.push_back(char(v >> 24));
@@ -26,88 +28,115 @@ void put32(std::string& out, std::uint32_t v) {
     out.push_back(char(v));
 }
 
-/// A chunk: length, type, data, CRC of type and data.
-void chunk(std::string& out, const char type[5], const std::uint8_t* data, std::size_t n) {
+/// One chunk: length, type, data, the CRC of type and data.
+void chunk(std::string& out, const char (&type)[5], const std::uint8_t* data, std::size_t n) {
     put32(out, std::uint32_t(n));
     const std::size_t crcFrom = out.size();
     out.append(type, 4);
-    out.append(reinterpret_cast<const char*>(data), n);
-    put32(out, std::uint32_t(libdeflate_crc32(0, out.data() + crcFrom, n + 4)));
+    if (n) out.append(reinterpret_cast<const char*>(data), n);
+    put32(out, detail::crc32(0, out.data() + crcFrom, n + 4));
 }
 
-int paeth(int a, int b, int c) {
-    const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
-    return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
-}
+/// |v| of a filtered byte read as signed: the cost the filter choice minimizes.
+inline std::uint32_t cost(std::uint8_t v) { return std::uint32_t(std::abs(int(std::int8_t(v)))); }
 
-/// Filters one row of `n` bytes (3 a pixel) given the previous one (zeros for the first) into
-/// out[0] (the filter type) and out[1..n]: each of the five filters is tried, the one with the
-/// smallest sum of |signed byte| kept.
+/// The filter types of the PNG specification (section 9.2).
+enum Filter : std::uint8_t { kNone = 0, kSub = 1, kUp = 2, kAverage = 3, kPaeth = 4 };
+
+/// Filters one row of `n` bytes given the row above (`prev`, zeros for the first row) into
+/// out[0] (the filter type) and out[1..n]. `trial` holds 4 * n bytes: the Sub, Up, Average and
+/// Paeth rows, each computed in a loop of its own (so the compiler vectorizes them) with its cost.
 void filterRow(const std::uint8_t* row, const std::uint8_t* prev, std::size_t n, std::uint8_t* out,
-               std::vector<std::uint8_t>& trial) {
-    constexpr std::size_t bpp = 3;
-    trial.resize(5 * n);
-    std::array<std::uint64_t, 5> cost{};
-    for (std::size_t i = 0; i < n; ++i) {
-        const int x = row[i], a = i >= bpp ? row[i - bpp] : 0, b = prev[i], c = i >= bpp ? prev[i - bpp] : 0;
-        const std::uint8_t f[5] = {std::uint8_t(x), std::uint8_t(x - a), std::uint8_t(x - b),
-                                   std::uint8_t(x - ((a + b) >> 1)), std::uint8_t(x - paeth(a, b, c))};
-        for (int k = 0; k < 5; ++k) {
-            trial[std::size_t(k) * n + i] = f[k];
-            cost[std::size_t(k)] += std::uint64_t(std::abs(int(std::int8_t(f[k]))));
-        }
+               std::uint8_t* trial) {
+    std::uint8_t* sub = trial;
+    std::uint8_t* up = trial + n;
+    std::uint8_t* avg = trial + 2 * n;
+    std::uint8_t* pae = trial + 3 * n;
+    std::array<std::uint64_t, 5> sum{};
+    const std::size_t head = std::min(kBpp, n);  // the first pixel: no left neighbour (a = c = 0)
+    for (std::size_t i = 0; i < head; ++i) {
+        sub[i] = row[i];
+        up[i] = std::uint8_t(row[i] - prev[i]);
+        avg[i] = std::uint8_t(row[i] - (prev[i] >> 1));
+        pae[i] = std::uint8_t(row[i] - prev[i]);  // Paeth(0, b, 0) = b
     }
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < 5; ++k)
-        if (cost[k] < cost[best]) best = k;
+    for (std::size_t i = head; i < n; ++i) sub[i] = std::uint8_t(row[i] - row[i - kBpp]);
+    for (std::size_t i = head; i < n; ++i) up[i] = std::uint8_t(row[i] - prev[i]);
+    for (std::size_t i = head; i < n; ++i) avg[i] = std::uint8_t(row[i] - ((row[i - kBpp] + prev[i]) >> 1));
+    for (std::size_t i = head; i < n; ++i) {
+        // Paeth: of a (left), b (above), c (above left), the one nearest p = a + b - c.
+        const int a = row[i - kBpp], b = prev[i], c = prev[i - kBpp];
+        const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+        const int pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+        pae[i] = std::uint8_t(row[i] - pred);
+    }
+    // The costs, each a loop of its own (32-bit partial sums: a row of 2^24 bytes cannot overflow).
+    auto total = [n](const std::uint8_t* v) {
+        std::uint64_t s = 0;
+        for (std::size_t from = 0; from < n; from += std::size_t(1) << 24) {
+            const std::size_t to = std::min(n, from + (std::size_t(1) << 24));
+            std::uint32_t part = 0;
+            for (std::size_t i = from; i < to; ++i) part += cost(v[i]);
+            s += part;
+        }
+        return s;
+    };
+    sum[kNone] = total(row);
+    sum[kSub] = total(sub);
+    sum[kUp] = total(up);
+    sum[kAverage] = total(avg);
+    sum[kPaeth] = total(pae);
+    std::size_t best = kNone;
+    for (std::size_t k = kSub; k <= kPaeth; ++k)
+        if (sum[k] < sum[best]) best = k;
     out[0] = std::uint8_t(best);
-    std::copy_n(trial.data() + best * n, n, out + 1);
+    std::copy_n(best == kNone ? row : trial + (best - 1) * n, n, out + 1);
 }
-
-struct CompressorDeleter {
-    void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
-};
 
 }  // namespace
+}  // namespace png_write
 
-std::string encodePng(const Image8& image, int level) {
-    if (image.width <= 0 || image.height <= 0) throw Error("PNG: the image is empty");
+std::string encodePng(const Image8View& image, int level) {
+    using namespace png_write;
+    if (image.width <= 0 || image.height <= 0 || !image.top) throw Error("PNG: the image is empty");
     if (level < 0 || level > kMaxPngLevel)
         throw Error("PNG: compression level " + std::to_string(level) + " is outside 0.." + std::to_string(kMaxPngLevel));
-    const std::size_t w = std::size_t(image.width), h = std::size_t(image.height), n = w * 3;
-    // The filtered rows: a filter byte, then the row's RGB bytes (alpha is always opaque).
+    const std::size_t w = std::size_t(image.width), h = std::size_t(image.height), n = w * kBpp;
+    // The filtered rows, each a filter byte then the row's RGB bytes (alpha is always opaque).
     std::vector<std::uint8_t> filtered(h * (n + 1));
-    std::vector<std::uint8_t> row(n), prev(n, 0), trial;
+    std::vector<std::uint8_t> rows(2 * n, 0), trial(level == 0 ? 0 : 4 * n);
+    std::uint8_t* row = rows.data();
+    std::uint8_t* prev = rows.data() + n;  // zeros above the first row
     for (std::size_t y = 0; y < h; ++y) {
-        const Rgba8* px = &image.pixels[y * w];
-        for (std::size_t x = 0; x < w; ++x)
-            for (int c = 0; c < 3; ++c) row[3 * x + std::size_t(c)] = channel(px[x], c);
+        const Rgba8* px = image.top + std::ptrdiff_t(y) * image.stride;
+        for (std::size_t x = 0; x < w; ++x) {
+            row[kBpp * x] = channel(px[x], 0);
+            row[kBpp * x + 1] = channel(px[x], 1);
+            row[kBpp * x + 2] = channel(px[x], 2);
+        }
         std::uint8_t* out = &filtered[y * (n + 1)];
         if (level == 0) {  // stored: no filter either
-            out[0] = 0;
-            std::copy(row.begin(), row.end(), out + 1);
+            out[0] = kNone;
+            std::copy_n(row, n, out + 1);
         } else {
-            filterRow(row.data(), prev.data(), n, out, trial);
+            filterRow(row, prev, n, out, trial.data());
         }
         std::swap(row, prev);
     }
-    const std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(libdeflate_alloc_compressor(level));
-    if (!compressor) throw std::bad_alloc();
-    std::vector<std::uint8_t> z(libdeflate_zlib_compress_bound(compressor.get(), filtered.size()));
-    const std::size_t zn = libdeflate_zlib_compress(compressor.get(), filtered.data(), filtered.size(), z.data(), z.size());
-    if (zn == 0) throw Error("PNG: compression failed");
+    std::vector<std::uint8_t> z;
+    detail::zlibCompress(filtered.data(), filtered.size(), level, z);
 
     std::string out("\x89PNG\r\n\x1a\n", 8);
-    out.reserve(8 + 25 + zn + 12 + 12);
+    out.reserve(8 + 25 + (12 + z.size()) + 12);
     std::uint8_t ihdr[13] = {};
     for (int i = 0; i < 4; ++i) {
         ihdr[i] = std::uint8_t(std::uint32_t(image.width) >> (24 - 8 * i));
         ihdr[4 + i] = std::uint8_t(std::uint32_t(image.height) >> (24 - 8 * i));
     }
     ihdr[8] = 8;  // bit depth
-    ihdr[9] = 2;  // colour type: RGB (compression, filter method and interlace 0)
+    ihdr[9] = 2;  // colour type: RGB (compression, filter method and interlace: 0)
     chunk(out, "IHDR", ihdr, sizeof ihdr);
-    chunk(out, "IDAT", z.data(), zn);
+    chunk(out, "IDAT", z.data(), z.size());
     chunk(out, "IEND", nullptr, 0);
     return out;
 }

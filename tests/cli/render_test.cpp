@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -503,16 +504,25 @@ TEST_F(Render, DistanceOutIsFromTheEyePlaneWhenOrthographic) {
     EXPECT_NEAR(e[std::size_t(3 * w + 60)], 5.0, 1e-4);
 }
 
-TEST_F(Render, FramesAndStatsPrintOneLine) {
+/// The second line of --stats: where the process's time went, each stage's milliseconds.
+const std::regex kStagesLine(R"(load_ms=([0-9.]+) prepare_ms=([0-9.]+) render_ms=([0-9.]+) encode_ms=([0-9.]+) )"
+                             R"(write_ms=([0-9.]+) outputs_ms=([0-9.]+)\n$)");
+
+TEST_F(Render, FramesAndStatsPrintTheFrameTimesThenTheStages) {
     const CliResult r = runCli({"render", quad, "--width", "40", "--height", "30", "--frames", "3", "--stats", "-o", out});
     ASSERT_EQ(r.status, 0) << r.err;
     std::smatch m;
-    const std::regex line(R"(triangles=(\d+) pixels=(\d+) frame_ms_median=([0-9.]+) frame_ms_min=([0-9.]+)\n$)");
+    const std::regex line(R"(^triangles=(\d+) pixels=(\d+) frame_ms_median=([0-9.]+) frame_ms_min=([0-9.]+)\n)");
     ASSERT_TRUE(std::regex_search(r.out, m, line)) << r.out;
     EXPECT_EQ(m[1], "2");
     EXPECT_EQ(m[2], "1200");
     EXPECT_LE(std::stod(m[4]), std::stod(m[3]));
-    EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line only: " << r.out;
+    const std::string second = m.suffix();
+    ASSERT_TRUE(std::regex_match(second, m, kStagesLine)) << r.out;
+    EXPECT_GT(std::stod(m[1]), 0.0);  // the OBJ was parsed
+    EXPECT_GT(std::stod(m[3]), 0.0);  // a frame was rendered
+    EXPECT_GT(std::stod(m[4]), 0.0);  // and encoded
+    EXPECT_EQ(std::stod(m[6]), 0.0);  // no other output asked for
     EXPECT_TRUE(std::filesystem::exists(out));
 }
 
@@ -524,9 +534,42 @@ TEST_F(Render, StatsCountTheTrianglesDrawn) {
                                      {"type": "mesh", "file": "quad.obj"}]})");
     CliResult r = runCli({"render", scene, "--width", "16", "--height", "16", "--stats", "-o", out});
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_EQ(r.out, "triangles=50 pixels=256\n");
+    EXPECT_EQ(r.out.substr(0, r.out.find('\n') + 1), "triangles=50 pixels=256\n");
+    EXPECT_TRUE(std::regex_match(r.out.substr(r.out.find('\n') + 1), kStagesLine)) << r.out;
     r = runCli({"render", scene, "--width", "16", "--height", "16", "--stats", "--renderer", "raycast", "-o", out});
-    EXPECT_EQ(r.out, "triangles=2 pixels=256\n");
+    EXPECT_EQ(r.out.substr(0, r.out.find('\n') + 1), "triangles=2 pixels=256\n");
+}
+
+TEST_F(Render, PngLevelChangesTheBytesNotThePixels) {
+    // Every level decodes (stb here, libspng in tests/image) to the pixels of the default level;
+    // level 0 stores the rows (bigger than the raw RGB), a high level is smaller than level 1.
+    const std::string model = std::string(PRISM_ASSIMP_MODELS) + "/PLY/Wuson.ply";
+    if (!std::filesystem::exists(model)) GTEST_SKIP() << "assimp-testmodels is not installed";
+    const std::vector<std::string> common{"render", model, "--width", "64", "--height", "48", "-q"};
+    auto render = [&](const std::vector<std::string>& extra, const std::string& file) {
+        std::vector<std::string> a = common;
+        a.insert(a.end(), extra.begin(), extra.end());
+        a.insert(a.end(), {"-o", file});
+        return runCli(a);
+    };
+    ASSERT_EQ(render({}, dir + "/default.png").status, 0);
+    const Image8 reference = readImage(dir + "/default.png");
+    std::map<int, std::uintmax_t> size;
+    for (int level : {0, 1, 9, 12}) {
+        const std::string file = dir + "/level" + std::to_string(level) + ".png";
+        const CliResult r = render({"--png-level", std::to_string(level)}, file);
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_EQ(readImage(file).pixels, reference.pixels) << level;
+        size[level] = std::filesystem::file_size(file);
+    }
+    EXPECT_GT(size[0], std::uintmax_t(64 * 48 * 3));
+    EXPECT_LT(size[12], size[1]);
+    for (const char* bad : {"13", "-1", "fast"}) {
+        const CliResult r = render({"--png-level", bad}, dir + "/bad.png");
+        EXPECT_EQ(r.status, 2) << bad;
+        EXPECT_NE(r.err.find("--png-level"), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir + "/bad.png"));
+    }
 }
 
 TEST_F(Render, RealModelFromAssimp) {

@@ -1,9 +1,10 @@
 // encodePng (libdeflate) read back by two independent decoders: stb_image (readImage's) and
-// libspng. Every level gives the source pixels; higher levels give smaller files.
+// libspng (CRCs checked). Every level gives the source pixels; higher levels no larger files.
 #include <gtest/gtest.h>
 
 #include <spng.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,7 +16,7 @@ using namespace prism;
 namespace {
 
 /// A picture with flat areas, gradients and noise, so every row filter has its use.
-Image8 testImage(int w, int h) {
+Image8 pngTestImage(int w, int h) {
     Image8 img{w, h, std::vector<Rgba8>(std::size_t(w) * std::size_t(h))};
     std::uint32_t s = 12345;
     for (int y = 0; y < h; ++y)
@@ -56,7 +57,7 @@ std::vector<Rgba8> decodeWithSpng(const std::string& png, int& w, int& h) {
 
 TEST(PngWrite, TwoDecodersReadTheSourcePixelsAtEveryLevel) {
     for (const auto& [w, h] : {std::pair{1, 1}, {3, 7}, {257, 13}, {640, 360}}) {
-        const Image8 src = testImage(w, h);
+        const Image8 src = pngTestImage(w, h);
         std::size_t lastSize = 0;
         for (int level : {0, 1, kDefaultPngLevel, 6, kMaxPngLevel}) {
             SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " level " + std::to_string(level));
@@ -69,16 +70,32 @@ TEST(PngWrite, TwoDecodersReadTheSourcePixelsAtEveryLevel) {
             EXPECT_EQ(decodeWithSpng(png, sw, sh), src.pixels);
             EXPECT_EQ(sw, w);
             EXPECT_EQ(sh, h);
-            if (level == 0) EXPECT_GT(png.size(), std::size_t(w) * std::size_t(h) * 3);  // stored
-            if (w == 640 && level >= 1 && lastSize) EXPECT_LE(png.size(), lastSize + lastSize / 50) << level;
+            if (level == 0) {
+                EXPECT_GT(png.size(), std::size_t(w) * std::size_t(h) * 3);  // stored
+            }
+            if (w == 640 && level >= 1 && lastSize) {
+                EXPECT_LE(png.size(), lastSize + lastSize / 50) << level;
+            }
             lastSize = png.size();
         }
     }
 }
 
 TEST(PngWrite, RefusesLevelsOutsideTheRangeAndEmptyImages) {
-    const Image8 img = testImage(4, 4);
+    const Image8 img = pngTestImage(4, 4);
     EXPECT_THROW(encodePng(img, -1), Error);
     EXPECT_THROW(encodePng(img, kMaxPngLevel + 1), Error);
     EXPECT_THROW(encodePng(Image8{}, 1), Error);
+}
+
+TEST(PngWrite, AFramebufferIsEncodedInPlaceAsItsFlippedCopy) {
+    // colorView reads the framebuffer bottom row last, without the copy toImage makes.
+    Framebuffer fb(37, 11, packRgba8(0, 0, 0));
+    for (int y = 0; y < fb.height; ++y)
+        for (int x = 0; x < fb.width; ++x) fb.color[fb.index(x, y)] = packRgba8(std::uint8_t(7 * x), std::uint8_t(20 * y), 99);
+    const std::string inPlace = encodePng(colorView(fb), 1);
+    EXPECT_EQ(inPlace, encodePng(toImage(fb), 1));
+    int w = 0, h = 0;
+    EXPECT_EQ(decodeWithSpng(inPlace, w, h), toImage(fb).pixels);
+    EXPECT_EQ(decodeImage(inPlace, "fb.png").pixels[0], packRgba8(0, 200, 99));  // row 0 = the top (y = 10)
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "prism/image/framebuffer.h"
+#include "prism/image/image_io.h"
 #include "prism/scene/scene.h"
 #include "prism/scene/scene_file.h"
 #include "prism/scene/texturing.h"
@@ -73,7 +74,12 @@ struct SceneRequest {
 /// lights (the default light when there are none), materials, textures and settings. Importer
 /// warnings go to SceneFile::warnings. Validates the camera, the pixel count and the bounces
 /// against the limits. Throws prism::Error naming the file and the problem.
-SceneFile loadScene(const SceneRequest& request);
+/// `times`, when set, gets the milliseconds spent reading the input (parsing the file) and
+/// preparing it (vertex normals, framing, lights, textures, settings) (`prism render --stats`).
+struct LoadTimes {
+    double readMs = 0, prepareMs = 0;
+};
+SceneFile loadScene(const SceneRequest& request, LoadTimes* times = nullptr);
 
 /// The files one render writes. Unset AOV files are not written (nor rendered).
 struct OutputFiles {
@@ -87,6 +93,9 @@ struct OutputFiles {
     /// clip-space picture before and after clipping.
     std::optional<std::string> overdraw, clip, clipped;
     bool srgb = false;  ///< encode the colour file with the sRGB curve (`--gamma`)
+    /// The compression level of every PNG file, 0 (stored) to kMaxPngLevel (`--png-level`): the
+    /// pixels are the same at every level, only the size and the time to write them differ.
+    int pngLevel = kDefaultPngLevel;
 };
 
 /// Refuses, before any work, outputs that could not be written or would do harm: a wrong
@@ -103,6 +112,13 @@ void requestOutputs(const OutputFiles& outputs, const Scene& scene, RenderSettin
 /// as they are for frame -1; colour first, then depth, distance, normal, uv, id (those set).
 std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame = -1);
 
+/// Where writeOutputs' time goes, in milliseconds: encoding the colour file (PNG or PPM bytes,
+/// the sRGB curve included), writing it, and everything for the other outputs (AOVs, viewable
+/// buffers, pipeline pictures: encoding and writing).
+struct OutputTimes {
+    double encodeMs = 0, writeMs = 0, otherOutputsMs = 0;
+};
+
 /// What the viewable depth and the pipeline pictures are drawn from: the viewable depth needs the
 /// scene (its camera's near and far), the pipeline pictures the scene, settings and a thread
 /// pool; may be left empty when `outputs` asks for none of them.
@@ -110,6 +126,8 @@ struct OutputContext {
     const Scene* scene = nullptr;
     const RenderSettings* settings = nullptr;
     ThreadPool* pool = nullptr;
+    /// When set, writeOutputs adds the time it spends to it (`prism render --stats`).
+    OutputTimes* times = nullptr;
 };
 
 /// Encodes and writes every output of one rendered frame (the colour file and each AOV file set

@@ -3,6 +3,8 @@
 // truncated file or destroys an existing one.
 #pragma once
 
+#include <cstddef>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,21 +27,35 @@ Image8 toImage(const Framebuffer& fb);
 /// (`prism render --gamma`).
 void encodeSrgb(Image8& image);
 
+/// A read-only view of 8-bit RGBA rows in file order: row y (0 = the top) starts at
+/// `top + y * stride` pixels. A Framebuffer's colour (bottom row first) is viewed in place with a
+/// negative stride (colorView), so it is encoded without a flipped copy.
+struct Image8View {
+    const Rgba8* top = nullptr;
+    int width = 0, height = 0;
+    std::ptrdiff_t stride = 0;
+};
+Image8View view(const Image8& image);
+/// The framebuffer's colour in file order, without a copy (valid while `fb` lives unchanged).
+Image8View colorView(const Framebuffer& fb);
+
 /// The compression levels of PNG files: libdeflate's, 0 (stored) to 12 (smallest, slowest).
 inline constexpr int kMaxPngLevel = 12;
 /// The level used unless one is asked for (`prism render --png-level`), chosen by measurement
-/// (docs/PERFORMANCE.md, "PNG encoding"): past it the files shrink by a few per cent for several
-/// times the time.
+/// (docs/PERFORMANCE.md, "PNG encoding"): the fastest level; higher ones shrink a rendered
+/// image's file by a few per cent for twice the time and more.
 inline constexpr int kDefaultPngLevel = 2;
 /// The image as a PNG file's bytes: 8-bit RGB (alpha dropped: prism's pixels are opaque),
-/// adaptive row filters, one zlib stream compressed by libdeflate at `level`. Throws
-/// prism::Error for an empty image or a level outside 0..kMaxPngLevel.
+/// adaptive row filters (none at level 0), one zlib stream compressed by libdeflate at `level`.
+/// Throws prism::Error for an empty image or a level outside 0..kMaxPngLevel.
+std::string encodePng(const Image8View& image, int level = kDefaultPngLevel);
 std::string encodePng(const Image8& image, int level = kDefaultPngLevel);
 /// The bytes of an image file, PNG or PPM chosen by the extension of `path` (.png, .ppm).
-std::string encodeImage(const std::string& path, const Image8& image, int pngLevel = kDefaultPngLevel);
+std::string encodeImage(const std::string& path, const Image8View& image, int pngLevel = kDefaultPngLevel);
 
 /// Writes PNG or PPM, chosen by the extension (.png, .ppm). Throws prism::Error.
 void writeImage(const std::string& path, const Image8& image, int pngLevel = kDefaultPngLevel);
+void writeImage(const std::string& path, const Image8View& image, int pngLevel = kDefaultPngLevel);
 /// Writes a one-channel PFM ("Pf", little-endian, rows bottom to top as the format says).
 /// `values` are width * height floats, bottom row first (a Framebuffer's order).
 void writePfm(const std::string& path, int width, int height, const std::vector<float>& values);
@@ -51,14 +67,14 @@ void writePfm3(const std::string& path, int width, int height, const std::vector
 // the framebuffer lacks the plane. All rows bottom to top in PFM, top to bottom in PNG.
 /// .pfm: three channels, the normal (0, 0, 0 where nothing was drawn). .png: 8-bit
 /// 0.5 + 0.5 n per channel for viewing, black where nothing was drawn or n = 0.
-void writeNormalAov(const std::string& path, const Framebuffer& fb);
+void writeNormalAov(const std::string& path, const Framebuffer& fb, int pngLevel = kDefaultPngLevel);
 /// .pfm: three channels (u, v, 0), NaN in u and v where there are none. .png: (fract(u),
 /// fract(v), 0) in 8 bits (so repeating coordinates show their tiling), black where none.
-void writeUvAov(const std::string& path, const Framebuffer& fb);
+void writeUvAov(const std::string& path, const Framebuffer& fb, int pngLevel = kDefaultPngLevel);
 /// .pfm: one channel, the id as a float (exact: ids of 2^24 and more are refused with an error,
 /// a float cannot hold them all); -1 where nothing was drawn, -2 on lines. .png: a false colour
 /// per id (idFalseColor), black where nothing was drawn, white on lines.
-void writeTriangleIdAov(const std::string& path, const Framebuffer& fb);
+void writeTriangleIdAov(const std::string& path, const Framebuffer& fb, int pngLevel = kDefaultPngLevel);
 /// The id AOV's PNG colour: red and blue from a hash of the id, green stepping by 97 of 192
 /// levels per id, so consecutive ids always differ visibly; every channel is in [48, 240], so
 /// no id is black (the background) or white (lines).
@@ -85,5 +101,8 @@ std::vector<float> readPfm3(const std::string& path, int& width, int& height);
 
 /// Writes `bytes` to `path` atomically (temporary file beside it, then rename).
 void writeFileAtomic(const std::string& path, const std::string& bytes);
+/// The same for a file made of several pieces, written one after the other straight from where
+/// they are (a PFM's header and the framebuffer's plane: no copy of the plane).
+void writeFileAtomic(const std::string& path, std::initializer_list<std::string_view> pieces);
 
 }  // namespace prism
