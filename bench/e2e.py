@@ -91,17 +91,21 @@ def budget_mib(prism, path, w, h):
 
 
 def run(cmd, env=None):
-    """Wall time (s) and peak RSS (MiB) of one child process."""
+    """Wall time (s) and peak RSS (MiB) of one child process. The peak comes from GNU time, which
+    measures its own child: a child forked from this Python process would carry the parent's
+    resident set up to its exec (Linux counts it in the child's maximum)."""
+    rss_file = os.path.join(os.environ.get("TMPDIR", "/tmp"), "prism-e2e-rss.%d" % os.getpid())
+    full = ["/usr/bin/time", "-f", "%M", "-o", rss_file] + cmd
     t0 = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
-    _, status, ru = os.wait4(p.pid, 0)
+    p = subprocess.run(full, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     wall = time.perf_counter() - t0
-    out = p.stdout.read().decode(errors="replace"); err = p.stderr.read().decode(errors="replace")
-    p.stdout.close(); p.stderr.close()
-    p.returncode = os.waitstatus_to_exitcode(status)
+    out = p.stdout.decode(errors="replace")
     if p.returncode != 0:
-        raise RuntimeError("%s: exit %d\n%s%s" % (" ".join(cmd), p.returncode, out, err))
-    return wall, ru.ru_maxrss / 1024.0, out
+        raise RuntimeError("%s: exit %d\n%s%s" % (" ".join(cmd), p.returncode, out, p.stderr.decode(errors="replace")))
+    with open(rss_file) as f:
+        kib = int(f.read().split()[-1])
+    os.unlink(rss_file)
+    return wall, kib / 1024.0, out
 
 
 def main():

@@ -30,9 +30,9 @@ if ((!demo_only)); then
   command -v npm >/dev/null || packages+=(npm)
 fi
 if [[ "${1:-}" == "--bench" ]]; then
-  # f3d and Xvfb: the end-to-end table's viewer reference (bench/e2e.py).
+  # f3d and Xvfb: the end-to-end table's viewer reference; GNU time its peak memory (bench/e2e.py).
   packages+=(libbenchmark-dev python3 python3-matplotlib
-             python3-open3d python3-moderngl python3-vtk9 xvfb python3-psutil f3d)
+             python3-open3d python3-moderngl python3-vtk9 xvfb python3-psutil f3d time)
 fi
 
 missing=()
