@@ -108,7 +108,8 @@ output:
   --png-level N             PNG compression, 0 (stored, largest) to 12 (smallest, slowest); default 1,
                             the fastest (docs/PERFORMANCE.md, "PNG encoding"); the pixels are the same
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
-                            (and the --depth-out, ... --id-out files numbered likewise)
+                            (and the --depth-out, ... --id-out files numbered likewise); a scene
+                            file's "cameras" list is rendered the same way, one frame per camera
   --frames N --stats        render N times after one warm-up and print the frame times
   --stats                   print triangles and pixels, then where the process's time went:
                             load_ms (parse) prepare_ms render_ms encode_ms write_ms outputs_ms
@@ -116,8 +117,10 @@ output:
 distributed (under mpirun; docs/DISTRIBUTED.md):
   --distribute sort-last|tiles|frames   share the render between the MPI job's processes:
                             sort-last: each holds a part of the geometry, the images composited
-                            by depth (the rasterizer; --max-triangles then limits each part);
-                            tiles: the image in tiles; frames: the frames of --orbit N. Rank 0
+                            by depth (the rasterizer, or the ray caster without --shadows and
+                            --bounces; --max-triangles then limits each part);
+                            tiles: the image in tiles; frames: the frames of --orbit N or of
+                            the scene file's "cameras" list. Rank 0
                             writes the image (frames: each frame's renderer). The same bytes as
                             one process.
 limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.md):
@@ -420,7 +423,8 @@ static int runRenderDistributed(const Options& o) {
         cameraOnly.camera = file.scene.camera;
         settings = file.settings;
     };
-    job.write = [&](const Framebuffer& fb, int frame) {
+    job.write = [&](const Framebuffer& fb, int frame, const Camera& camera) {
+        cameraOnly.camera = camera;
         writeOutputs(fb, o.outputs, {&cameraOnly, &settings, nullptr}, frame);
         if (!o.quiet && !o.stats)
             std::fprintf(stderr, "prism: wrote %s (%d x %d)\n", outputPaths(o.outputs, frame).front().c_str(), fb.width, fb.height);
@@ -481,6 +485,17 @@ int runRender(const std::vector<std::string>& args) {
                          outputPaths(o.outputs, frame).front().c_str(), image.width(), image.height());
     };
 
+    if (!file.cameras.empty()) {
+        // The scene file's camera list: one frame per camera, numbered as an orbit's.
+        if (o.orbit > 0)
+            throw UsageError("--orbit: " + o.request.input + " has a \"cameras\" list, which gives the frames; leave out --orbit");
+        for (std::size_t i = 0; i < file.cameras.size(); ++i) {
+            scene.camera = file.cameras[i];
+            renderOnce();
+            write(int(i));
+        }
+        return 0;
+    }
     if (o.orbit > 0) {
         // A turntable: the eye circles the target about the up axis, one frame per step.
         const Camera start = scene.camera;
