@@ -105,7 +105,7 @@ output:
                             nothing, -2 a line; ids of 2^24 and more are refused) or .png a false
                             colour per id (black nothing, white lines)
   --gamma                   encode the image with the sRGB curve (prism's colours, as OpenGL's, are linear)
-  --png-level N             PNG compression, 0 (stored, largest) to 12 (smallest, slowest); default 1,
+  --png-level N             PNG compression, 0 (stored, largest) to 12 (smallest, slowest); default 2,
                             the fastest (docs/PERFORMANCE.md, "PNG encoding"); the pixels are the same
   --orbit N                 a turntable: N frames around the target, written to OUT_0000.png ...
                             (and the --depth-out, ... --id-out files numbered likewise); a scene
