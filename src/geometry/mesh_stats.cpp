@@ -43,7 +43,7 @@ MeshStats stats(const Mesh& mesh) {
         weld::PositionMap map;
         map.reserve(n);
         for (std::size_t i = 0; i < n; ++i)
-            weldId[i] = map.try_emplace(weld::PositionKey(mesh.positions[i]), std::uint32_t(map.size())).first->second;
+            weldId[i] = map.try_emplace(weld::PositionKey(mesh.positions[i]), std::uint32_t(map.size())).first;
         s.duplicatePositions = n - map.size();
     }
 

@@ -49,9 +49,9 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosi
         weld::PositionMap map;
         map.reserve(n);
         for (std::size_t i = 0; i < n; ++i) {
-            const auto [it, inserted] = map.try_emplace(weld::PositionKey(mesh.positions[i]), std::uint32_t(groups));
+            const auto [id, inserted] = map.try_emplace(weld::PositionKey(mesh.positions[i]), std::uint32_t(groups));
             if (inserted) ++groups;
-            group[i] = it->second;
+            group[i] = id;
         }
     } else {
         for (std::size_t i = 0; i < n; ++i) group[i] = std::uint32_t(i);

@@ -4,7 +4,8 @@
 
 #include <cstdint>
 #include <cstring>
-#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "prism/math/vec.h"
 
@@ -20,14 +21,63 @@ struct PositionKey {
     bool operator==(const PositionKey& o) const { return b[0] == o.b[0] && b[1] == o.b[1] && b[2] == o.b[2]; }
 };
 
-struct PositionKeyHash {
-    std::size_t operator()(const PositionKey& k) const {
-        std::uint64_t h = 1469598103934665603ull;
-        for (std::uint32_t v : k.b) h = (h ^ v) * 1099511628211ull;
-        return static_cast<std::size_t>(h ^ (h >> 29));
+/// Positions to ids: an open-addressing table (linear probing, a power of two of slots, at most
+/// half full), one array for the whole table. (A std::unordered_map allocated a node per vertex:
+/// for a million-triangle mesh its mallocs and frees were most of computeVertexNormals' time.)
+class PositionMap {
+public:
+    /// Room for `n` keys without growing.
+    void reserve(std::size_t n) {
+        std::size_t want = 16;
+        while (want < 2 * n) want *= 2;
+        if (want > slots_.size()) rehash(want);
     }
-};
+    /// The id stored for `key`, or `id` stored for it if the key is new; second: it was new.
+    std::pair<std::uint32_t, bool> try_emplace(const PositionKey& key, std::uint32_t id) {
+        if (2 * (size_ + 1) > slots_.size()) rehash(slots_.empty() ? 16 : 2 * slots_.size());
+        Slot& s = find(key);
+        if (s.used) return {s.id, false};
+        s = Slot{{key.b[0], key.b[1], key.b[2]}, id, true};
+        ++size_;
+        return {id, true};
+    }
+    std::size_t size() const { return size_; }
 
-using PositionMap = std::unordered_map<PositionKey, std::uint32_t, PositionKeyHash>;
+private:
+    struct Slot {
+        std::uint32_t b[3] = {0, 0, 0};
+        std::uint32_t id = 0;
+        bool used = false;
+    };
+    static std::uint64_t hash(const std::uint32_t b[3]) {
+        // A multiply-xorshift mix of the three words (the low bits pick the slot).
+        std::uint64_t h = (std::uint64_t(b[0]) | std::uint64_t(b[1]) << 32) * 0x9e3779b97f4a7c15ull;
+        h ^= (std::uint64_t(b[2]) + (h >> 31)) * 0xbf58476d1ce4e5b9ull;
+        h ^= h >> 29;
+        h *= 0x94d049bb133111ebull;
+        return h ^ (h >> 32);
+    }
+    /// The slot holding `key`, or the empty slot where it goes.
+    Slot& find(const PositionKey& key) {
+        const std::size_t mask = slots_.size() - 1;
+        for (std::size_t i = std::size_t(hash(key.b)) & mask;; i = (i + 1) & mask) {
+            Slot& s = slots_[i];
+            if (!s.used || (s.b[0] == key.b[0] && s.b[1] == key.b[1] && s.b[2] == key.b[2])) return s;
+        }
+    }
+    void rehash(std::size_t slots) {
+        std::vector<Slot> old(slots);
+        old.swap(slots_);
+        for (const Slot& s : old)
+            if (s.used) {
+                const std::size_t mask = slots_.size() - 1;
+                std::size_t i = std::size_t(hash(s.b)) & mask;
+                while (slots_[i].used) i = (i + 1) & mask;
+                slots_[i] = s;
+            }
+    }
+    std::vector<Slot> slots_;
+    std::size_t size_ = 0;
+};
 
 }  // namespace prism::weld

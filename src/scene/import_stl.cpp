@@ -23,9 +23,9 @@ class Welder {
 public:
     explicit Welder(Mesh& m) : mesh_(m) {}
     std::uint32_t add(const Vec3& p) {
-        const auto [it, inserted] = map_.try_emplace(weld::PositionKey(p), std::uint32_t(mesh_.positions.size()));
+        const auto [id, inserted] = map_.try_emplace(weld::PositionKey(p), std::uint32_t(mesh_.positions.size()));
         if (inserted) mesh_.positions.push_back(p);
-        return it->second;
+        return id;
     }
 
 private:
