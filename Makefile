@@ -22,7 +22,7 @@ generator = $(if $(wildcard $(1)/CMakeCache.txt),,-G Ninja)
 FAST_BUILD_FLAGS ?= -DPRISM_UNITY_BUILD=ON
 FUZZ_SECONDS ?= 600
 
-.PHONY: demo test unit build deps web bench sanitize sanitize-build valgrind fuzz clean
+.PHONY: demo test unit build deps web bench bench-docs sanitize sanitize-build valgrind fuzz clean
 
 # The demo builds the library and the tool only (not the test programs, the Python module, the
 # web page or the MPI test tools: `make test` builds those), after installing only what they
@@ -86,7 +86,9 @@ fuzz: sanitize-build
 	@scripts/fuzz.sh $(SANITIZE_BUILD) $(FUZZ_SECONDS)
 
 # The side-by-side comparison (docs/PERFORMANCE.md): prism vs llvmpipe and Embree in one run,
-# the table on stdout, the rows in $(BUILD)/bench/scenes.csv, the plots in docs/.
+# the table on stdout, the rows in $(BUILD)/bench/scenes.csv, the plots in $(BUILD)/bench/ (a run
+# leaves the checkout clean). `make bench-docs` (or `make bench BENCH_DOCS=1`) then copies the
+# plots into docs/, for a run whose figures go to docs/PERFORMANCE.md.
 # BENCH_ARGS=--quick for a short run, --full for every scene x resolution x thread count.
 # Then PNG encoding by level and model loading in MB/s (bench/io.cpp), and the end-to-end table
 # (bench/e2e.py: whole `prism render FILE -o out.png` processes against the OSMesa program and
@@ -94,6 +96,8 @@ fuzz: sanitize-build
 # The Python comparison (bench/python/bench_python.py: prism's package against moderngl, VTK and
 # Open3D, each that runs headless) follows; PY_BENCH_ARGS="--frames 20" shortens it.
 BENCH_ARGS ?=
+BENCH_DOCS ?=
+BENCH_PLOTS = $(BUILD)/bench/perf-triangles.png $(BUILD)/bench/perf-pixels.png
 PY_BENCH_ARGS ?=
 E2E_ARGS ?=
 bench:
@@ -101,11 +105,17 @@ bench:
 	@cmake -S . -B $(BUILD) $(call generator,$(BUILD)) -DCMAKE_BUILD_TYPE=Release -DPRISM_BUILD_BENCH=ON >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS) --target prism prism_bench_scenes prism_bench_micro prism_bench_io prism_bench_osmesa_render
 	./$(BUILD)/bench/prism_bench_scenes $(BENCH_ARGS) --csv $(BUILD)/bench/scenes.csv
-	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv docs
+	/usr/bin/python3 bench/plot.py $(BUILD)/bench/scenes.csv $(BUILD)/bench
+	$(if $(BENCH_DOCS),cp $(BENCH_PLOTS) docs/ && echo "prism: copied the plots into docs/")
 	./$(BUILD)/bench/prism_bench_io
 	/usr/bin/python3 bench/e2e.py $(BUILD) $(E2E_ARGS) --csv $(BUILD)/bench/e2e.csv
 	@cmake --build $(BUILD) -j $(JOBS) --target prism_python
 	/usr/bin/python3 bench/python/bench_python.py --build $(BUILD) $(PY_BENCH_ARGS)
+
+# Copies the last `make bench` run's plots into docs/ (run `make bench` first).
+bench-docs:
+	@test -f $(BUILD)/bench/perf-triangles.png || { echo "prism: no plots in $(BUILD)/bench/; run make bench first" >&2; exit 1; }
+	cp $(BENCH_PLOTS) docs/
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD)

@@ -12,6 +12,7 @@
 #include "prism/raster/views.h"
 #include "prism/scene/demo.h"
 #include "prism/scene/framing.h"
+#include "prism/scene/import_range.h"
 #include "prism/scene/import.h"
 #include "prism/scene/primitive_ids.h"
 #include "prism/shading/texture.h"
@@ -24,7 +25,8 @@ namespace {
 
 /// The texture request: generated coordinates, the one texture on every material (else the
 /// meshes' own textures), then the sampler and environment on every texture.
-void applyTextures(const TextureRequest& t, const SceneLimits& limits, Scene& scene, std::vector<std::string>& warnings) {
+void applyTextures(const TextureRequest& t, const SceneLimits& limits, Scene& scene, std::vector<std::string>& warnings,
+                   TextureBudget& budget) {
     if (t.uv) applyUvMapping(scene, *t.uv);
     const ColorSpace space = t.srgb ? ColorSpace::Srgb : ColorSpace::Linear;
     if (t.texture) {
@@ -33,11 +35,12 @@ void applyTextures(const TextureRequest& t, const SceneLimits& limits, Scene& sc
         else src.file = *t.texture;
         src.space = space;
         src.maxSize = limits.maxTextureSize;
+        src.budget = &budget;
         TextureMap map;
         map.texture = std::make_shared<const Texture>(makeTexture(src));
         textureEveryMaterial(scene, map);
     } else {
-        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings, limits.maxTextureSize);
+        loadMeshTextures(scene, Sampler{}, TexEnv::Modulate, space, &warnings, limits.maxTextureSize, &budget);
     }
     for (TextureMap& map : scene.textures) {
         Sampler& s = map.sampler;
@@ -96,7 +99,11 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
     auto read = start;  // when the file has been parsed
     SceneFile file;
     ImportedScene imported;  // a glTF file's cameras and lights
+    TextureBudget textures;  // every texture of the render: the scene file's, the mesh's, the request's
+    textures.maxBytes = rq.limits.maxTextureBytes;
+    std::optional<Aabb> wholeBounds;  // of the whole mesh file, when only a range of it is read
     const bool meshInput = !rq.input.empty() && !isSceneFile(rq.input);
+    if (rq.triangles && !meshInput) throw UsageError("only a mesh file is read by triangle ranges");
     if (rq.input.empty()) file = demoSceneFile();
     else if (!meshInput) file = loadSceneFile(rq.input, rq.limits);
     else {
@@ -104,21 +111,45 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
         importOptions.scene = &imported;
         importOptions.maxTriangles = rq.limits.maxTriangles;
         importOptions.warnings = &file.warnings;
-        auto mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
+        importOptions.allowOutsidePaths = rq.limits.allowOutsidePaths;
+        importOptions.textureBudget = &textures;
+        importOptions.maxTextureSize = rq.limits.maxTextureSize;
+        MeshInstance inst;
+        std::shared_ptr<Mesh> mesh;
+        if (rq.triangles) {
+            MeshFileRange part = loadMeshRange(rq.input, rq.triangles->begin, rq.triangles->end, importOptions);
+            wholeBounds = part.fileBounds;
+            inst.firstId = std::int64_t(rq.triangles->begin);
+            mesh = std::make_shared<Mesh>(std::move(part.mesh));
+        } else {
+            mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
+        }
         read = Clock::now();
         if (mesh->normals.empty()) computeVertexNormals(*mesh);
-        MeshInstance inst;
         inst.mesh = std::move(mesh);
         inst.fromFile = true;
         file.scene.meshes.push_back(std::move(inst));
     }
     if (!meshInput) read = Clock::now();
     Scene& scene = file.scene;
-    if (rq.fit) fitScene(scene);
+    if (rq.fit && wholeBounds) {
+        // The whole file's bounds, fitted as fitScene fits the scene's (a scale and a translation
+        // move each bound to the transformed bound).
+        const Mat4 fit = fitTransform(*wholeBounds);
+        for (auto& inst : scene.meshes) inst.model = fit * inst.model;
+        Aabb moved;
+        for (int k = 0; k < 8; ++k)
+            moved.extend(transformPoint(fit, Vec3(k & 1 ? wholeBounds->hi.x : wholeBounds->lo.x,
+                                                  k & 2 ? wholeBounds->hi.y : wholeBounds->lo.y,
+                                                  k & 4 ? wholeBounds->hi.z : wholeBounds->lo.z)));
+        wholeBounds = moved;
+    } else if (rq.fit) {
+        fitScene(scene);
+    }
     Camera& cam = scene.camera;
     if (meshInput) {
         // A mesh file has no camera: frame its bounding box, unless the request places the camera.
-        const Aabb box = meshAndSphereBounds(scene);
+        const Aabb box = wholeBounds ? *wholeBounds : meshAndSphereBounds(scene);
         if (rq.fovy) cam.fovy = *rq.fovy;
         frameBox(cam, box, {0, 0, 1}, rq.eye);
         if (rq.target) cam.target = *rq.target;
@@ -148,7 +179,8 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
     if (rq.twoSided) scene.lightModel.twoSided = true;
     if (rq.background) scene.background = *rq.background;
     if (rq.material) replaceMaterials(scene, *rq.material);
-    applyTextures(rq.textures, rq.limits, scene, file.warnings);
+    textures.used += file.textureBytes;  // one budget for the scene file's textures and the request's
+    applyTextures(rq.textures, rq.limits, scene, file.warnings, textures);
     // Settings: the file's, then those the request sets.
     RenderSettings& s = file.settings;
     if (rq.width) s.width = *rq.width;

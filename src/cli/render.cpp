@@ -19,6 +19,7 @@
 #include "prism/raster/renderer.h"
 #include "prism/raster/views.h"
 #include "prism/raycast/raycaster.h"
+#include "prism/scene/import_range.h"
 #include "prism/scene/tessellate.h"
 #include "prism/scene/warnings.h"
 #include "prism/util/parallel.h"
@@ -130,6 +131,11 @@ limits (a file over a limit is an error, not an out-of-memory; docs/RELIABILITY.
                             most N (default 64, at most 1000)
   --max-texture-size N      texture images at most N texels wide and high, checked from the
                             file's header before decoding (default 8192, at most 65536)
+  --max-texture-bytes N     texture memory at most N bytes (decoded images with their mipmaps,
+                            counted from each image's header before decoding; default 268435456)
+  --allow-outside-paths     let files name files outside their own folder (absolute paths,
+                            ".." escapes: a scene's meshes and textures, an OBJ's mtllib and
+                            map_Kd, a glTF's buffers and images); refused by default
 
 examples:
   prism render -o demo.png
@@ -335,6 +341,8 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--max-triangles") q.limits.maxTriangles = countValue(r);
         else if (f == "--max-depth") q.limits.maxDepth = r.intValue(1, kMaxSceneDepth);
         else if (f == "--max-texture-size") q.limits.maxTextureSize = r.intValue(1, kMaxTextureSize);
+        else if (f == "--allow-outside-paths") q.limits.allowOutsidePaths = true;
+        else if (f == "--max-texture-bytes") q.limits.maxTextureBytes = countValue(r);
         else throw UsageError("unknown option '" + f + "' (see 'prism render --help')");
     }
     if (q.bounces && *q.bounces > q.limits.maxDepth)
@@ -412,16 +420,30 @@ static int runRenderDistributed(const Options& o) {
     RenderSettings settings;
     job.load = [&](SceneFile& file, int rank, int processes) {
         SceneRequest mine = o.request;
-        if (job.mode == distributed::Mode::SortLast) mine.limits.maxTriangles = o.request.limits.maxTriangles * std::size_t(processes);
+        bool ownShare = false;
+        if (job.mode == distributed::Mode::SortLast) {
+            mine.limits.maxTriangles = o.request.limits.maxTriangles * std::size_t(processes);
+            // A mesh file that can be read by ranges: this process reads only its share of it.
+            if (!mine.input.empty() && !isSceneFile(mine.input))
+                if (const std::optional<std::size_t> n = rangeReadableTriangles(mine.input)) {
+                    const std::vector<std::size_t> counts{*n};
+                    const distributed::Share s =
+                        distributed::splitShares(counts, processes, distributed::kMinSplitTriangles)[std::size_t(rank)];
+                    mine.triangles = SceneRequest::TriangleRange{s.begin, s.end};
+                    ownShare = true;
+                }
+        }
         file = loadScene(mine);
         if (!o.quiet && rank == 0) {
-            const std::string w = warningSummary(file.scene, {});
+            for (const std::string& line : file.warnings) std::fprintf(stderr, "prism: %s\n", line.c_str());
+            const std::string w = warningSummary(file.scene, file.warnings);
             if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
         }
         requestOutputs(o.outputs, file.scene, file.settings);
         if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") file.settings.simd = false;
         cameraOnly.camera = file.scene.camera;
         settings = file.settings;
+        return ownShare;
     };
     job.write = [&](const Framebuffer& fb, int frame, const Camera& camera) {
         cameraOnly.camera = camera;
@@ -454,7 +476,10 @@ int runRender(const std::vector<std::string>& args) {
     OutputTimes outputTimes;
     SceneFile file = loadScene(o.request, &loadTimes);
     if (!o.quiet) {
-        const std::string w = warningSummary(file.scene, {});
+        // The importers' and texture loader's warnings, each on its line (as prism info prints
+        // them), then the count of everything.
+        for (const std::string& line : file.warnings) std::fprintf(stderr, "prism: %s\n", line.c_str());
+        const std::string w = warningSummary(file.scene, file.warnings);
         if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
     }
     Scene& scene = file.scene;
