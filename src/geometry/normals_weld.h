@@ -35,11 +35,17 @@ public:
     /// The id stored for `key`, or `id` stored for it if the key is new; second: it was new.
     std::pair<std::uint32_t, bool> try_emplace(const PositionKey& key, std::uint32_t id) {
         if (2 * (size_ + 1) > slots_.size()) rehash(slots_.empty() ? 16 : 2 * slots_.size());
-        Slot& s = find(key);
+        Slot& s = slot(key);
         if (s.used) return {s.id, false};
         s = Slot{{key.b[0], key.b[1], key.b[2]}, id, true};
         ++size_;
         return {id, true};
+    }
+    /// The id stored for `key`, or null if it has none.
+    const std::uint32_t* find(const PositionKey& key) const {
+        if (slots_.empty()) return nullptr;
+        const Slot& s = const_cast<PositionMap*>(this)->slot(key);
+        return s.used ? &s.id : nullptr;
     }
     std::size_t size() const { return size_; }
 
@@ -57,8 +63,8 @@ private:
         h *= 0x94d049bb133111ebull;
         return h ^ (h >> 32);
     }
-    /// The slot holding `key`, or the empty slot where it goes.
-    Slot& find(const PositionKey& key) {
+    /// The slot holding `key`, or the empty slot where it goes (the table is never full).
+    Slot& slot(const PositionKey& key) {
         const std::size_t mask = slots_.size() - 1;
         for (std::size_t i = std::size_t(hash(key.b)) & mask;; i = (i + 1) & mask) {
             Slot& s = slots_[i];

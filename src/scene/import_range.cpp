@@ -112,7 +112,7 @@ MeshFileRange loadMeshRange(const std::string& path, std::size_t begin, std::siz
     indices.reserve(3 * (end - begin));
     forEachRecord(*f, path, begin, end, [&](std::size_t, const Vec3* c) {
         for (int k = 0; k < 3; ++k)
-            indices.push_back(local.try_emplace(weld::PositionKey(c[k]), std::uint32_t(local.size())).first->second);
+            indices.push_back(local.try_emplace(weld::PositionKey(c[k]), std::uint32_t(local.size())).first);
     });
     const std::size_t vertices = local.size();
 
@@ -135,9 +135,9 @@ MeshFileRange loadMeshRange(const std::string& path, std::size_t begin, std::siz
                                " has a NaN or infinite coordinate");
             out.fileBounds.extend(transformPoint(Mat4(), c[k]));
             if (vertices == 0) continue;
-            const auto it = local.find(weld::PositionKey(c[k]));
-            if (it == local.end()) continue;
-            const std::uint32_t v = it->second;
+            const std::uint32_t* id = local.find(weld::PositionKey(c[k]));
+            if (!id) continue;
+            const std::uint32_t v = *id;
             if (firstSeen[v] == kUnseen) {
                 firstSeen[v] = 3 * t + std::size_t(k);
                 positions[v] = c[k];
