@@ -23,7 +23,7 @@ __version__ = _prism.__version__
 
 __all__ = [
     "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
-    "load", "write_png", "write_pfm", "explain_point", "AOVS",
+    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "explain_normals", "AOVS",
 ]
 
 #: Every AOV name render() accepts, in the order Output lists them.
@@ -47,6 +47,43 @@ def explain_point(point, model=None, eye=(0, 0, 5), target=(0, 0, 0), up=(0, 1, 
 
     return json.loads(_prism._explain_point_json(point, model, eye, target, up, fovy, near, far, ortho, width, height))
 
+
+
+def explain_pixel(scene, at, camera=None, shade=None, renderer=None, cull=None, shadows=None, bounces=None,
+                  samples=None, width=None, height=None):
+    """Everything that reached pixel `at` = (x, y) (row 0 at the top, as in the arrays) of `scene`:
+    what `prism explain pixel SCENE --at X,Y --json` prints, as a dict ("pixel", "fragments",
+    "winner": None where nothing was drawn, ...). The scene's own settings are used (a loaded
+    scene file's, as the CLI reads them); the keywords stand for the CLI's --shade, --renderer,
+    --cull, --shadows, --bounces, --samples, --width and --height, and `camera` for the scene's
+    camera. ValueError for a pixel outside the image."""
+    import json
+
+    return json.loads(_prism._explain_pixel_json(scene, at, camera, shade, renderer, cull, shadows, bounces,
+                                                 samples, width, height))
+
+
+def explain_ray(origin, dir, sphere=None, plane=None, triangle=None, tmin=None, tmax=None):
+    """One ray against one primitive: what `prism explain ray --origin X,Y,Z --dir X,Y,Z
+    (--sphere | --plane | --triangle) --json` prints, as a dict ("ray", "primitive", the algebra,
+    "hit", "t", "point", "normal", "reason"). Give exactly one of sphere=(cx, cy, cz, r),
+    plane=(nx, ny, nz, d) or (px, py, pz, nx, ny, nz), triangle=(x0, y0, z0, ..., z2) (or a
+    3x3 array of the points); tmin/tmax as the CLI's --tmin/--tmax."""
+    import json
+
+    return json.loads(_prism._explain_ray_json(origin, dir, sphere, plane, triangle, tmin, tmax))
+
+
+def explain_normals(mesh, vertex, weight="area", weld=True):
+    """How vertex `vertex`'s normal is computed: what `prism explain normals --mesh MESH --vertex N
+    [--weight angle] [--no-weld] --json` prints, as a dict ("faces" with each triangle's face
+    normal, area, angle and weight, "sum", "normal", "computeVertexNormals"...). `mesh` is a
+    built-in name (cube, sphere, cylinder, cone, torus, plane) or a mesh file's path.
+    OSError for a file that cannot be opened, ValueError for a vertex the mesh does not have."""
+    import json
+
+    name = mesh if mesh in ("cube", "sphere", "cylinder", "cone", "torus", "plane") else _os.fspath(mesh)
+    return json.loads(_prism._explain_normals_json(name, int(vertex), weight, bool(weld)))
 
 def write_png(path, array):
     """Writes an (H, W, 3|4) uint8 array (row 0 at the top) as PNG, or PPM for a .ppm path, with
