@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -97,7 +98,10 @@ void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
 
 }  // namespace
 
-SceneFile loadScene(const SceneRequest& rq) {
+SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    auto read = start;  // when the file has been parsed
     SceneFile file;
     ImportedScene imported;  // a glTF file's cameras and lights
     TextureBudget textures;  // every texture of the render: the scene file's, the mesh's, the request's
@@ -126,11 +130,13 @@ SceneFile loadScene(const SceneRequest& rq) {
         } else {
             mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
         }
+        read = Clock::now();
         if (mesh->normals.empty()) computeVertexNormals(*mesh);
         inst.mesh = std::move(mesh);
         inst.fromFile = true;
         file.scene.meshes.push_back(std::move(inst));
     }
+    if (!meshInput) read = Clock::now();
     Scene& scene = file.scene;
     if (rq.fit && wholeBounds) {
         // The whole file's bounds, fitted as fitScene fits the scene's (a scale and a translation
@@ -223,6 +229,10 @@ SceneFile loadScene(const SceneRequest& rq) {
     if (s.bounces > rq.limits.maxDepth)
         throw Error("the scene asks for " + std::to_string(s.bounces) + " bounces, over --max-depth " +
                     std::to_string(rq.limits.maxDepth));
+    if (times) {
+        times->readMs = std::chrono::duration<double, std::milli>(read - start).count();
+        times->prepareMs = std::chrono::duration<double, std::milli>(Clock::now() - read).count();
+    }
     return file;
 }
 
@@ -253,6 +263,8 @@ std::vector<NamedOutput> namedOutputs(const OutputFiles& o) {
 
 void checkOutputFiles(const OutputFiles& outputs, const std::string& input) {
     namespace fs = std::filesystem;
+    if (outputs.pngLevel < 0 || outputs.pngLevel > kMaxPngLevel)
+        throw UsageError("--png-level: " + std::to_string(outputs.pngLevel) + " is outside 0.." + std::to_string(kMaxPngLevel));
     const std::vector<NamedOutput> outs = namedOutputs(outputs);
     std::error_code ec;
     if (!input.empty())
@@ -336,50 +348,74 @@ std::vector<std::string> outputPaths(const OutputFiles& outputs, int frame) {
     return paths;
 }
 
+namespace {
+
+/// Every output of writeOutputs but the colour file.
+template <typename Name>
+void writeOtherOutputs(const Framebuffer& fb, const OutputFiles& o, const OutputContext& ctx, const Name& name) {
+    auto isPfm = [](const std::string& path) { return lowerExtension(path) == ".pfm"; };
+    const int level = o.pngLevel;
+    if (o.depth) {
+        if (isPfm(*o.depth)) writePfm(name(*o.depth), fb.width, fb.height, fb.depth);
+        else {
+            const Camera& cam = ctx.scene->camera;
+            writeImage(name(*o.depth), viewableDepth(fb, cam.near, cam.far, cam.orthographic()), level);
+        }
+    }
+    if (o.distance) {
+        if (isPfm(*o.distance)) writePfm(name(*o.distance), fb.width, fb.height, fb.distance);
+        else writeImage(name(*o.distance), viewableDistance(fb), level);
+    }
+    if (o.overdraw)
+        writeImage(name(*o.overdraw), heatMap(overdrawCounts(*ctx.scene, *ctx.settings, *ctx.pool), fb.width, fb.height), level);
+    if (o.clip) writeImage(name(*o.clip), clipSpacePicture(*ctx.scene, *ctx.settings, false), level);
+    if (o.clipped) writeImage(name(*o.clipped), clipSpacePicture(*ctx.scene, *ctx.settings, true), level);
+    if (o.normal) writeNormalAov(name(*o.normal), fb, level);
+    if (o.uv) writeUvAov(name(*o.uv), fb, level);
+    if (o.id) writeTriangleIdAov(name(*o.id), fb, level);
+}
+
+}  // namespace
+
 void writeOutputs(const Framebuffer& fb, const OutputFiles& o, const OutputContext& ctx, int frame) {
     auto isPfm = [](const std::string& path) { return lowerExtension(path) == ".pfm"; };
     if (o.depth && !isPfm(*o.depth) && !ctx.scene) throw Error("writeOutputs: the viewable depth needs the scene's camera");
     if ((o.overdraw || o.clip || o.clipped) && !(ctx.scene && ctx.settings && ctx.pool))
         throw Error("writeOutputs: the pipeline pictures need the scene, settings and pool");
-    // All or none: every file is written beside its target first, and the targets are replaced
-    // only when every one has been written (a full disk at the depth file leaves the colour file
-    // as it was).
+    // All or none: every file is written beside its target first (StagedFiles), and the targets
+    // are replaced only when every one has been written (a full disk at the depth file leaves the
+    // colour file as it was). The writers name the file they write, the temporary one: errors
+    // name the target instead.
     StagedFiles files;
-    auto write = [&](const std::string& path, auto&& writeTo) {
-        const std::string target = frame < 0 ? path : numberedPath(path, frame);
-        const std::string temp = files.stage(target);
-        try {
-            writeTo(temp);
-        } catch (const Error& e) {
-            std::string what = e.what();  // the writers name the file they wrote: the target's
-            if (const std::size_t at = what.find(temp); at != std::string::npos) what.replace(at, temp.size(), target);
-            throw Error(what);
+    auto name = [&](const std::string& path) { return files.stage(frame < 0 ? path : numberedPath(path, frame)); };
+    using Clock = std::chrono::steady_clock;
+    auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    try {
+        const auto t0 = Clock::now();
+        // The colour file: encoded from the framebuffer in place, or from a copy for the sRGB curve.
+        const std::string colorPath = frame < 0 ? o.color : numberedPath(o.color, frame);
+        std::string bytes;
+        if (o.srgb) {
+            Image8 img = toImage(fb);
+            encodeSrgb(img);
+            bytes = encodeImage(colorPath, view(img), o.pngLevel);
+        } else {
+            bytes = encodeImage(colorPath, colorView(fb), o.pngLevel);
         }
-    };
-    Image8 img = toImage(fb);
-    if (o.srgb) encodeSrgb(img);
-    write(o.color, [&](const std::string& p) { writeImage(p, img); });
-    if (o.depth) {
-        if (isPfm(*o.depth)) write(*o.depth, [&](const std::string& p) { writePfm(p, fb.width, fb.height, fb.depth); });
-        else {
-            const Camera& cam = ctx.scene->camera;
-            write(*o.depth, [&](const std::string& p) { writeImage(p, viewableDepth(fb, cam.near, cam.far, cam.orthographic())); });
+        const auto t1 = Clock::now();
+        writeFileAtomic(name(o.color), bytes);
+        const auto t2 = Clock::now();
+        writeOtherOutputs(fb, o, ctx, name);
+        const auto t3 = Clock::now();
+        files.commit();
+        if (ctx.times) {
+            ctx.times->encodeMs += ms(t0, t1);
+            ctx.times->writeMs += ms(t1, t2) + ms(t3, Clock::now());
+            ctx.times->otherOutputsMs += ms(t2, t3);
         }
+    } catch (const Error& e) {
+        throw Error(files.namingTargets(e.what()));
     }
-    if (o.distance) {
-        if (isPfm(*o.distance)) write(*o.distance, [&](const std::string& p) { writePfm(p, fb.width, fb.height, fb.distance); });
-        else write(*o.distance, [&](const std::string& p) { writeImage(p, viewableDistance(fb)); });
-    }
-    if (o.overdraw)
-        write(*o.overdraw, [&](const std::string& p) {
-            writeImage(p, heatMap(overdrawCounts(*ctx.scene, *ctx.settings, *ctx.pool), fb.width, fb.height));
-        });
-    if (o.clip) write(*o.clip, [&](const std::string& p) { writeImage(p, clipSpacePicture(*ctx.scene, *ctx.settings, false)); });
-    if (o.clipped) write(*o.clipped, [&](const std::string& p) { writeImage(p, clipSpacePicture(*ctx.scene, *ctx.settings, true)); });
-    if (o.normal) write(*o.normal, [&](const std::string& p) { writeNormalAov(p, fb); });
-    if (o.uv) write(*o.uv, [&](const std::string& p) { writeUvAov(p, fb); });
-    if (o.id) write(*o.id, [&](const std::string& p) { writeTriangleIdAov(p, fb); });
-    files.commit();
 }
 
 }  // namespace prism

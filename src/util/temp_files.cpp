@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <initializer_list>
 #include <random>
 
 #include "prism/util/error.h"
@@ -101,6 +102,13 @@ std::string StagedFiles::stage(const std::string& target) {
     const std::string why = std::strerror(errno);
     untrackTempFile(e.slot);
     throw Error(target + ": cannot create a temporary file: " + why);
+}
+
+std::string StagedFiles::namingTargets(std::string message) const {
+    for (const Entry& e : entries_)
+        for (std::size_t at = message.find(e.temp); at != std::string::npos; at = message.find(e.temp, at + e.target.size()))
+            message.replace(at, e.temp.size(), e.target);
+    return message;
 }
 
 void StagedFiles::commit() {

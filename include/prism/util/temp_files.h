@@ -46,6 +46,9 @@ public:
     /// naming the file that could not be moved (the files before it are in place then: a rename
     /// within one folder fails only when the folder itself goes away).
     void commit();
+    /// `message` with every staged file's temporary path replaced by its target's (for errors
+    /// from writers that name the file they were given).
+    std::string namingTargets(std::string message) const;
 
 private:
     struct Entry {
