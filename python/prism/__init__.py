@@ -23,7 +23,7 @@ __version__ = _prism.__version__
 
 __all__ = [
     "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
-    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "explain_normals", "AOVS",
+    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "explain_normals", "explain_curve", "AOVS",
 ]
 
 #: Every AOV name render() accepts, in the order Output lists them.
@@ -84,6 +84,18 @@ def explain_normals(mesh, vertex, weight="area", weld=True):
 
     name = mesh if mesh in ("cube", "sphere", "cylinder", "cone", "torus", "plane") else _os.fspath(mesh)
     return json.loads(_prism._explain_normals_json(name, int(vertex), weight, bool(weld)))
+
+
+def explain_curve(bezier=None, bspline=None, u=0.5, weights=None, degree=None, knots=None):
+    """A curve point built step by step: what `prism explain curve (--bezier | --bspline) POINTS
+    [--weights W] [--degree P] [--knots K] --u U --json` prints, as a dict (Bezier: "bernstein",
+    the de Casteljau "pyramid", "point", "derivative", "left"/"right"; B-spline: "knots", "span",
+    "basis", the "de_boor" steps, "point"). The control points are an (N, 2) or (N, 3) array;
+    give exactly one of bezier= or bspline=. ValueError for bad input, with the CLI's message
+    where the library checks it."""
+    import json
+
+    return json.loads(_prism._explain_curve_json(bezier, bspline, float(u), weights, degree, knots))
 
 def write_png(path, array):
     """Writes an (H, W, 3|4) uint8 array (row 0 at the top) as PNG, or PPM for a .ppm path, with

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "prism/explain/curve.h"
 #include "prism/explain/normals.h"
 #include "prism/explain/pixel.h"
 #include "prism/explain/point.h"
@@ -109,6 +110,15 @@ py::array_t<double, py::array::c_style | py::array::forcecast> floatRows(const p
     if (!isFloat(a) && !(allowUint8 && a.dtype().is(py::dtype::of<std::uint8_t>())))
         throw py::value_error(std::string(name) + ": expected a float32 or float64 array" +
                               (allowUint8 ? " (or uint8)" : "") + ", got dtype " + dtypeName(a));
+    return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+}
+
+/// An (N, 2) or (N, 3) array of numbers (floats or integers) as float64.
+py::array_t<double, py::array::c_style | py::array::forcecast> floatRowsOrInts(const py::handle& value, const char* name) {
+    const py::array a = asArray(value);
+    if (a.ndim() != 2 || (a.shape(1) != 2 && a.shape(1) != 3))
+        throw py::value_error(std::string(name) + ": expected shape (N, 2) or (N, 3), got " + shapeText(a));
+    if (!isFloat(a) && !isInteger(a)) throw py::value_error(std::string(name) + ": expected numbers, got dtype " + dtypeName(a));
     return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
 }
 
@@ -889,6 +899,51 @@ std::string explainNormalsJsonOf(const std::string& mesh, long long vertex, cons
     });
 }
 
+/// Control points for `prism explain curve`: an (N, 2) or (N, 3) array; its dimension in `dim`.
+std::vector<Vec3d> curvePoints(const py::handle& value, const char* name, int& dim) {
+    const auto a = floatRowsOrInts(value, name);
+    dim = int(a.shape(1));
+    std::vector<Vec3d> pts;
+    for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+        Vec3d p(a.at(i, 0), a.at(i, 1), dim == 3 ? a.at(i, 2) : 0.0);
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throw py::value_error(std::string(name) + ": point " + std::to_string(i) + " is not finite");
+        pts.push_back(p);
+    }
+    if (pts.empty()) throw py::value_error(std::string(name) + ": no control points");
+    return pts;
+}
+
+std::vector<double> numberList(const py::handle& value, const char* name) {
+    const py::array a = asArray(value);
+    if (a.ndim() != 1 || !(isFloat(a) || isInteger(a)))
+        throw py::value_error(std::string(name) + ": expected a list of numbers, got shape " + shapeText(a));
+    const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    std::vector<double> out(d.data(), d.data() + d.size());
+    for (double v : out)
+        if (!std::isfinite(v)) throw py::value_error(std::string(name) + ": every number must be finite");
+    return out;
+}
+
+/// `prism explain curve (--bezier | --bspline) ... --json`'s document, the same library calls.
+std::string explainCurveJsonOf(const py::object& bezier, const py::object& bspline, double u, const py::object& weights,
+                               const std::optional<int> degree, const py::object& knots) {
+    if (bezier.is_none() == bspline.is_none()) throw py::value_error("give exactly one of bezier= or bspline=");
+    if (!std::isfinite(u)) throw py::value_error("u: must be finite");
+    int dim = 0;
+    if (!bezier.is_none()) {
+        if (!knots.is_none() || degree) throw py::value_error("knots= and degree= are for bspline=");
+        const auto pts = curvePoints(bezier, "bezier", dim);
+        const auto w = weights.is_none() ? std::vector<double>{} : numberList(weights, "weights");
+        return validating([&] { return explainBezierJson(pts, dim, u, w); });
+    }
+    if (!weights.is_none()) throw py::value_error("weights= is for bezier=");
+    if (degree && (*degree < 0 || *degree > 64)) throw py::value_error("degree: " + std::to_string(*degree) + " is out of range [0, 64]");
+    const auto pts = curvePoints(bspline, "bspline", dim);
+    const auto k = knots.is_none() ? std::vector<double>{} : numberList(knots, "knots");
+    return validating([&] { return explainBSplineJson(pts, dim, u, degree ? *degree : -1, k); });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_prism, m) {
@@ -1103,6 +1158,8 @@ PYBIND11_MODULE(_prism, m) {
           py::arg("tmax") = py::none());
     m.def("_explain_normals_json", &explainNormalsJsonOf, py::arg("mesh"), py::arg("vertex"), py::arg("weight") = "area",
           py::arg("weld") = true);
+    m.def("_explain_curve_json", &explainCurveJsonOf, py::arg("bezier") = py::none(), py::arg("bspline") = py::none(),
+          py::arg("u") = 0.5, py::arg("weights") = py::none(), py::arg("degree") = py::none(), py::arg("knots") = py::none());
     m.def("_png_bytes", &pngBytes, py::arg("array"));
     m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
     m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));

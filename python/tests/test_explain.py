@@ -1,4 +1,4 @@
-"""prism.explain_point, explain_pixel, explain_ray and explain_normals return what `prism explain ... --json` prints."""
+"""prism.explain_point, explain_pixel, explain_ray, explain_normals and explain_curve return what `prism explain ... --json` prints."""
 
 import json
 import subprocess
@@ -136,3 +136,33 @@ def test_explain_normals_bad_input():
         prism.explain_normals("sphere", 1, weight="volume")
     with pytest.raises(OSError):
         prism.explain_normals("/nonexistent/mesh.obj", 0)
+
+
+def test_explain_curve_equals_the_clis_json(cli):
+    pts = [[0, 0], [1, 2], [3, 3], [4, 0]]
+    bez = prism.explain_curve(bezier=pts, u=0.3)
+    assert bez == cli_json(cli, "curve", "--bezier", "0,0;1,2;3,3;4,0", "--u", "0.3")
+    assert bez["kind"] == "bezier" and len(bez["point"]) == 2 and abs(sum(bez["bernstein"]) - 1) < 1e-12
+    rat = prism.explain_curve(bezier=np.array([[0, 0, 1], [1, 2, 0], [3, 3, 2]], dtype=np.float32), weights=(1, 2, 1),
+                              u=0.7)
+    assert rat == cli_json(cli, "curve", "--bezier", "0,0,1;1,2,0;3,3,2", "--weights", "1,2,1", "--u", "0.7")
+    assert rat["kind"] == "rational-bezier" and len(rat["point"]) == 3
+    spline = [[0, 0], [1, 2], [3, 3], [4, 0], [5, 2]]
+    got = prism.explain_curve(bspline=spline, degree=3, knots=(0, 0, 0, 0, 1, 2, 2, 2, 2), u=0.5)
+    assert got == cli_json(cli, "curve", "--bspline", "0,0;1,2;3,3;4,0;5,2", "--degree", "3", "--knots",
+                           "0,0,0,0,1,2,2,2,2", "--u", "0.5")
+    # The defaults: degree min(3, points - 1), clamped uniform knots, u = 0.5.
+    assert prism.explain_curve(bspline=spline) == cli_json(cli, "curve", "--bspline", "0,0;1,2;3,3;4,0;5,2")
+
+
+def test_explain_curve_bad_input():
+    with pytest.raises(ValueError, match="u in \\[0, 1\\]"):
+        prism.explain_curve(bezier=[[0, 0], [1, 2]], u=2)
+    with pytest.raises(ValueError, match="at least 4 control points"):
+        prism.explain_curve(bspline=[[0, 0], [1, 2]], degree=3)
+    with pytest.raises(ValueError):
+        prism.explain_curve(bezier=[[0, 0], [1, 2]], bspline=[[0, 0], [1, 2]])
+    with pytest.raises(ValueError):
+        prism.explain_curve(bezier=[[0, 0, 0, 0]])
+    with pytest.raises(ValueError):
+        prism.explain_curve(bezier=[[0, 0], [1, 2]], knots=(0, 1))

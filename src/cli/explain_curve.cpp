@@ -6,9 +6,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "cli/commands.h"
+#include "prism/explain/curve.h"
 #include "prism/geometry/bezier.h"
 #include "prism/geometry/bspline.h"
 #include "prism/geometry/curve_explain.h"
@@ -86,15 +85,6 @@ std::string fmt(const Vec3d& p, int dim) {
     s += ")";
     return s;
 }
-nlohmann::json js(const Vec3d& p, int dim) {
-    return dim == 3 ? nlohmann::json::array({p.x, p.y, p.z}) : nlohmann::json::array({p.x, p.y});
-}
-nlohmann::json js(const std::vector<Vec3d>& ps, int dim) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& p : ps) a.push_back(js(p, dim));
-    return a;
-}
-
 void printBezier(const BezierExplanation& e, int dim) {
     const int n = e.degree;
     const double u = e.u;
@@ -131,23 +121,6 @@ void printBezier(const BezierExplanation& e, int dim) {
     std::printf("  (P_%d-r^r, r = %d..0)\n", n, n);
 }
 
-nlohmann::json bezierJson(const BezierExplanation& e, int dim) {
-    nlohmann::json j;
-    j["kind"] = e.weights.empty() ? "bezier" : "rational-bezier";
-    j["degree"] = e.degree;
-    j["u"] = e.u;
-    j["bernstein"] = e.bernstein;
-    if (!e.weights.empty()) j["weights"] = e.weights;
-    nlohmann::json levels = nlohmann::json::array();
-    for (const auto& l : e.pyramid) levels.push_back(js(l, dim));
-    j["pyramid"] = levels;
-    j["point"] = js(e.point, dim);
-    j["derivative"] = js(e.derivative, dim);
-    j["left"] = js(e.left, dim);
-    j["right"] = js(e.right, dim);
-    return j;
-}
-
 void printBSpline(const BSplineExplanation& e, std::size_t nCtrl, int dim) {
     const int p = e.degree;
     const auto& s = e.steps;
@@ -179,24 +152,6 @@ void printBSpline(const BSplineExplanation& e, std::size_t nCtrl, int dim) {
         }
     }
     std::printf("  C(%s) = d_%d^%d = %s\n", fmt(e.u).c_str(), k, p, fmt(s.point, dim).c_str());
-}
-
-nlohmann::json bsplineJson(const BSplineExplanation& e, int dim) {
-    nlohmann::json j;
-    j["kind"] = "bspline";
-    j["degree"] = e.degree;
-    j["knots"] = e.knots;
-    j["domain"] = {e.domain.first, e.domain.second};
-    j["u"] = e.u;
-    j["span"] = e.steps.span;
-    j["basis"] = e.basis;
-    nlohmann::json steps = nlohmann::json::array();
-    for (std::size_t r = 0; r < e.steps.levels.size(); ++r)
-        steps.push_back({{"r", r}, {"first_j", e.steps.firstIndex[r]}, {"alphas", e.steps.alphas[r]},
-                         {"points", js(e.steps.levels[r], dim)}});
-    j["de_boor"] = steps;
-    j["point"] = js(e.steps.point, dim);
-    return j;
 }
 
 }  // namespace
@@ -237,24 +192,25 @@ int runExplainCurve(const std::vector<std::string>& args) {
         const auto pts = parsePoints(bezier, "--bezier", dim);
         if (u < 0.0 || u > 1.0) throw UsageError("--u: a Bezier curve is defined for u in [0, 1], got " + fmt(u));
         const auto w = weightText.empty() ? std::vector<double>{} : parseList(weightText, "--weights");
-        const auto e = explainBezier(pts, u, w);
-        if (json)
-            std::printf("%s\n", bezierJson(e, dim).dump(2).c_str());
-        else
-            printBezier(e, dim);
+        if (json) {
+            std::printf("%s\n", explainBezierJson(pts, dim, u, w).c_str());
+            return 0;
+        }
+        printBezier(explainBezier(pts, u, w), dim);
         return 0;
     }
     if (!weightText.empty()) throw UsageError("explain curve: --weights is for --bezier");
     BSpline<Vec3d> c;
     c.points = parsePoints(bspline, "--bspline", dim);
+    const std::vector<double> knots = knotText.empty() ? std::vector<double>{} : parseList(knotText, "--knots");
+    if (json) {
+        std::printf("%s\n", explainBSplineJson(c.points, dim, u, degree, knots).c_str());
+        return 0;
+    }
     c.degree = degree >= 0 ? degree : std::min(3, int(c.points.size()) - 1);
     c.knots = knotText.empty() ? clampedUniformKnots(c.points.size(), std::min(c.degree, int(c.points.size()) - 1))
-                               : parseList(knotText, "--knots");
-    const auto e = explainBSpline(c, u);
-    if (json)
-        std::printf("%s\n", bsplineJson(e, dim).dump(2).c_str());
-    else
-        printBSpline(e, c.points.size(), dim);
+                               : knots;
+    printBSpline(explainBSpline(c, u), c.points.size(), dim);
     return 0;
 }
 
