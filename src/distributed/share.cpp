@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <type_traits>
 
 #include "prism/scene/primitive_ids.h"
 #include "prism/util/error.h"
@@ -146,6 +147,33 @@ const std::byte* getRun(std::vector<T>& v, std::size_t begin, std::size_t end, c
     return in + (end - begin) * sizeof(T);
 }
 
+/// Calls f on each plane of `b` (a SampleBuffer, RaySampleBuffer or Framebuffer, const or not)
+/// in the packed order; empty planes are packed as nothing. The one list that packing and
+/// unpacking share.
+template <typename Buffer, typename F>
+void forEachPlane(Buffer& b, F&& f) {
+    using B = std::remove_const_t<Buffer>;
+    if constexpr (std::is_same_v<B, RaySampleBuffer>) f(b.t);
+    f(b.color);
+    f(b.depth);
+    f(b.distance);
+    f(b.normal);
+    f(b.uv);
+    if constexpr (std::is_same_v<B, Framebuffer>) f(b.triangleId);
+    else f(b.id);
+}
+
+template <typename Buffer>
+void packPlanes(const Buffer& b, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
+    forEachPlane(b, [&](const auto& plane) { putRun(plane, begin, end, out); });
+}
+template <typename Buffer>
+std::size_t unpackPlanes(Buffer& b, std::size_t begin, std::size_t end, const std::byte* packed) {
+    const std::byte* p = packed;
+    forEachPlane(b, [&](auto& plane) { p = getRun(plane, begin, end, p); });
+    return std::size_t(p - packed);
+}
+
 }  // namespace
 
 SampleLayout SampleLayout::of(const SampleBuffer& b) {
@@ -160,23 +188,11 @@ std::size_t SampleLayout::bytesPerSample() const {
 }
 
 void packSamples(const SampleBuffer& b, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
-    putRun(b.color, begin, end, out);
-    putRun(b.depth, begin, end, out);
-    putRun(b.distance, begin, end, out);
-    putRun(b.normal, begin, end, out);
-    putRun(b.uv, begin, end, out);
-    putRun(b.id, begin, end, out);
+    packPlanes(b, begin, end, out);
 }
 
 std::size_t unpackSamples(SampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed) {
-    const std::byte* p = packed;
-    p = getRun(b.color, begin, end, p);
-    p = getRun(b.depth, begin, end, p);
-    p = getRun(b.distance, begin, end, p);
-    p = getRun(b.normal, begin, end, p);
-    p = getRun(b.uv, begin, end, p);
-    p = getRun(b.id, begin, end, p);
-    return std::size_t(p - packed);
+    return unpackPlanes(b, begin, end, packed);
 }
 
 std::size_t compositePacked(SampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed,
@@ -209,25 +225,11 @@ std::size_t compositePacked(SampleBuffer& b, std::size_t begin, std::size_t end,
 }
 
 void packSamples(const RaySampleBuffer& b, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
-    putRun(b.t, begin, end, out);
-    putRun(b.color, begin, end, out);
-    putRun(b.depth, begin, end, out);
-    putRun(b.distance, begin, end, out);
-    putRun(b.normal, begin, end, out);
-    putRun(b.uv, begin, end, out);
-    putRun(b.id, begin, end, out);
+    packPlanes(b, begin, end, out);
 }
 
 std::size_t unpackSamples(RaySampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed) {
-    const std::byte* p = packed;
-    p = getRun(b.t, begin, end, p);
-    p = getRun(b.color, begin, end, p);
-    p = getRun(b.depth, begin, end, p);
-    p = getRun(b.distance, begin, end, p);
-    p = getRun(b.normal, begin, end, p);
-    p = getRun(b.uv, begin, end, p);
-    p = getRun(b.id, begin, end, p);
-    return std::size_t(p - packed);
+    return unpackPlanes(b, begin, end, packed);
 }
 
 std::size_t compositePacked(RaySampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed,
@@ -261,23 +263,11 @@ std::size_t compositePacked(RaySampleBuffer& b, std::size_t begin, std::size_t e
 }
 
 void packPixels(const Framebuffer& fb, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
-    putRun(fb.color, begin, end, out);
-    putRun(fb.depth, begin, end, out);
-    putRun(fb.distance, begin, end, out);
-    putRun(fb.normal, begin, end, out);
-    putRun(fb.uv, begin, end, out);
-    putRun(fb.triangleId, begin, end, out);
+    packPlanes(fb, begin, end, out);
 }
 
 std::size_t unpackPixels(Framebuffer& fb, std::size_t begin, std::size_t end, const std::byte* in) {
-    const std::byte* p = in;
-    p = getRun(fb.color, begin, end, p);
-    p = getRun(fb.depth, begin, end, p);
-    p = getRun(fb.distance, begin, end, p);
-    p = getRun(fb.normal, begin, end, p);
-    p = getRun(fb.uv, begin, end, p);
-    p = getRun(fb.triangleId, begin, end, p);
-    return std::size_t(p - in);
+    return unpackPlanes(fb, begin, end, in);
 }
 
 // ---- plans ----------------------------------------------------------------------------------

@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <type_traits>
 
@@ -48,32 +47,13 @@ void writeFileAtomic(const std::string& path, std::initializer_list<std::string_
     // The file is replaced by a rename: never do that to a device, a pipe or a socket.
     if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
         throw Error(path + ": exists and is not a regular file; prism replaces only regular files");
-    // A unique temporary name beside the target, so the rename stays on one file system.
-    std::string hidden = ".";  // (built step by step: GCC 12 warns falsely on "." + string)
-    hidden += target.filename().string();
-    hidden += ".tmp.XXXXXX";
-    const std::string tmpl = (dir / hidden).string();
-    // The name is made and registered for removal on SIGINT/SIGTERM *before* the file is created
-    // (O_EXCL), so a signal at any moment finds it (mkstemp would create it before we knew its
-    // name). The suffix: six characters from a per-call random number, tried until unused.
+    // A unique temporary file beside the target, removed on SIGINT/SIGTERM (temp_files.h).
     struct Tracked {
         int slot = -1;
         ~Tracked() { untrackTempFile(slot); }
     } tracked;
-    std::vector<char> name(tmpl.begin(), tmpl.end());
-    name.push_back('\0');
-    static constexpr char kChars[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
-    std::random_device entropy;
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        std::uint64_t r = (std::uint64_t(entropy()) << 32) ^ entropy();
-        for (std::size_t k = name.size() - 7; k + 1 < name.size(); ++k, r /= 62) name[k] = kChars[r % 62];
-        untrackTempFile(tracked.slot);
-        tracked.slot = trackTempFile(name.data());
-        fd = ::open(name.data(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-        if (fd < 0 && errno != EEXIST) break;
-    }
-    if (fd < 0) throw Error(path + ": cannot create a temporary file: " + std::strerror(errno));
+    std::string name;
+    const int fd = createTempFileBeside(path, "", name, tracked.slot);
     for (const std::string_view bytes : pieces) {
         std::size_t written = 0;
         while (written < bytes.size()) {
@@ -82,7 +62,7 @@ void writeFileAtomic(const std::string& path, std::initializer_list<std::string_
                 if (errno == EINTR) continue;
                 const std::string why = std::strerror(errno);
                 ::close(fd);
-                ::unlink(name.data());
+                ::unlink(name.c_str());
                 throw Error(path + ": write failed: " + why);
             }
             written += std::size_t(n);
@@ -92,12 +72,12 @@ void writeFileAtomic(const std::string& path, std::initializer_list<std::string_
     const mode_t mask = ::umask(0);
     ::umask(mask);
     if (::fchmod(fd, 0666 & ~mask) != 0 || ::close(fd) != 0) {
-        ::unlink(name.data());
+        ::unlink(name.c_str());
         throw Error(path + ": write failed: " + std::strerror(errno));
     }
-    if (std::rename(name.data(), path.c_str()) != 0) {
+    if (std::rename(name.c_str(), path.c_str()) != 0) {
         const std::string why = std::strerror(errno);
-        ::unlink(name.data());
+        ::unlink(name.c_str());
         throw Error(path + ": cannot move the finished file into place: " + why);
     }
 }

@@ -33,11 +33,8 @@ Aabb sceneBounds(const Scene& scene) {
 
 namespace {
 /// |a - b| in double: at coordinates near 1e30 the float sum of squares overflows to inf.
-float distanceInDouble(const Vec3& a, const Vec3& b) {
-    const double x = double(a.x) - b.x, y = double(a.y) - b.y, z = double(a.z) - b.z;
-    return float(std::sqrt(x * x + y * y + z * z));
-}
-float lengthInDouble(const Vec3& v) { return distanceInDouble(v, Vec3(0, 0, 0)); }
+float distanceInDouble(const Vec3& a, const Vec3& b) { return float(distance(Vec3d(a), Vec3d(b))); }
+float lengthInDouble(const Vec3& v) { return float(length(Vec3d(v))); }
 }  // namespace
 
 void frameBox(Camera& cam, const Aabb& box, const Vec3& direction, const std::optional<Vec3>& eye) {

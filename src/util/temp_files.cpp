@@ -69,39 +69,39 @@ StagedFiles::~StagedFiles() {
     }
 }
 
-std::string StagedFiles::stage(const std::string& target) {
+int createTempFileBeside(const std::string& target, const std::string& suffix, std::string& name, int& slot) {
     namespace fs = std::filesystem;
     const fs::path t(target);
     const fs::path dir = t.has_parent_path() ? t.parent_path() : fs::path(".");
-    const std::string ext = lowerExtension(target);
-    std::string hidden = ".";
+    std::string hidden = ".";  // (built step by step: GCC 12 warns falsely on "." + string)
     hidden += t.filename().string();
     hidden += ".tmp.XXXXXX";
     const std::string head = (dir / hidden).string();
-    // As writeFileAtomic: the name is registered for removal before the file is created.
     static constexpr char kChars[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
     std::random_device entropy;
-    Entry e;
-    e.target = target;
     for (int attempt = 0; attempt < 100; ++attempt) {
-        std::string name = head;
+        name = head;
         std::uint64_t r = (std::uint64_t(entropy()) << 32) ^ entropy();
         for (std::size_t k = name.size() - 6; k < name.size(); ++k, r /= 62) name[k] = kChars[r % 62];
-        name += ext;
-        untrackTempFile(e.slot);
-        e.slot = trackTempFile(name.c_str());
+        name += suffix;
+        untrackTempFile(slot);
+        slot = trackTempFile(name.c_str());
         const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-        if (fd >= 0) {
-            ::close(fd);
-            e.temp = name;
-            entries_.push_back(e);
-            return entries_.back().temp;
-        }
+        if (fd >= 0) return fd;
         if (errno != EEXIST) break;
     }
     const std::string why = std::strerror(errno);
-    untrackTempFile(e.slot);
+    untrackTempFile(slot);
+    slot = -1;
     throw Error(target + ": cannot create a temporary file: " + why);
+}
+
+std::string StagedFiles::stage(const std::string& target) {
+    Entry e;
+    e.target = target;
+    ::close(createTempFileBeside(target, lowerExtension(target), e.temp, e.slot));
+    entries_.push_back(e);
+    return entries_.back().temp;
 }
 
 std::string StagedFiles::namingTargets(std::string message) const {

@@ -26,6 +26,14 @@ void untrackTempFile(int slot);
 /// signal. Call once, from main.
 void removeTempFilesOnSignals();
 
+/// Creates an empty, new temporary file ".NAME.tmp.XXXXXX" + suffix in the folder of `target`
+/// (NAME its file name; six random characters, tried until unused; O_EXCL, mode 0600), so a
+/// rename onto the target stays on one file system. The name is registered for removal on
+/// SIGINT/SIGTERM *before* the file exists, so a signal at any moment finds it. Returns the open
+/// descriptor and sets `name` and `slot` (the caller closes the one and untracks the other).
+/// Throws prism::Error naming `target` when no file can be created.
+int createTempFileBeside(const std::string& target, const std::string& suffix, std::string& name, int& slot);
+
 /// The files of one operation, written all or none (the outputs of one render: the colour file
 /// and its AOV files). stage(target) gives a temporary path beside the target, with the target's
 /// extension (so a writer that picks the format by extension picks the same); the caller writes
