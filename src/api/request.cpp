@@ -33,12 +33,12 @@ namespace {
 void applyTextures(const TextureRequest& t, const SceneLimits& limits, Scene& scene, std::vector<std::string>& warnings,
                    TextureBudget& budget) {
     if (t.uv) applyUvMapping(scene, *t.uv);
-    const ColorSpace space = t.srgb ? ColorSpace::Srgb : ColorSpace::Linear;
+    const std::optional<ColorSpace> space = t.space;
     if (t.texture) {
         TextureSource src;
         if (isProceduralTextureName(*t.texture)) src.procedural = *t.texture;
         else src.file = *t.texture;
-        src.space = space;
+        src.space = space.value_or(ColorSpace::Linear);
         src.maxSize = limits.maxTextureSize;
         src.budget = &budget;
         TextureMap map;

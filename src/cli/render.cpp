@@ -68,7 +68,9 @@ textures (a mesh's own map_Kd textures load by themselves; these flags override)
                nearest_mipmap_linear|linear_mipmap_linear
   --anisotropy N            anisotropic filtering with up to N probes (default 1: off)
   --tex-env modulate|replace|decal|blend|add   how the texel meets the lit colour (default modulate)
-  --srgb-texture            decode image files as sRGB (default: linear, as fixed-function GL)
+  --srgb-texture            decode image files as sRGB (default: linear, as fixed-function GL,
+                            except glTF base colour textures, which glTF defines as sRGB)
+  --linear-texture          decode every image file as linear values, glTF's included
 drawing:
   --renderer raster|raycast    the pipeline (default) or the ray caster
   --shade flat|gouraud|phong   (default gouraud; the ray caster always shades per pixel)
@@ -314,7 +316,8 @@ Options parse(const std::vector<std::string>& args) {
         } else if (f == "--min-filter") t.minFilter = named(r, filterFromName, filterNames());
         else if (f == "--anisotropy") t.anisotropy = float(r.intValue(1, 16));
         else if (f == "--tex-env") t.texEnv = named(r, texEnvFromName, texEnvNames());
-        else if (f == "--srgb-texture") t.srgb = true;
+        else if (f == "--srgb-texture") t.space = ColorSpace::Srgb;
+        else if (f == "--linear-texture") t.space = ColorSpace::Linear;
         else if (f == "--shadows") q.shadows = true;
         else if (f == "--bounces") q.bounces = r.intValue(0, 16);
         else if (f == "--wire") q.wireframe = true;

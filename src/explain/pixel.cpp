@@ -469,7 +469,7 @@ void explainRaster(const Scene& scene, const RenderSettings& settingsIn, int x, 
         const Material& mat = draw.materialOf(wf.triangle);
         const Mesh& m = *inst.mesh;
         const bool hasColors = !m.colors.empty();
-        const bool flip = wf.backFacing && draw.twoSided;
+        const bool flip = wf.backFacing && draw.twoSidedFor(draw.materialOf(wf.triangle));
         std::array<Vec4d, 3> clip{v[0].chain.clip, v[1].chain.clip, v[2].chain.clip};
         const Vec3d b = perspectiveBarycentrics(clip, xn, yn).value_or(Vec3d(1.0 / 3, 1.0 / 3, 1.0 / 3));
         Vec3 lit;
@@ -656,7 +656,7 @@ void explainRaycast(const Scene& scene, const RenderSettings& settingsIn, int x,
       << ", window depth " << num(trace.depth) << "\n";
     Vec3 n = sp.shadingNormal;
     const bool back = dot(sp.geometricNormal, ray.dir) > 0.0f;
-    if (scene.lightModel.twoSided && back) n = -n;
+    if ((scene.lightModel.twoSided || sp.material->doubleSided) && back) n = -n;
     o << "  shading normal " << vec(n, 3) << (back ? " (the back side)" : "") << "\n";
     std::vector<char> shadowStore(scene.lights.size(), 0);
     Json jsh = Json::array();

@@ -26,7 +26,7 @@ AovSample triangleAov(const SetupChunk& chunk, const TriangleSetup& t, const std
         const Vec3 n(at(L.normal, 0), at(L.normal, 1), at(L.normal, 2));
         const float len = length(n);
         a.normal = len > 0.0f ? n / len : Vec3(0, 0, 0);
-        if (t.backFacing && draw.twoSided) a.normal = -a.normal;  // lit as the side the viewer sees
+        if (t.backFacing && draw.twoSidedFor(draw.materialOf(t.triangle))) a.normal = -a.normal;  // lit as the side the viewer sees
     }
     a.uv = L.uv >= 0 ? Vec2(at(L.uv, 0), at(L.uv, 1)) : Framebuffer::kAovNoUv;
     a.id = std::int32_t(draw.idPerTriangle ? draw.idBase + std::int64_t(t.triangle) : draw.idBase);

@@ -365,7 +365,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         Rgba8 flatColor = 0;
     };
     auto faceShading = [&](std::size_t t, const std::uint32_t* vi, bool back) {
-        FaceShading f{back && draw.twoSided, &draw.materialOf(t),
+        FaceShading f{back && draw.twoSidedFor(draw.materialOf(t)), &draw.materialOf(t),
                       (!draw.hasNormals || draw.shade == ShadeMode::Flat) ? faceNormal(draw, t) : Vec3(0, 0, 1), {}};
         // Flat shading: one lighting evaluation per face, face normal at the centroid (vertex
         // colours, when present, averaged).
@@ -442,7 +442,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         // Face culling on the window-space winding (computed before the divide, so it is
         // right for triangles crossing the near plane too).
         const double orientation = orientationOf(p0, p1, p2);
-        if (!survives(orientation, draw.cull)) {
+        if (!survives(orientation, draw.mixedSides ? draw.cullOf(t) : draw.cull)) {
             ++chunk.stats.trianglesCulled;
             return;
         }
@@ -516,7 +516,7 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
 
     std::size_t t = begin;
 #if !defined(PRISM_NO_SIMD)
-    if (draw.simdAssembly && !draw.wireframe) {
+    if (draw.simdAssembly && !draw.wireframe && !draw.mixedSides) {  // mixed sides: culled per triangle, scalar
         const PrefilterFrame frame{viewportMatrix, width, height, draw.cull, draw.samples == 1};
         // One triangle the pre-pass kept (finite, inside, not culled, not clipped), set up in
         // lane l.

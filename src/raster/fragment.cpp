@@ -19,7 +19,7 @@ Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Frag
     if (draw.shade == ShadeMode::Phong) {
         const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &f.color : nullptr);
         // Two-sided lighting lights back faces with the flipped normal.
-        const Vec3 n = (f.backFacing && draw.twoSided) ? -f.normal : f.normal;
+        const Vec3 n = (f.backFacing && draw.twoSidedFor(material)) ? -f.normal : f.normal;
         lit = blinnPhong(f.position, n, draw.eye, sc, draw.lights, *draw.lightModel);
     } else {
         lit = clamp01(f.color);  // Gouraud: interpolated; flat: the face colour

@@ -515,7 +515,7 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             pc.position = L.position;
             pc.normal = L.normal;
             pc.color = draw.hasColors ? L.color : -1;
-            pc.flipNormal = t.backFacing && draw.twoSided;
+            pc.flipNormal = t.backFacing && draw.twoSidedFor(*ctx.material);
             pc.draw = &draw;
             pc.material = SurfaceColors::of(*ctx.material);
             kc.phong = &pc;

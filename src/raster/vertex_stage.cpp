@@ -94,6 +94,24 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     d.cull = settings.cull;
     d.wireframe = settings.wireframe;
     d.twoSided = scene.lightModel.twoSided;
+    // Double-sided materials (glTF doubleSided): not culled, lit on both sides.
+    if (d.uniformMaterial) {
+        if (d.material->doubleSided) {
+            d.cull = CullMode::None;
+            d.twoSided = true;
+        }
+    } else {
+        const bool anyDouble = std::any_of(d.triangleMaterial.begin(), d.triangleMaterial.end(),
+                                           [](const Material* m) { return m->doubleSided; });
+        const bool allDouble = std::all_of(d.triangleMaterial.begin(), d.triangleMaterial.end(),
+                                           [](const Material* m) { return m->doubleSided; });
+        if (allDouble) {
+            d.cull = CullMode::None;
+            d.twoSided = true;
+        } else if (anyDouble) {
+            d.mixedSides = true;
+        }
+    }
     d.eye = scene.camera.eye;
     d.orthographic = scene.camera.orthographic();
     d.viewAxis = normalize(scene.camera.eye - scene.camera.target);
@@ -171,7 +189,7 @@ inline void vertexScalar(const DrawContext& draw, const VertexPlan& plan, Vertex
     if (plan.lightVertices) {
         const SurfaceColors sc = surfaceColors(*draw.material, draw.hasColors ? &mesh.colors[i] : nullptr);
         vb.litFront[o] = blinnPhong(wp, wn, draw.eye, sc, draw.lights, *draw.lightModel);
-        if (draw.twoSided) vb.litBack[o] = blinnPhong(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel);
+        if (draw.lightsBackSides()) vb.litBack[o] = blinnPhong(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel);
     }
 }
 
@@ -241,7 +259,7 @@ __attribute__((target("avx2"))) void vertices8(const DrawContext& draw, const Ve
         if (plan.lightVertices) {
             if (draw.hasColors) sc.ambient = sc.diffuse = loadXyz8(&mesh.colors[i].x);
             storeXyz8(&vb.litFront[o].x, blinnPhongOf<Float8>(wp, wn, draw.eye, sc, draw.lights, *draw.lightModel));
-            if (draw.twoSided)
+            if (draw.lightsBackSides())
                 storeXyz8(&vb.litBack[o].x, blinnPhongOf<Float8>(wp, -wn, draw.eye, sc, draw.lights, *draw.lightModel));
         }
     }
@@ -296,7 +314,7 @@ void runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindo
     size(vb.worldPosition, plan.keepPosition, nv);
     size(vb.worldNormal, plan.keepNormal, nv);
     size(vb.litFront, plan.lightVertices, nv);
-    size(vb.litBack, plan.lightVertices && draw.twoSided, nv);
+    size(vb.litBack, plan.lightVertices && draw.lightsBackSides(), nv);
 
     // Transform (clip = MVP p, world = M p, normal = normalize(N n)) and, per vertex, light.
 #ifdef PRISM_VERTEX_AVX2
@@ -322,7 +340,7 @@ void runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindo
     vb.cornerBase = 3 * t0;
     const std::size_t n = 3 * (t1 - t0);
     vb.litFront.resize(n);
-    if (draw.twoSided) vb.litBack.resize(n);
+    if (draw.lightsBackSides()) vb.litBack.resize(n);
     const int lightBlocks = int((n + kVertexBlock - 1) / kVertexBlock);
     pool.parallelFor(lightBlocks, [&](int block, int) {
         const std::size_t begin = std::size_t(block) * kVertexBlock, end = std::min(n, begin + kVertexBlock);
@@ -333,7 +351,7 @@ void runVertexStage(const DrawContext& draw, ThreadPool& pool, const VertexWindo
             const Vec3 nrm = draw.hasNormals ? vb.worldNormal[o] : faceNormal(draw, k / 3);
             const SurfaceColors sc = surfaceColors(mat, draw.hasColors ? &mesh.colors[vi] : nullptr);
             vb.litFront[j] = blinnPhong(vb.worldPosition[o], nrm, draw.eye, sc, draw.lights, *draw.lightModel);
-            if (draw.twoSided)
+            if (draw.lightsBackSides())
                 vb.litBack[j] = blinnPhong(vb.worldPosition[o], -nrm, draw.eye, sc, draw.lights, *draw.lightModel);
         }
     });

@@ -118,7 +118,7 @@ struct Tracer {
         // the rasterizer's facing does); one-sided: the front normal, as OpenGL does.
         Vec3 n = sp.shadingNormal;
         const bool backFacing = dot(sp.geometricNormal, ray.dir) > 0.0f;
-        if (scene.lightModel.twoSided && backFacing) n = -n;
+        if ((scene.lightModel.twoSided || sp.material->doubleSided) && backFacing) n = -n;
 
         std::array<bool, 64> shadowedStore{};
         std::span<const bool> shadowed;
@@ -202,7 +202,7 @@ void aovOfHit(const SceneAccel& accel, const PrimitiveIds& ids, const Ray& ray, 
     const SurfacePoint sp = accel.surface(ray, hit);
     const Scene& scene = accel.scene();
     normal = sp.shadingNormal;
-    if (scene.lightModel.twoSided && dot(sp.geometricNormal, ray.dir) > 0.0f) normal = -normal;
+    if ((scene.lightModel.twoSided || sp.material->doubleSided) && dot(sp.geometricNormal, ray.dir) > 0.0f) normal = -normal;
     uv = sp.uv;
     switch (hit.kind) {
     case HitKind::Triangle:

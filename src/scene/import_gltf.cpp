@@ -243,6 +243,7 @@ Material toMaterial(const tinygltf::Material& g) {
     m.shininess = 128.0f * (1 - roughness) * (1 - roughness);
     if (g.emissiveFactor.size() == 3)
         m.emission = clamp01(Vec3{float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])});
+    m.doubleSided = g.doubleSided;
     return m;
 }
 
@@ -342,6 +343,9 @@ public:
         } else {
             file = resolveReference(path_, uriDecode(img.uri), options_.allowOutsidePaths, iat + ".uri");
         }
+        // glTF 2.0, 3.9.2: "The texture contains RGB components encoded with the sRGB transfer
+        // function" (prism render --linear-texture overrides it).
+        info.space = ColorSpace::Srgb;
         // The coordinates.
         rule.textured = true;
         rule.set = ti.texCoord;
@@ -412,7 +416,7 @@ private:
         if (list.empty()) return;
         const std::string name = g.name.empty() ? "" : " ('" + g.name + "')";
         warn(options_, path_, mat + name + ": " + list + " ignored (prism maps only baseColorFactor x baseColorTexture, " +
-                                  "metallicFactor, roughnessFactor and emissiveFactor)");
+                                  "metallicFactor, roughnessFactor, emissiveFactor and doubleSided)");
     }
 
     const std::string& path_;

@@ -384,7 +384,7 @@ int textureOf(const Node& n, Loader& L) {
 Material materialOf(const Node& n, Loader& L) {
     n.requireObject("a material");
     n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior",
-                 "texture"});
+                 "texture", "double_sided"});
     Material m;
     if (n.has("texture")) m.texture = textureOf(n["texture"], L);
     if (n.has("ambient")) m.ambient = n["ambient"].color();
@@ -395,6 +395,7 @@ Material materialOf(const Node& n, Loader& L) {
     if (n.has("reflectivity")) m.reflectivity = float(n["reflectivity"].number(0, 1));
     if (n.has("transparency")) m.transparency = float(n["transparency"].number(0, 1));
     if (n.has("ior")) m.ior = float(n["ior"].number(1e-3, 10));
+    if (n.has("double_sided")) m.doubleSided = n["double_sided"].boolean();
     return m;
 }
 
@@ -916,7 +917,7 @@ SceneFile parseSceneFile(const std::string& text, const std::string& path, const
     if (root.has("objects")) readObjects(root["objects"], Mat4d(), L, path);
     // The mesh files' own textures (OBJ map_Kd) for materials that have none.
     try {
-        loadMeshTextures(scene, {}, TexEnv::Modulate, ColorSpace::Linear, &L.out.warnings, L.limits.maxTextureSize,
+        loadMeshTextures(scene, {}, TexEnv::Modulate, std::nullopt, &L.out.warnings, L.limits.maxTextureSize,
                          &L.textures);
     } catch (const Error& e) {
         throw Error(path + ": " + e.what());

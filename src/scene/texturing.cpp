@@ -151,13 +151,13 @@ void applyUvMapping(Scene& scene, UvMapping mapping) {
     scene.spheres.clear();
 }
 
-void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpace space,
+void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, std::optional<ColorSpace> spaceOverride,
                       std::vector<std::string>* warnings, int maxTextureSize, TextureBudget* budget) {
     std::set<std::string> missing;
     // One Texture per image (a file, or an embedded image by address), one TextureMap per image
     // and sampler: a file mapped with two glTF samplers shares its mip chain.
-    std::map<std::string, std::shared_ptr<const Texture>> images;
-    std::map<const Image8*, std::shared_ptr<const Texture>> embedded;
+    std::map<std::pair<std::string, ColorSpace>, std::shared_ptr<const Texture>> images;
+    std::map<std::pair<const Image8*, ColorSpace>, std::shared_ptr<const Texture>> embedded;
     struct MapKey {
         const Texture* texture;
         Wrap s, t;
@@ -179,6 +179,7 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
             const std::string& file = m.textureFiles[k];
             if (file.empty() || m.materials[k].texture >= 0) continue;
             const MeshTexture info = k < m.textureInfo.size() ? m.textureInfo[k] : MeshTexture{};
+            const ColorSpace space = spaceOverride.value_or(info.space.value_or(ColorSpace::Linear));
             std::shared_ptr<const Texture> texture;
             if (info.image) {
                 if (info.image->width > maxTextureSize || info.image->height > maxTextureSize)
@@ -186,11 +187,11 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
                                 std::to_string(info.image->height) + " pixels, over the limit of " +
                                 std::to_string(maxTextureSize) +
                                 " per side (the texture size limit; prism render --max-texture-size raises it)");
-                auto it = embedded.find(info.image.get());
+                auto it = embedded.find({info.image.get(), space});
                 if (it == embedded.end()) {
                     Texture t = Texture::fromImage(*info.image, space);
                     t.name = file;
-                    it = embedded.emplace(info.image.get(), std::make_shared<const Texture>(std::move(t))).first;
+                    it = embedded.emplace(std::pair{info.image.get(), space}, std::make_shared<const Texture>(std::move(t))).first;
                 }
                 texture = it->second;
             } else {
@@ -200,14 +201,14 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, ColorSpa
                         warnings->push_back(file + ": texture file not found; its material is drawn untextured");
                     continue;
                 }
-                auto it = images.find(file);
+                auto it = images.find({file, space});
                 if (it == images.end()) {
                     TextureSource src;
                     src.file = file;
                     src.space = space;
                     src.maxSize = maxTextureSize;
                     src.budget = budget;
-                    it = images.emplace(file, std::make_shared<const Texture>(makeTexture(src))).first;
+                    it = images.emplace(std::pair{file, space}, std::make_shared<const Texture>(makeTexture(src))).first;
                 }
                 texture = it->second;
             }

@@ -492,3 +492,60 @@ TEST(GltfTexture, IgnoredMaterialPartsAreWarned) {
     EXPECT_NE(warnings[0].find("materials[0]: normalTexture, alphaMode BLEND (drawn opaque) ignored"), std::string::npos)
         << warnings[0];
 }
+
+// glTF's base colour textures are sRGB-encoded (glTF 2.0, 3.9.2), decoded so by default: a grey
+// texel of 128 is ((128 / 255 + 0.055) / 1.055)^2.4 = 0.2158 in linear light, drawn as 55;
+// --linear-texture keeps OpenGL's GL_RGBA8 reading (128), --srgb-texture gives the default's bytes.
+TEST(GltfTexture, BaseColorTextureIsSrgbByDefault) {
+    TempDir dir;
+    QuadFile q;
+    Image8 grey{2, 2, std::vector<Rgba8>(4, packRgba8(128, 128, 128))};
+    writeImage(dir.path() + "/grey.png", grey);
+    q.imageBytes = test::readBytes(dir.path() + "/grey.png");
+    const std::string file = q.write(dir, "grey.gltf");
+    const int want = int(std::lround(std::pow((128 / 255.0 + 0.055) / 1.055, 2.4) * 255));
+    ASSERT_EQ(want, 55);
+    const Image8 byDefault = renderReplace(file, 16);
+    const Image8 linear = renderReplace(file, 16, {"--linear-texture"});
+    const Image8 srgb = renderReplace(file, 16, {"--srgb-texture"});
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(channel(byDefault.pixels[8 * 16 + 8], c), want) << c;
+        EXPECT_EQ(channel(linear.pixels[8 * 16 + 8], c), 128) << c;
+    }
+    EXPECT_EQ(byDefault.pixels, srgb.pixels);
+    // The importer says so; the texture stage decodes with it.
+    const Mesh m = loadMesh(file);
+    ASSERT_EQ(m.textureInfo.size(), 1u);
+    EXPECT_EQ(m.textureInfo[0].space, ColorSpace::Srgb);
+    Scene scene;
+    MeshInstance inst;
+    inst.mesh = std::make_shared<Mesh>(m);
+    scene.meshes.push_back(inst);
+    loadMeshTextures(scene);
+    ASSERT_EQ(scene.textures.size(), 1u);
+    EXPECT_EQ(scene.textures[0].texture->colorSpace(), ColorSpace::Srgb);
+    EXPECT_NEAR(scene.textures[0].texture->texel(0, 0, 0).x, 0.21586, 1e-4);
+}
+
+// An image uri with percent escapes names the file with the escapes decoded ("%20": a space).
+TEST(GltfTexture, PercentEncodedImageUri) {
+    TempDir dir;
+    QuadFile q;
+    q.store = Store::External;
+    q.image = R"({"uri": "my%20quad%5Fimage.png"})";
+    dir.write("my quad_image.png", q.imageBytes);
+    const std::string file = q.write(dir, "pct.gltf");
+    const Mesh m = loadMesh(file);
+    ASSERT_EQ(m.textureFiles.size(), 1u);
+    EXPECT_EQ(m.textureFiles[0], dir.path() + "/my quad_image.png");
+    expectWrapped(renderReplace(file, 48), 33071, 33071);
+}
+
+// doubleSided reaches the material (false when absent, as glTF's default).
+TEST(GltfTexture, DoubleSidedReachesTheMaterial) {
+    TempDir dir;
+    QuadFile q;
+    EXPECT_FALSE(loadMesh(q.write(dir, "one.gltf")).materials.at(0).doubleSided);
+    q.materialExtra = R"(, "doubleSided": true)";
+    EXPECT_TRUE(loadMesh(q.write(dir, "two.gltf")).materials.at(0).doubleSided);
+}

@@ -245,3 +245,14 @@ TEST(SceneFile, CameraListRendersOneFramePerCamera) {
     EXPECT_NE(r.err.find("\"cameras\" list"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/g_0000.png"));
 }
+
+// "double_sided" (glTF's doubleSided) on a material: never culled, lit on both sides.
+TEST(SceneFile, MaterialSidedness) {
+    const SceneFile f = parseSceneFile(R"({"materials": {"leaf": {"double_sided": true}, "wall": {"diffuse": [1, 1, 1]}},
+      "objects": [{"type": "cube", "material": "leaf"}, {"type": "cube", "material": "wall"}]})", "t.json");
+    ASSERT_EQ(f.scene.meshes.size(), 2u);
+    EXPECT_TRUE(f.scene.materials[std::size_t(f.scene.meshes[0].material)].doubleSided);
+    EXPECT_FALSE(f.scene.materials[std::size_t(f.scene.meshes[1].material)].doubleSided);
+    EXPECT_NE(errorOf(R"({"materials": {"leaf": {"double_sided": 1}}})").find("double_sided"), std::string::npos)
+        << errorOf(R"({"materials": {"leaf": {"double_sided": 1}}})");
+}

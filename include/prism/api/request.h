@@ -33,7 +33,10 @@ struct TextureRequest {
     std::optional<Filter> magFilter, minFilter;
     std::optional<float> anisotropy;
     std::optional<TexEnv> texEnv;
-    bool srgb = false;  ///< decode image files as sRGB
+    /// Decode image files as sRGB or as linear values (`--srgb-texture`, `--linear-texture`);
+    /// unset: linear (OpenGL's GL_RGBA8), except the images a mesh file declares sRGB (glTF's
+    /// base colour textures, MeshTexture::space).
+    std::optional<ColorSpace> space;
 };
 
 /// What to render: an input and what to change on top of it. Unset fields keep what the input

@@ -21,6 +21,9 @@ struct MeshTexture {
     /// An image stored inside the mesh file (a glTF data: URI or bufferView), decoded; null
     /// when the texture is the file textureFiles[k] names.
     std::shared_ptr<const Image8> image;
+    /// The colour space the file gives the image (glTF: a base colour texture is sRGB); unset
+    /// (OBJ) leaves the caller's choice, OpenGL's linear by default (loadMeshTextures).
+    std::optional<ColorSpace> space;
 
     /// `base` with the fields this texture sets.
     Sampler applyTo(Sampler base) const {

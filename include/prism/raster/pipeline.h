@@ -62,9 +62,21 @@ struct DrawContext {
     }
     bool hasNormals = false, hasColors = false, hasUvs = false;
     ShadeMode shade = ShadeMode::Gouraud;
+    /// The draw's culling and two-sided lighting: RenderSettings::cull and LightModel::twoSided,
+    /// or None and true when every triangle's material is double-sided (Material::doubleSided).
     CullMode cull = CullMode::Back;
     bool wireframe = false;
     bool twoSided = false;
+    /// Some triangles' materials are double-sided and others not: culling is decided per
+    /// triangle (cullOf; assembly's scalar path), and the vertex stage lights back sides too.
+    bool mixedSides = false;
+    CullMode cullOf(std::size_t triangle) const {
+        return mixedSides && materialOf(triangle).doubleSided ? CullMode::None : cull;
+    }
+    /// Whether a back face of material m is lit with the flipped normal.
+    bool twoSidedFor(const Material& m) const { return twoSided || m.doubleSided; }
+    /// Whether the vertex stage lights the back side of vertices (litBack).
+    bool lightsBackSides() const { return twoSided || mixedSides; }
     VaryingLayout layout;
     // Lighting environment (world space).
     Vec3 eye;

@@ -75,7 +75,8 @@ void applyUvMapping(Mesh& mesh, UvMapping mapping);
 
 /// Loads each mesh's own textures (Mesh::textureFiles: an OBJ's map_Kd, a glTF material's base
 /// colour image, embedded or not) into scene.textures with `sampler` (overlaid with the file's
-/// own sampler parameters, Mesh::textureInfo), `env` and `space`: one Texture per image, one
+/// own sampler parameters, Mesh::textureInfo), `env` and, when set, `space` (unset: the colour
+/// space the file gives the image, MeshTexture::space, else linear): one Texture per image, one
 /// TextureMap per image and sampler. Points the meshes' materials at them (copying meshes that
 /// are shared with another instance only once). Materials that already have a texture keep it.
 /// A texture file that does not exist (common in models found in the wild) leaves its material
@@ -85,7 +86,7 @@ void applyUvMapping(Mesh& mesh, UvMapping mapping);
 /// texture file is charged to it before it is decoded (embedded images were charged by the
 /// importer, ImportOptions::textureBudget).
 void loadMeshTextures(Scene& scene, const Sampler& sampler = {}, TexEnv env = TexEnv::Modulate,
-                      ColorSpace space = ColorSpace::Linear, std::vector<std::string>* warnings = nullptr,
+                      std::optional<ColorSpace> space = std::nullopt, std::vector<std::string>* warnings = nullptr,
                       int maxTextureSize = kDefaultMaxImageSize, TextureBudget* budget = nullptr);
 
 /// Adds `map` to scene.textures and gives it to every material: the scene's and the meshes'

@@ -37,6 +37,11 @@ struct Material {
     float transparency = 0;          ///< refraction weight (ray caster, --bounces)
     float ior = 1.5f;                ///< index of refraction
     int texture = -1;                ///< index into Scene::textures, or -1
+    /// glTF's doubleSided: the rasterizer never culls this material's triangles, and both
+    /// renderers light their back side with the flipped normal (two-sided lighting), whatever
+    /// RenderSettings::cull and LightModel::twoSided say. False (OpenGL's one-sided state) for
+    /// everything else.
+    bool doubleSided = false;
 };
 
 /// GL_LIGHT_MODEL_*: the global ambient light and two-sided lighting. The viewer is always
