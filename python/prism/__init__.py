@@ -15,6 +15,15 @@ the GIL released; docs/PYTHON.md describes every function, its conventions and i
 """
 
 import os as _os
+import sys as _sys
+
+try:
+    import numpy as _numpy  # noqa: F401  (every array in and out is numpy's)
+except ImportError as _e:
+    raise ImportError(
+        f"prism needs numpy, and this interpreter ({_sys.executable}) has none: run prism with one that has it "
+        "(Debian: /usr/bin/python3 with python3-numpy, or a venv made with `/usr/bin/python3 -m venv "
+        "--system-site-packages`), or install numpy for this one") from _e
 
 from . import _prism
 from ._prism import Camera, Light, Material, Scene, Texture
@@ -23,7 +32,8 @@ __version__ = _prism.__version__
 
 __all__ = [
     "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
-    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "explain_normals", "explain_curve", "AOVS",
+    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "explain_normals", "explain_curve",
+    "explain_texture", "AOVS",
 ]
 
 #: Every AOV name render() accepts, in the order Output lists them.
@@ -96,6 +106,30 @@ def explain_curve(bezier=None, bspline=None, u=0.5, weights=None, degree=None, k
     import json
 
     return json.loads(_prism._explain_curve_json(bezier, bspline, float(u), weights, degree, knots))
+
+def explain_texture(uv=None, texture=None, size=(4, 4), checker=None, srgb=False, wrap="repeat", wrap_s=None,
+                    wrap_t=None, border=(0, 0, 0, 0), filter="linear", lod=None, duv=None, bias=0.0,
+                    lod_mode="llvmpipe", map=None, point=None, center=(0, 0, 0), axis=(0, 1, 0), seam=(0, 0, -1),
+                    height=1.0, triangle=None):
+    """One texture lookup, or the texture coordinates a mapping gives a point: what `prism explain
+    texture --uv S,T ... --json` or `prism explain texture --map sphere|cylinder --point X,Y,Z ...
+    --json` prints, as a dict. The keywords are the CLI's options (--size, --checker, --texture,
+    --srgb, --wrap, --wrap-s, --wrap-t, --border, --filter, --lod, --duv, --bias, --lod-mode;
+    --map, --point, --center, --axis, --seam, --height, --triangle).
+
+    Lookup ("texture", "uv", "wrap", "lod", "levels" with each level's texels and weights,
+    "color"): texture= is a file's path, an (H, W[, 3|4]) array as prism.Texture takes it, or a
+    prism.Texture (its texels; the sampler is this call's); default a size= gradient, or a
+    checker= N x N checkerboard of size=. Mapping ("map", "point", "frame", "theta", "phi" or
+    "height", "on_axis", "uv", and "triangle" with each corner's per-point and mesh (s, t)):
+    map="sphere", "cylinder" or "sphere-course"; triangle= a 3x3 array or nine numbers.
+    ValueError for bad arguments, OSError for a file that cannot be read."""
+    import json
+
+    return json.loads(_prism._explain_texture_json(
+        uv, texture, size, checker, bool(srgb), wrap, wrap_s, wrap_t, border, filter, lod, duv, float(bias),
+        lod_mode, map, point, center, axis, seam, float(height), triangle))
+
 
 def write_png(path, array):
     """Writes an (H, W, 3|4) uint8 array (row 0 at the top) as PNG, or PPM for a .ppm path, with

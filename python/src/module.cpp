@@ -30,6 +30,7 @@
 #include "prism/explain/pixel.h"
 #include "prism/explain/point.h"
 #include "prism/explain/ray.h"
+#include "prism/explain/texture.h"
 #include "prism/math/chain.h"
 #include "prism/prism.h"
 #include "prism/raster/renderer.h"
@@ -128,7 +129,10 @@ std::array<double, N> numbers(const py::handle& value, const char* name) {
     const py::array_t<double, py::array::c_style | py::array::forcecast> a = [&] {
         try {
             return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(asArray(value));
-        } catch (const py::error_already_set&) {
+        } catch (const py::error_already_set& e) {
+            // Only a value numpy cannot take is the caller's mistake; anything else (numpy
+            // missing: ImportError) is raised as it is.
+            if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError)) throw;
             throw py::value_error(std::string(name) + ": expected " + std::to_string(N) + " numbers");
         }
     }();
@@ -944,11 +948,132 @@ std::string explainCurveJsonOf(const py::object& bezier, const py::object& bspli
     return validating([&] { return explainBSplineJson(pts, dim, u, degree ? *degree : -1, k); });
 }
 
+/// `prism explain texture --uv S,T ... --json` or `--map ... --point ... --json`'s document: the
+/// CLI's options as keywords, the same library calls (prism/explain/texture.h).
+std::string explainTextureJsonOf(const py::object& uvValue, const py::object& texture, const py::object& sizeValue2,
+                                 const std::optional<int> checker, bool srgb, const std::string& wrap,
+                                 const std::optional<std::string>& wrapS, const std::optional<std::string>& wrapT,
+                                 const py::object& border, const std::string& filter, const std::optional<double> lod,
+                                 const py::object& duv, double bias, const std::string& lodMode,
+                                 const std::optional<std::string>& map, const py::object& point, const py::object& center,
+                                 const py::object& axis, const py::object& seam, double height, const py::object& triangle) {
+    if (map) {
+        if (*map != "sphere" && *map != "cylinder" && *map != "sphere-course")
+            throw py::value_error("map: '" + *map + "' is not a mapping (sphere, cylinder, sphere-course)");
+        if (point.is_none()) throw py::value_error("map= needs point=(x, y, z)");
+        if (!uvValue.is_none() || lod || !duv.is_none())
+            throw py::value_error("map= explains a mapping; uv=, lod= and duv= belong to a lookup");
+        UvFrame frame;
+        frame.center = vec3(center, "center");
+        frame.axis = vec3(axis, "axis");
+        frame.seam = vec3(seam, "seam");
+        if (*map == "sphere-course") {
+            // The course's atan2(z, x) about +y: axis +y, seam +x, theta clockwise from +y.
+            if (frame.axis != Vec3(0, 1, 0) || frame.seam != Vec3(0, 0, -1))
+                throw py::value_error("map='sphere-course' fixes the axis (+y) and the seam (+x); give center= only");
+            frame = courseSphereFrame(frame.center);
+        }
+        if (!(height > 0) || !std::isfinite(height)) throw py::value_error("height: the cylinder's height must be > 0");
+        std::optional<std::array<Vec3, 3>> tri;
+        if (!triangle.is_none()) {
+            const py::array a = asArray(triangle);
+            if (a.size() != 9) throw py::value_error("triangle: expected 3 points (a 3x3 array or 9 numbers), got " + shapeText(a));
+            const auto v = numbers<9>(a.attr("reshape")(9), "triangle");
+            tri = std::array<Vec3, 3>{Vec3(float(v[0]), float(v[1]), float(v[2])), Vec3(float(v[3]), float(v[4]), float(v[5])),
+                                      Vec3(float(v[6]), float(v[7]), float(v[8]))};
+        }
+        const Vec3 p = vec3(point, "point");
+        const bool sphere = *map != "cylinder";
+        return validating([&] { return explainUvMappingJson(explainUvMapping(sphere, p, frame, float(height), tri)); });
+    }
+    if (!point.is_none() || !triangle.is_none()) throw py::value_error("point= and triangle= need map='sphere' or 'cylinder'");
+    if (uvValue.is_none()) throw py::value_error("uv=(s, t) is required (or map=)");
+    if (lod && !duv.is_none()) throw py::value_error("give lod= or duv=, not both");
+    if (!texture.is_none() && checker) throw py::value_error("give texture= or checker=, not both");
+    const auto uv2 = numbers<2>(uvValue, "uv");
+    TextureLookup lookup{Vec2(float(uv2[0]), float(uv2[1])), std::nullopt, std::nullopt};
+    if (lod) {
+        if (!std::isfinite(*lod)) throw py::value_error("lod: must be finite");
+        lookup.lod = float(*lod);
+    }
+    if (!duv.is_none()) {
+        const auto d = numbers<4>(duv, "duv (dsdx, dtdx, dsdy, dtdy)");
+        lookup.duv = std::array<float, 4>{float(d[0]), float(d[1]), float(d[2]), float(d[3])};
+    }
+    Sampler s;
+    auto wrapOf = [](const std::string& v, const char* name) {
+        if (const auto w = wrapOfName(v)) return *w;
+        throw py::value_error(std::string(name) + ": '" + v + "' is not a wrap mode (repeat, clamp, mirror, border)");
+    };
+    s.wrapS = s.wrapT = wrapOf(wrap, "wrap");
+    if (wrapS) s.wrapS = wrapOf(*wrapS, "wrap_s");
+    if (wrapT) s.wrapT = wrapOf(*wrapT, "wrap_t");
+    const auto b = numbers<4>(border, "border");
+    s.borderColor = Vec4(float(b[0]), float(b[1]), float(b[2]), float(b[3]));
+    const auto f = filterOfName(filter);
+    if (!f)
+        throw py::value_error("filter: '" + filter +
+                              "' is not a filter (nearest, linear, nearest-mipmap-nearest, linear-mipmap-nearest, "
+                              "nearest-mipmap-linear, trilinear)");
+    s.minFilter = *f;
+    s.magFilter = magFilterOf(*f);
+    if (!std::isfinite(bias)) throw py::value_error("bias: must be finite");
+    s.lodBias = float(bias);
+    if (lodMode == "exact") s.lodMode = LodMode::Exact;
+    else if (lodMode == "llvmpipe") s.lodMode = LodMode::Llvmpipe;
+    else throw py::value_error("lod_mode: '" + lodMode + "' is not a mode (llvmpipe, exact)");
+    const ColorSpace space = srgb ? ColorSpace::Srgb : ColorSpace::Linear;
+
+    Texture tex;
+    std::string what;
+    if (!texture.is_none() && py::isinstance<PyTexture>(texture)) {
+        if (srgb) throw py::value_error("srgb=True: a prism.Texture is decoded already; give the file or the array");
+        const PyTexture& t = texture.cast<const PyTexture&>();
+        tex = *t.texture;
+        what = "a " + std::to_string(t.width) + "x" + std::to_string(t.height) + " prism.Texture";
+    } else if (!texture.is_none() && (py::isinstance<py::str>(texture) || py::hasattr(texture, "__fspath__"))) {
+        const std::string path = py::module_::import("os").attr("fspath")(texture).cast<std::string>();
+        requireReadable(path);
+        tex = validating([&] { return Texture::load(path, space); });
+        what = path;
+    } else if (!texture.is_none()) {
+        const Image8 img = imageOf(texture, "texture");
+        tex = validating([&] { return Texture::fromImage(img, space); });
+        what = "a " + std::to_string(img.width) + "x" + std::to_string(img.height) + " array";
+    } else {
+        const auto wh = numbers<2>(sizeValue2, "size (width, height)");
+        int side[2];
+        for (int i = 0; i < 2; ++i) {
+            if (wh[std::size_t(i)] != std::floor(wh[std::size_t(i)]) || wh[std::size_t(i)] < 1 || wh[std::size_t(i)] > 4096)
+                throw py::value_error("size: each side must be an integer in [1, 4096]");
+            side[i] = int(wh[std::size_t(i)]);
+        }
+        if (checker) {
+            const int n = sizeValue(*checker, "checker", 1, 4096);
+            tex = validating([&] { return checkerTexture(side[0], side[1], n, n); });
+            if (srgb) tex = Texture::fromTexels(side[0], side[1], tex.level(0).texels, space);
+            what = "a " + std::to_string(n) + "x" + std::to_string(n) + " checkerboard";
+        } else {
+            tex = explainGradientTexture(side[0], side[1], space);
+            what = "a gradient texture (red = i/(w-1), green = j/(h-1))";
+        }
+    }
+    return validating([&] { return explainTextureLookupJson(tex, what, s, lookup); });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_prism, m) {
     m.doc() = "prism's C++ library, bound for Python (see the prism package for the documented API)";
     m.attr("__version__") = prism::version();
+    // Every array in and out is numpy's: without it, say so now rather than on the first call.
+    try {
+        py::module_::import("numpy");
+    } catch (const py::error_already_set&) {
+        throw py::import_error("prism needs numpy, and this interpreter (" +
+                               py::module_::import("sys").attr("executable").cast<std::string>() +
+                               ") has none (Debian: /usr/bin/python3 with python3-numpy)");
+    }
 
     py::register_exception_translator([](std::exception_ptr p) {
         try {
@@ -1160,6 +1285,10 @@ PYBIND11_MODULE(_prism, m) {
           py::arg("weld") = true);
     m.def("_explain_curve_json", &explainCurveJsonOf, py::arg("bezier") = py::none(), py::arg("bspline") = py::none(),
           py::arg("u") = 0.5, py::arg("weights") = py::none(), py::arg("degree") = py::none(), py::arg("knots") = py::none());
+    m.def("_explain_texture_json", &explainTextureJsonOf, py::arg("uv"), py::arg("texture"), py::arg("size"),
+          py::arg("checker"), py::arg("srgb"), py::arg("wrap"), py::arg("wrap_s"), py::arg("wrap_t"), py::arg("border"),
+          py::arg("filter"), py::arg("lod"), py::arg("duv"), py::arg("bias"), py::arg("lod_mode"), py::arg("map"),
+          py::arg("point"), py::arg("center"), py::arg("axis"), py::arg("seam"), py::arg("height"), py::arg("triangle"));
     m.def("_png_bytes", &pngBytes, py::arg("array"));
     m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
     m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));

@@ -180,3 +180,22 @@ def test_nothing_is_written_when_a_write_fails(tmp_path):
     with pytest.raises(ValueError):
         prism.write_png(target, np.zeros((2, 2, 2), np.uint8))
     assert target.read_bytes() == before
+
+
+def test_an_interpreter_without_numpy_is_told_so():
+    """A python3 without numpy (a pyenv or conda one found first on PATH) gets an ImportError that
+    names numpy and the interpreter at `import prism`, not a confusing error on the first call."""
+    import subprocess
+    import sys
+
+    blocked = "import sys; sys.modules['numpy'] = None; "
+    # The package, and the extension module loaded on its own (its own check).
+    ext = prism._prism.__file__
+    direct = ("import importlib.util as u; s = u.spec_from_file_location('_prism', %r); "
+              "u.module_from_spec(s)" % ext)
+    for code in ("import prism", direct):
+        p = subprocess.run([sys.executable, "-c", blocked + code], capture_output=True, text=True)
+        assert p.returncode != 0
+        last = p.stderr.strip().splitlines()[-1]
+        assert last.startswith("ImportError: prism needs numpy"), p.stderr
+        assert sys.executable in last, last

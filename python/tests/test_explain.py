@@ -1,4 +1,4 @@
-"""prism.explain_point, explain_pixel, explain_ray, explain_normals and explain_curve return what `prism explain ... --json` prints."""
+"""prism.explain_point, explain_pixel, explain_ray, explain_normals, explain_curve and explain_texture return what `prism explain ... --json` prints."""
 
 import json
 import subprocess
@@ -166,3 +166,93 @@ def test_explain_curve_bad_input():
         prism.explain_curve(bezier=[[0, 0, 0, 0]])
     with pytest.raises(ValueError):
         prism.explain_curve(bezier=[[0, 0], [1, 2]], knots=(0, 1))
+
+
+def test_explain_texture_lookup_equals_the_clis_json(cli, root, tmp_path):
+    t = lambda *a: cli_json(cli, "texture", *a)
+    got = prism.explain_texture(uv=(1.3, -0.2))
+    assert got == t("--uv", "1.3,-0.2")
+    # A texel centre under bilinear filtering is that texel: (i, j) = (1, 2) of the 4x4 gradient.
+    centre = prism.explain_texture(uv=(0.375, 0.625))
+    assert centre == t("--uv", "0.375,0.625")
+    assert centre["color"] == pytest.approx([85 / 255, 170 / 255, 0, 1], abs=1e-6)
+    assert prism.explain_texture(uv=(1.3, 0.5), wrap="mirror", filter="nearest") == \
+        t("--uv", "1.3,0.5", "--wrap", "mirror", "--filter", "nearest")
+    tri = prism.explain_texture(uv=(0.4, 0.3), size=(8, 8), filter="trilinear", duv=(0.3, 0, 0, 0.3),
+                                lod_mode="exact", bias=0.5)
+    assert tri == t("--uv", "0.4,0.3", "--size", "8x8", "--filter", "trilinear", "--duv", "0.3,0,0,0.3",
+                    "--lod-mode", "exact", "--bias", "0.5")
+    assert len(tri["levels"]) == 2 and tri["lod"]["mode"] == "exact"
+    assert prism.explain_texture(uv=(0.5, 0.5), checker=4, size=(16, 16), filter="nearest-mipmap-nearest",
+                                 lod=2.2, srgb=True) == \
+        t("--uv", "0.5,0.5", "--checker", "4", "--size", "16x16", "--filter", "nearest-mipmap-nearest",
+          "--lod", "2.2", "--srgb")
+    border = prism.explain_texture(uv=(-0.1, 1.2), wrap_s="border", wrap_t="clamp", border=(1, 0, 0.5, 1))
+    assert border == t("--uv", "-0.1,1.2", "--wrap-s", "border", "--wrap-t", "clamp", "--border", "1,0,0.5,1")
+    assert border["wrap"]["s"]["mode"] == "border" and border["wrap"]["t"]["mode"] == "clamp"
+    # A file: the same path, the same document.
+    png = str(root / "tests" / "golden" / "curves-raster.png")
+    assert prism.explain_texture(uv=(0.2, 0.7), texture=png, filter="nearest-mipmap-linear",
+                                 duv=(0.01, 0.02, 0.03, 0.001)) == \
+        t("--uv", "0.2,0.7", "--texture", png, "--filter", "nearest-mipmap-linear", "--duv", "0.01,0.02,0.03,0.001")
+
+
+def test_explain_texture_of_an_array_is_the_same_lookup_as_its_png_file(tmp_path):
+    rng = np.random.default_rng(7)
+    img = rng.integers(0, 256, size=(5, 7, 3), dtype=np.uint8)
+    path = tmp_path / "t.png"
+    prism.write_png(path, img)
+    kw = dict(uv=(0.31, 0.77), filter="trilinear", duv=(0.2, 0.0, 0.0, 0.25))
+    from_file = prism.explain_texture(texture=path, **kw)
+    from_array = prism.explain_texture(texture=img, **kw)
+    from_texture = prism.explain_texture(texture=prism.Texture(img), **kw)
+    # Everything but the texture's name agrees.
+    for d in (from_array, from_texture):
+        assert d["texture"]["width"] == 7 and d["texture"]["height"] == 5
+        assert {k: v for k, v in d.items() if k != "texture"} == {k: v for k, v in from_file.items() if k != "texture"}
+    assert from_file["texture"]["name"] == str(path)
+
+
+def test_explain_texture_mapping_equals_the_clis_json(cli):
+    t = lambda *a: cli_json(cli, "texture", *a)
+    north = prism.explain_texture(map="sphere", point=(0, 2, 0))
+    assert north == t("--map", "sphere", "--point", "0,2,0")
+    assert north["on_axis"] and north["uv"][1] == pytest.approx(1.0)
+    seam = prism.explain_texture(map="sphere", point=(1, 0, 0), triangle=[[-0.1, 0, -1], [0.1, 0, -1], [0, 0.5, -0.8]])
+    assert seam == t("--map", "sphere", "--point", "1,0,0", "--triangle", "-0.1,0,-1;0.1,0,-1;0,0.5,-0.8")
+    # One corner crosses the seam: the mesh's s is the per-point s + 1.
+    assert any(c["uv"][0] == pytest.approx(c["raw_uv"][0] + 1) for c in seam["triangle"])
+    cyl = prism.explain_texture(map="cylinder", point=(1, 0.5, 1), height=2, center=(0, -1, 0), axis=(0, 0, 1),
+                                seam=(1, 0, 0), triangle=np.array([0, 1, 0, -1, 0, 0, 0, -1, 0.5]))
+    assert cyl == t("--map", "cylinder", "--point", "1,0.5,1", "--height", "2", "--center", "0,-1,0", "--axis", "0,0,1",
+                    "--seam", "1,0,0", "--triangle", "0,1,0;-1,0,0;0,-1,0.5")
+    assert cyl["height"] == 2 and "phi" not in cyl
+    assert prism.explain_texture(map="sphere-course", point=(1, 0.3, 0.2), center=(0.1, 0, 0)) == \
+        t("--map", "sphere-course", "--point", "1,0.3,0.2", "--center", "0.1,0,0")
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(), "uv=(s, t) is required"),
+    (dict(uv=(0.5,)), "uv: expected 2 numbers"),
+    (dict(uv=(0.5, 0.5), wrap="tile"), "wrap: 'tile' is not a wrap mode"),
+    (dict(uv=(0.5, 0.5), filter="cubic"), "filter: 'cubic' is not a filter"),
+    (dict(uv=(0.5, 0.5), lod=1, duv=(0, 0, 0, 0)), "give lod= or duv=, not both"),
+    (dict(uv=(0.5, 0.5), size=(0, 4)), "size: each side must be an integer in [1, 4096]"),
+    (dict(uv=(0.5, 0.5), lod_mode="fast"), "lod_mode: 'fast' is not a mode"),
+    (dict(uv=(0.5, 0.5), texture=np.zeros((2, 2, 3), np.uint8), checker=2), "give texture= or checker=, not both"),
+    (dict(map="sphere"), "map= needs point="),
+    (dict(map="disc", point=(0, 0, 1)), "map: 'disc' is not a mapping"),
+    (dict(map="sphere", point=(0, 0, 1), uv=(0.5, 0.5)), "uv=, lod= and duv= belong to a lookup"),
+    (dict(map="sphere", point=(0, 0, 1), axis=(0, 0, 1), seam=(0, 0, 2)), "seam direction is parallel to the axis"),
+    (dict(map="cylinder", point=(0, 0, 1), height=0), "height: the cylinder's height must be > 0"),
+    (dict(map="sphere", point=(0, 0, 1), triangle=(1, 2, 3)), "triangle: expected 3 points"),
+    (dict(uv=(0.5, 0.5), point=(1, 2, 3)), "point= and triangle= need map="),
+])
+def test_explain_texture_bad_arguments_are_value_errors(kwargs, message):
+    with pytest.raises(ValueError, match=__import__("re").escape(message)):
+        prism.explain_texture(**kwargs)
+
+
+def test_explain_texture_missing_file_is_an_os_error(tmp_path):
+    with pytest.raises(FileNotFoundError, match="cannot open"):
+        prism.explain_texture(uv=(0.5, 0.5), texture=tmp_path / "none.png")

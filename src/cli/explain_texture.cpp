@@ -1,7 +1,8 @@
 // prism explain texture: one texture lookup (wrap, texels, bilinear weights, level of detail,
-// mip levels) and the spherical/cylindrical mapping of a point, with numbers. The figures come
-// from the library (explainSample, sample, sphericalUV, generateSphericalUVs, ...); this file
-// only parses and prints.
+// mip levels) and the spherical/cylindrical mapping of a point, with numbers. The figures and the
+// JSON document come from the library (prism/explain/texture.h, over explainSample, sphericalUV,
+// generateSphericalUVs, ...); this file only parses and prints.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -9,12 +10,9 @@
 #include <optional>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "cli/commands.h"
 #include "cli/explain_format.h"
-#include "prism/shading/texcoords.h"
-#include "prism/shading/texture_explain.h"
+#include "prism/explain/texture.h"
 
 namespace prism::cli {
 
@@ -77,35 +75,19 @@ examples:
 
 std::string bytes(const Vec4& c) {
     auto b = [](float x) { return std::to_string(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f)); };
-    return "[" + b(c.x) + " " + b(c.y) + " " + b(c.z) + " " + b(c.w) + "]";
-}
-nlohmann::json jnum(double v) {
-    if (std::isnan(v)) return "nan";
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    return v;
-}
-template <typename V>
-nlohmann::json jvec(const V& v, int n) {
-    nlohmann::json a = nlohmann::json::array();
-    for (int i = 0; i < n; ++i) a.push_back(jnum(v[i]));
-    return a;
+    std::string out = "[";
+    out += b(c.x);
+    for (float x : {c.y, c.z, c.w}) {
+        out += ' ';
+        out += b(x);
+    }
+    out += ']';
+    return out;
 }
 
 Wrap parseWrap(const std::string& v, const std::string& flag) {
-    if (v == "repeat") return Wrap::Repeat;
-    if (v == "clamp" || v == "clamp-to-edge") return Wrap::ClampToEdge;
-    if (v == "mirror" || v == "mirrored-repeat") return Wrap::MirroredRepeat;
-    if (v == "border" || v == "clamp-to-border") return Wrap::ClampToBorder;
+    if (const auto w = wrapOfName(v)) return *w;
     throw UsageError(flag + ": '" + v + "' is not a wrap mode (repeat, clamp, mirror, border)");
-}
-const char* wrapName(Wrap w) {
-    switch (w) {
-        case Wrap::Repeat: return "repeat";
-        case Wrap::ClampToEdge: return "clamp";
-        case Wrap::MirroredRepeat: return "mirror";
-        case Wrap::ClampToBorder: return "border";
-    }
-    return "?";
 }
 std::string wrapFormula(Wrap w, const std::string& c) {
     switch (w) {
@@ -117,26 +99,10 @@ std::string wrapFormula(Wrap w, const std::string& c) {
     return "";
 }
 Filter parseFilter(const std::string& v) {
-    if (v == "nearest") return Filter::Nearest;
-    if (v == "linear" || v == "bilinear") return Filter::Linear;
-    if (v == "nearest-mipmap-nearest") return Filter::NearestMipmapNearest;
-    if (v == "linear-mipmap-nearest") return Filter::LinearMipmapNearest;
-    if (v == "nearest-mipmap-linear") return Filter::NearestMipmapLinear;
-    if (v == "trilinear" || v == "linear-mipmap-linear") return Filter::LinearMipmapLinear;
+    if (const auto f = filterOfName(v)) return *f;
     throw UsageError("--filter: '" + v +
                      "' is not a filter (nearest, linear, nearest-mipmap-nearest, linear-mipmap-nearest, "
                      "nearest-mipmap-linear, trilinear)");
-}
-const char* filterName(Filter f) {
-    switch (f) {
-        case Filter::Nearest: return "nearest";
-        case Filter::Linear: return "linear";
-        case Filter::NearestMipmapNearest: return "nearest-mipmap-nearest";
-        case Filter::LinearMipmapNearest: return "linear-mipmap-nearest";
-        case Filter::NearestMipmapLinear: return "nearest-mipmap-linear";
-        case Filter::LinearMipmapLinear: return "trilinear (linear-mipmap-linear)";
-    }
-    return "?";
 }
 
 Vec2i parseSize(const std::string& v) {
@@ -150,19 +116,8 @@ Vec2i parseSize(const std::string& v) {
     return {side(v.substr(0, x)), side(v.substr(x + 1))};
 }
 
-Texture gradientTexture(int w, int h) {
-    std::vector<Rgba8> texels(std::size_t(w) * std::size_t(h));
-    for (int j = 0; j < h; ++j)
-        for (int i = 0; i < w; ++i) {
-            const std::uint32_t r = w > 1 ? std::uint32_t(std::lround(255.0 * i / (w - 1))) : 0u;
-            const std::uint32_t g = h > 1 ? std::uint32_t(std::lround(255.0 * j / (h - 1))) : 0u;
-            texels[std::size_t(j) * std::size_t(w) + std::size_t(i)] = r | (g << 8) | (0xffu << 24);
-        }
-    return Texture::fromTexels(w, h, std::move(texels));
-}
-
 /// Parses "x,y,z;x,y,z;x,y,z".
-std::vector<Vec3> parsePoints3(const std::string& text, const std::string& flag) {
+std::array<Vec3, 3> parsePoints3(const std::string& text, const std::string& flag) {
     std::vector<Vec3> out;
     std::string item;
     std::istringstream in(text);
@@ -171,27 +126,10 @@ std::vector<Vec3> parsePoints3(const std::string& text, const std::string& flag)
         out.push_back({f[0], f[1], f[2]});
     }
     if (out.size() != 3) throw UsageError(flag + ": expected three points \"x,y,z;x,y,z;x,y,z\", got '" + text + "'");
-    return out;
+    return {out[0], out[1], out[2]};
 }
 
 // ---- the lookup ------------------------------------------------------------------------------
-
-nlohmann::json levelJson(const LevelLookup& L) {
-    nlohmann::json texels = nlohmann::json::array();
-    for (int k = 0; k < L.count; ++k)
-        texels.push_back({{"i", L.texels[k].x}, {"j", L.texels[k].y}, {"border", L.border[k]},
-                          {"value", jvec(L.values[k], 4)}, {"weight", L.weights[k]}});
-    auto axisJson = [&](const AxisLookup& a) {
-        nlohmann::json j = {{"texel", jnum(a.texel)}, {"base", a.base}, {"index0", a.index0}};
-        if (L.linear) {
-            j["frac"] = a.frac;
-            j["index1"] = a.index1;
-        }
-        return j;
-    };
-    return {{"level", L.level}, {"width", L.width}, {"height", L.height}, {"filter", L.linear ? "linear" : "nearest"},
-            {"s", axisJson(L.s)}, {"t", axisJson(L.t)}, {"texels", texels}, {"color", jvec(L.color, 4)}};
-}
 
 void printAxis(std::ostream& out, const char* name, const char* texelName, float coord, const AxisLookup& a, int size,
                Wrap mode, bool linear) {
@@ -226,33 +164,15 @@ void printLevel(std::ostream& out, const LevelLookup& L, const Sampler& s, Vec2 
     out << "   prism::sampleLevel gives " << vec(L.color, 4) << "\n";
 }
 
-int explainLookup(const Texture& tex, const std::string& what, const Sampler& s, Vec2 uv, std::optional<float> lod,
-                  std::optional<std::vector<float>> duv, bool json) {
-    const SampleExplanation e = lod ? explainSampleLod(tex, s, uv, *lod)
-                                    : explainSample(tex, s, uv, duv ? Vec2{(*duv)[0], (*duv)[1]} : Vec2{0, 0},
-                                                    duv ? Vec2{(*duv)[2], (*duv)[3]} : Vec2{0, 0});
-    const Vec2 wrapped{wrapCoordinate(s.wrapS, uv.x), wrapCoordinate(s.wrapT, uv.y)};
+int explainLookup(const Texture& tex, const std::string& what, const Sampler& s, const TextureLookup& lookup, bool json) {
     if (json) {
-        nlohmann::json j;
-        j["texture"] = {{"name", what}, {"width", tex.width()}, {"height", tex.height()}, {"levels", tex.levelCount()}};
-        j["uv"] = jvec(uv, 2);
-        j["wrap"] = {{"s", {{"mode", wrapName(s.wrapS)}, {"wrapped", wrapped.x}}},
-                     {"t", {{"mode", wrapName(s.wrapT)}, {"wrapped", wrapped.y}}}};
-        nlohmann::json lodj = {{"lambda_base", jnum(e.lambdaBase)}, {"lambda", jnum(e.lambda)}, {"magnified", e.magnified},
-                               {"filter", filterName(e.filter)}, {"level_blend", e.levelBlend}};
-        if (e.fromDerivatives) {
-            lodj["duv_dx"] = jvec(e.dUVdx, 2);
-            lodj["duv_dy"] = jvec(e.dUVdy, 2);
-            lodj["rho2"] = jnum(e.rho2);
-            lodj["mode"] = s.lodMode == LodMode::Exact ? "exact" : "llvmpipe";
-        }
-        j["lod"] = lodj;
-        j["levels"] = nlohmann::json::array();
-        for (const auto& L : e.levels) j["levels"].push_back(levelJson(L));
-        j["color"] = jvec(e.color, 4);
-        std::cout << j.dump(2) << "\n";
+        std::cout << explainTextureLookupJson(tex, what, s, lookup) << "\n";
         return 0;
     }
+    const SampleExplanation e = explainTextureLookup(tex, s, lookup);
+    const Vec2 uv = lookup.uv;
+    const bool lod = lookup.lod.has_value();
+    const Vec2 wrapped{wrapCoordinate(s.wrapS, uv.x), wrapCoordinate(s.wrapT, uv.y)};
     std::ostream& out = std::cout;
     out << "Texture lookup at (s, t) = " << vec(uv, 2) << " in " << what << " (" << tex.width() << "x" << tex.height() << ", "
         << tex.levelCount() << " mip level" << (tex.levelCount() == 1 ? "" : "s") << ")\n\n";
@@ -302,52 +222,18 @@ int explainLookup(const Texture& tex, const std::string& what, const Sampler& s,
 
 // ---- the mapping -----------------------------------------------------------------------------
 
-int explainMapping(bool sphere, Vec3 p, const UvFrame& frame, float height, const std::optional<std::vector<Vec3>>& triangle,
+int explainMapping(bool sphere, Vec3 p, const UvFrame& frame, float height, const std::optional<std::array<Vec3, 3>>& triangle,
                    bool json) {
-    // The frame as texcoords.h defines it (the library validates it in sphericalUV below).
-    const Vec2 uv = sphere ? sphericalUV(p, frame) : cylindricalUV(p, frame, height);
-    const Vec3 a = normalize(frame.axis);
-    const Vec3 r = normalize(frame.seam - a * dot(frame.seam, a));
-    const Vec3 b = frame.clockwise ? cross(r, a) : cross(a, r);
-    const Vec3 d = p - frame.center;
-    const float along = dot(d, a);
-    const float perp = length(d - a * along);
-    const double theta = std::atan2(double(dot(d, b)), double(dot(d, r)));
-    const double theta2pi = theta < 0 ? theta + 2 * kPi : theta;
-    const float len = length(d);
-    const bool onAxis = perp <= 1e-6f * std::max(1.0f, len);
-
-    Mesh tri;
-    if (triangle) {
-        tri.positions = *triangle;
-        tri.indices = {0, 1, 2};
-        if (sphere) generateSphericalUVs(tri, frame);
-        else generateCylindricalUVs(tri, frame, height);
-    }
-    std::vector<Vec2> raw;
-    if (triangle)
-        for (const Vec3& q : *triangle) raw.push_back(sphere ? sphericalUV(q, frame) : cylindricalUV(q, frame, height));
-
+    const UvMappingExplanation e = explainUvMapping(sphere, p, frame, height, triangle);
     if (json) {
-        nlohmann::json j;
-        j["map"] = sphere ? "sphere" : "cylinder";
-        j["point"] = jvec(p, 3);
-        j["frame"] = {{"center", jvec(frame.center, 3)}, {"axis", jvec(a, 3)}, {"seam", jvec(r, 3)}, {"quarter", jvec(b, 3)}};
-        if (!sphere) j["height"] = height;
-        j["theta"] = theta2pi;
-        if (sphere) j["phi"] = len > 0 ? std::acos(std::clamp(double(along) / double(len), -1.0, 1.0)) : 0.0;
-        j["on_axis"] = onAxis;
-        j["uv"] = jvec(uv, 2);
-        if (triangle) {
-            nlohmann::json corners = nlohmann::json::array();
-            for (int c = 0; c < 3; ++c)
-                corners.push_back({{"point", jvec((*triangle)[std::size_t(c)], 3)}, {"raw_uv", jvec(raw[std::size_t(c)], 2)},
-                                   {"uv", jvec(tri.uvs[tri.indices[std::size_t(c)]], 2)}});
-            j["triangle"] = corners;
-        }
-        std::cout << j.dump(2) << "\n";
+        std::cout << explainUvMappingJson(e) << "\n";
         return 0;
     }
+    const Vec2 uv = e.uv;
+    const Vec3 a = e.axis, r = e.seam, b = e.quarter, d = e.offset;
+    const float along = e.along, perp = e.perp, len = e.len;
+    const double theta = e.theta, theta2pi = e.theta2pi;
+    const bool onAxis = e.onAxis;
     std::ostream& out = std::cout;
     out << (sphere ? "Spherical" : "Cylindrical") << " texture coordinates of p = " << vec(p, 3) << "\n\n"
         << "frame: centre " << vec(frame.center, 3) << ", axis a = " << vec(a, 3) << " (t grows towards it)\n"
@@ -364,7 +250,7 @@ int explainMapping(bool sphere, Vec3 p, const UvFrame& frame, float height, cons
     out << "s = theta / 2pi = " << num(uv.x) << "\n";
     if (sphere) {
         if (len > 0) {
-            const double phi = std::acos(std::clamp(double(along) / double(len), -1.0, 1.0));
+            const double phi = e.phi;
             out << "phi = acos(d.a / |d|) = acos(" << num(along / len) << ") = " << num(phi) << " rad (" << num(degrees(phi))
                 << " deg from +a)\n"
                 << "t = 1 - phi / pi = " << num(uv.y) << "\n";
@@ -379,8 +265,8 @@ int explainMapping(bool sphere, Vec3 p, const UvFrame& frame, float height, cons
         out << "\nThe triangle through prism::" << (sphere ? "generateSphericalUVs" : "generateCylindricalUVs")
             << " (seam: corners more than 1/2 below the highest s get s + 1; poles: the mean s of the other corners):\n";
         for (int c = 0; c < 3; ++c) {
-            const Vec2 fin = tri.uvs[tri.indices[std::size_t(c)]];
-            const Vec2 r0 = raw[std::size_t(c)];
+            const Vec2 fin = e.meshUvs[std::size_t(c)];
+            const Vec2 r0 = e.rawUvs[std::size_t(c)];
             out << "   corner " << c << " " << vec((*triangle)[std::size_t(c)], 3) << ": per point " << vec(r0, 2) << " -> mesh "
                 << vec(fin, 2);
             if (fin.x != r0.x) out << (std::abs(fin.x - r0.x - 1.0f) < 1e-6f ? "  (moved across the seam: s + 1)" : "  (pole: mean s)");
@@ -407,7 +293,7 @@ int runExplainTexture(const std::vector<std::string>& args) {
     std::optional<Vec3> point;
     UvFrame frame;
     float height = 1;
-    std::optional<std::vector<Vec3>> triangle;
+    std::optional<std::array<Vec3, 3>> triangle;
     ArgReader r(args);
     while (r.next()) {
         const std::string& f = r.current();
@@ -423,8 +309,7 @@ int runExplainTexture(const std::vector<std::string>& args) {
         else if (f == "--border") s.borderColor = r.vec4Value();
         else if (f == "--filter") {
             s.minFilter = parseFilter(r.value());
-            s.magFilter = (s.minFilter == Filter::Nearest || s.minFilter == Filter::NearestMipmapNearest ||
-                           s.minFilter == Filter::NearestMipmapLinear) ? Filter::Nearest : Filter::Linear;
+            s.magFilter = magFilterOf(s.minFilter);
         }
         else if (f == "--lod") lod = r.floatValue();
         else if (f == "--duv") duv = r.floatList(4);
@@ -478,11 +363,12 @@ int runExplainTexture(const std::vector<std::string>& args) {
         if (srgb) tex = Texture::fromTexels(size.x, size.y, tex.level(0).texels, space);
         what = "a " + std::to_string(*checker) + "x" + std::to_string(*checker) + " checkerboard";
     } else {
-        tex = gradientTexture(size.x, size.y);
-        if (srgb) tex = Texture::fromTexels(size.x, size.y, tex.level(0).texels, space);
+        tex = explainGradientTexture(size.x, size.y, space);
         what = "a gradient texture (red = i/(w-1), green = j/(h-1))";
     }
-    return explainLookup(tex, what, s, *uv, lod, duv, json);
+    TextureLookup lookup{*uv, lod, std::nullopt};
+    if (duv) lookup.duv = std::array<float, 4>{(*duv)[0], (*duv)[1], (*duv)[2], (*duv)[3]};
+    return explainLookup(tex, what, s, lookup, json);
 }
 
 const char* explainTextureHelp() { return kTextureHelp; }
