@@ -33,7 +33,7 @@ __version__ = _prism.__version__
 __all__ = [
     "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
     "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "explain_normals", "explain_curve",
-    "explain_texture", "AOVS",
+    "explain_texture", "AOVS", "PNG_LEVELS", "DEFAULT_PNG_LEVEL",
 ]
 
 #: Every AOV name render() accepts, in the order Output lists them.
@@ -131,11 +131,20 @@ def explain_texture(uv=None, texture=None, size=(4, 4), checker=None, srgb=False
         lod_mode, map, point, center, axis, seam, float(height), triangle))
 
 
-def write_png(path, array):
+#: PNG compression levels, as `prism render --png-level`: 0 (stored) to 12 (smallest, slowest).
+PNG_LEVELS = range(0, 13)
+#: The level used unless one is asked for (the CLI's default).
+DEFAULT_PNG_LEVEL = 2
+
+
+def write_png(path, array, level=DEFAULT_PNG_LEVEL):
     """Writes an (H, W, 3|4) uint8 array (row 0 at the top) as PNG, or PPM for a .ppm path, with
     the library's writer (the bytes `prism render -o` writes for the same pixels), atomically:
-    a failed write leaves no file and keeps an existing one. OSError if it cannot be written."""
-    _prism.write_png(_os.fspath(path), array)
+    a failed write leaves no file and keeps an existing one. `level` is the PNG compression
+    level, as the CLI's --png-level: 0 (stored) to 12 (smallest, slowest), default 2; the
+    pixels are the same at every level. OSError if it cannot be written, ValueError for a level
+    outside 0..12."""
+    _prism.write_png(_os.fspath(path), array, int(level))
 
 
 def write_pfm(path, array):
@@ -166,15 +175,16 @@ class Image:
     def height(self):
         return self.array.shape[0]
 
-    def to_png(self):
-        """The PNG file's bytes, as `prism render -o x.png` writes them."""
-        return _prism._png_bytes(self.array)
+    def to_png(self, level=DEFAULT_PNG_LEVEL):
+        """The PNG file's bytes, as `prism render -o x.png --png-level LEVEL` writes them."""
+        return _prism._png_bytes(self.array, int(level))
 
     def _repr_png_(self):
         return self.to_png()
 
-    def save(self, path):
-        write_png(_os.fspath(path), self.array)
+    def save(self, path, level=DEFAULT_PNG_LEVEL):
+        """Writes PNG (at compression `level`, 0-12) or PPM, chosen by the extension, atomically."""
+        write_png(_os.fspath(path), self.array, level)
 
     def __repr__(self):
         return f"prism.Image({self.width} x {self.height})"

@@ -542,13 +542,14 @@ unsigned aovMask(const py::object& aovs) {
     return mask;
 }
 
-/// Copies a bottom-row-first plane of `channels` values a pixel into `out` (top row first).
+/// Copies rows [y0, y1) of a bottom-row-first plane of `channels` values a pixel into `out`
+/// (top row first).
 template <typename T, typename U>
-void flipRows(const std::vector<U>& plane, T* out, int width, int height, int channels) {
+void flipRows(const std::vector<U>& plane, T* out, int width, int height, int channels, int y0, int y1) {
     static_assert(sizeof(U) == sizeof(T) * 1 || sizeof(U) % sizeof(T) == 0);
     const std::size_t row = std::size_t(width) * std::size_t(channels);
     const T* src = reinterpret_cast<const T*>(plane.data());
-    for (int y = 0; y < height; ++y)
+    for (int y = y0; y < y1; ++y)
         std::memcpy(out + std::size_t(height - 1 - y) * row, src + std::size_t(y) * row, row * sizeof(T));
 }
 
@@ -652,37 +653,14 @@ public:
             }
             const auto t2 = Clock::now();
             const Framebuffer& fb = image_.framebuffer();
-            const std::size_t n = std::size_t(W) * std::size_t(H);
-            if (colorPtr)
-                for (int y = 0; y < height_; ++y) {
-                    const Rgba8* src = fb.color.data() + std::size_t(y) * std::size_t(W);
-                    std::uint8_t* dst = colorPtr + std::size_t(height_ - 1 - y) * std::size_t(W) * 3;
-                    for (int x = 0; x < width_; ++x) {
-                        const Rgba8 p = src[x];
-                        dst[3 * x] = std::uint8_t(p);
-                        dst[3 * x + 1] = std::uint8_t(p >> 8);
-                        dst[3 * x + 2] = std::uint8_t(p >> 16);
-                    }
-                }
-            if (depthPtr) {
-                depthAlongAxis(cam, width_, height_, fb.distance, scratchFloat_);
-                flipRows(scratchFloat_, depthPtr, width_, height_, 1);
-            }
-            if (distancePtr) flipRows(fb.distance, distancePtr, width_, height_, 1);
-            if (normalPtr) {
-                flipRows(fb.normal, normalPtr, width_, height_, 3);
-                const float nan = std::numeric_limits<float>::quiet_NaN();
-                for (std::size_t i = 0; i < n; ++i) {
-                    float* v = normalPtr + 3 * i;
-                    if (v[0] == 0 && v[1] == 0 && v[2] == 0) v[0] = v[1] = v[2] = nan;
-                }
-            }
-            if (uvPtr) flipRows(fb.uv, uvPtr, width_, height_, 2);
-            if (triPtr) flipRows(fb.triangleId, triPtr, width_, height_, 1);
-            if (objPtr) {
-                objectIds(*own_, fb.triangleId, scratchInt_);
-                flipRows(scratchInt_, objPtr, width_, height_, 1);
-            }
+            if (objPtr) objectIds(*own_, fb.triangleId, scratchInt_);
+            // The arrays are filled in bands of rows on the renderer's threads (idle now): each
+            // band writes only its own rows, so the bytes do not depend on the split.
+            const int bands = std::min(height_, 4 * renderer_->threads());
+            renderer_->pool().parallelFor(bands, [&](int band, int) {
+                const int y0 = int(std::int64_t(height_) * band / bands), y1 = int(std::int64_t(height_) * (band + 1) / bands);
+                fillRows(fb, cam, y0, y1, colorPtr, depthPtr, distancePtr, normalPtr, uvPtr, triPtr, objPtr);
+            });
             const auto t3 = Clock::now();
             lastRenderMs_ = std::chrono::duration<double, std::milli>(t2 - t1).count();
             lastArraysMs_ = std::chrono::duration<double, std::milli>((t1 - t0) + (t3 - t2)).count();
@@ -699,6 +677,36 @@ public:
     }
 
 private:
+    /// Rows [y0, y1) of the framebuffer (bottom row first) into the arrays asked for (top row
+    /// first): RGBA -> RGB, depth from the distance, NaN normals where nothing was drawn.
+    void fillRows(const Framebuffer& fb, const Camera& cam, int y0, int y1, std::uint8_t* colorPtr, float* depthPtr,
+                  float* distancePtr, float* normalPtr, float* uvPtr, std::int32_t* triPtr, std::int32_t* objPtr) const {
+        const std::size_t W = std::size_t(width_);
+        if (colorPtr)
+            for (int y = y0; y < y1; ++y) {
+                const Rgba8* src = fb.color.data() + std::size_t(y) * W;
+                std::uint8_t* dst = colorPtr + std::size_t(height_ - 1 - y) * W * 3;
+                for (std::size_t x = 0; x < W; ++x) {
+                    const Rgba8 p = src[x];
+                    dst[3 * x] = std::uint8_t(p);
+                    dst[3 * x + 1] = std::uint8_t(p >> 8);
+                    dst[3 * x + 2] = std::uint8_t(p >> 16);
+                }
+            }
+        if (depthPtr) depthAlongAxis(cam, width_, height_, fb.distance.data(), depthPtr, y0, y1, true);
+        if (distancePtr) flipRows(fb.distance, distancePtr, width_, height_, 1, y0, y1);
+        if (normalPtr) {
+            flipRows(fb.normal, normalPtr, width_, height_, 3, y0, y1);
+            const float nan = std::numeric_limits<float>::quiet_NaN();
+            float* v = normalPtr + std::size_t(height_ - y1) * W * 3;
+            for (std::size_t i = 0, n = std::size_t(y1 - y0) * W; i < n; ++i, v += 3)
+                if (v[0] == 0 && v[1] == 0 && v[2] == 0) v[0] = v[1] = v[2] = nan;
+        }
+        if (uvPtr) flipRows(fb.uv, uvPtr, width_, height_, 2, y0, y1);
+        if (triPtr) flipRows(fb.triangleId, triPtr, width_, height_, 1, y0, y1);
+        if (objPtr) flipRows(scratchInt_, objPtr, width_, height_, 1, y0, y1);
+    }
+
     /// Renders into image_ through the library's render-into call, which reuses the image's
     /// planes and the renderer's per-frame storage (vertex buffers, set-up batches, tile
     /// scratch) and, for the ray caster, the BVH while the scene's geometry is unchanged.
@@ -719,7 +727,6 @@ private:
     std::shared_ptr<const Scene> source_;
     std::unique_ptr<Scene> own_;
     Image image_;
-    std::vector<float> scratchFloat_;
     std::vector<std::int32_t> scratchInt_;
     double lastRenderMs_ = 0, lastArraysMs_ = 0;
 };
@@ -729,33 +736,34 @@ private:
 /// An image array (H, W, 3|4) uint8 as the library's Image8 (row 0 at the top).
 Image8 image8Of(const py::handle& value) { return imageOf(value, "image"); }
 
-/// PNG bytes of an image, through the library's writer (a temporary file beside the others).
-py::bytes pngBytes(const py::handle& array) {
+/// The CLI's --png-level range and message.
+int pngLevelOf(int level) {
+    if (level < 0 || level > kMaxPngLevel)
+        throw py::value_error("level: " + std::to_string(level) + " is out of range [0, " + std::to_string(kMaxPngLevel) +
+                              "] (0 stored, " + std::to_string(kDefaultPngLevel) + " the default, " +
+                              std::to_string(kMaxPngLevel) + " smallest)");
+    return level;
+}
+
+/// PNG bytes of an image: the library's encoder, the bytes writeImage writes to a .png file.
+py::bytes pngBytes(const py::handle& array, int level) {
+    const int lv = pngLevelOf(level);
     const Image8 img = image8Of(array);
     std::string bytes;
     {
         py::gil_scoped_release release;
-        std::error_code ec;
-        const auto dir = std::filesystem::temp_directory_path(ec);
-        std::ostringstream name;
-        name << "prism-png-" << ::getpid() << "-" << static_cast<const void*>(&img) << ".png";
-        const std::string path = (dir / name.str()).string();
-        try {
-            writeImage(path, img);
-        } catch (const Error& e) {
-            py::gil_scoped_acquire acquire;
-            raiseOsError(EIO, e.what(), path);
-        }
-        std::ifstream in(path, std::ios::binary);
-        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-        std::filesystem::remove(path, ec);
+        bytes = validating([&] { return encodePng(img, lv); });
     }
     return py::bytes(bytes);
 }
 
-void writeImageFile(const std::string& path, const py::handle& array) {
+void writeImageFile(const std::string& path, const py::handle& array, int level) {
+    const int lv = pngLevelOf(level);
     const Image8 img = image8Of(array);
-    writing(path, [&] { writeImage(path, img); });
+    writing(path, [&] {
+        py::gil_scoped_release release;
+        writeImage(path, img, lv);
+    });
 }
 
 /// A PFM of an (H, W) or (H, W, 3) float array given top row first (as render returns them).
@@ -1289,7 +1297,7 @@ PYBIND11_MODULE(_prism, m) {
           py::arg("checker"), py::arg("srgb"), py::arg("wrap"), py::arg("wrap_s"), py::arg("wrap_t"), py::arg("border"),
           py::arg("filter"), py::arg("lod"), py::arg("duv"), py::arg("bias"), py::arg("lod_mode"), py::arg("map"),
           py::arg("point"), py::arg("center"), py::arg("axis"), py::arg("seam"), py::arg("height"), py::arg("triangle"));
-    m.def("_png_bytes", &pngBytes, py::arg("array"));
-    m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
+    m.def("_png_bytes", &pngBytes, py::arg("array"), py::arg("level") = kDefaultPngLevel);
+    m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"), py::arg("level") = kDefaultPngLevel);
     m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));
 }

@@ -5,6 +5,7 @@ import struct
 import zlib
 
 import numpy as np
+import pytest
 
 import prism
 from conftest import uv_sphere
@@ -73,3 +74,35 @@ def test_image_of_rgba_keeps_alpha():
     a[1, 2] = (10, 20, 30, 255)
     pixels = decode_png(prism.Image(a).to_png())
     np.testing.assert_array_equal(pixels[:, :, :3], a[:, :, :3])
+
+
+def test_png_level_is_the_clis_png_level(cli, root, tmp_path):
+    """write_png(level=N), Image.save(level=N) and Image.to_png(level=N) write the bytes of
+    `prism render -o x.png --png-level N`; every level decodes (zlib and the filters above) to
+    the same pixels, level 0 stores the rows, and a level outside 0..12 is a ValueError."""
+    import subprocess
+
+    path = root / "scenes" / "lights.json"
+    w, h = 64, 40
+    out = prism.Renderer(w, h).render(prism.load(path), aovs=("color",))
+    sizes = {}
+    for level in (0, 2, 9, 12):
+        cli_png = tmp_path / f"cli-{level}.png"
+        subprocess.run([cli, "render", str(path), "--width", str(w), "--height", str(h), "-q", "-o", str(cli_png),
+                        "--png-level", str(level)], check=True)
+        want = cli_png.read_bytes()
+        prism.write_png(tmp_path / "py.png", out.color, level=level)
+        prism.Image(out.color).save(tmp_path / "img.png", level=level)
+        assert (tmp_path / "py.png").read_bytes() == want, level
+        assert (tmp_path / "img.png").read_bytes() == want, level
+        assert prism.Image(out.color).to_png(level) == want, level
+        np.testing.assert_array_equal(decode_png(want)[:, :, :3], out.color)
+        sizes[level] = len(want)
+    assert sizes[0] > h * (3 * w + 1) and sizes[12] <= sizes[2] < sizes[0]
+    assert prism.Image(out.color).to_png() == prism.Image(out.color).to_png(prism.DEFAULT_PNG_LEVEL)
+    for bad in (-1, 13):
+        with pytest.raises(ValueError, match=r"level: .* is out of range \[0, 12\]"):
+            prism.write_png(tmp_path / "bad.png", out.color, level=bad)
+        with pytest.raises(ValueError, match=r"out of range \[0, 12\]"):
+            prism.Image(out.color).to_png(bad)
+    assert not (tmp_path / "bad.png").exists()

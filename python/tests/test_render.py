@@ -213,6 +213,28 @@ def test_bytes_equal_the_clis_png_and_pfm(cli, root, tmp_path, name, kind):
     assert prism.Image(out.color).to_png() == (tmp_path / "cli.png").read_bytes()
 
 
+def test_depth_is_the_distance_over_the_ray_length_rounded_once():
+    """The exact value: float32(distance / sqrt(px^2 + py^2 + 1)) computed in double, for every
+    pixel of an odd width (the vector and scalar paths of the conversion both run) at 1 to 3
+    threads (the arrays are filled in bands of rows); orthographic depth is the distance."""
+    w, h = 101, 37
+    scene = sphere_scene(center=(0.2, -0.1, -3))
+    cam = prism.Camera.look_at((0, 0, 0), (0, 0, -1), fovy=50, near=0.5, far=20)
+    hh = np.float32(np.tan(np.float32(np.radians(np.float32(50))) * np.float32(0.5)))
+    hw = np.float32(hh * np.float32(w) / np.float32(h))
+    px = (2.0 * (np.arange(w) + 0.5) / w - 1.0) * np.float64(hw)
+    py = (2.0 * (np.arange(h)[::-1] + 0.5) / h - 1.0) * np.float64(hh)  # row 0 is the top
+    for threads in (1, 2, 3):
+        out = prism.Renderer(w, h, threads=threads).render(scene, cam, aovs=("distance", "depth"))
+        d = out.distance.astype(np.float64)
+        want = np.where(np.isinf(d), 0, d / np.sqrt(px[None, :] ** 2 + py[:, None] ** 2 + 1.0)).astype(np.float32)
+        assert 500 < np.isfinite(d).sum() < w * h
+        assert out.depth.tobytes() == want.tobytes(), threads
+    ortho = prism.Renderer(w, h).render(scene, prism.Camera.look_at((0, 0, 0), (0, 0, -1), ortho=1.5),
+                                        aovs=("distance", "depth"))
+    assert ortho.depth.tobytes() == np.where(np.isinf(ortho.distance), 0, ortho.distance).astype(np.float32).tobytes()
+
+
 def test_same_bytes_at_any_thread_count():
     scene = sphere_scene()
     v, f = quad(-3, 3, -3, 3, 3.5)
@@ -235,6 +257,10 @@ def test_arrays_are_fresh_each_frame():
     np.testing.assert_array_equal(a.depth, keep)
     assert a.color.flags.owndata or a.color.base is not None
     assert a.color.flags.writeable
+    # Plain C-ordered arrays (what OpenCV and PIL take as they are), not views of the renderer's.
+    for name in ("color", "depth"):
+        arr = getattr(a, name)
+        assert arr.flags.c_contiguous and arr.flags.owndata, name
 
 
 def test_renderers_in_python_threads_release_the_gil_and_agree():

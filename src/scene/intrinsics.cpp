@@ -2,12 +2,72 @@
 #include "prism/scene/intrinsics.h"
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "prism/util/error.h"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#define PRISM_DEPTH_SIMD 1
+#endif
+
 namespace prism {
+
+namespace {
+
+// depth = float(double(distance) / sqrt(px^2 + py^2 + 1)), 0 where the distance is infinite,
+// for as many pixels of a row as whole vectors cover; returns how many (the caller does the
+// rest with the scalar formula). The packed sqrt and division are the same correctly rounded
+// operations as the scalar ones, so the bytes do not depend on the path (std::sqrt's errno
+// check keeps the compiler from vectorizing the scalar loop itself).
+#if PRISM_DEPTH_SIMD
+__attribute__((target("avx2"))) std::size_t depthRowAvx2(const float* d, const double* pxx, double pyy, float* out,
+                                                         std::size_t w) {
+    const __m256d one = _mm256_set1_pd(1.0), yy = _mm256_set1_pd(pyy);
+    const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity()), sign = _mm256_set1_ps(-0.0f);
+    std::size_t x = 0;
+    for (; x + 8 <= w; x += 8) {
+        const __m256 dist = _mm256_loadu_ps(d + x);
+        const __m256d lo = _mm256_cvtps_pd(_mm256_castps256_ps128(dist)), hi = _mm256_cvtps_pd(_mm256_extractf128_ps(dist, 1));
+        const __m256d slo = _mm256_sqrt_pd(_mm256_add_pd(_mm256_add_pd(_mm256_loadu_pd(pxx + x), yy), one));
+        const __m256d shi = _mm256_sqrt_pd(_mm256_add_pd(_mm256_add_pd(_mm256_loadu_pd(pxx + x + 4), yy), one));
+        const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_div_pd(hi, shi)), _mm256_cvtpd_ps(_mm256_div_pd(lo, slo)));
+        const __m256 isInf = _mm256_cmp_ps(_mm256_andnot_ps(sign, dist), inf, _CMP_EQ_OQ);
+        _mm256_storeu_ps(out + x, _mm256_andnot_ps(isInf, z));
+    }
+    return x;
+}
+
+std::size_t depthRowSse2(const float* d, const double* pxx, double pyy, float* out, std::size_t w) {
+    const __m128d one = _mm_set1_pd(1.0), yy = _mm_set1_pd(pyy);
+    const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity()), sign = _mm_set1_ps(-0.0f);
+    std::size_t x = 0;
+    for (; x + 4 <= w; x += 4) {
+        const __m128 dist = _mm_loadu_ps(d + x);
+        const __m128d lo = _mm_cvtps_pd(dist), hi = _mm_cvtps_pd(_mm_movehl_ps(dist, dist));
+        const __m128d slo = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_loadu_pd(pxx + x), yy), one));
+        const __m128d shi = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_loadu_pd(pxx + x + 2), yy), one));
+        const __m128 z = _mm_movelh_ps(_mm_cvtpd_ps(_mm_div_pd(lo, slo)), _mm_cvtpd_ps(_mm_div_pd(hi, shi)));
+        const __m128 isInf = _mm_cmpeq_ps(_mm_andnot_ps(sign, dist), inf);
+        _mm_storeu_ps(out + x, _mm_andnot_ps(isInf, z));
+    }
+    return x;
+}
+#endif
+
+std::size_t depthRowSimd(const float* d, const double* pxx, double pyy, float* out, std::size_t w) {
+#if PRISM_DEPTH_SIMD
+    return __builtin_cpu_supports("avx2") ? depthRowAvx2(d, pxx, pyy, out, w) : depthRowSse2(d, pxx, pyy, out, w);
+#else
+    (void)d, (void)pxx, (void)pyy, (void)out, (void)w;
+    return 0;
+#endif
+}
+
+}  // namespace
 
 namespace {
 std::string num(double v) {
@@ -82,29 +142,46 @@ void depthAlongAxis(const Camera& camera, int width, int height, const std::vect
     const std::size_t n = std::size_t(width) * std::size_t(height);
     if (distance.size() != n) throw Error("depthAlongAxis: the distance plane is not width x height");
     depth.resize(n);
+    depthAlongAxis(camera, width, height, distance.data(), depth.data(), 0, height, false);
+}
+
+void depthAlongAxis(const Camera& camera, int width, int height, const float* distance, float* depth, int rowBegin,
+                    int rowEnd, bool flipRows) {
+    const std::size_t w = std::size_t(width);
+    auto outRow = [&](int y) { return depth + std::size_t(flipRows ? height - 1 - y : y) * w; };
     if (camera.orthographic()) {
-        for (std::size_t i = 0; i < n; ++i) depth[i] = std::isinf(distance[i]) ? 0.0f : distance[i];
+        for (int y = rowBegin; y < rowEnd; ++y) {
+            const float* d = distance + std::size_t(y) * w;
+            float* out = outRow(y);
+            for (std::size_t x = 0; x < w; ++x) out[x] = std::isinf(d[x]) ? 0.0f : d[x];
+        }
         return;
     }
     // The pixel centre's ray on the z = -1 plane is (cx + nx hw, cy + ny hh, -1); cos = 1 / |ray|.
     float hw, hh, cx = 0, cy = 0;
     if (camera.frustumWindow) {
-        const Vec4& w = *camera.frustumWindow;
-        hw = (w.y - w.x) * 0.5f / camera.near;
-        hh = (w.w - w.z) * 0.5f / camera.near;
-        cx = (w.y + w.x) * 0.5f / camera.near;
-        cy = (w.w + w.z) * 0.5f / camera.near;
+        const Vec4& win = *camera.frustumWindow;
+        hw = (win.y - win.x) * 0.5f / camera.near;
+        hh = (win.w - win.z) * 0.5f / camera.near;
+        cx = (win.y + win.x) * 0.5f / camera.near;
+        cy = (win.w + win.z) * 0.5f / camera.near;
     } else {
         hh = std::tan(radians(camera.fovy) * 0.5f);
         hw = hh * float(width) / float(height);
     }
-    for (int y = 0; y < height; ++y) {
+    // px^2 of each column, once a call (the same double values as per pixel).
+    std::vector<double> pxx(w);
+    for (std::size_t x = 0; x < w; ++x) {
+        const double px = cx + (2.0 * (double(x) + 0.5) / width - 1.0) * hw;
+        pxx[x] = px * px;
+    }
+    for (int y = rowBegin; y < rowEnd; ++y) {
         const double py = cy + (2.0 * (y + 0.5) / height - 1.0) * hh;
-        for (int x = 0; x < width; ++x) {
-            const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
-            const double px = cx + (2.0 * (x + 0.5) / width - 1.0) * hw;
-            depth[i] = std::isinf(distance[i]) ? 0.0f : float(double(distance[i]) / std::sqrt(px * px + py * py + 1.0));
-        }
+        const double pyy = py * py;
+        const float* d = distance + std::size_t(y) * w;
+        float* out = outRow(y);
+        std::size_t x = depthRowSimd(d, pxx.data(), pyy, out, w);
+        for (; x < w; ++x) out[x] = std::isinf(d[x]) ? 0.0f : float(double(d[x]) / std::sqrt(pxx[x] + pyy + 1.0));
     }
 }
 

@@ -48,5 +48,11 @@ Vec4 frustumWindowOf(const Intrinsics& k, float near);
 /// +inf (nothing drawn). `depth` is resized to width * height, in the same row order.
 void depthAlongAxis(const Camera& camera, int width, int height, const std::vector<float>& distance,
                     std::vector<float>& depth);
+/// The same for the distance plane's rows [rowBegin, rowEnd) only, between raw planes of width *
+/// height values each; with `flipRows`, distance row y is written to depth row height - 1 - y
+/// (row 0 at the top, as image arrays). The values do not depend on how the rows are split, so
+/// callers may fill bands in parallel.
+void depthAlongAxis(const Camera& camera, int width, int height, const float* distance, float* depth, int rowBegin,
+                    int rowEnd, bool flipRows);
 
 }  // namespace prism
