@@ -111,6 +111,10 @@ endforeach()
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 target_link_libraries(test_image PRIVATE PkgConfig::SPNG)
 
+# prism's OBJ reader is compared with tinyobjloader's on the test corpus, an independent
+# reference (tests/scene/import_obj_reference_test.cpp).
+target_link_libraries(test_scene PRIVATE tinyobjloader::tinyobjloader)
+
 # The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel,
 # assembly pre-pass and 8-lane vertex stage, the texture sampler's SSE2 texel decode and the BVH's
 # SSE box and triangle tests, 8-ray packets and AVX2 clones. Those five

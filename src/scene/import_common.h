@@ -38,6 +38,23 @@ void finishMesh(Mesh& mesh, const std::string& path, const ImportOptions& option
 /// WebAssembly build of web/ uses). Both round correctly, so they give the same doubles.
 std::from_chars_result parseDouble(const char* first, const char* last, double& value);
 
+/// std::from_chars for a float: correctly rounded, as strtof. Where the standard library has no
+/// floating-point from_chars, the double of parseDouble rounded to float (out of float's range:
+/// result_out_of_range, as from_chars).
+inline std::from_chars_result parseFloat(const char* first, const char* last, float& value) {
+#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
+    return std::from_chars(first, last, value);
+#else
+    double d = 0;
+    std::from_chars_result r = parseDouble(first, last, d);
+    if (r.ec == std::errc()) {
+        if (d > 3.4028235677973366e38 || d < -3.4028235677973366e38) r.ec = std::errc::result_out_of_range;
+        else value = static_cast<float>(d);
+    }
+    return r;
+#endif
+}
+
 /// The folder part of a path ("" for a bare file name), with a trailing '/'.
 std::string folderOf(const std::string& path);
 
