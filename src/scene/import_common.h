@@ -33,6 +33,12 @@ void warn(const ImportOptions& options, const std::string& path, const std::stri
 /// replaced by computed ones).
 void finishMesh(Mesh& mesh, const std::string& path, const ImportOptions& options);
 
+/// loadPly, with its fast paths for the common binary layouts (fastPaths) or with the general
+/// reader alone (the tests compare the two); *fastValues (if given) counts the vertices and
+/// faces the fast paths read.
+Mesh loadPlyWith(const std::string& path, const ImportOptions& options, bool fastPaths,
+                 std::size_t* fastValues = nullptr);
+
 /// std::from_chars for a double (the C++17 general format: no leading '+' or blanks, no hex), with
 /// strtod where the standard library has no floating-point from_chars (libc++ 14, which the
 /// WebAssembly build of web/ uses). Both round correctly, so they give the same doubles.

@@ -105,6 +105,9 @@ public:
         failAtByte(path_, valueStart_, what);
     }
     std::size_t remaining() const { return data_.size() - pos_; }
+    /// Where the next value starts, and a jump there (the fast paths below read in between).
+    std::size_t offset() const { return pos_; }
+    void seek(std::size_t pos) { pos_ = valueStart_ = pos; }
 
 private:
     double readAscii(Type t, const char* what) {
@@ -184,9 +187,125 @@ Slot slotOf(std::string_view n) {
     return Slot::None;
 }
 
+
+// ---- fast paths for the common binary layouts ------------------------------------------------
+// A little-endian file whose vertex element is all scalars, with float x y z (and float normals
+// and texture coordinates, colours of one type) has a fixed stride: each vertex is read at
+// fixed offsets, without a type dispatch per value. A face element that is only its index list
+// with int or uint indices is read the same way. Each gives the values the general reader
+// gives (each float through double, as BodyReader::read returns them; colours divided in
+// double); at the first vertex or face that would be an error, the general reader takes over
+// from there, so the messages are its own.
+
+/// Offsets of the slots in one vertex, if the element has the fast layout.
+struct VertexLayout {
+    std::size_t stride = 0;
+    std::size_t lastValue = 0;  // offset of the last property (BodyReader's place for errors)
+    int at[12];                 // byte offset of each Slot's property, -1 if absent
+    Type colorType = Type::Uint8;
+};
+
+std::optional<VertexLayout> vertexLayout(const Element& e, Format format) {
+    if (format != Format::BinaryLE || std::endian::native != std::endian::little) return std::nullopt;
+    VertexLayout l;
+    std::fill(std::begin(l.at), std::end(l.at), -1);
+    bool colorSet = false;
+    for (const Property& p : e.props) {
+        if (p.isList) return std::nullopt;
+        const Slot slot = slotOf(p.name);
+        if (slot >= Slot::R) {
+            if (p.type != Type::Uint8 && p.type != Type::Uint16 && p.type != Type::Float32) return std::nullopt;
+            if (colorSet && p.type != l.colorType) return std::nullopt;
+            l.colorType = p.type;
+            colorSet = true;
+        } else if (slot != Slot::None && p.type != Type::Float32) {
+            return std::nullopt;
+        }
+        l.lastValue = l.stride;
+        if (slot != Slot::None) l.at[int(slot)] = int(l.stride);  // a repeated name: the last wins
+        l.stride += typeSize(p.type);
+    }
+    return l;
+}
+
+float floatAt(const char* p) {
+    float f;
+    std::memcpy(&f, p, 4);
+    return static_cast<float>(static_cast<double>(f));  // as the general reader: through double
+}
+
+/// Reads vertices [0, n) of the fast layout from `data` at `start` while they are valid;
+/// returns how many it read.
+std::size_t readVerticesFast(const VertexLayout& l, const char* data, std::size_t n, Mesh& mesh, bool normals,
+                             bool uvs, bool colors) {
+    float lut[256];  // uchar colours: c / 255 in double, as colorScale does
+    for (int c = 0; c < 256; ++c) lut[c] = float(double(c) / colorScale(Type::Uint8));
+    const int* at = l.at;
+    for (std::size_t i = 0; i < n; ++i) {
+        const char* v = data + i * l.stride;
+        const Vec3 p{floatAt(v + at[int(Slot::X)]), floatAt(v + at[int(Slot::Y)]), floatAt(v + at[int(Slot::Z)])};
+        if (!isFinite(p)) return i;
+        mesh.positions[i] = p;
+        if (normals) mesh.normals[i] = {floatAt(v + at[int(Slot::NX)]), floatAt(v + at[int(Slot::NY)]), floatAt(v + at[int(Slot::NZ)])};
+        if (uvs) mesh.uvs[i] = {floatAt(v + at[int(Slot::U)]), floatAt(v + at[int(Slot::V)])};
+        if (colors) {
+            float c[3];
+            for (int k = 0; k < 3; ++k) {
+                const char* q = v + at[int(Slot::R) + k];
+                if (l.colorType == Type::Uint8) {
+                    c[k] = lut[static_cast<unsigned char>(*q)];
+                } else if (l.colorType == Type::Uint16) {
+                    std::uint16_t u;
+                    std::memcpy(&u, q, 2);
+                    c[k] = float(double(u) / colorScale(Type::Uint16));
+                } else {
+                    c[k] = floatAt(q);
+                }
+            }
+            mesh.colors[i] = {c[0], c[1], c[2]};
+        }
+    }
+    return n;
+}
+
+/// Whether a face element is only its index list, little endian, with int or uint indices.
+bool fastFaces(const Element& e, Format format) {
+    return format == Format::BinaryLE && std::endian::native == std::endian::little && e.props.size() == 1 &&
+           e.props[0].isList && (e.props[0].type == Type::Int32 || e.props[0].type == Type::Uint32) &&
+           (e.props[0].countType == Type::Uint8 || e.props[0].countType == Type::Int8);
+}
+
+/// Reads faces from `data[pos..]` while they are valid (a count of 3 or more, in the file,
+/// every index in range), fanned into triangles; returns how many, and moves pos past them.
+std::uint64_t readFacesFast(const std::string_view data, std::size_t& pos, std::uint64_t count, std::size_t nv,
+                            std::size_t maxTriangles, std::vector<std::uint32_t>& indices) {
+    const char* base = data.data();
+    const std::size_t size = data.size();
+    for (std::uint64_t f = 0; f < count; ++f) {
+        if (pos >= size) return f;
+        const unsigned char c = static_cast<unsigned char>(base[pos]);
+        if (c < 3 || c > 127 || size - pos - 1 < std::size_t(c) * 4) return f;
+        std::uint32_t idx[127];
+        std::memcpy(idx, base + pos + 1, std::size_t(c) * 4);
+        bool ok = true;
+        for (unsigned k = 0; k < c; ++k) ok &= idx[k] < nv;  // an int index < 0 is >= nv as uint32
+        if (!ok || (indices.size() / 3 + c - 2) > maxTriangles) return f;
+        for (unsigned k = 1; k + 1 < c; ++k) {
+            indices.push_back(idx[0]);
+            indices.push_back(idx[k]);
+            indices.push_back(idx[k + 1]);
+        }
+        pos += 1 + std::size_t(c) * 4;
+    }
+    return count;
+}
+
 }  // namespace
 
-Mesh loadPly(const std::string& path, const ImportOptions& options) {
+Mesh loadPly(const std::string& path, const ImportOptions& options) { return import_detail::loadPlyWith(path, options, true); }
+
+Mesh import_detail::loadPlyWith(const std::string& path, const ImportOptions& options, bool fastPaths,
+                                std::size_t* fastValues) {
     const std::string data = readWholeFile(path, options);
     const std::string_view all(data);
 
@@ -306,7 +425,14 @@ Mesh loadPly(const std::string& path, const ImportOptions& options) {
             if (normals) mesh.normals.resize(n);
             if (uvs) mesh.uvs.resize(n);
             if (colors) mesh.colors.resize(n);
-            for (std::size_t i = 0; i < n; ++i) {
+            std::size_t i = 0;
+            if (const auto layout = fastPaths ? vertexLayout(e, format) : std::nullopt;
+                layout && in.remaining() / layout->stride >= n) {
+                i = readVerticesFast(*layout, all.data() + in.offset(), n, mesh, normals, uvs, colors);
+                in.seek(in.offset() + i * layout->stride);
+                if (fastValues) *fastValues += i;
+            }
+            for (; i < n; ++i) {
                 Vec3 p, nrm, col;
                 Vec2 uv;
                 for (std::size_t k = 0; k < e.props.size(); ++k) {
@@ -356,7 +482,14 @@ Mesh loadPly(const std::string& path, const ImportOptions& options) {
             const std::size_t nv = mesh.positions.size();
             mesh.indices.reserve(static_cast<std::size_t>(e.count) * 3);
             std::vector<std::uint32_t> poly;
-            for (std::uint64_t i = 0; i < e.count; ++i) {
+            std::uint64_t i = 0;
+            if (fastPaths && fastFaces(e, format) && (e.props[0].type == Type::Uint32 || nv <= 0x7fffffffu)) {
+                std::size_t at = in.offset();
+                i = readFacesFast(all, at, e.count, nv, options.maxTriangles, mesh.indices);
+                in.seek(at);
+                if (fastValues) *fastValues += i;
+            }
+            for (; i < e.count; ++i) {
                 for (std::size_t k = 0; k < e.props.size(); ++k) {
                     const Property& pr = e.props[k];
                     if (!pr.isList) {
