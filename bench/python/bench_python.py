@@ -6,13 +6,20 @@ optical axis into numpy, over the same 200 camera poses, with each renderer that
   prism           prism.Renderer (CPU, no GL)
   moderngl        moderngl standalone context (EGL, Mesa llvmpipe)
   vtk             VTK offscreen render window (GLX on Mesa llvmpipe, under Xvfb)
-  open3d          Open3D's Visualizer with an invisible window (GLX on llvmpipe, under Xvfb);
-                  OffscreenRenderer does not start on Debian's build (no headless EGL in it)
-Each runs in its own process: first-frame latency is from the process start to the first frame's
-arrays (interpreter start, numpy, loading the mesh arrays from an .npz, import, set-up, first frame); per-frame is the median and mean of the
-next `--frames` poses; peak memory is the process's maximum resident set (getrusage).
+  open3d          Open3D's Visualizer with an invisible window (GLX on llvmpipe, under Xvfb)
+  open3d-offscreen  Open3D's OffscreenRenderer (Filament, EGL headless), the one users are told
+                  to use; tried every run, and reported as not running when it does not start
+                  (Debian's build has no headless EGL)
+Each runs in its own process. First frame: the issue's first-frame latency, the renderer's import,
+set-up and first frame's arrays in that fresh process, after what every renderer pays alike (the
+interpreter, numpy, the mesh arrays from an .npz); the whole time from the process start is printed
+beside it. Per frame: the median and mean of the next `--frames` poses. Peak memory: the process's
+maximum resident set (getrusage), and the same after the first frame. With --rounds N each
+renderer runs N times, round-robin, and its best round counts (the smallest median frame and
+first frame, the largest peak), so a machine whose load drifts during the run disturbs every
+renderer alike; the load average is printed at the start and the end.
 
-    /usr/bin/python3 bench/python/bench_python.py [--build build] [--frames 200] [--only prism,vtk]
+    /usr/bin/python3 bench/python/bench_python.py [--build build] [--frames 200] [--rounds 1] [--only prism,vtk]
 
 prints a Markdown table (docs/PERFORMANCE.md, "Python") and writes BUILD/bench/python.csv.
 """
@@ -234,8 +241,33 @@ def run_open3d(np, v, f, n, eyes, frames):
     return frame, {"path": "Visualizer(visible=False)"}
 
 
-RUNNERS = {"prism": run_prism, "moderngl": run_moderngl, "vtk": run_vtk, "open3d": run_open3d}
-NEEDS_DISPLAY = {"vtk", "open3d"}
+def run_open3d_offscreen(np, v, f, n, eyes, frames):
+    import open3d as o3d
+    rendering = o3d.visualization.rendering
+    r = rendering.OffscreenRenderer(W, H)
+    mesh = o3d.geometry.TriangleMesh(o3d.utility.Vector3dVector(v.astype(np.float64)),
+                                     o3d.utility.Vector3iVector(f))
+    mesh.vertex_normals = o3d.utility.Vector3dVector(n.astype(np.float64))
+    mat = rendering.MaterialRecord()
+    mat.shader = "defaultLit"
+    mat.base_color = (0.8, 0.7, 0.6, 1.0)
+    r.scene.add_geometry("mesh", mesh, mat)
+    r.scene.set_background((0, 0, 0, 1))
+
+    def frame(eye):
+        r.setup_camera(FOVY, (0, 0, 0), eye, (0, 1, 0))
+        color = np.asarray(r.render_to_image())
+        depth = np.asarray(r.render_to_depth_image(z_in_view_space=True), dtype=np.float32)
+        return color, np.where(np.isfinite(depth), depth, 0).astype(np.float32)
+    return frame, {"path": "OffscreenRenderer"}
+
+
+RUNNERS = {"prism": run_prism, "moderngl": run_moderngl, "vtk": run_vtk, "open3d": run_open3d,
+           "open3d-offscreen": run_open3d_offscreen}
+VERSIONS = {"moderngl": "import moderngl; print(moderngl.__version__)",
+            "vtk": "import vtk; print(vtk.vtkVersion.GetVTKVersion())",
+            "open3d": "import open3d; print(open3d.__version__)"}
+NEEDS_DISPLAY = {"vtk", "open3d", "open3d-offscreen"}
 
 
 def child(name, frames):
@@ -245,6 +277,7 @@ def child(name, frames):
     import numpy as np
     with np.load(os.environ["PRISM_BENCH_MESH"]) as m:
         v, f, n = m["v"], m["f"], m["n"]
+    before_renderer = time.time() - start
     eyes = poses(np, frames)
     frame, info = RUNNERS[name](np, v, f, n, eyes, frames)
     color, depth = frame(eyes[0])
@@ -263,16 +296,42 @@ def child(name, frames):
         if key in info:
             values = sorted(info[key][1:])
             info[key] = values[len(values) // 2]
-    print(json.dumps({"name": name, "triangles": int(len(f)), "first_s": first,
+    print(json.dumps({"name": name, "triangles": int(len(f)), "first_s": first, "before_renderer_s": before_renderer,
                       "frame_ms_median": 1e3 * times[len(times) // 2], "frame_ms_mean": 1e3 * sum(times) / len(times),
                       "peak_mb": peak / 1024, "rss_after_first_mb": rss_first / 1024, "covered": covered,
                       "info": info}))
+
+
+def run_child(name, args, env):
+    """One run of one renderer in a fresh process: its JSON line, or (None, why it did not run)."""
+    cmd = [sys.executable, os.path.abspath(__file__), "--child", name, "--frames", str(args.frames)]
+    if name in NEEDS_DISPLAY and not env.get("DISPLAY"):
+        if not shutil.which("xvfb-run"):
+            return None, "needs a display and xvfb-run is not installed"
+        cmd = ["xvfb-run", "-a", "-s", f"-screen 0 {W}x{H}x24"] + cmd
+    env = dict(env, PRISM_BENCH_T0=repr(time.time()))
+    p = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    line = [l for l in p.stdout.splitlines() if l.startswith("{")]
+    if p.returncode != 0 or not line:
+        clean = [l.replace("\x1b[1;31m", "").replace("\x1b[0;m", "").strip() for l in p.stderr.splitlines()]
+        lines = [l for l in clean if l and not l.startswith(("File ", "Traceback", "^"))]
+        return None, f"did not run: {(lines or ['no output'])[-1][:240]}"
+    return json.loads(line[-1]), None
+
+
+def version_of(name, env):
+    code = VERSIONS.get(name.split("-")[0])
+    if not code:
+        return ""
+    p = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    return p.stdout.strip() if p.returncode == 0 else ""
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="the CMake build with python/prism")
     ap.add_argument("--frames", type=int, default=200)
+    ap.add_argument("--rounds", type=int, default=1, help="runs of each renderer, round-robin; the best counts")
     ap.add_argument("--only", default=",".join(RUNNERS), help="comma-separated: " + ",".join(RUNNERS))
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -287,53 +346,74 @@ def main():
     env = dict(os.environ)
     env["PRISM_BENCH_MESH"] = mesh
     env["PYTHONPATH"] = os.path.join(os.path.abspath(args.build), "python") + os.pathsep + env.get("PYTHONPATH", "")
-    rows, missing = [], []
-    for name in args.only.split(","):
-        cmd = [sys.executable, os.path.abspath(__file__), "--child", name, "--frames", str(args.frames)]
-        if name in NEEDS_DISPLAY and not env.get("DISPLAY"):
-            if not shutil.which("xvfb-run"):
-                missing.append((name, "needs a display and xvfb-run is not installed"))
+    names = args.only.split(",")
+    load_start = os.getloadavg()
+    runs, missing = {name: [] for name in names}, {}
+    for _ in range(max(args.rounds, 1)):
+        for name in names:
+            if name in missing:
                 continue
-            cmd = ["xvfb-run", "-a", "-s", f"-screen 0 {W}x{H}x24"] + cmd
-        env["PRISM_BENCH_T0"] = repr(time.time())
-        p = subprocess.run(cmd, env=env, capture_output=True, text=True)
-        line = [l for l in p.stdout.splitlines() if l.startswith("{")]
-        if p.returncode != 0 or not line:
-            err = (p.stderr.strip().splitlines() or ["no output"])[-1]
-            missing.append((name, f"did not run: {err[:160]}"))
+            row, why = run_child(name, args, env)
+            if row:
+                runs[name].append(row)
+            elif not runs[name]:
+                missing[name] = why
+    load_end = os.getloadavg()
+    rows = []
+    for name in names:
+        if not runs[name]:
             continue
-        rows.append(json.loads(line[-1]))
+        best = dict(min(runs[name], key=lambda r: r["frame_ms_median"]))
+        first = min(runs[name], key=lambda r: r["first_s"])
+        best["first_s"], best["before_renderer_s"] = first["first_s"], first["before_renderer_s"]
+        # The issue's first-frame latency: the renderer's import, set-up and first frame, in a
+        # fresh process (the interpreter, numpy and the mesh arrays before it are the same for all).
+        best["own_first_s"] = min(r["first_s"] - r["before_renderer_s"] for r in runs[name])
+        best["peak_mb"] = max(r["peak_mb"] for r in runs[name])
+        best["rss_after_first_mb"] = max(r["rss_after_first_mb"] for r in runs[name])
+        best["version"] = version_of(name, env)
+        rows.append(best)
 
     if not rows:
         print("no renderer ran", file=sys.stderr)
         return 1
     others = [r for r in rows if r["name"] != "prism"]
     fastest_frame = min((r["frame_ms_median"] for r in others), default=None)
-    fastest_first = min((r["first_s"] for r in others), default=None)
-    print(f"640x480, {rows[0]['triangles']} triangles, colour + depth into numpy, {args.frames} poses "
-          f"(prism threads: {next((r['info'].get('threads') for r in rows if r['name'] == 'prism'), '-')})\n")
-    print("| renderer | per frame, median (ms) | mean (ms) | x fastest other | first frame (s) | x fastest other | peak memory (MB) | after first frame (MB) |")
-    print("|---|---|---|---|---|---|---|---|")
+    fastest_first = min((r["own_first_s"] for r in others), default=None)
+    prism_row = next((r for r in rows if r["name"] == "prism"), None)
+    print(f"640x480, {rows[0]['triangles']} triangles, colour + depth into numpy, {args.frames} poses, "
+          f"best of {max(args.rounds, 1)} round(s) (prism threads: {prism_row['info'].get('threads') if prism_row else '-'}); "
+          f"load average {load_start[0]:.2f} at the start, {load_end[0]:.2f} at the end\n")
+    print("| renderer | per frame, median (ms) | mean (ms) | x fastest other | first frame: import + set-up + first frame (s) | x fastest other | process start to first frame (s) | peak memory (MB) | after first frame (MB) |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         rf = f"{r['frame_ms_median'] / fastest_frame:.2f}" if fastest_frame else "-"
-        rl = f"{r['first_s'] / fastest_first:.2f}" if fastest_first else "-"
-        print(f"| {r['name']} | {r['frame_ms_median']:.2f} | {r['frame_ms_mean']:.2f} | {rf} | {r['first_s']:.3f} | {rl} | "
-              f"{r['peak_mb']:.0f} | {r['rss_after_first_mb']:.0f} |")
+        rl = f"{r['own_first_s'] / fastest_first:.2f}" if fastest_first else "-"
+        label = r["name"] + (f" {r['version']}" if r.get("version") else "")
+        print(f"| {label} | {r['frame_ms_median']:.2f} | {r['frame_ms_mean']:.2f} | {rf} | {r['own_first_s']:.3f} | {rl} | "
+              f"{r['first_s']:.3f} | {r['peak_mb']:.0f} | {r['rss_after_first_mb']:.0f} |")
     for r in rows:
         if "arrays_ms" in r["info"]:
-            a, f = r["info"]["arrays_ms"], r["info"]["render_ms"]
-            print(f"\n{r['name']}: of a frame's median, {f:.2f} ms render and {a:.2f} ms making the fresh numpy arrays "
-                  f"(allocate, flip rows, RGBA -> RGB, depth from distance): {100 * a / (a + f):.1f} %")
-    for name, why in missing:
+            a, fr = r["info"]["arrays_ms"], r["info"]["render_ms"]
+            print(f"\n{r['name']}: of a frame's median, {fr:.2f} ms render and {a:.2f} ms making the fresh numpy arrays "
+                  f"(allocate, flip rows, RGBA -> RGB, depth from distance): {100 * a / (a + fr):.1f} %")
+    if prism_row and fastest_frame:
+        pf, pl = prism_row["frame_ms_median"] / fastest_frame, prism_row["own_first_s"] / fastest_first
+        growth = prism_row["peak_mb"] - prism_row["rss_after_first_mb"]
+        print(f"\ngoals: per frame {pf:.2f} x the fastest other ({'met' if pf <= 0.3 else 'not met'}, <= 0.3); "
+              f"first frame {pl:.2f} x ({'met' if pl <= 0.1 else 'not met'}, <= 0.1); "
+              f"memory after the first frame +{growth:.0f} MB over {args.frames} frames")
+    for name, why in missing.items():
         print(f"\n{name}: {why}")
     out = os.path.join(args.build, "bench", "python.csv")
     os.makedirs(os.path.dirname(out), exist_ok=True)
     with open(out, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["renderer", "triangles", "frame_ms_median", "frame_ms_mean", "first_s", "peak_mb", "covered"])
+        w.writerow(["renderer", "triangles", "frame_ms_median", "frame_ms_mean", "own_first_s", "first_s", "peak_mb",
+                    "covered"])
         for r in rows:
             w.writerow([r["name"], r["triangles"], f"{r['frame_ms_median']:.3f}", f"{r['frame_ms_mean']:.3f}",
-                        f"{r['first_s']:.4f}", f"{r['peak_mb']:.1f}", f"{r['covered']:.4f}"])
+                        f"{r['own_first_s']:.4f}", f"{r['first_s']:.4f}", f"{r['peak_mb']:.1f}", f"{r['covered']:.4f}"])
     return 0
 
 

@@ -409,54 +409,72 @@ int addTextureMap(Scene& scene, const PyTexture& t) {
     return int(scene.textures.size()) - 1;
 }
 
+/// Reads an (N, 3) float32 or float64 array row by row: float32 and float64 C-ordered arrays in
+/// place (no float64 copy of float32 input), anything else converted as floatRows does. Calls
+/// `size(N)` first, then `row(i, x, y, z)`. Returns N.
+template <typename Size, typename Row>
+py::ssize_t float3Rows(const py::handle& value, const char* name, Size&& size, Row&& row) {
+    const py::array a = asArray(value);
+    auto each = [&](const auto& arr) {
+        const py::ssize_t count = arr.shape(0);
+        size(count);
+        const auto* d = arr.data();
+        for (py::ssize_t i = 0; i < count; ++i) row(i, double(d[3 * i]), double(d[3 * i + 1]), double(d[3 * i + 2]));
+        return count;
+    };
+    if (a.ndim() == 2 && a.shape(1) == 3 && a.dtype().is(py::dtype::of<float>()))
+        return each(py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a));
+    return each(floatRows(a, name, {3}));
+}
+
 int addMeshArrays(PyScene& ps, const py::object& vertices, const py::object& faces, const py::object& normals,
                   const py::object& uvs, const py::object& colors, const std::optional<PyMaterial>& material,
                   const py::object& transform, const std::optional<std::string>& shade) {
     Mesh mesh;
-    const auto v = floatRows(vertices, "vertices", {3});
-    const py::ssize_t n = v.shape(0);
-    mesh.positions.resize(std::size_t(n));
-    {
-        const double* d = v.data();
-        for (py::ssize_t i = 0; i < n; ++i) {
-            const double x = d[3 * i], y = d[3 * i + 1], z = d[3 * i + 2];
-            if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-                throw py::value_error("vertices: row " + std::to_string(i) + " has a NaN or infinite coordinate");
-            mesh.positions[std::size_t(i)] = Vec3(float(x), float(y), float(z));
-        }
-    }
+    const py::ssize_t n = float3Rows(vertices, "vertices", [&](py::ssize_t count) { mesh.positions.resize(std::size_t(count)); },
+                                     [&](py::ssize_t i, double x, double y, double z) {
+        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+            throw py::value_error("vertices: row " + std::to_string(i) + " has a NaN or infinite coordinate");
+        mesh.positions[std::size_t(i)] = Vec3{float(x), float(y), float(z)};
+    });
     const py::array f = asArray(faces);
     if (f.ndim() != 2 || f.shape(1) != 3) throw py::value_error("faces: expected shape (M, 3), got " + shapeText(f));
     if (!isInteger(f) && !(f.size() == 0 && isFloat(f)))
         throw py::value_error("faces: expected an integer array (int32 or int64), got dtype " + dtypeName(f));
-    const auto fi = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(f);
-    const py::ssize_t m = fi.shape(0);
-    mesh.indices.resize(std::size_t(m) * 3);
-    {
-        const std::int64_t* d = fi.data();
+    auto readFaces = [&](const auto& fi) {
+        const py::ssize_t m = fi.shape(0);
+        mesh.indices.resize(std::size_t(m) * 3);
+        const auto* d = fi.data();
         for (py::ssize_t i = 0; i < 3 * m; ++i) {
-            if (d[i] < 0 || d[i] >= n)
-                throw py::value_error("faces: row " + std::to_string(i / 3) + " refers to vertex " + std::to_string(d[i]) +
+            const std::int64_t k = std::int64_t(d[i]);
+            if (k < 0 || k >= n)
+                throw py::value_error("faces: row " + std::to_string(i / 3) + " refers to vertex " + std::to_string(k) +
                                       ", but there are " + std::to_string(n) + " vertices (0 .. " +
                                       std::to_string(n - 1) + ")");
-            mesh.indices[std::size_t(i)] = std::uint32_t(d[i]);
+            mesh.indices[std::size_t(i)] = std::uint32_t(k);
         }
-    }
+    };
+    // int32 faces are read in place (no int64 copy); other integer types are converted.
+    if (f.dtype().is(py::dtype::of<std::int32_t>()))
+        readFaces(py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(f));
+    else
+        readFaces(py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(f));
     auto sameCount = [&](const py::array& a, const char* name) {
         if (a.shape(0) != n)
             throw py::value_error(std::string(name) + ": " + std::to_string(a.shape(0)) + " rows for " + std::to_string(n) +
                                   " vertices");
     };
     if (!normals.is_none()) {
-        const auto a = floatRows(normals, "normals", {3});
-        sameCount(a, "normals");
-        mesh.normals.resize(std::size_t(n));
-        for (py::ssize_t i = 0; i < n; ++i) {
-            const Vec3 nv(float(a.at(i, 0)), float(a.at(i, 1)), float(a.at(i, 2)));
+        float3Rows(normals, "normals", [&](py::ssize_t count) {
+            if (count != n)
+                throw py::value_error("normals: " + std::to_string(count) + " rows for " + std::to_string(n) + " vertices");
+            mesh.normals.resize(std::size_t(n));
+        }, [&](py::ssize_t i, double x, double y, double z) {
+            const Vec3 nv{float(x), float(y), float(z)};
             if (!std::isfinite(nv.x) || !std::isfinite(nv.y) || !std::isfinite(nv.z))
                 throw py::value_error("normals: row " + std::to_string(i) + " is not finite");
             mesh.normals[std::size_t(i)] = nv;
-        }
+        });
     }
     if (!uvs.is_none()) {
         const auto a = floatRows(uvs, "uvs", {2});

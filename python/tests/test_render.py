@@ -353,3 +353,22 @@ def test_one_renderer_shared_by_threads_renders_one_frame_at_a_time():
     for k in range(3):
         assert results[k].color.tobytes() == serial[k].color.tobytes()
         assert results[k].object_id.tobytes() == serial[k].object_id.tobytes()
+
+
+def test_float32_and_int32_inputs_give_the_float64_and_int64_scene():
+    """add_mesh reads float32 and int32 arrays in place: the same pixels as the same mesh given
+    as float64 and int64 (and as a non-contiguous float32 view, which is converted)."""
+    v, f, n = uv_sphere(1.0, (0.0, 0.0, 5.0), slices=48, stacks=24)
+    cam = prism.Camera.look_at((0.2, 0.3, 0), (0, 0, 5))
+    outs = []
+    for vv, ff, nn in [(v.astype(np.float64), f.astype(np.int64), n.astype(np.float64)),
+                       (v.astype(np.float32), f.astype(np.int32), n.astype(np.float32)),
+                       (np.asfortranarray(v.astype(np.float32)), f.astype(np.uint16), n.astype(np.float32)[::1])]:
+        scene = prism.Scene()
+        scene.add_mesh(vv, ff, normals=nn)
+        scene.add_light(prism.Light.directional((0, 0, 1)))
+        outs.append(prism.Renderer(W, H).render(scene, cam, aovs=("color", "distance", "triangle_id")))
+    assert (outs[0].triangle_id >= 0).sum() > 500
+    for o in outs[1:]:
+        for name in ("color", "distance", "triangle_id"):
+            assert getattr(o, name).tobytes() == getattr(outs[0], name).tobytes(), name
