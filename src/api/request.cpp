@@ -184,6 +184,16 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
     if (rq.ambient) scene.lightModel.ambient = *rq.ambient;
     if (rq.twoSided) scene.lightModel.twoSided = true;
     if (rq.background) scene.background = *rq.background;
+    if (rq.fog) scene.fog.mode = *rq.fog;
+    if (rq.fogColor) scene.fog.color = *rq.fogColor;
+    if (rq.fogStart) scene.fog.start = *rq.fogStart;
+    if (rq.fogEnd) scene.fog.end = *rq.fogEnd;
+    if (rq.fogDensity) scene.fog.density = *rq.fogDensity;
+    try {
+        checkFog(scene.fog);
+    } catch (const Error& e) {
+        throw UsageError(e.what());
+    }
     if (rq.material) replaceMaterials(scene, *rq.material);
     textures.used += file.textureBytes;  // one budget for the scene file's textures and the request's
     applyTextures(rq.textures, rq.limits, scene, file.warnings, textures);

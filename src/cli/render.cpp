@@ -77,6 +77,12 @@ drawing:
   --cull back|front|none       (default back; counter-clockwise faces are front faces)
   --wire                    draw the triangle edges only
   --background r,g,b        (default 0,0,0)
+  --fog linear|exp|exp2|off  OpenGL's fog (glFog) on the visible surfaces, by eye-plane depth
+                            |z_eye| as Mesa: linear (end - z) / (end - start), exp e^(-density z),
+                            exp2 e^(-(density z)^2); off by default
+  --fog-color r,g,b         the fog colour (default 0,0,0)
+  --fog-start S --fog-end E linear fog's range (default 0, 1)
+  --fog-density D           exp and exp2 fog's density (default 1)
   --samples N               raster: multisampling, 1 (off), 2, 4 (rotated grid) or 8;
                             raycast: N stratified samples per pixel
   --shadows                 raycast: a shadow ray towards each light
@@ -322,6 +328,11 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--bounces") q.bounces = r.intValue(0, 16);
         else if (f == "--wire") q.wireframe = true;
         else if (f == "--background") q.background = rgb(r);
+        else if (f == "--fog") q.fog = named(r, fogModeFromName, fogModeNames());
+        else if (f == "--fog-color") q.fogColor = rgb(r);
+        else if (f == "--fog-start") q.fogStart = r.floatValue();
+        else if (f == "--fog-end") q.fogEnd = r.floatValue();
+        else if (f == "--fog-density") q.fogDensity = r.floatValue();
         else if (f == "--samples") q.samples = r.intValue(1, 64);
         else if (f == "--threads") q.threads = r.intValue(1, 256);
         else if (f == "--depth-out") out.depth = r.value();

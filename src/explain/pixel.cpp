@@ -21,6 +21,7 @@
 #include "prism/raycast/raycaster.h"
 #include "prism/scene/primitive_ids.h"
 #include "prism/scene/tessellate.h"
+#include "prism/shading/fog.h"
 #include "prism/shading/illumination.h"
 #include "prism/shading/texenv.h"
 #include "prism/shading/texture.h"
@@ -549,6 +550,17 @@ void explainRaster(const Scene& scene, const RenderSettings& settingsIn, int x, 
         js["recomputed_color"] = rgbJson(recomputed);
         jw["shading"] = js;
     }
+    if (scene.fog.enabled()) {
+        // Fog, as the renderer applies it: on the stored sample at its window depth (fog.h).
+        const float c = raster::FogCoordinate(scene.camera.projection(float(settings.width) / float(settings.height)))(
+            out.winnerDepth);
+        const float f = fogFactor(scene.fog, c);
+        const std::array<int, 3> fogged = rgbOf(applyFog(scene.fog, wf.color, c));
+        o << "fog (" << fogModeName(scene.fog.mode) << "): c = |z_eye| = " << num(c) << " (from the window depth "
+          << num(out.winnerDepth) << "), f = " << num(f) << ": " << rgbText(rgbOf(wf.color)) << " f + fog colour "
+          << vec(scene.fog.color, 3) << " (1 - f) = " << rgbText(fogged) << "\n";
+        jw["fog"] = {{"mode", fogModeName(scene.fog.mode)}, {"coordinate", c}, {"factor", f}, {"color", rgbJson(fogged)}};
+    }
     o << "final colour in the image: " << rgbText(pixel);
     if (S > 1) {
         o << " = the average of the samples";
@@ -684,6 +696,14 @@ void explainRaycast(const Scene& scene, const RenderSettings& settingsIn, int x,
     if (sp.material->reflectivity > 0 || sp.material->transparency > 0)
         o << "  reflectivity " << num(sp.material->reflectivity) << ", transparency " << num(sp.material->transparency)
           << " (secondary rays up to --bounces " << settings.bounces << ")\n";
+    Json jfog = nullptr;
+    if (scene.fog.enabled()) {
+        const float c = RayCamera(scene.camera, settings.width, settings.height).eyePlaneDepth(sp.point);
+        const float f = fogFactor(scene.fog, c);
+        o << "  fog (" << fogModeName(scene.fog.mode) << "): c = |z_eye| = " << num(c) << ", f = " << num(f)
+          << ": the shaded colour f + fog colour " << vec(scene.fog.color, 3) << " (1 - f), in the sample colour\n";
+        jfog = {{"mode", fogModeName(scene.fog.mode)}, {"coordinate", c}, {"factor", f}};
+    }
     o << "  sample colour " << vec(s.color, 3) << "\nfinal colour in the image: " << rgbText(out.winnerColor) << "\n";
     j["winner"] = {{"triangle", out.winnerTriangle},
                    {"depth", out.winnerDepth},
@@ -692,6 +712,7 @@ void explainRaycast(const Scene& scene, const RenderSettings& settingsIn, int x,
                    {"point", jvec(sp.point, 3)},
                    {"shadow_rays", jsh},
                    {"lighting", lightingJson(L)}};
+    if (!jfog.is_null()) j["winner"]["fog"] = jfog;
 }
 
 }  // namespace

@@ -205,6 +205,20 @@ FrameStorage& FrameStorage::operator=(FrameStorage&&) noexcept = default;
 
 namespace {
 
+/// OpenGL's fog on the samples of one tile whose depth a fragment wrote (depth < 1: GL_LESS never
+/// passes a fragment at the cleared depth 1, so the others hold the background, which GL does
+/// not fog). Called once per tile after its last primitive, before the resolve: the visible
+/// sample's colour and depth are those of the fragment that won the depth test, so this is
+/// fogging that fragment (docs/ALGORITHMS.md, "Fog").
+void fogTile(const Fog& fog, const FogCoordinate& coordinate, const TileTarget& tile) {
+    const std::size_t n = std::size_t(tile.x1 - tile.x0) * std::size_t(tile.samples);
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const std::size_t row = tile.index(tile.x0, y);
+        for (std::size_t i = row; i < row + n; ++i)
+            if (tile.depth[i] < 1.0f) tile.color[i] = applyFog(fog, tile.color[i], coordinate(tile.depth[i]));
+    }
+}
+
 /// Throws prism::Error for an image size or sample count the rasterizer does not support.
 void checkSettings(const RenderSettings& settings) {
     const int W = settings.width, H = settings.height;
@@ -316,7 +330,7 @@ void copyTileSamples(TileSamples& sm, const TileTarget& tile, SampleBuffer& fram
 /// clearing them.
 RasterResult renderInto(const Scene& scene, const RenderSettings& settings, ThreadPool& pool,
                         const RasterDebug& debug, Framebuffer& fb, bool fbCleared, FrameStorage::Data& st,
-                        SampleBuffer* keep = nullptr, bool drawOver = false) {
+                        SampleBuffer* keep = nullptr, bool drawOver = false, bool fogged = true) {
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const Clock::time_point t0 = Clock::now();
@@ -345,6 +359,10 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     const Mat4 viewProjection = scene.camera.projection(aspect) * scene.camera.view();
     const Mat4 viewportMatrix = viewport(float(W), float(H));
     const TileGrid grid = TileGrid::of(W, H);
+    // Fog: on each tile's samples after its last primitive (fogTile). Not on an overlay drawn
+    // over samples already fogged (renderRasterSamplesOver), nor when counting coverage.
+    const bool fogOn = fogged && scene.fog.enabled() && !debug.countCoverage;
+    const FogCoordinate fogCoordinate(scene.camera.projection(aspect));
 
     const Clock::time_point t1 = Clock::now();
     // Stage 1 per draw: resolve state, transform and light the vertices.
@@ -660,7 +678,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                         break;
                     }
             const bool clearDirect = direct && firstBatch && !fbCleared;
-            if (!any && !clearDirect && !(lastBatch && !direct)) return;
+            if (!any && !clearDirect && !(lastBatch && (!direct || fogOn))) return;
             TileScratch& sc = scratch[std::size_t(thread)];
             TileTarget tile;
             tile.x0 = (tileIndex % grid.tilesX) * kTileSize;
@@ -717,9 +735,9 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             }
 
             // The tile's bin in this batch: every chunk's list for this tile, in submission order.
-            if (t == probeTile && drawn) {
+            const bool probing = t == probeTile && drawn;
+            if (probing) {
                 probeBin(batch, tile, result.probe);
-                if (lastBatch && !direct) probeFinal(tile, result.probe);
             } else {
                 for (const SetupChunk& c : batch) {
                     if (!drawn) break;  // cleared only
@@ -736,6 +754,8 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                 }
             }
             tilePassed[t] += tile.samplesPassed;
+            if (lastBatch && fogOn) fogTile(scene.fog, fogCoordinate, tile);
+            if (probing && lastBatch && !direct) probeFinal(tile, result.probe);
             if (direct || !lastBatch) return;
 
             if (debug.countCoverage)
@@ -907,7 +927,7 @@ void renderRasterSamplesOver(const Scene& scene, const RenderSettings& settings,
     if (settings.samples > 1) {
         Framebuffer fb = framebufferFor(scene, settings);
         FrameStorage::Data storage;
-        renderInto(scene, settings, pool, {}, fb, true, storage, &target, true);
+        renderInto(scene, settings, pool, {}, fb, true, storage, &target, true, false);
         return;
     }
     // One sample a pixel: the samples are a framebuffer, drawn on as it is.
@@ -916,7 +936,7 @@ void renderRasterSamplesOver(const Scene& scene, const RenderSettings& settings,
     fb.height = target.height;
     movePlanes(target, fb);
     FrameStorage::Data storage;
-    renderInto(scene, settings, pool, {}, fb, true, storage);
+    renderInto(scene, settings, pool, {}, fb, true, storage, nullptr, false, false);
     movePlanes(fb, target);
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "prism/scene/primitive_ids.h"
+#include "prism/shading/fog.h"
 #include "prism/shading/illumination.h"
 #include "prism/shading/texcoords.h"
 #include "prism/shading/texenv.h"
@@ -361,7 +362,10 @@ PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, 
         }
         const RayDifferential footprint{c.camera.ray(float(x) + s.x + 1.0f, float(y) + s.y),
                                         c.camera.ray(float(x) + s.x, float(y) + s.y + 1.0f)};
-        const Vec3 color = c.tracer.shade(primary, hit, c.tracer.cameraEye, 0, &footprint, log ? &log->shadows : nullptr);
+        Vec3 color = c.tracer.shade(primary, hit, c.tracer.cameraEye, 0, &footprint, log ? &log->shadows : nullptr);
+        // OpenGL's fog at the primary hit's eye-plane depth, after reflections and refractions.
+        if (c.scene.fog.enabled())
+            color = applyFog(c.scene.fog, color, c.camera.eyePlaneDepth(c.accel.surface(primary, hit).point));
         sum += color;
         if (log) {
             log->color = color;

@@ -465,10 +465,30 @@ void readCamera(const Node& n, Camera& c) {
     }
 }
 
+/// "fog": glFog's state; giving the object turns fog on (GL_EXP, OpenGL's default mode, unless
+/// "mode" says otherwise).
+void readFog(const Node& n, Fog& fog) {
+    n.requireObject("fog settings");
+    n.allowKeys({"mode", "color", "start", "end", "density"});
+    fog.mode = FogMode::Exp;
+    if (n.has("mode"))
+        fog.mode = n["mode"].choice<FogMode>(
+            {{"off", FogMode::Off}, {"linear", FogMode::Linear}, {"exp", FogMode::Exp}, {"exp2", FogMode::Exp2}});
+    if (n.has("color")) fog.color = n["color"].color();
+    if (n.has("start")) fog.start = float(n["start"].number());
+    if (n.has("end")) fog.end = float(n["end"].number());
+    if (n.has("density")) fog.density = float(n["density"].number(0, 1e30));
+    try {
+        checkFog(fog);
+    } catch (const Error& e) {
+        n.fail(e.what());
+    }
+}
+
 void readRender(const Node& n, SceneFile& f) {
     n.requireObject("render settings");
     n.allowKeys({"width", "height", "renderer", "shade", "cull", "samples", "background", "wireframe", "two_sided",
-                 "shadows", "bounces"});
+                 "shadows", "bounces", "fog"});
     RenderSettings& s = f.settings;
     if (n.has("width")) { s.width = n["width"].integer(1, 16384); f.hasResolution = true; }
     if (n.has("height")) { s.height = n["height"].integer(1, 16384); f.hasResolution = true; }
@@ -484,6 +504,7 @@ void readRender(const Node& n, SceneFile& f) {
     if (n.has("bounces")) s.bounces = n["bounces"].integer(0, 16);
     if (n.has("background")) f.scene.background = n["background"].color();
     if (n.has("two_sided")) f.scene.lightModel.twoSided = n["two_sided"].boolean();
+    if (n.has("fog")) readFog(n["fog"], f.scene.fog);
 }
 
 // ---- objects ----------------------------------------------------------------------------------

@@ -185,6 +185,37 @@ inline std::vector<DifferentialScene> differentialScenes() {
         out.push_back({.name = "wireframe_sphere", .scene = s, .settings = rs, .minPsnr = 20, .maxDepthDiff = 1e-2,
                        .depthOutlierFraction = 0.01, .coverageMismatchFraction = 0.05});
     }
+    {  // Fog (glFog), each mode: a floor receding to the far plane and spheres at several depths,
+       // so the fog factor runs from 1 to 0 across the image.
+        Scene s;
+        s.camera.eye = {0, 1.2f, 6};
+        s.camera.target = {0, 0.4f, -4};
+        s.camera.near = 0.5f;
+        s.camera.far = 40;
+        s.materials = {shinyMaterial({0.6f, 0.65f, 0.5f}, 10), shinyMaterial({0.85f, 0.3f, 0.25f}, 40)};
+        s.meshes.push_back({std::make_shared<const Mesh>(makeGrid(30, 60)), rotateX(-90.0f), 0, {}});
+        const auto ball = std::make_shared<const Mesh>(makeSphere(0.7f, 40, 20));
+        for (int k = 0; k < 5; ++k)
+            s.meshes.push_back({ball, translate(Vec3(-2.4f + 1.2f * float(k), 0.7f, 2.0f - 3.5f * float(k))), 1, {}});
+        s.lights = {directionalLight({-0.4f, 1, 0.6f}, {0.8f, 0.8f, 0.75f}), pointLight({2, 3, 3}, warm, 1, 0.05f, 0.01f)};
+        s.background = {0.75f, 0.78f, 0.82f};
+        s.fog.color = {0.75f, 0.78f, 0.82f};
+        s.fog.mode = FogMode::Linear;
+        s.fog.start = 3;
+        s.fog.end = 18;
+        out.push_back({"fog_linear", s, differentialSettings()});
+        s.fog.mode = FogMode::Exp;
+        s.fog.density = 0.12f;
+        out.push_back({"fog_exp", s, differentialSettings()});
+        s.fog.mode = FogMode::Exp2;
+        s.fog.density = 0.1f;
+        out.push_back({"fog_exp2", s, differentialSettings()});
+        // Orthographic: |z_eye| from the orthographic depth mapping.
+        s.camera.orthoHalfHeight = 3;
+        s.fog.mode = FogMode::Linear;
+        s.fog.color = {0.2f, 0.1f, 0.3f};
+        out.push_back({"fog_linear_ortho", s, differentialSettings()});
+    }
     return out;
 }
 

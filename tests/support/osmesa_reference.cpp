@@ -500,7 +500,10 @@ void OsmesaRenderer::prepare(const Scene& scene, const RenderSettings& settings)
     m.scene.lightModel = scene.lightModel;
     m.scene.materials = scene.materials;
     m.scene.background = scene.background;
+    m.scene.fog = scene.fog;
     m.settings = settings;
+    if (scene.fog.enabled() && settings.shade == ShadeMode::Phong)
+        throw Error("OSMesa reference: the GLSL Phong program does not fog (fixed-function fog only)");
 
     // Upload each distinct mesh once; instances share its buffers.
     const bool unshareAll = settings.shade == ShadeMode::Flat && m.options.flatFaceNormals;
@@ -588,6 +591,18 @@ void OsmesaRenderer::draw() {
         glCullFace(s.cull == CullMode::Back ? GL_BACK : GL_FRONT);
     }
     glPolygonMode(GL_FRONT_AND_BACK, s.wireframe ? GL_LINE : GL_FILL);
+    // Fog: fixed-function glFog, its coordinate Mesa's default (the fragment depth, |z_eye|).
+    if (scene.fog.enabled()) {
+        glEnable(GL_FOG);
+        glFogi(GL_FOG_MODE, scene.fog.mode == FogMode::Linear ? GL_LINEAR : scene.fog.mode == FogMode::Exp ? GL_EXP : GL_EXP2);
+        glFogfv(GL_FOG_COLOR, rgba(scene.fog.color).data());
+        glFogf(GL_FOG_START, scene.fog.start);
+        glFogf(GL_FOG_END, scene.fog.end);
+        glFogf(GL_FOG_DENSITY, scene.fog.density);
+        glFogi(GL_FOG_COORD_SRC, GL_FRAGMENT_DEPTH);
+    } else {
+        glDisable(GL_FOG);
+    }
 
     // Camera: projection, then the view matrix while the lights are specified.
     const float aspect = float(m.width) / float(m.height);

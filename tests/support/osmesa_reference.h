@@ -23,6 +23,7 @@
 //    fixed-function twin: it is refused, unless OsmesaOptions::glslPhong, which draws it with a
 //    GLSL 1.20 program computing prism's per-pixel Blinn-Phong (prism::blinnPhongOf, texture
 //    after lighting) from the same gl_LightSource / gl_FrontMaterial / gl_LightModel state.
+//  - Fog per scene.fog: glFog with GL_FOG_COORD_SRC = GL_FRAGMENT_DEPTH (Mesa's default).
 //  - Back-face culling per settings.cull (counter-clockwise front faces); wireframe through
 //    glPolygonMode(GL_LINE); settings.samples > 1 renders into a multisampled framebuffer object
 //    and resolves it with glBlitFramebuffer.

@@ -69,6 +69,11 @@ struct SceneRequest {
     std::optional<Vec3> ambient;
     bool twoSided = false;
     std::optional<Vec3> background;
+    /// glFog's state over the input's (`--fog`, `--fog-color`, `--fog-start`, `--fog-end`,
+    /// `--fog-density`); each unset field keeps the scene's (OpenGL's defaults for a mesh file).
+    std::optional<FogMode> fog;
+    std::optional<Vec3> fogColor;
+    std::optional<float> fogStart, fogEnd, fogDensity;
     std::optional<Material> material;  ///< replaces every material, the files' own included
     TextureRequest textures;
     // Render settings.

@@ -225,6 +225,20 @@ inline Vec2 guardBand(int width, int height) {
     return {2.0f * float(kGuardBandPixels) / float(width), 2.0f * float(kGuardBandPixels) / float(height)};
 }
 
+/// The fog coordinate |z_eye| of a sample from its window depth d (glDepthRange(0, 1)): the
+/// projection P maps eye z to z_ndc = 2 d - 1 = (P22 z + P23) / (P32 z + P33), solved for z in
+/// double (perspective and orthographic alike). This is Mesa's default fog coordinate, |z_eye|
+/// per vertex interpolated to the fragment (fog.h), evaluated at the fragment's own point.
+struct FogCoordinate {
+    double p22 = -1, p23 = 0, p32 = 0, p33 = 1;
+    explicit FogCoordinate(const Mat4& projection)
+        : p22(projection(2, 2)), p23(projection(2, 3)), p32(projection(3, 2)), p33(projection(3, 3)) {}
+    float operator()(float windowDepth) const {
+        const double zn = 2.0 * double(windowDepth) - 1.0;
+        return float(std::abs((p23 - zn * p33) / (zn * p32 - p22)));
+    }
+};
+
 /// The eye distance AOV of a world-space point: |p - eye|, or -z_eye for orthographic views.
 inline float eyeDistance(const DrawContext& d, const Vec3& p) {
     return d.orthographic ? dot(d.eye - p, d.viewAxis) : length(p - d.eye);

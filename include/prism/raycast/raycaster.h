@@ -35,6 +35,9 @@ public:
     /// The distance AOV for a hit at t on ray(...): |t d| (perspective: from the eye;
     /// orthographic: from the pixel's point on the eye plane).
     float distance(const Ray& ray, float t) const;
+    /// The fog coordinate of world point p: its eye-plane depth |z_eye| = |(p - eye) . w|
+    /// (prism/shading/fog.h).
+    float eyePlaneDepth(const Vec3& p) const { return std::abs(dot(p - eye_, w_)); }
     const Vec3& eye() const { return eye_; }
 
 private:

@@ -11,6 +11,7 @@
 
 #include "prism/geometry/mesh.h"
 #include "prism/math/transform.h"
+#include "prism/shading/fog.h"
 #include "prism/shading/light.h"
 #include "prism/shading/texture.h"
 #include "prism/util/progress.h"
@@ -116,6 +117,9 @@ struct Scene {
     std::vector<Polyline> polylines;
     std::vector<SceneCurve> curves;  ///< drawn after the polylines
     Vec3 background{0, 0, 0};
+    /// glFog's state (prism/shading/fog.h): off unless asked for; both renderers fog the visible
+    /// surfaces, never the background.
+    Fog fog;
     /// The id of the first sphere (then the planes follow) in the triangle id AOV; -1: right
     /// after the meshes' triangles (primitive_ids.h). Set by a part of a larger scene.
     std::int64_t firstAnalyticId = -1;
