@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "scene/import_common.h"
+#include "util/huge_pages.h"
 
 namespace prism {
 namespace {
@@ -421,10 +422,12 @@ Mesh import_detail::loadPlyWith(const std::string& path, const ImportOptions& op
             if (e.count > std::numeric_limits<std::uint32_t>::max())
                 failAtLine(path, e.headerLine, "too many vertices for 32-bit indices");
             const std::size_t n = static_cast<std::size_t>(e.count);
+            // (Large arrays on huge pages: reserved and advised before they are first written.)
+            reserveAdvised(mesh.positions, n);
             mesh.positions.resize(n);
-            if (normals) mesh.normals.resize(n);
-            if (uvs) mesh.uvs.resize(n);
-            if (colors) mesh.colors.resize(n);
+            if (normals) reserveAdvised(mesh.normals, n), mesh.normals.resize(n);
+            if (uvs) reserveAdvised(mesh.uvs, n), mesh.uvs.resize(n);
+            if (colors) reserveAdvised(mesh.colors, n), mesh.colors.resize(n);
             std::size_t i = 0;
             if (const auto layout = fastPaths ? vertexLayout(e, format) : std::nullopt;
                 layout && in.remaining() / layout->stride >= n) {
@@ -480,7 +483,7 @@ Mesh import_detail::loadPlyWith(const std::string& path, const ImportOptions& op
             if (!isInteger(e.props[listIndex].type))
                 failAtLine(path, e.headerLine, "face indices must have an integer type");
             const std::size_t nv = mesh.positions.size();
-            mesh.indices.reserve(static_cast<std::size_t>(e.count) * 3);
+            reserveAdvised(mesh.indices, static_cast<std::size_t>(e.count) * 3);
             std::vector<std::uint32_t> poly;
             std::uint64_t i = 0;
             if (fastPaths && fastFaces(e, format) && (e.props[0].type == Type::Uint32 || nv <= 0x7fffffffu)) {

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "prism/util/error.h"
+#include "util/huge_pages.h"
 
 namespace prism {
 
@@ -70,24 +71,33 @@ std::string readInputFile(const std::string& path, std::uint64_t maxBytes, const
     };
     if (size > maxBytes) overLimit("the file is " + std::to_string(size) + " bytes");
     // Read up to the size fstat gave, then check for more: a file that grows while it is read is
-    // read at most to maxBytes + 1 bytes.
-    std::string data(static_cast<std::size_t>(size), '\0');
+    // read at most to maxBytes + 1 bytes. The check reads into a small buffer, so a file that
+    // does not grow costs one more read() that returns 0, not a second, larger copy of it.
+    auto readSome = [&](char* into, std::size_t n) {
+        for (;;) {
+            const ssize_t got = ::read(f.fd, into, n);
+            if (got >= 0) return std::size_t(got);
+            if (errno != EINTR) throw Error(path + ": read error (" + std::strerror(errno) + ")");
+        }
+    };
+    std::string data;
+    reserveAdvised(data, static_cast<std::size_t>(size));  // (a large file: huge pages)
+    data.resize(static_cast<std::size_t>(size));
     std::size_t got = 0;
-    for (;;) {
-        if (got == data.size()) {
-            if (data.size() > maxBytes) overLimit("it grew while it was read");
-            data.resize(data.size() + std::min<std::uint64_t>(std::max<std::size_t>(data.size(), 4096), maxBytes + 1 - data.size()));
-        }
-        const ssize_t n = ::read(f.fd, data.data() + got, data.size() - got);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            throw Error(path + ": read error (" + std::strerror(errno) + ")");
-        }
-        if (n == 0) break;
-        got += std::size_t(n);
+    bool atEnd = false;
+    while (got < data.size() && !atEnd) {
+        const std::size_t n = readSome(data.data() + got, data.size() - got);
+        got += n;
+        atEnd = n == 0;
     }
     data.resize(got);
-    if (data.size() > maxBytes) overLimit("it grew while it was read");
+    while (!atEnd) {
+        char more[16384];
+        const std::size_t n = readSome(more, std::min<std::uint64_t>(sizeof more, maxBytes + 1 - data.size()));
+        data.append(more, n);
+        if (data.size() > maxBytes) overLimit("it grew while it was read");
+        atEnd = n == 0;
+    }
     return data;
 }
 
