@@ -19,6 +19,7 @@
 
 #include "prism/util/input_file.h"
 #include "scene/import_common.h"
+#include "util/huge_pages.h"
 
 namespace prism {
 namespace {
@@ -377,11 +378,7 @@ class ObjReader {
 public:
     ObjReader(const std::string& path, const ImportOptions& options, const std::string& data)
         : path_(path), options_(options), data_(data), materials_(path, options) {
-        // A rough size of the arrays from the file size (an OBJ line is 20-40 bytes), so that
-        // they grow rarely; shrunk away at the end.
-        const std::size_t guess = data.size() / 64;
-        positions_.reserve(3 * guess);
-        indices_.reserve(3 * guess);
+        reserveArrays();
     }
 
     Mesh read();
@@ -389,6 +386,7 @@ public:
 private:
     [[noreturn]] void failHere(const std::string& what) const { failAtLine(path_, line_, what); }
 
+    void reserveArrays();
     void vertexLine(const char*& p);
     void attributeLine(const char*& p, bool normal);
     void faceLine(const char*& p);
@@ -415,12 +413,42 @@ private:
     std::vector<Corner> vertices_;
     std::vector<std::int32_t> firstOf_, nextOf_;
     std::vector<std::uint32_t> indices_;
-    std::vector<std::int32_t> materialIds_;  // per triangle; -1 = no material
+    std::vector<std::int32_t> materialIds_;  // per triangle, -1 = no material; all -1 until anyMaterial_
+    bool anyMaterial_ = false;
     std::vector<Corner> face_;
 
     MaterialLibrary materials_;
     int material_ = -1;
 };
+
+void ObjReader::reserveArrays() {
+    // The arrays at their final sizes from a count of the lines by kind (one memchr pass), so
+    // that none grows by copying, and large ones on huge pages. (Lines ended by a lone CR are
+    // counted as one: their arrays then grow as usual.)
+    std::size_t v = 0, vt = 0, vn = 0, f = 0;
+    const char* p = data_.c_str();
+    const char* const end = p + data_.size();
+    while (p < end) {
+        p = skipBlanks(p);
+        if (p[0] == 'v') {
+            if (isBlank(p[1])) ++v;
+            else if (p[1] == 't' && isBlank(p[2])) ++vt;
+            else if (p[1] == 'n' && isBlank(p[2])) ++vn;
+        } else if (p[0] == 'f' && isBlank(p[1])) {
+            ++f;
+        }
+        const void* nl = std::memchr(p, '\n', std::size_t(end - p));
+        p = nl ? static_cast<const char*>(nl) + 1 : end;
+    }
+    reserveAdvised(positions_, 3 * v);
+    reserveAdvised(firstOf_, v);
+    reserveAdvised(texcoords_, 2 * vt);
+    reserveAdvised(normals_, 3 * vn);
+    reserveAdvised(indices_, 3 * f);  // triangles: one per face, more for polygons
+    const std::size_t corners = std::max({v, vt, vn});  // distinct corners: as many, typically
+    reserveAdvised(vertices_, corners);
+    reserveAdvised(nextOf_, corners);
+}
 
 float ObjReader::number(const char*& p, Value kind) {
     const char* s = p;
@@ -555,8 +583,13 @@ void ObjReader::addTriangle(const Corner& a, const Corner& b, const Corner& c) {
     indices_.push_back(weld(a));
     indices_.push_back(weld(b));
     indices_.push_back(weld(c));
-    materialIds_.push_back(material_);
-    if (materialIds_.size() > options_.maxTriangles)
+    // Material ids are kept from the first face with a material on (before it, all are -1).
+    if (material_ >= 0 && !anyMaterial_) {
+        materialIds_.assign(indices_.size() / 3 - 1, -1);
+        anyMaterial_ = true;
+    }
+    if (anyMaterial_) materialIds_.push_back(material_);
+    if (indices_.size() / 3 > options_.maxTriangles)
         failHere("more than " + std::to_string(options_.maxTriangles) + " triangles (ImportOptions::maxTriangles)");
 }
 
@@ -644,10 +677,11 @@ Mesh ObjReader::finish() {
     // the file has any (zero where a corner has none; a zero normal is computed by finishMesh).
     const std::size_t n = vertices_.size();
     const bool hasColors = allColors_ && !positions_.empty() && colors_.size() == positions_.size();
+    reserveAdvised(mesh.positions, n);
     mesh.positions.resize(n);
-    if (hasColors) mesh.colors.resize(n);
-    if (!texcoords_.empty()) mesh.uvs.resize(n);
-    if (!normals_.empty()) mesh.normals.resize(n);
+    if (hasColors) reserveAdvised(mesh.colors, n), mesh.colors.resize(n);
+    if (!texcoords_.empty()) reserveAdvised(mesh.uvs, n), mesh.uvs.resize(n);
+    if (!normals_.empty()) reserveAdvised(mesh.normals, n), mesh.normals.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         const Corner& c = vertices_[i];
         const float* pv = &positions_[3 * std::size_t(c.v)];
@@ -668,6 +702,7 @@ Mesh ObjReader::finish() {
     // material (none named, or an unknown name) share a default one at the end of the list.
     if (!mats.empty()) {
         const auto fallback = static_cast<std::int32_t>(mesh.materials.size());
+        if (!anyMaterial_) materialIds_.assign(mesh.indices.size() / 3, -1);
         bool used = false;
         for (std::int32_t& id : materialIds_)
             if (id < 0) {
