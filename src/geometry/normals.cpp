@@ -64,7 +64,10 @@ Vec3 normalOfSum(const NormalSum& s) {
 void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosition) {
     const std::size_t n = mesh.positions.size();
     // Group vertices that share a position (or each on its own without welding).
-    std::vector<std::uint32_t> group(n);
+    // (The large arrays below on huge pages: reserved and advised before they are written.)
+    std::vector<std::uint32_t> group;
+    reserveAdvised(group, n);
+    group.resize(n);
     std::size_t groups = 0;
     if (weldByPosition) {
         weld::PositionMap map;
@@ -81,7 +84,9 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosi
 
     // Accumulate the weighted face normals of every triangle into its corners' groups (double,
     // so the sum of many small faces keeps its precision).
-    std::vector<NormalSum> sums(groups);
+    std::vector<NormalSum> sums;
+    reserveAdvised(sums, groups);
+    sums.resize(groups);
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const std::uint32_t ids[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
         if (ids[0] >= n || ids[1] >= n || ids[2] >= n) continue;  // not ours to judge: skip
@@ -92,8 +97,11 @@ void computeVertexNormals(Mesh& mesh, NormalWeighting weighting, bool weldByPosi
 
     // Normalise; a (near) zero sum -- opposite faces cancel, or no faces at all -- takes the
     // fallback. "Near" is relative to the total weight, so rounding noise never picks a direction.
-    std::vector<Vec3> result(groups);
+    std::vector<Vec3> result;
+    reserveAdvised(result, groups);
+    result.resize(groups);
     for (std::size_t g = 0; g < groups; ++g) result[g] = normalOfSum(sums[g]);
+    reserveAdvised(mesh.normals, n);
     mesh.normals.resize(n);
     for (std::size_t i = 0; i < n; ++i) mesh.normals[i] = result[group[i]];
 }

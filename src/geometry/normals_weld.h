@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "prism/math/vec.h"
+#include "util/huge_pages.h"
 
 namespace prism::weld {
 
@@ -72,7 +73,9 @@ private:
         }
     }
     void rehash(std::size_t slots) {
-        std::vector<Slot> old(slots);
+        std::vector<Slot> old;
+        reserveAdvised(old, slots);  // (a large table: huge pages)
+        old.resize(slots);
         old.swap(slots_);
         for (const Slot& s : old)
             if (s.used) {
