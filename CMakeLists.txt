@@ -7,7 +7,7 @@ option(PRISM_WERROR "Treat compiler warnings as errors" OFF)
 option(PRISM_BUILD_TESTS "Build the test suite (needs GoogleTest, GLM, OSMesa, Embree)" ON)
 option(PRISM_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, OSMesa, Embree)" OFF)
 option(PRISM_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
-option(PRISM_SIMD "Compile the SIMD kernels (AVX2 rasterizer rows, SSE2 texel decode, SSE BVH tests); OFF builds scalar code only, with the same output bytes" ON)
+option(PRISM_SIMD "Compile the SIMD kernels (AVX2 rasterizer rows, SSE2 texel decode, the BVH's AVX2 and AVX-512 paths); OFF builds scalar code only, with the same output bytes" ON)
 
 # Build time (docs/RELIABILITY.md, "How long make test takes"): `make test` turns the unity build
 # on for its two clean builds; the precompiled test header and lld are on wherever they work.
@@ -73,7 +73,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(TinyGLTF CONFIG QUIET)
 
 # ---- the library: one folder per stage, every .cpp in src/<stage>/ -------------------------
-set(PRISM_STAGES util math geometry shading image scene raster raycast distributed explain api)
+set(PRISM_STAGES util simd math geometry shading image scene raster raycast distributed explain api)
 set(PRISM_LIB_SOURCES)
 foreach(stage IN LISTS PRISM_STAGES)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
@@ -86,13 +86,38 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 configure_file(cmake/demo_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene.cpp @ONLY)
 list(APPEND PRISM_LIB_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene.cpp)
 
+# SIMD paths (src/simd/lanes.h; docs/ARCHITECTURE.md, "SIMD paths"): each kernel is written once
+# over the lane types and compiled once per path, the path units with their own instruction-set
+# flags; the path is chosen at run time (src/simd/cpu.cpp). Without PRISM_SIMD, or off x86-64,
+# only the scalar units are compiled (no intrinsics header is included: tests/portable).
+# -ffp-contract=off everywhere a path is compiled: a multiply-add is fused only where a kernel
+# asks for it (simd::fma), on every path alike, so the paths give the same bytes.
+set(PRISM_SIMD_PATH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/raycast/kernels_avx2.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/raycast/kernels_avx512.cpp)
+set(PRISM_SIMD_X86 OFF)
+if(PRISM_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(PRISM_SIMD_X86 ON)
+endif()
+if(NOT PRISM_SIMD_X86)
+  list(REMOVE_ITEM PRISM_LIB_SOURCES ${PRISM_SIMD_PATH_SOURCES})
+endif()
+set(PRISM_SIMD_AVX2_FLAGS -mavx2 -mfma -mbmi -mbmi2 -mlzcnt -mf16c)
+set(PRISM_SIMD_AVX512_FLAGS ${PRISM_SIMD_AVX2_FLAGS} -mavx512f -mavx512bw -mavx512dq -mavx512vl)
+set_source_files_properties(src/raycast/kernels_scalar.cpp ${PRISM_SIMD_PATH_SOURCES} PROPERTIES
+  SKIP_UNITY_BUILD_INCLUSION ON COMPILE_OPTIONS -ffp-contract=off)
+set_property(SOURCE src/raycast/kernels_avx2.cpp APPEND PROPERTY COMPILE_OPTIONS ${PRISM_SIMD_AVX2_FLAGS})
+set_property(SOURCE src/raycast/kernels_avx512.cpp APPEND PROPERTY COMPILE_OPTIONS ${PRISM_SIMD_AVX512_FLAGS})
+
 add_library(prism_lib STATIC ${PRISM_LIB_SOURCES})
+if(PRISM_SIMD_X86)
+  target_compile_definitions(prism_lib PRIVATE PRISM_SIMD_X86_PATHS=1)
+endif()
 set_target_properties(prism_lib PROPERTIES OUTPUT_NAME prism POSITION_INDEPENDENT_CODE ON
   UNITY_BUILD ${PRISM_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 12)
-# The five files with SIMD paths stay objects of their own even in a unity build: prism_scalar
-# (tests/CMakeLists.txt) links its PRISM_NO_SIMD copies of them in their place.
+# The files with SIMD paths or the choice of one stay objects of their own even in a unity build:
+# prism_scalar (tests/CMakeLists.txt) links its PRISM_NO_SIMD copies of them in their place.
 set_source_files_properties(src/raster/rasterize.cpp src/raster/assembly.cpp src/raster/vertex_stage.cpp
-  src/shading/texture_sample.cpp src/raycast/bvh.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  src/shading/texture_sample.cpp src/raycast/bvh_traverse.cpp src/simd/cpu.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(prism_lib
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

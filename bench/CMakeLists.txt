@@ -49,3 +49,14 @@ endif()
 add_executable(prism_bench_osmesa_render e2e_osmesa.cpp)
 target_compile_options(prism_bench_osmesa_render PRIVATE ${PRISM_WARNINGS})
 target_link_libraries(prism_bench_osmesa_render PRIVATE prism_bench_support PkgConfig::STB)
+
+# The lane layer's choice (docs/ARCHITECTURE.md, "SIMD paths"): the slab test over prism's lane
+# types and over Google Highway, compiled for AVX2, in one run. Built when libhwy-dev is there
+# (x86-64 builds with PRISM_SIMD); nothing else uses Highway.
+pkg_check_modules(HWY IMPORTED_TARGET libhwy)
+if(HWY_FOUND AND PRISM_SIMD_X86)
+  add_executable(prism_bench_lanes_highway lanes_highway.cpp)
+  target_include_directories(prism_bench_lanes_highway PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(prism_bench_lanes_highway PRIVATE ${PRISM_WARNINGS} -ffp-contract=off ${PRISM_SIMD_AVX2_FLAGS} -mpclmul -maes)
+  target_link_libraries(prism_bench_lanes_highway PRIVATE PkgConfig::HWY)
+endif()

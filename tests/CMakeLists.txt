@@ -106,14 +106,27 @@ foreach(dir IN LISTS test_dirs)
   endif()
 endforeach()
 
+# tests/simd: the lane types' cases compiled once per SIMD path, each file with its path's flags
+# (as the library's path units, CMakeLists.txt), outside the unity batches and the precompiled
+# header (which is built without those flags).
+set(PRISM_LANES_TESTS simd/lanes_scalar_test.cpp simd/lanes_avx2_test.cpp simd/lanes_avx512_test.cpp)
+set_source_files_properties(${PRISM_LANES_TESTS} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON
+  COMPILE_OPTIONS -ffp-contract=off)
+if(PRISM_SIMD_X86)
+  set_property(SOURCE simd/lanes_avx2_test.cpp APPEND PROPERTY COMPILE_OPTIONS ${PRISM_SIMD_AVX2_FLAGS})
+  set_property(SOURCE simd/lanes_avx512_test.cpp APPEND PROPERTY COMPILE_OPTIONS ${PRISM_SIMD_AVX512_FLAGS})
+  set_property(SOURCE simd/lanes_avx2_test.cpp APPEND PROPERTY COMPILE_DEFINITIONS PRISM_TEST_LANES_AVX2=1)
+  set_property(SOURCE simd/lanes_avx512_test.cpp APPEND PROPERTY COMPILE_DEFINITIONS PRISM_TEST_LANES_AVX512=1)
+endif()
+
 # The PNG writer's files are decoded again by libspng, a second decoder beside stb_image
 # (tests/image/png_write_test.cpp).
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 target_link_libraries(test_image PRIVATE PkgConfig::SPNG)
 
 # The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel,
-# assembly pre-pass and 8-lane vertex stage, the texture sampler's SSE2 texel decode and the BVH's
-# SSE box and triangle tests, 8-ray packets and AVX2 clones. Those five
+# assembly pre-pass and 8-lane vertex stage, the texture sampler's SSE2 texel decode, and the
+# BVH's choice of path (bvh_traverse.cpp and the CPU check: the scalar kernels only). Those
 # files are compiled again without SIMD and linked before libprism.a, so the library's SIMD
 # objects are never pulled in; the CLI's own objects are prism's. tests/reliability compares its
 # output bytes with prism's (docs/RELIABILITY.md, "Golden images and determinism").
@@ -122,7 +135,8 @@ add_executable(prism_scalar $<TARGET_OBJECTS:prism>
   ${PROJECT_SOURCE_DIR}/src/raster/assembly.cpp
   ${PROJECT_SOURCE_DIR}/src/raster/vertex_stage.cpp
   ${PROJECT_SOURCE_DIR}/src/shading/texture_sample.cpp
-  ${PROJECT_SOURCE_DIR}/src/raycast/bvh.cpp)
+  ${PROJECT_SOURCE_DIR}/src/raycast/bvh_traverse.cpp
+  ${PROJECT_SOURCE_DIR}/src/simd/cpu.cpp)
 target_compile_definitions(prism_scalar PRIVATE PRISM_NO_SIMD=1)
 target_include_directories(prism_scalar PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(prism_scalar PRIVATE ${PRISM_WARNINGS})
@@ -216,4 +230,15 @@ set_tests_properties(distributed.without_mpi_says_so PROPERTIES TIMEOUT 60 ${PRI
 # The web page (web/): its own emscripten build, Node and Chromium tests; release build only.
 if(NOT PRISM_SANITIZE)
   include(${CMAKE_CURRENT_SOURCE_DIR}/web/web_tests.cmake)
+endif()
+
+# ---- the portable build (tests/portable/no_intrinsics.sh) ------------------------------------
+# With -DPRISM_SIMD=OFF no library translation unit includes an intrinsics header: each source
+# such a build compiles goes through this compiler's preprocessor with PRISM_NO_SIMD. Registered
+# in the release build only: what the preprocessor includes does not depend on the sanitizers.
+if(NOT PRISM_SANITIZE)
+  add_test(NAME portable.no_intrinsics_without_simd
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/portable/no_intrinsics.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR}
+                   ${PRISM_SIMD_PATH_SOURCES})
+  set_tests_properties(portable.no_intrinsics_without_simd PROPERTIES TIMEOUT 300)
 endif()

@@ -201,14 +201,15 @@ struct Renderer::FrameState {
     /// Held, so that a mesh replaced in the scene cannot be freed and another made at its address.
     std::vector<std::pair<std::shared_ptr<const Mesh>, Mat4>> accelMeshes;
 
-    const SceneAccel& accelFor(const Scene& scene, ThreadPool& pool) {
-        bool same = accel && accelScene == &scene && accelMeshes.size() == scene.meshes.size();
+    const SceneAccel& accelFor(const Scene& scene, ThreadPool& pool, const BvhBuildOptions& options) {
+        bool same = accel && accelScene == &scene && accelMeshes.size() == scene.meshes.size() &&
+                    accel->bvh().simdPath() == resolveSimdPath(options.simd);
         for (std::size_t i = 0; same && i < scene.meshes.size(); ++i)
             same = accelMeshes[i].first == scene.meshes[i].mesh && accelMeshes[i].second == scene.meshes[i].model;
         if (!same) {
             accel.reset();
             accelMeshes.clear();
-            accel.emplace(scene, pool);
+            accel.emplace(scene, pool, options);
             accelScene = &scene;
             for (const MeshInstance& m : scene.meshes) accelMeshes.emplace_back(m.mesh, m.model);
         }
@@ -238,7 +239,7 @@ void Renderer::render(const Scene& scene, const RenderSettings& settings, Render
     (void)scene.camera.view();
     (void)scene.camera.projection(float(settings.width) / float(std::max(settings.height, 1)));
     out.rgbaStale_ = true;
-    if (kind == RendererKind::Raycast) renderRaycastInto(state_->accelFor(scene, p), settings, p, out.fb_);
+    if (kind == RendererKind::Raycast) renderRaycastInto(state_->accelFor(scene, p, bvhOptionsFor(settings)), settings, p, out.fb_);
     else raster::renderRasterInto(scene, settings, p, out.fb_, &state_->raster);
 }
 

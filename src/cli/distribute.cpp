@@ -108,7 +108,7 @@ int runDistributed(const DistributedJob& job) {
         std::size_t sent = 0;
 
         if (job.mode == Mode::Frames) {
-            if (file.renderer == RendererKind::Raycast) session.step([&] { accel.emplace(file.scene, pool); });
+            if (file.renderer == RendererKind::Raycast) session.step([&] { accel.emplace(file.scene, pool, bvhOptionsFor(settings)); });
             const Camera start = file.scene.camera;
             // The frames: of --orbit N, or one per camera of the scene file's list.
             const int frames = job.orbit > 0 ? job.orbit : int(file.cameras.size());
@@ -138,7 +138,7 @@ int runDistributed(const DistributedJob& job) {
             Framebuffer part;
             session.step([&] {
                 failOnPurpose(rank, "render");
-                if (file.renderer == RendererKind::Raycast) accel.emplace(file.scene, pool);
+                if (file.renderer == RendererKind::Raycast) accel.emplace(file.scene, pool, bvhOptionsFor(settings));
                 const Clock::time_point t = Clock::now();
                 part = renderWhole(mine);
                 renderMs = msSince(t);
@@ -191,7 +191,7 @@ int runDistributed(const DistributedJob& job) {
             session.step([&] {
                 failOnPurpose(rank, "render");
                 const Clock::time_point t = Clock::now();
-                if (raycast) raySamples = renderRaycastSamples(SceneAccel(share, pool), settings, pool);
+                if (raycast) raySamples = renderRaycastSamples(SceneAccel(share, pool, bvhOptionsFor(settings)), settings, pool);
                 else samples = raster::renderRasterSamples(share, settings, pool);
                 renderMs = msSince(t);
             });

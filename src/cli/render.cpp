@@ -361,6 +361,25 @@ std::size_t triangleCount(const Scene& s, bool tessellated) {
     return n;
 }
 
+/// PRISM_SIMD (scalar or 0, avx2, avx512, auto; unset: auto) into the settings: scalar turns the
+/// SIMD kernels off, the others choose the path (a path the CPU lacks is an error at render time).
+void applySimdEnvironment(RenderSettings& settings) {
+    const char* value = std::getenv("PRISM_SIMD");
+    if (!value) return;
+    settings.simdPath = parseSimdPath(value);
+    if (settings.simdPath == SimdPath::Scalar) settings.simd = false;
+    resolveSimdPath(settings.simdPath);  // a path this CPU lacks: the error now, before any work
+}
+
+/// The SIMD path the frame ran: the ray caster's BVH kernels' path, or the rasterizer's (AVX2 or
+/// scalar: it has no AVX-512 kernels yet).
+const char* simdPathRun(const RenderSettings& settings, bool raster) {
+    if (!settings.simd) return simdPathName(SimdPath::Scalar);
+    const SimdPath path = resolveSimdPath(settings.simdPath);
+    if (raster) return simdPathName(path == SimdPath::Scalar || !simdPathAvailable(SimdPath::Avx2) ? SimdPath::Scalar : SimdPath::Avx2);
+    return simdPathName(path);
+}
+
 /// The median of frame times (sorted in place).
 double median(std::vector<double>& ms) {
     std::sort(ms.begin(), ms.end());
@@ -441,7 +460,7 @@ static int runRenderDistributed(const Options& o) {
             if (!w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
         }
         requestOutputs(o.outputs, file.scene, file.settings);
-        if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") file.settings.simd = false;
+        applySimdEnvironment(file.settings);
         cameraOnly.camera = file.scene.camera;
         settings = file.settings;
         return ownShare;
@@ -487,8 +506,7 @@ int runRender(const std::vector<std::string>& args) {
     Scene& scene = file.scene;
     RenderSettings settings = file.settings;
     requestOutputs(o.outputs, scene, settings);
-    // PRISM_SIMD=0 forces the scalar kernels (the SIMD ones give the same bytes; for comparisons).
-    if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") settings.simd = false;
+    applySimdEnvironment(settings);
     Renderer renderer({.threads = settings.threads});
     Progress progress;
     settings.progress = &progress;
@@ -573,9 +591,9 @@ int runRender(const std::vector<std::string>& args) {
     }
     write(-1);
     if (o.stats)  // the one frame written: where the process's time went
-        std::printf("load_ms=%.3f prepare_ms=%.3f render_ms=%.3f encode_ms=%.3f write_ms=%.3f outputs_ms=%.3f\n",
+        std::printf("load_ms=%.3f prepare_ms=%.3f render_ms=%.3f encode_ms=%.3f write_ms=%.3f outputs_ms=%.3f simd=%s\n",
                     loadTimes.readMs, loadTimes.prepareMs, renderMs, outputTimes.encodeMs, outputTimes.writeMs,
-                    outputTimes.otherOutputsMs);
+                    outputTimes.otherOutputsMs, simdPathRun(settings, raster));
     return 0;
 }
 
@@ -638,7 +656,7 @@ int runBench(const std::vector<std::string>& args) {
     std::printf("renderer=raster triangles=%zu pixels=%lld threads=%d frame_ms_median=%.3f frame_ms_min=%.3f\n",
                 triangleCount(scene, true), pixels, pool.size(), rm, rmin);
     const auto t0 = std::chrono::steady_clock::now();
-    const SceneAccel accel(scene, pool);
+    const SceneAccel accel(scene, pool, bvhOptionsFor(settings));
     const double buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     Framebuffer fb;
     const auto [cm, cmin] = timeFrames([&] { renderRaycastInto(accel, settings, pool, fb); });
@@ -653,7 +671,7 @@ PreparedScene prepareRenderScene(const std::vector<std::string>& args) {
     const Options o = parse(args);
     if (o.help) throw UsageError("--help is not a render option here (see 'prism render --help')");
     PreparedScene p{loadScene(o.request)};
-    if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") p.file.settings.simd = false;
+    applySimdEnvironment(p.file.settings);
     return p;
 }
 

@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstring>
 
+#if !defined(PRISM_NO_SIMD)
 #include <immintrin.h>
+#endif
 
 #include "prism/raster/pipeline.h"
+#include "prism/util/simd.h"
 
 namespace prism::raster {
 
@@ -37,7 +40,7 @@ bool survivesCulling(double orientation, CullMode mode) { return survives(orient
 #if defined(PRISM_NO_SIMD)
 bool simdAssemblyAvailable() { return false; }
 #else
-bool simdAssemblyAvailable() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"); }
+bool simdAssemblyAvailable() { return simdPathAvailable(SimdPath::Avx2); }
 #endif
 
 namespace {

@@ -8,6 +8,7 @@
 
 #include "prism/raster/pipeline.h"
 #include "prism/shading/texture.h"
+#include "prism/util/simd.h"
 #include "tile.h"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(PRISM_NO_SIMD)
@@ -55,7 +56,7 @@ struct RowConstants {
 };
 
 /// Whether this CPU runs the AVX2 kernels (checked once per frame, cheap).
-bool cpuHasAvx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt"); }
+bool cpuHasAvx2() { return simdPathAvailable(SimdPath::Avx2); }
 
 /// int64 -> double, exact for |v| < 2^51 (edge values are below 2^47, limits.h): the integer is
 /// added to the mantissa of 1.5 * 2^52 and the bias subtracted, the classic SSE/AVX2 idiom.

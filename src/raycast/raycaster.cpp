@@ -417,7 +417,7 @@ RayPixelTrace traceRaycastPixel(const SceneAccel& accel, const RenderSettings& s
 }
 
 Framebuffer renderRaycast(const Scene& scene, const RenderSettings& settings, ThreadPool& pool) {
-    const SceneAccel accel(scene, pool);
+    const SceneAccel accel(scene, pool, bvhOptionsFor(settings));
     return renderRaycast(accel, settings, pool);
 }
 

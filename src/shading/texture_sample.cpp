@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "prism/shading/texture.h"
+#include "prism/util/simd.h"
 
 #if defined(__SSE2__) && !defined(PRISM_NO_SIMD)
 #include <emmintrin.h>
@@ -231,7 +232,7 @@ namespace prism {
 LaneSampler::LaneSampler(const Texture& tex, const Sampler& s) : tex_(&tex), sampler_(&s) {
 #ifdef PRISM_TEXTURE_AVX2
     const int n = tex.levelCount();
-    supported_ = __builtin_cpu_supports("avx2") && !tex.empty() && n <= kMaxLevels &&
+    supported_ = simdPathAvailable(SimdPath::Avx2) && !tex.empty() && n <= kMaxLevels &&
                  tex.colorSpace() == ColorSpace::Linear && !(s.maxAnisotropy > 1.0f) &&
                  std::fabs(s.minLod) <= 1.0e6f && std::fabs(s.maxLod) <= 1.0e6f && std::isfinite(s.lodBias);
     if (!supported_) return;

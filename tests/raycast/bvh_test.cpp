@@ -365,14 +365,14 @@ namespace {
 /// intersect8 on `rays` in packets of `packet` (the last one may be shorter) against intersect
 /// on each ray: the same hit bits, the same triangle, the same shortened ray. Returns the number
 /// of hits.
-int expectPacketsMatch(const Bvh& bvh, const std::vector<Ray>& rays, int packet, bool avx2 = true) {
+int expectPacketsMatch(const Bvh& bvh, const std::vector<Ray>& rays, int packet) {
     int hitCount = 0;
     for (std::size_t b = 0; b < rays.size(); b += std::size_t(packet)) {
         const int n = int(std::min<std::size_t>(std::size_t(packet), rays.size() - b));
         Ray many[8];
         BvhHit manyHits[8];
         for (int i = 0; i < n; ++i) many[i] = rays[b + std::size_t(i)];
-        const unsigned mask = bvh.intersect8(many, manyHits, n, avx2);
+        const unsigned mask = bvh.intersect8(many, manyHits, n);
         EXPECT_EQ(mask >> n, 0u);
         for (int i = 0; i < n; ++i) {
             Ray one = rays[b + std::size_t(i)];
@@ -414,7 +414,12 @@ TEST(Bvh, PacketsGiveTheSameHitsAsSingleRays) {
         }
         int hits = 0;
         for (int packet : {8, 5, 1}) hits += expectPacketsMatch(bvh, coherent, packet);
-        expectPacketsMatch(bvh, coherent, 8, false);  // the baseline (SSE) code on an AVX2 CPU
+        for (SimdPath path : {SimdPath::Scalar, SimdPath::Avx2, SimdPath::Avx512}) {
+            if (!simdPathAvailable(path)) continue;
+            Bvh other = bvh;  // each path's packets against its own single rays
+            other.selectSimd(path);
+            expectPacketsMatch(other, coherent, 8);
+        }
         EXPECT_GT(hits, 50) << "scene " << scene;
         expectPacketsMatch(bvh, random, 8);
     }
@@ -441,6 +446,8 @@ TEST(Bvh, PacketsGiveTheSameHitsAsSingleRays) {
     }
     EXPECT_GT(expectPacketsMatch(bvh, camera, 8), 5000);
     EXPECT_GT(expectPacketsMatch(bvh, vertices, 8), 5000);
-    EXPECT_GT(expectPacketsMatch(bvh, camera, 8, false), 5000);
-    EXPECT_GT(expectPacketsMatch(bvh, vertices, 8, false), 5000);
+    Bvh scalar = bvh;  // the scalar path's packets against its single rays
+    scalar.selectSimd(SimdPath::Scalar);
+    EXPECT_GT(expectPacketsMatch(scalar, camera, 8), 5000);
+    EXPECT_GT(expectPacketsMatch(scalar, vertices, 8), 5000);
 }

@@ -9,7 +9,8 @@
 //
 // Determinism: the same scenes give the same output bytes (colour PNG and depth PFM) at 1, 2,
 // 3 and 8 threads, and with every SIMD path compiled out (prism_scalar, built with
-// PRISM_NO_SIMD: no AVX2 rasterizer rows, no SSE2 texel decode, no SSE BVH tests).
+// PRISM_NO_SIMD: no AVX2 rasterizer rows, no SSE2 texel decode, the BVH's scalar kernels only),
+// and with each SIMD path the CPU has forced by PRISM_SIMD.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "prism/image/image_io.h"
+#include "prism/util/simd.h"
 #include "reliability/cli.h"
 #include "support/cli_run.h"
 #include "support/geometry_files.h"
@@ -161,6 +163,81 @@ TEST_P(Determinism, SameBytesWithTheSimdPathsCompiledOut) {
         }
         EXPECT_TRUE(bytes[0][0] == bytes[1][0]) << "the colour image differs with the SIMD paths compiled out";
         EXPECT_TRUE(bytes[0][1] == bytes[1][1]) << "the depth image differs with the SIMD paths compiled out";
+    }
+}
+
+/// PRISM_SIMD set for the programs a test runs, restored after.
+class SimdEnvironment {
+public:
+    explicit SimdEnvironment(const char* value) {
+        if (const char* v = std::getenv("PRISM_SIMD")) saved_ = v, had_ = true;
+        ::setenv("PRISM_SIMD", value, 1);
+    }
+    ~SimdEnvironment() {
+        if (had_) ::setenv("PRISM_SIMD", saved_.c_str(), 1);
+        else ::unsetenv("PRISM_SIMD");
+    }
+    SimdEnvironment(const SimdEnvironment&) = delete;
+    SimdEnvironment& operator=(const SimdEnvironment&) = delete;
+
+private:
+    std::string saved_;
+    bool had_ = false;
+};
+
+TEST_P(Determinism, SameBytesOnEverySimdPath) {
+    // PRISM_SIMD=scalar, avx2, avx512 (those this CPU has): the same colour and depth bytes, and
+    // --stats names the path that ran.
+    const std::string renderer = GetParam();
+    const std::string scratch = scratchDir("determinism-paths-" + renderer);
+    int paths = 0;
+    for (const Case& c : scenes()) {
+        SCOPED_TRACE(c.name + " / " + renderer);
+        std::string first[2];
+        for (SimdPath path : {SimdPath::Scalar, SimdPath::Avx2, SimdPath::Avx512}) {
+            if (!simdPathAvailable(path)) continue;
+            const std::string name = simdPathName(path);
+            const std::string png = scratch + "/" + c.name + "-" + name + ".png";
+            const std::string pfm = scratch + "/" + c.name + "-" + name + ".pfm";
+            std::vector<std::string> args = renderArgs(c, renderer, png, 2);
+            args.insert(args.end(), {"--depth-out", pfm, "--stats"});
+            const SimdEnvironment env(name.c_str());
+            const Outcome r = runPrism(args, 300);
+            ASSERT_EQ(r.status, 0) << r.err;
+            // The last line of --stats: the ray caster runs the path asked for; the rasterizer
+            // runs AVX2 for avx2 and avx512 (it has no AVX-512 kernels yet).
+            const std::string ran = renderer == "raster" && path == SimdPath::Avx512 ? "avx2" : name;
+            const std::string last = r.out.substr(r.out.rfind('\n', r.out.size() - 2) + 1);
+            EXPECT_NE(last.find(" simd=" + ran + "\n"), std::string::npos) << last;
+            const std::string bytes[2] = {readBytes(png), readBytes(pfm)};
+            ASSERT_GT(bytes[0].size(), 100u);
+            if (path == SimdPath::Scalar) {
+                first[0] = bytes[0], first[1] = bytes[1];
+                continue;
+            }
+            ++paths;
+            EXPECT_TRUE(bytes[0] == first[0]) << name << ": the colour image differs from the scalar path's";
+            EXPECT_TRUE(bytes[1] == first[1]) << name << ": the depth image differs from the scalar path's";
+        }
+    }
+    if (paths == 0) GTEST_SKIP() << "this CPU has the scalar path only";
+}
+
+TEST(SimdEnvironmentValues, BadOrMissingPathIsAnError) {
+    {
+        const SimdEnvironment env("sse4");
+        const Outcome r = runPrism({"render", "--width", "8", "--height", "8", "--quiet", "-o", scratchDir("simd-env") + "/x.png"});
+        EXPECT_NE(r.status, 0);
+        EXPECT_NE(r.err.find("PRISM_SIMD: 'sse4' is not a SIMD path"), std::string::npos) << r.err;
+    }
+    for (SimdPath path : {SimdPath::Avx2, SimdPath::Avx512}) {
+        if (simdPathAvailable(path)) continue;
+        const SimdEnvironment env(simdPathName(path));
+        const std::string out = scratchDir("simd-env-missing") + "/x.png";
+        const Outcome r = runPrism({"render", "--renderer", "raycast", "--width", "8", "--height", "8", "--quiet", "-o", out});
+        EXPECT_NE(r.status, 0);
+        EXPECT_NE(r.err.find("this CPU does not have it"), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(out));
     }
 }
 

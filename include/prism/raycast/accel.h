@@ -33,6 +33,14 @@ struct SurfacePoint {
     Vec3 color;
 };
 
+/// The BVH options a renderer with `settings` builds with: its SIMD path (settings.simd false:
+/// scalar; else settings.simdPath).
+inline BvhBuildOptions bvhOptionsFor(const RenderSettings& settings) {
+    BvhBuildOptions o;
+    o.simd = settings.simd ? settings.simdPath : SimdPath::Scalar;
+    return o;
+}
+
 class SceneAccel {
 public:
     /// Flattens every mesh instance into world space (the model matrix applied to each vertex)

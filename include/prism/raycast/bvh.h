@@ -13,12 +13,14 @@
 #include <vector>
 
 #include "prism/math/ray.h"
+#include "prism/util/simd.h"
 
 namespace prism {
 
 class ThreadPool;
 
 namespace detail {
+struct BvhKernels;
 /// An allocator whose value-initialisation leaves trivial elements uninitialised (vector::resize
 /// does not zero what the builder writes anyway, and the pool's threads touch the pages first).
 template <typename T> struct DefaultInitAllocator : std::allocator<T> {
@@ -46,6 +48,9 @@ struct BvhBuildOptions {
     int maxLeafSize = 8;  ///< a node with more triangles than this is always split (clamped to 1..15)
     /// The SAH's constants: a node visit, and a test of one packet of up to 4 triangles.
     float traversalCost = 1.0f, intersectionCost = 1.0f;
+    /// The traversal kernels' instruction-set path (Auto: the CPU's best; one it lacks throws).
+    /// Every path gives the same hits, bit for bit.
+    SimdPath simd = SimdPath::Auto;
 };
 
 struct BvhStats {
@@ -78,10 +83,14 @@ public:
     /// set as intersect() sets them, with the same bits (same operations per ray; an equal t goes
     /// to the same triangle in either order). Rays whose directions differ in the sign of a
     /// component or in the dominant axis are cast one by one.
-    /// `useAvx2` false runs the baseline (SSE) code even on a CPU with AVX2 (tests compare them).
-    unsigned intersect8(Ray* rays, BvhHit* hits, int count, bool useAvx2 = true) const;
+    unsigned intersect8(Ray* rays, BvhHit* hits, int count) const;
     /// Any hit with t in [ray.tMin, ray.tMax] (shadow rays): returns at the first one found.
     bool occluded(const Ray& ray) const;
+
+    /// The SIMD path the queries run (resolved: never Auto), and a change of it (throws
+    /// prism::Error for a path the build or the CPU lacks).
+    SimdPath simdPath() const;
+    void selectSimd(SimdPath path);
 
     bool empty() const { return nodes_.empty(); }
     std::size_t triangleCount() const { return triangleCount_; }
@@ -119,6 +128,7 @@ private:
     std::vector<std::uint32_t, detail::DefaultInitAllocator<std::uint32_t>> primIds_;  ///< 4 per packet: lane -> input triangle index
     std::size_t triangleCount_ = 0;
     Aabb bounds_;
+    const detail::BvhKernels* kernels_ = nullptr;  ///< the chosen path's (null: not built)
 };
 
 }  // namespace prism

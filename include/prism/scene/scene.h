@@ -14,6 +14,8 @@
 #include "prism/shading/light.h"
 #include "prism/shading/texture.h"
 #include "prism/util/progress.h"
+#include "prism/util/simd.h"
+#include "prism/util/simd.h"
 
 namespace prism {
 
@@ -144,6 +146,10 @@ struct RenderSettings {
     /// Use SIMD kernels where the CPU has them (the rasterizer's AVX2 row kernel, one sample per
     /// pixel). They give the same bytes as the scalar code; false forces scalar (the CLI: PRISM_SIMD=0).
     bool simd = true;
+    /// With simd: which path (the CLI: PRISM_SIMD=avx2|avx512|auto). The ray caster's BVH kernels
+    /// run it (bvhOptionsFor, raycast/accel.h; a path the CPU lacks throws); the rasterizer's
+    /// kernels have no AVX-512 path yet and run AVX2 for either.
+    SimdPath simdPath = SimdPath::Auto;
     Progress* progress = nullptr;  ///< if set, the renderer counts its tiles there
     /// Draw only some of the image's kRegionTileSize-pixel square tiles: tile (tx, ty) covers
     /// pixels [64 tx, 64 tx + 64) x [64 ty, 64 ty + 64) (ty from the bottom row, as the
