@@ -124,6 +124,10 @@ endif()
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 target_link_libraries(test_image PRIVATE PkgConfig::SPNG)
 
+# prism's OBJ reader is compared with tinyobjloader's on the test corpus, an independent
+# reference (tests/scene/import_obj_reference_test.cpp).
+target_link_libraries(test_scene PRIVATE tinyobjloader::tinyobjloader)
+
 # The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel,
 # assembly pre-pass and 8-lane vertex stage, the texture sampler's SSE2 texel decode, and the
 # BVH's choice of path (bvh_traverse.cpp and the CPU check: the scalar kernels only). Those
