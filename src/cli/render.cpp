@@ -113,7 +113,9 @@ output:
                             file's "cameras" list is rendered the same way, one frame per camera
   --frames N --stats        render N times after one warm-up and print the frame times
   --stats                   print triangles and pixels, then where the process's time went:
-                            load_ms (parse) prepare_ms render_ms encode_ms write_ms outputs_ms
+                            load_ms (parse) prepare_ms render_ms encode_ms write_ms outputs_ms,
+                            and simd= the SIMD path that ran (scalar, avx2, avx512; PRISM_SIMD=
+                            scalar|0|avx2|avx512|auto chooses one, a path the CPU lacks is an error)
   -q, --quiet               print nothing but errors (warnings included)
 distributed (under mpirun; docs/DISTRIBUTED.md):
   --distribute sort-last|tiles|frames   share the render between the MPI job's processes:

@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "prism/util/error.h"
+#include "prism/util/simd.h"
 
-#if defined(__x86_64__)
+#if defined(__x86_64__) && !defined(PRISM_NO_SIMD)
 #include <immintrin.h>
 #define PRISM_DEPTH_SIMD 1
 #endif
@@ -60,7 +61,7 @@ std::size_t depthRowSse2(const float* d, const double* pxx, double pyy, float* o
 
 std::size_t depthRowSimd(const float* d, const double* pxx, double pyy, float* out, std::size_t w) {
 #if PRISM_DEPTH_SIMD
-    return __builtin_cpu_supports("avx2") ? depthRowAvx2(d, pxx, pyy, out, w) : depthRowSse2(d, pxx, pyy, out, w);
+    return simdPathAvailable(SimdPath::Avx2) ? depthRowAvx2(d, pxx, pyy, out, w) : depthRowSse2(d, pxx, pyy, out, w);
 #else
     (void)d, (void)pxx, (void)pyy, (void)out, (void)w;
     return 0;

@@ -504,9 +504,10 @@ TEST_F(Render, DistanceOutIsFromTheEyePlaneWhenOrthographic) {
     EXPECT_NEAR(e[std::size_t(3 * w + 60)], 5.0, 1e-4);
 }
 
-/// The second line of --stats: where the process's time went, each stage's milliseconds.
+/// The second line of --stats: where the process's time went, each stage's milliseconds, and the
+/// SIMD path that ran.
 const std::regex kStagesLine(R"(load_ms=([0-9.]+) prepare_ms=([0-9.]+) render_ms=([0-9.]+) encode_ms=([0-9.]+) )"
-                             R"(write_ms=([0-9.]+) outputs_ms=([0-9.]+)\n$)");
+                             R"(write_ms=([0-9.]+) outputs_ms=([0-9.]+) simd=(scalar|avx2|avx512)\n$)");
 
 TEST_F(Render, FramesAndStatsPrintTheFrameTimesThenTheStages) {
     const CliResult r = runCli({"render", quad, "--width", "40", "--height", "30", "--frames", "3", "--stats", "-o", out});
