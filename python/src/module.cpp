@@ -401,6 +401,20 @@ struct PyScene {
     }
 };
 
+/// Changes the scene's fog with `edit`, refusing (ValueError) what prism render refuses (checkFog).
+template <typename Edit>
+void setFog(PyScene& s, Edit edit) {
+    Fog f = s.scene.fog;
+    edit(f);
+    try {
+        checkFog(f);
+    } catch (const Error& e) {
+        throw py::value_error(e.what());
+    }
+    s.scene.fog = f;
+    s.changed();
+}
+
 int addTextureMap(Scene& scene, const PyTexture& t) {
     TextureMap map;
     map.texture = t.texture;
@@ -1268,6 +1282,25 @@ PYBIND11_MODULE(_prism, m) {
                           s.scene.lightModel.twoSided = v;
                           s.changed();
                       })
+        // OpenGL's fog (prism/shading/fog.h), as `prism render --fog ...`: checked as each value is set.
+        .def_property("fog", [](const PyScene& s) { return std::string(fogModeName(s.scene.fog.mode)); },
+                      [](PyScene& s, const std::string& mode) {
+                          const auto m = fogModeFromName(mode);
+                          if (!m) throw py::value_error("fog: '" + mode + "' is not one of " + fogModeNames());
+                          setFog(s, [&](Fog& f) { f.mode = *m; });
+                      })
+        .def_property("fog_color",
+                      [](const PyScene& s) { return py::make_tuple(s.scene.fog.color.x, s.scene.fog.color.y, s.scene.fog.color.z); },
+                      [](PyScene& s, const py::object& c) {
+                          const Vec3 v = color3(c, "fog_color");
+                          setFog(s, [&](Fog& f) { f.color = v; });
+                      })
+        .def_property("fog_start", [](const PyScene& s) { return s.scene.fog.start; },
+                      [](PyScene& s, float v) { setFog(s, [&](Fog& f) { f.start = v; }); })
+        .def_property("fog_end", [](const PyScene& s) { return s.scene.fog.end; },
+                      [](PyScene& s, float v) { setFog(s, [&](Fog& f) { f.end = v; }); })
+        .def_property("fog_density", [](const PyScene& s) { return s.scene.fog.density; },
+                      [](PyScene& s, float v) { setFog(s, [&](Fog& f) { f.density = v; }); })
         .def_property_readonly("mesh_count", [](const PyScene& s) { return s.scene.meshes.size(); })
         .def_property_readonly("light_count", [](const PyScene& s) { return s.scene.lights.size(); })
         .def_property_readonly("triangle_count", [](const PyScene& s) {

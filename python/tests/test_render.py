@@ -372,3 +372,31 @@ def test_float32_and_int32_inputs_give_the_float64_and_int64_scene():
     for o in outs[1:]:
         for name in ("color", "distance", "triangle_id"):
             assert getattr(o, name).tobytes() == getattr(outs[0], name).tobytes(), name
+
+
+@pytest.mark.parametrize("kind", ["raster", "raycast"])
+def test_fog_blends_by_eye_plane_depth(kind):
+    # OpenGL's GL_LINEAR fog: f = (end - z) / (end - start) with z the eye-plane depth, which is
+    # the depth AOV here; the colour becomes f c + (1 - f) fog_color, the background untouched.
+    cam = prism.Camera.from_intrinsics(k_matrix(150.0, 150.0, (W - 1) / 2, (H - 1) / 2), W, H, near=0.5, far=20)
+    r = prism.Renderer(W, H, threads=2)
+    scene = sphere_scene()
+    plain = r.render(scene, cam, renderer=kind, aovs=("color", "depth"))
+    assert scene.fog == "off"
+    scene.fog = "linear"
+    scene.fog_start, scene.fog_end, scene.fog_color = 3.5, 6.0, (1, 1, 1)
+    assert (scene.fog, scene.fog_start, scene.fog_end, scene.fog_color) == ("linear", 3.5, 6.0, (1.0, 1.0, 1.0))
+    fogged = r.render(scene, cam, renderer=kind, aovs=("color",))
+    hit = plain.depth > 0
+    assert hit.sum() > 1000
+    f = np.clip((6.0 - plain.depth) / 2.5, 0, 1)[..., None]
+    want = f * plain.color.astype(float) + (1 - f) * 255
+    err = np.abs(fogged.color.astype(float) - want)[hit]
+    assert err.max() <= 1.01, err.max()
+    assert np.array_equal(fogged.color[~hit], plain.color[~hit])
+    with pytest.raises(ValueError):
+        scene.fog = "fast"
+    with pytest.raises(ValueError):
+        scene.fog_end = 3.5  # linear fog with end == start
+    with pytest.raises(ValueError):
+        scene.fog_density = -1
