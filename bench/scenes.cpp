@@ -20,6 +20,7 @@
 //
 //   prism_bench_scenes [--quick | --full] [--frames N] [--csv FILE] [--only raster|raycast]
 //                      [--scenes a,b,...] [--threads 1,2] [--scalar] [--no-reference]
+//   (the ray caster's SIMD path: PRISM_SIMD=scalar|avx2|avx512|auto, as for the CLI)
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -498,9 +499,13 @@ private:
         meter.start();
         // The previous build's BVH is freed first (as before, inside the timing): the peak is
         // then one build's, not a BVH plus the next build.
+        // The traversal's SIMD path: PRISM_SIMD as for the CLI (scalar|0|avx2|avx512|auto), --scalar.
+        BvhBuildOptions bvhOptions;
+        const char* simdEnv = std::getenv("PRISM_SIMD");
+        bvhOptions.simd = options_.scalar ? SimdPath::Scalar : parseSimdPath(simdEnv ? simdEnv : "auto");
         const double prismBuild = timeMedian(0, 3, [&] {
             bvh = Bvh();
-            bvh = Bvh::build(corners, pool_);
+            bvh = Bvh::build(corners, pool_, bvhOptions);
         });
         const std::size_t buildRise = meter.rise();
         std::vector<double> embreeBuilds;
@@ -615,8 +620,9 @@ private:
         b.memRatio = double(mb + buildRise) / double(mb + bvhBytes);
         b.note = "BVH " + std::to_string(bvhBytes / 1024) + " KiB";
         emit(b);
-        std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raycast: prism %.1f Mrays/s (x8 %.1f), embree %.1f (x8 %.1f); build %.1f vs %.1f ms\n",
-                     threads, name.c_str(), W, H, r.prismMrays, p.prismMrays, r.refMrays, p.refMrays, prismBuild, b.refMs);
+        std::fprintf(stderr, "  [%d thr] %-10s %4dx%-4d raycast (%s): prism %.1f Mrays/s (x8 %.1f), embree %.1f (x8 %.1f); build %.1f vs %.1f ms\n",
+                     threads, name.c_str(), W, H, simdPathName(bvh.simdPath()), r.prismMrays, p.prismMrays, r.refMrays, p.refMrays,
+                     prismBuild, b.refMs);
     }
 
     const Options& options_;

@@ -1,5 +1,7 @@
-// The BVH: binned SAH build (parallel, deterministic), collapsed into 4-wide nodes, traversed
-// front to back with SIMD box tests.
+// The BVH's build: binned SAH (parallel, deterministic), collapsed into 4-wide nodes. The
+// concepts have a file each: the build here, the collapse in bvh_collapse.cpp, the queries in
+// bvh_traverse.cpp (the rays' set-up and the choice of SIMD path), the single-ray and packet
+// traversals in traverse_single.h and traverse_packet.h (compiled once per path, kernels.h).
 //
 // Build, in three phases:
 //  1. Top: nodes with more than subtreeGrain(n) triangles (8192 for large meshes, 1/16 of a
@@ -9,9 +11,8 @@
 //     queue order after each level.
 //  2. Subtrees: every remaining node is a task; tasks run in parallel, each writing its nodes
 //     into its own range of one array.
-//  3. Collapse: the binary tree becomes a 4-wide one (each wide node opens its largest interior
-//     children until it has four), laid out depth first; the parts below the top collapse in
-//     parallel and are then moved into place (ParallelCollapser). Then the leaves' packets.
+//  3. Collapse (bvh_collapse.cpp): the binary tree becomes a 4-wide one, the parts below the top
+//     collapsed in parallel. Then the leaves' packets.
 // Neither the chunking nor the task list depends on the thread count, and bin bounds are min/max
 // (exact in any order), so the tree is bit-identical for any number of threads (and the same as
 // a serial build's).
@@ -31,14 +32,13 @@
 #include <new>
 #include <type_traits>
 
-#if defined(__unix__)
-#include <sys/mman.h>
-#endif
-
 #include "prism/util/error.h"
 #include "prism/util/parallel.h"
+#include "raycast/bvh_build.h"
 
 namespace prism {
+
+using namespace bvhbuild;
 
 namespace {
 
@@ -53,59 +53,8 @@ inline std::uint32_t subtreeGrain(std::uint32_t n) { return std::clamp(n / 16, k
 constexpr std::uint32_t kBinChunk = 32768;     ///< triangles per parallel binning chunk
 constexpr std::uint32_t kBigNode = 2 * kBinChunk;  ///< top-phase nodes binned and partitioned in parallel chunks
 constexpr int kMaxDepth = 48;                  ///< below this, splits fall back to the median
-constexpr float kInf = std::numeric_limits<float>::infinity();
 
-/// Storage whose elements are left uninitialised (T trivially copyable): its pages are first
-/// touched by whoever fills them, on the pool's threads, and nothing is zeroed first. Large
-/// arrays are mapped from the system directly (POSIX), so freeing one always returns its pages:
-/// with malloc, a freed block of up to 32 MiB may stay in the heap (glibc raises its mmap
-/// threshold after the first such free) and add to the peak of the next build.
-template <typename T> class RawArray {
-public:
-    explicit RawArray(std::size_t n) : bytes_(std::max<std::size_t>(1, n * sizeof(T))) {
-        static_assert(std::is_trivially_copyable_v<T> && alignof(T) <= 64);
-#if defined(__unix__)
-        if (bytes_ >= kMapBytes) {
-            void* m = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-            if (m == MAP_FAILED) throw std::bad_alloc();
-            p_ = static_cast<T*>(m);
-            return;
-        }
-#endif
-        p_ = static_cast<T*>(::operator new(bytes_, std::align_val_t(64)));
-    }
-    ~RawArray() { reset(); }
-    RawArray(const RawArray&) = delete;
-    RawArray& operator=(const RawArray&) = delete;
-    T* data() { return p_; }
-    T& operator[](std::size_t i) { return p_[i]; }
-    void reset() {
-        if (!p_) return;
-#if defined(__unix__)
-        if (bytes_ >= kMapBytes) {
-            munmap(p_, bytes_);
-            p_ = nullptr;
-            return;
-        }
-#endif
-        ::operator delete(p_, std::align_val_t(64));
-        p_ = nullptr;
-    }
 
-private:
-    static constexpr std::size_t kMapBytes = std::size_t(1) << 20;
-    std::size_t bytes_;
-    T* p_ = nullptr;
-};
-
-/// A binary node of the build: interior nodes (count 0) have their children at index and
-/// index + 1; leaves hold refs [index, index + count).
-struct Node2 {
-    Vec3 lo;
-    std::uint32_t index;
-    Vec3 hi;
-    std::uint32_t count;
-};
 
 /// Four floats in one SSE/NEON register (GCC/Clang vector extension): the builder's boxes.
 typedef float F4 __attribute__((vector_size(16)));
@@ -467,197 +416,6 @@ std::uint32_t buildSubtree(PrimRef* refs, const Task& root, const BvhBuildOption
     return next - base;
 }
 
-// ---- the 4-wide tree ---------------------------------------------------------------------------
-
-constexpr std::uint32_t kLeafBit = Bvh::kLeafBit;
-constexpr int kCountBits = Bvh::kCountBits;
-constexpr std::uint32_t kCountMask = (1u << kCountBits) - 1;
-
-void initEmpty(Bvh::Node& n) {
-    std::memset(&n, 0, sizeof n);  // the padding too: the node's bytes are all defined
-    for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 4; ++i) {
-            n.bounds[2 * k][i] = kInf;
-            n.bounds[2 * k + 1][i] = -kInf;
-        }
-    for (std::uint32_t& c : n.child) c = Bvh::kEmpty;
-}
-
-void setChildBox(Bvh::Node& n, int i, const Vec3& lo, const Vec3& hi) {
-    for (int k = 0; k < 3; ++k) {
-        n.bounds[2 * k][i] = lo[k];
-        n.bounds[2 * k + 1][i] = hi[k];
-    }
-}
-
-/// A leaf of the wide tree: its refs [begin, begin + count) fill packets from `packet` on.
-struct LeafSpan {
-    std::uint32_t begin, count, packet;
-};
-
-/// Gives binary leaf `n` its packets and returns its wide child reference.
-std::uint32_t leafRef(const Node2& n, std::vector<LeafSpan>& leaves, std::uint32_t& packets) {
-    leaves.push_back({n.index, n.count, packets});
-    const std::uint32_t ref = kLeafBit | (packets << kCountBits) | n.count;
-    packets += (n.count + 3) / 4;
-    return ref;
-}
-
-/// The children of the wide node over binary node b: b's two and, while it has fewer than 4,
-/// the interior child with the largest surface area (the one a ray is most likely to enter)
-/// opened. Returns how many.
-std::size_t openKids(const Node2* bin, std::uint32_t b, std::array<std::uint32_t, 4>& kids) {
-    auto area = [](const Node2& n) { return Aabb{n.lo, n.hi}.surfaceArea(); };
-    kids = {bin[b].index, bin[b].index + 1, 0, 0};
-    std::size_t n = 2;
-    while (n < 4) {
-        std::size_t best = 4;
-        float bestArea = -1.0f;
-        for (std::size_t i = 0; i < n; ++i) {
-            const Node2& c = bin[kids[i]];
-            if (c.count == 0 && area(c) > bestArea) {
-                bestArea = area(c);
-                best = i;
-            }
-        }
-        if (best == 4) break;
-        const std::uint32_t opened = kids[best];
-        kids[best] = bin[opened].index;
-        kids[n++] = bin[opened].index + 1;
-    }
-    return n;
-}
-
-/// Collapses the binary tree below b into 4-wide nodes (openKids), laid out depth first.
-template <typename NodeVector> struct Collapser {
-    const Node2* bin;
-    NodeVector& wide;
-    std::vector<LeafSpan>& leaves;
-    std::uint32_t packets = 0;
-
-    std::uint32_t collapse(std::uint32_t b) {
-        std::array<std::uint32_t, 4> kids;
-        const std::size_t n = openKids(bin, b, kids);
-        const auto self = std::uint32_t(wide.size());
-        wide.emplace_back();
-        initEmpty(wide[self]);
-        for (std::size_t i = 0; i < n; ++i) {
-            const Node2& c = bin[kids[i]];
-            setChildBox(wide[self], int(i), c.lo, c.hi);
-            const std::uint32_t ref = c.count > 0 ? leafRef(c, leaves, packets) : collapse(kids[i]);
-            wide[self].child[i] = ref;  // after the recursion: `wide` may have moved
-        }
-        return self;
-    }
-};
-
-/// The same collapse, in parallel: the wide nodes over the top's binary nodes are few; below
-/// them, every interior child that lies in a phase-2 subtree (a "unit") is collapsed on its
-/// own, into its own arrays, by the pool. The top's nodes are then laid out by the same depth-
-/// first walk, each unit taking the node and packet ranges its serial collapse would have taken
-/// at that point, and the units are copied in with their references moved by those offsets:
-/// the same nodes and packets, bit for bit, as Collapser from the root.
-struct ParallelCollapser {
-    const Node2* bin;
-    std::uint32_t topCount;                    // binary nodes [0, topCount) are the top's...
-    const std::vector<std::uint32_t>& subtreeOf;  // ... but those that are subtree i's root (else ~0u)
-    const std::vector<std::uint32_t>& base;    // subtree i's other nodes: [base[i], base[i] + used[i])
-    const std::vector<std::uint32_t>& used;
-
-    struct Unit {
-        std::uint32_t root = 0, nodeOffset = 0, packetOffset = 0;
-        std::uint32_t scratch = 0, bound = 0;  // its range in the scratch array: at most `bound` nodes
-        std::uint32_t nodes = 0, packets = 0;
-        std::vector<LeafSpan> leaves;
-    };
-    std::vector<Unit> units;
-    std::uint32_t topNodes = 0, scratchSize = 0;
-    std::vector<LeafSpan> topLeaves;
-    std::uint32_t nodeCount = 0, packetCount = 0;
-    std::size_t nextUnit = 0;
-
-    bool inUnit(std::uint32_t b) const { return b >= topCount || subtreeOf[b] != ~0u; }
-    /// The subtree that binary node b (inUnit) lies in.
-    std::size_t subtree(std::uint32_t b) const {
-        if (b < topCount) return subtreeOf[b];
-        return std::size_t(std::upper_bound(base.begin(), base.end(), b) - base.begin()) - 1;
-    }
-    /// Finds the units below the top node b, in depth-first order, and their scratch ranges:
-    /// a unit has at most as many wide nodes as its subtree has interior binary nodes.
-    void plan(std::uint32_t b) {
-        std::array<std::uint32_t, 4> kids;
-        const std::size_t n = openKids(bin, b, kids);
-        ++topNodes;
-        for (std::size_t i = 0; i < n; ++i) {
-            if (bin[kids[i]].count > 0) continue;
-            if (inUnit(kids[i])) {
-                Unit& unit = units.emplace_back();
-                unit.root = kids[i];
-                unit.scratch = scratchSize;
-                unit.bound = used[subtree(kids[i])] / 2 + 1;
-                scratchSize += unit.bound;
-            } else {
-                plan(kids[i]);
-            }
-        }
-    }
-    /// Wide nodes written in place into a range of an array.
-    struct Sink {
-        Bvh::Node* p;
-        std::uint32_t n = 0;
-        std::size_t size() const { return n; }
-        void emplace_back() { ++n; }
-        Bvh::Node& operator[](std::size_t i) { return p[i]; }
-    };
-    void collapseUnit(std::size_t u, Bvh::Node* scratch) {
-        Unit& unit = units[u];
-        Sink sink{scratch + unit.scratch};
-        Collapser<Sink> c{bin, sink, unit.leaves};
-        c.collapse(unit.root);
-        PRISM_CHECK(sink.n <= unit.bound);
-        unit.nodes = sink.n;
-        unit.packets = c.packets;
-    }
-    /// Lays out the top node b and the ranges of the units below it (after collapseUnit).
-    std::uint32_t place(std::uint32_t b, Bvh::Node* wide) {
-        std::array<std::uint32_t, 4> kids;
-        const std::size_t n = openKids(bin, b, kids);
-        const std::uint32_t self = nodeCount++;
-        initEmpty(wide[self]);
-        for (std::size_t i = 0; i < n; ++i) {
-            const Node2& c = bin[kids[i]];
-            setChildBox(wide[self], int(i), c.lo, c.hi);
-            std::uint32_t ref;
-            if (c.count > 0) {
-                ref = leafRef(c, topLeaves, packetCount);
-            } else if (inUnit(kids[i])) {
-                Unit& unit = units[nextUnit++];
-                unit.nodeOffset = ref = nodeCount;
-                unit.packetOffset = packetCount;
-                nodeCount += unit.nodes;
-                packetCount += unit.packets;
-            } else {
-                ref = place(kids[i], wide);
-            }
-            wide[self].child[i] = ref;
-        }
-        return self;
-    }
-    /// Copies unit u's nodes to their place, its references moved; moves its leaves' packets.
-    void copyUnit(std::size_t u, const Bvh::Node* scratch, Bvh::Node* wide) {
-        Unit& unit = units[u];
-        for (std::uint32_t j = 0; j < unit.nodes; ++j) {
-            Bvh::Node& node = wide[unit.nodeOffset + j];
-            std::memcpy(&node, &scratch[unit.scratch + j], sizeof node);  // the padding too (initEmpty's zeros)
-            for (std::uint32_t& ref : node.child) {
-                if (ref == Bvh::kEmpty) continue;
-                ref += ref & kLeafBit ? unit.packetOffset << kCountBits : unit.nodeOffset;
-            }
-        }
-        for (LeafSpan& leaf : unit.leaves) leaf.packet += unit.packetOffset;
-    }
-};
-
 }  // namespace
 
 Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOptions& options) {
@@ -847,38 +605,15 @@ Bvh Bvh::build(std::span<const Vec3> corners, ThreadPool& pool, const BvhBuildOp
     // packets.
     bvh.bounds_ = rootBox.aabb();
     bvh.triangleCount_ = n;
-    ParallelCollapser pc{bin.data(), topCount, subtreeOf, base, used};
-    if (bin[0].count > 0) {
-        // A single leaf.
-        bvh.nodes_.resize(1);
-        initEmpty(bvh.nodes_[0]);
-        setChildBox(bvh.nodes_[0], 0, bin[0].lo, bin[0].hi);
-        bvh.nodes_[0].child[0] = leafRef(bin[0], pc.topLeaves, pc.packetCount);
-    } else if (pc.inUnit(0)) {
-        // The root is a subtree's (a small mesh): collapsed here, as one unit.
-        bvh.nodes_.reserve(used[0] / 2 + 1);
-        Collapser<decltype(bvh.nodes_)> c{bin.data(), bvh.nodes_, pc.topLeaves};
-        c.collapse(0);
-        pc.packetCount = c.packets;
-    } else {
-        // The units into one scratch array (freed whole: its pages go back to the system).
-        pc.plan(0);
-        RawArray<Node> scratch(pc.scratchSize);
-        pool.parallelFor(int(pc.units.size()), [&](int u, int) { pc.collapseUnit(std::size_t(u), scratch.data()); });
-        std::size_t total = pc.topNodes;
-        for (const auto& unit : pc.units) total += unit.nodes;
-        bvh.nodes_.resize(total);
-        pc.place(0, bvh.nodes_.data());
-        pool.parallelFor(int(pc.units.size()), [&](int u, int) { pc.copyUnit(std::size_t(u), scratch.data(), bvh.nodes_.data()); });
-    }
+    CollapsedTree wide = collapse(bin.data(), topCount, subtreeOf, base, used, pool, bvh.nodes_);
     bin.reset();
 
     // Triangles in leaf order, four to a packet (every lane written below: nothing zeroed first),
     // one task per unit and one for the top's leaves.
-    bvh.packets_.resize(pc.packetCount);
-    bvh.primIds_.resize(std::size_t(pc.packetCount) * 4);
-    pool.parallelFor(int(pc.units.size() + 1), [&](int item, int) {
-        const std::vector<LeafSpan>& leaves = item == 0 ? pc.topLeaves : pc.units[std::size_t(item - 1)].leaves;
+    bvh.packets_.resize(wide.packets);
+    bvh.primIds_.resize(std::size_t(wide.packets) * 4);
+    pool.parallelFor(int(wide.leaves.size()), [&](int item, int) {
+        const std::vector<LeafSpan>& leaves = wide.leaves[std::size_t(item)];
         for (const LeafSpan& leaf : leaves) {
             for (std::uint32_t j = 0; j < leaf.count; ++j) {
                 Packet& p = bvh.packets_[leaf.packet + j / 4];
