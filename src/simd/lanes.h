@@ -150,7 +150,7 @@ template <int N> struct Int;
 template <int N> struct Float {
     static constexpr int kLanes = N;
     Raw<float, N> r;
-    Float() : r(splat<float, N>(0.0f)) {}
+    Float() = default;  // uninitialised, as a float (a traversal stack of them is not zeroed)
     Float(float x) : r(splat<float, N>(x)) {}  // NOLINT: a broadcast, as in scalar code
     explicit Float(Raw<float, N> raw) : r(raw) {}
     static Float load(const float* p) {
@@ -177,7 +177,7 @@ template <int N> struct Float {
 template <int N> struct Int {
     static constexpr int kLanes = N;
     Raw<std::int32_t, N> r;
-    Int() : r(splat<std::int32_t, N>(0)) {}
+    Int() = default;
     Int(std::int32_t x) : r(splat<std::int32_t, N>(x)) {}  // NOLINT: a broadcast
     explicit Int(Raw<std::int32_t, N> raw) : r(raw) {}
     static Int load(const std::int32_t* p) {
@@ -202,7 +202,7 @@ template <int N> struct Int {
 template <int N> struct Mask {
     static constexpr int kLanes = N;
     Raw<std::int32_t, N> r;
-    Mask() : r(splat<std::int32_t, N>(0)) {}
+    Mask() = default;
     explicit Mask(Raw<std::int32_t, N> raw) : r(raw) {}
     friend Mask operator&(Mask a, Mask b) { return Mask(a.r & b.r); }
     friend Mask operator|(Mask a, Mask b) { return Mask(a.r | b.r); }
@@ -320,6 +320,20 @@ template <int N> inline Float<N> gather(const float* base, Int<N> index) {
 /// The smallest lane (the lanes compared in a fixed tree: the same value on every path, for
 /// any input without NaN).
 template <int N> inline float hmin(Float<N> a) {
+#if !defined(PRISM_LANES_SCALAR)
+    if constexpr (N == 4 || N == 8) {
+        __m128 v;
+        if constexpr (N == 8) {
+            const __m256 w = reinterpret_cast<__m256>(a.r);
+            v = _mm_min_ps(_mm256_castps256_ps128(w), _mm256_extractf128_ps(w, 1));
+        } else {
+            v = reinterpret_cast<__m128>(a.r);
+        }
+        v = _mm_min_ps(v, _mm_movehl_ps(v, v));
+        v = _mm_min_ss(v, _mm_shuffle_ps(v, v, 1));
+        return _mm_cvtss_f32(v);
+    }
+#endif
     float m = a[0];
     for (int i = 1; i < N; ++i) m = a[i] < m ? a[i] : m;
     return m;
