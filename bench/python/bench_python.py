@@ -105,18 +105,27 @@ def window_to_z(np, d):
 # ---- one renderer per process ---------------------------------------------------------------------
 
 def run_prism(np, v, f, n, eyes, frames):
+    t0 = time.perf_counter()
     import prism
+    t1 = time.perf_counter()
     scene = prism.Scene()
     scene.add_mesh(v, f, normals=n, material=prism.Material(diffuse=(0.8, 0.7, 0.6)))
     scene.add_light(prism.Light.directional((-0.3, -0.5, -1)))
+    t2 = time.perf_counter()
     r = prism.Renderer(W, H, threads=0)
-    info = {"threads": r.threads, "render_ms": [], "arrays_ms": []}
+    # Where the first frame's time goes: the import, the scene (add_mesh), the Renderer, and the
+    # first frame's render and arrays (from Renderer.last_times).
+    info = {"threads": r.threads, "render_ms": [], "arrays_ms": [],
+            "first": {"import_ms": 1e3 * (t1 - t0), "scene_ms": 1e3 * (t2 - t1), "renderer_ms": 1e3 * (time.perf_counter() - t2)}}
 
     def frame(eye):
         out = r.render(scene, prism.Camera.look_at(eye, (0, 0, 0), fovy=FOVY, near=NEAR, far=FAR),
                        aovs=("color", "depth"))
         info["render_ms"].append(r.last_times["render_ms"])
         info["arrays_ms"].append(r.last_times["arrays_ms"])
+        if len(info["render_ms"]) == 1:
+            info["first"]["render_ms"] = r.last_times["render_ms"]
+            info["first"]["arrays_ms"] = r.last_times["arrays_ms"]
         return out.color, out.depth
     return frame, info
 
@@ -397,6 +406,9 @@ def main():
             a, fr = r["info"]["arrays_ms"], r["info"]["render_ms"]
             print(f"\n{r['name']}: of a frame's median, {fr:.2f} ms render and {a:.2f} ms making the fresh numpy arrays "
                   f"(allocate, flip rows, RGBA -> RGB, depth from distance): {100 * a / (a + fr):.1f} %")
+    if prism_row and "first" in prism_row["info"]:
+        ff = prism_row["info"]["first"]
+        print("\nprism's first frame (its best round): " + ", ".join(f"{k[:-3]} {v:.1f} ms" for k, v in ff.items()))
     if prism_row and fastest_frame:
         pf, pl = prism_row["frame_ms_median"] / fastest_frame, prism_row["own_first_s"] / fastest_first
         growth = prism_row["peak_mb"] - prism_row["rss_after_first_mb"]

@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <bit>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,10 @@
 #include <sstream>
 
 #include <unistd.h>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 #include <string>
 #include <vector>
 
@@ -560,6 +565,30 @@ unsigned aovMask(const py::object& aovs) {
     return mask;
 }
 
+#if defined(__x86_64__)
+/// RGBA -> RGB for four pixels a step with SSSE3's byte shuffle, storing 16 bytes of which the
+/// last 4 the next step overwrites; stops while a store still ends inside the row (6 pixels
+/// before its end). Returns the pixels done.
+__attribute__((target("ssse3"))) std::size_t packRgbSsse3(const Rgba8* src, std::uint8_t* dst, std::size_t w) {
+    const __m128i pick = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+    std::size_t x = 0;
+    for (; x + 6 <= w; x += 4) {
+        const __m128i px = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + x));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 3 * x), _mm_shuffle_epi8(px, pick));
+    }
+    return x;
+}
+#endif
+
+/// The pixels of a row that packRgbSsse3 packs where the CPU has SSSE3; 0 elsewhere.
+std::size_t packRgbSimd(const Rgba8* src, std::uint8_t* dst, std::size_t w) {
+#if defined(__x86_64__)
+    if (__builtin_cpu_supports("ssse3")) return packRgbSsse3(src, dst, w);
+#endif
+    (void)src, (void)dst, (void)w;
+    return 0;
+}
+
 /// Copies rows [y0, y1) of a bottom-row-first plane of `channels` values a pixel into `out`
 /// (top row first).
 template <typename T, typename U>
@@ -704,7 +733,16 @@ private:
             for (int y = y0; y < y1; ++y) {
                 const Rgba8* src = fb.color.data() + std::size_t(y) * W;
                 std::uint8_t* dst = colorPtr + std::size_t(height_ - 1 - y) * W * 3;
-                for (std::size_t x = 0; x < W; ++x) {
+                // Each pixel's four bytes R, G, B, A stored at 3x (little-endian Rgba8), the next
+                // pixel overwriting the A; the row's last pixel byte by byte, so no store crosses
+                // into another row (another band's).
+                std::size_t x = packRgbSimd(src, dst, W);
+                if constexpr (std::endian::native == std::endian::little)
+                    for (; x + 1 < W; ++x) {
+                        const std::uint32_t p = std::uint32_t(src[x]);
+                        std::memcpy(dst + 3 * x, &p, 4);
+                    }
+                for (; x < W; ++x) {
                     const Rgba8 p = src[x];
                     dst[3 * x] = std::uint8_t(p);
                     dst[3 * x + 1] = std::uint8_t(p >> 8);

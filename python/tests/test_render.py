@@ -193,7 +193,7 @@ def scene_file_args(path):
 @pytest.mark.parametrize("name,kind", [("lights.json", "raster"), ("teapot.json", "raster"), ("mirrors.json", "raycast")])
 def test_bytes_equal_the_clis_png_and_pfm(cli, root, tmp_path, name, kind):
     path = root / "scenes" / name
-    w, h = 160, 100
+    w, h = 161, 100  # an odd width: the vector and scalar paths of the RGBA -> RGB packing both run
     subprocess.run([cli, "render", str(path), "--width", str(w), "--height", str(h), "--renderer", kind, "-q",
                     "-o", str(tmp_path / "cli.png"), "--distance-out", str(tmp_path / "cli-dist.pfm"),
                     "--normal-out", str(tmp_path / "cli-n.pfm"), "--uv-out", str(tmp_path / "cli-uv.pfm")],
