@@ -31,11 +31,15 @@ __attribute__((target("avx2"))) std::size_t depthRowAvx2(const float* d, const d
     std::size_t x = 0;
     for (; x + 8 <= w; x += 8) {
         const __m256 dist = _mm256_loadu_ps(d + x);
+        const __m256 isInf = _mm256_cmp_ps(_mm256_andnot_ps(sign, dist), inf, _CMP_EQ_OQ);
+        if (_mm256_movemask_ps(isInf) == 0xff) {  // nothing drawn in these 8 pixels (the background)
+            _mm256_storeu_ps(out + x, _mm256_setzero_ps());
+            continue;
+        }
         const __m256d lo = _mm256_cvtps_pd(_mm256_castps256_ps128(dist)), hi = _mm256_cvtps_pd(_mm256_extractf128_ps(dist, 1));
         const __m256d slo = _mm256_sqrt_pd(_mm256_add_pd(_mm256_add_pd(_mm256_loadu_pd(pxx + x), yy), one));
         const __m256d shi = _mm256_sqrt_pd(_mm256_add_pd(_mm256_add_pd(_mm256_loadu_pd(pxx + x + 4), yy), one));
         const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_div_pd(hi, shi)), _mm256_cvtpd_ps(_mm256_div_pd(lo, slo)));
-        const __m256 isInf = _mm256_cmp_ps(_mm256_andnot_ps(sign, dist), inf, _CMP_EQ_OQ);
         _mm256_storeu_ps(out + x, _mm256_andnot_ps(isInf, z));
     }
     return x;
@@ -47,11 +51,15 @@ std::size_t depthRowSse2(const float* d, const double* pxx, double pyy, float* o
     std::size_t x = 0;
     for (; x + 4 <= w; x += 4) {
         const __m128 dist = _mm_loadu_ps(d + x);
+        const __m128 isInf = _mm_cmpeq_ps(_mm_andnot_ps(sign, dist), inf);
+        if (_mm_movemask_ps(isInf) == 0xf) {  // nothing drawn in these 4 pixels
+            _mm_storeu_ps(out + x, _mm_setzero_ps());
+            continue;
+        }
         const __m128d lo = _mm_cvtps_pd(dist), hi = _mm_cvtps_pd(_mm_movehl_ps(dist, dist));
         const __m128d slo = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_loadu_pd(pxx + x), yy), one));
         const __m128d shi = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_loadu_pd(pxx + x + 2), yy), one));
         const __m128 z = _mm_movelh_ps(_mm_cvtpd_ps(_mm_div_pd(lo, slo)), _mm_cvtpd_ps(_mm_div_pd(hi, shi)));
-        const __m128 isInf = _mm_cmpeq_ps(_mm_andnot_ps(sign, dist), inf);
         _mm_storeu_ps(out + x, _mm_andnot_ps(isInf, z));
     }
     return x;
