@@ -182,7 +182,10 @@ if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
     "max_triangles_np4|4|limit|--distribute sort-last"
     "stl_ranges_np3|3|same|@stl:90x40 --distribute sort-last --id-out @id.pfm --normal-out @n.pfm --samples 2"
     "stl_ranges_raycast_fit_np2|2|same|@stl:60x30 --distribute sort-last --renderer raycast --fit --depth-out @d.pfm"
-    "stl_ranges_max_triangles_np4|4|limit|@stl:150x80 --distribute sort-last")
+    "stl_ranges_max_triangles_np4|4|limit|@stl:150x80 --distribute sort-last"
+    "stl_scene_ranges_np3|3|same|@stlscene --distribute sort-last --id-out @id.pfm --normal-out @n.pfm --samples 2"
+    "stl_scene_ranges_raycast_np2|2|same|@stlscene --distribute sort-last --renderer raycast --depth-out @d.pfm"
+    "stl_scene_ranges_max_triangles_np4|4|limit|@stlscene --distribute sort-last")
   foreach(spec IN LISTS PRISM_MPI_TESTS)
     string(REPLACE "|" ";" parts "${spec}")
     list(GET parts 0 name)

@@ -36,7 +36,7 @@ endif()
 get_filename_component(PRISM_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 
 # The library: the same stage folders as the native build (CMakeLists.txt at the top).
-set(PRISM_STAGES util math geometry shading image scene raster raycast explain api)
+set(PRISM_STAGES util math geometry shading image scene raster raycast distributed explain api)
 set(PRISM_LIB_SOURCES)
 foreach(stage IN LISTS PRISM_STAGES)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${PRISM_ROOT}/src/${stage}/*.cpp)

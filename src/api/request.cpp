@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 
+#include "prism/distributed/share.h"
 #include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
 #include "prism/image/viewable.h"
@@ -87,6 +88,39 @@ void fitScene(Scene& scene) {
     }
 }
 
+/// The share of `file`'s scene that process share.rank of share.processes draws (sort-last):
+/// the meshes left unread (SceneFile::rangeMeshes) read by ranges for their part of it, the
+/// others cut (distributed::shareScene). The analytic objects and lines stay in every share's
+/// scene; SceneFile::share says whose they are.
+void cutToShare(SceneFile& file, const SceneRequest::ShareOf& share, const SceneLimits& limits) {
+    Scene& scene = file.scene;
+    std::vector<std::size_t> counts = distributed::meshTriangleCounts(scene);
+    std::vector<const SceneFile::RangeMesh*> unread(scene.meshes.size(), nullptr);
+    for (const SceneFile::RangeMesh& m : file.rangeMeshes) {
+        counts[m.instance] = m.triangles;
+        unread[m.instance] = &m;
+    }
+    const distributed::Share mine =
+        distributed::splitShares(counts, share.processes, distributed::kMinSplitTriangles)[std::size_t(share.rank)];
+    distributed::Share kept = mine;
+    kept.analytic = true;
+    bool ranges = false;
+    scene = distributed::shareScene(scene, kept, counts, [&](std::size_t i, std::size_t b, std::size_t e, MeshInstance& part) {
+        const SceneFile::RangeMesh& m = *unread[i];
+        ImportOptions opt;
+        opt.maxTriangles = limits.maxTriangles;
+        opt.allowOutsidePaths = limits.allowOutsidePaths;
+        opt.weighting = m.weighting;
+        opt.warnings = &file.warnings;
+        MeshFileRange r = loadMeshRange(m.path, b, e, opt);
+        if (m.fit) part.model = part.model * fitTransform(r.fileBounds);  // as the scene file fits a whole mesh
+        part.mesh = std::make_shared<const Mesh>(std::move(r.mesh));
+        ranges = true;
+    });
+    file.rangeMeshes.clear();
+    file.share = SceneFile::ShareLoaded{ranges, mine.analytic};
+}
+
 /// Width x height x samples against the limit, before any framebuffer is allocated.
 void checkPixels(const RenderSettings& s, std::size_t maxPixels) {
     const std::size_t n = std::size_t(s.width) * std::size_t(s.height) * std::size_t(std::max(s.samples, 1));
@@ -109,8 +143,27 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
     std::optional<Aabb> wholeBounds;  // of the whole mesh file, when only a range of it is read
     const bool meshInput = !rq.input.empty() && !isSceneFile(rq.input);
     if (rq.triangles && !meshInput) throw UsageError("only a mesh file is read by triangle ranges");
+    if (rq.triangles && rq.share) throw UsageError("give a share or a triangle range, not both");
+    if (rq.share && !(rq.share->processes >= 1 && rq.share->rank >= 0 && rq.share->rank < rq.share->processes))
+        throw UsageError("a share's rank must lie in 0 .. processes - 1");
+    // The triangles of a mesh file input to read: the request's, or its share's where the file
+    // can be read by ranges.
+    std::optional<SceneRequest::TriangleRange> range = rq.triangles;
+    if (rq.share && meshInput)
+        if (const std::optional<std::size_t> n = rangeReadableTriangles(rq.input)) {
+            const std::vector<std::size_t> counts{*n};
+            const distributed::Share mine =
+                distributed::splitShares(counts, rq.share->processes, distributed::kMinSplitTriangles)[std::size_t(rq.share->rank)];
+            range = SceneRequest::TriangleRange{mine.begin, mine.end};
+        }
     if (rq.input.empty()) file = demoSceneFile();
-    else if (!meshInput) file = loadSceneFile(rq.input, rq.limits);
+    else if (!meshInput) {
+        SceneLimits limits = rq.limits;
+        // A share's mesh files are read when the share is known, below; --fit and generated
+        // texture coordinates need whole meshes.
+        limits.rangeMeshes = rq.share && !rq.fit && !rq.textures.uv;
+        file = loadSceneFile(rq.input, limits);
+    }
     else {
         ImportOptions importOptions;
         importOptions.scene = &imported;
@@ -122,10 +175,10 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
         importOptions.maxTextureSize = rq.limits.maxTextureSize;
         MeshInstance inst;
         std::shared_ptr<Mesh> mesh;
-        if (rq.triangles) {
-            MeshFileRange part = loadMeshRange(rq.input, rq.triangles->begin, rq.triangles->end, importOptions);
+        if (range) {
+            MeshFileRange part = loadMeshRange(rq.input, range->begin, range->end, importOptions);
             wholeBounds = part.fileBounds;
-            inst.firstId = std::int64_t(rq.triangles->begin);
+            inst.firstId = std::int64_t(range->begin);
             mesh = std::make_shared<Mesh>(std::move(part.mesh));
         } else {
             mesh = std::make_shared<Mesh>(loadMesh(rq.input, importOptions));
@@ -226,6 +279,10 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
     for (std::size_t i = 0; i < file.cameras.size(); ++i)
         check(file.cameras[i], rq.input + ": /cameras/" + std::to_string(i));
     checkPixels(s, rq.maxPixels);
+    if (rq.share) {
+        if (meshInput && range) file.share = SceneFile::ShareLoaded{true, true};  // read as its share
+        else cutToShare(file, *rq.share, rq.limits);
+    }
     if (s.bounces > rq.limits.maxDepth)
         throw Error("the scene asks for " + std::to_string(s.bounces) + " bounces, over --max-depth " +
                     std::to_string(rq.limits.maxDepth));

@@ -75,10 +75,9 @@ int runDistributed(const DistributedJob& job) {
     const int rank = session.rank(), N = session.size();
     try {
         SceneFile file;
-        bool ownShare = false;  // the scene is this process's share already (read by ranges)
         session.step([&] {
             failOnPurpose(rank, "load");
-            ownShare = job.load(file, rank, N);
+            job.load(file, rank, N);
             if (job.orbit > 0 && !file.cameras.empty())
                 throw UsageError("--orbit: the scene file has a \"cameras\" list, which gives the frames; leave out --orbit");
             if (job.mode == Mode::Frames && job.orbit <= 0 && file.cameras.empty())
@@ -171,14 +170,16 @@ int runDistributed(const DistributedJob& job) {
                     drawn.polylines.clear();
                     drawn.curves.clear();
                 }
-                if (ownShare) {
-                    share = std::move(drawn);
-                    for (const MeshInstance& m : share.meshes) triangles += m.mesh ? m.mesh->triangleCount() : 0;
-                } else {
-                    const std::vector<Share> shares = splitShares(meshTriangleCounts(drawn), N, kMinSplitTriangles);
-                    share = shareScene(drawn, shares[std::size_t(rank)]);
-                    triangles = shares[std::size_t(rank)].triangles();
+                // loadScene cut the meshes to this process's share and kept the rest whole.
+                PRISM_CHECK(file.share);
+                share = std::move(drawn);
+                if (!file.share->analytic) {
+                    share.spheres.clear();
+                    share.planes.clear();
+                    share.polylines.clear();
+                    share.curves.clear();
                 }
+                for (const MeshInstance& m : share.meshes) triangles += m.mesh ? m.mesh->triangleCount() : 0;
                 if (!raycast)  // the rasterizer's spheres and planes are triangles, the ray caster's exact
                     for (const MeshInstance& m : tessellateAnalytic(share)) triangles += m.mesh->triangleCount();
                 geometryBytes = meshBytes(share);
@@ -222,7 +223,7 @@ int runDistributed(const DistributedJob& job) {
             const std::vector<double> gms = session.gather(times.gatherMs);
             const std::vector<double> wms = session.gather(times.workMs);
             const std::vector<double> bytes = session.gather(double(sent));
-            const std::vector<double> ranges = session.gather(ownShare ? 1.0 : 0.0);
+            const std::vector<double> ranges = session.gather(file.share && file.share->ranges ? 1.0 : 0.0);
             if (rank == 0)
                 for (int r = 0; r < N; ++r)
                     std::printf("rank=%d mode=%s triangles=%.0f read=%s geometry_mib=%.1f peak_rss_mib=%.1f render_ms=%.3f "

@@ -16,10 +16,10 @@ namespace prism::cli {
 struct DistributedJob {
     distributed::Mode mode = distributed::Mode::SortLast;
     /// Builds the scene, its settings and the renderer kind; run by every process (may throw).
-    /// Returns true when the scene is already this process's sort-last share (a mesh file read
-    /// by ranges: only its share's triangles were read, their ids global); false when it is the
-    /// whole scene.
-    std::function<bool(SceneFile& file, int rank, int processes)> load;
+    /// For sort-last it loads this process's share (SceneRequest::share: SceneFile::share set,
+    /// the triangles of the share only, ids global, the analytic objects and lines whole);
+    /// otherwise the whole scene.
+    std::function<void(SceneFile& file, int rank, int processes)> load;
     /// Writes the outputs of one image (frame -1) or of frame i (of --orbit or of the scene
     /// file's camera list), made with `camera`, atomically: on rank 0, or (frames) on the
     /// process that rendered the frame.

@@ -420,18 +420,11 @@ static int runRenderDistributed(const Options& o) {
     RenderSettings settings;
     job.load = [&](SceneFile& file, int rank, int processes) {
         SceneRequest mine = o.request;
-        bool ownShare = false;
         if (job.mode == distributed::Mode::SortLast) {
+            // This process loads only its share (the mesh files that can be read by ranges, only
+            // their part of the file).
             mine.limits.maxTriangles = o.request.limits.maxTriangles * std::size_t(processes);
-            // A mesh file that can be read by ranges: this process reads only its share of it.
-            if (!mine.input.empty() && !isSceneFile(mine.input))
-                if (const std::optional<std::size_t> n = rangeReadableTriangles(mine.input)) {
-                    const std::vector<std::size_t> counts{*n};
-                    const distributed::Share s =
-                        distributed::splitShares(counts, processes, distributed::kMinSplitTriangles)[std::size_t(rank)];
-                    mine.triangles = SceneRequest::TriangleRange{s.begin, s.end};
-                    ownShare = true;
-                }
+            mine.share = SceneRequest::ShareOf{rank, processes};
         }
         file = loadScene(mine);
         checkOutputsAgainstInputs(o.outputs, file.inputFiles, file.cameras.empty() ? o.orbit : int(file.cameras.size()));
@@ -444,7 +437,6 @@ static int runRenderDistributed(const Options& o) {
         if (const char* simd = std::getenv("PRISM_SIMD"); simd && std::string(simd) == "0") file.settings.simd = false;
         cameraOnly.camera = file.scene.camera;
         settings = file.settings;
-        return ownShare;
     };
     job.write = [&](const Framebuffer& fb, int frame, const Camera& camera) {
         cameraOnly.camera = camera;

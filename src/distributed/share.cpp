@@ -57,7 +57,11 @@ std::vector<Share> splitShares(std::span<const std::size_t> meshTriangles, int r
     return shares;
 }
 
-Scene shareScene(const Scene& scene, const Share& share) {
+Scene shareScene(const Scene& scene, const Share& share) { return shareScene(scene, share, meshTriangleCounts(scene), {}); }
+
+Scene shareScene(const Scene& scene, const Share& share, std::span<const std::size_t> meshTriangles,
+                 const PartReader& readPart) {
+    PRISM_CHECK(meshTriangles.size() == scene.meshes.size());
     Scene out;
     out.camera = scene.camera;
     out.lights = scene.lights;
@@ -65,16 +69,20 @@ Scene shareScene(const Scene& scene, const Share& share) {
     out.materials = scene.materials;
     out.textures = scene.textures;
     out.background = scene.background;
-    const PrimitiveIds ids = primitiveIds(scene);
+    const PrimitiveIds ids = primitiveIds(scene, meshTriangles);
     std::size_t first = 0;
     for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
         const MeshInstance& inst = scene.meshes[i];
-        const std::size_t n = inst.mesh ? inst.mesh->triangleCount() : 0;
+        const std::size_t n = meshTriangles[i];
         const std::size_t b = std::max(first, share.begin), e = std::min(first + n, share.end);
         if (b < e) {
             MeshInstance part = inst;
-            if (b != first || e != first + n)
+            if (!inst.mesh || inst.mesh->triangleCount() != n) {
+                PRISM_CHECK(readPart);
+                readPart(i, b - first, e - first, part);
+            } else if (b != first || e != first + n) {
                 part.mesh = std::make_shared<const Mesh>(triangleRange(*inst.mesh, b - first, e - first));
+            }
             part.firstId = ids.firstOfMesh[i] + std::int64_t(b - first);
             out.meshes.push_back(std::move(part));
         }

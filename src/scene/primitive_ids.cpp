@@ -2,16 +2,23 @@
 
 #include <algorithm>
 
+#include "prism/util/error.h"
+
 namespace prism {
 
-PrimitiveIds primitiveIds(const Scene& scene) {
+PrimitiveIds primitiveIds(const Scene& scene) { return primitiveIds(scene, {}); }
+
+PrimitiveIds primitiveIds(const Scene& scene, std::span<const std::size_t> meshTriangles) {
+    PRISM_CHECK(meshTriangles.empty() || meshTriangles.size() == scene.meshes.size());
     PrimitiveIds ids;
     std::int64_t next = 0;
     ids.firstOfMesh.reserve(scene.meshes.size());
-    for (const MeshInstance& inst : scene.meshes) {
+    for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+        const MeshInstance& inst = scene.meshes[i];
         if (inst.firstId >= 0) next = inst.firstId;
         ids.firstOfMesh.push_back(next);
-        if (inst.mesh) next += std::int64_t(inst.mesh->triangleCount());
+        if (!meshTriangles.empty()) next += std::int64_t(meshTriangles[i]);
+        else if (inst.mesh) next += std::int64_t(inst.mesh->triangleCount());
     }
     if (scene.firstAnalyticId >= 0) next = scene.firstAnalyticId;
     ids.firstSphere = next;

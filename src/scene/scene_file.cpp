@@ -20,6 +20,7 @@
 #include "prism/geometry/primitives.h"
 #include "prism/geometry/teapot.h"
 #include "prism/scene/import.h"
+#include "prism/scene/import_range.h"
 #include "prism/scene/texturing.h"
 #include "prism/util/error.h"
 #include "prism/util/input_file.h"
@@ -722,6 +723,29 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         opt.maxTriangles = L.limits.maxTriangles - L.triangles;
         if (n.has("normals"))
             opt.weighting = n["normals"].choice<NormalWeighting>({{"area", NormalWeighting::Area}, {"angle", NormalWeighting::Angle}});
+        const bool fit = n.has("fit") && n["fit"].boolean();
+        if (L.limits.rangeMeshes && uv == UvMapping::Mesh) {
+            // Left for loadScene to read a share of (SceneLimits::rangeMeshes).
+            std::optional<std::size_t> triangles;
+            try {
+                triangles = rangeReadableTriangles(path, opt);
+            } catch (const Error& e) {
+                n["file"].fail(e.what());
+            }
+            if (triangles) {
+                addTriangles(L, *triangles, n["file"]);
+                L.out.inputFiles.push_back(path);
+                MeshInstance inst;
+                inst.mesh = std::make_shared<const Mesh>();
+                inst.model = Mat4(model);
+                inst.material = material;
+                inst.shade = shade;
+                inst.fromFile = true;
+                L.out.rangeMeshes.push_back({scene.meshes.size(), path, *triangles, opt.weighting, fit});
+                scene.meshes.push_back(inst);
+                return;
+            }
+        }
         std::shared_ptr<const Mesh> mesh;
         const std::string key = path + (opt.weighting == NormalWeighting::Angle ? "#angle" : "");
         if (auto it = L.meshCache.find(key); it != L.meshCache.end()) mesh = it->second;
@@ -742,7 +766,6 @@ void readObject(const Node& n, const Mat4d& parent, Loader& L, const std::string
         MeshInstance inst;
         inst.mesh = mesh;
         // "fit": first centre the mesh's box on the origin and scale its largest extent to 2.
-        const bool fit = n.has("fit") && n["fit"].boolean();
         inst.model = fit ? Mat4(model) * fitTransform(mesh->bounds()) : Mat4(model);
         inst.material = material;
         inst.shade = shade;

@@ -95,6 +95,22 @@ for a in "$@"; do
     @demo) input=(--width 160 --height 120) ;;
     @scene:*) input=("$dir/${a#@scene:}.json") ;;
     @stl:*) input=("$dir/torus.stl"); stl "$dir/torus.stl" "${a#@stl:}" ;;
+    @stlscene)  # a scene file naming two binary STL meshes (read by ranges) among other objects
+      input=("$dir/stls.json"); stl "$dir/a.stl" 90x40; stl "$dir/b.stl" 60x30
+      cat > "$dir/stls.json" <<'JSON'
+{
+  "camera": {"eye": [0, 3, 5], "target": [0, 0, 0], "fovy": 45},
+  "render": {"width": 160, "height": 120},
+  "lights": [{"type": "point", "position": [3, 5, 4]}],
+  "objects": [
+    {"type": "cube", "size": 0.5, "transform": {"translate": [0, 1.2, 0]}},
+    {"type": "mesh", "file": "a.stl", "transform": {"translate": [-1, 0, 0]}},
+    {"type": "mesh", "file": "b.stl", "fit": true, "normals": "angle", "transform": {"translate": [1.2, 0, 0]}},
+    {"type": "sphere", "center": [0, -0.5, 1], "radius": 0.4}
+  ]
+}
+JSON
+      ;;
     @*) outputs+=("${a#@}"); rest+=("$a") ;;
     *) rest+=("$a") ;;
   esac
@@ -180,7 +196,7 @@ case "$check" in
     [[ $(grep -c '^rank=.*peak_rss_mib=' "$dir/stats.txt") -eq $np ]] || fail "expected $np rank lines"
     awk -v l="$limit" '/^rank=/ { for (i = 1; i <= NF; ++i) if ($i ~ /^triangles=/) { split($i, t, "="); if (t[2] + 0 > l) bad = 1 } }
                        END { exit bad }' "$dir/stats.txt" || fail "a share is over the limit"
-    if [[ ${input[0]} == *.stl ]]; then  # each process read only its share of the file
+    if [[ ${input[0]} == *.stl || ${input[0]} == */stls.json ]]; then  # each process read only its share of the files
       [[ $(grep -c '^rank=.* read=ranges ' "$dir/stats.txt") -eq $np ]] || fail "expected every process to read by ranges"
     fi
     echo "$total triangles over --max-triangles $limit: rendered by $np processes, same bytes"

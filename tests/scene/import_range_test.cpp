@@ -2,6 +2,7 @@
 // for byte, as loading the whole file and cutting the range out of it, for every range.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -157,4 +158,66 @@ TEST(ImportRange, ALoadedShareIsTheWholeScenesShare) {
     SceneRequest demo;
     demo.triangles = SceneRequest::TriangleRange{0, 1};
     EXPECT_NE(test::errorOf([&] { (void)loadScene(demo); }).find("only a mesh file"), std::string::npos);
+}
+
+TEST(ImportRange, AScenesShareReadsItsMeshFilesByRanges) {
+    // loadScene with a share of a scene file: the binary STL meshes are read by ranges (one
+    // with "fit", one with angle-weighted normals), the cube is cut; the meshes equal the
+    // share scene of the whole load, with the global ids; the sphere stays in every share, the
+    // last one drawing it.
+    test::TempDir dir;
+    // (Over kMinSplitTriangles each, so that shares cut them.)
+    dir.write("a.stl", rangeTestStl(rangeTestGrid(60, 40)));
+    dir.write("b.stl", rangeTestStl(rangeTestGrid(50, 45)));
+    const std::string scene = dir.write("s.json", R"({
+      "camera": {"eye": [0, 3, 30], "target": [0, 0, 0]},
+      "objects": [
+        {"type": "cube", "size": 0.5},
+        {"type": "mesh", "file": "a.stl", "transform": {"translate": [-1, 0, 0]}},
+        {"type": "sphere", "center": [0, -0.5, 1], "radius": 0.4},
+        {"type": "mesh", "file": "b.stl", "fit": true, "normals": "angle", "transform": {"rotate": {"angle": 30, "axis": [0, 1, 0]}}}
+      ]})");
+    SceneRequest rq;
+    rq.input = scene;
+    const SceneFile all = loadScene(rq);
+    ASSERT_FALSE(all.share);
+    const std::vector<std::size_t> counts = distributed::meshTriangleCounts(all.scene);
+    ASSERT_EQ(counts.size(), 3u);
+    for (int processes : {1, 2, 3, 5}) {
+        const std::vector<distributed::Share> shares = distributed::splitShares(counts, processes, distributed::kMinSplitTriangles);
+        for (int rank = 0; rank < processes; ++rank) {
+            SCOPED_TRACE("process " + std::to_string(rank) + " of " + std::to_string(processes));
+            SceneRequest part = rq;
+            part.share = SceneRequest::ShareOf{rank, processes};
+            const SceneFile mine = loadScene(part);
+            distributed::Share sh = shares[std::size_t(rank)];
+            ASSERT_TRUE(mine.share);
+            EXPECT_EQ(mine.share->analytic, sh.analytic);
+            EXPECT_EQ(mine.share->ranges, sh.end > counts[0]);  // it reaches a.stl or b.stl
+            sh.analytic = true;  // (kept in every share's scene)
+            const Scene expected = distributed::shareScene(all.scene, sh);
+            ASSERT_EQ(mine.scene.meshes.size(), expected.meshes.size());
+            for (std::size_t i = 0; i < expected.meshes.size(); ++i) {
+                expectSameRangeMesh(*mine.scene.meshes[i].mesh, *expected.meshes[i].mesh);
+                EXPECT_EQ(mine.scene.meshes[i].firstId, expected.meshes[i].firstId);
+                EXPECT_EQ(std::memcmp(&mine.scene.meshes[i].model, &expected.meshes[i].model, sizeof(Mat4)), 0);
+            }
+            EXPECT_EQ(mine.scene.spheres.size(), 1u);
+            EXPECT_EQ(mine.scene.firstAnalyticId, expected.firstAnalyticId);
+            // Every file is still known, so that no output replaces one of them.
+            for (const char* f : {"/a.stl", "/b.stl"})
+                EXPECT_NE(std::find(mine.inputFiles.begin(), mine.inputFiles.end(), dir.path() + f), mine.inputFiles.end()) << f;
+        }
+    }
+    // A mesh file input with a share: read by ranges, its share.
+    SceneRequest mesh;
+    mesh.input = dir.path() + "/a.stl";
+    mesh.share = SceneRequest::ShareOf{1, 2};
+    const SceneFile half = loadScene(mesh);
+    ASSERT_TRUE(half.share && half.share->ranges);
+    SceneRequest whole;
+    whole.input = mesh.input;
+    EXPECT_LT(half.scene.meshes[0].mesh->triangleCount(), loadScene(whole).scene.meshes[0].mesh->triangleCount());
+    mesh.share = SceneRequest::ShareOf{2, 2};
+    EXPECT_NE(test::errorOf([&] { (void)loadScene(mesh); }).find("rank"), std::string::npos);
 }

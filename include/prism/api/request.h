@@ -53,6 +53,16 @@ struct SceneRequest {
         std::size_t begin = 0, end = 0;
     };
     std::optional<TriangleRange> triangles;
+    /// Sort-last rendering (docs/DISTRIBUTED.md): process `rank` of `processes` loads only its
+    /// share of the scene's drawing order (distributed::splitShares). Mesh files that can be read
+    /// by ranges (rangeReadableTriangles), given as the input or named by a scene file's mesh
+    /// objects, are read only for the share's triangles; other meshes are read whole and cut.
+    /// Not with `triangles`; with `fit` a scene file's meshes are read whole (the fit needs every
+    /// bound). SceneFile::share says what was read.
+    struct ShareOf {
+        int rank = 0, processes = 1;
+    };
+    std::optional<ShareOf> share;
 
     bool fit = false;  ///< move the bounds' centre to the origin and scale the largest extent to 2
     // The camera. A mesh file is framed with fovy and eye (if given); target, near and far then

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -55,6 +56,13 @@ std::vector<std::size_t> meshTriangleCounts(const Scene& scene);
 /// share.analytic (ids kept through Scene::firstAnalyticId); camera, lights, materials and
 /// textures as they are.
 Scene shareScene(const Scene& scene, const Share& share);
+/// shareScene for a scene whose meshes are not all read (SceneFile::rangeMeshes):
+/// meshTriangles[i] is mesh i's triangle count in the whole scene, and where an instance holds
+/// fewer, readPart(i, b, e, part) puts triangles [b, e) of mesh i into `part` (a copy of the
+/// instance: its mesh, and its model where that depends on the whole mesh).
+using PartReader = std::function<void(std::size_t mesh, std::size_t begin, std::size_t end, MeshInstance& part)>;
+Scene shareScene(const Scene& scene, const Share& share, std::span<const std::size_t> meshTriangles,
+                 const PartReader& readPart);
 
 /// Whether sort-last compositing gives the single-process bytes for this scene and settings;
 /// the reason when not (anti-aliased lines and curves blend with what is under them).

@@ -14,7 +14,9 @@
 // are Framebuffer::kAovLine (-2) where they write depth.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "prism/scene/scene.h"
@@ -28,6 +30,9 @@ struct PrimitiveIds {
 };
 
 PrimitiveIds primitiveIds(const Scene& scene);
+/// The same with mesh i counted as meshTriangles[i] triangles, whatever its instance holds
+/// (a scene whose meshes are not all read yet: SceneFile::rangeMeshes). Empty: as above.
+PrimitiveIds primitiveIds(const Scene& scene, std::span<const std::size_t> meshTriangles);
 
 /// The object an id of the triangle id AOV belongs to, for instance masks in one pass: mesh
 /// instance i (Scene::meshes[i]) for its triangles' ids, then meshes.size() + j for sphere j and

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "prism/geometry/normals.h"
 #include "prism/image/image_io.h"
 #include "prism/scene/scene.h"
 
@@ -40,6 +41,27 @@ struct SceneFile {
     /// The texture memory the scene's textures took (TextureBudget::used), so a caller adding
     /// more textures can go on counting against the same limit.
     std::uint64_t textureBytes = 0;
+    /// The mesh objects left unread (SceneLimits::rangeMeshes): files loadMeshRange reads by
+    /// ranges (prism/scene/import_range.h). The instance scene.meshes[instance] holds an empty
+    /// mesh in their place, with the object's placement, material and shading; loadScene reads
+    /// the part of the file in a process's share (SceneRequest::share) into it.
+    struct RangeMesh {
+        std::size_t instance = 0;
+        std::string path;
+        std::size_t triangles = 0;  ///< the file's, counted against SceneLimits::maxTriangles
+        NormalWeighting weighting = NormalWeighting::Area;
+        bool fit = false;  ///< the object's "fit": true, applied from the whole file's bounds
+    };
+    std::vector<RangeMesh> rangeMeshes;
+    /// Set by loadScene for one process's share of a sort-last render (SceneRequest::share):
+    /// the scene holds only the share's triangles; `ranges` says whether any mesh file was read
+    /// by ranges; `analytic` whether the share draws the analytic objects and lines, which the
+    /// scene still holds in every share (what is drawn over the composite is decided from them).
+    struct ShareLoaded {
+        bool ranges = false;
+        bool analytic = false;
+    };
+    std::optional<ShareLoaded> share;
 };
 
 /// Limits, so a hostile scene gives an error instead of exhausting memory or the stack
@@ -64,6 +86,10 @@ struct SceneLimits {
     /// Texture memory of the whole scene (every image decoded, with its mip chain; procedural
     /// patterns too), counted from each image's header before it is decoded (TextureBudget).
     std::uint64_t maxTextureBytes = kDefaultMaxTextureBytes;
+    /// Leave the mesh objects whose file can be read by ranges unread (SceneFile::rangeMeshes),
+    /// so that a process of a sort-last render reads only its share of them. Not for objects
+    /// with a "uv" mapping (computed over the whole mesh): they are read whole.
+    bool rangeMeshes = false;
 };
 /// The highest maxTextureSize accepted (`prism render --max-texture-size`): 65536^2 RGBA8
 /// texels would be 16 GiB before the mip chain.
