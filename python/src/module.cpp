@@ -30,6 +30,7 @@
 #include "prism/explain/pixel.h"
 #include "prism/explain/point.h"
 #include "prism/explain/ray.h"
+#include "prism/explain/texture.h"
 #include "prism/math/chain.h"
 #include "prism/prism.h"
 #include "prism/raster/renderer.h"
@@ -128,7 +129,10 @@ std::array<double, N> numbers(const py::handle& value, const char* name) {
     const py::array_t<double, py::array::c_style | py::array::forcecast> a = [&] {
         try {
             return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(asArray(value));
-        } catch (const py::error_already_set&) {
+        } catch (const py::error_already_set& e) {
+            // Only a value numpy cannot take is the caller's mistake; anything else (numpy
+            // missing: ImportError) is raised as it is.
+            if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError)) throw;
             throw py::value_error(std::string(name) + ": expected " + std::to_string(N) + " numbers");
         }
     }();
@@ -405,54 +409,72 @@ int addTextureMap(Scene& scene, const PyTexture& t) {
     return int(scene.textures.size()) - 1;
 }
 
+/// Reads an (N, 3) float32 or float64 array row by row: float32 and float64 C-ordered arrays in
+/// place (no float64 copy of float32 input), anything else converted as floatRows does. Calls
+/// `size(N)` first, then `row(i, x, y, z)`. Returns N.
+template <typename Size, typename Row>
+py::ssize_t float3Rows(const py::handle& value, const char* name, Size&& size, Row&& row) {
+    const py::array a = asArray(value);
+    auto each = [&](const auto& arr) {
+        const py::ssize_t count = arr.shape(0);
+        size(count);
+        const auto* d = arr.data();
+        for (py::ssize_t i = 0; i < count; ++i) row(i, double(d[3 * i]), double(d[3 * i + 1]), double(d[3 * i + 2]));
+        return count;
+    };
+    if (a.ndim() == 2 && a.shape(1) == 3 && a.dtype().is(py::dtype::of<float>()))
+        return each(py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a));
+    return each(floatRows(a, name, {3}));
+}
+
 int addMeshArrays(PyScene& ps, const py::object& vertices, const py::object& faces, const py::object& normals,
                   const py::object& uvs, const py::object& colors, const std::optional<PyMaterial>& material,
                   const py::object& transform, const std::optional<std::string>& shade) {
     Mesh mesh;
-    const auto v = floatRows(vertices, "vertices", {3});
-    const py::ssize_t n = v.shape(0);
-    mesh.positions.resize(std::size_t(n));
-    {
-        const double* d = v.data();
-        for (py::ssize_t i = 0; i < n; ++i) {
-            const double x = d[3 * i], y = d[3 * i + 1], z = d[3 * i + 2];
-            if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-                throw py::value_error("vertices: row " + std::to_string(i) + " has a NaN or infinite coordinate");
-            mesh.positions[std::size_t(i)] = Vec3(float(x), float(y), float(z));
-        }
-    }
+    const py::ssize_t n = float3Rows(vertices, "vertices", [&](py::ssize_t count) { mesh.positions.resize(std::size_t(count)); },
+                                     [&](py::ssize_t i, double x, double y, double z) {
+        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+            throw py::value_error("vertices: row " + std::to_string(i) + " has a NaN or infinite coordinate");
+        mesh.positions[std::size_t(i)] = Vec3{float(x), float(y), float(z)};
+    });
     const py::array f = asArray(faces);
     if (f.ndim() != 2 || f.shape(1) != 3) throw py::value_error("faces: expected shape (M, 3), got " + shapeText(f));
     if (!isInteger(f) && !(f.size() == 0 && isFloat(f)))
         throw py::value_error("faces: expected an integer array (int32 or int64), got dtype " + dtypeName(f));
-    const auto fi = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(f);
-    const py::ssize_t m = fi.shape(0);
-    mesh.indices.resize(std::size_t(m) * 3);
-    {
-        const std::int64_t* d = fi.data();
+    auto readFaces = [&](const auto& fi) {
+        const py::ssize_t m = fi.shape(0);
+        mesh.indices.resize(std::size_t(m) * 3);
+        const auto* d = fi.data();
         for (py::ssize_t i = 0; i < 3 * m; ++i) {
-            if (d[i] < 0 || d[i] >= n)
-                throw py::value_error("faces: row " + std::to_string(i / 3) + " refers to vertex " + std::to_string(d[i]) +
+            const std::int64_t k = std::int64_t(d[i]);
+            if (k < 0 || k >= n)
+                throw py::value_error("faces: row " + std::to_string(i / 3) + " refers to vertex " + std::to_string(k) +
                                       ", but there are " + std::to_string(n) + " vertices (0 .. " +
                                       std::to_string(n - 1) + ")");
-            mesh.indices[std::size_t(i)] = std::uint32_t(d[i]);
+            mesh.indices[std::size_t(i)] = std::uint32_t(k);
         }
-    }
+    };
+    // int32 faces are read in place (no int64 copy); other integer types are converted.
+    if (f.dtype().is(py::dtype::of<std::int32_t>()))
+        readFaces(py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(f));
+    else
+        readFaces(py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(f));
     auto sameCount = [&](const py::array& a, const char* name) {
         if (a.shape(0) != n)
             throw py::value_error(std::string(name) + ": " + std::to_string(a.shape(0)) + " rows for " + std::to_string(n) +
                                   " vertices");
     };
     if (!normals.is_none()) {
-        const auto a = floatRows(normals, "normals", {3});
-        sameCount(a, "normals");
-        mesh.normals.resize(std::size_t(n));
-        for (py::ssize_t i = 0; i < n; ++i) {
-            const Vec3 nv(float(a.at(i, 0)), float(a.at(i, 1)), float(a.at(i, 2)));
+        float3Rows(normals, "normals", [&](py::ssize_t count) {
+            if (count != n)
+                throw py::value_error("normals: " + std::to_string(count) + " rows for " + std::to_string(n) + " vertices");
+            mesh.normals.resize(std::size_t(n));
+        }, [&](py::ssize_t i, double x, double y, double z) {
+            const Vec3 nv{float(x), float(y), float(z)};
             if (!std::isfinite(nv.x) || !std::isfinite(nv.y) || !std::isfinite(nv.z))
                 throw py::value_error("normals: row " + std::to_string(i) + " is not finite");
             mesh.normals[std::size_t(i)] = nv;
-        }
+        });
     }
     if (!uvs.is_none()) {
         const auto a = floatRows(uvs, "uvs", {2});
@@ -538,13 +560,14 @@ unsigned aovMask(const py::object& aovs) {
     return mask;
 }
 
-/// Copies a bottom-row-first plane of `channels` values a pixel into `out` (top row first).
+/// Copies rows [y0, y1) of a bottom-row-first plane of `channels` values a pixel into `out`
+/// (top row first).
 template <typename T, typename U>
-void flipRows(const std::vector<U>& plane, T* out, int width, int height, int channels) {
+void flipRows(const std::vector<U>& plane, T* out, int width, int height, int channels, int y0, int y1) {
     static_assert(sizeof(U) == sizeof(T) * 1 || sizeof(U) % sizeof(T) == 0);
     const std::size_t row = std::size_t(width) * std::size_t(channels);
     const T* src = reinterpret_cast<const T*>(plane.data());
-    for (int y = 0; y < height; ++y)
+    for (int y = y0; y < y1; ++y)
         std::memcpy(out + std::size_t(height - 1 - y) * row, src + std::size_t(y) * row, row * sizeof(T));
 }
 
@@ -648,37 +671,14 @@ public:
             }
             const auto t2 = Clock::now();
             const Framebuffer& fb = image_.framebuffer();
-            const std::size_t n = std::size_t(W) * std::size_t(H);
-            if (colorPtr)
-                for (int y = 0; y < height_; ++y) {
-                    const Rgba8* src = fb.color.data() + std::size_t(y) * std::size_t(W);
-                    std::uint8_t* dst = colorPtr + std::size_t(height_ - 1 - y) * std::size_t(W) * 3;
-                    for (int x = 0; x < width_; ++x) {
-                        const Rgba8 p = src[x];
-                        dst[3 * x] = std::uint8_t(p);
-                        dst[3 * x + 1] = std::uint8_t(p >> 8);
-                        dst[3 * x + 2] = std::uint8_t(p >> 16);
-                    }
-                }
-            if (depthPtr) {
-                depthAlongAxis(cam, width_, height_, fb.distance, scratchFloat_);
-                flipRows(scratchFloat_, depthPtr, width_, height_, 1);
-            }
-            if (distancePtr) flipRows(fb.distance, distancePtr, width_, height_, 1);
-            if (normalPtr) {
-                flipRows(fb.normal, normalPtr, width_, height_, 3);
-                const float nan = std::numeric_limits<float>::quiet_NaN();
-                for (std::size_t i = 0; i < n; ++i) {
-                    float* v = normalPtr + 3 * i;
-                    if (v[0] == 0 && v[1] == 0 && v[2] == 0) v[0] = v[1] = v[2] = nan;
-                }
-            }
-            if (uvPtr) flipRows(fb.uv, uvPtr, width_, height_, 2);
-            if (triPtr) flipRows(fb.triangleId, triPtr, width_, height_, 1);
-            if (objPtr) {
-                objectIds(*own_, fb.triangleId, scratchInt_);
-                flipRows(scratchInt_, objPtr, width_, height_, 1);
-            }
+            if (objPtr) objectIds(*own_, fb.triangleId, scratchInt_);
+            // The arrays are filled in bands of rows on the renderer's threads (idle now): each
+            // band writes only its own rows, so the bytes do not depend on the split.
+            const int bands = std::min(height_, 4 * renderer_->threads());
+            renderer_->pool().parallelFor(bands, [&](int band, int) {
+                const int y0 = int(std::int64_t(height_) * band / bands), y1 = int(std::int64_t(height_) * (band + 1) / bands);
+                fillRows(fb, cam, y0, y1, colorPtr, depthPtr, distancePtr, normalPtr, uvPtr, triPtr, objPtr);
+            });
             const auto t3 = Clock::now();
             lastRenderMs_ = std::chrono::duration<double, std::milli>(t2 - t1).count();
             lastArraysMs_ = std::chrono::duration<double, std::milli>((t1 - t0) + (t3 - t2)).count();
@@ -695,6 +695,36 @@ public:
     }
 
 private:
+    /// Rows [y0, y1) of the framebuffer (bottom row first) into the arrays asked for (top row
+    /// first): RGBA -> RGB, depth from the distance, NaN normals where nothing was drawn.
+    void fillRows(const Framebuffer& fb, const Camera& cam, int y0, int y1, std::uint8_t* colorPtr, float* depthPtr,
+                  float* distancePtr, float* normalPtr, float* uvPtr, std::int32_t* triPtr, std::int32_t* objPtr) const {
+        const std::size_t W = std::size_t(width_);
+        if (colorPtr)
+            for (int y = y0; y < y1; ++y) {
+                const Rgba8* src = fb.color.data() + std::size_t(y) * W;
+                std::uint8_t* dst = colorPtr + std::size_t(height_ - 1 - y) * W * 3;
+                for (std::size_t x = 0; x < W; ++x) {
+                    const Rgba8 p = src[x];
+                    dst[3 * x] = std::uint8_t(p);
+                    dst[3 * x + 1] = std::uint8_t(p >> 8);
+                    dst[3 * x + 2] = std::uint8_t(p >> 16);
+                }
+            }
+        if (depthPtr) depthAlongAxis(cam, width_, height_, fb.distance.data(), depthPtr, y0, y1, true);
+        if (distancePtr) flipRows(fb.distance, distancePtr, width_, height_, 1, y0, y1);
+        if (normalPtr) {
+            flipRows(fb.normal, normalPtr, width_, height_, 3, y0, y1);
+            const float nan = std::numeric_limits<float>::quiet_NaN();
+            float* v = normalPtr + std::size_t(height_ - y1) * W * 3;
+            for (std::size_t i = 0, n = std::size_t(y1 - y0) * W; i < n; ++i, v += 3)
+                if (v[0] == 0 && v[1] == 0 && v[2] == 0) v[0] = v[1] = v[2] = nan;
+        }
+        if (uvPtr) flipRows(fb.uv, uvPtr, width_, height_, 2, y0, y1);
+        if (triPtr) flipRows(fb.triangleId, triPtr, width_, height_, 1, y0, y1);
+        if (objPtr) flipRows(scratchInt_, objPtr, width_, height_, 1, y0, y1);
+    }
+
     /// Renders into image_ through the library's render-into call, which reuses the image's
     /// planes and the renderer's per-frame storage (vertex buffers, set-up batches, tile
     /// scratch) and, for the ray caster, the BVH while the scene's geometry is unchanged.
@@ -715,7 +745,6 @@ private:
     std::shared_ptr<const Scene> source_;
     std::unique_ptr<Scene> own_;
     Image image_;
-    std::vector<float> scratchFloat_;
     std::vector<std::int32_t> scratchInt_;
     double lastRenderMs_ = 0, lastArraysMs_ = 0;
 };
@@ -725,33 +754,34 @@ private:
 /// An image array (H, W, 3|4) uint8 as the library's Image8 (row 0 at the top).
 Image8 image8Of(const py::handle& value) { return imageOf(value, "image"); }
 
-/// PNG bytes of an image, through the library's writer (a temporary file beside the others).
-py::bytes pngBytes(const py::handle& array) {
+/// The CLI's --png-level range and message.
+int pngLevelOf(int level) {
+    if (level < 0 || level > kMaxPngLevel)
+        throw py::value_error("level: " + std::to_string(level) + " is out of range [0, " + std::to_string(kMaxPngLevel) +
+                              "] (0 stored, " + std::to_string(kDefaultPngLevel) + " the default, " +
+                              std::to_string(kMaxPngLevel) + " smallest)");
+    return level;
+}
+
+/// PNG bytes of an image: the library's encoder, the bytes writeImage writes to a .png file.
+py::bytes pngBytes(const py::handle& array, int level) {
+    const int lv = pngLevelOf(level);
     const Image8 img = image8Of(array);
     std::string bytes;
     {
         py::gil_scoped_release release;
-        std::error_code ec;
-        const auto dir = std::filesystem::temp_directory_path(ec);
-        std::ostringstream name;
-        name << "prism-png-" << ::getpid() << "-" << static_cast<const void*>(&img) << ".png";
-        const std::string path = (dir / name.str()).string();
-        try {
-            writeImage(path, img);
-        } catch (const Error& e) {
-            py::gil_scoped_acquire acquire;
-            raiseOsError(EIO, e.what(), path);
-        }
-        std::ifstream in(path, std::ios::binary);
-        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-        std::filesystem::remove(path, ec);
+        bytes = validating([&] { return encodePng(img, lv); });
     }
     return py::bytes(bytes);
 }
 
-void writeImageFile(const std::string& path, const py::handle& array) {
+void writeImageFile(const std::string& path, const py::handle& array, int level) {
+    const int lv = pngLevelOf(level);
     const Image8 img = image8Of(array);
-    writing(path, [&] { writeImage(path, img); });
+    writing(path, [&] {
+        py::gil_scoped_release release;
+        writeImage(path, img, lv);
+    });
 }
 
 /// A PFM of an (H, W) or (H, W, 3) float array given top row first (as render returns them).
@@ -944,11 +974,132 @@ std::string explainCurveJsonOf(const py::object& bezier, const py::object& bspli
     return validating([&] { return explainBSplineJson(pts, dim, u, degree ? *degree : -1, k); });
 }
 
+/// `prism explain texture --uv S,T ... --json` or `--map ... --point ... --json`'s document: the
+/// CLI's options as keywords, the same library calls (prism/explain/texture.h).
+std::string explainTextureJsonOf(const py::object& uvValue, const py::object& texture, const py::object& sizeValue2,
+                                 const std::optional<int> checker, bool srgb, const std::string& wrap,
+                                 const std::optional<std::string>& wrapS, const std::optional<std::string>& wrapT,
+                                 const py::object& border, const std::string& filter, const std::optional<double> lod,
+                                 const py::object& duv, double bias, const std::string& lodMode,
+                                 const std::optional<std::string>& map, const py::object& point, const py::object& center,
+                                 const py::object& axis, const py::object& seam, double height, const py::object& triangle) {
+    if (map) {
+        if (*map != "sphere" && *map != "cylinder" && *map != "sphere-course")
+            throw py::value_error("map: '" + *map + "' is not a mapping (sphere, cylinder, sphere-course)");
+        if (point.is_none()) throw py::value_error("map= needs point=(x, y, z)");
+        if (!uvValue.is_none() || lod || !duv.is_none())
+            throw py::value_error("map= explains a mapping; uv=, lod= and duv= belong to a lookup");
+        UvFrame frame;
+        frame.center = vec3(center, "center");
+        frame.axis = vec3(axis, "axis");
+        frame.seam = vec3(seam, "seam");
+        if (*map == "sphere-course") {
+            // The course's atan2(z, x) about +y: axis +y, seam +x, theta clockwise from +y.
+            if (frame.axis != Vec3(0, 1, 0) || frame.seam != Vec3(0, 0, -1))
+                throw py::value_error("map='sphere-course' fixes the axis (+y) and the seam (+x); give center= only");
+            frame = courseSphereFrame(frame.center);
+        }
+        if (!(height > 0) || !std::isfinite(height)) throw py::value_error("height: the cylinder's height must be > 0");
+        std::optional<std::array<Vec3, 3>> tri;
+        if (!triangle.is_none()) {
+            const py::array a = asArray(triangle);
+            if (a.size() != 9) throw py::value_error("triangle: expected 3 points (a 3x3 array or 9 numbers), got " + shapeText(a));
+            const auto v = numbers<9>(a.attr("reshape")(9), "triangle");
+            tri = std::array<Vec3, 3>{Vec3(float(v[0]), float(v[1]), float(v[2])), Vec3(float(v[3]), float(v[4]), float(v[5])),
+                                      Vec3(float(v[6]), float(v[7]), float(v[8]))};
+        }
+        const Vec3 p = vec3(point, "point");
+        const bool sphere = *map != "cylinder";
+        return validating([&] { return explainUvMappingJson(explainUvMapping(sphere, p, frame, float(height), tri)); });
+    }
+    if (!point.is_none() || !triangle.is_none()) throw py::value_error("point= and triangle= need map='sphere' or 'cylinder'");
+    if (uvValue.is_none()) throw py::value_error("uv=(s, t) is required (or map=)");
+    if (lod && !duv.is_none()) throw py::value_error("give lod= or duv=, not both");
+    if (!texture.is_none() && checker) throw py::value_error("give texture= or checker=, not both");
+    const auto uv2 = numbers<2>(uvValue, "uv");
+    TextureLookup lookup{Vec2(float(uv2[0]), float(uv2[1])), std::nullopt, std::nullopt};
+    if (lod) {
+        if (!std::isfinite(*lod)) throw py::value_error("lod: must be finite");
+        lookup.lod = float(*lod);
+    }
+    if (!duv.is_none()) {
+        const auto d = numbers<4>(duv, "duv (dsdx, dtdx, dsdy, dtdy)");
+        lookup.duv = std::array<float, 4>{float(d[0]), float(d[1]), float(d[2]), float(d[3])};
+    }
+    Sampler s;
+    auto wrapOf = [](const std::string& v, const char* name) {
+        if (const auto w = wrapOfName(v)) return *w;
+        throw py::value_error(std::string(name) + ": '" + v + "' is not a wrap mode (repeat, clamp, mirror, border)");
+    };
+    s.wrapS = s.wrapT = wrapOf(wrap, "wrap");
+    if (wrapS) s.wrapS = wrapOf(*wrapS, "wrap_s");
+    if (wrapT) s.wrapT = wrapOf(*wrapT, "wrap_t");
+    const auto b = numbers<4>(border, "border");
+    s.borderColor = Vec4(float(b[0]), float(b[1]), float(b[2]), float(b[3]));
+    const auto f = filterOfName(filter);
+    if (!f)
+        throw py::value_error("filter: '" + filter +
+                              "' is not a filter (nearest, linear, nearest-mipmap-nearest, linear-mipmap-nearest, "
+                              "nearest-mipmap-linear, trilinear)");
+    s.minFilter = *f;
+    s.magFilter = magFilterOf(*f);
+    if (!std::isfinite(bias)) throw py::value_error("bias: must be finite");
+    s.lodBias = float(bias);
+    if (lodMode == "exact") s.lodMode = LodMode::Exact;
+    else if (lodMode == "llvmpipe") s.lodMode = LodMode::Llvmpipe;
+    else throw py::value_error("lod_mode: '" + lodMode + "' is not a mode (llvmpipe, exact)");
+    const ColorSpace space = srgb ? ColorSpace::Srgb : ColorSpace::Linear;
+
+    Texture tex;
+    std::string what;
+    if (!texture.is_none() && py::isinstance<PyTexture>(texture)) {
+        if (srgb) throw py::value_error("srgb=True: a prism.Texture is decoded already; give the file or the array");
+        const PyTexture& t = texture.cast<const PyTexture&>();
+        tex = *t.texture;
+        what = "a " + std::to_string(t.width) + "x" + std::to_string(t.height) + " prism.Texture";
+    } else if (!texture.is_none() && (py::isinstance<py::str>(texture) || py::hasattr(texture, "__fspath__"))) {
+        const std::string path = py::module_::import("os").attr("fspath")(texture).cast<std::string>();
+        requireReadable(path);
+        tex = validating([&] { return Texture::load(path, space); });
+        what = path;
+    } else if (!texture.is_none()) {
+        const Image8 img = imageOf(texture, "texture");
+        tex = validating([&] { return Texture::fromImage(img, space); });
+        what = "a " + std::to_string(img.width) + "x" + std::to_string(img.height) + " array";
+    } else {
+        const auto wh = numbers<2>(sizeValue2, "size (width, height)");
+        int side[2];
+        for (int i = 0; i < 2; ++i) {
+            if (wh[std::size_t(i)] != std::floor(wh[std::size_t(i)]) || wh[std::size_t(i)] < 1 || wh[std::size_t(i)] > 4096)
+                throw py::value_error("size: each side must be an integer in [1, 4096]");
+            side[i] = int(wh[std::size_t(i)]);
+        }
+        if (checker) {
+            const int n = sizeValue(*checker, "checker", 1, 4096);
+            tex = validating([&] { return checkerTexture(side[0], side[1], n, n); });
+            if (srgb) tex = Texture::fromTexels(side[0], side[1], tex.level(0).texels, space);
+            what = "a " + std::to_string(n) + "x" + std::to_string(n) + " checkerboard";
+        } else {
+            tex = explainGradientTexture(side[0], side[1], space);
+            what = "a gradient texture (red = i/(w-1), green = j/(h-1))";
+        }
+    }
+    return validating([&] { return explainTextureLookupJson(tex, what, s, lookup); });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_prism, m) {
     m.doc() = "prism's C++ library, bound for Python (see the prism package for the documented API)";
     m.attr("__version__") = prism::version();
+    // Every array in and out is numpy's: without it, say so now rather than on the first call.
+    try {
+        py::module_::import("numpy");
+    } catch (const py::error_already_set&) {
+        throw py::import_error("prism needs numpy, and this interpreter (" +
+                               py::module_::import("sys").attr("executable").cast<std::string>() +
+                               ") has none (Debian: /usr/bin/python3 with python3-numpy)");
+    }
 
     py::register_exception_translator([](std::exception_ptr p) {
         try {
@@ -1160,7 +1311,11 @@ PYBIND11_MODULE(_prism, m) {
           py::arg("weld") = true);
     m.def("_explain_curve_json", &explainCurveJsonOf, py::arg("bezier") = py::none(), py::arg("bspline") = py::none(),
           py::arg("u") = 0.5, py::arg("weights") = py::none(), py::arg("degree") = py::none(), py::arg("knots") = py::none());
-    m.def("_png_bytes", &pngBytes, py::arg("array"));
-    m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"));
+    m.def("_explain_texture_json", &explainTextureJsonOf, py::arg("uv"), py::arg("texture"), py::arg("size"),
+          py::arg("checker"), py::arg("srgb"), py::arg("wrap"), py::arg("wrap_s"), py::arg("wrap_t"), py::arg("border"),
+          py::arg("filter"), py::arg("lod"), py::arg("duv"), py::arg("bias"), py::arg("lod_mode"), py::arg("map"),
+          py::arg("point"), py::arg("center"), py::arg("axis"), py::arg("seam"), py::arg("height"), py::arg("triangle"));
+    m.def("_png_bytes", &pngBytes, py::arg("array"), py::arg("level") = kDefaultPngLevel);
+    m.def("write_png", &writeImageFile, py::arg("path"), py::arg("array"), py::arg("level") = kDefaultPngLevel);
     m.def("write_pfm", &writePfmFile, py::arg("path"), py::arg("array"));
 }

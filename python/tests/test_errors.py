@@ -46,6 +46,20 @@ CASES = [
      "faces: row 0 refers to vertex 4, but there are 4 vertices"),
     ("negative face index", lambda: add(faces=np.array([[0, 1, 2], [0, -1, 2]])), ValueError,
      "faces: row 1 refers to vertex -1"),
+    # float32 vertices and normals and int32 faces are read in place, without a converted copy:
+    # the same checks on that path.
+    ("NaN float32 coordinate", lambda: add(vertices=np.where(np.arange(12).reshape(4, 3) == 4, np.nan, V).astype(np.float32)),
+     ValueError, "vertices: row 1 has a NaN or infinite coordinate"),
+    ("int32 face index past the end", lambda: add(faces=np.array([[0, 1, 2], [3, 2, 9]], np.int32)), ValueError,
+     "faces: row 1 refers to vertex 9, but there are 4 vertices"),
+    ("negative int32 face index", lambda: add(faces=np.array([[-3, 1, 2]], np.int32)), ValueError,
+     "faces: row 0 refers to vertex -3"),
+    ("float32 normals of another count", lambda: add(normals=np.zeros((5, 3), np.float32)), ValueError,
+     "normals: 5 rows for 4 vertices"),
+    ("infinite float32 normal", lambda: add(normals=np.full((4, 3), np.inf, np.float32)), ValueError,
+     "normals: row 0 is not finite"),
+    ("float32 vertices of 2 columns", lambda: add(vertices=np.zeros((4, 2), np.float32)), ValueError,
+     "vertices: expected shape (N, 3), got (4, 2)"),
     ("normals of another count", lambda: add(normals=np.zeros((3, 3))), ValueError, "normals: 3 rows for 4 vertices"),
     ("NaN normal", lambda: add(normals=np.full((4, 3), np.nan)), ValueError, "normals: row 0 is not finite"),
     ("uvs of 3 columns", lambda: add(uvs=np.zeros((4, 3))), ValueError, "uvs: expected shape (N, 2)"),
@@ -180,3 +194,22 @@ def test_nothing_is_written_when_a_write_fails(tmp_path):
     with pytest.raises(ValueError):
         prism.write_png(target, np.zeros((2, 2, 2), np.uint8))
     assert target.read_bytes() == before
+
+
+def test_an_interpreter_without_numpy_is_told_so():
+    """A python3 without numpy (a pyenv or conda one found first on PATH) gets an ImportError that
+    names numpy and the interpreter at `import prism`, not a confusing error on the first call."""
+    import subprocess
+    import sys
+
+    blocked = "import sys; sys.modules['numpy'] = None; "
+    # The package, and the extension module loaded on its own (its own check).
+    ext = prism._prism.__file__
+    direct = ("import importlib.util as u; s = u.spec_from_file_location('_prism', %r); "
+              "u.module_from_spec(s)" % ext)
+    for code in ("import prism", direct):
+        p = subprocess.run([sys.executable, "-c", blocked + code], capture_output=True, text=True)
+        assert p.returncode != 0
+        last = p.stderr.strip().splitlines()[-1]
+        assert last.startswith("ImportError: prism needs numpy"), p.stderr
+        assert sys.executable in last, last

@@ -213,6 +213,28 @@ def test_bytes_equal_the_clis_png_and_pfm(cli, root, tmp_path, name, kind):
     assert prism.Image(out.color).to_png() == (tmp_path / "cli.png").read_bytes()
 
 
+def test_depth_is_the_distance_over_the_ray_length_rounded_once():
+    """The exact value: float32(distance / sqrt(px^2 + py^2 + 1)) computed in double, for every
+    pixel of an odd width (the vector and scalar paths of the conversion both run) at 1 to 3
+    threads (the arrays are filled in bands of rows); orthographic depth is the distance."""
+    w, h = 101, 37
+    scene = sphere_scene(center=(0.2, -0.1, -3))
+    cam = prism.Camera.look_at((0, 0, 0), (0, 0, -1), fovy=50, near=0.5, far=20)
+    hh = np.float32(np.tan(np.float32(np.radians(np.float32(50))) * np.float32(0.5)))
+    hw = np.float32(hh * np.float32(w) / np.float32(h))
+    px = (2.0 * (np.arange(w) + 0.5) / w - 1.0) * np.float64(hw)
+    py = (2.0 * (np.arange(h)[::-1] + 0.5) / h - 1.0) * np.float64(hh)  # row 0 is the top
+    for threads in (1, 2, 3):
+        out = prism.Renderer(w, h, threads=threads).render(scene, cam, aovs=("distance", "depth"))
+        d = out.distance.astype(np.float64)
+        want = np.where(np.isinf(d), 0, d / np.sqrt(px[None, :] ** 2 + py[:, None] ** 2 + 1.0)).astype(np.float32)
+        assert 500 < np.isfinite(d).sum() < w * h
+        assert out.depth.tobytes() == want.tobytes(), threads
+    ortho = prism.Renderer(w, h).render(scene, prism.Camera.look_at((0, 0, 0), (0, 0, -1), ortho=1.5),
+                                        aovs=("distance", "depth"))
+    assert ortho.depth.tobytes() == np.where(np.isinf(ortho.distance), 0, ortho.distance).astype(np.float32).tobytes()
+
+
 def test_same_bytes_at_any_thread_count():
     scene = sphere_scene()
     v, f = quad(-3, 3, -3, 3, 3.5)
@@ -235,6 +257,10 @@ def test_arrays_are_fresh_each_frame():
     np.testing.assert_array_equal(a.depth, keep)
     assert a.color.flags.owndata or a.color.base is not None
     assert a.color.flags.writeable
+    # Plain C-ordered arrays (what OpenCV and PIL take as they are), not views of the renderer's.
+    for name in ("color", "depth"):
+        arr = getattr(a, name)
+        assert arr.flags.c_contiguous and arr.flags.owndata, name
 
 
 def test_renderers_in_python_threads_release_the_gil_and_agree():
@@ -327,3 +353,22 @@ def test_one_renderer_shared_by_threads_renders_one_frame_at_a_time():
     for k in range(3):
         assert results[k].color.tobytes() == serial[k].color.tobytes()
         assert results[k].object_id.tobytes() == serial[k].object_id.tobytes()
+
+
+def test_float32_and_int32_inputs_give_the_float64_and_int64_scene():
+    """add_mesh reads float32 and int32 arrays in place: the same pixels as the same mesh given
+    as float64 and int64 (and as a non-contiguous float32 view, which is converted)."""
+    v, f, n = uv_sphere(1.0, (0.0, 0.0, 5.0), slices=48, stacks=24)
+    cam = prism.Camera.look_at((0.2, 0.3, 0), (0, 0, 5))
+    outs = []
+    for vv, ff, nn in [(v.astype(np.float64), f.astype(np.int64), n.astype(np.float64)),
+                       (v.astype(np.float32), f.astype(np.int32), n.astype(np.float32)),
+                       (np.asfortranarray(v.astype(np.float32)), f.astype(np.uint16), n.astype(np.float32)[::1])]:
+        scene = prism.Scene()
+        scene.add_mesh(vv, ff, normals=nn)
+        scene.add_light(prism.Light.directional((0, 0, 1)))
+        outs.append(prism.Renderer(W, H).render(scene, cam, aovs=("color", "distance", "triangle_id")))
+    assert (outs[0].triangle_id >= 0).sum() > 500
+    for o in outs[1:]:
+        for name in ("color", "distance", "triangle_id"):
+            assert getattr(o, name).tobytes() == getattr(outs[0], name).tobytes(), name

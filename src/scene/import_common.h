@@ -33,10 +33,33 @@ void warn(const ImportOptions& options, const std::string& path, const std::stri
 /// replaced by computed ones).
 void finishMesh(Mesh& mesh, const std::string& path, const ImportOptions& options);
 
+/// loadPly, with its fast paths for the common binary layouts (fastPaths) or with the general
+/// reader alone (the tests compare the two); *fastValues (if given) counts the vertices and
+/// faces the fast paths read.
+Mesh loadPlyWith(const std::string& path, const ImportOptions& options, bool fastPaths,
+                 std::size_t* fastValues = nullptr);
+
 /// std::from_chars for a double (the C++17 general format: no leading '+' or blanks, no hex), with
 /// strtod where the standard library has no floating-point from_chars (libc++ 14, which the
 /// WebAssembly build of web/ uses). Both round correctly, so they give the same doubles.
 std::from_chars_result parseDouble(const char* first, const char* last, double& value);
+
+/// std::from_chars for a float: correctly rounded, as strtof. Where the standard library has no
+/// floating-point from_chars, the double of parseDouble rounded to float (out of float's range:
+/// result_out_of_range, as from_chars).
+inline std::from_chars_result parseFloat(const char* first, const char* last, float& value) {
+#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
+    return std::from_chars(first, last, value);
+#else
+    double d = 0;
+    std::from_chars_result r = parseDouble(first, last, d);
+    if (r.ec == std::errc()) {
+        if (d > 3.4028235677973366e38 || d < -3.4028235677973366e38) r.ec = std::errc::result_out_of_range;
+        else value = static_cast<float>(d);
+    }
+    return r;
+#endif
+}
 
 /// The folder part of a path ("" for a bare file name), with a trailing '/'.
 std::string folderOf(const std::string& path);
