@@ -36,7 +36,7 @@ endif()
 get_filename_component(PRISM_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 
 # The library: the same stage folders as the native build (CMakeLists.txt at the top).
-set(PRISM_STAGES util math geometry shading image scene raster raycast distributed explain api)
+set(PRISM_STAGES util simd math geometry shading image scene raster raycast distributed explain api)
 set(PRISM_LIB_SOURCES)
 foreach(stage IN LISTS PRISM_STAGES)
   file(GLOB stage_sources CONFIGURE_DEPENDS ${PRISM_ROOT}/src/${stage}/*.cpp)
@@ -44,6 +44,9 @@ foreach(stage IN LISTS PRISM_STAGES)
 endforeach()
 # The PNG writer's libdeflate back end: its wasm counterpart is in src/third_party.cpp.
 list(REMOVE_ITEM PRISM_LIB_SOURCES ${PRISM_ROOT}/src/image/deflate.cpp)
+# The x86 kernel paths (AVX2, AVX-512) are not for wasm: the scalar path serves (as a build
+# with -DPRISM_SIMD=OFF or off x86-64 does).
+list(REMOVE_ITEM PRISM_LIB_SOURCES ${PRISM_ROOT}/src/raycast/kernels_avx2.cpp ${PRISM_ROOT}/src/raycast/kernels_avx512.cpp)
 file(READ ${PRISM_ROOT}/scenes/demo.json PRISM_DEMO_JSON)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRISM_ROOT}/scenes/demo.json)
 configure_file(${PRISM_ROOT}/cmake/demo_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scene.cpp @ONLY)
