@@ -30,12 +30,12 @@ const BvhKernels& bvhKernels(SimdPath path) {
 namespace {
 
 detail::RayIn rayIn(const Ray& ray) {
-    const WatertightRay wr(ray);
     detail::RayIn r;
-    for (int k = 0; k < 3; ++k) r.o[k] = ray.origin[k], r.d[k] = ray.dir[k];
+    r.o[0] = ray.origin.x, r.o[1] = ray.origin.y, r.o[2] = ray.origin.z;
+    r.d[0] = ray.dir.x, r.d[1] = ray.dir.y, r.d[2] = ray.dir.z;
     r.tMin = ray.tMin;
     r.tMax = ray.tMax;
-    r.kx = wr.kx, r.ky = wr.ky, r.kz = wr.kz;
+    watertightAxes(ray.dir, r.kx, r.ky, r.kz);  // the shear itself is the kernel's
     return r;
 }
 
@@ -71,8 +71,8 @@ unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count) const {
     bool coherent = true;
     for (int i = 0; i < 8 && coherent; ++i) {
         const Ray& r = rays[i < count ? i : 0];
-        const float ax = std::abs(r.dir.x), ay = std::abs(r.dir.y), az = std::abs(r.dir.z);
-        const int k = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);  // as WatertightRay
+        int kx, ky, k;
+        watertightAxes(r.dir, kx, ky, k);
         const unsigned s = unsigned(std::signbit(r.dir.x)) | unsigned(std::signbit(r.dir.y)) << 1 |
                            unsigned(std::signbit(r.dir.z)) << 2;
         if (i == 0) signs = s, kz = k;
@@ -92,10 +92,7 @@ unsigned Bvh::intersect8(Ray* rays, BvhHit* hits, int count) const {
         in.nearRow[a] = 2 * a + neg;
         in.farRow[a] = 2 * a + 1 - neg;
     }
-    in.kz = kz;
-    in.kx = (kz + 1) % 3;
-    in.ky = (in.kx + 1) % 3;
-    if (signs >> kz & 1u) std::swap(in.kx, in.ky);  // as WatertightRay: keep the winding
+    watertightAxes(rays[0].dir, in.kx, in.ky, in.kz);  // the same for every ray of the packet
     in.count = count;
     detail::PacketOut out;
     kernels_->intersect8({nodes_.data(), packets_.data(), primIds_.data()}, in, out);

@@ -16,7 +16,8 @@ template <int W> struct PacketEntry {
 /// The closest hits of the W-lane packet `in` (in.count rays): per lane t, u, v and the slot
 /// (4 packet + lane) of the triangle, or slot -1. Each lane runs intersect1's operations on its
 /// ray, so the hits have its bits; an equal t goes to the later input triangle, as there.
-template <int W> inline void intersectPacket(const BvhArrays& bvh, const PacketIn& in, PacketOut& out) {
+template <int W> inline void intersectPacket(const BvhArrays& tree, const PacketIn& in, PacketOut& out) {
+    const BvhArrays bvh = tree;  // the pointers in registers: stores to the stack cannot alias them
     using F = Float<W>;
     using I = Int<W>;
     const unsigned lanes = in.count >= 32 ? ~0u : (1u << in.count) - 1;

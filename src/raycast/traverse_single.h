@@ -60,7 +60,8 @@ struct StackEntry {
 /// equal t goes to the later triangle of the input (its index), so the result depends neither on
 /// the order the leaves were visited in (packets) nor on the tree: a BVH over any subsequence of
 /// the triangles resolves a tie between two of them alike (sort-last ray casting).
-inline RayOut intersect1(const BvhArrays& bvh, const RayIn& ray) {
+inline RayOut intersect1(const BvhArrays& tree, const RayIn& ray) {
+    const BvhArrays bvh = tree;  // the pointers in registers: stores to the stack cannot alias them
     const SingleRay sr(ray);
     float tMax = ray.tMax;
     RayOut out{0.0f, 0.0f, 0.0f, -1};
@@ -157,7 +158,8 @@ inline RayOut intersect1(const BvhArrays& bvh, const RayIn& ray) {
 /// nearest hit child is entered next (an occluder near the ray's origin is found without
 /// visiting the far ones), the others are pushed unsorted. No hit shortens the ray, so every
 /// pushed child is still within [tMin, tMax] when popped.
-inline bool occluded1(const BvhArrays& bvh, const RayIn& ray) {
+inline bool occluded1(const BvhArrays& tree, const RayIn& ray) {
+    const BvhArrays bvh = tree;  // the pointers in registers: stores to the stack cannot alias them
     const SingleRay sr(ray);
     const Float<4> limit(ray.tMax);
     std::uint32_t stack[kStackSize];

@@ -95,16 +95,21 @@ std::optional<TriangleT> mollerTrumbore(const Ray& ray, const Vec3& p0, const Ve
 /// The per-ray set-up of the watertight test of Woop, Benthin and Wald (JCGT 2013): the axis kz
 /// where |d| is largest becomes "z", the others x and y (swapped if d_kz < 0 to keep the
 /// winding), and the shear that maps d to (0, 0, 1).
+/// The watertight test's axes for a direction: kz the dominant one, kx and ky the others in
+/// cyclic order, swapped for a negative dir[kz] (keeping the winding of the projection).
+inline void watertightAxes(const Vec3& dir, int& kx, int& ky, int& kz) {
+    const float ax = std::abs(dir.x), ay = std::abs(dir.y), az = std::abs(dir.z);
+    kz = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
+    kx = (kz + 1) % 3;
+    ky = (kx + 1) % 3;
+    if (dir[kz] < 0.0f) std::swap(kx, ky);
+}
 struct WatertightRay {
     Vec3 origin;
     int kx = 0, ky = 1, kz = 2;
     float sx = 0, sy = 0, sz = 1;
     explicit WatertightRay(const Ray& ray) : origin(ray.origin) {
-        const float ax = std::abs(ray.dir.x), ay = std::abs(ray.dir.y), az = std::abs(ray.dir.z);
-        kz = ax >= ay && ax >= az ? 0 : (ay >= az ? 1 : 2);
-        kx = (kz + 1) % 3;
-        ky = (kx + 1) % 3;
-        if (ray.dir[kz] < 0.0f) std::swap(kx, ky);  // keep the winding of the projection
+        watertightAxes(ray.dir, kx, ky, kz);
         sx = ray.dir[kx] / ray.dir[kz];
         sy = ray.dir[ky] / ray.dir[kz];
         sz = 1.0f / ray.dir[kz];
