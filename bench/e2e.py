@@ -6,11 +6,13 @@ For each model and size, the whole process of
 against the OpenGL fixed-function reference program on OSMesa/llvmpipe
 (build/bench/prism_bench_osmesa_render: the same loader, GL draw, stb PNG) and `f3d --output`
 (Mesa llvmpipe under one Xvfb server, started once), each run N times in turn; the medians of
-wall time and of peak resident memory (getrusage of the child), the ratios prism / reference,
+wall time, of peak resident memory and of CPU time (user + system: what a loaded machine does
+not inflate) of each child, the ratios prism / reference (wall, and CPU: "cpu" columns),
 and prism's own per-stage breakdown (`--stats`: load = parse, prepare, render, encode, write, in
-ms, medians), with prism's peak memory against the issue's budget: 1.3 x (file bytes +
-framebuffer (colour and depth, 8 bytes a pixel) + the mesh in memory (positions, normals, uvs and
-colours as the file has them, indices)), from `prism info --json`.
+ms, medians) and its minor page faults (kfault: thousands, median; GNU time's %R), with prism's
+peak memory against the issue's budget: 1.3 x (file bytes + framebuffer (colour and depth, 8
+bytes a pixel) + the mesh in memory (positions, normals, uvs and colours as the file has them,
+indices)), from `prism info --json`.
 
   bench/e2e.py BUILD_DIR [--runs N] [--csv FILE]
 
@@ -91,11 +93,12 @@ def budget_mib(prism, path, w, h):
 
 
 def run(cmd, env=None):
-    """Wall time (s) and peak RSS (MiB) of one child process. The peak comes from GNU time, which
-    measures its own child: a child forked from this Python process would carry the parent's
-    resident set up to its exec (Linux counts it in the child's maximum)."""
+    """Wall time (s), peak RSS (MiB), minor page faults and CPU time (user + system, s) of one child
+    process. All but the wall time come from GNU time, which measures its own child: a child forked from this Python
+    process would carry the parent's resident set up to its exec (Linux counts it in the child's
+    maximum)."""
     rss_file = os.path.join(os.environ.get("TMPDIR", "/tmp"), "prism-e2e-rss.%d" % os.getpid())
-    full = ["/usr/bin/time", "-f", "%M", "-o", rss_file] + cmd
+    full = ["/usr/bin/time", "-f", "%U %S %M %R", "-o", rss_file] + cmd
     t0 = time.perf_counter()
     p = subprocess.run(full, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     wall = time.perf_counter() - t0
@@ -103,9 +106,9 @@ def run(cmd, env=None):
     if p.returncode != 0:
         raise RuntimeError("%s: exit %d\n%s%s" % (" ".join(cmd), p.returncode, out, p.stderr.decode(errors="replace")))
     with open(rss_file) as f:
-        kib = int(f.read().split()[-1])
+        user, system, kib, faults = f.read().split()[-4:]
     os.unlink(rss_file)
-    return wall, kib / 1024.0, out
+    return wall, int(kib) / 1024.0, int(faults), float(user) + float(system), out
 
 
 def main():
@@ -139,9 +142,10 @@ def main():
     try:
         print("e2e: whole process, median of %d runs (wall ms, peak RSS MiB); ratio = prism / reference;"
               " budget = 1.3 x (file + framebuffer + mesh)" % a.runs)
-        print("%-9s %-9s %5s | %7s %6s %6s | %7s %6s %6s | %7s %6s %6s | %6s %6s %6s %6s %6s" % (
-            "model", "size", "ktri", "prism", "MiB", "budget", "osmesa", "MiB", "ratio", "f3d", "MiB", "ratio",
-            "load", "prep", "render", "encode", "write"))
+        print("%-9s %-9s %5s | %7s %6s %6s %7s | %7s %6s %6s %7s %6s | %7s %6s %6s %7s %6s | %6s %6s %6s %6s %6s %6s" % (
+            "model", "size", "ktri", "prism", "MiB", "budget", "cpu", "osmesa", "MiB", "ratio", "cpu", "ratio",
+            "f3d", "MiB", "ratio", "cpu", "ratio",
+            "load", "prep", "render", "encode", "write", "kfault"))
         for name, path, w, h in cases:
             budget, tris = budget_mib(prism, path, w, h)
             out = os.path.join(work, name + ".png")
@@ -151,39 +155,43 @@ def main():
             if xvfb:
                 cmds["f3d"] = [f3d, path, "--output", os.path.join(work, name + "-f3d.png"), "--resolution", "%d,%d" % (w, h)]
             res = {k: [] for k in cmds}
-            stages = []
+            stages, prism_faults = [], []
             for r in range(a.runs):
                 for k, cmd in cmds.items():
                     try:
-                        wall, rss, text = run(cmd, env if k == "f3d" else None)
+                        wall, rss, faults, cpu, text = run(cmd, env if k == "f3d" else None)
                     except RuntimeError as e:
                         print("e2e: %s did not run: %s" % (k, e), file=sys.stderr)
                         res[k] = None
                         continue
                     if res[k] is None: continue
-                    res[k].append((wall, rss))
+                    res[k].append((wall, rss, cpu))
                     if k == "prism":
+                        prism_faults.append(faults)
                         kv = dict(t.split("=") for t in text.split() if "=" in t)
                         stages.append([float(kv.get(s + "_ms", "nan")) for s in ("load", "prepare", "render", "encode", "write")])
-            med = {k: (statistics.median(x[0] for x in v) * 1e3, statistics.median(x[1] for x in v)) if v else None
+            med = {k: (statistics.median(x[0] for x in v) * 1e3, statistics.median(x[1] for x in v),
+                       statistics.median(x[2] for x in v) * 1e3) if v else None
                    for k, v in res.items()}
             st = [statistics.median(s[i] for s in stages) for i in range(5)]
             p = med["prism"]
             def col(k):
                 m = med.get(k)
-                return ("%7.1f %6.1f %6.3f" % (m[0], m[1], p[0] / m[0])) if m else "%7s %6s %6s" % ("-", "-", "-")
-            print("%-9s %-9s %5.0f | %7.1f %6.1f %6.1f | %s | %s | %6.1f %6.1f %6.1f %6.1f %6.1f" % (
-                name, "%dx%d" % (w, h), tris / 1e3, p[0], p[1], budget, col("osmesa"), col("f3d"), *st), flush=True)
+                return ("%7.1f %6.1f %6.3f %7.1f %6.3f" % (m[0], m[1], p[0] / m[0], m[2], p[2] / m[2])) if m else \
+                    "%7s %6s %6s %7s %6s" % ("-", "-", "-", "-", "-")
+            print("%-9s %-9s %5.0f | %7.1f %6.1f %6.1f %7.1f | %s | %s | %6.1f %6.1f %6.1f %6.1f %6.1f %6.1f" % (
+                name, "%dx%d" % (w, h), tris / 1e3, p[0], p[1], budget, p[2], col("osmesa"), col("f3d"), *st,
+                statistics.median(prism_faults) / 1e3), flush=True)
             rows.append((name, w, h, med, st))
     finally:
         if xvfb:
             xvfb.send_signal(signal.SIGTERM); xvfb.wait()
     if a.csv:
         with open(a.csv, "w") as f:
-            f.write("model,width,height,tool,wall_ms,peak_mib\n")
+            f.write("model,width,height,tool,wall_ms,peak_mib,cpu_ms\n")
             for name, w, h, med, st in rows:
                 for k, m in med.items():
-                    if m: f.write("%s,%d,%d,%s,%.2f,%.2f\n" % (name, w, h, k, m[0], m[1]))
+                    if m: f.write("%s,%d,%d,%s,%.2f,%.2f,%.2f\n" % (name, w, h, k, m[0], m[1], m[2]))
 
 
 if __name__ == "__main__":

@@ -12,9 +12,10 @@
 //
 // Loading: the same 100k-triangle mesh written as OBJ, binary and ASCII PLY, binary STL and
 // binary glTF, each read by prism's loadMesh against references on the same bytes: for OBJ,
-// tinyobjloader's own parse (what prism's OBJ reader calls, without prism's conversion); for
-// glTF, tinygltf's parse; for every file, reading its bytes into memory (std::fread from the
-// page cache, the least any parser does) -- the memory speed a binary reader can approach.
+// tinyobjloader's parse (an independent parser, whose meshes prism's own reader reproduces:
+// tests/scene/import_obj_reference_test.cpp); for glTF, tinygltf's parse; for every file,
+// reading its bytes into memory (std::fread from the page cache, the least any parser does) --
+// the memory speed a binary reader can approach.
 // "no-normal" is prism's reader without computing vertex normals (ImportOptions::
 // computeMissingNormals = false), the same work as the references; "x ref" = reference ms /
 // no-normal ms (1 = as fast as the reference).

@@ -520,7 +520,7 @@ int ObjReader::index(const char* first, const char* last, std::size_t count, con
     bool ok = q < last && last - q <= 18;
     for (; ok && q < last; ++q) {
         ok = *q >= '0' && *q <= '9';
-        idx = idx * 10 + (*q - '0');
+        if (ok) idx = idx * 10 + (*q - '0');
     }
     if (ok && *first == '-') idx = -idx;
     const std::string_view text(first, std::size_t(last - first));

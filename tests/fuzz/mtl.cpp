@@ -1,5 +1,5 @@
 // libFuzzer target: MTL material libraries. The input is the MTL; a fixed OBJ names it and
-// uses two of its materials, so tinyobjloader parses it exactly as for a real model.
+// uses two of its materials, so prism's MTL reader parses it exactly as for a real model.
 #include "fuzz_mesh.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -86,7 +86,7 @@ bool sameBits(const void* a, const void* b, std::size_t n) { return std::memcmp(
 
 template <class T>
 bool sameArray(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && sameBits(a.data(), b.data(), a.size() * sizeof(T));
+    return a.size() == b.size() && (a.empty() || sameBits(a.data(), b.data(), a.size() * sizeof(T)));
 }
 
 TEST(ImportPlyFast, TheFastPathsGiveTheGeneralReadersMeshesAndErrors) {
