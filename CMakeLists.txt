@@ -68,7 +68,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # PNG files are compressed with libdeflate (src/image/png_write.cpp; docs/PERFORMANCE.md).
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-find_package(tinyobjloader REQUIRED)
+# (tinyobjloader: only the OBJ reference test and prism_bench_io use it; tests/, bench/.)
 find_package(nlohmann_json REQUIRED)
 find_package(TinyGLTF CONFIG QUIET)
 
@@ -124,7 +124,7 @@ target_include_directories(prism_lib
 target_compile_options(prism_lib PRIVATE ${PRISM_WARNINGS})
 target_link_libraries(prism_lib
   PUBLIC Threads::Threads
-  PRIVATE PkgConfig::STB PkgConfig::DEFLATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::STB PkgConfig::DEFLATE nlohmann_json::nlohmann_json)
 if(TARGET TinyGLTF::TinyGLTF)
   target_link_libraries(prism_lib PRIVATE TinyGLTF::TinyGLTF)
   target_compile_definitions(prism_lib PRIVATE PRISM_HAVE_TINYGLTF=1)
@@ -238,7 +238,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/prismConfig.cmake ${CMAKE_CURRENT_BINA
 
 # pkg-config: static library, so the dependencies go in Requires.private / Libs.private
 # (`pkg-config --static --libs prism`).
-set(PRISM_PC_REQUIRES_PRIVATE "stb libdeflate tinyobjloader nlohmann_json")
+set(PRISM_PC_REQUIRES_PRIVATE "stb libdeflate nlohmann_json")
 if(PRISM_HAVE_TINYGLTF_DEP)
   string(APPEND PRISM_PC_REQUIRES_PRIVATE " tinygltf")
 endif()

@@ -126,6 +126,7 @@ target_link_libraries(test_image PRIVATE PkgConfig::SPNG)
 
 # prism's OBJ reader is compared with tinyobjloader's on the test corpus, an independent
 # reference (tests/scene/import_obj_reference_test.cpp).
+find_package(tinyobjloader REQUIRED)
 target_link_libraries(test_scene PRIVATE tinyobjloader::tinyobjloader)
 
 # The CLI with every SIMD path compiled out (PRISM_NO_SIMD): the rasterizer's AVX2 row kernel,

@@ -80,7 +80,7 @@ struct ImportOptions {
 /// does not matter). Throws prism::Error for an unknown extension or any problem in the file.
 Mesh loadMesh(const std::string& path, const ImportOptions& options = {});
 
-/// OBJ via tinyobjloader, with its MTL: Ka, Kd, Ks, Ke, Ns and map_Kd (resolved relative to the
+/// OBJ (prism's reader; its triangulation is tinyobjloader's), with its MTL: Ka, Kd, Ks, Ke, Ns and map_Kd (resolved relative to the
 /// OBJ's folder) into Mesh::materials / textureFiles; vt into uvs; "v x y z r g b" colours.
 /// Triangles whose usemtl names no known material get a default material appended at the end.
 Mesh loadObj(const std::string& path, const ImportOptions& options = {});
