@@ -19,7 +19,6 @@
 #include "prism/raster/renderer.h"
 #include "prism/raster/views.h"
 #include "prism/raycast/raycaster.h"
-#include "prism/scene/import_range.h"
 #include "prism/scene/tessellate.h"
 #include "prism/scene/warnings.h"
 #include "prism/util/parallel.h"

@@ -182,6 +182,36 @@ std::size_t unpackPlanes(Buffer& b, std::size_t begin, std::size_t end, const st
     return std::size_t(p - packed);
 }
 
+/// The depth composite of packed samples [begin, end) of b's planes (packPlanes' layout) into
+/// b: `key` (one of b's planes: the raster's depth, the ray caster's t) picks where a packed
+/// sample wins (nearer, or as near when `packedWinsTies`), in a branch-free pass; then each
+/// plane is copied where taken. Returns the bytes read.
+template <typename Buffer>
+std::size_t compositePlanes(Buffer& b, const std::vector<float>& key, std::size_t begin, std::size_t end,
+                            const std::byte* packed, bool packedWinsTies) {
+    const std::size_t n = end - begin;
+    const std::byte* packedKey = nullptr;
+    const std::byte* p = packed;
+    forEachPlane(b, [&](auto& plane) {
+        if (plane.empty()) return;
+        if (static_cast<const void*>(&plane) == static_cast<const void*>(&key)) packedKey = p;
+        p += n * sizeof(plane[0]);
+    });
+    const std::size_t bytes = std::size_t(p - packed);
+    PRISM_CHECK(packedKey);
+    thread_local std::vector<std::uint8_t> take;
+    const std::size_t taken = packedWinsTies ? winners<true>(key.data() + begin, packedKey, n, take)
+                                             : winners<false>(key.data() + begin, packedKey, n, take);
+    if (taken == 0) return bytes;
+    p = packed;
+    forEachPlane(b, [&](auto& plane) {
+        if (plane.empty()) return;
+        copyWhere(plane, begin, p, take);
+        p += n * sizeof(plane[0]);
+    });
+    return bytes;
+}
+
 }  // namespace
 
 SampleLayout SampleLayout::of(const SampleBuffer& b) {
@@ -205,31 +235,8 @@ std::size_t unpackSamples(SampleBuffer& b, std::size_t begin, std::size_t end, c
 
 std::size_t compositePacked(SampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed,
                             bool packedIsEarlier) {
-    const std::size_t n = end - begin;
-    const std::byte* color = packed;
-    const std::byte* depth = color + n * sizeof(Rgba8);
-    const std::byte* next = depth + n * sizeof(float);
-    const std::byte* distance = b.distance.empty() ? nullptr : next;
-    if (distance) next += n * sizeof(float);
-    const std::byte* normal = b.normal.empty() ? nullptr : next;
-    if (normal) next += n * sizeof(Vec3);
-    const std::byte* uv = b.uv.empty() ? nullptr : next;
-    if (uv) next += n * sizeof(Vec2);
-    const std::byte* id = b.id.empty() ? nullptr : next;
-    if (id) next += n * sizeof(std::int32_t);
-    // prism's depth test: a later fragment replaces an earlier one only when nearer. The
-    // samples taken first (a branch-free pass), then each plane copied where taken.
-    thread_local std::vector<std::uint8_t> take;
-    const std::size_t taken = packedIsEarlier ? winners<true>(b.depth.data() + begin, depth, n, take)
-                                              : winners<false>(b.depth.data() + begin, depth, n, take);
-    if (taken == 0) return std::size_t(next - packed);
-    copyWhere(b.depth, begin, depth, take);
-    copyWhere(b.color, begin, color, take);
-    if (distance) copyWhere(b.distance, begin, distance, take);
-    if (normal) copyWhere(b.normal, begin, normal, take);
-    if (uv) copyWhere(b.uv, begin, uv, take);
-    if (id) copyWhere(b.id, begin, id, take);
-    return std::size_t(next - packed);
+    // prism's depth test: a later fragment replaces an earlier one only when nearer.
+    return compositePlanes(b, b.depth, begin, end, packed, packedIsEarlier);
 }
 
 void packSamples(const RaySampleBuffer& b, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {
@@ -242,32 +249,8 @@ std::size_t unpackSamples(RaySampleBuffer& b, std::size_t begin, std::size_t end
 
 std::size_t compositePacked(RaySampleBuffer& b, std::size_t begin, std::size_t end, const std::byte* packed,
                             bool packedIsEarlier) {
-    const std::size_t n = end - begin;
-    const std::byte* t = packed;
-    const std::byte* color = t + n * sizeof(float);
-    const std::byte* depth = color + n * sizeof(Vec3);
-    const std::byte* next = depth + n * sizeof(float);
-    const std::byte* distance = b.distance.empty() ? nullptr : next;
-    if (distance) next += n * sizeof(float);
-    const std::byte* normal = b.normal.empty() ? nullptr : next;
-    if (normal) next += n * sizeof(Vec3);
-    const std::byte* uv = b.uv.empty() ? nullptr : next;
-    if (uv) next += n * sizeof(Vec2);
-    const std::byte* id = b.id.empty() ? nullptr : next;
-    if (id) next += n * sizeof(std::int32_t);
     // The ray caster's nearest hit: a later primitive replaces an earlier one when as near.
-    thread_local std::vector<std::uint8_t> take;
-    const std::size_t taken = packedIsEarlier ? winners<false>(b.t.data() + begin, t, n, take)
-                                              : winners<true>(b.t.data() + begin, t, n, take);
-    if (taken == 0) return std::size_t(next - packed);
-    copyWhere(b.t, begin, t, take);
-    copyWhere(b.color, begin, color, take);
-    copyWhere(b.depth, begin, depth, take);
-    if (distance) copyWhere(b.distance, begin, distance, take);
-    if (normal) copyWhere(b.normal, begin, normal, take);
-    if (uv) copyWhere(b.uv, begin, uv, take);
-    if (id) copyWhere(b.id, begin, id, take);
-    return std::size_t(next - packed);
+    return compositePlanes(b, b.t, begin, end, packed, !packedIsEarlier);
 }
 
 void packPixels(const Framebuffer& fb, std::size_t begin, std::size_t end, std::vector<std::byte>& out) {

@@ -13,6 +13,7 @@
 #include "prism/scene/import.h"
 #include "prism/util/error.h"
 #include "prism/util/input_file.h"
+#include "support/geometry_files.h"
 
 using namespace prism;
 namespace fs = std::filesystem;
@@ -38,16 +39,6 @@ struct Folder {
     std::string operator/(const std::string& name) const { return (path / name).string(); }
 };
 
-template <typename F>
-std::string messageOf(F&& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
 }  // namespace
 
 TEST(InputFile, ReadsRegularFilesWhole) {
@@ -62,16 +53,16 @@ TEST(InputFile, RefusesWhatIsNotARegularFile) {
     Folder d;
     ASSERT_EQ(::mkfifo((d / "fifo").c_str(), 0644), 0);
     const auto start = std::chrono::steady_clock::now();
-    EXPECT_EQ(messageOf([&] { readInputFile(d / "fifo", 100, ""); }),
+    EXPECT_EQ(test::errorOf([&] { readInputFile(d / "fifo", 100, ""); }),
               d / "fifo" + ": not a regular file (a FIFO); prism reads inputs only from regular files");
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10)) << "opening a FIFO must not block";
-    EXPECT_EQ(messageOf([&] { readInputFile("/dev/zero", 100, ""); }),
+    EXPECT_EQ(test::errorOf([&] { readInputFile("/dev/zero", 100, ""); }),
               "/dev/zero: not a regular file (a character device); prism reads inputs only from regular files");
-    EXPECT_EQ(messageOf([&] { readInputFile(d.path.string(), 100, ""); }), d.path.string() + ": is a folder, not a file");
-    EXPECT_EQ(messageOf([&] { readInputFile(d / "none", 100, ""); }), d / "none" + ": no such file");
-    EXPECT_EQ(messageOf([&] { readInputFile(d.write("f", "x") + "/below", 100, ""); }),
+    EXPECT_EQ(test::errorOf([&] { readInputFile(d.path.string(), 100, ""); }), d.path.string() + ": is a folder, not a file");
+    EXPECT_EQ(test::errorOf([&] { readInputFile(d / "none", 100, ""); }), d / "none" + ": no such file");
+    EXPECT_EQ(test::errorOf([&] { readInputFile(d.write("f", "x") + "/below", 100, ""); }),
               d / "f" + "/below: no such file (a part of the path is not a folder)");
-    EXPECT_EQ(messageOf([&] { readInputFile(std::string("a\0b", 3), 100, ""); }), "a\\x00b: a file name cannot hold a NUL byte");
+    EXPECT_EQ(test::errorOf([&] { readInputFile(std::string("a\0b", 3), 100, ""); }), "a\\x00b: a file name cannot hold a NUL byte");
     EXPECT_EQ(fileKind("/dev/null"), "a character device");
     EXPECT_EQ(fileKind(d.path.string()), "a folder");
     EXPECT_EQ(fileKind(d / "fifo"), "a FIFO");
@@ -80,19 +71,19 @@ TEST(InputFile, RefusesWhatIsNotARegularFile) {
 
 TEST(InputFile, RefusesFilesOverTheLimitWithTheLimitsName) {
     Folder d;
-    EXPECT_EQ(messageOf([&] { readInputFile(d.write("f", "123456"), 5, "Thing::maxBytes"); }),
+    EXPECT_EQ(test::errorOf([&] { readInputFile(d.write("f", "123456"), 5, "Thing::maxBytes"); }),
               d / "f" + ": larger than the limit of 5 bytes (the file is 6 bytes; Thing::maxBytes raises it)");
     // A file whose size fstat does not know (0 for /proc files) is still read, up to the limit.
     EXPECT_FALSE(readInputFile("/proc/self/status", 1 << 20, "").empty());
-    EXPECT_NE(messageOf([&] { readInputFile("/proc/self/status", 10, ""); }).find("larger than the limit of 10 bytes (it grew while it was read"),
+    EXPECT_NE(test::errorOf([&] { readInputFile("/proc/self/status", 10, ""); }).find("larger than the limit of 10 bytes (it grew while it was read"),
               std::string::npos);
     // Through an importer: the limit is ImportOptions::maxFileBytes.
     ImportOptions o;
     o.maxFileBytes = 10;
     const std::string obj = d.write("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    EXPECT_EQ(messageOf([&] { loadMesh(obj, o); }),
+    EXPECT_EQ(test::errorOf([&] { loadMesh(obj, o); }),
               obj + ": larger than the limit of 10 bytes (the file is 32 bytes; ImportOptions::maxFileBytes raises it)");
-    EXPECT_EQ(messageOf([&] { loadMesh(d.write("e.obj", "")); }), d / "e.obj" + ": the file is empty");
+    EXPECT_EQ(test::errorOf([&] { loadMesh(d.write("e.obj", "")); }), d / "e.obj" + ": the file is empty");
 }
 
 TEST(ResolveReference, StaysInsideTheNamingFilesFolder) {
@@ -104,15 +95,15 @@ TEST(ResolveReference, StaysInsideTheNamingFilesFolder) {
     EXPECT_EQ(resolveReference("model.obj", "a.mtl", false, ""), "a.mtl");  // a bare name: the current folder
     const std::string lift = "; references must stay inside the folder of the file that names them (prism render "
                              "--allow-outside-paths, or \"allow_outside_paths\": true in a scene file, allows others)";
-    EXPECT_EQ(messageOf([&] { resolveReference(model, "/etc/passwd", false, "images[0].uri"); }),
+    EXPECT_EQ(test::errorOf([&] { resolveReference(model, "/etc/passwd", false, "images[0].uri"); }),
               model + ": images[0].uri: '/etc/passwd' is an absolute path" + lift);
-    EXPECT_EQ(messageOf([&] { resolveReference(model, "sub/../../x.png", false, "map_Kd"); }),
+    EXPECT_EQ(test::errorOf([&] { resolveReference(model, "sub/../../x.png", false, "map_Kd"); }),
               model + ": map_Kd: 'sub/../../x.png' leads outside the folder of " + model + lift);
-    EXPECT_EQ(messageOf([&] { resolveReference(model, "../../../../etc/shadow", false, "map_Kd"); }),
+    EXPECT_EQ(test::errorOf([&] { resolveReference(model, "../../../../etc/shadow", false, "map_Kd"); }),
               model + ": map_Kd: '../../../../etc/shadow' leads outside the folder of " + model + lift);
     // A symbolic link inside the folder that points out of it.
     fs::create_symlink("/etc/hostname", d.path / "m" / "link.png");
-    EXPECT_NE(messageOf([&] { resolveReference(model, "link.png", false, "map_Kd"); }).find("'link.png' is a symbolic link to"),
+    EXPECT_NE(test::errorOf([&] { resolveReference(model, "link.png", false, "map_Kd"); }).find("'link.png' is a symbolic link to"),
               std::string::npos);
     // A link that stays inside is fine.
     d.write("m/sub/real.png", "x");
@@ -135,7 +126,7 @@ TEST(TextureBytes, DecodedImagePlusItsMipChain) {
     EXPECT_EQ(b.used, 36u);
     b.charge("b", 2, 2);
     EXPECT_EQ(b.used, 72u);
-    EXPECT_EQ(messageOf([&] { b.charge("c.png", 2, 2); }),
+    EXPECT_EQ(test::errorOf([&] { b.charge("c.png", 2, 2); }),
               "c.png: a 2 x 2 texture takes 36 bytes (decoded, with its mipmaps); with the 72 bytes of textures before it "
               "that is over the texture memory limit of 100 bytes (prism render --max-texture-bytes raises it)");
     EXPECT_EQ(b.used, 72u) << "a refused texture is not counted";
