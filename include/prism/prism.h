@@ -44,6 +44,7 @@
 #include "prism/geometry/mesh_stats.h"
 #include "prism/geometry/normals.h"
 #include "prism/geometry/primitives.h"
+#include "prism/geometry/tangents.h"
 #include "prism/geometry/teapot.h"
 #include "prism/image/framebuffer.h"
 #include "prism/image/image_io.h"
@@ -55,6 +56,7 @@
 #include "prism/scene/scene.h"
 #include "prism/scene/scene_file.h"
 #include "prism/shading/light.h"
+#include "prism/shading/surface_maps.h"
 #include "prism/util/error.h"
 #include "prism/util/path.h"
 

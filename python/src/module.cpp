@@ -297,11 +297,16 @@ PyTexture newTexture(const py::handle& array, const std::string& wrap, const std
 struct PyMaterial {
     Material material;
     std::optional<PyTexture> texture;
+    /// The maps beyond the base texture (prism/shading/surface_maps.h).
+    std::optional<PyTexture> normalMap, bump, emissionTexture, occlusionTexture;
 };
 
 PyMaterial makeMaterial(const py::object& diffuse, const py::object& specular, double shininess, const py::object& ambient,
                         const py::object& emission, const std::optional<PyTexture>& texture, double reflectivity,
-                        double transparency, double ior) {
+                        double transparency, double ior, const std::optional<PyTexture>& normalMap, double normalScale,
+                        const std::optional<PyTexture>& bump, double bumpScale,
+                        const std::optional<PyTexture>& emissionTexture, const std::optional<PyTexture>& occlusionTexture,
+                        double occlusionStrength) {
     PyMaterial m;
     m.material.diffuse = color3(diffuse, "diffuse");
     m.material.specular = color3(specular, "specular");
@@ -316,6 +321,16 @@ PyMaterial makeMaterial(const py::object& diffuse, const py::object& specular, d
     m.material.transparency = float(transparency);
     m.material.ior = float(ior);
     m.texture = texture;
+    if (!std::isfinite(normalScale)) throw py::value_error("normal_scale: must be finite");
+    if (!std::isfinite(bumpScale)) throw py::value_error("bump_scale: must be finite");
+    if (!(occlusionStrength >= 0 && occlusionStrength <= 1)) throw py::value_error("occlusion_strength: must be in [0, 1]");
+    m.material.normalScale = float(normalScale);
+    m.material.bumpScale = float(bumpScale);
+    m.material.occlusionStrength = float(occlusionStrength);
+    m.normalMap = normalMap;
+    m.bump = bump;
+    m.emissionTexture = emissionTexture;
+    m.occlusionTexture = occlusionTexture;
     return m;
 }
 
@@ -534,6 +549,12 @@ int addMeshArrays(PyScene& ps, const py::object& vertices, const py::object& fac
     if (material) {
         Material mat = material->material;
         if (material->texture) mat.texture = addTextureMap(ps.scene, *material->texture);
+        if (material->normalMap) mat.normalTexture = addTextureMap(ps.scene, *material->normalMap);
+        if (material->bump) mat.bumpTexture = addTextureMap(ps.scene, *material->bump);
+        if (material->emissionTexture) mat.emissiveTexture = addTextureMap(ps.scene, *material->emissionTexture);
+        if (material->occlusionTexture) mat.occlusionTexture = addTextureMap(ps.scene, *material->occlusionTexture);
+        // Normal and bump maps read a tangent frame: MikkTSpace's, from the uvs (tangents.h).
+        if (mat.perturbsNormal() && !mesh.uvs.empty() && !mesh.normals.empty()) validating([&] { computeTangents(mesh); return 0; });
         materialIndex = addMaterial(ps.scene, mat);
     }
     MeshInstance& inst = addMesh(ps.scene, std::move(mesh), model, materialIndex);
@@ -1174,14 +1195,19 @@ PYBIND11_MODULE(_prism, m) {
              py::arg("specular") = py::make_tuple(0, 0, 0), py::arg("shininess") = 32.0,
              py::arg("ambient") = py::make_tuple(0.2, 0.2, 0.2), py::arg("emission") = py::make_tuple(0, 0, 0),
              py::arg("texture") = py::none(), py::arg("reflectivity") = 0.0, py::arg("transparency") = 0.0,
-             py::arg("ior") = 1.5)
+             py::arg("ior") = 1.5, py::arg("normal_map") = py::none(), py::arg("normal_scale") = 1.0,
+             py::arg("bump") = py::none(), py::arg("bump_scale") = 1.0, py::arg("emission_texture") = py::none(),
+             py::arg("occlusion_texture") = py::none(), py::arg("occlusion_strength") = 1.0)
         .def_property_readonly("diffuse", [](const PyMaterial& p) {
             return py::make_tuple(p.material.diffuse.x, p.material.diffuse.y, p.material.diffuse.z);
         })
         .def_property_readonly("specular", [](const PyMaterial& p) {
             return py::make_tuple(p.material.specular.x, p.material.specular.y, p.material.specular.z);
         })
-        .def_property_readonly("shininess", [](const PyMaterial& p) { return p.material.shininess; });
+        .def_property_readonly("shininess", [](const PyMaterial& p) { return p.material.shininess; })
+        .def_property_readonly("normal_scale", [](const PyMaterial& p) { return p.material.normalScale; })
+        .def_property_readonly("bump_scale", [](const PyMaterial& p) { return p.material.bumpScale; })
+        .def_property_readonly("occlusion_strength", [](const PyMaterial& p) { return p.material.occlusionStrength; });
 
     py::class_<PyLight>(m, "Light")
         .def_static("point",

@@ -72,6 +72,7 @@ void replaceMaterials(Scene& scene, const Material& material) {
             plain->materials.clear();
             plain->materialIds.clear();
             plain->textureFiles.clear();
+            plain->materialMaps.clear();
             inst.mesh = plain;
         }
     }

@@ -25,6 +25,7 @@ Mesh triangleRange(const Mesh& mesh, std::size_t begin, std::size_t end) {
     out.materials = mesh.materials;
     out.textureFiles = mesh.textureFiles;
     out.textureInfo = mesh.textureInfo;
+    out.materialMaps = mesh.materialMaps;
     // The vertices used, in their order in `mesh`.
     constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
     std::vector<std::uint32_t> renumber(mesh.positions.size(), kUnused);
@@ -37,6 +38,7 @@ Mesh triangleRange(const Mesh& mesh, std::size_t begin, std::size_t end) {
         if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
         if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs[v]);
         if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[v]);
+        if (!mesh.tangents.empty()) out.tangents.push_back(mesh.tangents[v]);
     }
     out.indices.reserve(3 * (end - begin));
     for (std::size_t k = 3 * begin; k < 3 * end; ++k) out.indices.push_back(renumber[mesh.indices[k]]);

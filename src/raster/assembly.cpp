@@ -10,6 +10,7 @@
 #include <immintrin.h>
 #endif
 
+#include "prism/geometry/tangents.h"
 #include "prism/raster/pipeline.h"
 #include "prism/util/simd.h"
 
@@ -342,6 +343,27 @@ __attribute__((target("avx2,popcnt"))) LaneMasks prefilter4(SetupChunk& chunk, c
 
 }  // namespace
 
+namespace {
+
+/// The world-space tangent of mesh vertex `vertex` as a corner of triangle t: the mesh's own
+/// (tangents.h), or where it has none the triangle's dP/ds with its uv orientation (a flat
+/// frame per triangle), transformed by the model matrix.
+Vec4 tangentOf(const DrawContext& draw, std::size_t t, std::size_t vertex) {
+    const Mesh& mesh = *draw.mesh;
+    Vec4 tg;
+    if (!mesh.tangents.empty()) {
+        tg = mesh.tangents[vertex];
+    } else {
+        const std::uint32_t* c = &mesh.indices[3 * t];
+        const TriangleTangent f = triangleTangent(mesh.positions[c[0]], mesh.positions[c[1]], mesh.positions[c[2]],
+                                                  mesh.uvs[c[0]], mesh.uvs[c[1]], mesh.uvs[c[2]]);
+        tg = Vec4(f.tangent, f.orientation < 0.0f ? -1.0f : 1.0f);
+    }
+    return Vec4(draw.tangentMatrix * tg.xyz(), tg.w * draw.tangentSign);
+}
+
+}  // namespace
+
 void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const Mat4& viewportMatrix, int width,
                    int height) {
     const DrawContext& draw = *chunk.draw;
@@ -414,6 +436,10 @@ void assembleChunk(SetupChunk& chunk, std::size_t begin, std::size_t end, const 
         if (lay.uv >= 0) {
             const Vec2& uv = mesh.uvs[base + vi[k]];
             v[lay.uv] = uv.x, v[lay.uv + 1] = uv.y;
+        }
+        if (lay.tangent >= 0) {
+            const Vec4 tg = tangentOf(draw, t, base + vi[k]);
+            v[lay.tangent] = tg.x, v[lay.tangent + 1] = tg.y, v[lay.tangent + 2] = tg.z, v[lay.tangent + 3] = tg.w;
         }
     };
 

@@ -10,26 +10,41 @@
 // position. A texture is then applied to that lit colour, as fixed-function OpenGL does
 // (lighting first, texturing after; GL_SINGLE_COLOR, so the highlight is textured too).
 #include "prism/raster/pipeline.h"
+#include "prism/shading/surface_maps.h"
 #include "prism/shading/texenv.h"
 
 namespace prism::raster {
 
-Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f) {
-    Vec3 lit;
+Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f, Vec3* shadingNormal) {
+    Vec3 lit, emission{0, 0, 0};
+    const MapLookup at{f.uv, f.duvdx, f.duvdy};
     if (draw.shade == ShadeMode::Phong) {
-        const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &f.color : nullptr);
+        SurfaceColors sc = surfaceColors(material, draw.hasColors ? &f.color : nullptr);
+        Vec3 n = f.normal;
+        if (material.hasExtraMaps()) {
+            applyOcclusion(material, draw.textures, at, sc);
+            // The normal or bump map perturbs the front side's normal (shading/surface_maps.h).
+            if (material.perturbsNormal())
+                n = perturbedNormal(material, draw.textures, {f.normal, f.tangent, f.dpds, f.dpdt}, at);
+        }
         // Two-sided lighting lights back faces with the flipped normal.
-        const Vec3 n = (f.backFacing && draw.twoSidedFor(material)) ? -f.normal : f.normal;
+        if (f.backFacing && draw.twoSidedFor(material)) n = -n;
+        if (shadingNormal) *shadingNormal = n;
         lit = blinnPhong(f.position, n, draw.eye, sc, draw.lights, *draw.lightModel);
     } else {
         lit = clamp01(f.color);  // Gouraud: interpolated; flat: the face colour
     }
-    if (material.texture < 0) return lit;
-    // One texture sample per pixel (at the pixel centre, also under multisampling), with the
-    // level of detail from the quad derivatives.
-    const TextureMap& map = draw.textures[std::size_t(material.texture)];
-    const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
-    return applyTextureToLitColor(lit, texel, map.env, map.envColor);
+    // An emissive texture's emission, added after the base texture (the lighting above ran
+    // without it: SurfaceColors::of).
+    emission = textureEmission(material, draw.textures, at);
+    if (material.texture >= 0) {
+        // One texture sample per pixel (at the pixel centre, also under multisampling), with the
+        // level of detail from the quad derivatives.
+        const TextureMap& map = draw.textures[std::size_t(material.texture)];
+        const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
+        lit = applyTextureToLitColor(lit, texel, map.env, map.envColor);
+    }
+    return finishColor(lit, emission);
 }
 
 }  // namespace prism::raster

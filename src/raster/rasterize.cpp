@@ -6,6 +6,7 @@
 #include <bit>
 #include <optional>
 
+#include "prism/geometry/tangents.h"
 #include "prism/raster/pipeline.h"
 #include "prism/shading/texture.h"
 #include "prism/util/simd.h"
@@ -372,12 +373,23 @@ struct ShadeContext {
     const float* var;            ///< the triangle's varyings: 3 x layout.count
     std::int64_t stepX[3], stepY[3];
     bool flat, gouraudOnly, wantUvDerivatives, wantDistance;
+    /// The material has a normal or bump map: the AOV's normal is the one shadePixel lit with.
+    bool perturbs;
 };
+
+/// The interpolated 4-component varying at `offset`.
+inline Vec4 interp4(const float* var, int nv, int offset, const float q[3]) {
+    const float* a = var + offset;
+    const float* b = var + nv + offset;
+    const float* c = var + 2 * nv + offset;
+    return {q[0] * a[0] + q[1] * b[0] + q[2] * c[0], q[0] * a[1] + q[1] * b[1] + q[2] * c[1],
+            q[0] * a[2] + q[1] * b[2] + q[2] * c[2], q[0] * a[3] + q[1] * b[3] + q[2] * c[3]};
+}
 
 /// The colour (and eye distance) of the pixel whose centre has edge values ec: perspective-
 /// correct varyings, then the fragment stage.
 inline void shadePixel(const ShadeContext& c, const TriangleSetup& t, const std::int64_t ec[3], int px, int py,
-                       Rgba8& rgba, float& dist) {
+                       Rgba8& rgba, float& dist, Vec3* shadingNormal = nullptr) {
     rgba = t.flatColor;
     dist = 0;
     if (c.flat && !c.wantDistance) return;
@@ -413,7 +425,17 @@ inline void shadePixel(const ShadeContext& c, const TriangleSetup& t, const std:
         if (c.wantUvDerivatives)
             quadUvDerivatives(t, var, nv, L.uv, ec, px, py, c.stepX, c.stepY, f.duvdx, f.duvdy);
     }
-    rgba = quantizeRgba8(shadeFragment(draw, *c.material, f));
+    if (L.tangent >= 0) f.tangent = interp4(var, nv, L.tangent, q);
+    if (c.material->bumpTexture >= 0 && L.uv >= 0 && L.position >= 0) {
+        // The triangle's dP/ds and dP/dt from its three (possibly clipped: the same plane and
+        // the same affine uv map) vertices.
+        auto p = [&](int k) { return Vec3(var[k * nv + L.position], var[k * nv + L.position + 1], var[k * nv + L.position + 2]); };
+        auto uv = [&](int k) { return Vec2(var[k * nv + L.uv], var[k * nv + L.uv + 1]); };
+        const TriangleTangent tt = triangleTangent(p(0), p(1), p(2), uv(0), uv(1), uv(2));
+        f.dpds = tt.dpds;
+        f.dpdt = tt.dpdt;
+    }
+    rgba = quantizeRgba8(shadeFragment(draw, *c.material, f, shadingNormal));
 }
 
 ShadeContext shadeContextOf(const SetupChunk& chunk, const TriangleSetup& t, const TileTarget& tile) {
@@ -427,9 +449,11 @@ ShadeContext shadeContextOf(const SetupChunk& chunk, const TriangleSetup& t, con
     }
     const VaryingLayout& L = chunk.draw->layout;
     // Textured flat faces go through the fragment stage (which textures the face colour).
-    c.flat = chunk.draw->shade == ShadeMode::Flat && c.material->texture < 0;
-    c.gouraudOnly = chunk.draw->shade == ShadeMode::Gouraud && c.material->texture < 0;
-    c.wantUvDerivatives = L.uv >= 0 && c.material->texture >= 0;
+    const bool untextured = c.material->texture < 0 && !c.material->hasExtraMaps();
+    c.flat = chunk.draw->shade == ShadeMode::Flat && untextured;
+    c.gouraudOnly = chunk.draw->shade == ShadeMode::Gouraud && untextured;
+    c.wantUvDerivatives = L.uv >= 0 && !untextured;
+    c.perturbs = c.material->perturbsNormal();
     c.wantDistance = tile.distance != nullptr;
     return c;
 }
@@ -461,11 +485,16 @@ inline void scalarPixels(const SetupChunk& chunk, const TriangleSetup& t, const 
             const std::int64_t ec[3] = {e0, e1, e2};
             Rgba8 rgba;
             float dist;
-            shadePixel(ctx, t, ec, px, py, rgba, dist);
+            Vec3 litNormal;
+            shadePixel(ctx, t, ec, px, py, rgba, dist, ctx.perturbs ? &litNormal : nullptr);
             tile.depth[k] = z;
             tile.color[k] = rgba;
             if (tile.distance) tile.distance[k] = dist;
-            if (tile.aov.any()) storeAov(tile, k, triangleAov(chunk, t, ec));
+            if (tile.aov.any()) {
+                AovSample aov = triangleAov(chunk, t, ec);
+                if (ctx.perturbs) aov.normal = litNormal;
+                storeAov(tile, k, aov);
+            }
             ++tile.samplesPassed;
         }
     }
@@ -521,7 +550,9 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             pc.material = SurfaceColors::of(*ctx.material);
             kc.phong = &pc;
         };
-        if (mode == RowShade::Other && draw.shade == ShadeMode::Phong && ctx.material->texture < 0 && phongInputs) {
+        // A material with maps beyond its base texture is shaded pixel by pixel (shadePixel).
+        const bool plain = !ctx.material->hasExtraMaps();
+        if (mode == RowShade::Other && draw.shade == ShadeMode::Phong && ctx.material->texture < 0 && phongInputs && plain) {
             usePhong();
             mode = RowShade::Phong;
         }
@@ -529,7 +560,7 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
         // (otherwise shadePixel below, pixel by pixel).
         TexConstants tc;
         std::optional<LaneSampler> sampler;  // built only for a textured triangle (768 bytes of tables)
-        if (mode == RowShade::Other && ctx.material->texture >= 0 && L.uv >= 0 &&
+        if (mode == RowShade::Other && plain && ctx.material->texture >= 0 && L.uv >= 0 &&
             (draw.shade == ShadeMode::Phong ? phongInputs : L.color >= 0)) {
             const TextureMap& map = draw.textures[std::size_t(ctx.material->texture)];
             if (map.texture) sampler.emplace(*map.texture, map.sampler);
@@ -707,8 +738,10 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                     float dist;
                     std::int64_t ec[3];
                     for (int k = 0; k < 3; ++k) ec[k] = Single ? es[0][k] : e[k] + centreOff[k];
-                    shadePixel(ctx, t, ec, px, py, rgba, dist);
-                    const AovSample aov = tile.aov.any() ? triangleAov(chunk, t, ec) : AovSample{};
+                    Vec3 litNormal;
+                    shadePixel(ctx, t, ec, px, py, rgba, dist, ctx.perturbs ? &litNormal : nullptr);
+                    AovSample aov = tile.aov.any() ? triangleAov(chunk, t, ec) : AovSample{};
+                    if (ctx.perturbs) aov.normal = litNormal;
                     for (int s = 0; s < S; ++s) {
                         if (!(pass & (1u << s))) continue;
                         const std::size_t k = base + std::size_t(s);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "prism/raster/pipeline.h"
+#include "prism/shading/surface_maps.h"
 #include "prism/util/error.h"
 
 // The 8-lane path (AVX2, chosen at run time) unless every SIMD path is compiled out.
@@ -121,12 +122,25 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     const std::span<const Material* const> used =
         !d.triangleMaterial.empty() ? std::span<const Material* const>(d.triangleMaterial)
                                     : std::span<const Material* const>(&d.material, nt ? 1 : 0);
+    bool perPixel = false;
     for (const Material* m : used) {
-        if (m->texture < 0) continue;
-        if (std::size_t(m->texture) >= scene.textures.size())
+        if (m->texture >= 0 && std::size_t(m->texture) >= scene.textures.size())
             throw Error("a material uses texture " + std::to_string(m->texture) + " but the scene has " +
                         std::to_string(scene.textures.size()));
-        d.textured = true;
+        checkMaterialMaps(*m, scene.textures.size());
+        d.textured |= m->texture >= 0 || m->emissiveTexture >= 0;
+        d.tangents |= m->perturbsNormal() && d.hasUvs;
+        perPixel |= m->needsPerPixelLighting();
+    }
+    // Normal, bump and occlusion maps are per-pixel data: such a draw is lit per pixel (Phong),
+    // whatever the shading mode (docs/ALGORITHMS.md, "Normal and bump maps").
+    if (perPixel) d.shade = ShadeMode::Phong;
+    if (d.tangents) {
+        if (!mesh.tangents.empty() && mesh.tangents.size() != mesh.positions.size())
+            throw Error("mesh has " + std::to_string(mesh.tangents.size()) + " tangents for " +
+                        std::to_string(mesh.positions.size()) + " positions");
+        d.tangentMatrix = instance.model.upper3x3();
+        d.tangentSign = determinant(d.tangentMatrix) < 0.0f ? -1.0f : 1.0f;
     }
     const Vec2 gb = guardBand(settings.width, settings.height);
     d.guardBandX = gb.x;
@@ -141,6 +155,7 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     if (d.shade == ShadeMode::Phong || settings.wantNormal) L.normal = take(3);
     if (d.shade == ShadeMode::Phong || wantDistance) L.position = take(3);
     if (d.hasUvs) L.uv = take(2);
+    if (d.tangents) L.tangent = take(4);
     PRISM_CHECK(L.count <= kMaxVaryings);
     return d;
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "prism/geometry/tangents.h"
+#include "prism/raycast/intersect.h"
 #include "prism/util/error.h"
 
 namespace prism {
@@ -117,6 +119,18 @@ const Material& SceneAccel::materialFor(std::uint32_t instance, std::uint32_t tr
     return pick(scene_.materials, inst.material);
 }
 
+namespace {
+constexpr float kPiF = 3.14159265358979f;
+
+/// The unit tangent along dP/ds and the handedness that makes w cross(n, t) point along dP/dt
+/// (orthogonalTo(n), +1 where dP/ds vanishes: a pole).
+Vec4 frameTangent(const Vec3& n, const Vec3& dpds, const Vec3& dpdt) {
+    const float l = length(dpds);
+    const Vec3 t = l > 0.0f ? dpds / l : orthogonalTo(n);
+    return Vec4(t, dot(cross(n, t), dpdt) < 0.0f ? -1.0f : 1.0f);
+}
+}  // namespace
+
 SurfacePoint SceneAccel::surface(const Ray& ray, const Hit& hit) const {
     SurfacePoint sp;
     switch (hit.kind) {
@@ -146,6 +160,19 @@ SurfacePoint SceneAccel::surface(const Ray& ray, const Hit& hit) const {
             sp.color = m.colors[i0] * w0 + m.colors[i1] * hit.u + m.colors[i2] * hit.v;
         }
         sp.material = &materialFor(hit.instance, hit.prim);
+        if (sp.material->perturbsNormal() && !m.uvs.empty()) {
+            const TriangleTangent f = triangleTangent(p0, p1, p2, m.uvs[i0], m.uvs[i1], m.uvs[i2]);
+            sp.dpds = f.dpds;
+            sp.dpdt = f.dpdt;
+            if (m.tangents.size() == m.positions.size()) {
+                // The vertex tangents interpolated, by the model matrix (handedness flipped by a mirror).
+                const Mat3 tm = inst.model.upper3x3();
+                const Vec4 t = m.tangents[i0] * w0 + m.tangents[i1] * hit.u + m.tangents[i2] * hit.v;
+                sp.tangent = Vec4(tm * t.xyz(), (m.tangents[i0].w < 0.0f ? -1.0f : 1.0f) * (determinant(tm) < 0.0f ? -1.0f : 1.0f));
+            } else {
+                sp.tangent = Vec4(f.tangent, f.orientation < 0.0f ? -1.0f : 1.0f);
+            }
+        }
         break;
     }
     case HitKind::Sphere: {
@@ -156,6 +183,15 @@ SurfacePoint SceneAccel::surface(const Ray& ray, const Hit& hit) const {
         sp.geometricNormal = sp.shadingNormal = n;
         sp.uv = Vec2(hit.u, hit.v);
         sp.material = &pick(scene_.materials, s.material);
+        if (sp.material->perturbsNormal()) {
+            // The exact derivatives of the spherical mapping s = (pi + atan2(x, z)) / 2 pi,
+            // t = 1 - acos(y) / pi of the unit normal (x, y, z).
+            const float sinPhi = std::sqrt(n.x * n.x + n.z * n.z);
+            sp.dpds = Vec3(n.z, 0.0f, -n.x) * (2.0f * kPiF * s.radius);
+            if (sinPhi > 0.0f)
+                sp.dpdt = Vec3(-n.y * n.x / sinPhi, sinPhi, -n.y * n.z / sinPhi) * (kPiF * s.radius);
+            sp.tangent = frameTangent(n, sp.dpds, sp.dpdt);
+        }
         break;
     }
     case HitKind::Plane: {
@@ -164,6 +200,14 @@ SurfacePoint SceneAccel::surface(const Ray& ray, const Hit& hit) const {
         sp.geometricNormal = sp.shadingNormal = normalize(p.normal);
         sp.uv = Vec2(hit.u, hit.v);
         sp.material = &pick(scene_.materials, p.material);
+        if (sp.material->perturbsNormal()) {
+            // (s, t) along planeFrame's axes: lengths, or a square's [0, 1] over its side.
+            const PlaneFrame f = planeFrame(p.normal);
+            const float side = p.halfSize > 0 ? 2.0f * p.halfSize : 1.0f;
+            sp.dpds = f.tangent * side;
+            sp.dpdt = f.bitangent * side;
+            sp.tangent = frameTangent(sp.geometricNormal, sp.dpds, sp.dpdt);
+        }
         break;
     }
     case HitKind::None:

@@ -12,6 +12,7 @@
 #include "prism/scene/primitive_ids.h"
 #include "prism/shading/fog.h"
 #include "prism/shading/illumination.h"
+#include "prism/shading/surface_maps.h"
 #include "prism/shading/texcoords.h"
 #include "prism/shading/texenv.h"
 #include "prism/util/error.h"
@@ -109,15 +110,37 @@ struct Tracer {
         return sp.uv;
     }
 
+    /// Where the hit samples its textures: its (s, t) and, with a footprint (primary rays), the
+    /// derivatives of the neighbouring pixels' rays on the hit's tangent plane; secondary rays
+    /// have no footprint and sample at the finest level (magnification).
+    MapLookup lookupAt(const Ray& ray, const Hit& hit, const SurfacePoint& sp, const RayDifferential* footprint) const {
+        MapLookup at{sp.uv};
+        const Material& m = *sp.material;
+        if (footprint && (m.texture >= 0 || m.hasExtraMaps())) {
+            at.duvdx = seamAwareDelta(uvOnTangentPlane(footprint->dx, ray, hit, sp) - sp.uv);
+            at.duvdy = seamAwareDelta(uvOnTangentPlane(footprint->dy, ray, hit, sp) - sp.uv);
+        }
+        return at;
+    }
+
+    /// The front side's shading normal: the interpolated one, or the normal or bump map's.
+    Vec3 frontNormal(const SurfacePoint& sp, const MapLookup& at) const {
+        if (!sp.material->perturbsNormal()) return sp.shadingNormal;
+        return perturbedNormal(*sp.material, scene.textures, {sp.shadingNormal, sp.tangent, sp.dpds, sp.dpdt}, at);
+    }
+
     Vec3 shade(const Ray& ray, const Hit& hit, const Vec3& viewer, int depth,
                const RayDifferential* footprint = nullptr,
                std::vector<RayPixelTrace::ShadowRay>* shadowLog = nullptr) const {
         const SurfacePoint sp = accel.surface(ray, hit);
+        const MapLookup at = lookupAt(ray, hit, sp, footprint);
         SurfaceColors colors = SurfaceColors::of(*sp.material);
         if (sp.hasColor) colors.ambient = colors.diffuse = sp.color;  // GL_AMBIENT_AND_DIFFUSE
+        applyOcclusion(*sp.material, scene.textures, at, colors);
         // Two-sided lighting: light the side the viewer sees (the geometric normal decides, as
         // the rasterizer's facing does); one-sided: the front normal, as OpenGL does.
-        Vec3 n = sp.shadingNormal;
+        const Vec3 front = frontNormal(sp, at);
+        Vec3 n = front;
         const bool backFacing = dot(sp.geometricNormal, ray.dir) > 0.0f;
         if ((scene.lightModel.twoSided || sp.material->doubleSided) && backFacing) n = -n;
 
@@ -149,21 +172,15 @@ struct Tracer {
 
         const Material& m = *sp.material;
         if (m.texture >= 0 && std::size_t(m.texture) < scene.textures.size()) {
-            // Texturing after lighting, as the rasterizer (and GL) do. The (s, t) derivatives
-            // are those of the neighbouring pixels' rays on the hit's tangent plane; secondary
-            // rays have no footprint and sample at the finest level (magnification).
-            Vec2 ddx{0, 0}, ddy{0, 0};
-            if (footprint) {
-                ddx = seamAwareDelta(uvOnTangentPlane(footprint->dx, ray, hit, sp) - sp.uv);
-                ddy = seamAwareDelta(uvOnTangentPlane(footprint->dy, ray, hit, sp) - sp.uv);
-            }
+            // Texturing after lighting, as the rasterizer (and GL) do.
             const TextureMap& map = scene.textures[std::size_t(m.texture)];
-            local = applyTextureToLitColor(local, sample(map, sp.uv, ddx, ddy), map.env, map.envColor);
+            local = applyTextureToLitColor(local, sample(map, sp.uv, at.duvdx, at.duvdy), map.env, map.envColor);
         }
+        local = finishColor(local, textureEmission(m, scene.textures, at));
         if (depth >= settings.bounces || (m.reflectivity <= 0.0f && m.transparency <= 0.0f)) return local;
         // Whitted: mirror reflection and refraction about the normal facing the incoming ray.
         const Vec3 d = normalize(ray.dir);
-        const Vec3 nf = dot(sp.shadingNormal, d) < 0.0f ? sp.shadingNormal : -sp.shadingNormal;
+        const Vec3 nf = dot(front, d) < 0.0f ? front : -front;
         const float kr = std::clamp(m.reflectivity, 0.0f, 1.0f);
         const float kt = std::clamp(m.transparency, 0.0f, 1.0f - kr);
         Vec3 c = local * (1.0f - kr - kt);
@@ -198,11 +215,12 @@ struct Tracer {
 
 /// The normal, uv and id AOVs of a primary hit (framebuffer.h, primitive_ids.h): the shading
 /// normal as shade() lights it, the hit's texture coordinates, the primitive's id.
-void aovOfHit(const SceneAccel& accel, const PrimitiveIds& ids, const Ray& ray, const Hit& hit, Vec3& normal,
-              Vec2& uv, std::int32_t& id) {
+void aovOfHit(const Tracer& tracer, const RayDifferential& footprint, const PrimitiveIds& ids, const Ray& ray,
+              const Hit& hit, Vec3& normal, Vec2& uv, std::int32_t& id) {
+    const SceneAccel& accel = tracer.accel;
     const SurfacePoint sp = accel.surface(ray, hit);
     const Scene& scene = accel.scene();
-    normal = sp.shadingNormal;
+    normal = tracer.frontNormal(sp, tracer.lookupAt(ray, hit, sp, &footprint));
     if ((scene.lightModel.twoSided || sp.material->doubleSided) && dot(sp.geometricNormal, ray.dir) > 0.0f) normal = -normal;
     uv = sp.uv;
     switch (hit.kind) {
@@ -383,7 +401,7 @@ PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, 
                 Vec3 n(0.0f);
                 Vec2 uv = Framebuffer::kAovNoUv;
                 std::int32_t id = Framebuffer::kAovNoPrimitive;
-                aovOfHit(c.accel, c.ids, primary, hit, n, uv, id);
+                aovOfHit(c.tracer, footprint, c.ids, primary, hit, n, uv, id);
                 if (!b.normal.empty()) b.normal[i] = n;
                 if (!b.uv.empty()) b.uv[i] = uv;
                 if (!b.id.empty()) b.id[i] = id;
@@ -396,7 +414,7 @@ PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, 
             const SurfacePoint sp = c.accel.surface(primary, hit);
             out.depth = c.camera.windowDepth(sp.point);
             out.distance = c.camera.distance(primary, hit.t);
-            if (c.wantAov) aovOfHit(c.accel, c.ids, primary, hit, out.normal, out.uv, out.id);
+            if (c.wantAov) aovOfHit(c.tracer, footprint, c.ids, primary, hit, out.normal, out.uv, out.id);
         }
     }
     out.color = toRgba8(c.samples == 1 ? sum : sum / float(c.samples));

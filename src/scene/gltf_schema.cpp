@@ -305,18 +305,45 @@ std::vector<GltfExternalFile> gltfExternalFiles(std::string_view jsonText) {
     return out;
 }
 
-std::string uriDecode(std::string_view uri) {
-    auto hex = [](char c) {
-        if (c >= '0' && c <= '9') return c - '0';
-        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-        return 0;
-    };
+namespace {
+int hexDigit(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+}  // namespace
+
+std::string uriDecode(std::string_view uri, const std::string& path, const std::string& where) {
+    std::string out;
+    out.reserve(uri.size());
+    for (std::size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] != '%') {
+            out += uri[i];  // '+' included: it is a literal character in a URI path (RFC 3986, 2.2)
+            continue;
+        }
+        const int hi = i + 1 < uri.size() ? hexDigit(uri[i + 1]) : -1;
+        const int lo = i + 2 < uri.size() ? hexDigit(uri[i + 2]) : -1;
+        if (hi < 0 || lo < 0)
+            throw Error(path + ": " + where + ": the URI '" + std::string(uri) + "' has a bad percent escape '" +
+                        std::string(uri.substr(i, 3)) + "' at character " + std::to_string(i + 1) +
+                        " ('%' must be followed by two hexadecimal digits, RFC 3986 2.1; write '%25' for a '%')");
+        if (hi == 0 && lo == 0)
+            throw Error(path + ": " + where + ": the URI '" + std::string(uri) +
+                        "' holds '%00' (a NUL byte), which no file name can hold");
+        out += char((hi << 4) | lo);
+        i += 2;
+    }
+    return out;
+}
+
+std::string tinygltfRequestPath(std::string_view uri) {
     std::string out;
     for (std::size_t i = 0; i < uri.size(); ++i) {
         if (uri[i] == '+') out += ' ';
         else if (uri[i] == '%' && i + 2 < uri.size()) {
-            out += char((hex(uri[i + 1]) << 4) | hex(uri[i + 2]));
+            const int hi = hexDigit(uri[i + 1]), lo = hexDigit(uri[i + 2]);
+            out += char(((hi < 0 ? 0 : hi) << 4) | (lo < 0 ? 0 : lo));
             i += 2;
         } else out += uri[i];
     }

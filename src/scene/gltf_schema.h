@@ -41,8 +41,16 @@ struct GltfExternalFile {
 /// Every external file of the glTF JSON (none if it does not parse: tinygltf reports that).
 std::vector<GltfExternalFile> gltfExternalFiles(std::string_view jsonText);
 
-/// A URI's percent escapes decoded ("%20" -> ' ', and '+' -> ' '), as tinygltf decodes it.
-std::string uriDecode(std::string_view uri);
+/// A relative URI reference's percent escapes decoded as RFC 3986 defines them ("%20" -> ' ',
+/// "%2B" -> '+'); every other character, '+' included, stands for itself. A '%' not followed by
+/// two hexadecimal digits (an invalid URI), or an escape of the NUL byte, throws prism::Error
+/// naming the file (`path`), the JSON place (`where`) and the URI.
+std::string uriDecode(std::string_view uri, const std::string& path, const std::string& where);
+
+/// The decoding tinygltf applies before it asks its file callbacks for an external buffer or
+/// image (its copy of dlib's urldecode: '+' -> ' ', and a bad escape's digits read as 0): the
+/// key under which prism answers those requests with the file uriDecode names.
+std::string tinygltfRequestPath(std::string_view uri);
 
 /// The JSON chunk of a GLB container (empty if there is none).
 std::string_view glbJsonChunk(std::string_view bytes);

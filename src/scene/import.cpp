@@ -47,6 +47,7 @@ void finishMesh(Mesh& mesh, const std::string& path, const ImportOptions& option
     checkSize(mesh.normals.size(), "normal");
     checkSize(mesh.uvs.size(), "texture coordinate");
     checkSize(mesh.colors.size(), "colour");
+    checkSize(mesh.tangents.size(), "tangent");
     if (!mesh.materialIds.empty() && mesh.materialIds.size() != mesh.triangleCount())
         fail(path, "internal: material id array has the wrong length");
     for (std::int32_t id : mesh.materialIds)

@@ -296,26 +296,64 @@ public:
         : path_(path), model_(model), sources_(sources), rd_(rd), options_(options),
           decoded_(model.images.size()) {}
 
-    /// Fills textureFiles[k], textureInfo[k] and the UV rule of material `k`.
-    UvRule resolve(int k, std::string& file, MeshTexture& info) {
+    /// Fills textureFiles[k], textureInfo[k], the other maps of material `k` (normal, emissive,
+    /// occlusion) and its UV rule: the texture coordinate set and transform of its base colour
+    /// texture, else of its first other map (prism reads one set per material; a map that names
+    /// another set or transform is warned about and read with this one).
+    UvRule resolve(int k, std::string& file, MeshTexture& info, MeshMaterialMaps& maps) {
         const tinygltf::Material& g = model_.materials[std::size_t(k)];
         const std::string mat = indexed("materials", k);
-        const std::string at = mat + ".pbrMetallicRoughness.baseColorTexture";
         warnIgnored(g, mat);
-        const tinygltf::TextureInfo& ti = g.pbrMetallicRoughness.baseColorTexture;
         UvRule rule;
-        if (ti.index < 0) return rule;
-        if (std::size_t(ti.index) >= model_.textures.size())
-            rd_.failAt(at + ".index", "texture " + std::to_string(ti.index) + " does not exist (" +
+        std::string ruleFrom;
+        // One texture reference: its image and sampler into (file, info); the first one sets the rule.
+        auto one = [&](int index, int texCoord, const tinygltf::ExtensionMap& exts, const std::string& at,
+                       std::string& outFile, MeshTexture& outInfo, ColorSpace space) {
+            if (index < 0 || !image(index, at, mat, outFile, outInfo)) return;
+            outInfo.space = space;
+            UvRule r;
+            r.textured = true;
+            r.set = texCoord;
+            const auto ext = exts.find("KHR_texture_transform");
+            if (ext != exts.end()) transform(ext->second, at + ".extensions.KHR_texture_transform", r);
+            if (!rule.textured) {
+                rule = r;
+                ruleFrom = at;
+            } else if (r.set != rule.set || r.a != rule.a || r.b != rule.b || r.c != rule.c || r.d != rule.d ||
+                       r.e != rule.e || r.f != rule.f) {
+                warn(options_, path_, at + ": reads TEXCOORD_" + std::to_string(r.set) + (ext != exts.end() ? " with its own transform" : "") +
+                                          "; prism reads every map of a material with the coordinates of " + ruleFrom);
+            }
+        };
+        const tinygltf::TextureInfo& base = g.pbrMetallicRoughness.baseColorTexture;
+        // glTF 2.0, 3.9.2: "The texture contains RGB components encoded with the sRGB transfer
+        // function" (prism render --linear-texture overrides it); so are emissive textures
+        // (3.9.5); normal and occlusion textures are linear data.
+        one(base.index, base.texCoord, base.extensions, mat + ".pbrMetallicRoughness.baseColorTexture", file, info,
+            ColorSpace::Srgb);
+        one(g.normalTexture.index, g.normalTexture.texCoord, g.normalTexture.extensions, mat + ".normalTexture",
+            maps.normal.file, maps.normal.info, ColorSpace::Linear);
+        one(g.emissiveTexture.index, g.emissiveTexture.texCoord, g.emissiveTexture.extensions, mat + ".emissiveTexture",
+            maps.emissive.file, maps.emissive.info, ColorSpace::Srgb);
+        one(g.occlusionTexture.index, g.occlusionTexture.texCoord, g.occlusionTexture.extensions,
+            mat + ".occlusionTexture", maps.occlusion.file, maps.occlusion.info, ColorSpace::Linear);
+        return rule;
+    }
+
+    /// The image and sampler of texture `index` (referenced at `at`) into (file, info); false
+    /// (with a warning) when the texture has no image prism reads.
+    bool image(int index, const std::string& at, const std::string& mat, std::string& file, MeshTexture& info) {
+        if (std::size_t(index) >= model_.textures.size())
+            rd_.failAt(at + ".index", "texture " + std::to_string(index) + " does not exist (" +
                                           std::to_string(model_.textures.size()) + " textures)");
-        const tinygltf::Texture& tex = model_.textures[std::size_t(ti.index)];
-        const std::string tat = indexed("textures", ti.index);
+        const tinygltf::Texture& tex = model_.textures[std::size_t(index)];
+        const std::string tat = indexed("textures", index);
         if (tex.source < 0) {
             std::string exts;
             for (const auto& [name, value] : tex.extensions) exts += (exts.empty() ? " (" : ", ") + name;
             warn(options_, path_, tat + ": no image in a format prism reads" + (exts.empty() ? "" : exts + " not supported)") +
-                                      "; " + mat + " is drawn untextured");
-            return rule;
+                                      "; " + mat + " is drawn without it");
+            return false;
         }
         if (std::size_t(tex.source) >= model_.images.size())
             rd_.failAt(tat + ".source", "image " + std::to_string(tex.source) + " does not exist (" +
@@ -333,7 +371,6 @@ public:
             if (s.magFilter >= 0) info.magFilter = filterOf(s.magFilter, true, rd_, sat + ".magFilter");
             if (s.minFilter >= 0) info.minFilter = filterOf(s.minFilter, false, rd_, sat + ".minFilter");
         }
-        // The image.
         const tinygltf::Image& img = model_.images[std::size_t(tex.source)];
         const GltfImageSource src = std::size_t(tex.source) < sources_.size() ? sources_[std::size_t(tex.source)] : GltfImageSource{};
         const std::string iat = indexed("images", tex.source);
@@ -341,17 +378,9 @@ public:
             info.image = embeddedImage(tex.source, src);
             file = path_ + "#" + iat;
         } else {
-            file = resolveReference(path_, uriDecode(img.uri), options_.allowOutsidePaths, iat + ".uri");
+            file = resolveReference(path_, uriDecode(img.uri, path_, iat + ".uri"), options_.allowOutsidePaths, iat + ".uri");
         }
-        // glTF 2.0, 3.9.2: "The texture contains RGB components encoded with the sRGB transfer
-        // function" (prism render --linear-texture overrides it).
-        info.space = ColorSpace::Srgb;
-        // The coordinates.
-        rule.textured = true;
-        rule.set = ti.texCoord;
-        const auto ext = ti.extensions.find("KHR_texture_transform");
-        if (ext != ti.extensions.end()) transform(ext->second, at + ".extensions.KHR_texture_transform", rule);
-        return rule;
+        return true;
     }
 
 private:
@@ -403,9 +432,6 @@ private:
     void warnIgnored(const tinygltf::Material& g, const std::string& mat) const {
         std::string list;
         auto add = [&](const std::string& what) { list += (list.empty() ? "" : ", ") + what; };
-        if (g.normalTexture.index >= 0) add("normalTexture");
-        if (g.occlusionTexture.index >= 0) add("occlusionTexture");
-        if (g.emissiveTexture.index >= 0) add("emissiveTexture");
         if (g.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0) add("metallicRoughnessTexture");
         for (const auto& [name, value] : g.extensions) add(name);
         for (const auto& [name, value] : g.pbrMetallicRoughness.baseColorTexture.extensions)
@@ -416,7 +442,8 @@ private:
         if (list.empty()) return;
         const std::string name = g.name.empty() ? "" : " ('" + g.name + "')";
         warn(options_, path_, mat + name + ": " + list + " ignored (prism maps only baseColorFactor x baseColorTexture, " +
-                                  "metallicFactor, roughnessFactor, emissiveFactor and doubleSided)");
+                                  "metallicFactor, roughnessFactor, normalTexture, emissiveFactor x emissiveTexture, "
+                                  "occlusionTexture and doubleSided)");
     }
 
     const std::string& path_;
@@ -496,10 +523,17 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     // External buffers and images: resolved inside the model's folder (or refused) before any is
     // read; tinygltf asks for base + the decoded URI.
     for (const GltfExternalFile& f : gltfExternalFiles(jsonText)) {
-        const std::string decoded = uriDecode(f.uri);
+        const std::string decoded = uriDecode(f.uri, path, f.where);
         if (decoded.empty()) continue;  // tinygltf reports an empty URI
         const std::string resolved = resolveReference(path, decoded, options.allowOutsidePaths, f.where);
-        external.byTinygltfPath[base + decoded] = {f.where, resolved, f.image};
+        // tinygltf decodes '+' as a space: two URIs it cannot tell apart ("a+b.bin", "a b.bin")
+        // naming two files is refused rather than answered with the wrong one.
+        const auto [it, fresh] = external.byTinygltfPath.try_emplace(base + tinygltfRequestPath(f.uri),
+                                                                     ExternalFiles::File{f.where, resolved, f.image});
+        if (!fresh && it->second.resolved != resolved)
+            fail(path, f.where + ": the URI '" + f.uri + "' and the one at " + it->second.where +
+                           " name two files that tinygltf, which reads '+' as a space, asks for by one name; rename one "
+                           "of them");
         if (options.readFiles) options.readFiles->push_back(resolved);
     }
     loader.SetFsCallbacks({&ExternalFiles::exists, &ExternalFiles::expand, &ExternalFiles::read, &ExternalFiles::write,
@@ -528,10 +562,13 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
         mesh.materials.push_back(toMaterial(model.materials[k]));
         mesh.textureFiles.emplace_back();
         mesh.textureInfo.emplace_back();
-        uvRules.push_back(textures.resolve(int(k), mesh.textureFiles.back(), mesh.textureInfo.back()));
+        mesh.materialMaps.emplace_back();
+        uvRules.push_back(textures.resolve(int(k), mesh.textureFiles.back(), mesh.textureInfo.back(), mesh.materialMaps.back()));
+        mesh.materials.back().normalScale = float(model.materials[k].normalTexture.scale);
+        mesh.materials.back().occlusionStrength = std::clamp(float(model.materials[k].occlusionTexture.strength), 0.0f, 1.0f);
     }
     int defaultMaterial = -1;
-    bool anyNormals = false, anyUvs = false, anyColors = false;
+    bool anyNormals = false, anyUvs = false, anyColors = false, allTangents = true;
 
     // Appends primitive `pi` of mesh `mi`, transformed by `world`.
     auto addPrimitive = [&](int mi, std::size_t pi, const Mat4& world) {
@@ -556,13 +593,21 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
             return v;
         };
         const auto nrm = optional("NORMAL", 3);
+        // TANGENT (glTF 2.0, 3.7.2.1: float VEC4, w = +-1 the handedness; only with NORMAL).
+        auto tan = optional("TANGENT", 4);
+        if (tan && (tan->componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || tan->components != 4))
+            rd.failAt(where + ".attributes.TANGENT", "must be a float VEC4");
+        if (tan && !nrm) {
+            warn(options, path, where + ": TANGENT without NORMAL ignored");
+            tan.reset();
+        }
         // The texture coordinates: the set the material's base colour texture names (TEXCOORD_0
         // for an untextured material, for prism's own textures).
         const bool hasMaterial = prim.material >= 0 && std::size_t(prim.material) < uvRules.size();
         const UvRule rule = hasMaterial ? uvRules[std::size_t(prim.material)] : UvRule{};
         const std::string uvName = "TEXCOORD_" + std::to_string(rule.set);
         if (rule.textured && !prim.attributes.count(uvName))
-            warn(options, path, where + ": no " + uvName + ", which the base colour texture of materials[" +
+            warn(options, path, where + ": no " + uvName + ", which the textures of materials[" +
                                     std::to_string(prim.material) + "] reads; its texture coordinates are (0, 0)");
         const auto uv = optional(uvName.c_str(), 2);
         const auto col = optional("COLOR_0", 3);
@@ -576,6 +621,10 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
             rd.failAt(where, "the world transform of the node that draws it is singular (a scale of 0 or a matrix of "
                              "rank < 3): the mesh would be flat, its normals undefined");
         }
+        // A mirroring transform (negative determinant) turns CCW into CW: swap to keep fronts
+        // (below), and flip the tangents' handedness.
+        const Mat3 world3 = world.upper3x3();
+        const bool flip = determinant(world3) < 0;
         for (std::size_t i = 0; i < pos.count; ++i) {
             const Vec3 p{Reader::component(pos, i, 0), Reader::component(pos, i, 1), Reader::component(pos, i, 2)};
             if (!isFinite(p)) rd.failAt(where + ".attributes.POSITION", "vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
@@ -586,6 +635,14 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
                 if (!isFinite(n)) n = Vec3{0, 0, 0};
             }
             mesh.normals.push_back(n);
+            Vec4 tg{0, 0, 0, 0};
+            if (tan) {
+                const Vec3 t3 = world3 * Vec3{Reader::component(*tan, i, 0), Reader::component(*tan, i, 1),
+                                              Reader::component(*tan, i, 2)};
+                const float w = Reader::component(*tan, i, 3);
+                if (isFinite(t3) && std::isfinite(w)) tg = Vec4(t3, (w < 0.0f) != flip ? -1.0f : 1.0f);
+            }
+            mesh.tangents.push_back(tg);
             Vec2 t{0, 0};
             if (uv) {
                 t = rule.apply({Reader::component(*uv, i, 0), Reader::component(*uv, i, 1)});
@@ -598,6 +655,7 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
             mesh.colors.push_back(c);
         }
         anyNormals |= bool(nrm);
+        allTangents &= bool(tan);
         anyUvs |= bool(uv);
         anyColors |= bool(col);
 
@@ -621,7 +679,6 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
             for (std::size_t i = 0; i < pos.count; ++i) corners.push_back(std::uint32_t(i));
         }
         // A mirroring transform (negative determinant) turns CCW into CW: swap to keep fronts.
-        const bool flip = determinant(world.upper3x3()) < 0;
         int mat = prim.material;
         if (mat < 0 || std::size_t(mat) >= model.materials.size()) {
             if (defaultMaterial < 0) {
@@ -629,6 +686,7 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
                 mesh.materials.push_back(Material{});
                 mesh.textureFiles.push_back("");
                 mesh.textureInfo.emplace_back();
+                mesh.materialMaps.emplace_back();
             }
             mat = defaultMaterial;
         }
@@ -685,12 +743,16 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
 
     if (!anyUvs) mesh.uvs.clear();
     if (!anyColors) mesh.colors.clear();
+    // The file's tangents when every primitive has them; otherwise prism computes them all
+    // (MikkTSpace's way, prepareTangents), as glTF 2.0, 3.7.2.1 asks of a client.
+    if (!allTangents || !anyUvs) mesh.tangents.clear();
     // Vertices of primitives without NORMAL hold zero normals: finishMesh computes those.
     if (!anyNormals) mesh.normals.clear();
     if (model.materials.empty() && defaultMaterial >= 0) {
         mesh.materials.clear();
         mesh.textureFiles.clear();
         mesh.textureInfo.clear();
+        mesh.materialMaps.clear();
         mesh.materialIds.clear();
     }
     if (mesh.indices.empty()) warn(options, path, "no triangles in the default scene");

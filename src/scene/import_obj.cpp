@@ -95,6 +95,9 @@ struct MtlMaterial {
     float ambient[3] = {0, 0, 0}, diffuse[3] = {0, 0, 0}, specular[3] = {0, 0, 0}, emission[3] = {0, 0, 0};
     float shininess = 1;
     std::string diffuseTexture;
+    std::string normalTexture;  ///< norm
+    std::string bumpTexture;    ///< bump, map_bump, map_Bump
+    float bumpMultiplier = 1;   ///< bump's -bm
 };
 
 bool startsWord(const char* p, const char* keyword) {
@@ -176,6 +179,18 @@ void parseMtl(const std::string& text, std::vector<MtlMaterial>& materials, std:
         } else if (startsWord(t, "map_Kd")) {
             textureName(t + 7, m.diffuseTexture);
             if (!hasKd) m.diffuse[0] = m.diffuse[1] = m.diffuse[2] = 0.6f;
+        } else if (startsWord(t, "norm")) {
+            textureName(t + 5, m.normalTexture);
+        } else if (startsWord(t, "bump") || startsWord(t, "map_bump") || startsWord(t, "map_Bump")) {
+            const char* args = t + (t[0] == 'b' ? 5 : 9);
+            textureName(args, m.bumpTexture);
+            // -bm mult: the bump multiplier (prism's bumpScale).
+            for (const char* q = skipBlanks(args); !isLineEnd(*q); q = skipBlanks(wordEnd(q)))
+                if (startsWord(q, "-bm")) {
+                    const char* v = skipBlanks(q + 3);
+                    m.bumpMultiplier = mtlNumber(v, 1.0f);
+                    break;
+                }
         }
     }
     flush();
@@ -671,6 +686,16 @@ Mesh ObjReader::finish() {
         if (!tex.empty())
             tex = resolveReference(path_, tex, options_.allowOutsidePaths, "material '" + m.name + "': map_Kd");
         mesh.textureFiles.push_back(tex);
+        // norm and bump: a normal map and a bump map, resolved the same way.
+        MeshMaterialMaps maps;
+        auto resolveMap = [&](std::string file, const char* key) {
+            std::replace(file.begin(), file.end(), '\\', '/');
+            return file.empty() ? file : resolveReference(path_, file, options_.allowOutsidePaths, "material '" + m.name + "': " + key);
+        };
+        maps.normal.file = resolveMap(m.normalTexture, "norm");
+        maps.bump.file = resolveMap(m.bumpTexture, "bump");
+        mesh.materials.back().bumpScale = m.bumpMultiplier;
+        mesh.materialMaps.push_back(maps);
     }
 
     // The vertices: each distinct corner's position, and its texture coordinate and normal if
@@ -712,6 +737,7 @@ Mesh ObjReader::finish() {
         if (used) {
             mesh.materials.push_back(Material{});
             mesh.textureFiles.push_back("");
+            mesh.materialMaps.emplace_back();
         }
         mesh.materialIds = std::move(materialIds_);
     }

@@ -385,9 +385,18 @@ int textureOf(const Node& n, Loader& L) {
 Material materialOf(const Node& n, Loader& L) {
     n.requireObject("a material");
     n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior",
-                 "texture", "double_sided"});
+                 "texture", "double_sided", "normal_map", "normal_scale", "bump", "bump_scale", "emission_texture",
+                 "occlusion_texture", "occlusion_strength"});
     Material m;
     if (n.has("texture")) m.texture = textureOf(n["texture"], L);
+    // The maps beyond the base texture (shading/surface_maps.h): texture objects as "texture".
+    if (n.has("normal_map")) m.normalTexture = textureOf(n["normal_map"], L);
+    if (n.has("normal_scale")) m.normalScale = float(n["normal_scale"].number(-100, 100));
+    if (n.has("bump")) m.bumpTexture = textureOf(n["bump"], L);
+    if (n.has("bump_scale")) m.bumpScale = float(n["bump_scale"].number(-1e6, 1e6));
+    if (n.has("emission_texture")) m.emissiveTexture = textureOf(n["emission_texture"], L);
+    if (n.has("occlusion_texture")) m.occlusionTexture = textureOf(n["occlusion_texture"], L);
+    if (n.has("occlusion_strength")) m.occlusionStrength = float(n["occlusion_strength"].number(0, 1));
     if (n.has("ambient")) m.ambient = n["ambient"].color();
     if (n.has("diffuse")) m.diffuse = n["diffuse"].color();
     if (n.has("specular")) m.specular = n["specular"].color();

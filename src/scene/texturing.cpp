@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "prism/geometry/primitives.h"
+#include "prism/geometry/tangents.h"
 #include "prism/shading/texcoords.h"
 #include "prism/util/error.h"
 
@@ -167,64 +168,107 @@ void loadMeshTextures(Scene& scene, const Sampler& sampler, TexEnv env, std::opt
         }
     };
     std::map<MapKey, int> maps;
+    // The scene texture of one image of a mesh file, or -1 when its file does not exist.
+    auto textureOf = [&](const std::string& file, const MeshTexture& info, ColorSpace space) -> int {
+        std::shared_ptr<const Texture> texture;
+        if (info.image) {
+            if (info.image->width > maxTextureSize || info.image->height > maxTextureSize)
+                throw Error(file + ": the image is " + std::to_string(info.image->width) + " x " +
+                            std::to_string(info.image->height) + " pixels, over the limit of " +
+                            std::to_string(maxTextureSize) +
+                            " per side (the texture size limit; prism render --max-texture-size raises it)");
+            auto it = embedded.find({info.image.get(), space});
+            if (it == embedded.end()) {
+                Texture t = Texture::fromImage(*info.image, space);
+                t.name = file;
+                it = embedded.emplace(std::pair{info.image.get(), space}, std::make_shared<const Texture>(std::move(t))).first;
+            }
+            texture = it->second;
+        } else {
+            std::error_code ec;
+            if (!std::filesystem::exists(file, ec)) {
+                if (missing.insert(file).second && warnings)
+                    warnings->push_back(file + ": texture file not found; its material is drawn without it");
+                return -1;
+            }
+            auto it = images.find({file, space});
+            if (it == images.end()) {
+                TextureSource src;
+                src.file = file;
+                src.space = space;
+                src.maxSize = maxTextureSize;
+                src.budget = budget;
+                it = images.emplace(std::pair{file, space}, std::make_shared<const Texture>(makeTexture(src))).first;
+            }
+            texture = it->second;
+        }
+        const Sampler s = info.applyTo(sampler);
+        const MapKey key{texture.get(), s.wrapS, s.wrapT, s.magFilter, s.minFilter};
+        auto it = maps.find(key);
+        if (it == maps.end()) {
+            TextureMap map;
+            map.texture = texture;
+            map.sampler = s;
+            map.env = env;
+            scene.textures.push_back(std::move(map));
+            it = maps.emplace(key, int(scene.textures.size()) - 1).first;
+        }
+        return it->second;
+    };
+    // A colour image (base colour, emission): the override, else the file's space, else linear.
+    auto colorSpaceOf = [&](const MeshTexture& info, ColorSpace fallback) {
+        return spaceOverride.value_or(info.space.value_or(fallback));
+    };
     std::map<const Mesh*, std::shared_ptr<Mesh>> copies;
     for (MeshInstance& inst : scene.meshes) {
-        if (!inst.mesh || inst.mesh->textureFiles.empty()) continue;
+        if (!inst.mesh || (inst.mesh->textureFiles.empty() && inst.mesh->materialMaps.empty())) continue;
         bool wants = false;
-        for (std::size_t k = 0; k < inst.mesh->materials.size() && k < inst.mesh->textureFiles.size(); ++k)
-            wants |= !inst.mesh->textureFiles[k].empty() && inst.mesh->materials[k].texture < 0;
+        for (std::size_t k = 0; k < inst.mesh->materials.size(); ++k) {
+            const Material& mat = inst.mesh->materials[k];
+            if (k < inst.mesh->textureFiles.size()) wants |= !inst.mesh->textureFiles[k].empty() && mat.texture < 0;
+            if (k < inst.mesh->materialMaps.size()) {
+                const MeshMaterialMaps& mm = inst.mesh->materialMaps[k];
+                wants |= (!mm.normal.empty() && mat.normalTexture < 0) || (!mm.bump.empty() && mat.bumpTexture < 0) ||
+                         (!mm.emissive.empty() && mat.emissiveTexture < 0) ||
+                         (!mm.occlusion.empty() && mat.occlusionTexture < 0);
+            }
+        }
         if (!wants) continue;
         Mesh& m = ownMesh(inst, copies);
-        for (std::size_t k = 0; k < m.materials.size() && k < m.textureFiles.size(); ++k) {
-            const std::string& file = m.textureFiles[k];
-            if (file.empty() || m.materials[k].texture >= 0) continue;
+        for (std::size_t k = 0; k < m.materials.size(); ++k) {
+            Material& mat = m.materials[k];
             const MeshTexture info = k < m.textureInfo.size() ? m.textureInfo[k] : MeshTexture{};
-            const ColorSpace space = spaceOverride.value_or(info.space.value_or(ColorSpace::Linear));
-            std::shared_ptr<const Texture> texture;
-            if (info.image) {
-                if (info.image->width > maxTextureSize || info.image->height > maxTextureSize)
-                    throw Error(file + ": the image is " + std::to_string(info.image->width) + " x " +
-                                std::to_string(info.image->height) + " pixels, over the limit of " +
-                                std::to_string(maxTextureSize) +
-                                " per side (the texture size limit; prism render --max-texture-size raises it)");
-                auto it = embedded.find({info.image.get(), space});
-                if (it == embedded.end()) {
-                    Texture t = Texture::fromImage(*info.image, space);
-                    t.name = file;
-                    it = embedded.emplace(std::pair{info.image.get(), space}, std::make_shared<const Texture>(std::move(t))).first;
-                }
-                texture = it->second;
-            } else {
-                std::error_code ec;
-                if (!std::filesystem::exists(file, ec)) {
-                    if (missing.insert(file).second && warnings)
-                        warnings->push_back(file + ": texture file not found; its material is drawn untextured");
-                    continue;
-                }
-                auto it = images.find({file, space});
-                if (it == images.end()) {
-                    TextureSource src;
-                    src.file = file;
-                    src.space = space;
-                    src.maxSize = maxTextureSize;
-                    src.budget = budget;
-                    it = images.emplace(std::pair{file, space}, std::make_shared<const Texture>(makeTexture(src))).first;
-                }
-                texture = it->second;
-            }
-            const Sampler s = info.applyTo(sampler);
-            const MapKey key{texture.get(), s.wrapS, s.wrapT, s.magFilter, s.minFilter};
-            auto it = maps.find(key);
-            if (it == maps.end()) {
-                TextureMap map;
-                map.texture = texture;
-                map.sampler = s;
-                map.env = env;
-                scene.textures.push_back(std::move(map));
-                it = maps.emplace(key, int(scene.textures.size()) - 1).first;
-            }
-            m.materials[k].texture = it->second;
+            if (k < m.textureFiles.size() && !m.textureFiles[k].empty() && mat.texture < 0)
+                mat.texture = textureOf(m.textureFiles[k], info, colorSpaceOf(info, ColorSpace::Linear));
+            if (k >= m.materialMaps.size()) continue;
+            const MeshMaterialMaps& mm = m.materialMaps[k];
+            // Normals, heights and occlusion are data, never sRGB-encoded (glTF 2.0, 3.9.3-3.9.5).
+            if (!mm.normal.empty() && mat.normalTexture < 0)
+                mat.normalTexture = textureOf(mm.normal.file, mm.normal.info, ColorSpace::Linear);
+            if (!mm.bump.empty() && mat.bumpTexture < 0)
+                mat.bumpTexture = textureOf(mm.bump.file, mm.bump.info, ColorSpace::Linear);
+            if (!mm.occlusion.empty() && mat.occlusionTexture < 0)
+                mat.occlusionTexture = textureOf(mm.occlusion.file, mm.occlusion.info, ColorSpace::Linear);
+            if (!mm.emissive.empty() && mat.emissiveTexture < 0)
+                mat.emissiveTexture = textureOf(mm.emissive.file, mm.emissive.info, colorSpaceOf(mm.emissive.info, ColorSpace::Linear));
         }
+    }
+    prepareTangents(scene);
+}
+
+void prepareTangents(Scene& scene) {
+    std::map<const Mesh*, std::shared_ptr<Mesh>> copies;
+    for (MeshInstance& inst : scene.meshes) {
+        if (!inst.mesh || !inst.mesh->tangents.empty() || inst.mesh->uvs.empty() || inst.mesh->normals.empty()) continue;
+        bool wants = false;
+        if (inst.mesh->materials.empty())
+            wants = inst.material >= 0 && std::size_t(inst.material) < scene.materials.size() &&
+                    scene.materials[std::size_t(inst.material)].perturbsNormal();
+        for (const Material& m : inst.mesh->materials) wants |= m.perturbsNormal();
+        if (!wants) continue;
+        const bool fresh = !copies.count(inst.mesh.get());
+        Mesh& m = ownMesh(inst, copies);
+        if (fresh) computeTangents(m);
     }
 }
 

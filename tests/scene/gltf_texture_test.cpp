@@ -489,7 +489,8 @@ TEST(GltfTexture, IgnoredMaterialPartsAreWarned) {
     opt.warnings = &warnings;
     (void)loadMesh(q.write(dir, "w.gltf"), opt);
     ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("materials[0]: normalTexture, alphaMode BLEND (drawn opaque) ignored"), std::string::npos)
+    // (normalTexture is mapped: tests/scene/gltf_material_test.cpp)
+    EXPECT_NE(warnings[0].find("materials[0]: alphaMode BLEND (drawn opaque) ignored"), std::string::npos)
         << warnings[0];
 }
 

@@ -35,12 +35,32 @@ struct MeshTexture {
     }
 };
 
-/// Triangles as indices into per-vertex arrays. `normals`, `uvs` and `colors` are either empty
+/// One of a material's maps beyond its base texture, as a mesh file names it: the image file
+/// (resolved; an embedded image is "file#images[i]" with its pixels in info.image) and its
+/// parameters; `file` empty when the material has no such map.
+struct MeshMap {
+    std::string file;
+    MeshTexture info;
+    bool empty() const { return file.empty(); }
+};
+/// A material's normal, bump, emissive and occlusion maps (glTF normalTexture, emissiveTexture,
+/// occlusionTexture; MTL norm, bump / map_bump). Their factors are the Material's
+/// (normalScale, bumpScale, emission, occlusionStrength).
+struct MeshMaterialMaps {
+    MeshMap normal, bump, emissive, occlusion;
+    bool any() const { return !normal.empty() || !bump.empty() || !emissive.empty() || !occlusion.empty(); }
+};
+
+/// Triangles as indices into per-vertex arrays. `normals`, `tangents`, `uvs` and `colors` are either empty
 /// or as long as `positions`. Triangles wind counter-clockwise when seen from the front, as in
 /// OpenGL. Texture coordinates have t = 0 at the bottom row of the image (OpenGL, OBJ).
 struct Mesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;
+    /// Per-vertex tangent frames for normal and bump maps (prism/geometry/tangents.h): xyz the
+    /// unit tangent along +s, w = +1 or -1 the handedness (bitangent = w cross(normal, xyz)).
+    /// Empty or as long as `positions`; empty: the renderers use each triangle's own tangent.
+    std::vector<Vec4> tangents;
     std::vector<Vec2> uvs;
     std::vector<Vec3> colors;
     std::vector<std::uint32_t> indices;      ///< 3 per triangle
@@ -52,6 +72,8 @@ struct Mesh {
     std::vector<std::string> textureFiles;
     /// Per material (glTF) or empty (OBJ): the sampler parameters and embedded images.
     std::vector<MeshTexture> textureInfo;
+    /// Per material, or empty: the maps beyond the base texture (loaded by loadMeshTextures).
+    std::vector<MeshMaterialMaps> materialMaps;
 
     std::size_t triangleCount() const { return indices.size() / 3; }
     Aabb bounds() const;

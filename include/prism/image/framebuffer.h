@@ -39,7 +39,8 @@ struct Framebuffer {
     /// The shading normal of the visible point: world space, unit length, the normal Phong
     /// shading lights the pixel with (interpolated vertex normals renormalized, or the face normal
     /// of a mesh without normals; exact for analytic spheres and planes in the ray caster), in
-    /// every shading mode. With two-sided lighting a back face's normal is flipped towards the
+    /// every shading mode; with a normal or bump map, the perturbed normal the point is lit with,
+    /// as a renderer's G-buffer holds it). With two-sided lighting a back face's normal is flipped towards the
     /// viewer, as it is lit; one-sided, it is the front normal as it is. (0, 0, 0) where nothing
     /// was drawn and on lines. Empty unless asked for.
     std::vector<Vec3> normal;

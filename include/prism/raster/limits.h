@@ -50,8 +50,9 @@ constexpr int kBlockSize = 1 << kBlockOrder;
 constexpr int kChunkTriangles = 2048;
 
 /// Per-vertex attributes carried through clipping and interpolated per fragment ("varyings"):
-/// colour (3) + normal (3) + world position (3) + texture coordinates (2) = 11.
-constexpr int kMaxVaryings = 12;
+/// colour (3) + normal (3) + world position (3) + texture coordinates (2) + tangent (4, normal
+/// and bump maps) = 15.
+constexpr int kMaxVaryings = 16;
 
 /// Sutherland-Hodgman against 6 planes adds at most one vertex per plane to a triangle.
 constexpr int kMaxClipVertices = 3 + 6;

@@ -43,6 +43,7 @@ struct VaryingLayout {
     int normal = -1;    ///< 3 floats: world-space normal (Phong, normal AOV)
     int position = -1;  ///< 3 floats: world-space position (Phong, distance AOV)
     int uv = -1;        ///< 2 floats: texture coordinates
+    int tangent = -1;   ///< 4 floats: world-space tangent and handedness (normal and bump maps)
     int count = 0;
 };
 
@@ -89,6 +90,12 @@ struct DrawContext {
     /// Some triangle's material has a texture: flat shading then carries its face colour as a
     /// varying, so the fragment stage can texture it.
     bool textured = false;
+    /// Some triangle's material has a normal or bump map: the tangent varying is carried (the
+    /// mesh's tangents, or each triangle's own where it has none), world space: M's upper 3x3
+    /// times the tangent, its handedness times tangentSign (-1 for a mirroring M).
+    bool tangents = false;
+    Mat3 tangentMatrix;
+    float tangentSign = 1;
     /// The guard-band factors of the framebuffer (guardBand(width, height)), for the per-vertex
     /// clip codes the vertex stage computes.
     float guardBandX = 1, guardBandY = 1;
@@ -608,6 +615,10 @@ struct Fragment {
     /// Phong's interpolated vertex colour.
     Vec3 position, normal, color;
     Vec2 uv;
+    /// With a normal or bump map: the interpolated world tangent (w the handedness) and the
+    /// triangle's dP/ds, dP/dt (bump maps).
+    Vec4 tangent{0, 0, 0, 0};
+    Vec3 dpds{0, 0, 0}, dpdt{0, 0, 0};
     /// Screen-space derivatives of uv over the pixel's 2x2 quad (quadUvDerivatives), one value
     /// for the four pixels of a quad, as GL's implicit derivatives; for mip selection.
     Vec2 duvdx, duvdy;
@@ -617,8 +628,13 @@ struct Fragment {
 /// The colour of a fragment for the draw's shading mode: Gouraud's interpolated colour, flat's
 /// face colour or Phong's blinnPhong, then, when the material has a texture, the texture
 /// environment applied to that lit colour (GL: texturing follows lighting):
-/// applyTextureToLitColor(lit, sample(map, uv, duvdx, duvdy), map.env, map.envColor).
-Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f);
+/// applyTextureToLitColor(lit, sample(map, uv, duvdx, duvdy), map.env, map.envColor). The
+/// material's other maps (shading/surface_maps.h) apply under Phong: the normal or bump map
+/// perturbs the normal, the occlusion map the ambient coefficient; an emissive texture's
+/// emission is added last, in every mode. `shadingNormal`, when given, receives the normal
+/// the fragment was lit with (Phong: perturbed, flipped for a lit back face).
+Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f,
+                   Vec3* shadingNormal = nullptr);
 
 /// The 2x2 pixel quad a pixel belongs to: quads start at even window x and y. The derivatives
 /// of a varying are differences across the quad, one pair per quad (as llvmpipe's implicit

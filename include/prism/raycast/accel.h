@@ -31,6 +31,12 @@ struct SurfacePoint {
     const Material* material = nullptr;
     bool hasColor = false;  ///< per-vertex colour present: it replaces ambient and diffuse
     Vec3 color;
+    /// Only for a material with a normal or bump map (Material::perturbsNormal): the world
+    /// tangent along +s with its handedness in w (a mesh's interpolated tangents, or its
+    /// triangle's own where it has none; the analytic primitives' exact ones) and the
+    /// surface's dP/ds, dP/dt (a triangle's, or the primitive's exact derivatives).
+    Vec4 tangent{0, 0, 0, 0};
+    Vec3 dpds{0, 0, 0}, dpdt{0, 0, 0};
 };
 
 /// The BVH options a renderer with `settings` builds with: its SIMD path (settings.simd false:

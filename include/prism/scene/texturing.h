@@ -85,9 +85,17 @@ void applyUvMapping(Mesh& mesh, UvMapping mapping);
 /// A texture wider or taller than maxTextureSize throws Error naming the file; with a budget, each
 /// texture file is charged to it before it is decoded (embedded images were charged by the
 /// importer, ImportOptions::textureBudget).
+/// The meshes' other maps (Mesh::materialMaps: normal, bump, emissive, occlusion) are loaded the
+/// same way, normal, bump and occlusion maps always linear, emissive ones as base colour
+/// textures are; then prepareTangents runs.
 void loadMeshTextures(Scene& scene, const Sampler& sampler = {}, TexEnv env = TexEnv::Modulate,
                       std::optional<ColorSpace> space = std::nullopt, std::vector<std::string>* warnings = nullptr,
                       int maxTextureSize = kDefaultMaxImageSize, TextureBudget* budget = nullptr);
+
+/// Computes tangents (computeTangents, MikkTSpace's) for every mesh that has uvs and normals but
+/// no tangents and draws with a normal- or bump-mapped material (the mesh's own, or the
+/// instance's scene material), copying shared meshes once.
+void prepareTangents(Scene& scene);
 
 /// Adds `map` to scene.textures and gives it to every material: the scene's and the meshes'
 /// own (the --texture flag).

@@ -24,8 +24,11 @@ template <typename F>
 struct BasicSurfaceColors {
     TVec3<F> ambient, diffuse, specular, emission;
     float shininess = 0;
+    /// A material with an emissive texture lights without its emission: the textured emission
+    /// is added after the base texture (surface_maps.h, textureEmission).
     static BasicSurfaceColors of(const Material& m) {
-        return {TVec3<F>(m.ambient), TVec3<F>(m.diffuse), TVec3<F>(m.specular), TVec3<F>(m.emission), m.shininess};
+        const Vec3 e = m.emissiveTexture >= 0 ? Vec3(0, 0, 0) : m.emission;
+        return {TVec3<F>(m.ambient), TVec3<F>(m.diffuse), TVec3<F>(m.specular), TVec3<F>(e), m.shininess};
     }
 };
 using SurfaceColors = BasicSurfaceColors<float>;

@@ -42,6 +42,32 @@ struct Material {
     /// RenderSettings::cull and LightModel::twoSided say. False (OpenGL's one-sided state) for
     /// everything else.
     bool doubleSided = false;
+    // ---- maps beyond the base texture (prism/shading/surface_maps.h), each an index into
+    // Scene::textures or -1. Normal, bump and occlusion maps need per-pixel lighting: the
+    // rasterizer shades a draw that has one with Phong whatever the shading mode says.
+    /// A tangent-space normal map (glTF normalTexture, MTL norm): n = normalize((2 texel - 1)
+    /// * (normalScale, normalScale, 1)) in the frame (tangent, bitangent, normal).
+    int normalTexture = -1;
+    float normalScale = 1;  ///< glTF normalTexture.scale
+    /// A bump (height) map (MTL bump / map_bump): its red channel is a height h in [0, 1]; the
+    /// surface is lit as if displaced by bumpScale * h along its normal (world units), the
+    /// normal taken from central differences of h one texel apart. Ignored with a normal map.
+    int bumpTexture = -1;
+    float bumpScale = 1;
+    /// An emissive texture (glTF emissiveTexture): the emission is `emission` times its texel,
+    /// added after the base texture is applied (glTF adds emission to the shaded colour).
+    int emissiveTexture = -1;
+    /// An occlusion texture (glTF occlusionTexture): its red channel r scales the ambient
+    /// coefficient by 1 + occlusionStrength (r - 1), so only the ambient terms darken.
+    int occlusionTexture = -1;
+    float occlusionStrength = 1;  ///< glTF occlusionTexture.strength
+
+    /// The material's normal is changed per pixel (normal or bump map).
+    bool perturbsNormal() const { return normalTexture >= 0 || bumpTexture >= 0; }
+    /// Lighting must run per pixel for this material (normal, bump or occlusion map).
+    bool needsPerPixelLighting() const { return perturbsNormal() || occlusionTexture >= 0; }
+    /// Any texture besides the base one.
+    bool hasExtraMaps() const { return needsPerPixelLighting() || emissiveTexture >= 0; }
 };
 
 /// GL_LIGHT_MODEL_*: the global ambient light and two-sided lighting. The viewer is always
