@@ -269,6 +269,12 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
     if (rq.wireframe) s.wireframe = true;
     if (rq.samples) s.samples = *rq.samples;
     if (rq.shadows) s.shadows = true;
+    if (rq.shadowFilter) s.shadowMap.filter = *rq.shadowFilter;
+    if (rq.shadowPcfSize) s.shadowMap.pcfSize = *rq.shadowPcfSize;
+    if (rq.shadowResolution) s.shadowMap.resolution = *rq.shadowResolution;
+    if (rq.shadowBias) s.shadowMap.bias = *rq.shadowBias;
+    if (rq.shadowSlopeBias) s.shadowMap.slopeBias = *rq.shadowSlopeBias;
+    checkShadowMapSettings(s.shadowMap);
     if (rq.bounces) s.bounces = *rq.bounces;
     if (rq.renderer) file.renderer = *rq.renderer;
     s.threads = rq.threads;

@@ -91,6 +91,9 @@ int runDistributed(const DistributedJob& job) {
                 throw Error(std::string("--distribute sort-last composites the ray caster's primary hits; ") +
                             (file.settings.shadows ? "shadow rays" : "reflection and refraction rays (--bounces)") +
                             " need the whole scene: use --distribute tiles or frames");
+            if (job.mode == Mode::SortLast && file.renderer == RendererKind::Raster && file.settings.shadows)
+                throw Error("--distribute sort-last gives each process a share of the geometry; shadow maps need "
+                            "every occluder: use --distribute tiles or frames");
             if (job.mode != Mode::Frames && job.orbit > 0)
                 throw Error(std::string("--orbit with --distribute ") + modeName(job.mode) +
                             ": distribute the frames of an orbit with --distribute frames");

@@ -84,7 +84,15 @@ drawing:
   --fog-density D           exp and exp2 fog's density (default 1)
   --samples N               raster: multisampling, 1 (off), 2, 4 (rotated grid) or 8;
                             raycast: N stratified samples per pixel
-  --shadows                 raycast: a shadow ray towards each light
+  --shadows                 shadows: raycast: a shadow ray towards each light; raster: a shadow
+                            map per light (orthographic for directional lights, perspective for
+                            spots, a cube of six for point lights)
+  --shadow-filter none|pcf N  raster: one depth comparison per pixel (default), or percentage-closer
+                            filtering of N x N comparisons (N in 1..15): soft-edged shadows
+  --shadow-resolution N     raster: texels per side of each shadow map (default 1024, at most 4096)
+  --shadow-bias B           raster: constant depth bias, world units (default 0.002)
+  --shadow-slope-bias S     raster: bias per unit of the occluder's depth slope per texel (default
+                            1.5); zero biases show shadow acne, large ones peter-panning
   --bounces N               raycast: mirror reflection and refraction up to N bounces
   --threads N               worker threads (default: all cores)
 output:
@@ -326,6 +334,12 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--srgb-texture") t.space = ColorSpace::Srgb;
         else if (f == "--linear-texture") t.space = ColorSpace::Linear;
         else if (f == "--shadows") q.shadows = true;
+        else if (f == "--shadow-filter") {
+            q.shadowFilter = named(r, shadowFilterFromName, "none, pcf N");
+            if (*q.shadowFilter == ShadowFilter::Pcf) q.shadowPcfSize = r.intValue(1, kMaxPcfSize);
+        } else if (f == "--shadow-resolution") q.shadowResolution = r.intValue(1, kMaxShadowResolution);
+        else if (f == "--shadow-bias") q.shadowBias = r.floatValue();
+        else if (f == "--shadow-slope-bias") q.shadowSlopeBias = r.floatValue();
         else if (f == "--bounces") q.bounces = r.intValue(0, 16);
         else if (f == "--wire") q.wireframe = true;
         else if (f == "--background") q.background = rgb(r);

@@ -9,20 +9,67 @@
 // prism::blinnPhong with the interpolated, renormalized normal at the interpolated world
 // position. A texture is then applied to that lit colour, as fixed-function OpenGL does
 // (lighting first, texturing after; GL_SINGLE_COLOR, so the highlight is textured too).
+// With shadow maps (draw.shadowMaps) each light's visibility at the fragment's world position
+// (shadow_map.h) scales that light's diffuse and specular in blinnPhong under Phong; Gouraud and
+// flat, lit per vertex or face, blend per fragment between their lit colour and the colour with
+// no direct light at all (shadowedVertexColor).
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <vector>
+
 #include "prism/raster/pipeline.h"
+#include "prism/raster/shadow_map.h"
 #include "prism/shading/texenv.h"
 
 namespace prism::raster {
 
+namespace {
+
+/// Each light's visibility at p, in `small` for up to 16 lights (else in `large`).
+std::span<const float> visibilities(const DrawContext& draw, const Vec3& p, std::array<float, 16>& small,
+                                    std::vector<float>& large) {
+    const std::size_t n = draw.lights.size();
+    float* out = small.data();
+    if (n > small.size()) {
+        large.resize(n);
+        out = large.data();
+    }
+    for (std::size_t i = 0; i < n; ++i) out[i] = shadowVisibility(*draw.shadowMaps, i, p);
+    return {out, n};
+}
+
+}  // namespace
+
 Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f) {
+    std::array<float, 16> small;
+    std::vector<float> large;
+    const std::span<const float> vis =
+        draw.shadowMaps ? visibilities(draw, f.position, small, large) : std::span<const float>();
     Vec3 lit;
     if (draw.shade == ShadeMode::Phong) {
         const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &f.color : nullptr);
         // Two-sided lighting lights back faces with the flipped normal.
         const Vec3 n = (f.backFacing && draw.twoSidedFor(material)) ? -f.normal : f.normal;
-        lit = blinnPhong(f.position, n, draw.eye, sc, draw.lights, *draw.lightModel);
+        lit = blinnPhong(f.position, n, draw.eye, sc, draw.lights, *draw.lightModel, {}, vis);
     } else {
         lit = clamp01(f.color);  // Gouraud: interpolated; flat: the face colour
+        if (!vis.empty()) {
+            // The colour without direct light: emission and the ambient terms (which need no
+            // normal), at the fragment's point, with every light shadowed.
+            std::array<bool, 16> allSmall;
+            allSmall.fill(true);
+            std::unique_ptr<bool[]> allLarge;
+            std::span<const bool> all(allSmall.data(), vis.size());
+            if (vis.size() > allSmall.size()) {
+                allLarge = std::make_unique<bool[]>(vis.size());
+                std::fill(allLarge.get(), allLarge.get() + vis.size(), true);
+                all = std::span<const bool>(allLarge.get(), vis.size());
+            }
+            const Vec3 unlit = blinnPhong(f.position, Vec3(0, 0, 1), draw.eye, surfaceColors(material, nullptr),
+                                          draw.lights, *draw.lightModel, all);
+            lit = shadowedVertexColor(lit, unlit, vis);
+        }
     }
     if (material.texture < 0) return lit;
     // One texture sample per pixel (at the pixel centre, also under multisampling), with the

@@ -427,8 +427,10 @@ ShadeContext shadeContextOf(const SetupChunk& chunk, const TriangleSetup& t, con
     }
     const VaryingLayout& L = chunk.draw->layout;
     // Textured flat faces go through the fragment stage (which textures the face colour).
-    c.flat = chunk.draw->shade == ShadeMode::Flat && c.material->texture < 0;
-    c.gouraudOnly = chunk.draw->shade == ShadeMode::Gouraud && c.material->texture < 0;
+    // With shadow maps every fragment goes through the fragment stage (shadeFragment).
+    const bool shadowed = chunk.draw->shadowMaps != nullptr;
+    c.flat = chunk.draw->shade == ShadeMode::Flat && c.material->texture < 0 && !shadowed;
+    c.gouraudOnly = chunk.draw->shade == ShadeMode::Gouraud && c.material->texture < 0 && !shadowed;
     c.wantUvDerivatives = L.uv >= 0 && c.material->texture >= 0;
     c.wantDistance = tile.distance != nullptr;
     return c;
@@ -493,6 +495,8 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
     const std::int64_t sx0 = a0 << kSubpixelBits, sx1 = a1 << kSubpixelBits, sx2 = a2 << kSubpixelBits;
     // No AOV, no coverage hook: 8 pixels of a block row at a time (the same bytes).
     const VaryingLayout& L = chunk.draw->layout;
+    // (With shadow maps the row kernel only tests depth: shadePixel shades, pixel by pixel.)
+    const bool shadowed = chunk.draw->shadowMaps != nullptr;
     if (tile.simd && !tile.coverage && !tile.distance && !tile.aov.any() && (!ctx.gouraudOnly || L.color >= 0)) {
         RowConstants kc;
         for (int k = 0; k < 3; ++k) {
@@ -521,7 +525,8 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             pc.material = SurfaceColors::of(*ctx.material);
             kc.phong = &pc;
         };
-        if (mode == RowShade::Other && draw.shade == ShadeMode::Phong && ctx.material->texture < 0 && phongInputs) {
+        if (mode == RowShade::Other && !shadowed && draw.shade == ShadeMode::Phong && ctx.material->texture < 0 &&
+            phongInputs) {
             usePhong();
             mode = RowShade::Phong;
         }
@@ -529,7 +534,7 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
         // (otherwise shadePixel below, pixel by pixel).
         TexConstants tc;
         std::optional<LaneSampler> sampler;  // built only for a textured triangle (768 bytes of tables)
-        if (mode == RowShade::Other && ctx.material->texture >= 0 && L.uv >= 0 &&
+        if (mode == RowShade::Other && !shadowed && ctx.material->texture >= 0 && L.uv >= 0 &&
             (draw.shade == ShadeMode::Phong ? phongInputs : L.color >= 0)) {
             const TextureMap& map = draw.textures[std::size_t(ctx.material->texture)];
             if (map.texture) sampler.emplace(*map.texture, map.sampler);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "prism/raster/pipeline.h"
+#include "prism/raster/shadow_map.h"
 #include "prism/scene/primitive_ids.h"
 #include "prism/scene/tessellate.h"
 #include "prism/util/error.h"
@@ -390,6 +391,12 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             draws.back().idBase = isMesh ? ids.firstOfMesh[i] : analyticIds[i];
             draws.back().idPerTriangle = isMesh;
         }
+    // Shadow maps: every light's, from every triangle of the frame, before any draw is shaded.
+    std::optional<ShadowMaps> shadowMaps;
+    if (settings.shadows && !scene.lights.empty() && !debug.countCoverage) {
+        shadowMaps = buildShadowMaps(scene, scene.meshes, analytic, settings.shadowMap, aspect, pool);
+        for (DrawContext& d : draws) d.shadowMaps = &*shadowMaps;
+    }
     // Which scene object each draw is (for RasterDebug::probe).
     std::vector<ProbeFragment::Source> drawSource;
     std::vector<int> drawObject;

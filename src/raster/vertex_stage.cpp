@@ -135,11 +135,13 @@ DrawContext makeDrawContext(const Scene& scene, const MeshInstance& instance, co
     // The varyings this draw carries through clipping to the fragments.
     VaryingLayout& L = d.layout;
     auto take = [&](int n) { const int o = L.count; L.count += n; return o; };
+    // Shadow maps are read per fragment at its world position, in every shading mode.
+    d.shadowed = settings.shadows && !scene.lights.empty();
     if (d.shade == ShadeMode::Gouraud || (d.shade == ShadeMode::Phong && d.hasColors) ||
-        (d.shade == ShadeMode::Flat && d.textured))
+        (d.shade == ShadeMode::Flat && (d.textured || d.shadowed)))
         L.color = take(3);
     if (d.shade == ShadeMode::Phong || settings.wantNormal) L.normal = take(3);
-    if (d.shade == ShadeMode::Phong || wantDistance) L.position = take(3);
+    if (d.shade == ShadeMode::Phong || wantDistance || d.shadowed) L.position = take(3);
     if (d.hasUvs) L.uv = take(2);
     PRISM_CHECK(L.count <= kMaxVaryings);
     return d;

@@ -486,10 +486,27 @@ void readFog(const Node& n, Fog& fog) {
     }
 }
 
+/// The rasterizer's shadow maps: {"filter": "none" | "pcf", "pcf_size": N, "resolution": N,
+/// "bias": B, "slope_bias": S}, each key optional.
+void readShadowMap(const Node& n, ShadowMapSettings& s) {
+    n.requireObject("shadow map settings");
+    n.allowKeys({"filter", "pcf_size", "resolution", "bias", "slope_bias"});
+    if (n.has("filter")) s.filter = n["filter"].choice<ShadowFilter>({{"none", ShadowFilter::None}, {"pcf", ShadowFilter::Pcf}});
+    if (n.has("pcf_size")) s.pcfSize = n["pcf_size"].integer(1, kMaxPcfSize);
+    if (n.has("resolution")) s.resolution = n["resolution"].integer(1, kMaxShadowResolution);
+    if (n.has("bias")) s.bias = float(n["bias"].number(0, 1e30));
+    if (n.has("slope_bias")) s.slopeBias = float(n["slope_bias"].number(0, 1e30));
+    try {
+        checkShadowMapSettings(s);
+    } catch (const Error& e) {
+        n.fail(e.what());
+    }
+}
+
 void readRender(const Node& n, SceneFile& f) {
     n.requireObject("render settings");
     n.allowKeys({"width", "height", "renderer", "shade", "cull", "samples", "background", "wireframe", "two_sided",
-                 "shadows", "bounces", "fog"});
+                 "shadows", "shadow_map", "bounces", "fog"});
     RenderSettings& s = f.settings;
     if (n.has("width")) { s.width = n["width"].integer(1, 16384); f.hasResolution = true; }
     if (n.has("height")) { s.height = n["height"].integer(1, 16384); f.hasResolution = true; }
@@ -502,6 +519,7 @@ void readRender(const Node& n, SceneFile& f) {
     if (n.has("samples")) s.samples = n["samples"].integer(1, 64);
     if (n.has("wireframe")) s.wireframe = n["wireframe"].boolean();
     if (n.has("shadows")) s.shadows = n["shadows"].boolean();
+    if (n.has("shadow_map")) readShadowMap(n["shadow_map"], s.shadowMap);
     if (n.has("bounces")) s.bounces = n["bounces"].integer(0, 16);
     if (n.has("background")) f.scene.background = n["background"].color();
     if (n.has("two_sided")) f.scene.lightModel.twoSided = n["two_sided"].boolean();

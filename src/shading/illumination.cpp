@@ -12,8 +12,9 @@ Vec3 directionToLight(const Light& light, const Vec3& p, float* distanceOut) {
 }
 
 Vec3 blinnPhong(const Vec3& p, const Vec3& n, const Vec3& eye, const SurfaceColors& m,
-                std::span<const Light> lights, const LightModel& model, std::span<const bool> shadowed) {
-    return blinnPhongOf<float>(p, n, eye, m, lights, model, shadowed);
+                std::span<const Light> lights, const LightModel& model, std::span<const bool> shadowed,
+                std::span<const float> visibility) {
+    return blinnPhongOf<float>(p, n, eye, m, lights, model, shadowed, visibility);
 }
 
 }  // namespace prism

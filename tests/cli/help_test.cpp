@@ -157,7 +157,9 @@ TEST(Help, BashCompletionOffersCommandsFlagsAndValues) {
     EXPECT_EQ(complete({"prism", "i"}), Set{"info"});
     const Set all = complete({"prism", ""});
     for (const auto& c : kCommands) EXPECT_TRUE(all.count(c)) << c;
-    EXPECT_EQ(complete({"prism", "render", "--sha"}), (Set{"--shade", "--shadows"}));
+    EXPECT_EQ(complete({"prism", "render", "--sha"}), (Set{"--shade", "--shadows", "--shadow-filter", "--shadow-resolution",
+                                                          "--shadow-bias", "--shadow-slope-bias"}));
+    EXPECT_EQ(complete({"prism", "render", "--shadow-filter", ""}), (Set{"none", "pcf"}));
     EXPECT_EQ(complete({"prism", "render", "--light-"}), (Set{"--light-color", "--light-specular", "--light-ambient"}));
     EXPECT_EQ(complete({"prism", "render", "--shade", ""}), (Set{"flat", "gouraud", "phong"}));
     EXPECT_EQ(complete({"prism", "render", "--cull", "f"}), Set{"front"});

@@ -91,6 +91,11 @@ struct SceneRequest {
     std::optional<ShadeMode> shade;
     std::optional<CullMode> cull;
     bool wireframe = false, shadows = false;
+    /// The rasterizer's shadow maps over the input's (`--shadow-filter none|pcf N`,
+    /// `--shadow-resolution N`, `--shadow-bias B`, `--shadow-slope-bias S`; shading/shadow.h).
+    std::optional<ShadowFilter> shadowFilter;
+    std::optional<int> shadowPcfSize, shadowResolution;
+    std::optional<float> shadowBias, shadowSlopeBias;
     std::optional<RendererKind> renderer;
     int threads = 0;  ///< RenderSettings::threads
 };

@@ -35,6 +35,8 @@
 
 namespace prism::raster {
 
+struct ShadowMaps;  // shadow_map.h
+
 // ---- per-draw state ---------------------------------------------------------------------------
 
 /// Where each attribute lives in a vertex's varying array (-1: not carried in this draw).
@@ -103,6 +105,12 @@ struct DrawContext {
     /// time in vector lanes before the scalar path (the same decisions and records, so the
     /// same bytes; see assembleChunk).
     bool simdAssembly = false;
+    /// RenderSettings::shadows with lights: every shading mode carries the world position to the
+    /// fragments (and flat its face colour), which read the light's shadow maps there.
+    bool shadowed = false;
+    /// The frame's shadow maps (set by the renderer when `shadowed`): the fragment stage scales
+    /// each light's diffuse and specular by its visibility (shadeFragment).
+    const ShadowMaps* shadowMaps = nullptr;
 };
 
 /// Builds the DrawContext of one instance. Throws prism::Error on a bad material index or an
@@ -615,8 +623,10 @@ struct Fragment {
 };
 
 /// The colour of a fragment for the draw's shading mode: Gouraud's interpolated colour, flat's
-/// face colour or Phong's blinnPhong, then, when the material has a texture, the texture
-/// environment applied to that lit colour (GL: texturing follows lighting):
+/// face colour or Phong's blinnPhong (with shadow maps: each light's visibility at f.position
+/// given to blinnPhong under Phong, shadowedVertexColor under Gouraud and flat), then, when the
+/// material has a texture, the texture environment applied to that lit colour (GL: texturing
+/// follows lighting):
 /// applyTextureToLitColor(lit, sample(map, uv, duvdx, duvdy), map.env, map.envColor).
 Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f);
 

@@ -12,6 +12,7 @@
 #include "prism/geometry/mesh.h"
 #include "prism/math/transform.h"
 #include "prism/shading/fog.h"
+#include "prism/shading/shadow.h"
 #include "prism/shading/light.h"
 #include "prism/shading/texture.h"
 #include "prism/util/progress.h"
@@ -145,7 +146,10 @@ struct RenderSettings {
     bool wantNormal = false;
     bool wantUv = false;
     bool wantTriangleId = false;
-    bool shadows = false;  ///< ray caster: a shadow ray towards each light
+    /// Shadows from every light: the ray caster casts a shadow ray towards each light, the
+    /// rasterizer reads a shadow map per light made as `shadowMap` says (raster/shadow_map.h).
+    bool shadows = false;
+    ShadowMapSettings shadowMap;  ///< the rasterizer's shadow maps (with shadows)
     int bounces = 0;       ///< ray caster: Whitted reflection/refraction depth (0: none)
     /// Use SIMD kernels where the CPU has them (the rasterizer's AVX2 row kernel, one sample per
     /// pixel). They give the same bytes as the scalar code; false forces scalar (the CLI: PRISM_SIMD=0).

@@ -37,9 +37,11 @@ using SurfaceColors = BasicSurfaceColors<float>;
 /// clamped to [0, 1]. `n` must be unit length and face the side being lit (two-sided lighting
 /// flips it before the call). `shadowed[i]`, when given, zeroes light i's diffuse and specular
 /// (the ray caster's shadow rays); the ambient term stays, as an occluded GL light's would.
+/// `visibility[i]`, when given, scales light i's diffuse and specular by a fraction in [0, 1]
+/// (the rasterizer's shadow maps, filtered: raster/shadow_map.h); 1 leaves the bits unchanged.
 Vec3 blinnPhong(const Vec3& p, const Vec3& n, const Vec3& eye, const SurfaceColors& m,
                 std::span<const Light> lights, const LightModel& model,
-                std::span<const bool> shadowed = {});
+                std::span<const bool> shadowed = {}, std::span<const float> visibility = {});
 
 /// The unit direction from p towards light `light` and its distance (infinity if directional).
 Vec3 directionToLight(const Light& light, const Vec3& p, float* distanceOut = nullptr);
@@ -89,7 +91,8 @@ template <typename F>
 template <typename F>
 [[gnu::always_inline]] inline TVec3<F> blinnPhongOf(const TVec3<F>& p, const TVec3<F>& n, const Vec3& eye,
                                                     const BasicSurfaceColors<F>& m, std::span<const Light> lights,
-                                                    const LightModel& model, std::span<const bool> shadowed = {}) {
+                                                    const LightModel& model, std::span<const bool> shadowed = {},
+                                                    std::span<const float> visibility = {}) {
     using detail::select3;
     // Emission plus the material's ambient reflection of the global ambient light.
     TVec3<F> c = m.emission + m.ambient * TVec3<F>(model.ambient);
@@ -116,8 +119,11 @@ template <typename F>
         TVec3<F> term = m.ambient * TVec3<F>(L.ambient);
         const F nl = dot(n, l);
         const auto lit = nl > F(0.0f);
-        if (!(i < shadowed.size() && shadowed[i]) && anyLane(lit)) {
-            term = select3(lit, term + m.diffuse * TVec3<F>(L.diffuse) * nl, term);
+        // The fraction of the light that reaches the point (shadow maps); 1 changes nothing.
+        const float vis = i < visibility.size() ? visibility[i] : 1.0f;
+        auto visible = [vis](const TVec3<F>& x) { return vis == 1.0f ? x : x * F(vis); };
+        if (!(i < shadowed.size() && shadowed[i]) && vis > 0.0f && anyLane(lit)) {
+            term = select3(lit, term + visible(m.diffuse * TVec3<F>(L.diffuse) * nl), term);
             // The half vector between the light and the viewer.
             const TVec3<F> hsum = l + v;
             const F hlen = detail::length3(hsum);
@@ -126,7 +132,7 @@ template <typename F>
                 const F nh = detail::max0(dot(n, hsum / hlen));
                 // 0^0 = 1 in OpenGL: shininess 0 gives the full specular colour.
                 const F spec = m.shininess == 0.0f ? F(1.0f) : lanePow(nh, m.shininess, specular);
-                term = select3(specular, term + m.specular * TVec3<F>(L.specular) * spec, term);
+                term = select3(specular, term + visible(m.specular * TVec3<F>(L.specular) * spec), term);
             }
         }
         c = select3(contributes, c + term * att, c);
