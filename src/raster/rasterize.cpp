@@ -53,6 +53,11 @@ struct RowConstants {
     Rgba8 flatColor;
     const PhongConstants* phong;  ///< RowShade::Phong and TexPhong only
     const TexConstants* tex;      ///< RowShade::TexGouraud and TexPhong only
+    /// The distance AOV (rowAvx2's `distance` set): the position varying of the three vertices
+    /// and the draw, whose eyeDistance the lanes compute.
+    const float* posVar[3];
+    int position;
+    const DrawContext* draw;
 };
 
 /// Whether this CPU runs the AVX2 kernels (checked once per frame, cheap).
@@ -96,6 +101,18 @@ __attribute__((target("avx2"))) inline Float8 interpLanes(const __m256 q[3], con
     return Float8(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(q[0], _mm256_set1_ps(var[0][offset])),
                                               _mm256_mul_ps(q[1], _mm256_set1_ps(var[1][offset]))),
                                 _mm256_mul_ps(q[2], _mm256_set1_ps(var[2][offset]))));
+}
+
+/// eyeDistance of the 8 lanes' interpolated positions (shadePixel's interp3, then eyeDistance:
+/// the same operations in the same order), stored where `store` is set.
+__attribute__((target("avx2"))) inline void distanceLanes(const RowConstants& k, const __m256 q[3], __m256i store,
+                                                          float* distance) {
+    using V3 = TVec3<Float8>;
+    const V3 p{interpLanes(q, k.posVar, k.position), interpLanes(q, k.posVar, k.position + 1),
+               interpLanes(q, k.posVar, k.position + 2)};
+    const DrawContext& d = *k.draw;
+    const Float8 r = d.orthographic ? dot(V3(d.eye) - p, V3(d.viewAxis)) : laneSqrt(dot(p - V3(d.eye), p - V3(d.eye)));
+    _mm256_maskstore_ps(distance, store, r.v);
 }
 
 /// std::clamp(v, 0, 1) per lane (NaN stays NaN, as clamp01).
@@ -211,7 +228,7 @@ enum class RowShade { Gouraud, Flat, Phong, TexGouraud, TexPhong, Other };
 template <RowShade Shade>
 __attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, const std::int64_t ec[3], int px0, int py,
                                                         float zRow, int n, bool full, Rgba8* color, float* depth,
-                                                        float* zs, std::uint64_t& passed) {
+                                                        float* distance, float* zs, std::uint64_t& passed) {
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256i valid = _mm256_cmpgt_epi32(_mm256_set1_epi32(n), iota);
     unsigned covered = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(valid)));
@@ -249,10 +266,16 @@ __attribute__((target("avx2,popcnt"))) unsigned rowAvx2(const RowConstants& k, c
     __m256i rgba;
     if constexpr (Shade == RowShade::Flat) {
         rgba = _mm256_set1_epi32(int(k.flatColor));
+        if (distance) {
+            __m256 q[3];
+            weightsLanes(k, elo, ehi, q);
+            distanceLanes(k, q, store, distance);
+        }
     } else {
         // Barycentrics, perspective weights: barycentrics + perspectiveWeights.
         __m256 q[3];
         weightsLanes(k, elo, ehi, q);
+        if (distance) distanceLanes(k, q, store, distance);
         __m256i packed = _mm256_set1_epi32(int(255u << 24));
         constexpr bool textured = Shade == RowShade::TexGouraud || Shade == RowShade::TexPhong;
         [[maybe_unused]] __m256 lit[3];
@@ -491,9 +514,9 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
 #ifdef PRISM_RASTER_AVX2
     const std::int64_t a0 = t.a[0], a1 = t.a[1], a2 = t.a[2], b0 = t.b[0], b1 = t.b[1], b2 = t.b[2];
     const std::int64_t sx0 = a0 << kSubpixelBits, sx1 = a1 << kSubpixelBits, sx2 = a2 << kSubpixelBits;
-    // No AOV, no coverage hook: 8 pixels of a block row at a time (the same bytes).
+    // No AOV but the distance, no coverage hook: 8 pixels of a block row at a time (the same bytes).
     const VaryingLayout& L = chunk.draw->layout;
-    if (tile.simd && !tile.coverage && !tile.distance && !tile.aov.any() && (!ctx.gouraudOnly || L.color >= 0)) {
+    if (tile.simd && !tile.coverage && !tile.aov.any() && (!ctx.gouraudOnly || L.color >= 0)) {
         RowConstants kc;
         for (int k = 0; k < 3; ++k) {
             kc.stepX[k] = ctx.stepX[k];
@@ -506,6 +529,9 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
         kc.flatColor = t.flatColor;
         kc.phong = nullptr;
         kc.tex = nullptr;
+        for (int k = 0; k < 3; ++k) kc.posVar[k] = ctx.var + k * L.count;
+        kc.position = L.position;
+        kc.draw = chunk.draw;
         RowShade mode = ctx.flat ? RowShade::Flat : ctx.gouraudOnly ? RowShade::Gouraud : RowShade::Other;
         // Untextured Phong: lit 8 pixels at a time.
         PhongConstants pc;
@@ -562,27 +588,28 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
             const std::size_t base = tile.index(rx0, py);
             Rgba8* color = tile.color + base;
             float* depth = tile.depth + base;
+            float* distance = tile.distance ? tile.distance + base : nullptr;
             float zs[8];
             const int n = rx1 - rx0;
             switch (mode) {
                 case RowShade::Gouraud:
-                    rowAvx2<RowShade::Gouraud>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    rowAvx2<RowShade::Gouraud>(kc, ec, rx0, py, zRow, n, full, color, depth, distance, zs, tile.samplesPassed);
                     break;
                 case RowShade::Flat:
-                    rowAvx2<RowShade::Flat>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    rowAvx2<RowShade::Flat>(kc, ec, rx0, py, zRow, n, full, color, depth, distance, zs, tile.samplesPassed);
                     break;
                 case RowShade::Phong:
-                    rowAvx2<RowShade::Phong>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    rowAvx2<RowShade::Phong>(kc, ec, rx0, py, zRow, n, full, color, depth, distance, zs, tile.samplesPassed);
                     break;
                 case RowShade::TexGouraud:
-                    rowAvx2<RowShade::TexGouraud>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    rowAvx2<RowShade::TexGouraud>(kc, ec, rx0, py, zRow, n, full, color, depth, distance, zs, tile.samplesPassed);
                     break;
                 case RowShade::TexPhong:
-                    rowAvx2<RowShade::TexPhong>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                    rowAvx2<RowShade::TexPhong>(kc, ec, rx0, py, zRow, n, full, color, depth, distance, zs, tile.samplesPassed);
                     break;
                 default: {
                     const unsigned pass =
-                        rowAvx2<RowShade::Other>(kc, ec, rx0, py, zRow, n, full, color, depth, zs, tile.samplesPassed);
+                        rowAvx2<RowShade::Other>(kc, ec, rx0, py, zRow, n, full, color, depth, distance, zs, tile.samplesPassed);
                     // Per-pixel shading (Phong, textures) for the pixels that passed.
                     for (unsigned m = pass; m; m &= m - 1) {
                         const int i = std::countr_zero(m);
@@ -591,6 +618,7 @@ void drawTriangle1(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& 
                         float dist;
                         shadePixel(ctx, t, ei, rx0 + i, py, color[i], dist);
                         depth[i] = zs[i];
+                        if (distance) distance[i] = dist;
                     }
                     break;
                 }

@@ -420,6 +420,38 @@ TEST(Aov, SameBytesAtAnyThreadCountWithAndWithoutSimd) {
     EXPECT_EQ(std::memcmp(a.uv.data(), b.uv.data(), a.uv.size() * sizeof(Vec2)), 0);
 }
 
+TEST(Aov, DistanceAloneKeepsTheRowKernelAndItsBytes) {
+    // The distance AOV alone runs through the 8-lane row kernel (the Python depth and distance
+    // arrays come from it): the same distance bytes as the scalar loop, the colour and depth of
+    // the render without it, in perspective and orthographic views.
+    Scene s = busyScene();
+    for (bool ortho : {false, true})
+        for (ShadeMode mode : {ShadeMode::Flat, ShadeMode::Gouraud, ShadeMode::Phong}) {
+            s.camera.orthoHalfHeight = ortho ? 2.5f : 0.0f;
+            RenderSettings plain;
+            plain.width = 203;
+            plain.height = 157;
+            plain.shade = mode;
+            const Framebuffer reference = render(s, plain, Kind::Raster, 2);
+            RenderSettings rs = plain;
+            rs.wantDistance = true;
+            rs.simd = false;
+            const Framebuffer scalar = render(s, rs, Kind::Raster, 1);
+            int covered = 0;
+            for (float d : scalar.distance) covered += std::isfinite(d);
+            ASSERT_GT(covered, plain.width * plain.height / 8);
+            for (int threads : {1, 2, 8}) {
+                rs.simd = true;
+                const Framebuffer fb = render(s, rs, Kind::Raster, threads);
+                SCOPED_TRACE(::testing::Message() << "ortho " << ortho << " shade " << int(mode) << " threads " << threads);
+                ASSERT_EQ(fb.color, reference.color);
+                ASSERT_EQ(fb.depth, reference.depth);
+                ASSERT_EQ(fb.distance.size(), scalar.distance.size());
+                ASSERT_EQ(std::memcmp(fb.distance.data(), scalar.distance.data(), fb.distance.size() * sizeof(float)), 0);
+            }
+        }
+}
+
 TEST(Aov, ReusedFramebufferIsClearedAndDropsPlanesNotAskedFor) {
     const Scene s = busyScene();
     const Scene s2 = [] {

@@ -235,6 +235,8 @@ TEST(TextureLanes, SimdAndScalarTexturedRowsGiveTheSameBytes) {
                                                        ShadeMode::Phong}[std::size_t((renders / 3) % 4)];
                     const Scene scene = quadScene(tex, s, env, v.uv0, v.uv1, v.tilt, v.distance);
                     rs.shade = shade;
+                    // Every other combination with the distance AOV, which the lanes compute too.
+                    rs.wantDistance = renders % 2 == 1;
                     rs.simd = false;
                     const Framebuffer scalar = renderRaster(scene, rs, pool);
                     rs.simd = true;
@@ -243,6 +245,8 @@ TEST(TextureLanes, SimdAndScalarTexturedRowsGiveTheSameBytes) {
                                                         << int(wrap) << " env " << int(env) << " shade " << int(shade)
                                                         << " view " << renders % 3;
                     ASSERT_EQ(simd.depth, scalar.depth);
+                    ASSERT_EQ(simd.distance.size(), rs.wantDistance ? scalar.color.size() : 0u);
+                    ASSERT_EQ(std::memcmp(simd.distance.data(), scalar.distance.data(), simd.distance.size() * sizeof(float)), 0);
                     ++renders;
                 }
     EXPECT_EQ(renders, 2 * 4 * 4 * 5);
