@@ -1,6 +1,7 @@
 // src/image/deflate.cpp -- the PNG writer's zlib streams and CRCs through libdeflate
 // (src/image/deflate.h). The WebAssembly build replaces this file (web/CMakeLists.txt).
 #include "image/deflate.h"
+#include "util/huge_pages.h"
 
 #include <libdeflate.h>
 
@@ -20,7 +21,7 @@ struct CompressorDeleter {
 void zlibCompress(const std::uint8_t* data, std::size_t size, int level, std::vector<std::uint8_t>& out) {
     const std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(libdeflate_alloc_compressor(level));
     if (!compressor) throw std::bad_alloc();
-    out.resize(libdeflate_zlib_compress_bound(compressor.get(), size));
+    resizeAdvised(out, libdeflate_zlib_compress_bound(compressor.get(), size));
     const std::size_t n = libdeflate_zlib_compress(compressor.get(), data, size, out.data(), out.size());
     if (n == 0) throw Error("PNG: compression failed");
     out.resize(n);

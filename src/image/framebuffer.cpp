@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "util/huge_pages.h"
+
 namespace prism {
 
 namespace {
@@ -22,16 +24,19 @@ Vec3 fromRgba8(Rgba8 c) {
 }
 
 Framebuffer::Framebuffer(int w, int h, Rgba8 clearColor)
-    : width(w), height(h), color(std::size_t(w) * std::size_t(h), clearColor),
-      depth(std::size_t(w) * std::size_t(h), 1.0f) {}
+    : width(w), height(h) {
+    const std::size_t n = std::size_t(w) * std::size_t(h);
+    assignAdvised(color, n, clearColor);
+    assignAdvised(depth, n, 1.0f);
+}
 
 void Framebuffer::reset(int w, int h, Rgba8 clearColor, bool wantDistance, bool wantNormal, bool wantUv,
                         bool wantTriangleId) {
     width = w;
     height = h;
     const std::size_t n = std::size_t(w) * std::size_t(h);
-    color.assign(n, clearColor);
-    depth.assign(n, 1.0f);
+    assignAdvised(color, n, clearColor);
+    assignAdvised(depth, n, 1.0f);
     if (wantDistance) enableDistance();
     else distance.clear();
     if (wantNormal) enableNormal();

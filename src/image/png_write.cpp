@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "image/deflate.h"
+#include "util/huge_pages.h"
 #include "prism/image/image_io.h"
 #include "prism/util/error.h"
 
@@ -103,7 +104,8 @@ std::string encodePng(const Image8View& image, int level) {
         throw Error("PNG: compression level " + std::to_string(level) + " is outside 0.." + std::to_string(kMaxPngLevel));
     const std::size_t w = std::size_t(image.width), h = std::size_t(image.height), n = w * kBpp;
     // The filtered rows, each a filter byte then the row's RGB bytes (alpha is always opaque).
-    std::vector<std::uint8_t> filtered(h * (n + 1));
+    std::vector<std::uint8_t> filtered;
+    resizeAdvised(filtered, h * (n + 1));  // 6 MiB at 1080p: huge pages, not 1,500 faults
     std::vector<std::uint8_t> rows(2 * n, 0), trial(level == 0 ? 0 : 4 * n);
     std::uint8_t* row = rows.data();
     std::uint8_t* prev = rows.data() + n;  // zeros above the first row

@@ -17,6 +17,7 @@
 #include "prism/scene/tessellate.h"
 #include "prism/util/error.h"
 #include "tile.h"
+#include "util/huge_pages.h"
 
 #if !defined(PRISM_NO_SIMD)
 #include <immintrin.h>
@@ -233,11 +234,11 @@ void checkSettings(const RenderSettings& settings) {
 /// Sizes the AOV planes of `fb` that `settings` asks for (the tiles clear them) and drops the
 /// others.
 void prepareAovPlanes(Framebuffer& fb, const RenderSettings& settings, std::size_t n) {
-    if (settings.wantNormal) fb.normal.resize(n);
+    if (settings.wantNormal) resizeAdvised(fb.normal, n);
     else fb.normal.clear();
-    if (settings.wantUv) fb.uv.resize(n);
+    if (settings.wantUv) resizeAdvised(fb.uv, n);
     else fb.uv.clear();
-    if (settings.wantTriangleId) fb.triangleId.resize(n);
+    if (settings.wantTriangleId) resizeAdvised(fb.triangleId, n);
     else fb.triangleId.clear();
 }
 
@@ -347,9 +348,10 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         const std::size_t n = std::size_t(W) * std::size_t(H);
         fb.width = W;
         fb.height = H;
-        fb.color.resize(n);
-        fb.depth.resize(n);
-        if (settings.wantDistance) fb.distance.resize(n);
+        // A new size's planes on huge pages (a 1080p plane is 2,000 4 KiB faults otherwise).
+        resizeAdvised(fb.color, n);
+        resizeAdvised(fb.depth, n);
+        if (settings.wantDistance) resizeAdvised(fb.distance, n);
         else fb.distance.clear();
         prepareAovPlanes(fb, settings, n);
     }

@@ -37,4 +37,19 @@ void reserveAdvised(Vector& v, std::size_t n) {
     adviseHugePages(v.data(), n * sizeof(typename Vector::value_type));
 }
 
+/// v.resize(n) (value-initialized), new storage advised first: the zeroing then faults in 2 MiB
+/// pages. For planes and buffers that are written whole, each frame or each call.
+template <class Vector>
+void resizeAdvised(Vector& v, std::size_t n) {
+    reserveAdvised(v, n);
+    v.resize(n);
+}
+
+/// v.assign(n, value), new storage advised first.
+template <class Vector, class T>
+void assignAdvised(Vector& v, std::size_t n, const T& value) {
+    reserveAdvised(v, n);
+    v.assign(n, value);
+}
+
 }  // namespace prism

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "prism/image/image_io.h"
+#include "prism/util/error.h"
 
 using namespace prism;
 
