@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -104,8 +105,11 @@ std::string encodePng(const Image8View& image, int level) {
         throw Error("PNG: compression level " + std::to_string(level) + " is outside 0.." + std::to_string(kMaxPngLevel));
     const std::size_t w = std::size_t(image.width), h = std::size_t(image.height), n = w * kBpp;
     // The filtered rows, each a filter byte then the row's RGB bytes (alpha is always opaque).
-    std::vector<std::uint8_t> filtered;
-    resizeAdvised(filtered, h * (n + 1));  // 6 MiB at 1080p: huge pages, not 1,500 faults
+    // Every byte is written below: uninitialized storage, on huge pages (6 MiB at 1080p: a few
+    // faults, not 1,500).
+    const std::size_t filteredSize = h * (n + 1);
+    const std::unique_ptr<std::uint8_t[]> filtered(new std::uint8_t[filteredSize]);
+    adviseHugePages(filtered.get(), filteredSize);
     std::vector<std::uint8_t> rows(2 * n, 0), trial(level == 0 ? 0 : 4 * n);
     std::uint8_t* row = rows.data();
     std::uint8_t* prev = rows.data() + n;  // zeros above the first row
@@ -126,7 +130,7 @@ std::string encodePng(const Image8View& image, int level) {
         std::swap(row, prev);
     }
     std::vector<std::uint8_t> z;
-    detail::zlibCompress(filtered.data(), filtered.size(), level, z);
+    detail::zlibCompress(filtered.get(), filteredSize, level, z);
 
     std::string out("\x89PNG\r\n\x1a\n", 8);
     out.reserve(8 + 25 + (12 + z.size()) + 12);
