@@ -47,5 +47,9 @@ foreach(f IN LISTS PRISM_PYTHON_SOURCES)
   get_filename_component(name ${f} NAME)
   configure_file(${f} ${PRISM_PYTHON_PACKAGE_DIR}/${name} COPYONLY)
 endforeach()
+# Their bytecode too, as `pip install` leaves it: an interpreter run with
+# PYTHONDONTWRITEBYTECODE would otherwise compile __init__.py on every import (3 ms of the first
+# frame, docs/PERFORMANCE.md "Python").
+execute_process(COMMAND ${Python_EXECUTABLE} -m compileall -q ${PRISM_PYTHON_PACKAGE_DIR} OUTPUT_QUIET)
 set(PRISM_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
 set(PRISM_PYTHON_BUILT ON PARENT_SCOPE)
