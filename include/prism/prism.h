@@ -232,6 +232,12 @@ public:
     void render(const Scene& scene, const RenderSettings& settings, RendererKind kind, Image& out);
     void render(const SceneFile& file, Image& out);
 
+    /// Frees what the Renderer keeps for the next frame (vertex buffers, set-up batches, tile
+    /// scratch, the ray caster's BVH); the next render builds it again, with the same bytes. For
+    /// a process that renders one picture and then encodes it, so that the encoder's buffers do
+    /// not sit on top of storage no frame will use.
+    void releaseFrameStorage();
+
     int threads() const;
     /// The thread pool, for calling renderRaster / renderRaycast directly.
     ThreadPool& pool();

@@ -226,6 +226,8 @@ Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
 Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 
+void Renderer::releaseFrameStorage() { state_ = std::make_unique<FrameState>(); }
+
 int Renderer::threads() const { return pool_ ? pool_->size() : 0; }
 
 ThreadPool& Renderer::pool() {

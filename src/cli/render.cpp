@@ -12,6 +12,9 @@
 #include <thread>
 
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "cli/commands.h"
 #include "cli/distribute.h"
@@ -596,6 +599,13 @@ int runRender(const std::vector<std::string>& args) {
         std::printf("triangles=%zu pixels=%lld\n", triangleCount(scene, raster),
                     static_cast<long long>(settings.width) * settings.height);
     }
+    // The one frame is rendered: the Renderer's storage for a next frame goes before the
+    // encoder's buffers come (the process's peak memory: 37.7 -> 33.5 MiB for a 96k-triangle OBJ
+    // at 1080p).
+    renderer.releaseFrameStorage();
+#if defined(__GLIBC__)
+    ::malloc_trim(0);  // and its pages go back to the system (glibc keeps freed heap pages)
+#endif
     write(-1);
     if (o.stats)  // the one frame written: where the process's time went
         std::printf("load_ms=%.3f prepare_ms=%.3f render_ms=%.3f encode_ms=%.3f write_ms=%.3f outputs_ms=%.3f simd=%s\n",

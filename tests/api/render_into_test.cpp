@@ -122,3 +122,25 @@ TEST(RenderInto, NoNewPagesAfterTheFirstFrames) {
     // One framebuffer with these AOVs is 512 * 512 * 40 bytes = 2560 pages of 4 KiB.
     EXPECT_LT(faults, 256) << faults << " minor page faults in 10 repeated frames";
 }
+
+// releaseFrameStorage drops the vertex buffers, batches and BVH kept for the next frame (what
+// `prism render` does before encoding its one picture); the next render builds them again and
+// gives the same bytes, also when the scene changed in between (the BVH must not be the old one).
+TEST(RenderInto, ReleasedFrameStorageIsBuiltAgainWithTheSameBytes) {
+    for (RendererKind kind : {RendererKind::Raster, RendererKind::Raycast}) {
+        SCOPED_TRACE(kind == RendererKind::Raster ? "raster" : "raycast");
+        Scene scene = mixedScene();
+        const RenderSettings settings = allAovs(80, 60);
+        Renderer renderer({.threads = 2}), fresh({.threads = 1});
+        Image out;
+        renderer.render(scene, settings, kind, out);
+        renderer.releaseFrameStorage();
+        renderer.releaseFrameStorage();  // twice is fine
+        renderer.render(scene, settings, kind, out);
+        expectSameImage(out, fresh.render(scene, settings, kind), "after a release");
+        scene.meshes[0].model = translate(Vec3(0.5f, 0.3f, 0)) * scene.meshes[0].model;
+        renderer.releaseFrameStorage();
+        renderer.render(scene, settings, kind, out);
+        expectSameImage(out, fresh.render(scene, settings, kind), "mesh moved, after a release");
+    }
+}
