@@ -400,3 +400,28 @@ def test_fog_blends_by_eye_plane_depth(kind):
         scene.fog_end = 3.5  # linear fog with end == start
     with pytest.raises(ValueError):
         scene.fog_density = -1
+
+
+@pytest.mark.parametrize("kind", ["raster", "raycast"])
+def test_normal_map_tilts_the_normal_aov_and_the_colour(kind):
+    # A quad facing +z with uv = ((x + 1) / 2, (y + 1) / 2), a normal map of one texel (200, 128,
+    # 230): the tangent-space normal 2 c / 255 - 1, x and y times normal_scale, is the world
+    # normal (T = +x, B = +y, N = +z); lit by a light from normalize(1, 0, 1), diffuse 0.8 only.
+    v, f = quad(-1, 1, -1, 1, 0)
+    uvs = (v[:, :2] + 1) / 2
+    tex = prism.Texture(np.full((4, 4, 3), (200, 128, 230), np.uint8), filter="nearest")
+    cam = prism.Camera.look_at(eye=(0, 0, 5), near=1, far=10, ortho=1.0)
+    for scale in (1.0, 0.5):
+        scene = prism.Scene()
+        mat = prism.Material(diffuse=(0.8, 0.8, 0.8), ambient=(0, 0, 0), normal_map=tex, normal_scale=scale)
+        assert mat.normal_scale == scale
+        scene.add_mesh(v, f, normals=np.tile([0.0, 0.0, 1.0], (4, 1)), uvs=uvs, material=mat)
+        scene.add_light(prism.Light.directional((-1, 0, -1)))
+        scene.ambient = (0, 0, 0)
+        out = prism.Renderer(32, 32).render(scene, cam, renderer=kind, aovs=("color", "normal"))
+        t = np.array([200, 128, 230]) * 2 / 255 - 1
+        n = np.array([t[0] * scale, t[1] * scale, t[2]])
+        n /= np.linalg.norm(n)
+        assert np.abs(out.normal[16, 16] - n).max() < 1e-4
+        want = round(255 * 0.8 * max(0.0, float(n @ (np.array([1, 0, 1]) / np.sqrt(2)))))
+        assert abs(int(out.color[16, 16, 0]) - want) <= 1
