@@ -204,7 +204,12 @@ if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
     "stl_ranges_max_triangles_np4|4|limit|@stl:150x80 --distribute sort-last"
     "stl_scene_ranges_np3|3|same|@stlscene --distribute sort-last --id-out @id.pfm --normal-out @n.pfm --samples 2"
     "stl_scene_ranges_raycast_np2|2|same|@stlscene --distribute sort-last --renderer raycast --depth-out @d.pfm"
-    "stl_scene_ranges_max_triangles_np4|4|limit|@stlscene --distribute sort-last")
+    "stl_scene_ranges_max_triangles_np4|4|limit|@stlscene --distribute sort-last"
+    "ply_ranges_quads_np3|3|same|@ply:90x40:quads --distribute sort-last --id-out @id.pfm --normal-out @n.pfm --samples 2"
+    "ply_ranges_be_raycast_fit_np2|2|same|@ply:60x30:be --distribute sort-last --renderer raycast --fit --depth-out @d.pfm"
+    "ply_ranges_max_triangles_np4|4|limit|@ply:150x80:quads --distribute sort-last"
+    "ply_scene_ranges_np3|3|same|@plyscene --distribute sort-last --id-out @id.pfm --normal-out @n.pfm --samples 2"
+    "ply_scene_ranges_raycast_np2|2|same|@plyscene --distribute sort-last --renderer raycast --depth-out @d.pfm")
   foreach(spec IN LISTS PRISM_MPI_TESTS)
     string(REPLACE "|" ";" parts "${spec}")
     list(GET parts 0 name)

@@ -1,4 +1,5 @@
-// src/scene/import_range.cpp -- a range of a binary STL file's triangles (prism/scene/import_range.h).
+// src/scene/import_range.cpp -- a range of a mesh file's triangles (prism/scene/import_range.h):
+// binary STL here, binary PLY in import_ply_range.cpp; the file window both read through.
 #include "prism/scene/import_range.h"
 
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include "prism/geometry/normals.h"
 #include "prism/util/input_file.h"
 #include "scene/import_common.h"
+#include "scene/import_ply.h"
+#include "scene/import_range_file.h"
 
 namespace prism {
 namespace {
@@ -39,10 +42,8 @@ struct BinaryStl {
     std::size_t triangles = 0;
 };
 
-/// Opens `path` as a binary STL (its size exactly 84 + 50 n, as loadStl decides); nullopt when
-/// it is not one.
-std::optional<BinaryStl> openBinaryStl(const std::string& path, const ImportOptions& options) {
-    if (lowerExtension(path) != ".stl") return std::nullopt;
+/// The size of `path`, checked as readInputFile checks a file (the same messages).
+std::size_t checkedSize(const std::string& path, const ImportOptions& options) {
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);
@@ -54,6 +55,14 @@ std::optional<BinaryStl> openBinaryStl(const std::string& path, const ImportOpti
     if (size > options.maxFileBytes)
         fail(path, "the file is " + std::to_string(size) + " bytes, over the limit of " +
                        std::to_string(options.maxFileBytes) + " (ImportOptions::maxFileBytes)");
+    return std::size_t(size);
+}
+
+/// Opens `path` as a binary STL (its size exactly 84 + 50 n, as loadStl decides); nullopt when
+/// it is not one.
+std::optional<BinaryStl> openBinaryStl(const std::string& path, const ImportOptions& options) {
+    if (lowerExtension(path) != ".stl") return std::nullopt;
+    const std::size_t size = checkedSize(path, options);
     if (size < kHeaderBytes) return std::nullopt;
     BinaryStl f;
     f.in.open(path, std::ios::binary);
@@ -90,16 +99,48 @@ void forEachRecord(BinaryStl& f, const std::string& path, std::size_t begin, std
 
 }  // namespace
 
+namespace import_detail {
+
+FileWindow::FileWindow(const std::string& path, const ImportOptions& options) : path_(path) {
+    size_ = checkedSize(path, options);
+    in_.open(path, std::ios::binary);
+    if (!in_) fail(path, "cannot open the file for reading");
+}
+
+const char* FileWindow::fill(std::size_t pos, std::size_t n) {
+    if (pos > size_ || n > size_ - pos) throw Error(path_ + ": internal: a read past the end of the file");
+    const std::size_t want = std::max(n, piece(pos));
+    // Keep what the buffer holds of [pos, pos + want) (a value across the end of the last piece).
+    std::size_t kept = 0;
+    if (pos >= lo_ && pos < lo_ + held_) {
+        kept = lo_ + held_ - pos;
+        std::memmove(buffer_.data(), buffer_.data() + (pos - lo_), kept);
+    }
+    if (buffer_.size() < want) buffer_.resize(want);
+    in_.clear();
+    in_.seekg(std::streamoff(pos + kept));
+    if (!in_.read(buffer_.data() + kept, std::streamsize(want - kept)))
+        failAtByte(path_, pos + kept, "cannot read the file");
+    bytesRead_ += want - kept;
+    lo_ = pos;
+    held_ = want;
+    return buffer_.data();
+}
+
+}  // namespace import_detail
+
 std::optional<std::size_t> rangeReadableTriangles(const std::string& path, const ImportOptions& options) {
+    if (lowerExtension(path) == ".ply") return ply::rangeTriangles(path, options);
     std::optional<BinaryStl> f = openBinaryStl(path, options);
     if (!f) return std::nullopt;
     return f->triangles;
 }
 
 MeshFileRange loadMeshRange(const std::string& path, std::size_t begin, std::size_t end, const ImportOptions& options) {
+    if (lowerExtension(path) == ".ply") return ply::loadRange(path, begin, end, options);
     if (options.readFiles) options.readFiles->push_back(path);
     std::optional<BinaryStl> f = openBinaryStl(path, options);
-    if (!f) fail(path, "not a file that can be read by ranges (binary STL)");
+    if (!f) fail(path, "not a file that can be read by ranges (binary STL or binary PLY)");
     const std::size_t n = f->triangles;
     if (n > options.maxTriangles)
         failAtByte(path, 80, std::to_string(n) + " triangles, over the limit of " + std::to_string(options.maxTriangles));

@@ -86,6 +86,46 @@ with open(out, 'wb') as f:
 PY
 }
 
+# ply FILE SLICESxRINGS KIND: a binary PLY torus of shared vertices. KIND "quads": little
+# endian, quads with a pair of triangles every fifth cell, no normals (computed by the reader);
+# "be": big endian, triangles, stored normals and colours.
+ply() {
+  python3 - "$1" "${2%x*}" "${2#*x}" "$3" <<'PY'
+import math, struct, sys
+out, slices, rings, kind = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+be = kind == 'be'
+e = '>' if be else '<'
+def p(i, j):
+    u, v = 2 * math.pi * i / slices, 2 * math.pi * j / rings
+    return ((1 + 0.4 * math.cos(v)) * math.cos(u), 0.4 * math.sin(v), (1 + 0.4 * math.cos(v)) * math.sin(u)), \
+           (math.cos(v) * math.cos(u), math.sin(v), math.cos(v) * math.sin(u))
+idx = lambda i, j: (i % slices) * rings + (j % rings)
+faces = []
+for i in range(slices):
+    for j in range(rings):
+        a, b, c, d = idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)
+        if be or (i + j) % 5 == 0:
+            faces += [(a, c, b), (a, d, c)]
+        else:
+            faces.append((a, d, c, b))
+with open(out, 'wb') as f:
+    head = 'ply\nformat %s 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\n' % (
+        'binary_big_endian' if be else 'binary_little_endian', slices * rings)
+    if be:
+        head += 'property float nx\nproperty float ny\nproperty float nz\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n'
+    head += 'element face %d\nproperty list uchar int vertex_indices\nend_header\n' % len(faces)
+    f.write(head.encode())
+    for i in range(slices):
+        for j in range(rings):
+            pos, n = p(i, j)
+            f.write(struct.pack(e + '3f', *pos))
+            if be:
+                f.write(struct.pack(e + '3f', *n) + bytes([(7 * i) % 256, (11 * j) % 256, 128]))
+    for fc in faces:
+        f.write(struct.pack(e + 'B%di' % len(fc), len(fc), *fc))
+PY
+}
+
 # The arguments of one run ("one" or "mpi"): outputs renamed per run, inputs resolved.
 input=("$dir/mix.json")
 declare -a rest=()
@@ -95,6 +135,23 @@ for a in "$@"; do
     @demo) input=(--width 160 --height 120) ;;
     @scene:*) input=("$dir/${a#@scene:}.json") ;;
     @stl:*) input=("$dir/torus.stl"); stl "$dir/torus.stl" "${a#@stl:}" ;;
+    @ply:*) spec=${a#@ply:}; input=("$dir/torus.ply"); ply "$dir/torus.ply" "${spec%%:*}" "${spec#*:}" ;;
+    @plyscene)  # a scene file naming two binary PLY meshes (read by ranges) among other objects
+      input=("$dir/plys.json"); ply "$dir/a.ply" 90x40 quads; ply "$dir/b.ply" 60x30 be
+      cat > "$dir/plys.json" <<'JSON'
+{
+  "camera": {"eye": [0, 3, 5], "target": [0, 0, 0], "fovy": 45},
+  "render": {"width": 160, "height": 120},
+  "lights": [{"type": "point", "position": [3, 5, 4]}],
+  "objects": [
+    {"type": "cube", "size": 0.5, "transform": {"translate": [0, 1.2, 0]}},
+    {"type": "mesh", "file": "a.ply", "transform": {"translate": [-1, 0, 0]}},
+    {"type": "mesh", "file": "b.ply", "fit": true, "normals": "angle", "transform": {"translate": [1.2, 0, 0]}},
+    {"type": "sphere", "center": [0, -0.5, 1], "radius": 0.4}
+  ]
+}
+JSON
+      ;;
     @stlscene)  # a scene file naming two binary STL meshes (read by ranges) among other objects
       input=("$dir/stls.json"); stl "$dir/a.stl" 90x40; stl "$dir/b.stl" 60x30
       cat > "$dir/stls.json" <<'JSON'
@@ -186,7 +243,7 @@ case "$check" in
     limit=$((total * 45 / 100))
     "$prism" render "${one[@]}" -q --max-triangles "$limit" -o "$dir/over.png" 2> "$dir/err1.txt" &&
       fail "one process rendered a scene over --max-triangles $limit"
-    grep -q "max-triangles\|limit" "$dir/err1.txt" || fail "no limit message: $(cat "$dir/err1.txt")"
+    grep -q "max-triangles\|limit\|maxTriangles" "$dir/err1.txt" || fail "no limit message: $(cat "$dir/err1.txt")"
     [[ -e $dir/over.png ]] && fail "an output was written over the limit"
     "$prism" render "${one[@]}" -q || fail "the single-process render failed"
     timeout 100 "${mpi[@]}" "$prism" render "${dist[@]}" -q --max-triangles "$limit" --stats > "$dir/stats.txt" ||
@@ -196,7 +253,7 @@ case "$check" in
     [[ $(grep -c '^rank=.*peak_rss_mib=' "$dir/stats.txt") -eq $np ]] || fail "expected $np rank lines"
     awk -v l="$limit" '/^rank=/ { for (i = 1; i <= NF; ++i) if ($i ~ /^triangles=/) { split($i, t, "="); if (t[2] + 0 > l) bad = 1 } }
                        END { exit bad }' "$dir/stats.txt" || fail "a share is over the limit"
-    if [[ ${input[0]} == *.stl || ${input[0]} == */stls.json ]]; then  # each process read only its share of the files
+    if [[ ${input[0]} == *.stl || ${input[0]} == */stls.json || ${input[0]} == *.ply || ${input[0]} == */plys.json ]]; then  # each process read only its share of the files
       [[ $(grep -c '^rank=.* read=ranges ' "$dir/stats.txt") -eq $np ]] || fail "expected every process to read by ranges"
     fi
     echo "$total triangles over --max-triangles $limit: rendered by $np processes, same bytes"
