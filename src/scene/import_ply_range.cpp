@@ -10,13 +10,16 @@
 //  2. reads the vertex records its triangles use (a fixed stride: one seek each, in order);
 //  3. only if it must compute vertex normals (none stored, or broken ones among its vertices):
 //     the welded group of each such vertex (every vertex of the file at the same position, as
-//     computeVertexNormals welds) is found by streaming the positions again, the triangles
-//     touching a group by streaming the faces again, and their corners' positions by reading
-//     those records; the sums are then made in triangle order, as computeVertexNormals makes
-//     them, so the normals are the same bits.
-// What it holds: its triangles and vertices, one read buffer (FileWindow), one bit per vertex
-// of the file and the triangles around its vertices (case 3); never the whole mesh.
+//     computeVertexNormals welds) is found by streaming the positions again; the corners of
+//     the triangles touching a group by streaming the faces again, their positions by reading
+//     those records; then the faces once more, adding each triangle touching a group to the
+//     sums in triangle order, as computeVertexNormals adds them, so the normals are the same
+//     bits.
+// What it holds: its triangles and vertices, one read buffer (FileWindow), and in case 3 two
+// bits per vertex of the file, the groups' keys and sums and the corners' positions; never the
+// whole mesh.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -181,16 +184,51 @@ std::size_t indexIn(const std::vector<std::uint32_t>& sorted, std::uint32_t id) 
     return std::size_t(std::lower_bound(sorted.begin(), sorted.end(), id) - sorted.begin());
 }
 
+/// The welded groups of some positions: one per distinct PositionKey, found by binary search
+/// (16 bytes a position, where a hash table at most half full takes 40).
+class Groups {
+public:
+    explicit Groups(const std::vector<Vec3>& positions) : of_(positions.size()) {
+        std::vector<std::pair<Key, std::uint32_t>> sorted;
+        sorted.reserve(positions.size());
+        for (std::size_t k = 0; k < positions.size(); ++k) sorted.emplace_back(keyOf(positions[k]), std::uint32_t(k));
+        std::sort(sorted.begin(), sorted.end());
+        for (const auto& [key, k] : sorted) {
+            if (keys_.empty() || keys_.back() != key) keys_.push_back(key);
+            of_[k] = std::uint32_t(keys_.size() - 1);
+        }
+    }
+    std::size_t size() const { return keys_.size(); }
+    /// The group of positions[k].
+    std::uint32_t of(std::size_t k) const { return of_[k]; }
+    /// The group of a position, or -1 if none.
+    std::int64_t find(const Vec3& p) const {
+        const Key key = keyOf(p);
+        const auto it = std::lower_bound(keys_.begin(), keys_.end(), key);
+        return it != keys_.end() && *it == key ? std::int64_t(it - keys_.begin()) : -1;
+    }
+
+private:
+    using Key = std::array<std::uint32_t, 3>;
+    static Key keyOf(const Vec3& p) {
+        const weld::PositionKey k(p);  // (-0 folded into +0, as computeVertexNormals welds)
+        return {k.b[0], k.b[1], k.b[2]};
+    }
+    std::vector<Key> keys_;
+    std::vector<std::uint32_t> of_;
+};
+
 /// The vertex normals computeVertexNormals gives the range's vertices `need` (indices into
-/// the range's vertices, whose positions `positions` holds), into normals[j] for j in need: step 3 above.
+/// the range's vertices, whose positions `positions` holds), into normals[j] for j in need:
+/// step 3 above.
 void computeNormals(FileWindow& file, Reader& in, const RangeLayout& l, std::size_t vertexStart, std::size_t faceStart,
-                    const std::vector<Vec3>& positions,
-                    const std::vector<std::size_t>& need, NormalWeighting weighting, std::vector<Vec3>& normals) {
-    // The welded groups of the vertices in need, one per position.
-    weld::PositionMap groups;
-    std::vector<std::uint32_t> groupOf(need.size());
-    for (std::size_t k = 0; k < need.size(); ++k)
-        groupOf[k] = groups.try_emplace(weld::PositionKey(positions[need[k]]), std::uint32_t(groups.size())).first;
+                    const std::vector<Vec3>& positions, const std::vector<std::size_t>& need, NormalWeighting weighting,
+                    std::vector<Vec3>& normals) {
+    std::vector<Vec3> needed;
+    needed.reserve(need.size());
+    for (std::size_t j : need) needed.push_back(positions[j]);
+    const Groups groups(needed);
+    needed = {};
 
     // Every vertex of the file in one of the groups.
     const std::size_t nv = l.vertices();
@@ -199,35 +237,42 @@ void computeNormals(FileWindow& file, Reader& in, const RangeLayout& l, std::siz
     positionsOnly.normals = positionsOnly.uvs = positionsOnly.colors = false;
     in.seek(vertexStart);
     forEachVertex(file, in, l, positionsOnly, [&](std::size_t i, const VertexValues& v) {
-        if (groups.find(weld::PositionKey(v.p))) welded[i] = true;
+        if (groups.find(v.p) >= 0) welded[i] = true;
     });
 
-    // The triangles with a corner in a group, in order.
-    std::vector<std::uint32_t> around;
+    // The corners of the triangles with a corner in a group, and their positions.
+    std::vector<bool> isCorner(nv, false);
     std::size_t triangles = 0;
     in.seek(faceStart);
     forEachTriangle(file, in, l, std::numeric_limits<std::size_t>::max(), triangles,
                     [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-                        if (welded[a] || welded[b] || welded[c]) around.insert(around.end(), {a, b, c});
+                        if (welded[a] || welded[b] || welded[c]) isCorner[a] = isCorner[b] = isCorner[c] = true;
                     });
-
-    // Their corners' positions, then the sums in triangle order, as computeVertexNormals adds them.
-    const std::vector<std::uint32_t> corners = sortedUnique(around);
+    std::vector<std::uint32_t> corners;
+    for (std::size_t v = 0; v < nv; ++v)
+        if (isCorner[v]) corners.push_back(std::uint32_t(v));
+    isCorner = {};
     std::vector<Vec3> at(corners.size());
     forVerticesAt(file, in, l, vertexStart, positionsOnly, corners,
                   [&](std::size_t j, const VertexValues& v) { at[j] = v.p; });
+
+    // The faces once more: the sums in triangle order, as computeVertexNormals adds them.
     std::vector<NormalSum> sums(groups.size());
-    for (std::size_t t = 0; t < around.size(); t += 3) {
-        Vec3 p[3];
-        NormalSum* s[3] = {nullptr, nullptr, nullptr};
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t id = around[t + std::size_t(k)];
-            p[k] = at[indexIn(corners, id)];
-            if (welded[id]) s[k] = &sums[*groups.find(weld::PositionKey(p[k]))];
-        }
-        addToNormalSums(p, weighting, s);
-    }
-    for (std::size_t k = 0; k < need.size(); ++k) normals[need[k]] = normalOfSum(sums[groupOf[k]]);
+    triangles = 0;
+    in.seek(faceStart);
+    forEachTriangle(file, in, l, std::numeric_limits<std::size_t>::max(), triangles,
+                    [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+                        if (!(welded[a] || welded[b] || welded[c])) return;
+                        const std::uint32_t id[3] = {a, b, c};
+                        Vec3 p[3];
+                        NormalSum* s[3] = {nullptr, nullptr, nullptr};
+                        for (int k = 0; k < 3; ++k) {
+                            p[k] = at[indexIn(corners, id[k])];
+                            if (welded[id[k]]) s[k] = &sums[std::size_t(groups.find(p[k]))];
+                        }
+                        addToNormalSums(p, weighting, s);
+                    });
+    for (std::size_t k = 0; k < need.size(); ++k) normals[need[k]] = normalOfSum(sums[groups.of(k)]);
 }
 
 bool goodNormal(const Vec3& v) {
@@ -329,6 +374,7 @@ MeshFileRange loadRange(const std::string& path, std::size_t begin, std::size_t 
     });
     mesh.indices.reserve(corners.size());
     for (std::uint32_t id : corners) mesh.indices.push_back(std::uint32_t(indexIn(used, id)));
+    corners = {};  // (released before the normals' passes)
 
     // 3. The normals as finishMesh leaves them: stored ones normalised, missing or broken ones
     // computed (if asked; else broken ones (0, 0, 1)).

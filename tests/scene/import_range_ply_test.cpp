@@ -197,7 +197,8 @@ TEST(ImportRangePly, RandomFilesGiveTheWholeReadersMeshesAndErrors) {
         if (wholeError.empty()) {
             ASSERT_EQ(*n, whole.triangleCount()) << path;
         }
-        for (const auto& [b, e] : std::vector<std::array<std::size_t, 2>>{{0, *n}, {0, *n / 3}, {*n / 2, *n}, {*n, *n}}) {
+        for (const auto& range : std::vector<std::array<std::size_t, 2>>{{0, *n}, {0, *n / 3}, {*n / 2, *n}, {*n, *n}}) {
+            const std::size_t b = range[0], e = range[1];  // (not a structured binding: captured below)
             SCOPED_TRACE(path + " [" + std::to_string(b) + ", " + std::to_string(e) + ")");
             MeshFileRange r;
             const std::string error = errorOf([&] { r = loadMeshRange(path, b, e, options); });
