@@ -13,10 +13,12 @@
 #include <string>
 
 #include "prism/raster/pipeline.h"
+#include "prism/raster/shadow_map.h"
 #include "prism/scene/primitive_ids.h"
 #include "prism/scene/tessellate.h"
 #include "prism/util/error.h"
 #include "tile.h"
+#include "util/huge_pages.h"
 
 #if !defined(PRISM_NO_SIMD)
 #include <immintrin.h>
@@ -233,11 +235,11 @@ void checkSettings(const RenderSettings& settings) {
 /// Sizes the AOV planes of `fb` that `settings` asks for (the tiles clear them) and drops the
 /// others.
 void prepareAovPlanes(Framebuffer& fb, const RenderSettings& settings, std::size_t n) {
-    if (settings.wantNormal) fb.normal.resize(n);
+    if (settings.wantNormal) resizeAdvised(fb.normal, n);
     else fb.normal.clear();
-    if (settings.wantUv) fb.uv.resize(n);
+    if (settings.wantUv) resizeAdvised(fb.uv, n);
     else fb.uv.clear();
-    if (settings.wantTriangleId) fb.triangleId.resize(n);
+    if (settings.wantTriangleId) resizeAdvised(fb.triangleId, n);
     else fb.triangleId.clear();
 }
 
@@ -347,9 +349,10 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
         const std::size_t n = std::size_t(W) * std::size_t(H);
         fb.width = W;
         fb.height = H;
-        fb.color.resize(n);
-        fb.depth.resize(n);
-        if (settings.wantDistance) fb.distance.resize(n);
+        // A new size's planes on huge pages (a 1080p plane is 2,000 4 KiB faults otherwise).
+        resizeAdvised(fb.color, n);
+        resizeAdvised(fb.depth, n);
+        if (settings.wantDistance) resizeAdvised(fb.distance, n);
         else fb.distance.clear();
         prepareAovPlanes(fb, settings, n);
     }
@@ -390,6 +393,12 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             draws.back().idBase = isMesh ? ids.firstOfMesh[i] : analyticIds[i];
             draws.back().idPerTriangle = isMesh;
         }
+    // Shadow maps: every light's, from every triangle of the frame, before any draw is shaded.
+    std::optional<ShadowMaps> shadowMaps;
+    if (settings.shadows && !scene.lights.empty() && !debug.countCoverage) {
+        shadowMaps = buildShadowMaps(scene, scene.meshes, analytic, settings.shadowMap, aspect, pool);
+        for (DrawContext& d : draws) d.shadowMaps = &*shadowMaps;
+    }
     // Which scene object each draw is (for RasterDebug::probe).
     std::vector<ProbeFragment::Source> drawSource;
     std::vector<int> drawObject;
