@@ -465,9 +465,9 @@ void writeOutputs(const Framebuffer& fb, const OutputFiles& o, const OutputConte
         if (o.srgb) {
             Image8 img = toImage(fb);
             encodeSrgb(img);
-            bytes = encodeImage(colorPath, view(img), o.pngLevel);
+            bytes = encodeImage(colorPath, view(img), o.pngLevel, ctx.pool);
         } else {
-            bytes = encodeImage(colorPath, colorView(fb), o.pngLevel);
+            bytes = encodeImage(colorPath, colorView(fb), o.pngLevel, ctx.pool);
         }
         const auto t1 = Clock::now();
         writeFileAtomic(name(o.color), bytes);

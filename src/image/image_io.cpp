@@ -117,12 +117,12 @@ std::string encodePng(const Image8& image, int level) {
     return encodePng(view(image), level);
 }
 
-std::string encodeImage(const std::string& path, const Image8View& image, int pngLevel) {
+std::string encodeImage(const std::string& path, const Image8View& image, int pngLevel, ThreadPool* pool) {
     if (image.width <= 0 || image.height <= 0 || !image.top) throw Error(path + ": the image is empty");
     const std::string ext = lowerExtension(path);
     if (ext == ".png") {
         try {
-            return encodePng(image, pngLevel);
+            return encodePng(image, pngLevel, pool);
         } catch (const Error& e) {
             throw Error(path + ": " + e.what());
         }

@@ -14,6 +14,7 @@
 #include "util/huge_pages.h"
 #include "prism/image/image_io.h"
 #include "prism/util/error.h"
+#include "prism/util/parallel.h"
 
 namespace prism {
 
@@ -98,7 +99,7 @@ void filterRow(const std::uint8_t* row, const std::uint8_t* prev, std::size_t n,
 }  // namespace
 }  // namespace png_write
 
-std::string encodePng(const Image8View& image, int level) {
+std::string encodePng(const Image8View& image, int level, ThreadPool* pool) {
     using namespace png_write;
     if (image.width <= 0 || image.height <= 0 || !image.top) throw Error("PNG: the image is empty");
     if (level < 0 || level > kMaxPngLevel)
@@ -110,24 +111,41 @@ std::string encodePng(const Image8View& image, int level) {
     const std::size_t filteredSize = h * (n + 1);
     const std::unique_ptr<std::uint8_t[]> filtered(new std::uint8_t[filteredSize]);
     adviseHugePages(filtered.get(), filteredSize);
-    std::vector<std::uint8_t> rows(2 * n, 0), trial(level == 0 ? 0 : 4 * n);
-    std::uint8_t* row = rows.data();
-    std::uint8_t* prev = rows.data() + n;  // zeros above the first row
-    for (std::size_t y = 0; y < h; ++y) {
-        const Rgba8* px = image.top + std::ptrdiff_t(y) * image.stride;
-        for (std::size_t x = 0; x < w; ++x) {
-            row[kBpp * x] = channel(px[x], 0);
-            row[kBpp * x + 1] = channel(px[x], 1);
-            row[kBpp * x + 2] = channel(px[x], 2);
+    // Rows [y0, y1): each row's filter reads only its own pixels and the row above, so bands of
+    // rows are filtered independently (on the pool's threads) with the bytes of one pass.
+    auto filterBand = [&](std::size_t y0, std::size_t y1) {
+        std::vector<std::uint8_t> rows(2 * n, 0), trial(level == 0 ? 0 : 4 * n);
+        std::uint8_t* row = rows.data();
+        std::uint8_t* prev = rows.data() + n;  // zeros above the first row
+        auto unpack = [&](std::size_t y, std::uint8_t* to) {
+            const Rgba8* px = image.top + std::ptrdiff_t(y) * image.stride;
+            for (std::size_t x = 0; x < w; ++x) {
+                to[kBpp * x] = channel(px[x], 0);
+                to[kBpp * x + 1] = channel(px[x], 1);
+                to[kBpp * x + 2] = channel(px[x], 2);
+            }
+        };
+        if (y0 > 0 && level != 0) unpack(y0 - 1, prev);
+        for (std::size_t y = y0; y < y1; ++y) {
+            unpack(y, row);
+            std::uint8_t* out = &filtered[y * (n + 1)];
+            if (level == 0) {  // stored: no filter either
+                out[0] = kNone;
+                std::copy_n(row, n, out + 1);
+            } else {
+                filterRow(row, prev, n, out, trial.data());
+            }
+            std::swap(row, prev);
         }
-        std::uint8_t* out = &filtered[y * (n + 1)];
-        if (level == 0) {  // stored: no filter either
-            out[0] = kNone;
-            std::copy_n(row, n, out + 1);
-        } else {
-            filterRow(row, prev, n, out, trial.data());
-        }
-        std::swap(row, prev);
+    };
+    // Bands of at least 64 rows (a smaller image is filtered in one).
+    const int bands = pool ? int(std::min<std::size_t>(std::size_t(4 * pool->size()), (h + 63) / 64)) : 1;
+    if (bands <= 1) {
+        filterBand(0, h);
+    } else {
+        pool->parallelFor(bands, [&](int b, int) {
+            filterBand(h * std::size_t(b) / std::size_t(bands), h * std::size_t(b + 1) / std::size_t(bands));
+        });
     }
     std::vector<std::uint8_t> z;
     detail::zlibCompress(filtered.get(), filteredSize, level, z);

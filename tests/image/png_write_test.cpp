@@ -11,6 +11,7 @@
 
 #include "prism/image/image_io.h"
 #include "prism/util/error.h"
+#include "prism/util/parallel.h"
 
 using namespace prism;
 
@@ -78,6 +79,23 @@ TEST(PngWrite, TwoDecodersReadTheSourcePixelsAtEveryLevel) {
                 EXPECT_LE(png.size(), lastSize + lastSize / 50) << level;
             }
             lastSize = png.size();
+        }
+    }
+}
+
+TEST(PngWrite, RowsFilteredInBandsOnAPoolGiveTheSameBytes) {
+    // Bands of rows on 1, 2 and 3 threads (the last band shorter; an image too small for two
+    // bands; a stride of another image's rows): the bytes of the one-pass encoding, which both
+    // decoders read back.
+    ThreadPool one(1), two(2), three(3);
+    for (const auto& [w, h] : {std::pair{5, 40}, {257, 130}, {640, 389}}) {
+        const Image8 src = pngTestImage(w, h);
+        for (int level : {0, kDefaultPngLevel, 6}) {
+            SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " level " + std::to_string(level));
+            const std::string serial = encodePng(view(src), level);
+            for (ThreadPool* pool : {&one, &two, &three}) EXPECT_EQ(encodePng(view(src), level, pool), serial);
+            int sw = 0, sh = 0;
+            EXPECT_EQ(decodeWithSpng(encodePng(view(src), level, &three), sw, sh), src.pixels);
         }
     }
 }

@@ -14,6 +14,8 @@
 
 namespace prism {
 
+class ThreadPool;  // prism/util/parallel.h
+
 /// An 8-bit RGBA image in file order: row 0 is the top.
 struct Image8 {
     int width = 0, height = 0;
@@ -48,11 +50,13 @@ inline constexpr int kMaxPngLevel = 12;
 inline constexpr int kDefaultPngLevel = 2;
 /// The image as a PNG file's bytes: 8-bit RGB (alpha dropped: prism's pixels are opaque),
 /// adaptive row filters (none at level 0), one zlib stream compressed by libdeflate at `level`.
-/// Throws prism::Error for an empty image or a level outside 0..kMaxPngLevel.
-std::string encodePng(const Image8View& image, int level = kDefaultPngLevel);
+/// Throws prism::Error for an empty image or a level outside 0..kMaxPngLevel. With a pool, the
+/// rows are filtered in bands on its threads (the same bytes).
+std::string encodePng(const Image8View& image, int level = kDefaultPngLevel, ThreadPool* pool = nullptr);
 std::string encodePng(const Image8& image, int level = kDefaultPngLevel);
 /// The bytes of an image file, PNG or PPM chosen by the extension of `path` (.png, .ppm).
-std::string encodeImage(const std::string& path, const Image8View& image, int pngLevel = kDefaultPngLevel);
+std::string encodeImage(const std::string& path, const Image8View& image, int pngLevel = kDefaultPngLevel,
+                        ThreadPool* pool = nullptr);
 
 /// Writes PNG or PPM, chosen by the extension (.png, .ppm). Throws prism::Error.
 void writeImage(const std::string& path, const Image8& image, int pngLevel = kDefaultPngLevel);
