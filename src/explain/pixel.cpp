@@ -22,7 +22,9 @@
 #include "prism/scene/primitive_ids.h"
 #include "prism/scene/tessellate.h"
 #include "prism/shading/fog.h"
+#include "prism/geometry/tangents.h"
 #include "prism/shading/illumination.h"
+#include "prism/shading/surface_maps.h"
 #include "prism/shading/texenv.h"
 #include "prism/shading/texture.h"
 #include "prism/shading/texture_explain.h"
@@ -288,6 +290,19 @@ std::array<VertexData, 3> verticesOf(const RasterContext& rc, const MeshInstance
     return v;
 }
 
+/// The uv of window pixel (x, wy) and its derivatives over the 2x2 quad, as the rasterizer's
+/// fragment stage has them (perspective-correct from the clip coordinates).
+MapLookup mapLookupAt(const std::array<VertexData, 3>& v, const std::array<Vec4d, 3>& clip, int x, int wy, int W, int H) {
+    auto uvAt = [&](int px, int py) {
+        const auto q = perspectiveBarycentrics(clip, 2.0 * (px + 0.5) / W - 1.0, 2.0 * (py + 0.5) / H - 1.0)
+                           .value_or(Vec3d(1.0 / 3, 1.0 / 3, 1.0 / 3));
+        return v[0].uv * float(q.x) + v[1].uv * float(q.y) + v[2].uv * float(q.z);
+    };
+    const int qx = raster::quadOriginX(x), qy = raster::quadOriginY(wy);
+    const Vec2 uv00 = uvAt(qx, qy), uv01 = uvAt(qx, qy + 1), uv10 = uvAt(qx + 1, qy + raster::kQuadRowY);
+    return {uvAt(x, wy), uv10 - (raster::kQuadRowY ? uv01 : uv00), uv01 - uv00};
+}
+
 void explainRaster(const Scene& scene, const RenderSettings& settingsIn, int x, int y, ThreadPool& pool,
                    PixelExplanation& out, std::ostream& o, Json& j) {
     RenderSettings settings = settingsIn;
@@ -509,10 +524,34 @@ void explainRaster(const Scene& scene, const RenderSettings& settingsIn, int x, 
                 n += v[std::size_t(k)].normal * float(b[k]);
                 c += v[std::size_t(k)].color * float(b[k]);
             }
-            const Vec3 nn = length(n) > 0 ? normalize(n) : Vec3(0, 0, 0);
+            Vec3 nn = length(n) > 0 ? normalize(n) : Vec3(0, 0, 0);
             o << "  per pixel: p = sum b_i p_i = " << vec(p, 3) << ", n = normalize(sum b_i n_i) = normalize(" << vec(n, 3)
               << ") = " << vec(flip ? -nn : nn, 3) << "\n";
-            const SurfaceColors sc = raster::surfaceColors(mat, hasColors ? &c : nullptr);
+            SurfaceColors sc = raster::surfaceColors(mat, hasColors ? &c : nullptr);
+            if (mat.hasExtraMaps() && !m.uvs.empty()) {
+                // The maps beyond the base texture (surface_maps.h), at this pixel's uv.
+                const MapLookup at = mapLookupAt(v, clip, x, wy, W, H);
+                applyOcclusion(mat, scene.textures, at, sc);
+                if (mat.perturbsNormal()) {
+                    SurfaceFrame f{nn};
+                    const Vec3 p0 = v[0].world, p1 = v[1].world, p2 = v[2].world;
+                    const TriangleTangent tt = triangleTangent(p0, p1, p2, v[0].uv, v[1].uv, v[2].uv);
+                    f.dpds = tt.dpds;
+                    f.dpdt = tt.dpdt;
+                    f.tangent = Vec4(tt.tangent, tt.orientation < 0 ? -1.0f : 1.0f);
+                    if (m.tangents.size() == m.positions.size()) {
+                        Vec4 t4;
+                        for (int k = 0; k < 3; ++k)
+                            t4 += m.tangents[m.indices[3 * std::size_t(wf.triangle) + std::size_t(k)]] * float(b[k]);
+                        f.tangent = Vec4(draw.tangentMatrix * t4.xyz(), t4.w < 0 ? -draw.tangentSign : draw.tangentSign);
+                    }
+                    nn = perturbedNormal(mat, scene.textures, f, at);
+                    o << "  " << (mat.normalTexture >= 0 ? "normal map" : "bump map") << " at uv " << vec(at.uv, 2)
+                      << " (tangent " << vec(f.tangent, 3) << "): n' = " << vec(flip ? -nn : nn, 3) << "\n";
+                    js["perturbed_normal"] = jvec(flip ? -nn : nn, 3);
+                }
+                if (mat.occlusionTexture >= 0) o << "  occlusion map: ambient " << vec(sc.ambient, 3) << "\n";
+            }
             const Lighting L = lightTerms(p, flip ? -nn : nn, draw.eye, sc, draw.lights, *draw.lightModel);
             printLighting(o, L, draw.lights, "    ");
             lit = L.library;
@@ -542,6 +581,11 @@ void explainRaster(const Scene& scene, const RenderSettings& settingsIn, int x, 
                 lit = textured;
                 js["texture"] = {{"uv", jvec(uv, 2)}, {"lambda", se.lambda}, {"texel", jvec(se.color, 4)}};
             }
+        }
+        if (mat.emissiveTexture >= 0 && !m.uvs.empty()) {
+            const Vec3 e = textureEmission(mat, scene.textures, mapLookupAt(v, clip, x, wy, W, H));
+            o << "emissive texture: + " << vec(e, 3) << "\n";
+            lit = finishColor(lit, e);
         }
         const std::array<int, 3> recomputed = rgbOf(toRgba8(lit));
         o << "  8-bit: " << rgbText(recomputed) << "; the rasterizer's fragment: " << rgbText(rgbOf(wf.color))

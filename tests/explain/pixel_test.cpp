@@ -182,3 +182,21 @@ TEST(ExplainPixel, CliAgreesWithRenderFilesOnAMesh) {
 }
 
 }  // namespace
+
+// A normal-mapped (and an emissive-textured) pixel of bumps.json's studded sphere: the
+// explanation perturbs the normal as the fragment stage does and recomputes the rasterizer's
+// colour (within a unit of float rounding), and names the perturbed normal.
+TEST(ExplainPixel, NormalMapIsRecomputed) {
+    ThreadPool pool(1);
+    SceneFile f = loadSceneFile(std::string(PRISM_SOURCE_DIR) + "/scenes/bumps.json");
+    f.settings.width = 160;
+    f.settings.height = 100;
+    const PixelExplanation e = explainPixel(f.scene, f.settings, RendererKind::Raster, 52, 45, pool);
+    ASSERT_TRUE(e.hasWinner) << e.text;
+    EXPECT_NE(e.text.find("normal map at uv"), std::string::npos) << e.text;
+    const auto j = nlohmann::json::parse(e.json);
+    const auto& rc = j["winner"]["shading"]["recomputed_color"];
+    ASSERT_TRUE(rc.is_array()) << e.text;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(rc[std::size_t(c)].get<int>(), e.winnerColor[std::size_t(c)], 1) << e.text;
+    EXPECT_TRUE(j["winner"]["shading"]["perturbed_normal"].is_array());
+}
