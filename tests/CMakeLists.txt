@@ -209,7 +209,9 @@ if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
     "ply_ranges_be_raycast_fit_np2|2|same|@ply:60x30:be --distribute sort-last --renderer raycast --fit --depth-out @d.pfm"
     "ply_ranges_max_triangles_np4|4|limit|@ply:150x80:quads --distribute sort-last"
     "ply_scene_ranges_np3|3|same|@plyscene --distribute sort-last --id-out @id.pfm --normal-out @n.pfm --samples 2"
-    "ply_scene_ranges_raycast_np2|2|same|@plyscene --distribute sort-last --renderer raycast --depth-out @d.pfm")
+    "ply_scene_ranges_raycast_np2|2|same|@plyscene --distribute sort-last --renderer raycast --depth-out @d.pfm"
+    "ply_ranges_bad_index_np3|3|error|@plybad:index --distribute sort-last"
+    "ply_ranges_truncated_np2|2|error|@plybad:truncated --distribute sort-last")
   foreach(spec IN LISTS PRISM_MPI_TESTS)
     string(REPLACE "|" ";" parts "${spec}")
     list(GET parts 0 name)

@@ -8,10 +8,14 @@
 #   fail:R[:S]  process R fails on purpose (PRISM_TEST_FAIL_RANK=R:S): the job must end with
 #               status != 0 within the timeout, print "rank R" once, and write no output
 #   refused:T   the distributed render is refused with a message containing T, no output
+#   error       bad input: the job fails with the single process's message, once, as rank 0's,
+#               and writes no output
 #   limit       a scene over --max-triangles for one process renders with NP processes, each
 #               share under the limit, with the single-process bytes; --stats gives NP lines
 # Arguments: @NAME.EXT is an output file (one per run); @demo renders the built-in demo;
-# @scene:NAME uses a generated scene (default: "mix", several objects, a split mesh, ties).
+# @scene:NAME uses a generated scene (default: "mix", several objects, a split mesh, ties);
+# @stl:, @ply:, @stlscene, @plyscene generated mesh files (below); @plybad:index|truncated a
+# PLY with a vertex index out of range in its last face, or cut inside its face section.
 set -uo pipefail
 prism=$1 mpirun=$2 np=$3 check=$4 dir=$5
 shift 5
@@ -136,6 +140,19 @@ for a in "$@"; do
     @scene:*) input=("$dir/${a#@scene:}.json") ;;
     @stl:*) input=("$dir/torus.stl"); stl "$dir/torus.stl" "${a#@stl:}" ;;
     @ply:*) spec=${a#@ply:}; input=("$dir/torus.ply"); ply "$dir/torus.ply" "${spec%%:*}" "${spec#*:}" ;;
+    @plybad:*)
+      input=("$dir/bad.ply"); ply "$dir/bad.ply" 60x30 quads
+      python3 - "$dir/bad.ply" "${a#@plybad:}" <<'PY'
+import struct, sys
+path, what = sys.argv[1], sys.argv[2]
+data = bytearray(open(path, 'rb').read())
+if what == 'index':
+    data[-4:] = struct.pack('<i', 1000000)  # the last face's last corner
+else:
+    data = data[:-7]
+open(path, 'wb').write(data)
+PY
+      ;;
     @plyscene)  # a scene file naming two binary PLY meshes (read by ranges) among other objects
       input=("$dir/plys.json"); ply "$dir/a.ply" 90x40 quads; ply "$dir/b.ply" 60x30 be
       cat > "$dir/plys.json" <<'JSON'
@@ -236,6 +253,17 @@ case "$check" in
     grep -q "prism render: error: rank 0: .*${check#refused:}" "$dir/err.txt" || fail "expected: ${check#refused:}"
     ls "$dir"/mpi* 2>/dev/null && fail "an output file was written"
     echo "refused: ${check#refused:}"
+    ;;
+  error)
+    "$prism" render "${one[@]}" -q 2> "$dir/err1.txt" && fail "the single process accepted the input"
+    msg=$(sed -n 's/^prism render: error: //p' "$dir/err1.txt" | head -n 1)
+    [[ -n $msg ]] || fail "no message from the single process: $(cat "$dir/err1.txt")"
+    timeout 60 "${mpi[@]}" "$prism" render "${dist[@]}" -q > "$dir/out.txt" 2> "$dir/err.txt" && fail "the job exited 0"
+    cat "$dir/err.txt"
+    grep -qxF "prism render: error: rank 0: $msg" "$dir/err.txt" || fail "expected: rank 0: $msg"
+    [[ $(grep -c "prism render: error" "$dir/err.txt") -eq 1 ]] || fail "expected one message in all"
+    ls "$dir"/mpi* 2>/dev/null && fail "an output file was written"
+    echo "the single process's error: $msg"
     ;;
   limit)
     total=$("$prism" render "${one[@]}" -q --stats | sed -n 's/^triangles=\([0-9]*\).*/\1/p')

@@ -8,7 +8,7 @@
 # tests/reliability/regressions/ is part of every seed corpus, so past crashes are replayed too.
 
 set(PRISM_FUZZ_SECONDS 8 CACHE STRING "Seconds per target for the fuzz smoke runs in CTest")
-set(PRISM_FUZZ_TARGETS obj mtl ply stl gltf scene image transform)
+set(PRISM_FUZZ_TARGETS obj mtl ply ply_range stl gltf scene image transform)
 set(assimp /usr/share/assimp/models)
 set(seed_root ${PROJECT_BINARY_DIR}/fuzz/seeds)
 
@@ -39,6 +39,7 @@ set(regress ${PROJECT_SOURCE_DIR}/tests/reliability/regressions)
 prism_fuzz_seeds(obj ${assimp}/OBJ/*.obj ${own}/obj/* ${regress}/*.obj)
 prism_fuzz_seeds(mtl ${assimp}/OBJ/*.mtl ${own}/mtl/* ${regress}/*.mtl)
 prism_fuzz_seeds(ply ${assimp}/PLY/*.ply ${own}/ply/* ${regress}/*.ply)
+prism_fuzz_seeds(ply_range ${assimp}/PLY/*.ply ${own}/ply/* ${regress}/*.ply)
 prism_fuzz_seeds(stl ${assimp}/STL/*.stl ${assimp}/STL/*.STL ${own}/stl/* ${regress}/*.stl)
 prism_fuzz_seeds(gltf ${assimp}/glTF2/*.gltf ${assimp}/glTF2/*.glb ${own}/gltf/* ${regress}/*.gltf ${regress}/*.glb)
 prism_fuzz_seeds(scene ${PROJECT_SOURCE_DIR}/scenes/*.json ${own}/scene/* ${regress}/*.json)

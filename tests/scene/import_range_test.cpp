@@ -93,7 +93,7 @@ TEST(ImportRange, EveryRangeOfABinaryStlIsTheWholeMeshsRange) {
     expectSameRangeMesh(loadMeshRange(path, 20, 90, angle).mesh, triangleRange(loadMesh(path, angle), 20, 90));
 }
 
-TEST(ImportRange, OnlyBinaryStlIsReadByRanges) {
+TEST(ImportRange, AsciiStlAndPlyAreReadWhole) {
     test::TempDir dir;
     EXPECT_FALSE(rangeReadableTriangles(dir.write("a.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
                                                            "vertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n")));
