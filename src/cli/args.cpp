@@ -32,6 +32,7 @@ const std::vector<SubCommand>& subCommands() {
         {"explain", "texture", explainTextureHelp},
         {"explain", "normals", explainNormalsHelp},
         {"explain", "pixel", explainPixelHelp},
+        {"explain", "shadow", explainShadowHelp},
     };
     return list;
 }

@@ -52,6 +52,8 @@ int runExplainTexture(const std::vector<std::string>& args);
 int runExplainNormals(const std::vector<std::string>& args);
 /// `prism explain pixel ...`: everything that reached one pixel.
 int runExplainPixel(const std::vector<std::string>& args);
+/// `prism explain shadow ...`: the shadow-map test at one pixel.
+int runExplainShadow(const std::vector<std::string>& args);
 /// `prism explain line|clip|triangle|shade ...`.
 int runExplainPipeline(const std::string& what, const std::vector<std::string>& args);
 
@@ -79,6 +81,7 @@ const char* explainShadeHelp();
 const char* explainTextureHelp();
 const char* explainNormalsHelp();
 const char* explainPixelHelp();
+const char* explainShadowHelp();
 /// The overview `prism --help` prints.
 std::string usageText();
 

@@ -25,6 +25,7 @@ const char* kExplainHelp = R"HELP(usage: prism explain [point] --point X,Y,Z [op
        prism explain texture --map sphere|cylinder --point X,Y,Z     (generated texture coordinates)
        prism explain normals --mesh FILE|cube|sphere --vertex N [--weight area|angle]  (vertex normals)
        prism explain pixel [SCENE] --at X,Y [render options] [--json]   (everything that reached one pixel)
+       prism explain shadow [SCENE] --at X,Y [--light N] [render options] [--json]   (the shadow-map test)
 
 Shows, with numbers, how a point in object space reaches a pixel: every matrix (M, V = R * T,
 P, viewport) and the point at every stage (object, world, camera, clip, NDC, window), and
@@ -178,6 +179,7 @@ int runExplain(const std::vector<std::string>& args) {
     if (!args.empty() && args[0] == "texture") return runExplainTexture({args.begin() + 1, args.end()});
     if (!args.empty() && args[0] == "normals") return runExplainNormals({args.begin() + 1, args.end()});
     if (!args.empty() && args[0] == "pixel") return runExplainPixel({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "shadow") return runExplainShadow({args.begin() + 1, args.end()});
     for (const char* topic : {"line", "clip", "triangle", "shade"})
         if (!args.empty() && args[0] == topic) return runExplainPipeline(topic, {args.begin() + 1, args.end()});
     if (args.empty()) {
