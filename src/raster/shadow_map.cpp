@@ -20,9 +20,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// A spot light with a cutoff above this gets a cube map (one perspective map would need a field
 /// of view near 180 degrees).
 constexpr float kMaxSpotMapCutoff = 60.0f;
-/// The stored slope is capped at this many texel widths (a surface at 87 degrees to the light):
+/// The stored slope is capped at this many texel widths (a surface at 83 degrees to the light):
 /// an edge-on triangle's slope is unbounded, and its bias would leak light around it.
-constexpr double kMaxSlopeTexels = 20.0;
+constexpr double kMaxSlopeTexels = 8.0;
 
 Vec3d toD(const Vec3& v) { return {double(v.x), double(v.y), double(v.z)}; }
 

@@ -13,7 +13,7 @@
 // map's axis from the light, world units; perspective depths are interpolated as 1 / depth,
 // which is affine in the map) and that surface's depth slope m, its depth change per texel (the
 // larger of the two map directions), then widened to the largest slope of its 3 x 3 texel
-// neighbourhood and capped at 20 texel widths (a surface at 87 degrees to the light; an edge-on
+// neighbourhood and capped at 8 texel widths (a surface at 83 degrees to the light; an edge-on
 // triangle's slope is unbounded). The widening covers a receiver on the next facet of a curved
 // tessellated surface, whose depth the texel's own facet does not predict. Every triangle casts,
 // whatever its facing. Tessellated
