@@ -270,6 +270,7 @@ SceneFile loadScene(const SceneRequest& rq, LoadTimes* times) {
     if (rq.samples) s.samples = *rq.samples;
     if (rq.shadows) s.shadows = true;
     if (rq.bounces) s.bounces = *rq.bounces;
+    if (rq.transparency) s.transparency = *rq.transparency;
     if (rq.renderer) file.renderer = *rq.renderer;
     s.threads = rq.threads;
     // Validate the cameras now, so a bad one is reported before any work.

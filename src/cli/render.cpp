@@ -53,6 +53,13 @@ lights (world space; each of the --light-* flags and --atten applies to the --li
   --two-sided               light back faces too, with the normal flipped
 material (replaces the file's own materials):
   --mat-ambient r,g,b --mat-diffuse r,g,b --mat-specular r,g,b --mat-emission r,g,b --shininess S
+  --mat-opacity A           alpha in [0, 1] (OpenGL's diffuse alpha; times the texture's alpha);
+                            below 1 the material blends unless --alpha-mode says otherwise
+  --alpha-mode opaque|mask|blend   glTF's alphaMode: ignore alpha; keep fragments with alpha >=
+                            --alpha-cutoff (the alpha test), drawn opaque; or blend them over what
+                            is behind, C = a Cs + (1 - a) Cd (glBlendFunc(GL_SRC_ALPHA,
+                            GL_ONE_MINUS_SRC_ALPHA)), depth tested, not written
+  --alpha-cutoff C          mask's cutoff (default 0.5)
 textures (a mesh's own map_Kd textures load by themselves; these flags override):
   --texture FILE|checker|grid|uvtest   texture every material with an image or a pattern
                             (a mesh without texture coordinates needs --uv as well)
@@ -82,6 +89,10 @@ drawing:
   --fog-color r,g,b         the fog colour (default 0,0,0)
   --fog-start S --fog-end E linear fog's range (default 0, 1)
   --fog-density D           exp and exp2 fog's density (default 1)
+  --transparency sorted|unsorted|oit   raster: how blended surfaces are drawn, after the opaque
+                            ones: sorted back to front object by object (default), in scene order,
+                            or weighted blended order-independent transparency (McGuire-Bavoil);
+                            the ray caster passes them with transmission rays (the sorted answer)
   --samples N               raster: multisampling, 1 (off), 2, 4 (rotated grid) or 8;
                             raycast: N stratified samples per pixel
   --shadows                 raycast: a shadow ray towards each light
@@ -211,6 +222,7 @@ auto named(ArgReader& r, F fromName, const char* names) {
 Options parse(const std::vector<std::string>& args) {
     Options o;
     SceneRequest& q = o.request;
+    bool alphaModeGiven = false;  // --mat-opacity below 1 blends unless --alpha-mode is given
     TextureRequest& t = q.textures;
     OutputFiles& out = o.outputs;
     bool haveInput = false;
@@ -278,6 +290,19 @@ Options parse(const std::vector<std::string>& args) {
         else if (f == "--mat-diffuse") material(q).diffuse = rgb(r);
         else if (f == "--mat-specular") material(q).specular = rgb(r);
         else if (f == "--mat-emission") material(q).emission = rgb(r);
+        else if (f == "--mat-opacity") {
+            const float a = r.floatValue();
+            if (!(a >= 0 && a <= 1)) throw UsageError("--mat-opacity: must be in [0, 1]");
+            material(q).opacity = a;
+            if (!alphaModeGiven && a < 1) material(q).alphaMode = AlphaMode::Blend;
+        } else if (f == "--alpha-mode") {
+            material(q).alphaMode = named(r, alphaModeFromName, alphaModeNames());
+            alphaModeGiven = true;
+        } else if (f == "--alpha-cutoff") {
+            const float c = r.floatValue();
+            if (!(c >= 0 && c <= 1)) throw UsageError("--alpha-cutoff: must be in [0, 1]");
+            material(q).alphaCutoff = c;
+        } else if (f == "--transparency") q.transparency = named(r, transparencyModeFromName, transparencyModeNames());
         else if (f == "--shininess") {
             const float s = r.floatValue();
             if (!(s >= 0 && s <= 128)) throw UsageError("--shininess: must be in [0, 128] (as OpenGL)");

@@ -10,11 +10,13 @@
 // position. A texture is then applied to that lit colour, as fixed-function OpenGL does
 // (lighting first, texturing after; GL_SINGLE_COLOR, so the highlight is textured too).
 #include "prism/raster/pipeline.h"
+#include "prism/shading/blend.h"
 #include "prism/shading/texenv.h"
 
 namespace prism::raster {
 
-Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f) {
+namespace {
+Vec3 fragmentLitColor(const DrawContext& draw, const Material& material, const Fragment& f) {
     Vec3 lit;
     if (draw.shade == ShadeMode::Phong) {
         const SurfaceColors sc = surfaceColors(material, draw.hasColors ? &f.color : nullptr);
@@ -24,12 +26,26 @@ Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Frag
     } else {
         lit = clamp01(f.color);  // Gouraud: interpolated; flat: the face colour
     }
+    return lit;
+}
+}  // namespace
+
+Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f) {
+    const Vec3 lit = fragmentLitColor(draw, material, f);
     if (material.texture < 0) return lit;
     // One texture sample per pixel (at the pixel centre, also under multisampling), with the
     // level of detail from the quad derivatives.
     const TextureMap& map = draw.textures[std::size_t(material.texture)];
     const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
     return applyTextureToLitColor(lit, texel, map.env, map.envColor);
+}
+
+Vec4 shadeFragmentRgba(const DrawContext& draw, const Material& material, const Fragment& f) {
+    const Vec3 lit = fragmentLitColor(draw, material, f);
+    if (material.texture < 0) return {lit, fragmentAlpha(material)};
+    const TextureMap& map = draw.textures[std::size_t(material.texture)];
+    const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
+    return {applyTextureToLitColor(lit, texel, map.env, map.envColor), fragmentAlpha(material, &texel, map.env)};
 }
 
 }  // namespace prism::raster

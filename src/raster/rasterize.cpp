@@ -7,6 +7,8 @@
 #include <optional>
 
 #include "prism/raster/pipeline.h"
+#include "prism/shading/blend.h"
+#include "prism/shading/fog.h"
 #include "prism/shading/texture.h"
 #include "prism/util/simd.h"
 #include "tile.h"
@@ -416,6 +418,88 @@ inline void shadePixel(const ShadeContext& c, const TriangleSetup& t, const std:
     rgba = quantizeRgba8(shadeFragment(draw, *c.material, f));
 }
 
+/// shadePixel's colour in float with the fragment's alpha (shadeFragmentRgba), for Mask and
+/// Blend materials. Untextured flat faces keep their one stored face colour.
+inline Vec4 shadePixelRgba(const ShadeContext& c, const TriangleSetup& t, const std::int64_t ec[3], int px, int py,
+                           float& dist) {
+    const Material& m = *c.material;
+    dist = 0;
+    const DrawContext& draw = *c.draw;
+    const VaryingLayout& L = draw.layout;
+    const int nv = L.count;
+    float l[3], q[3];
+    barycentrics(t, ec, l);
+    perspectiveWeights(t, l, q);
+    if (c.wantDistance && L.position >= 0) dist = eyeDistance(draw, interp3(c.var, nv, L.position, q));
+    if (c.flat) {
+        const Rgba8 f = t.flatColor;
+        return {float(channel(f, 0)) / 255.0f, float(channel(f, 1)) / 255.0f, float(channel(f, 2)) / 255.0f,
+                fragmentAlpha(m)};
+    }
+    if (c.gouraudOnly) return {interp3(c.var, nv, L.color, q), fragmentAlpha(m)};
+    Fragment f;
+    f.x = px;
+    f.y = py;
+    f.backFacing = t.backFacing;
+    if (L.position >= 0) f.position = interp3(c.var, nv, L.position, q);
+    if (L.color >= 0) f.color = interp3(c.var, nv, L.color, q);
+    if (L.normal >= 0) {
+        const Vec3 n = interp3(c.var, nv, L.normal, q);
+        const float len = length(n);
+        f.normal = len > 0.0f ? n / len : Vec3(0, 0, 0);
+    }
+    if (L.uv >= 0) {
+        f.uv = interp2(c.var, nv, L.uv, q);
+        if (c.wantUvDerivatives) quadUvDerivatives(t, c.var, nv, L.uv, ec, px, py, c.stepX, c.stepY, f.duvdx, f.duvdy);
+    }
+    return shadeFragmentRgba(draw, m, f);
+}
+
+/// A Mask or Blend fragment at pixel (px, py), centre edge values ec, whose samples `pass`
+/// (at `base`, depths zs) passed the depth test (shading/blend.h). Mask: the alpha test, then
+/// the opaque stores. Blend: fogged at the pixel centre's depth `zCentre`, then blended into
+/// each passing sample (or, under OIT, accumulated), no depth or AOV written.
+void translucentPixel(const SetupChunk& chunk, const TriangleSetup& t, const ShadeContext& ctx, TileTarget& tile,
+                      const std::int64_t ec[3], int px, int py, unsigned pass, const float* zs, std::size_t base,
+                      float zCentre) {
+    const Material& m = *ctx.material;
+    float dist;
+    Vec4 c = shadePixelRgba(ctx, t, ec, px, py, dist);
+    const int S = tile.samples;
+    if (m.alphaMode == AlphaMode::Mask) {
+        if (!passesAlphaTest(m, c.w)) return;
+        const Rgba8 rgba = quantizeRgba8(c.xyz());
+        const AovSample aov = tile.aov.any() ? triangleAov(chunk, t, ec) : AovSample{};
+        for (int s = 0; s < S; ++s) {
+            if (!(pass & (1u << s))) continue;
+            const std::size_t k = base + std::size_t(s);
+            tile.depth[k] = zs[s];
+            tile.color[k] = rgba;
+            if (tile.distance) tile.distance[k] = dist;
+            if (tile.aov.any()) storeAov(tile, k, aov);
+            ++tile.samplesPassed;
+        }
+        return;
+    }
+    Vec3 color = c.xyz();
+    if (tile.fog) color = applyFog(*tile.fog, clamp01(color), (*tile.eyeDepth)(zCentre));
+    if (tile.oitAccum) {
+        const float z = (*tile.eyeDepth)(zCentre);
+        const std::size_t o = tile.oitIndex(px, py);
+        for (int s = 0; s < S; ++s)
+            if (pass & (1u << s)) {
+                oitAccumulate(tile.oitAccum[o + std::size_t(s)], tile.oitReveal[o + std::size_t(s)], color, c.w, z);
+                ++tile.samplesPassed;
+            }
+        return;
+    }
+    for (int s = 0; s < S; ++s)
+        if (pass & (1u << s)) {
+            tile.color[base + std::size_t(s)] = blendOver(tile.color[base + std::size_t(s)], color, c.w);
+            ++tile.samplesPassed;
+        }
+}
+
 ShadeContext shadeContextOf(const SetupChunk& chunk, const TriangleSetup& t, const TileTarget& tile) {
     ShadeContext c;
     c.draw = chunk.draw;
@@ -648,6 +732,9 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
     for (int s = 0; s < S; ++s)
         sampleDz[s] = t.dzdx * (float(tile.pattern[std::size_t(s)][0]) / float(kSubpixelOne)) +
                       t.dzdy * (float(tile.pattern[std::size_t(s)][1]) / float(kSubpixelOne));
+    // Mask and Blend materials (translucentPixel); the pixel centre's depth offset for their fog.
+    const bool translucent = ctx.material->alphaMode != AlphaMode::Opaque;
+    const float centreDz = t.dzdx * 0.5f + t.dzdy * 0.5f;
     std::int64_t centreOff[3], stepX[3], stepY[3];
     for (int k = 0; k < 3; ++k) {
         centreOff[k] = (std::int64_t(t.a[std::size_t(k)]) + t.b[std::size_t(k)]) * kSubpixelHalf;
@@ -707,6 +794,11 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                     float dist;
                     std::int64_t ec[3];
                     for (int k = 0; k < 3; ++k) ec[k] = Single ? es[0][k] : e[k] + centreOff[k];
+                    if (translucent) {
+                        const float zCentre = std::clamp(zCorner + centreDz, 0.0f, 1.0f);
+                        translucentPixel(chunk, t, ctx, tile, ec, px, py, pass, zs, base, zCentre);
+                        continue;
+                    }
                     shadePixel(ctx, t, ec, px, py, rgba, dist);
                     const AovSample aov = tile.aov.any() ? triangleAov(chunk, t, ec) : AovSample{};
                     for (int s = 0; s < S; ++s) {
@@ -735,7 +827,9 @@ bool simdKernelsAvailable() {
 }
 
 void drawTriangleInTile(const SetupChunk& chunk, const TriangleSetup& tri, TileTarget& tile) {
-    if (tile.samples == 1)
+    // Mask and Blend materials take the general loop (any sample count, scalar on every SIMD
+    // path, so the bytes do not depend on it); opaque ones the one-sample kernels.
+    if (tile.samples == 1 && chunk.draw->materialOf(tri.triangle).alphaMode == AlphaMode::Opaque)
         drawTriangle1(chunk, tri, tile);
     else
         drawTriangle<false>(chunk, tri, tile);

@@ -134,8 +134,10 @@ struct TileScratch {
     LineScratch lines;
 };
 
+/// Triangles [begin, end) of draw `draw`; `phase` as SetupChunk::phase.
 struct ChunkRange {
     std::size_t draw, begin, end;
+    std::uint8_t phase = 0;
 };
 
 bool sameSpheres(const std::vector<Sphere>& a, const std::vector<Sphere>& b) {
@@ -178,6 +180,10 @@ struct FrameStorage::Data {
     std::vector<char> windowFirst, windowLast, windowed;
     std::vector<std::size_t> windowSum, windowCount;
     std::vector<std::uint64_t> tilePassed;
+    std::vector<Vec4> oitAccum;   ///< TransparencyMode::Oit: per sample of the frame
+    std::vector<float> oitReveal;
+    std::vector<std::uint8_t> blendOf;  ///< per draw: 0 no Blend triangle, 1 some, 2 all
+    std::vector<std::pair<float, std::size_t>> blendOrder;
 
     /// The analytic primitives of `scene` as meshes, tessellated again only when they changed.
     const std::vector<MeshInstance>& analyticOf(const Scene& scene) {
@@ -216,6 +222,26 @@ void fogTile(const Fog& fog, const FogCoordinate& coordinate, const TileTarget& 
         const std::size_t row = tile.index(tile.x0, y);
         for (std::size_t i = row; i < row + n; ++i)
             if (tile.depth[i] < 1.0f) tile.color[i] = applyFog(fog, tile.color[i], coordinate(tile.depth[i]));
+    }
+}
+
+/// The OIT accumulators of one tile's samples back to nothing accumulated (blend.h).
+void clearOitTile(const TileTarget& tile) {
+    const std::size_t n = std::size_t(tile.x1 - tile.x0) * std::size_t(tile.samples);
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const std::size_t o = tile.oitIndex(tile.x0, y);
+        std::fill_n(tile.oitAccum + o, n, Vec4(0, 0, 0, 0));
+        std::fill_n(tile.oitReveal + o, n, 1.0f);
+    }
+}
+
+/// Weighted blended OIT's composite of one tile's samples over their opaque colour, after the
+/// tile's last primitive (oitComposite, blend.h).
+void compositeOitTile(const TileTarget& tile) {
+    const std::size_t n = std::size_t(tile.x1 - tile.x0) * std::size_t(tile.samples);
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const std::size_t o = tile.oitIndex(tile.x0, y), c = tile.index(tile.x0, y);
+        for (std::size_t i = 0; i < n; ++i) tile.color[c + i] = oitComposite(tile.color[c + i], tile.oitAccum[o + i], tile.oitReveal[o + i]);
     }
 }
 
@@ -429,12 +455,48 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // draws that batch's lists on top of the earlier ones. Budget and group are fixed, never
     // derived from the thread count, and each tile still draws every chunk's list in submission
     // order, so the bytes do not depend on them.
+    //
+    // Blend triangles (shading/blend.h) come after every other one: the opaque phase holds the
+    // draws' other triangles in scene order, then the blend phase the draws with Blend
+    // triangles, sorted back to front (TransparencyMode::Sorted: the eye-plane depth of the
+    // centre of the draw's bounding box, farthest first, ties in scene order) or in scene order.
+    // A draw with both kinds is assembled in each phase, each keeping its own kind (phase 1, 2).
+    // Wireframe draws ignore alpha (lines are opaque).
     std::vector<ChunkRange>& ranges = st.ranges;
     ranges.clear();
-    for (std::size_t d = 0; d < draws.size(); ++d) {
+    std::vector<std::uint8_t>& blendOf = st.blendOf;
+    blendOf.assign(draws.size(), 0);
+    if (!settings.wireframe)
+        for (std::size_t d = 0; d < draws.size(); ++d) {
+            const DrawContext& dc = draws[d];
+            const std::size_t nt = dc.mesh->triangleCount();
+            std::size_t blended = 0;
+            if (dc.uniformMaterial) blended = dc.material->alphaMode == AlphaMode::Blend ? nt : 0;
+            else
+                for (std::size_t t = 0; t < nt; ++t) blended += dc.materialOf(t).alphaMode == AlphaMode::Blend ? 1 : 0;
+            blendOf[d] = blended == 0 ? 0 : blended == nt ? 2 : 1;
+        }
+    auto addRanges = [&](std::size_t d, std::uint8_t phase) {
         const std::size_t nt = draws[d].mesh->triangleCount();
-        for (std::size_t b = 0; b < nt; b += kChunkTriangles) ranges.push_back({d, b, std::min(nt, b + kChunkTriangles)});
+        for (std::size_t b = 0; b < nt; b += kChunkTriangles) ranges.push_back({d, b, std::min(nt, b + kChunkTriangles), phase});
+    };
+    for (std::size_t d = 0; d < draws.size(); ++d)
+        if (blendOf[d] != 2) addRanges(d, blendOf[d] == 1 ? 1 : 0);
+    const std::size_t opaqueEnd = ranges.size();
+    std::vector<std::pair<float, std::size_t>>& blendOrder = st.blendOrder;
+    blendOrder.clear();
+    for (std::size_t d = 0; d < draws.size(); ++d) {
+        if (blendOf[d] == 0) continue;
+        const Aabb box = draws[d].mesh->bounds();
+        const Vec3 centre = transformPoint(draws[d].model, (box.lo + box.hi) * 0.5f);
+        blendOrder.emplace_back(dot(draws[d].eye - centre, draws[d].viewAxis), d);
     }
+    if (settings.transparency == TransparencyMode::Sorted)
+        std::stable_sort(blendOrder.begin(), blendOrder.end(),
+                         [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& [depth, d] : blendOrder) addRanges(d, blendOf[d] == 1 ? 2 : 0);
+    const bool hasBlend = ranges.size() > opaqueEnd;
+    const bool oitOn = hasBlend && settings.transparency == TransparencyMode::Oit && !debug.countCoverage;
     // Polylines, then curves (flattened now, with this frame's projection, and expanded into
     // their overlays): one more chunk of lines after the meshes, drawn last, as submitted.
     std::vector<Stroke> strokes;
@@ -558,6 +620,18 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     kept.resize(direct ? 0 : std::size_t(grid.count()));
     std::vector<std::uint64_t>& tilePassed = st.tilePassed;
     tilePassed.assign(std::size_t(grid.count()), 0);
+    if (oitOn) {
+        // Cleared by each tile at the end of the opaque phase (clearOitTile).
+        const std::size_t n = std::size_t(W) * std::size_t(H) * std::size_t(S);
+        if (st.oitAccum.size() < n) st.oitAccum.resize(n);
+        if (st.oitReveal.size() < n) st.oitReveal.resize(n);
+    }
+    // A bin entry of a draw with both kinds of triangles that belongs to the other phase.
+    auto otherPhase = [](const SetupChunk& c, std::uint32_t entry) {
+        if (c.phase == 0 || (entry & kLineBit)) return false;
+        const bool blend = c.draw->materialOf(c.triangles[entry].triangle).alphaMode == AlphaMode::Blend;
+        return blend != (c.phase == 2);
+    };
     std::mutex keptMutex;  // the spare multisampled tiles, taken and given back by the tiles
     if (settings.progress) settings.progress->total += (long long)(ranges.size() + (hasLines ? 1 : 0)) + grid.count();
     const bool simd = settings.simd && simdKernelsAvailable();
@@ -591,6 +665,10 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             const std::uint32_t b = c.bins.start[probeTile], e = c.bins.start[probeTile + 1];
             for (std::uint32_t k = b; k < e;) {
                 const std::uint32_t entry = c.bins.entries[k];
+                if (otherPhase(c, entry)) {
+                    ++k;
+                    continue;
+                }
                 for (int s = 0; s < S; ++s) {
                     pc[std::size_t(s)] = tile.color[at + std::size_t(s)];
                     pd[std::size_t(s)] = std::numeric_limits<float>::infinity();
@@ -664,7 +742,8 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             out.finalColor[std::size_t(s)] = tile.color[at + std::size_t(s)];
         }
     };
-    auto drawBatch = [&](std::span<const SetupChunk> batch, bool firstBatch, bool lastBatch) {
+    // `endsOpaque`: the batch closes the opaque phase (fog it, clear the OIT accumulators).
+    auto drawBatch = [&](std::span<const SetupChunk> batch, bool firstBatch, bool lastBatch, bool endsOpaque) {
         pool.parallelFor(grid.count(), [&](int tileIndex, int thread) {
             const std::size_t t = std::size_t(tileIndex);
             if (lastBatch && settings.progress) ++settings.progress->done;
@@ -678,7 +757,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                         break;
                     }
             const bool clearDirect = direct && firstBatch && !fbCleared;
-            if (!any && !clearDirect && !(lastBatch && (!direct || fogOn))) return;
+            if (!any && !clearDirect && !(lastBatch && (!direct || oitOn)) && !(endsOpaque && (fogOn || oitOn))) return;
             TileScratch& sc = scratch[std::size_t(thread)];
             TileTarget tile;
             tile.x0 = (tileIndex % grid.tilesX) * kTileSize;
@@ -690,6 +769,14 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             tile.lineScratch = &sc.lines;
             tile.simd = simd;
             if (debug.tinyTrianglePixels >= 0) tile.tinyPixels = debug.tinyTrianglePixels;
+            tile.eyeDepth = &fogCoordinate;
+            if (fogOn) tile.fog = &scene.fog;
+            if (oitOn) {
+                const std::size_t o = (std::size_t(tile.y0) * std::size_t(W) + std::size_t(tile.x0)) * std::size_t(S);
+                tile.oitAccum = st.oitAccum.data() + o;
+                tile.oitReveal = st.oitReveal.data() + o;
+                tile.oitStride = W;
+            }
             TileSamples* sm = nullptr;
             if (direct) {
                 const std::size_t origin = fb.index(tile.x0, tile.y0);
@@ -744,7 +831,9 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                     const std::uint32_t b = c.bins.start[t], e = c.bins.start[t + 1];
                     for (std::uint32_t k = b; k < e;) {
                         const std::uint32_t entry = c.bins.entries[k];
-                        if (entry & kLineBit) {
+                        if (otherPhase(c, entry)) {
+                            ++k;
+                        } else if (entry & kLineBit) {
                             k = drawLinesInTile(c, k, e, tile);  // a line, or a run of one anti-aliased stroke
                         } else {
                             drawTriangleInTile(c, c.triangles[entry], tile);
@@ -754,7 +843,9 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                 }
             }
             tilePassed[t] += tile.samplesPassed;
-            if (lastBatch && fogOn) fogTile(scene.fog, fogCoordinate, tile);
+            if (endsOpaque && fogOn) fogTile(scene.fog, fogCoordinate, tile);
+            if (endsOpaque && oitOn) clearOitTile(tile);
+            if (lastBatch && oitOn) compositeOitTile(tile);
             if (probing && lastBatch && !direct) probeFinal(tile, result.probe);
             if (direct || !lastBatch) return;
 
@@ -777,22 +868,29 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
     // runs when a window's first chunk comes up, freed after its last; a whole draw's when its first chunk
     // comes up, freed after its last: only assembly reads the vertex buffers), until the batch reaches the budget or the chunks run out; then draw it. The
     // chunks' storage is reused by the next batch. The line chunk goes last, with the last group.
+    // A batch closes at the end of the opaque phase (opaqueEnd), with the line chunk, so that
+    // the opaque image is complete (and fogged) before any Blend triangle is drawn over it; with
+    // no opaque chunk that batch is the line chunk alone, or empty.
     std::vector<SetupChunk>& slots = st.slots;
     std::size_t next = 0;
-    bool first = true, last = false;
+    bool first = true, last = false, opaqueDone = false;
     while (!last) {
         std::size_t used = 0, held = 0;
+        bool endsOpaque = false;
         for (;;) {
             const Clock::time_point a = Clock::now();
-            const std::size_t end = std::min(ranges.size(), next + group);
+            std::size_t end = std::min(ranges.size(), next + group);
+            if (!opaqueDone) end = std::min(end, opaqueEnd);
             last = end == ranges.size();
+            const bool linesHere = !opaqueDone && end == opaqueEnd && hasLines;
+            if (!opaqueDone && end == opaqueEnd) endsOpaque = opaqueDone = true;
             for (std::size_t k = next; k < end; ++k) {
                 const std::size_t d = ranges[k].draw;
                 if (windowed[d] ? windowFirst[k] != 0 : ranges[k].begin == 0)
                     vertexStage(d, windowed[d] ? windowOf[k] : VertexWindow());
             }
             const Clock::time_point b = Clock::now();
-            const std::size_t meshCount = end - next, count = meshCount + (last && hasLines ? 1 : 0);
+            const std::size_t meshCount = end - next, count = meshCount + (linesHere ? 1 : 0);
             if (slots.size() < used + count) slots.resize(used + count);
             for (std::size_t i = 0; i < count; ++i) slots[used + i].reset();
             if (count > meshCount) std::swap(slots[used + meshCount], lineChunk);
@@ -802,6 +900,7 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                     const ChunkRange& r = ranges[next + std::size_t(i)];
                     c.draw = &draws[r.draw];
                     c.vertices = &vertices[r.draw];
+                    c.phase = r.phase;
                     assembleChunk(c, r.begin, r.end, viewportMatrix, W, H);
                 }
                 binChunk(c, grid);
@@ -820,12 +919,12 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
             next = end;
             vertexMs += ms(a, b);
             setupMs += ms(b, Clock::now());
-            if (last || held >= budget) break;
+            if (last || endsOpaque || held >= budget) break;
         }
         result.peakBatchPrimitives = std::max(result.peakBatchPrimitives, held);
         ++result.batches;
         const Clock::time_point a = Clock::now();
-        drawBatch(std::span<const SetupChunk>(slots.data(), used), first, last);
+        drawBatch(std::span<const SetupChunk>(slots.data(), used), first, last, endsOpaque);
         rasterMs += ms(a, Clock::now());
         first = false;
     }

@@ -50,9 +50,21 @@ struct TileTarget {
     /// One sample: a triangle whose bounds in the tile hold at most this many pixels takes the
     /// scalar per-pixel loop without block tests or row-kernel setup (same bytes either way).
     int tinyPixels = kTinyTrianglePixels;
+    /// Blend fragments (shading/blend.h): `fog` non-null, each is fogged at its own depth before
+    /// it is blended (the eye-plane depth from its window depth by `eyeDepth`); oitAccum and
+    /// oitReveal non-null (TransparencyMode::Oit), it is accumulated there instead of blended,
+    /// sample s of pixel (x, y) at oitIndex(x, y) + s.
+    const Fog* fog = nullptr;
+    const FogCoordinate* eyeDepth = nullptr;
+    Vec4* oitAccum = nullptr;
+    float* oitReveal = nullptr;
+    int oitStride = 0;
 
     std::size_t index(int x, int y) const {
         return (std::size_t(y - y0) * std::size_t(stride) + std::size_t(x - x0)) * std::size_t(samples);
+    }
+    std::size_t oitIndex(int x, int y) const {
+        return (std::size_t(y - y0) * std::size_t(oitStride) + std::size_t(x - x0)) * std::size_t(samples);
     }
 };
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "prism/scene/primitive_ids.h"
+#include "prism/shading/blend.h"
 #include "prism/shading/fog.h"
 #include "prism/shading/illumination.h"
 #include "prism/shading/texcoords.h"
@@ -25,6 +26,7 @@ constexpr int kTile = 16;             ///< tile edge in pixels: one parallelFor 
 constexpr int kMaxSamples = 256;      ///< samples per pixel are clamped to [1, this]
 constexpr float kRelOffset = 1e-4f;   ///< secondary-ray offset, relative to the hit's magnitude
 constexpr float kScaleOffset = 1e-7f; ///< ... plus this fraction of the scene's size (points at 0)
+constexpr int kMaxLayers = 1024;      ///< Mask and Blend surfaces a primary ray passes, at most
 
 float maxAbs(const Vec3& v) { return std::max(std::abs(v.x), std::max(std::abs(v.y), std::abs(v.z))); }
 
@@ -51,6 +53,8 @@ struct Tracer {
     const RenderSettings& settings;
     Vec3 cameraEye;
     float sceneScale;
+    /// Some material is Mask or Blend: primary rays then walk on through what they let pass.
+    bool layered = false;
 
     /// Moves p off the surface along the geometric normal, to the side `towards` points to.
     Vec3 offsetPoint(const Vec3& p, const Vec3& ng, const Vec3& towards) const {
@@ -180,6 +184,65 @@ struct Tracer {
         return clamp01(c);
     }
 
+    /// The fragment alpha at a hit (fragmentAlpha): the material's opacity, with its texture's
+    /// alpha sampled as shade() samples the colour.
+    float alphaAt(const Ray& ray, const Hit& hit, const SurfacePoint& sp, const RayDifferential* footprint) const {
+        const Material& m = *sp.material;
+        if (m.texture < 0 || std::size_t(m.texture) >= scene.textures.size()) return fragmentAlpha(m);
+        Vec2 ddx{0, 0}, ddy{0, 0};
+        if (footprint) {
+            ddx = seamAwareDelta(uvOnTangentPlane(footprint->dx, ray, hit, sp) - sp.uv);
+            ddy = seamAwareDelta(uvOnTangentPlane(footprint->dy, ray, hit, sp) - sp.uv);
+        }
+        const TextureMap& map = scene.textures[std::size_t(m.texture)];
+        const Vec4 texel = sample(map, sp.uv, ddx, ddy);
+        return fragmentAlpha(m, &texel, map.env);
+    }
+
+    /// What a primary ray sees through Mask cut-outs and Blend surfaces (shading/blend.h): from
+    /// its nearest hit on, an Opaque surface (or a Mask one where alpha >= cutoff) ends it; a
+    /// Mask surface where alpha < cutoff is passed; a Blend surface adds alpha times its colour
+    /// (fogged at its own depth) and lets 1 - alpha through: the transmission ray goes on
+    /// straight, unrefracted (from just beyond the hit, on the same ray). So C = a1 S1 + (1 - a1)
+    /// (a2 S2 + (1 - a2) (... C_opaque or the background)), front to back: the rasterizer's
+    /// sorted blending, back to front, of surfaces that do not overlap in depth. A Blend surface
+    /// the rasterizer would cull (its back under --cull back, unless double-sided) is passed
+    /// without a contribution, as the rasterizer never draws it. `surface`: the opaque hit
+    /// (depth and AOVs), if the ray ends on one.
+    Vec3 shadeThrough(const Ray& primary, const Hit& first, const RayDifferential* footprint,
+                      std::vector<RayPixelTrace::ShadowRay>* shadowLog, const RayCamera& camera, Hit& surface,
+                      bool& opaque) const {
+        Vec3 sum(0.0f);
+        float through = 1.0f;
+        Hit hit = first;
+        for (int layer = 0; layer < kMaxLayers; ++layer) {
+            const SurfacePoint sp = accel.surface(primary, hit);
+            const Material& m = *sp.material;
+            const bool backFacing = dot(sp.geometricNormal, primary.dir) > 0.0f;
+            const float alpha = m.alphaMode == AlphaMode::Opaque ? 1.0f : alphaAt(primary, hit, sp, footprint);
+            const bool culled = !m.doubleSided && ((settings.cull == CullMode::Back && backFacing) ||
+                                                   (settings.cull == CullMode::Front && !backFacing));
+            const bool ends = m.alphaMode == AlphaMode::Opaque || (m.alphaMode == AlphaMode::Mask && passesAlphaTest(m, alpha));
+            if (ends || (m.alphaMode == AlphaMode::Blend && !culled)) {
+                Vec3 c = shade(primary, hit, cameraEye, 0, footprint, shadowLog);
+                if (scene.fog.enabled()) c = applyFog(scene.fog, c, camera.eyePlaneDepth(sp.point));
+                if (ends) {
+                    surface = hit;
+                    opaque = true;
+                    return sum + c * through;
+                }
+                sum += clamp01(c) * (alpha * through);
+                through *= 1.0f - alpha;
+            }
+            // On along the same ray, from just beyond this hit.
+            Ray next = primary;
+            next.tMin = hit.t + (kRelOffset * maxAbs(sp.point) + kScaleOffset * sceneScale) / std::max(length(primary.dir), 1e-30f);
+            if (!accel.intersect(next, hit)) break;
+        }
+        opaque = false;
+        return sum + scene.background * through;
+    }
+
     Ray spawn(const SurfacePoint& sp, const Vec3& dir) const {
         Ray r;
         r.origin = offsetPoint(sp.point, sp.geometricNormal, dir);
@@ -214,6 +277,17 @@ void aovOfHit(const SceneAccel& accel, const PrimitiveIds& ids, const Ray& ray, 
     case HitKind::Plane: id = std::int32_t(ids.firstPlane + std::int64_t(hit.prim)); break;
     case HitKind::None: id = Framebuffer::kAovNoPrimitive; break;
     }
+}
+
+/// Whether a material of the scene (its own or a mesh's) is Mask or Blend.
+bool hasLayers(const Scene& scene) {
+    for (const Material& m : scene.materials)
+        if (m.alphaMode != AlphaMode::Opaque) return true;
+    for (const MeshInstance& inst : scene.meshes)
+        if (inst.mesh)
+            for (const Material& m : inst.mesh->materials)
+                if (m.alphaMode != AlphaMode::Opaque) return true;
+    return false;
 }
 
 float sceneScaleOf(const SceneAccel& accel) {
@@ -362,10 +436,24 @@ PixelResult shadePixel(const PixelContext& c, int x, int y, const bool* found0, 
         }
         const RayDifferential footprint{c.camera.ray(float(x) + s.x + 1.0f, float(y) + s.y),
                                         c.camera.ray(float(x) + s.x, float(y) + s.y + 1.0f)};
-        Vec3 color = c.tracer.shade(primary, hit, c.tracer.cameraEye, 0, &footprint, log ? &log->shadows : nullptr);
-        // OpenGL's fog at the primary hit's eye-plane depth, after reflections and refractions.
-        if (c.scene.fog.enabled())
-            color = applyFog(c.scene.fog, color, c.camera.eyePlaneDepth(c.accel.surface(primary, hit).point));
+        Vec3 color;
+        if (c.tracer.layered) {
+            // Through Mask cut-outs and Blend surfaces (each fogged at its own depth); the depth
+            // and AOVs are those of the opaque surface the ray ends on, if any.
+            bool opaque = false;
+            color = c.tracer.shadeThrough(primary, hit, &footprint, log ? &log->shadows : nullptr, c.camera, hit, opaque);
+            if (!opaque) {
+                sum += color;
+                if (log) log->color = color;
+                if (sink) sink->buffer->color[sink->first + std::size_t(k)] = color;
+                continue;
+            }
+        } else {
+            color = c.tracer.shade(primary, hit, c.tracer.cameraEye, 0, &footprint, log ? &log->shadows : nullptr);
+            // OpenGL's fog at the primary hit's eye-plane depth, after reflections and refractions.
+            if (c.scene.fog.enabled())
+                color = applyFog(c.scene.fog, color, c.camera.eyePlaneDepth(c.accel.surface(primary, hit).point));
+        }
         sum += color;
         if (log) {
             log->color = color;
@@ -410,7 +498,7 @@ RayPixelTrace traceRaycastPixel(const SceneAccel& accel, const RenderSettings& s
     const int width = std::max(settings.width, 1), height = std::max(settings.height, 1);
     const PrimitiveIds ids = primitiveIds(scene);
     const RayCamera camera(scene.camera, width, height);
-    const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel)};
+    const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel), hasLayers(scene)};
     const PixelContext ctx{accel, scene, camera, tracer, ids, std::clamp(settings.samples, 1, kMaxSamples), true};
     RayPixelTrace trace;
     const PixelResult p = shadePixel(ctx, x, y, nullptr, nullptr, &trace);
@@ -445,7 +533,7 @@ void forEachPixel(const SceneAccel& accel, const RenderSettings& settings, Threa
         throw Error("the scene has " + std::to_string(ids.count) + " primitives, more than the triangle id AOV's " +
                     std::to_string(kMaxPrimitiveIds));
     const RayCamera camera(scene.camera, width, height);
-    const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel)};
+    const Tracer tracer{accel, scene, settings, scene.camera.eye, sceneScaleOf(accel), hasLayers(scene)};
     const int samples = std::clamp(settings.samples, 1, kMaxSamples);
     const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
     static_assert(kRegionTileSize % kTile == 0, "a region tile of RenderSettings::tileMask is whole ray tiles");

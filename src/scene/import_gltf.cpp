@@ -244,6 +244,12 @@ Material toMaterial(const tinygltf::Material& g) {
     if (g.emissiveFactor.size() == 3)
         m.emission = clamp01(Vec3{float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])});
     m.doubleSided = g.doubleSided;
+    // Alpha: baseColorFactor's, times the base colour texture's (MODULATE); alphaMode says what
+    // it does (OPAQUE, the default, ignores it; shading/blend.h).
+    if (pbr.baseColorFactor.size() == 4) m.opacity = std::clamp(float(pbr.baseColorFactor[3]), 0.0f, 1.0f);
+    if (g.alphaMode == "MASK") m.alphaMode = AlphaMode::Mask;
+    else if (g.alphaMode == "BLEND") m.alphaMode = AlphaMode::Blend;
+    m.alphaCutoff = float(g.alphaCutoff);
     return m;
 }
 
@@ -410,9 +416,6 @@ private:
         for (const auto& [name, value] : g.extensions) add(name);
         for (const auto& [name, value] : g.pbrMetallicRoughness.baseColorTexture.extensions)
             if (name != "KHR_texture_transform") add("baseColorTexture." + name);
-        const auto& f = g.pbrMetallicRoughness.baseColorFactor;
-        if (g.alphaMode != "OPAQUE" && !g.alphaMode.empty()) add("alphaMode " + g.alphaMode + " (drawn opaque)");
-        else if (f.size() == 4 && f[3] < 1) add("baseColorFactor alpha " + std::to_string(f[3]) + " (drawn opaque)");
         if (list.empty()) return;
         const std::string name = g.name.empty() ? "" : " ('" + g.name + "')";
         warn(options_, path_, mat + name + ": " + list + " ignored (prism maps only baseColorFactor x baseColorTexture, " +
@@ -525,6 +528,9 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     std::vector<UvRule> uvRules;
     MaterialTextures textures(path, model, imageSources, rd, options);
     for (std::size_t k = 0; k < model.materials.size(); ++k) {
+        const std::string& alphaMode = model.materials[k].alphaMode;
+        if (alphaMode != "OPAQUE" && alphaMode != "MASK" && alphaMode != "BLEND")
+            rd.failAt(indexed("materials", int(k)) + ".alphaMode", "'" + alphaMode + "' is not OPAQUE, MASK or BLEND");
         mesh.materials.push_back(toMaterial(model.materials[k]));
         mesh.textureFiles.emplace_back();
         mesh.textureInfo.emplace_back();

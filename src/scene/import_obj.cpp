@@ -94,6 +94,7 @@ struct MtlMaterial {
     std::string name;
     float ambient[3] = {0, 0, 0}, diffuse[3] = {0, 0, 0}, specular[3] = {0, 0, 0}, emission[3] = {0, 0, 0};
     float shininess = 1;
+    float dissolve = 1;  ///< `d`, or 1 - `Tr` (`d` wins when both are given)
     std::string diffuseTexture;
 };
 
@@ -173,6 +174,10 @@ void parseMtl(const std::string& text, std::vector<MtlMaterial>& materials, std:
                                    "\". Use the value of `d` for dissolve (line " + std::to_string(lineNo) +
                                    " in .mtl.)");
             (isD ? hasD : hasTr) = true;
+            t += isD ? 1 : 2;
+            const float v = mtlNumber(t, isD ? 1.0f : 0.0f);
+            if (isD) m.dissolve = v;
+            else if (!hasD) m.dissolve = 1.0f - v;
         } else if (startsWord(t, "map_Kd")) {
             textureName(t + 7, m.diffuseTexture);
             if (!hasKd) m.diffuse[0] = m.diffuse[1] = m.diffuse[2] = 0.6f;
@@ -664,6 +669,12 @@ Mesh ObjReader::finish() {
         if (m.shininess > 128)
             warn(options_, path_, "material '" + m.name + "': Ns " + std::to_string(m.shininess) +
                                       " clamped to OpenGL's maximum shininess 128");
+        // Dissolve is alpha (shading/blend.h): below 1 the material blends.
+        out.opacity = std::clamp(m.dissolve, 0.0f, 1.0f);
+        if (out.opacity < 1) out.alphaMode = AlphaMode::Blend;
+        if (!(m.dissolve >= 0 && m.dissolve <= 1))
+            warn(options_, path_, "material '" + m.name + "': dissolve " + std::to_string(m.dissolve) +
+                                      " clamped to [0, 1]");
         mesh.materials.push_back(out);
         // Resolve map_Kd inside the OBJ's folder; MTLs written on Windows use '\\' separators.
         std::string tex = m.diffuseTexture;

@@ -385,7 +385,7 @@ int textureOf(const Node& n, Loader& L) {
 Material materialOf(const Node& n, Loader& L) {
     n.requireObject("a material");
     n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior",
-                 "texture", "double_sided"});
+                 "texture", "double_sided", "opacity", "alpha_mode", "alpha_cutoff"});
     Material m;
     if (n.has("texture")) m.texture = textureOf(n["texture"], L);
     if (n.has("ambient")) m.ambient = n["ambient"].color();
@@ -397,6 +397,14 @@ Material materialOf(const Node& n, Loader& L) {
     if (n.has("transparency")) m.transparency = float(n["transparency"].number(0, 1));
     if (n.has("ior")) m.ior = float(n["ior"].number(1e-3, 10));
     if (n.has("double_sided")) m.doubleSided = n["double_sided"].boolean();
+    // Alpha (shading/blend.h): "opacity" below 1 blends unless "alpha_mode" says otherwise.
+    if (n.has("opacity")) m.opacity = float(n["opacity"].number(0, 1));
+    if (n.has("alpha_mode"))
+        m.alphaMode = n["alpha_mode"].choice<AlphaMode>(
+            {{"opaque", AlphaMode::Opaque}, {"mask", AlphaMode::Mask}, {"blend", AlphaMode::Blend}});
+    else if (m.opacity < 1)
+        m.alphaMode = AlphaMode::Blend;
+    if (n.has("alpha_cutoff")) m.alphaCutoff = float(n["alpha_cutoff"].number(0, 1));
     return m;
 }
 
@@ -489,7 +497,7 @@ void readFog(const Node& n, Fog& fog) {
 void readRender(const Node& n, SceneFile& f) {
     n.requireObject("render settings");
     n.allowKeys({"width", "height", "renderer", "shade", "cull", "samples", "background", "wireframe", "two_sided",
-                 "shadows", "bounces", "fog"});
+                 "shadows", "bounces", "fog", "transparency"});
     RenderSettings& s = f.settings;
     if (n.has("width")) { s.width = n["width"].integer(1, 16384); f.hasResolution = true; }
     if (n.has("height")) { s.height = n["height"].integer(1, 16384); f.hasResolution = true; }
@@ -506,6 +514,9 @@ void readRender(const Node& n, SceneFile& f) {
     if (n.has("background")) f.scene.background = n["background"].color();
     if (n.has("two_sided")) f.scene.lightModel.twoSided = n["two_sided"].boolean();
     if (n.has("fog")) readFog(n["fog"], f.scene.fog);
+    if (n.has("transparency"))
+        s.transparency = n["transparency"].choice<TransparencyMode>(
+            {{"sorted", TransparencyMode::Sorted}, {"unsorted", TransparencyMode::Unsorted}, {"oit", TransparencyMode::Oit}});
 }
 
 // ---- objects ----------------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 
 #include "prism/geometry/normals.h"
 #include "prism/scene/import.h"
+#include "reference/blend_scenes.h"
 #include "reference/reference_scenes.h"
 
 namespace prism::test {
@@ -215,6 +216,28 @@ inline std::vector<DifferentialScene> differentialScenes() {
         s.fog.mode = FogMode::Linear;
         s.fog.color = {0.2f, 0.1f, 0.3f};
         out.push_back({"fog_linear_ortho", s, differentialSettings()});
+    }
+    {  // Blending, glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA), in scene order (not back to
+       // front: the blend is order-dependent, and GL is given the same order), with texture alpha;
+       // then under fog (fogged before blending), with 4 samples (blended per sample), and the
+       // alpha test (MASK).
+        RenderSettings rs = differentialSettings();
+        rs.transparency = TransparencyMode::Unsorted;
+        const Scene s = blendScene();
+        out.push_back({"blend_unsorted", s, rs});
+        Scene f = s;
+        f.fog.mode = FogMode::Exp;
+        f.fog.density = 0.12f;
+        f.fog.color = {0.3f, 0.3f, 0.35f};
+        out.push_back({"blend_fog", f, rs});
+        RenderSettings ms = rs;
+        ms.samples = 4;
+        // The resolved depth is GL's choice of sample (msaa4_sphere): colour and coverage only.
+        out.push_back({.name = "blend_msaa4", .scene = s, .settings = ms, .depthOutlierFraction = 1});
+        // A texel boundary the two sample on either side of is a pixel one keeps and the other
+        // drops (3 of 94610 covered pixels): their depths differ there.
+        out.push_back({.name = "alpha_mask", .scene = maskScene(), .settings = differentialSettings(),
+                       .depthOutlierFraction = 1e-3});
     }
     return out;
 }

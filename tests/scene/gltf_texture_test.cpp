@@ -487,10 +487,28 @@ TEST(GltfTexture, IgnoredMaterialPartsAreWarned) {
     std::vector<std::string> warnings;
     ImportOptions opt;
     opt.warnings = &warnings;
-    (void)loadMesh(q.write(dir, "w.gltf"), opt);
+    const Mesh m = loadMesh(q.write(dir, "w.gltf"), opt);
     ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_NE(warnings[0].find("materials[0]: normalTexture, alphaMode BLEND (drawn opaque) ignored"), std::string::npos)
-        << warnings[0];
+    EXPECT_NE(warnings[0].find("materials[0]: normalTexture ignored"), std::string::npos) << warnings[0];
+    // The alpha mode is read (shading/blend.h), not warned about.
+    ASSERT_EQ(m.materials.size(), 1u);
+    EXPECT_EQ(m.materials[0].alphaMode, AlphaMode::Blend);
+}
+
+TEST(GltfTexture, AlphaModesAndCutoffAreRead) {
+    TempDir dir;
+    QuadFile q;
+    q.materialExtra = R"(, "alphaMode": "MASK", "alphaCutoff": 0.3)";
+    Mesh m = loadMesh(q.write(dir, "mask.gltf"));
+    ASSERT_EQ(m.materials.size(), 1u);
+    EXPECT_EQ(m.materials[0].alphaMode, AlphaMode::Mask);
+    EXPECT_FLOAT_EQ(m.materials[0].alphaCutoff, 0.3f);
+    q.materialExtra = R"(, "alphaMode": "OPAQUE")";
+    m = loadMesh(q.write(dir, "opaque.gltf"));
+    EXPECT_EQ(m.materials[0].alphaMode, AlphaMode::Opaque);
+    q.materialExtra = R"(, "alphaMode": "GLASS")";
+    const std::string msg = errorOf([&] { (void)loadMesh(q.write(dir, "bad.gltf")); });
+    EXPECT_NE(msg.find("bad.gltf: materials[0].alphaMode: 'GLASS' is not OPAQUE, MASK or BLEND"), std::string::npos) << msg;
 }
 
 // glTF's base colour textures are sRGB-encoded (glTF 2.0, 3.9.2), decoded so by default: a grey

@@ -76,7 +76,8 @@ void setMaterial(const Material& m, bool shininessZeroWorkaround) {
     // takes Mesa's general path, which follows the spec.
     const float shininess = shininessZeroWorkaround && m.shininess == 0.0f ? kTinyShininess : m.shininess;
     glMaterialfv(face, GL_AMBIENT, rgba(m.ambient).data());
-    glMaterialfv(face, GL_DIFFUSE, rgba(m.diffuse).data());
+    // The diffuse alpha is the lit colour's alpha (GL 2.1, 2.14.1): the material's opacity.
+    glMaterialfv(face, GL_DIFFUSE, rgba(m.diffuse, std::clamp(m.opacity, 0.0f, 1.0f)).data());
     glMaterialfv(face, GL_SPECULAR, rgba(m.specular).data());
     glMaterialfv(face, GL_EMISSION, rgba(m.emission).data());
     glMaterialf(face, GL_SHININESS, shininess);
@@ -284,20 +285,21 @@ std::string phongFragmentShader(const std::vector<Light>& lights, bool twoSided,
              "        c += term * att;\n"
              "    }\n";
     }
-    s += "    vec3 cf = clamp(c, 0.0, 1.0);\n";
+    s += "    vec3 cf = clamp(c, 0.0, 1.0);\n"
+         "    float af = gl_FrontMaterial.diffuse.a;\n";  // the lit alpha: the material's opacity
     if (!v.textured) {
-        s += "    gl_FragColor = vec4(cf, 1.0);\n";
+        s += "    gl_FragColor = vec4(cf, af);\n";
     } else {
         // The texture environment on the lit colour (texEnvCombine with Af = 1).
         s += "    vec4 t = texture2D(prismTexture, gl_TexCoord[0].st);\n";
         switch (v.env) {
-            case TexEnv::Modulate: s += "    gl_FragColor = vec4(cf * t.rgb, t.a);\n"; break;
+            case TexEnv::Modulate: s += "    gl_FragColor = vec4(cf * t.rgb, af * t.a);\n"; break;
             case TexEnv::Replace: s += "    gl_FragColor = t;\n"; break;
-            case TexEnv::Decal: s += "    gl_FragColor = vec4(mix(cf, t.rgb, t.a), 1.0);\n"; break;
+            case TexEnv::Decal: s += "    gl_FragColor = vec4(mix(cf, t.rgb, t.a), af);\n"; break;
             case TexEnv::Blend:
-                s += "    gl_FragColor = vec4(cf * (vec3(1.0) - t.rgb) + gl_TextureEnvColor[0].rgb * t.rgb, t.a);\n";
+                s += "    gl_FragColor = vec4(cf * (vec3(1.0) - t.rgb) + gl_TextureEnvColor[0].rgb * t.rgb, af * t.a);\n";
                 break;
-            case TexEnv::Add: s += "    gl_FragColor = vec4(min(cf + t.rgb, vec3(1.0)), t.a);\n"; break;
+            case TexEnv::Add: s += "    gl_FragColor = vec4(min(cf + t.rgb, vec3(1.0)), af * t.a);\n"; break;
         }
     }
     s += "}\n";
@@ -624,6 +626,11 @@ void OsmesaRenderer::draw() {
     glEnableClientState(GL_VERTEX_ARRAY);
     glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
     const bool phong = s.shade == ShadeMode::Phong;  // GLSL per-pixel (prepare checked glslPhong)
+    // Alpha (prism/shading/blend.h), as an application orders it: every non-Blend range of
+    // every instance first (Mask ones under the alpha test), then the Blend ranges in instance
+    // order with glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA) and depth writes off. (A
+    // sorted draw order is the caller's: it orders scene.meshes.) Wireframe ignores alpha.
+    for (int pass = 0; pass < (s.wireframe ? 1 : 2); ++pass)
     for (std::size_t k = 0; k < m.instances.size(); ++k) {
         const GpuMesh& g = m.gpuMeshes[std::size_t(m.instances[k].first)];
         const Mat4 modelView = view * m.instances[k].second;
@@ -657,9 +664,25 @@ void OsmesaRenderer::draw() {
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.indices);
 
         for (const DrawRange& r : g.ranges) {
+            const Material& mat = m.rangeMaterial(k, r);
+            const bool blend = !s.wireframe && mat.alphaMode == AlphaMode::Blend;
+            if (blend != (pass == 1)) continue;
+            if (blend) {
+                glEnable(GL_BLEND);
+                glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+                glDepthMask(GL_FALSE);
+            } else {
+                glDisable(GL_BLEND);
+                glDepthMask(GL_TRUE);
+            }
+            if (!s.wireframe && mat.alphaMode == AlphaMode::Mask) {
+                glEnable(GL_ALPHA_TEST);
+                glAlphaFunc(GL_GEQUAL, mat.alphaCutoff);
+            } else {
+                glDisable(GL_ALPHA_TEST);
+            }
             // Colour material off while the material is set, so glMaterial is not overridden.
             glDisable(GL_COLOR_MATERIAL);
-            const Material& mat = m.rangeMaterial(k, r);
             setMaterial(mat, m.options.shininessZeroWorkaround);
             if (g.colors && !phong) glEnable(GL_COLOR_MATERIAL);  // the program reads gl_Color itself
             if (phong) glUseProgram(m.phongPrograms.at(m.phongVariant(g, k, r).key()));
@@ -677,6 +700,9 @@ void OsmesaRenderer::draw() {
         }
     }
     glUseProgram(0);
+    glDisable(GL_BLEND);
+    glDisable(GL_ALPHA_TEST);
+    glDepthMask(GL_TRUE);
     glDisable(GL_COLOR_MATERIAL);
     glDisable(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, 0);

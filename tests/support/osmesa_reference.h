@@ -24,6 +24,10 @@
 //    GLSL 1.20 program computing prism's per-pixel Blinn-Phong (prism::blinnPhongOf, texture
 //    after lighting) from the same gl_LightSource / gl_FrontMaterial / gl_LightModel state.
 //  - Fog per scene.fog: glFog with GL_FOG_COORD_SRC = GL_FRAGMENT_DEPTH (Mesa's default).
+//  - Alpha per material (shading/blend.h): the diffuse alpha is the opacity; Mask ranges under
+//    glAlphaFunc(GL_GEQUAL, cutoff); Blend ranges after every other range, in instance order,
+//    with glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA) (colour; destination alpha kept) and
+//    glDepthMask(GL_FALSE).
 //  - Back-face culling per settings.cull (counter-clockwise front faces); wireframe through
 //    glPolygonMode(GL_LINE); settings.samples > 1 renders into a multisampled framebuffer object
 //    and resolves it with glBlitFramebuffer.

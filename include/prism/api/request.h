@@ -91,6 +91,7 @@ struct SceneRequest {
     std::optional<ShadeMode> shade;
     std::optional<CullMode> cull;
     bool wireframe = false, shadows = false;
+    std::optional<TransparencyMode> transparency;  ///< `--transparency`
     std::optional<RendererKind> renderer;
     int threads = 0;  ///< RenderSettings::threads
 };

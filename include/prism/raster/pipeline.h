@@ -487,6 +487,10 @@ struct SetupChunk {
     std::vector<std::uint32_t> order;  ///< submission order: indices with kLineBit for lines
     TileBins bins;
     RasterStats stats;  ///< this chunk's share, summed in chunk order
+    /// 0: every triangle of the range is drawn; a draw with both Blend and other triangles is
+    /// assembled twice, its opaque-phase chunks drawing only the others (1), its blend-phase
+    /// chunks only the Blend ones (2) (renderer.cpp).
+    std::uint8_t phase = 0;
     /// Empties the chunk for another range, keeping its storage (the renderer reuses chunks
     /// from batch to batch).
     void reset() {
@@ -499,6 +503,7 @@ struct SetupChunk {
         bins.start.clear();
         bins.entries.clear();
         stats = {};
+        phase = 0;
     }
     /// Its set-up primitives: triangles and line segments.
     std::size_t primitives() const { return triangles.size() + lines.size(); }
@@ -619,6 +624,9 @@ struct Fragment {
 /// environment applied to that lit colour (GL: texturing follows lighting):
 /// applyTextureToLitColor(lit, sample(map, uv, duvdx, duvdy), map.env, map.envColor).
 Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f);
+/// shadeFragment's colour with the fragment's alpha (fragmentAlpha: the material's opacity,
+/// through the texture environment with the texel's alpha), for Mask and Blend materials.
+Vec4 shadeFragmentRgba(const DrawContext& draw, const Material& material, const Fragment& f);
 
 /// The 2x2 pixel quad a pixel belongs to: quads start at even window x and y. The derivatives
 /// of a varying are differences across the quad, one pair per quad (as llvmpipe's implicit

@@ -11,6 +11,7 @@
 
 #include "prism/geometry/mesh.h"
 #include "prism/math/transform.h"
+#include "prism/shading/blend.h"
 #include "prism/shading/fog.h"
 #include "prism/shading/light.h"
 #include "prism/shading/texture.h"
@@ -147,6 +148,9 @@ struct RenderSettings {
     bool wantTriangleId = false;
     bool shadows = false;  ///< ray caster: a shadow ray towards each light
     int bounces = 0;       ///< ray caster: Whitted reflection/refraction depth (0: none)
+    /// How the rasterizer orders Blend surfaces (shading/blend.h); the ray caster's
+    /// transmission rays give the sorted answer whatever this says.
+    TransparencyMode transparency = TransparencyMode::Sorted;
     /// Use SIMD kernels where the CPU has them (the rasterizer's AVX2 row kernel, one sample per
     /// pixel). They give the same bytes as the scalar code; false forces scalar (the CLI: PRISM_SIMD=0).
     bool simd = true;

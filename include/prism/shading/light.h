@@ -26,6 +26,13 @@ struct Light {
     bool positional() const { return position.w != 0.0f; }
 };
 
+/// How a material's alpha (Material::opacity times the texture's alpha) is used: glTF 2.0's
+/// alphaMode. Opaque ignores it; Mask keeps a fragment where alpha >= alphaCutoff and drops it
+/// otherwise (OpenGL's glAlphaFunc(GL_GEQUAL, cutoff)), the kept ones drawn opaque; Blend draws
+/// it over what is behind, C = alpha Cs + (1 - alpha) Cd, without writing depth
+/// (shading/blend.h, docs/ALGORITHMS.md "Blending and transparency").
+enum class AlphaMode { Opaque, Mask, Blend };
+
 /// The fixed-function material: the Blinn-Phong coefficients per RGB channel.
 struct Material {
     Vec3 ambient{0.2f, 0.2f, 0.2f};  ///< ka (OpenGL's default)
@@ -36,6 +43,13 @@ struct Material {
     float reflectivity = 0;          ///< mirror reflection weight (ray caster, --bounces)
     float transparency = 0;          ///< refraction weight (ray caster, --bounces)
     float ior = 1.5f;                ///< index of refraction
+    /// Coverage alpha in [0, 1] (OpenGL's GL_DIFFUSE alpha, glTF's baseColorFactor[3], MTL `d`):
+    /// a thin surface letting 1 - alpha of what is behind through, unrefracted, in both
+    /// renderers, when alphaMode is Mask or Blend. Not `transparency`, which is the ray
+    /// caster's refraction weight (glass, --bounces); the two combine (shading/blend.h).
+    float opacity = 1;
+    AlphaMode alphaMode = AlphaMode::Opaque;
+    float alphaCutoff = 0.5f;        ///< Mask: glTF's alphaCutoff (default 0.5)
     int texture = -1;                ///< index into Scene::textures, or -1
     /// glTF's doubleSided: the rasterizer never culls this material's triangles, and both
     /// renderers light their back side with the flipped normal (two-sided lighting), whatever
