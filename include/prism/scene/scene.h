@@ -13,6 +13,7 @@
 #include "prism/math/transform.h"
 #include "prism/shading/blend.h"
 #include "prism/shading/fog.h"
+#include "prism/shading/shadow.h"
 #include "prism/shading/light.h"
 #include "prism/shading/texture.h"
 #include "prism/util/progress.h"
@@ -146,7 +147,10 @@ struct RenderSettings {
     bool wantNormal = false;
     bool wantUv = false;
     bool wantTriangleId = false;
-    bool shadows = false;  ///< ray caster: a shadow ray towards each light
+    /// Shadows from every light: the ray caster casts a shadow ray towards each light, the
+    /// rasterizer reads a shadow map per light made as `shadowMap` says (raster/shadow_map.h).
+    bool shadows = false;
+    ShadowMapSettings shadowMap;  ///< the rasterizer's shadow maps (with shadows)
     int bounces = 0;       ///< ray caster: Whitted reflection/refraction depth (0: none)
     /// How the rasterizer orders Blend surfaces (shading/blend.h); the ray caster's
     /// transmission rays give the sorted answer whatever this says.
