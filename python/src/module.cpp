@@ -301,7 +301,8 @@ struct PyMaterial {
 
 PyMaterial makeMaterial(const py::object& diffuse, const py::object& specular, double shininess, const py::object& ambient,
                         const py::object& emission, const std::optional<PyTexture>& texture, double reflectivity,
-                        double transparency, double ior) {
+                        double transparency, double ior, double opacity, const std::optional<std::string>& alphaMode,
+                        double alphaCutoff) {
     PyMaterial m;
     m.material.diffuse = color3(diffuse, "diffuse");
     m.material.specular = color3(specular, "specular");
@@ -315,6 +316,18 @@ PyMaterial makeMaterial(const py::object& diffuse, const py::object& specular, d
     m.material.reflectivity = float(reflectivity);
     m.material.transparency = float(transparency);
     m.material.ior = float(ior);
+    // Alpha (prism/shading/blend.h), as prism render's --mat-opacity, --alpha-mode, --alpha-cutoff.
+    if (!(opacity >= 0 && opacity <= 1)) throw py::value_error("opacity: must be in [0, 1]");
+    if (!(alphaCutoff >= 0 && alphaCutoff <= 1)) throw py::value_error("alpha_cutoff: must be in [0, 1]");
+    m.material.opacity = float(opacity);
+    m.material.alphaCutoff = float(alphaCutoff);
+    if (alphaMode) {
+        const auto mode = alphaModeFromName(*alphaMode);
+        if (!mode) throw py::value_error("alpha_mode: '" + *alphaMode + "' is not one of " + alphaModeNames());
+        m.material.alphaMode = *mode;
+    } else if (opacity < 1) {
+        m.material.alphaMode = AlphaMode::Blend;
+    }
     m.texture = texture;
     return m;
 }
@@ -1174,7 +1187,11 @@ PYBIND11_MODULE(_prism, m) {
              py::arg("specular") = py::make_tuple(0, 0, 0), py::arg("shininess") = 32.0,
              py::arg("ambient") = py::make_tuple(0.2, 0.2, 0.2), py::arg("emission") = py::make_tuple(0, 0, 0),
              py::arg("texture") = py::none(), py::arg("reflectivity") = 0.0, py::arg("transparency") = 0.0,
-             py::arg("ior") = 1.5)
+             py::arg("ior") = 1.5, py::arg("opacity") = 1.0, py::arg("alpha_mode") = py::none(),
+             py::arg("alpha_cutoff") = 0.5)
+        .def_property_readonly("opacity", [](const PyMaterial& p) { return p.material.opacity; })
+        .def_property_readonly("alpha_mode", [](const PyMaterial& p) { return std::string(alphaModeName(p.material.alphaMode)); })
+        .def_property_readonly("alpha_cutoff", [](const PyMaterial& p) { return p.material.alphaCutoff; })
         .def_property_readonly("diffuse", [](const PyMaterial& p) {
             return py::make_tuple(p.material.diffuse.x, p.material.diffuse.y, p.material.diffuse.z);
         })
@@ -1339,6 +1356,14 @@ PYBIND11_MODULE(_prism, m) {
                       [](PyScene& s, float v) { setFog(s, [&](Fog& f) { f.end = v; }); })
         .def_property("fog_density", [](const PyScene& s) { return s.scene.fog.density; },
                       [](PyScene& s, float v) { setFog(s, [&](Fog& f) { f.density = v; }); })
+        // How the rasterizer draws blended materials, as `prism render --transparency`.
+        .def_property("transparency", [](const PyScene& s) { return std::string(transparencyModeName(s.settings.transparency)); },
+                      [](PyScene& s, const std::string& mode) {
+                          const auto m = transparencyModeFromName(mode);
+                          if (!m) throw py::value_error("transparency: '" + mode + "' is not one of " + transparencyModeNames());
+                          s.settings.transparency = *m;
+                          s.changed();
+                      })
         .def_property_readonly("mesh_count", [](const PyScene& s) { return s.scene.meshes.size(); })
         .def_property_readonly("light_count", [](const PyScene& s) { return s.scene.lights.size(); })
         .def_property_readonly("triangle_count", [](const PyScene& s) {

@@ -400,3 +400,35 @@ def test_fog_blends_by_eye_plane_depth(kind):
         scene.fog_end = 3.5  # linear fog with end == start
     with pytest.raises(ValueError):
         scene.fog_density = -1
+
+
+@pytest.mark.parametrize("kind", ["raster", "raycast"])
+def test_translucent_quad_blends_over_the_sphere(kind):
+    # A quad of opacity 0.4, emission only (its colour is its emission), in front of the sphere:
+    # each covered pixel is 0.4 e + 0.6 c, c the picture without it; the depth stays the sphere's
+    # (a blended surface writes no depth). The mode names are prism render --transparency's.
+    cam = prism.Camera.from_intrinsics(k_matrix(150.0, 150.0, (W - 1) / 2, (H - 1) / 2), W, H, near=0.5, far=20)
+    r = prism.Renderer(W, H, threads=2)
+    scene = sphere_scene()
+    plain = r.render(scene, cam, renderer=kind, aovs=("color", "depth"))
+    v, f = quad(-0.5, 0.5, -0.4, 0.4, 3.0)
+    glass = prism.Material(diffuse=(0, 0, 0), ambient=(0, 0, 0), emission=(1.0, 0.5, 0.0), opacity=0.4)
+    assert (glass.opacity, glass.alpha_mode, glass.alpha_cutoff) == (pytest.approx(0.4), "blend", 0.5)
+    scene.add_mesh(v, f[:, ::-1], material=glass)  # facing the camera (-z)
+    assert scene.transparency == "sorted"
+    for mode in ("sorted", "unsorted", "oit"):
+        scene.transparency = mode
+        out = r.render(scene, cam, renderer=kind, aovs=("color", "depth"))
+        want = 0.4 * np.array([255.0, 127.5, 0.0]) + 0.6 * plain.color.astype(float)
+        inside = np.zeros((H, W), bool)
+        inside[H // 2 - 15:H // 2 + 15, W // 2 - 20:W // 2 + 20] = True  # well inside the quad (50 x 40 px)
+        err = np.abs(out.color.astype(float) - want)[inside]
+        assert err.max() <= 1.51, (mode, err.max())
+        assert np.array_equal(out.depth, plain.depth), mode
+    with pytest.raises(ValueError):
+        scene.transparency = "peeling"
+    with pytest.raises(ValueError):
+        prism.Material(opacity=1.5)
+    with pytest.raises(ValueError):
+        prism.Material(alpha_mode="glass")
+    assert prism.Material(opacity=0.5, alpha_mode="mask").alpha_mode == "mask"
