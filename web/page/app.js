@@ -5,7 +5,7 @@
 'use strict';
 
 const $ = (id) => document.getElementById(id);
-const GALLERY = ['demo', 'lights', 'mirrors', 'curves', 'teapot', 'wuson', 'hierarchy', 'teapot_patches', 'shadows'];
+const GALLERY = ['demo', 'lights', 'mirrors', 'curves', 'teapot', 'wuson', 'hierarchy', 'teapot_patches', 'shadows', 'transparency'];
 
 let prism = null;       // the module
 let page = null;        // prism.Page: the loaded scene and the last frame
