@@ -429,7 +429,7 @@ void explainRaster(const Scene& scene, const RenderSettings& settingsIn, int x, 
               << (pass ? " < " : " >= ") << num(f.before[std::size_t(s)]) << " in the buffer: "
               << (!pass ? "failed, discarded (not shaded)"
                         : (f.wroteDepth & (1u << s)) ? "passed, written"
-                                                     : "passed, blended into the colour (an anti-aliased edge or overlay: depth not written)")
+                                                     : "passed, blended into the colour (a blended material, an anti-aliased edge or an overlay: depth not written)")
               << "\n";
             js.push_back({{"sample", s}, {"depth", f.depth[std::size_t(s)]}, {"before", f.before[std::size_t(s)]},
                           {"passed", pass}});
@@ -656,7 +656,13 @@ void explainRaycast(const Scene& scene, const RenderSettings& settingsIn, int x,
     out.winnerDepth = trace.depth;
     if (trace.nearestSample < 0) {
         out.hasWinner = false;
-        o << "nothing was hit: the background " << rgbText(out.winnerColor) << ", depth 1\n";
+        bool passedThrough = false;  // hits on blended or cut-out surfaces only (shading/blend.h)
+        for (const auto& sample : trace.samples) passedThrough = passedThrough || sample.hit;
+        if (passedThrough)
+            o << "no opaque surface was hit: the colour seen through blended or cut-out surfaces "
+              << rgbText(out.winnerColor) << ", depth 1\n";
+        else
+            o << "nothing was hit: the background " << rgbText(out.winnerColor) << ", depth 1\n";
         j["winner"] = nullptr;
         j["background"] = rgbJson(out.winnerColor);
         return;

@@ -921,7 +921,11 @@ RasterResult renderInto(const Scene& scene, const RenderSettings& settings, Thre
                     freeVertices(d);
             }
             for (std::size_t i = used; i < used + count; ++i) {
-                addStats(result.stats, slots[i].stats);
+                // A draw with both kinds is assembled in both phases: its triangles are counted
+                // in (culled, outside, clipped) once, by the opaque phase.
+                RasterStats cs = slots[i].stats;
+                if (slots[i].phase == 2) cs.trianglesIn = cs.trianglesCulled = cs.trianglesOutside = cs.trianglesClipped = 0;
+                addStats(result.stats, cs);
                 held += slots[i].primitives();
             }
             used += count;

@@ -232,6 +232,42 @@ TEST(BlendDepth, BlendedSurfacesNeitherWriteDepthNorAovs) {
     }
 }
 
+TEST(BlendPhases, AMeshWithBothKindsDrawsItsOpaqueTrianglesFirst) {
+    // One mesh: a blended pane (material 0) in front, listed first, and an opaque one (material
+    // 1) behind. Drawn in index order the opaque pane would cover the blend (no depth written by
+    // it); the mesh is drawn in two phases, so it is the picture of two separate objects.
+    Mesh front = makePane(0.6f, 2), back = makePane(0.9f, 2);
+    Mesh both;
+    for (const Mesh* m : {&front, &back}) {
+        const auto base = std::uint32_t(both.positions.size());
+        const float z = m == &front ? -2.0f : -4.0f;
+        for (std::size_t i = 0; i < m->positions.size(); ++i) {
+            both.positions.push_back(m->positions[i] + Vec3(0, 0, z));
+            both.normals.push_back(m->normals[i]);
+        }
+        for (std::uint32_t i : m->indices) both.indices.push_back(base + i);
+        both.materialIds.insert(both.materialIds.end(), m->triangleCount(), m == &front ? 0 : 1);
+    }
+    Material glass = emissive({0.9f, 0.2f, 0.1f});
+    glass.opacity = 0.5f;
+    glass.alphaMode = AlphaMode::Blend;
+    both.materials = {glass, emissive({0.1f, 0.3f, 0.9f})};
+    Scene mixed = layers({});
+    mixed.meshes.push_back({std::make_shared<const Mesh>(both), Mat4{}, 0, {}});
+    Scene separate = layers({});
+    separate.materials = {glass, emissive({0.1f, 0.3f, 0.9f})};
+    separate.meshes.push_back({std::make_shared<const Mesh>(makePane(0.9f, 2)), translate(Vec3(0, 0, -4)), 1, {}});
+    separate.meshes.push_back({std::make_shared<const Mesh>(makePane(0.6f, 2)), translate(Vec3(0, 0, -2)), 0, {}});
+    RenderSettings rs;
+    rs.width = rs.height = 32;
+    ThreadPool pool(2);
+    const raster::RasterResult r = raster::renderRasterDetailed(mixed, rs, pool);
+    EXPECT_EQ(r.framebuffer.color, renderRaster(separate, rs, pool).color);
+    EXPECT_EQ(r.stats.trianglesIn, both.triangleCount());  // counted once, not once per phase
+    const Rgba8 centre = r.framebuffer.color[r.framebuffer.index(16, 16)];
+    EXPECT_EQ(centre, blendOver(toRgba8(Vec3(0.1f, 0.3f, 0.9f)), Vec3(0.9f, 0.2f, 0.1f), 0.5f));
+}
+
 /// Pixels within one pixel of the outline of any of the scene's panes (meshes 2..) or of the
 /// boundary between two texels of the 8 x 8 texture (nearest filtering: a texel boundary is an
 /// edge in the picture too): each pane drawn alone and opaque, its coverage and texel compared
