@@ -20,6 +20,7 @@
 
 #include "prism/raster/pipeline.h"
 #include "prism/raster/shadow_map.h"
+#include "prism/shading/blend.h"
 #include "prism/shading/surface_maps.h"
 #include "prism/shading/texenv.h"
 
@@ -40,14 +41,15 @@ std::span<const float> visibilities(const DrawContext& draw, const Vec3& p, std:
     return {out, n};
 }
 
-}  // namespace
-
-Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f, Vec3* shadingNormal) {
+/// The lit colour of a fragment, before texturing (shadeFragment's first part); under Phong
+/// with the material's normal, bump and occlusion maps applied, the normal lit with in
+/// `shadingNormal` when given.
+Vec3 fragmentLitColor(const DrawContext& draw, const Material& material, const Fragment& f, Vec3* shadingNormal) {
     std::array<float, 16> small;
     std::vector<float> large;
     const std::span<const float> vis =
         draw.shadowMaps ? visibilities(draw, f.position, small, large) : std::span<const float>();
-    Vec3 lit, emission{0, 0, 0};
+    Vec3 lit;
     const MapLookup at{f.uv, f.duvdx, f.duvdy};
     if (draw.shade == ShadeMode::Phong) {
         SurfaceColors sc = surfaceColors(material, draw.hasColors ? &f.color : nullptr);
@@ -81,9 +83,13 @@ Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Frag
             lit = shadowedVertexColor(lit, unlit, vis);
         }
     }
-    // An emissive texture's emission, added after the base texture (the lighting above ran
-    // without it: SurfaceColors::of).
-    emission = textureEmission(material, draw.textures, at);
+    return lit;
+}
+
+}  // namespace
+
+Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f, Vec3* shadingNormal) {
+    Vec3 lit = fragmentLitColor(draw, material, f, shadingNormal);
     if (material.texture >= 0) {
         // One texture sample per pixel (at the pixel centre, also under multisampling), with the
         // level of detail from the quad derivatives.
@@ -91,7 +97,19 @@ Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Frag
         const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
         lit = applyTextureToLitColor(lit, texel, map.env, map.envColor);
     }
-    return finishColor(lit, emission);
+    // An emissive texture's emission, added after the base texture (the lighting above ran
+    // without it: SurfaceColors::of).
+    return finishColor(lit, textureEmission(material, draw.textures, {f.uv, f.duvdx, f.duvdy}));
+}
+
+Vec4 shadeFragmentRgba(const DrawContext& draw, const Material& material, const Fragment& f, Vec3* shadingNormal) {
+    const Vec3 lit = fragmentLitColor(draw, material, f, shadingNormal);
+    const Vec3 emission = textureEmission(material, draw.textures, {f.uv, f.duvdx, f.duvdy});
+    if (material.texture < 0) return {finishColor(lit, emission), fragmentAlpha(material)};
+    const TextureMap& map = draw.textures[std::size_t(material.texture)];
+    const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
+    return {finishColor(applyTextureToLitColor(lit, texel, map.env, map.envColor), emission),
+            fragmentAlpha(material, &texel, map.env)};
 }
 
 }  // namespace prism::raster

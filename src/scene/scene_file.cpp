@@ -385,8 +385,8 @@ int textureOf(const Node& n, Loader& L) {
 Material materialOf(const Node& n, Loader& L) {
     n.requireObject("a material");
     n.allowKeys({"ambient", "diffuse", "specular", "emission", "shininess", "reflectivity", "transparency", "ior",
-                 "texture", "double_sided", "normal_map", "normal_scale", "bump", "bump_scale", "emission_texture",
-                 "occlusion_texture", "occlusion_strength"});
+                 "texture", "double_sided", "opacity", "alpha_mode", "alpha_cutoff", "normal_map", "normal_scale",
+                 "bump", "bump_scale", "emission_texture", "occlusion_texture", "occlusion_strength"});
     Material m;
     if (n.has("texture")) m.texture = textureOf(n["texture"], L);
     // The maps beyond the base texture (shading/surface_maps.h): texture objects as "texture".
@@ -406,6 +406,14 @@ Material materialOf(const Node& n, Loader& L) {
     if (n.has("transparency")) m.transparency = float(n["transparency"].number(0, 1));
     if (n.has("ior")) m.ior = float(n["ior"].number(1e-3, 10));
     if (n.has("double_sided")) m.doubleSided = n["double_sided"].boolean();
+    // Alpha (shading/blend.h): "opacity" below 1 blends unless "alpha_mode" says otherwise.
+    if (n.has("opacity")) m.opacity = float(n["opacity"].number(0, 1));
+    if (n.has("alpha_mode"))
+        m.alphaMode = n["alpha_mode"].choice<AlphaMode>(
+            {{"opaque", AlphaMode::Opaque}, {"mask", AlphaMode::Mask}, {"blend", AlphaMode::Blend}});
+    else if (m.opacity < 1)
+        m.alphaMode = AlphaMode::Blend;
+    if (n.has("alpha_cutoff")) m.alphaCutoff = float(n["alpha_cutoff"].number(0, 1));
     return m;
 }
 
@@ -515,7 +523,7 @@ void readShadowMap(const Node& n, ShadowMapSettings& s) {
 void readRender(const Node& n, SceneFile& f) {
     n.requireObject("render settings");
     n.allowKeys({"width", "height", "renderer", "shade", "cull", "samples", "background", "wireframe", "two_sided",
-                 "shadows", "shadow_map", "bounces", "fog"});
+                 "shadows", "shadow_map", "bounces", "fog", "transparency"});
     RenderSettings& s = f.settings;
     if (n.has("width")) { s.width = n["width"].integer(1, 16384); f.hasResolution = true; }
     if (n.has("height")) { s.height = n["height"].integer(1, 16384); f.hasResolution = true; }
@@ -533,6 +541,9 @@ void readRender(const Node& n, SceneFile& f) {
     if (n.has("background")) f.scene.background = n["background"].color();
     if (n.has("two_sided")) f.scene.lightModel.twoSided = n["two_sided"].boolean();
     if (n.has("fog")) readFog(n["fog"], f.scene.fog);
+    if (n.has("transparency"))
+        s.transparency = n["transparency"].choice<TransparencyMode>(
+            {{"sorted", TransparencyMode::Sorted}, {"unsorted", TransparencyMode::Unsorted}, {"oit", TransparencyMode::Oit}});
 }
 
 // ---- objects ----------------------------------------------------------------------------------

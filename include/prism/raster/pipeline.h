@@ -502,6 +502,10 @@ struct SetupChunk {
     std::vector<std::uint32_t> order;  ///< submission order: indices with kLineBit for lines
     TileBins bins;
     RasterStats stats;  ///< this chunk's share, summed in chunk order
+    /// 0: every triangle of the range is drawn; a draw with both Blend and other triangles is
+    /// assembled twice, its opaque-phase chunks drawing only the others (1), its blend-phase
+    /// chunks only the Blend ones (2) (renderer.cpp).
+    std::uint8_t phase = 0;
     /// Empties the chunk for another range, keeping its storage (the renderer reuses chunks
     /// from batch to batch).
     void reset() {
@@ -514,6 +518,7 @@ struct SetupChunk {
         bins.start.clear();
         bins.entries.clear();
         stats = {};
+        phase = 0;
     }
     /// Its set-up primitives: triangles and line segments.
     std::size_t primitives() const { return triangles.size() + lines.size(); }
@@ -645,6 +650,10 @@ struct Fragment {
 /// the fragment was lit with (Phong: perturbed, flipped for a lit back face).
 Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f,
                    Vec3* shadingNormal = nullptr);
+/// shadeFragment's colour with the fragment's alpha (fragmentAlpha: the material's opacity,
+/// through the texture environment with the texel's alpha), for Mask and Blend materials.
+Vec4 shadeFragmentRgba(const DrawContext& draw, const Material& material, const Fragment& f,
+                       Vec3* shadingNormal = nullptr);
 
 /// The 2x2 pixel quad a pixel belongs to: quads start at even window x and y. The derivatives
 /// of a varying are differences across the quad, one pair per quad (as llvmpipe's implicit

@@ -11,6 +11,7 @@
 
 #include "prism/geometry/mesh.h"
 #include "prism/math/transform.h"
+#include "prism/shading/blend.h"
 #include "prism/shading/fog.h"
 #include "prism/shading/shadow.h"
 #include "prism/shading/light.h"
@@ -151,6 +152,9 @@ struct RenderSettings {
     bool shadows = false;
     ShadowMapSettings shadowMap;  ///< the rasterizer's shadow maps (with shadows)
     int bounces = 0;       ///< ray caster: Whitted reflection/refraction depth (0: none)
+    /// How the rasterizer orders Blend surfaces (shading/blend.h); the ray caster's
+    /// transmission rays give the sorted answer whatever this says.
+    TransparencyMode transparency = TransparencyMode::Sorted;
     /// Use SIMD kernels where the CPU has them (the rasterizer's AVX2 row kernel, one sample per
     /// pixel). They give the same bytes as the scalar code; false forces scalar (the CLI: PRISM_SIMD=0).
     bool simd = true;
