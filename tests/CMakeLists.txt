@@ -189,6 +189,8 @@ if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
     "sortlast_raycast_np3|3|same|--distribute sort-last --renderer raycast --depth-out @depth.pfm --id-out @id.pfm"
     "sortlast_raycast_ssaa_np4|4|same|--distribute sort-last --renderer raycast --samples 4 --normal-out @n.pfm --distance-out @d.pfm"
     "sortlast_raycast_shadows_refused_np2|2|refused:shadow rays need the whole scene|--distribute sort-last --renderer raycast --shadows"
+    "sortlast_blend_refused_np2|2|refused:blended materials|--distribute sort-last --mat-opacity 0.5"
+    "tiles_blend_np3|3|same|--distribute tiles --mat-opacity 0.5 --transparency oit --samples 4"
     "tiles_np2|2|same|--distribute tiles"
     "tiles_np3|3|same|--distribute tiles --samples 4 --depth-out @depth.pfm"
     "tiles_raycast_np4|4|same|--distribute tiles --renderer raycast --shadows --bounces 2"

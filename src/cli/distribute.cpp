@@ -94,6 +94,18 @@ int runDistributed(const DistributedJob& job) {
             if (job.mode == Mode::SortLast && file.renderer == RendererKind::Raster && file.settings.shadows)
                 throw Error("--distribute sort-last gives each process a share of the geometry; shadow maps need "
                             "every occluder: use --distribute tiles or frames");
+            if (job.mode == Mode::SortLast) {
+                // Depth compositing keeps the nearest surface of each share: a blended one
+                // (shading/blend.h) needs what is behind it, in another share.
+                bool blended = false;
+                for (const Material& m : file.scene.materials) blended = blended || m.alphaMode == AlphaMode::Blend;
+                for (const MeshInstance& inst : file.scene.meshes)
+                    if (inst.mesh)
+                        for (const Material& m : inst.mesh->materials) blended = blended || m.alphaMode == AlphaMode::Blend;
+                if (blended)
+                    throw Error("--distribute sort-last composites by depth; blended materials (opacity below 1, "
+                                "alpha_mode blend) need what is behind them: use --distribute tiles or frames");
+            }
             if (job.mode != Mode::Frames && job.orbit > 0)
                 throw Error(std::string("--orbit with --distribute ") + modeName(job.mode) +
                             ": distribute the frames of an orbit with --distribute frames");
