@@ -167,6 +167,8 @@ MeshFileRange loadMeshRange(const std::string& path, std::size_t begin, std::siz
     std::vector<NormalSum> sums(vertices);
     MeshFileRange out;
     out.fileTriangles = n;
+    out.bytesRead = kHeaderBytes + (end - begin + n) * kRecordBytes;  // the range, then the whole stream
+    out.largestBuffer = std::min(n, kRecordsPerRead) * kRecordBytes;
     forEachRecord(*f, path, 0, n, [&](std::size_t t, const Vec3* c) {
         NormalSum* at[3] = {nullptr, nullptr, nullptr};
         bool ours = false;

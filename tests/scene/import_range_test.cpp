@@ -83,6 +83,7 @@ TEST(ImportRange, EveryRangeOfABinaryStlIsTheWholeMeshsRange) {
             const MeshFileRange r = loadMeshRange(path, b, e);
             expectSameRangeMesh(r.mesh, triangleRange(whole, b, e));
             EXPECT_EQ(r.fileTriangles, n);
+            EXPECT_EQ(r.bytesRead, 84 + 50 * (e - b + n));  // the range, then the whole file streamed
             Aabb box;
             for (const Vec3& p : whole.positions) box.extend(p);
             EXPECT_EQ(r.fileBounds.lo, box.lo);

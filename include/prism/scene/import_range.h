@@ -37,8 +37,8 @@ struct MeshFileRange {
     Mesh mesh;
     std::size_t fileTriangles = 0;  ///< the whole file's
     Aabb fileBounds;                ///< of every vertex of the file (framing a camera on it)
-    /// What the read took from the file and the largest piece of it held at once (binary PLY;
-    /// 0 for STL): a process streams the file, it never holds it.
+    /// What the read took from the file and the largest piece of it held at once: a process
+    /// streams the file, it never holds it.
     std::size_t bytesRead = 0, largestBuffer = 0;
 };
 
