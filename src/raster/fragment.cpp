@@ -20,6 +20,7 @@
 
 #include "prism/raster/pipeline.h"
 #include "prism/raster/shadow_map.h"
+#include "prism/shading/blend.h"
 #include "prism/shading/texenv.h"
 
 namespace prism::raster {
@@ -39,9 +40,8 @@ std::span<const float> visibilities(const DrawContext& draw, const Vec3& p, std:
     return {out, n};
 }
 
-}  // namespace
-
-Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f) {
+/// The lit colour of a fragment, before texturing (shadeFragment's first part).
+Vec3 fragmentLitColor(const DrawContext& draw, const Material& material, const Fragment& f) {
     std::array<float, 16> small;
     std::vector<float> large;
     const std::span<const float> vis =
@@ -71,12 +71,27 @@ Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Frag
             lit = shadowedVertexColor(lit, unlit, vis);
         }
     }
+    return lit;
+}
+
+}  // namespace
+
+Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Fragment& f) {
+    const Vec3 lit = fragmentLitColor(draw, material, f);
     if (material.texture < 0) return lit;
     // One texture sample per pixel (at the pixel centre, also under multisampling), with the
     // level of detail from the quad derivatives.
     const TextureMap& map = draw.textures[std::size_t(material.texture)];
     const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
     return applyTextureToLitColor(lit, texel, map.env, map.envColor);
+}
+
+Vec4 shadeFragmentRgba(const DrawContext& draw, const Material& material, const Fragment& f) {
+    const Vec3 lit = fragmentLitColor(draw, material, f);
+    if (material.texture < 0) return {lit, fragmentAlpha(material)};
+    const TextureMap& map = draw.textures[std::size_t(material.texture)];
+    const Vec4 texel = sample(map, f.uv, f.duvdx, f.duvdy);
+    return {applyTextureToLitColor(lit, texel, map.env, map.envColor), fragmentAlpha(material, &texel, map.env)};
 }
 
 }  // namespace prism::raster
