@@ -91,6 +91,7 @@ struct SceneRequest {
     std::optional<ShadeMode> shade;
     std::optional<CullMode> cull;
     bool wireframe = false, shadows = false;
+    std::optional<TransparencyMode> transparency;  ///< `--transparency`
     /// The rasterizer's shadow maps over the input's (`--shadow-filter none|pcf N`,
     /// `--shadow-resolution N`, `--shadow-bias B`, `--shadow-slope-bias S`; shading/shadow.h).
     std::optional<ShadowFilter> shadowFilter;
