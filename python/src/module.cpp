@@ -420,6 +420,20 @@ void setFog(PyScene& s, Edit edit) {
     s.changed();
 }
 
+/// Changes the scene's shadow-map settings with `edit`, refusing (ValueError) what prism render
+/// refuses (checkShadowMapSettings).
+template <typename Edit>
+void setShadowMap(PyScene& s, Edit edit) {
+    ShadowMapSettings m = s.settings.shadowMap;
+    edit(m);
+    try {
+        checkShadowMapSettings(m);
+    } catch (const Error& e) {
+        throw py::value_error(e.what());
+    }
+    s.settings.shadowMap = m;
+}
+
 int addTextureMap(Scene& scene, const PyTexture& t) {
     TextureMap map;
     map.texture = t.texture;
@@ -1339,6 +1353,22 @@ PYBIND11_MODULE(_prism, m) {
                       [](PyScene& s, float v) { setFog(s, [&](Fog& f) { f.end = v; }); })
         .def_property("fog_density", [](const PyScene& s) { return s.scene.fog.density; },
                       [](PyScene& s, float v) { setFog(s, [&](Fog& f) { f.density = v; }); })
+        // The rasterizer's shadow maps (prism/shading/shadow.h), as `prism render --shadow-filter
+        // none|pcf N --shadow-resolution N --shadow-bias B --shadow-slope-bias S`; render(shadows=True).
+        .def_property("shadow_filter", [](const PyScene& s) { return std::string(shadowFilterName(s.settings.shadowMap.filter)); },
+                      [](PyScene& s, const std::string& name) {
+                          const auto f = shadowFilterFromName(name);
+                          if (!f) throw py::value_error("shadow_filter: '" + name + "' is not one of none, pcf");
+                          setShadowMap(s, [&](ShadowMapSettings& m) { m.filter = *f; });
+                      })
+        .def_property("shadow_pcf_size", [](const PyScene& s) { return s.settings.shadowMap.pcfSize; },
+                      [](PyScene& s, int v) { setShadowMap(s, [&](ShadowMapSettings& m) { m.pcfSize = v; }); })
+        .def_property("shadow_resolution", [](const PyScene& s) { return s.settings.shadowMap.resolution; },
+                      [](PyScene& s, int v) { setShadowMap(s, [&](ShadowMapSettings& m) { m.resolution = v; }); })
+        .def_property("shadow_bias", [](const PyScene& s) { return s.settings.shadowMap.bias; },
+                      [](PyScene& s, float v) { setShadowMap(s, [&](ShadowMapSettings& m) { m.bias = v; }); })
+        .def_property("shadow_slope_bias", [](const PyScene& s) { return s.settings.shadowMap.slopeBias; },
+                      [](PyScene& s, float v) { setShadowMap(s, [&](ShadowMapSettings& m) { m.slopeBias = v; }); })
         .def_property_readonly("mesh_count", [](const PyScene& s) { return s.scene.meshes.size(); })
         .def_property_readonly("light_count", [](const PyScene& s) { return s.scene.lights.size(); })
         .def_property_readonly("triangle_count", [](const PyScene& s) {

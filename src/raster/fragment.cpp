@@ -54,18 +54,19 @@ Vec3 shadeFragment(const DrawContext& draw, const Material& material, const Frag
         lit = blinnPhong(f.position, n, draw.eye, sc, draw.lights, *draw.lightModel, {}, vis);
     } else {
         lit = clamp01(f.color);  // Gouraud: interpolated; flat: the face colour
-        if (!vis.empty()) {
+        if (std::any_of(vis.begin(), vis.end(), [](float v) { return v < 1.0f; })) {
             // The colour without direct light: emission and the ambient terms (which need no
             // normal), at the fragment's point, with every light shadowed.
             std::array<bool, 16> allSmall;
             allSmall.fill(true);
             std::unique_ptr<bool[]> allLarge;
-            std::span<const bool> all(allSmall.data(), vis.size());
+            const bool* allFlags = allSmall.data();
             if (vis.size() > allSmall.size()) {
                 allLarge = std::make_unique<bool[]>(vis.size());
                 std::fill(allLarge.get(), allLarge.get() + vis.size(), true);
-                all = std::span<const bool>(allLarge.get(), vis.size());
+                allFlags = allLarge.get();
             }
+            const std::span<const bool> all(allFlags, vis.size());
             const Vec3 unlit = blinnPhong(f.position, Vec3(0, 0, 1), draw.eye, surfaceColors(material, nullptr),
                                           draw.lights, *draw.lightModel, all);
             lit = shadowedVertexColor(lit, unlit, vis);

@@ -11,6 +11,7 @@
 #include "prism/math/transform.h"
 #include "prism/scene/framing.h"
 #include "prism/util/error.h"
+#include "util/huge_pages.h"
 
 namespace prism::raster {
 
@@ -234,7 +235,7 @@ void projectTriangle(const ShadowFace& f, const Vec3d w[3], std::vector<MapTrian
 /// Draws the triangles into rows [r0, r1) of the face: per texel centre inside a triangle (all
 /// three edge functions >= 0 for its orientation, edges included, so neighbours leave no
 /// crack), the nearer depth wins; on equal depths the smaller slope.
-std::uint64_t drawRows(ShadowFace& f, std::span<const MapTriangle> tris, int r0, int r1) {
+std::uint64_t drawRows(ShadowFace& f, const std::vector<MapTriangle>& tris, int r0, int r1) {
     const int res = f.resolution;
     std::uint64_t written = 0;
     for (const MapTriangle& t : tris) {
@@ -294,8 +295,10 @@ std::uint64_t drawRows(ShadowFace& f, std::span<const MapTriangle> tris, int r0,
 void drawFace(ShadowFace& f, std::span<const MeshInstance* const> casters, ThreadPool& pool,
               ShadowBuildStats* stats) {
     const std::size_t texels = std::size_t(f.resolution) * std::size_t(f.resolution);
-    f.depth.assign(texels, std::numeric_limits<float>::infinity());
-    f.slope.assign(texels, 0.0f);
+    // On huge pages: a 1024^2 map is 4 MiB a plane, and 4 KiB first-touch faults cost more
+    // than the drawing (util/huge_pages.h).
+    assignAdvised(f.depth, texels, std::numeric_limits<float>::infinity());
+    assignAdvised(f.slope, texels, 0.0f);
     // Blocks of triangles over all casters: (caster, first, last).
     constexpr std::size_t kBlock = 4096;
     struct Block {
@@ -323,43 +326,68 @@ void drawFace(ShadowFace& f, std::span<const MeshInstance* const> casters, Threa
             projectTriangle(f, w, out);
         }
     });
-    std::vector<MapTriangle> all;
-    std::size_t total = 0;
-    for (const auto& p : pieces) total += p.size();
-    all.reserve(total);
-    for (auto& p : pieces) {
-        all.insert(all.end(), p.begin(), p.end());
-        std::vector<MapTriangle>().swap(p);
-    }
-    const int bands = std::max(1, std::min(f.resolution, pool.size() * 4));
+    const int res = f.resolution;
+    const int bands = std::max(1, std::min(res, pool.size() * 4));
+    auto rowsOf = [&](int b, int& r0, int& r1) {
+        r0 = int(std::int64_t(res) * b / bands);
+        r1 = int(std::int64_t(res) * (b + 1) / bands);
+    };
     std::vector<std::uint64_t> written(std::size_t(bands), 0);
     pool.parallelFor(bands, [&](int b, int) {
-        const int r0 = int(std::int64_t(f.resolution) * b / bands), r1 = int(std::int64_t(f.resolution) * (b + 1) / bands);
-        written[std::size_t(b)] = drawRows(f, all, r0, r1);
+        int r0, r1;
+        rowsOf(b, r0, r1);
+        for (const std::vector<MapTriangle>& p : pieces) written[std::size_t(b)] += drawRows(f, p, r0, r1);
     });
     // Each texel's slope becomes the largest of its 3 x 3 neighbourhood's, capped at
     // kMaxSlopeTexels texel widths (see the header): a receiver on a neighbouring facet of a
     // curved tessellated surface, or between texels of two triangles, is then covered too.
-    std::vector<float> own = f.slope;
+    // Separable, in place: the row maxima of 3, then the column maxima of 3 of those (each band
+    // keeps the row before it and the rows beside its neighbours' as they were).
+    auto row = [&](int j) { return f.slope.data() + std::size_t(j) * std::size_t(res); };
     pool.parallelFor(bands, [&](int b, int) {
-        const int res = f.resolution;
-        const int r0 = int(std::int64_t(res) * b / bands), r1 = int(std::int64_t(res) * (b + 1) / bands);
-        for (int j = r0; j < r1; ++j)
+        int r0, r1;
+        rowsOf(b, r0, r1);
+        std::vector<float> own(static_cast<std::size_t>(res));
+        for (int j = r0; j < r1; ++j) {
+            float* s = row(j);
+            std::copy(s, s + res, own.begin());
             for (int i = 0; i < res; ++i) {
-                const std::size_t k = std::size_t(j) * std::size_t(res) + std::size_t(i);
-                if (!(f.depth[k] < std::numeric_limits<float>::infinity())) continue;
-                float m = 0;
-                for (int dj = -1; dj <= 1; ++dj)
-                    for (int di = -1; di <= 1; ++di) {
-                        const int jj = j + dj, ii = i + di;
-                        if (jj < 0 || ii < 0 || jj >= res || ii >= res) continue;
-                        m = std::max(m, own[std::size_t(jj) * std::size_t(res) + std::size_t(ii)]);
-                    }
-                f.slope[k] = std::min(m, float(kMaxSlopeTexels * f.texelWidth(f.depth[k])));
+                float m = own[std::size_t(i)];
+                if (i > 0) m = std::max(m, own[std::size_t(i - 1)]);
+                if (i + 1 < res) m = std::max(m, own[std::size_t(i + 1)]);
+                s[i] = m;
             }
+        }
+    });
+    std::vector<float> above(std::size_t(bands) * std::size_t(res)), below(std::size_t(bands) * std::size_t(res));
+    for (int b = 0; b < bands; ++b) {
+        int r0, r1;
+        rowsOf(b, r0, r1);
+        if (r0 > 0) std::copy(row(r0 - 1), row(r0 - 1) + res, above.begin() + std::ptrdiff_t(b) * res);
+        if (r1 < res) std::copy(row(r1), row(r1) + res, below.begin() + std::ptrdiff_t(b) * res);
+    }
+    pool.parallelFor(bands, [&](int b, int) {
+        int r0, r1;
+        rowsOf(b, r0, r1);
+        std::vector<float> prev(static_cast<std::size_t>(res)), cur(static_cast<std::size_t>(res));
+        const bool hasAbove = r0 > 0;
+        if (hasAbove) std::copy(above.begin() + std::ptrdiff_t(b) * res, above.begin() + std::ptrdiff_t(b + 1) * res, prev.begin());
+        for (int j = r0; j < r1; ++j) {
+            float* s = row(j);
+            std::copy(s, s + res, cur.begin());
+            const float* next = j + 1 < r1 ? row(j + 1) : (r1 < res ? below.data() + std::size_t(b) * std::size_t(res) : nullptr);
+            const float* depth = f.depth.data() + std::size_t(j) * std::size_t(res);
+            for (int i = 0; i < res; ++i) {
+                float m = cur[std::size_t(i)];
+                if (j > r0 || hasAbove) m = std::max(m, prev[std::size_t(i)]);
+                if (next) m = std::max(m, next[i]);
+                s[i] = std::isfinite(depth[i]) ? std::min(m, float(kMaxSlopeTexels * f.texelWidth(depth[i]))) : 0.0f;
+            }
+            std::swap(prev, cur);
+        }
     });
     if (stats) {
-        stats->triangles += all.size();
+        for (const auto& p : pieces) stats->triangles += p.size();
         for (std::uint64_t w : written) stats->texelsWritten += w;
     }
 }

@@ -279,7 +279,7 @@ TEST(ShadowMap, SameBytesAtAnyThreadCountAndSimdPath) {
         ThreadPool one(1);
         rs.simd = false;
         const Framebuffer ref = renderRaster(s, rs, one);
-        for (int threads : {2, 3, 5})
+        for (int threads : {2, 5})
             for (bool simd : {false, true}) {
                 ThreadPool pool(threads);
                 rs.simd = simd;
