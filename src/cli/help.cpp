@@ -46,7 +46,7 @@ examples:
 const char* kDescription =
     "prism draws 3D models and scenes on the CPU, with an OpenGL-style rasterization pipeline "
     "(clipping, z-buffer, flat, Gouraud and Phong shading with OpenGL's fixed-function Blinn-Phong "
-    "lighting, multisampling) or with a ray caster (shadows, reflection, refraction). It reads "
+    "lighting, multisampling, shadow maps) or with a ray caster (shadow rays, reflection, refraction). It reads "
     "Wavefront OBJ with MTL, PLY, STL and glTF 2.0 meshes and JSON scene files, and writes PNG, "
     "PPM and PFM (depth and distance) images.";
 
