@@ -190,6 +190,8 @@ if(PRISM_MPI AND NOT PRISM_SANITIZE AND PRISM_MPIRUN)
     "sortlast_raycast_ssaa_np4|4|same|--distribute sort-last --renderer raycast --samples 4 --normal-out @n.pfm --distance-out @d.pfm"
     "sortlast_raycast_shadows_refused_np2|2|refused:shadow rays need the whole scene|--distribute sort-last --renderer raycast --shadows"
     "sortlast_blend_refused_np2|2|refused:blended materials|--distribute sort-last --mat-opacity 0.5"
+    "sortlast_shadowmaps_refused_np2|2|refused:shadow maps need every occluder|--distribute sort-last --shadows"
+    "tiles_shadowmaps_np3|3|same|@demo --distribute tiles --shadows --shadow-filter pcf 3"
     "tiles_blend_np3|3|same|--distribute tiles --mat-opacity 0.5 --transparency oit --samples 4"
     "tiles_np2|2|same|--distribute tiles"
     "tiles_np3|3|same|--distribute tiles --samples 4 --depth-out @depth.pfm"
