@@ -32,7 +32,7 @@ __version__ = _prism.__version__
 
 __all__ = [
     "Camera", "Image", "Light", "Material", "Output", "Renderer", "Scene", "Texture",
-    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_ray", "explain_normals", "explain_curve",
+    "load", "write_png", "write_pfm", "explain_point", "explain_pixel", "explain_shadow", "explain_ray", "explain_normals", "explain_curve",
     "explain_texture", "AOVS", "PNG_LEVELS", "DEFAULT_PNG_LEVEL",
 ]
 
@@ -71,6 +71,21 @@ def explain_pixel(scene, at, camera=None, shade=None, renderer=None, cull=None, 
 
     return json.loads(_prism._explain_pixel_json(scene, at, camera, shade, renderer, cull, shadows, bounces,
                                                  samples, width, height))
+
+
+def explain_shadow(scene, at, light=None, camera=None, shade=None, cull=None, samples=None, width=None, height=None):
+    """The rasterizer's shadow-map test at pixel `at` = (x, y) (row 0 at the top) of `scene`:
+    what `prism explain shadow SCENE --at X,Y [--light N] --json` prints, as a dict ("point": None
+    where nothing was drawn; per light its map, face, light-space depth, map coordinates and
+    filter taps with their stored depth, bias and verdict, and the visibility). Shadows are
+    implied; the maps use the scene's shadow_filter, shadow_pcf_size, shadow_resolution,
+    shadow_bias and shadow_slope_bias. `light` explains one light (default: every light); the
+    other keywords stand for the CLI's --shade, --cull, --samples, --width and --height, and
+    `camera` for the scene's camera. ValueError for a pixel outside the image, a light that does
+    not exist or a scene without lights."""
+    import json
+
+    return json.loads(_prism._explain_shadow_json(scene, at, light, camera, shade, cull, samples, width, height))
 
 
 def explain_ray(origin, dir, sphere=None, plane=None, triangle=None, tmin=None, tmax=None):

@@ -35,6 +35,7 @@
 #include "prism/explain/pixel.h"
 #include "prism/explain/point.h"
 #include "prism/explain/ray.h"
+#include "prism/explain/shadow.h"
 #include "prism/explain/texture.h"
 #include "prism/math/chain.h"
 #include "prism/prism.h"
@@ -956,6 +957,46 @@ std::string explainPixelJson(const PyScene& ps, const py::object& at, const std:
     return json;
 }
 
+/// `prism explain shadow SCENE --at X,Y [--light N] [render options] --json`'s document for a
+/// prism.Scene: its settings (the shadow map's among them: Scene.shadow_*) with these options in
+/// place of the CLI's, and the same library call (explainShadow; shadows implied).
+std::string explainShadowJson(const PyScene& ps, const py::object& at, const std::optional<int> light,
+                              const std::optional<PyCamera>& camera, const std::optional<std::string>& shade,
+                              const std::optional<std::string>& cull, const std::optional<int> samples,
+                              const std::optional<int> width, const std::optional<int> height) {
+    const auto p = numbers<2>(at, "at");
+    for (double c : p)
+        if (c != std::floor(c) || c < 0 || c > 1e6)
+            throw py::value_error("at: expected two whole pixel coordinates (x, y) >= 0");
+    if (light && *light < 0) throw py::value_error("light: expected a light index >= 0, got " + std::to_string(*light));
+    RenderSettings s = ps.settings;
+    if (width) s.width = sizeValue(*width, "width", 1, 16384);
+    if (height) s.height = sizeValue(*height, "height", 1, 16384);
+    if (samples) s.samples = sizeValue(*samples, "samples", 1, 64);
+    if (shade) s.shade = shadeOf(*shade);
+    if (cull) s.cull = cullOf(*cull);
+    s.progress = nullptr;
+    const std::optional<std::pair<int, int>> size = camera ? camera->size : ps.cameraSize;
+    if (size && (size->first != s.width || size->second != s.height))
+        throw py::value_error("camera: made from intrinsics for " + std::to_string(size->first) + " x " +
+                              std::to_string(size->second) + " pixels, but the image is " + std::to_string(s.width) +
+                              " x " + std::to_string(s.height));
+    Scene scene = ps.scene;
+    if (camera) scene.camera = camera->camera;
+    std::string json;
+    {
+        py::gil_scoped_release release;
+        try {
+            ThreadPool pool(s.threads);
+            json = explainShadow(scene, s, int(p[0]), int(p[1]), light ? *light : -1, pool).json;
+        } catch (const Error& e) {
+            py::gil_scoped_acquire acquire;
+            throw py::value_error(e.what());
+        }
+    }
+    return json;
+}
+
 /// `prism explain ray --origin ... --dir ... (--sphere | --plane | --triangle) --json`'s document:
 /// exactly one primitive, its numbers as the CLI's flag takes them, the same library call.
 std::string explainRayJsonOf(const py::object& origin, const py::object& dir, const py::object& sphere,
@@ -1426,6 +1467,9 @@ PYBIND11_MODULE(_prism, m) {
           py::arg("eye") = py::make_tuple(0, 0, 5), py::arg("target") = py::make_tuple(0, 0, 0),
           py::arg("up") = py::make_tuple(0, 1, 0), py::arg("fovy") = 45.0, py::arg("near") = 0.1, py::arg("far") = 100.0,
           py::arg("ortho") = py::none(), py::arg("width") = 640, py::arg("height") = 480);
+    m.def("_explain_shadow_json", &explainShadowJson, py::arg("scene"), py::arg("at"), py::arg("light") = py::none(),
+          py::arg("camera") = py::none(), py::arg("shade") = py::none(), py::arg("cull") = py::none(),
+          py::arg("samples") = py::none(), py::arg("width") = py::none(), py::arg("height") = py::none());
     m.def("_explain_pixel_json", &explainPixelJson, py::arg("scene"), py::arg("at"), py::arg("camera") = py::none(),
           py::arg("shade") = py::none(), py::arg("renderer") = py::none(), py::arg("cull") = py::none(),
           py::arg("shadows") = py::none(), py::arg("bounces") = py::none(), py::arg("samples") = py::none(),

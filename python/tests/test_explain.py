@@ -55,6 +55,36 @@ def test_explain_pixel_equals_the_clis_json(cli, root):
     assert corner["winner"] is None
 
 
+def test_explain_shadow_equals_the_clis_json(cli, root):
+    path = root / "scenes" / "shadows.json"
+    scene = prism.load(path)
+    got = prism.explain_shadow(scene, (300, 330))
+    assert got == cli_json(cli, "shadow", str(path), "--at", "300,330")
+    assert got["point"] is not None and got["lights"]
+    # One light, the scene's shadow settings changed as the CLI's flags change them.
+    scene.shadow_filter = "pcf"
+    scene.shadow_pcf_size = 3
+    scene.shadow_bias = 0.0
+    got = prism.explain_shadow(scene, (300, 330), light=0)
+    assert got == cli_json(cli, "shadow", str(path), "--at", "300,330", "--light", "0", "--shadow-filter", "pcf", "3",
+                           "--shadow-bias", "0")
+    assert [l["light"] for l in got["lights"]] == [0]
+
+
+def test_explain_shadow_bad_input(root):
+    scene = prism.load(root / "scenes" / "shadows.json")
+    with pytest.raises(ValueError, match="light"):
+        prism.explain_shadow(scene, (300, 330), light=scene.light_count + 3)
+    with pytest.raises(ValueError, match="light"):
+        prism.explain_shadow(scene, (300, 330), light=-1)
+    with pytest.raises(ValueError):
+        prism.explain_shadow(scene, (100000, 5))  # outside the image
+    with pytest.raises(ValueError, match="at"):
+        prism.explain_shadow(scene, (1.5, 2))
+    with pytest.raises(ValueError, match="light"):
+        prism.explain_shadow(prism.Scene(), (1, 1), width=8, height=8)  # no lights
+
+
 def test_explain_pixel_winner_is_the_renderers_triangle():
     from conftest import uv_sphere
 
