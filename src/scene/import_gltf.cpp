@@ -446,7 +446,7 @@ private:
         const std::string name = g.name.empty() ? "" : " ('" + g.name + "')";
         warn(options_, path_, mat + name + ": " + list + " ignored (prism maps only baseColorFactor x baseColorTexture, " +
                                   "metallicFactor, roughnessFactor, normalTexture, emissiveFactor x emissiveTexture, "
-                                  "occlusionTexture and doubleSided)");
+                                  "occlusionTexture, alphaMode, alphaCutoff and doubleSided)");
     }
 
     const std::string& path_;
