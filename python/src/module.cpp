@@ -935,6 +935,56 @@ std::string explainPointJson(const py::object& point, const py::object& model, c
     return validating([&] { return pointChainJson(traceChain({p[0], p[1], p[2]}, setup), factors); });
 }
 
+/// The pixel of an explain call, (x, y) with row 0 at the top: two whole numbers >= 0.
+std::array<int, 2> pixelArgument(const py::object& at) {
+    const auto p = numbers<2>(at, "at");
+    for (double c : p)
+        if (c != std::floor(c) || c < 0 || c > 1e6)
+            throw py::value_error("at: expected two whole pixel coordinates (x, y) >= 0");
+    return {int(p[0]), int(p[1])};
+}
+
+/// The render options an explain call shares with `prism render` (None: the scene's own).
+struct ExplainOptions {
+    std::optional<PyCamera> camera;
+    std::optional<std::string> shade, cull;
+    std::optional<int> samples, width, height;
+};
+
+/// The scene (its camera replaced by options.camera) and its settings with the options in place
+/// of the CLI's flags, for an explain call that renders the scene.
+std::pair<Scene, RenderSettings> explainedScene(const PyScene& ps, const ExplainOptions& o) {
+    RenderSettings s = ps.settings;
+    if (o.width) s.width = sizeValue(*o.width, "width", 1, 16384);
+    if (o.height) s.height = sizeValue(*o.height, "height", 1, 16384);
+    if (o.samples) s.samples = sizeValue(*o.samples, "samples", 1, 64);
+    if (o.shade) s.shade = shadeOf(*o.shade);
+    if (o.cull) s.cull = cullOf(*o.cull);
+    s.progress = nullptr;
+    const std::optional<std::pair<int, int>> size = o.camera ? o.camera->size : ps.cameraSize;
+    if (size && (size->first != s.width || size->second != s.height))
+        throw py::value_error("camera: made from intrinsics for " + std::to_string(size->first) + " x " +
+                              std::to_string(size->second) + " pixels, but the image is " + std::to_string(s.width) +
+                              " x " + std::to_string(s.height));
+    Scene scene = ps.scene;
+    if (o.camera) scene.camera = o.camera->camera;
+    return {std::move(scene), s};
+}
+
+/// explain(pool)'s JSON, computed without the GIL on a pool of settings.threads; prism::Error
+/// becomes ValueError.
+template <class F>
+std::string explainedWithoutGil(const RenderSettings& s, F&& explain) {
+    py::gil_scoped_release release;
+    try {
+        ThreadPool pool(s.threads);
+        return explain(pool);
+    } catch (const Error& e) {
+        py::gil_scoped_acquire acquire;
+        throw py::value_error(e.what());
+    }
+}
+
 /// `prism explain pixel SCENE --at X,Y [render options] --json`'s document for a prism.Scene:
 /// the scene's own settings (a loaded scene file's, as the CLI reads them) with the options given
 /// here in place of the CLI's, and the same library call (explainPixel).
@@ -943,39 +993,12 @@ std::string explainPixelJson(const PyScene& ps, const py::object& at, const std:
                              const std::optional<std::string>& cull, const std::optional<bool> shadows,
                              const std::optional<int> bounces, const std::optional<int> samples,
                              const std::optional<int> width, const std::optional<int> height) {
-    const auto p = numbers<2>(at, "at");
-    for (double c : p)
-        if (c != std::floor(c) || c < 0 || c > 1e6)
-            throw py::value_error("at: expected two whole pixel coordinates (x, y) >= 0");
-    RenderSettings s = ps.settings;
-    if (width) s.width = sizeValue(*width, "width", 1, 16384);
-    if (height) s.height = sizeValue(*height, "height", 1, 16384);
-    if (samples) s.samples = sizeValue(*samples, "samples", 1, 64);
-    if (shade) s.shade = shadeOf(*shade);
-    if (cull) s.cull = cullOf(*cull);
+    const std::array<int, 2> p = pixelArgument(at);
+    auto [scene, s] = explainedScene(ps, {camera, shade, cull, samples, width, height});
     if (shadows) s.shadows = *shadows;
     if (bounces) s.bounces = sizeValue(*bounces, "bounces", 0, 16);
-    s.progress = nullptr;
     const RendererKind kind = renderer ? rendererOf(*renderer) : ps.renderer;
-    const std::optional<std::pair<int, int>> size = camera ? camera->size : ps.cameraSize;
-    if (size && (size->first != s.width || size->second != s.height))
-        throw py::value_error("camera: made from intrinsics for " + std::to_string(size->first) + " x " +
-                              std::to_string(size->second) + " pixels, but the image is " + std::to_string(s.width) +
-                              " x " + std::to_string(s.height));
-    Scene scene = ps.scene;
-    if (camera) scene.camera = camera->camera;
-    std::string json;
-    {
-        py::gil_scoped_release release;
-        try {
-            ThreadPool pool(s.threads);
-            json = explainPixel(scene, s, kind, int(p[0]), int(p[1]), pool).json;
-        } catch (const Error& e) {
-            py::gil_scoped_acquire acquire;
-            throw py::value_error(e.what());
-        }
-    }
-    return json;
+    return explainedWithoutGil(s, [&](ThreadPool& pool) { return explainPixel(scene, s, kind, p[0], p[1], pool).json; });
 }
 
 /// `prism explain shadow SCENE --at X,Y [--light N] [render options] --json`'s document for a
@@ -985,37 +1008,11 @@ std::string explainShadowJson(const PyScene& ps, const py::object& at, const std
                               const std::optional<PyCamera>& camera, const std::optional<std::string>& shade,
                               const std::optional<std::string>& cull, const std::optional<int> samples,
                               const std::optional<int> width, const std::optional<int> height) {
-    const auto p = numbers<2>(at, "at");
-    for (double c : p)
-        if (c != std::floor(c) || c < 0 || c > 1e6)
-            throw py::value_error("at: expected two whole pixel coordinates (x, y) >= 0");
+    const std::array<int, 2> p = pixelArgument(at);
     if (light && *light < 0) throw py::value_error("light: expected a light index >= 0, got " + std::to_string(*light));
-    RenderSettings s = ps.settings;
-    if (width) s.width = sizeValue(*width, "width", 1, 16384);
-    if (height) s.height = sizeValue(*height, "height", 1, 16384);
-    if (samples) s.samples = sizeValue(*samples, "samples", 1, 64);
-    if (shade) s.shade = shadeOf(*shade);
-    if (cull) s.cull = cullOf(*cull);
-    s.progress = nullptr;
-    const std::optional<std::pair<int, int>> size = camera ? camera->size : ps.cameraSize;
-    if (size && (size->first != s.width || size->second != s.height))
-        throw py::value_error("camera: made from intrinsics for " + std::to_string(size->first) + " x " +
-                              std::to_string(size->second) + " pixels, but the image is " + std::to_string(s.width) +
-                              " x " + std::to_string(s.height));
-    Scene scene = ps.scene;
-    if (camera) scene.camera = camera->camera;
-    std::string json;
-    {
-        py::gil_scoped_release release;
-        try {
-            ThreadPool pool(s.threads);
-            json = explainShadow(scene, s, int(p[0]), int(p[1]), light ? *light : -1, pool).json;
-        } catch (const Error& e) {
-            py::gil_scoped_acquire acquire;
-            throw py::value_error(e.what());
-        }
-    }
-    return json;
+    const auto [scene, s] = explainedScene(ps, {camera, shade, cull, samples, width, height});
+    return explainedWithoutGil(
+        s, [&](ThreadPool& pool) { return explainShadow(scene, s, p[0], p[1], light ? *light : -1, pool).json; });
 }
 
 /// `prism explain ray --origin ... --dir ... (--sphere | --plane | --triangle) --json`'s document:

@@ -509,6 +509,24 @@ inline Vec4 shadePixelRgba(const ShadeContext& c, const TriangleSetup& t, const 
     return shadeFragmentRgba(draw, m, f, shadingNormal);
 }
 
+/// The opaque stores of one shaded pixel into its samples `pass` (at `base`, depths zs): depth,
+/// colour, distance and the AOVs (the normal the pixel was lit with where a map perturbs it).
+inline void storePassingSamples(const SetupChunk& chunk, const TriangleSetup& t, const ShadeContext& ctx,
+                                TileTarget& tile, const std::int64_t ec[3], unsigned pass, int S, const float* zs,
+                                std::size_t base, Rgba8 rgba, float dist, const Vec3& litNormal) {
+    AovSample aov = tile.aov.any() ? triangleAov(chunk, t, ec) : AovSample{};
+    if (ctx.perturbs) aov.normal = litNormal;
+    for (int s = 0; s < S; ++s) {
+        if (!(pass & (1u << s))) continue;
+        const std::size_t k = base + std::size_t(s);
+        tile.depth[k] = zs[s];
+        tile.color[k] = rgba;
+        if (tile.distance) tile.distance[k] = dist;
+        if (tile.aov.any()) storeAov(tile, k, aov);
+        ++tile.samplesPassed;
+    }
+}
+
 /// A Mask or Blend fragment at pixel (px, py), centre edge values ec, whose samples `pass`
 /// (at `base`, depths zs) passed the depth test (shading/blend.h). Mask: the alpha test, then
 /// the opaque stores. Blend: fogged at the pixel centre's depth `zCentre`, then blended into
@@ -523,18 +541,7 @@ void translucentPixel(const SetupChunk& chunk, const TriangleSetup& t, const Sha
     const int S = tile.samples;
     if (m.alphaMode == AlphaMode::Mask) {
         if (!passesAlphaTest(m, c.w)) return;
-        const Rgba8 rgba = quantizeRgba8(c.xyz());
-        AovSample aov = tile.aov.any() ? triangleAov(chunk, t, ec) : AovSample{};
-        if (ctx.perturbs) aov.normal = litNormal;
-        for (int s = 0; s < S; ++s) {
-            if (!(pass & (1u << s))) continue;
-            const std::size_t k = base + std::size_t(s);
-            tile.depth[k] = zs[s];
-            tile.color[k] = rgba;
-            if (tile.distance) tile.distance[k] = dist;
-            if (tile.aov.any()) storeAov(tile, k, aov);
-            ++tile.samplesPassed;
-        }
+        storePassingSamples(chunk, t, ctx, tile, ec, pass, S, zs, base, quantizeRgba8(c.xyz()), dist, litNormal);
         return;
     }
     Vec3 color = c.xyz();
@@ -876,17 +883,7 @@ void drawTriangle(const SetupChunk& chunk, const TriangleSetup& t, TileTarget& t
                     }
                     Vec3 litNormal;
                     shadePixel(ctx, t, ec, px, py, rgba, dist, ctx.perturbs ? &litNormal : nullptr);
-                    AovSample aov = tile.aov.any() ? triangleAov(chunk, t, ec) : AovSample{};
-                    if (ctx.perturbs) aov.normal = litNormal;
-                    for (int s = 0; s < S; ++s) {
-                        if (!(pass & (1u << s))) continue;
-                        const std::size_t k = base + std::size_t(s);
-                        tile.depth[k] = zs[s];
-                        tile.color[k] = rgba;
-                        if (tile.distance) tile.distance[k] = dist;
-                        if (tile.aov.any()) storeAov(tile, k, aov);
-                        ++tile.samplesPassed;
-                    }
+                    storePassingSamples(chunk, t, ctx, tile, ec, pass, S, zs, base, rgba, dist, litNormal);
                 }
             }
         }
