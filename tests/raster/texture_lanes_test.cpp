@@ -246,8 +246,9 @@ TEST(TextureLanes, SimdAndScalarTexturedRowsGiveTheSameBytes) {
                                                         << " view " << renders % 3;
                     ASSERT_EQ(simd.depth, scalar.depth);
                     ASSERT_EQ(simd.distance.size(), rs.wantDistance ? scalar.color.size() : 0u);
-                    if (rs.wantDistance)  // (memcmp is not given the null data() of empty planes)
+                    if (rs.wantDistance) {  // (memcmp is not given the null data() of empty planes)
                         ASSERT_EQ(std::memcmp(simd.distance.data(), scalar.distance.data(), simd.distance.size() * sizeof(float)), 0);
+                    }
                     ++renders;
                 }
     EXPECT_EQ(renders, 2 * 4 * 4 * 5);
