@@ -5,7 +5,7 @@
 'use strict';
 
 const $ = (id) => document.getElementById(id);
-const GALLERY = ['demo', 'lights', 'mirrors', 'curves', 'teapot', 'wuson', 'hierarchy', 'teapot_patches', 'shadows', 'transparency'];
+const GALLERY = ['demo', 'lights', 'mirrors', 'curves', 'teapot', 'wuson', 'hierarchy', 'teapot_patches', 'fog', 'shadows', 'transparency', 'bumps'];
 
 let prism = null;       // the module
 let page = null;        // prism.Page: the loaded scene and the last frame
