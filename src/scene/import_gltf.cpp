@@ -556,6 +556,15 @@ Mesh loadGltf(const std::string& path, const ImportOptions& options) {
     if (!warnText.empty()) warn(options, path, "tinygltf: " + warnText);
     // tinygltf skips properties of the wrong type silently: check the schema's types.
     checkGltfSchema(path, jsonText);
+    // glTF 2.0, 3.12: an asset that requires an extension the loader does not support must not
+    // be loaded (drawn without it, it would look wrong without a word: a technique's textures,
+    // compressed geometry).
+    for (std::size_t i = 0; i < model.extensionsRequired.size(); ++i) {
+        const std::string& e = model.extensionsRequired[i];
+        if (e != "KHR_texture_transform" && e != "KHR_lights_punctual")
+            fail(path, "extensionsRequired[" + std::to_string(i) + "]: the file requires '" + e +
+                           "', which prism does not support (it reads KHR_texture_transform and KHR_lights_punctual)");
+    }
 
     Reader rd(path, model);
     Mesh mesh;

@@ -42,6 +42,7 @@ struct GltfQuad {
     std::vector<std::string> images;
     std::string bufferUri = "quad.bin", bufferFile = "quad.bin";
     std::string attributes;
+    std::string required;  ///< the extensionsRequired array's entries (JSON strings), if any
     Vec4 tangent{1, 0, 0, 1};
 
     std::string write(const TempDir& dir, const std::string& name) const {
@@ -56,7 +57,8 @@ struct GltfQuad {
             imgs += (i ? ", " : "") + images[i];
             texs += (i ? ", " : "") + std::string(R"({"source": )") + std::to_string(i) + "}";
         }
-        const std::string json = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+        const std::string json = (required.empty() ? std::string("{") : R"({"extensionsRequired": [)" + required + R"(],
+          "extensionsUsed": [)" + required + "], ") + R"("asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
           "nodes": [{"mesh": 0}],
           "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "NORMAL": 2)" + attributes +
                                  R"(}, "indices": 4, "material": 0}]}],
@@ -118,6 +120,19 @@ TEST(GltfMaterial, PlusIsLiteralAndEscapesAreDecoded) {
     ASSERT_EQ(m.textureFiles.size(), 1u);
     EXPECT_EQ(m.textureFiles[0], dir.path() + "/tex++%.png");
     EXPECT_EQ(m.triangleCount(), 2u);
+}
+
+// glTF 2.0, 3.12: a file requiring an extension prism does not read is refused, naming it; one
+// requiring only what prism reads loads.
+TEST(GltfMaterial, ARequiredExtensionPrismDoesNotReadIsAnError) {
+    TempDir dir;
+    GltfQuad q;
+    q.required = R"("KHR_texture_transform", "KHR_technique_webgl")";
+    const std::string file = q.write(dir, "required.gltf");
+    const std::string e = errorOf([&] { loadMesh(file); });
+    EXPECT_NE(e.find(file + ": extensionsRequired[1]: the file requires 'KHR_technique_webgl'"), std::string::npos) << e;
+    q.required = R"("KHR_texture_transform", "KHR_lights_punctual")";
+    EXPECT_EQ(loadMesh(q.write(dir, "supported.gltf")).triangleCount(), 2u);
 }
 
 // A '%' not followed by two hexadecimal digits makes the URI invalid (RFC 3986, 2.1): an error
