@@ -131,4 +131,19 @@ Vec4 ArgReader::vec4Value() {
 
 std::vector<float> ArgReader::floatList(std::size_t n) { return parseFloats(value(), n, flag_); }
 
+std::array<int, 2> parsePixel(const std::string& text) {
+    const std::vector<double> p = parseDoubles(text, 2, "--at");
+    for (double c : p)
+        if (c != std::floor(c) || c < 0 || c > 1e6)
+            throw UsageError("--at: expected two whole pixel coordinates X,Y >= 0, got '" + text + "'");
+    return {int(p[0]), int(p[1])};
+}
+
+void refuseOutputFlag(const std::string& a, const std::string& command) {
+    if (a == "-o" || a == "--output" || a == "--depth-out" || a == "--distance-out" || a == "--normal-out" ||
+        a == "--uv-out" || a == "--id-out" || a == "--orbit" || a == "--frames" || a == "--overdraw-out" ||
+        a == "--clip-out" || a == "--clipped-out" || a == "--wire-over")
+        throw UsageError(a + ": " + command + " writes no files and renders one frame");
+}
+
 }  // namespace prism::cli

@@ -1,6 +1,7 @@
 // The sub-commands of the prism tool and the small argument parser they share.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -118,5 +119,10 @@ std::vector<float> parseFloats(const std::string& text, std::size_t n, const std
 float parseFloat(const std::string& text, const std::string& what);
 double parseDouble(const std::string& text, const std::string& what);
 std::vector<double> parseDoubles(const std::string& text, std::size_t n, const std::string& what);
+/// The pixel of `--at X,Y` (the explain commands): two whole numbers >= 0; UsageError otherwise.
+std::array<int, 2> parsePixel(const std::string& text);
+/// The explain commands render one frame and write nothing: a `prism render` flag that writes
+/// files or renders several frames is a UsageError naming `command` ("explain pixel").
+void refuseOutputFlag(const std::string& flag, const std::string& command);
 
 }  // namespace prism::cli

@@ -69,17 +69,10 @@ int runExplainPixel(const std::vector<std::string>& args) {
             } else {
                 v = a.substr(5);
             }
-            const std::vector<double> p = parseDoubles(v, 2, "--at");
-            for (double c : p)
-                if (c != std::floor(c) || c < 0 || c > 1e6)
-                    throw UsageError("--at: expected two whole pixel coordinates X,Y >= 0, got '" + v + "'");
-            at = std::array<int, 2>{int(p[0]), int(p[1])};
+            at = parsePixel(v);
             continue;
         }
-        if (a == "-o" || a == "--output" || a == "--depth-out" || a == "--distance-out" || a == "--normal-out" ||
-            a == "--uv-out" || a == "--id-out" || a == "--orbit" || a == "--frames" || a == "--overdraw-out" ||
-            a == "--clip-out" || a == "--clipped-out" || a == "--wire-over")
-            throw UsageError(a + ": explain pixel writes no files and renders one frame");
+        refuseOutputFlag(a, "explain pixel");
         rest.push_back(a);
     }
     if (!at) throw UsageError("--at X,Y is required (see 'prism explain pixel --help')");

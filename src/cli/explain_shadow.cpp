@@ -72,17 +72,10 @@ int runExplainShadow(const std::vector<std::string>& args) {
                 light = int(n[0]);
                 continue;
             }
-            const std::vector<double> p = parseDoubles(v, 2, "--at");
-            for (double c : p)
-                if (c != std::floor(c) || c < 0 || c > 1e6)
-                    throw UsageError("--at: expected two whole pixel coordinates X,Y >= 0, got '" + v + "'");
-            at = std::array<int, 2>{int(p[0]), int(p[1])};
+            at = parsePixel(v);
             continue;
         }
-        if (a == "-o" || a == "--output" || a == "--depth-out" || a == "--distance-out" || a == "--normal-out" ||
-            a == "--uv-out" || a == "--id-out" || a == "--orbit" || a == "--frames" || a == "--overdraw-out" ||
-            a == "--clip-out" || a == "--clipped-out" || a == "--wire-over")
-            throw UsageError(a + ": explain shadow writes no files and renders one frame");
+        refuseOutputFlag(a, "explain shadow");
         if (a == "--renderer") throw UsageError("--renderer: explain shadow explains the rasterizer's shadow maps");
         rest.push_back(a);
     }
